@@ -1,0 +1,23 @@
+#pragma once
+// The gaitcmp command line: each subcommand registers itself and runs through `run_guarded`, which
+// turns gaitcmp::Error into "gaitcmp: error: FILE: what" and exit status 2.
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <string>
+
+#include "gaitcmp/trial.hpp"
+
+namespace gaitcmp::cli {
+
+// Prints the trial's warnings on stderr, one line each, naming the file.
+void print_warnings(const Trial& trial);
+// Writes text to OUT (atomically) or stdout when OUT is empty or "-".
+void emit(const std::string& out_path, const std::string& text);
+// Reads a C3D file and prints its warnings.
+Trial load(const std::string& path);
+
+void add_inspect(CLI::App& app);
+void add_export(CLI::App& app);
+
+}  // namespace gaitcmp::cli

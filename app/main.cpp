@@ -1,0 +1,62 @@
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <iostream>
+#include <new>
+
+#include "cli.hpp"
+#include "gaitcmp/c3d.hpp"
+#include "gaitcmp/export.hpp"
+
+namespace gaitcmp::cli {
+
+void print_warnings(const Trial& trial) {
+    for (const auto& w : trial.warnings) fmt::print(stderr, "gaitcmp: warning: {}: {}\n", sanitize_utf8(trial.source), sanitize_utf8(w));
+}
+
+void emit(const std::string& out_path, const std::string& text) {
+    if (out_path.empty() || out_path == "-") {
+        std::fwrite(text.data(), 1, text.size(), stdout);
+        std::fflush(stdout);
+    } else {
+        write_file_atomic(out_path, text);
+    }
+}
+
+Trial load(const std::string& path) {
+    Trial t = read_c3d(path);
+    print_warnings(t);
+    return t;
+}
+
+}  // namespace gaitcmp::cli
+
+int main(int argc, char** argv) {
+    CLI::App app{"gaitcmp: read, analyse and compare C3D gait recordings"};
+    app.require_subcommand(1);
+    app.set_version_flag("--version", "gaitcmp 0.1.0");
+    gaitcmp::cli::add_inspect(app);
+    gaitcmp::cli::add_export(app);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        app.exit(e);
+        return 1;  // a bad command line
+    } catch (const gaitcmp::Error& e) {
+        fmt::print(stderr, "gaitcmp: error: {}\n", gaitcmp::sanitize_utf8(e.what()));
+        return 2;
+    } catch (const std::bad_alloc&) {
+        fmt::print(stderr, "gaitcmp: error: out of memory\n");
+        return 2;
+    } catch (const std::exception& e) {
+        fmt::print(stderr, "gaitcmp: error: {}\n", gaitcmp::sanitize_utf8(e.what()));
+        return 2;
+    }
+    return 0;
+}

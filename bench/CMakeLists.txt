@@ -1,0 +1,10 @@
+find_package(benchmark REQUIRED)
+# One benchmark program per bench/*.cpp: bench_<name>. bench/run.sh runs them and prints ratios.
+file(GLOB GAITCMP_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(src ${GAITCMP_BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(bench_${name} ${src})
+  set_target_properties(bench_${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+  target_link_libraries(bench_${name} PRIVATE gaitcmp::gaitcmp benchmark::benchmark fmt::fmt gaitcmp_warnings)
+  target_compile_definitions(bench_${name} PRIVATE GAITCMP_SHARED_DATA_DEFAULT="${PROJECT_SOURCE_DIR}/../shared/data")
+endforeach()

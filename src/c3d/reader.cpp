@@ -1,0 +1,715 @@
+// The C3D reader. Format reference: "The C3D File Format User Guide" (Motion Lab Systems, 2008),
+// cited below as "C3D guide". Every size and count taken from the file is checked against the
+// file's real size before anything is allocated.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+
+#include "binary.hpp"
+#include "gaitcmp/c3d.hpp"
+
+namespace gaitcmp {
+
+using namespace c3d_detail;
+
+namespace {
+
+constexpr std::size_t kBlock = 512;
+constexpr int kHeaderEventKey = 12345;
+
+struct Header {
+    std::size_t parameter_block = 0;
+    std::uint32_t point_count = 0;
+    std::uint32_t analog_total = 0;  // analog samples per point frame, all channels
+    std::uint32_t first_frame = 0;
+    std::uint32_t last_frame = 0;
+    float scale = 0.0f;
+    std::uint32_t data_block = 0;
+    std::uint32_t analog_per_frame = 0;
+    float rate = 0.0f;
+};
+
+Header parse_header(const std::byte* b, const AnyCodec& c) {
+    Header h;
+    h.parameter_block = std::to_integer<std::size_t>(b[0]);
+    h.point_count = c.u16(b + 2);
+    h.analog_total = c.u16(b + 4);
+    h.first_frame = c.u16(b + 6);
+    h.last_frame = c.u16(b + 8);
+    h.scale = c.f32(b + 12);
+    h.data_block = c.u16(b + 16);
+    h.analog_per_frame = c.u16(b + 18);
+    h.rate = c.f32(b + 20);
+    return h;
+}
+
+// When the parameter section does not name the processor, guess it from which decoding makes the
+// header plausible (rate and scale finite and in range).
+Processor guess_processor(const std::byte* b) {
+    int best_score = -1;
+    Processor best = Processor::Intel;
+    for (Processor p : {Processor::Intel, Processor::Dec, Processor::Mips}) {
+        const Header h = parse_header(b, AnyCodec{p});
+        int score = 0;
+        if (std::isfinite(h.rate) && h.rate > 0.5f && h.rate < 1.0e6f) score += 2;
+        if (std::isfinite(h.scale) && h.scale != 0.0f && std::fabs(h.scale) < 1.0e6f && std::fabs(h.scale) > 1.0e-9f) score += 2;
+        if (h.last_frame >= h.first_frame) score += 1;
+        if (h.point_count < 5000) score += 1;
+        if (score > best_score) {
+            best_score = score;
+            best = p;
+        }
+    }
+    return best;
+}
+
+bool plausible_name_char(unsigned char ch) { return ch >= 0x20 && ch < 0x7F; }
+
+class Reader {
+public:
+    Reader(std::span<const std::byte> bytes, const std::string& name) : b_(bytes), name_(name) {}
+
+    Trial read();
+
+private:
+    [[noreturn]] void fail(const std::string& what, std::optional<std::uint64_t> at = std::nullopt) const {
+        throw Error(name_, what, at);
+    }
+    void warn(std::string w) { t_.warnings.push_back(std::move(w)); }
+
+    void parse_parameters();
+    bool parse_item(std::size_t& pos, std::size_t limit, bool& last);
+    void resolve_layout();
+    void read_labels();
+    void decode_data();
+    template <Processor P>
+    void decode_points(const std::byte* data, std::size_t frame_bytes);
+    template <Processor P>
+    void decode_analogs(const std::byte* data, std::size_t frame_bytes);
+    void read_events();
+
+    std::span<const std::byte> b_;
+    const std::string& name_;
+    Trial t_;
+    AnyCodec codec_;
+    Header h_;
+    std::size_t param_offset_ = 0;
+    std::size_t data_offset_ = 0;
+    std::size_t header_frames_ = 0;
+    std::size_t analog_channels_ = 0;
+    std::size_t stored_label_count_ = 0;
+};
+
+Trial Reader::read() {
+    if (b_.empty()) fail("file is empty (0 bytes); a C3D file starts with a 512-byte header");
+    if (b_.size() < kBlock)
+        fail(fmt::format("file is too short to be C3D ({} bytes; the header alone is 512)", b_.size()));
+    if (std::to_integer<int>(b_[1]) != 0x50)
+        fail(fmt::format("not a C3D file: header byte 2 is 0x{:02X}, not the C3D key 0x50", std::to_integer<int>(b_[1])), 1);
+
+    t_.source = name_;
+    const std::size_t pblock = std::to_integer<std::size_t>(b_[0]);
+    param_offset_ = pblock >= 1 ? (pblock - 1) * kBlock : 0;
+    bool have_param_header = pblock >= 2 && param_offset_ + 4 <= b_.size();
+    if (!have_param_header) {
+        warn(fmt::format("header points to parameter block {}, which is not in the file; no parameters read", pblock));
+    }
+
+    // C3D guide: the processor type is byte 4 of the parameter section, 83 + {1 Intel, 2 DEC, 3 MIPS}.
+    int proc = have_param_header ? std::to_integer<int>(b_[param_offset_ + 3]) : 0;
+    if (proc >= 84 && proc <= 86) {
+        t_.processor = static_cast<Processor>(proc);
+    } else {
+        t_.processor = guess_processor(b_.data());
+        if (have_param_header)
+            warn(fmt::format("parameter section gives an unknown processor type {}; the header reads as {}", proc,
+                             to_string(t_.processor)));
+    }
+    codec_ = AnyCodec{t_.processor};
+    h_ = parse_header(b_.data(), codec_);
+
+    if (have_param_header) parse_parameters();
+    resolve_layout();
+    read_labels();
+    decode_data();
+    read_events();
+    return std::move(t_);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Parameter section (C3D guide, "The parameter section"). Items follow one another; each holds a
+// signed 16-bit pointer to the next. We follow the pointers, but check every item against its own
+// sizes and the section's end, and keep what parses when the section is damaged.
+void Reader::parse_parameters() {
+    std::size_t limit = b_.size();
+    const std::size_t header_data_offset = h_.data_block >= 1 ? (h_.data_block - 1) * kBlock : 0;
+    if (header_data_offset > param_offset_) limit = std::min(limit, header_data_offset);
+    std::size_t pos = param_offset_ + 4;
+    std::size_t items = 0;
+    while (true) {
+        if (pos + 2 > limit) {
+            if (items > 0) warn(fmt::format("parameter section ends without a terminator at byte {}", pos));
+            break;
+        }
+        bool last = false;
+        const std::size_t at = pos;
+        if (!parse_item(pos, limit, last)) {
+            if (pos == at) break;  // clean end or unrecoverable
+        } else {
+            ++items;
+        }
+        if (last) break;
+    }
+    // Group ids: parameters refer to their group by number. Drop parameters whose group never
+    // appeared (possible in damaged files), with a warning.
+    for (auto it = t_.parameters.groups.begin(); it != t_.parameters.groups.end();) {
+        if (it->name.empty()) {
+            warn(fmt::format("{} parameter(s) belong to group {}, which the file never defines; they are ignored",
+                             it->parameters.size(), it->id));
+            it = t_.parameters.groups.erase(it);
+        } else {
+            ++it;
+        }
+    }
+}
+
+// Parses one group or parameter at `pos`. On success advances `pos` to the next item. Returns false
+// when the item is damaged: `pos` is then moved to the next item when its pointer looks usable,
+// or left unchanged to stop.
+bool Reader::parse_item(std::size_t& pos, std::size_t limit, bool& last) {
+    const auto s8 = [&](std::size_t i) { return static_cast<std::int8_t>(std::to_integer<int>(b_[i])); };
+    const auto u8 = [&](std::size_t i) { return std::to_integer<unsigned>(b_[i]); };
+    const std::size_t start = pos;
+    const int name_len_signed = s8(pos);
+    const int id = s8(pos + 1);
+    if (name_len_signed == 0 || id == 0) {  // terminator (C3D guide: a zero name length ends the section)
+        last = true;
+        return false;
+    }
+    const std::size_t name_len = static_cast<std::size_t>(std::abs(name_len_signed));
+    const std::size_t name_at = pos + 2;
+    const std::size_t ptr_at = name_at + name_len;
+    auto damaged = [&](const std::string& why) {
+        warn(fmt::format("parameter section is damaged at byte {}: {}; the parameters before it were kept", start, why));
+        last = true;
+        return false;
+    };
+    if (ptr_at + 2 > limit) return damaged("item runs past the end of the section");
+    std::string name(reinterpret_cast<const char*>(b_.data() + name_at), name_len);
+    if (!std::all_of(name.begin(), name.end(), [](char ch) { return plausible_name_char(static_cast<unsigned char>(ch)); }))
+        return damaged("item name is not text");
+    const int next_ptr = codec_.i16(b_.data() + ptr_at);
+    const std::size_t body = ptr_at + 2;
+    std::size_t next = 0;
+    if (next_ptr == 0) {
+        last = true;
+    } else if (next_ptr < 0 || ptr_at + static_cast<std::size_t>(next_ptr) <= start) {
+        return damaged(fmt::format("'{}' points backwards to the next item", name));
+    } else {
+        next = ptr_at + static_cast<std::size_t>(next_ptr);
+        if (next > limit) last = true;  // the next item would lie outside the section
+    }
+    const std::size_t item_end = (next != 0 && next <= limit) ? next : limit;
+    const bool locked = name_len_signed < 0;
+
+    // Reads an optional description at `at`; a missing one (seen in real files) is left empty.
+    auto description_at = [&](std::size_t at) -> std::string {
+        if (at + 1 > item_end) return {};
+        const std::size_t len = u8(at);
+        if (at + 1 + len > item_end) return {};
+        return std::string(reinterpret_cast<const char*>(b_.data() + at + 1), len);
+    };
+
+    if (id < 0) {
+        ParameterGroup* g = nullptr;
+        for (auto& existing : t_.parameters.groups)
+            if (existing.id == -id) g = &existing;
+        if (!g) {
+            t_.parameters.groups.push_back(ParameterGroup{});
+            g = &t_.parameters.groups.back();
+            g->id = -id;
+        }
+        if (!g->name.empty())
+            warn(fmt::format("group number {} is defined twice ('{}' and '{}'); the first name is kept", -id, g->name, name));
+        else
+            g->name = name;
+        g->locked = locked;
+        g->description = description_at(body);
+    } else {
+        if (body + 2 > item_end) return damaged(fmt::format("parameter '{}' is cut short", name));
+        Parameter p;
+        p.name = name;
+        p.locked = locked;
+        const int type = s8(body);
+        if (type != -1 && type != 1 && type != 2 && type != 4) {
+            warn(fmt::format("parameter '{}' at byte {} has unknown type {}; skipped", name, start, type));
+            if (last || next == 0) return false;
+            pos = next;
+            return false;
+        }
+        p.type = static_cast<ParameterType>(type);
+        const std::size_t ndims = u8(body + 1);
+        if (body + 2 + ndims > item_end) return damaged(fmt::format("parameter '{}' is cut short", name));
+        std::uint64_t count = 1;
+        for (std::size_t d = 0; d < ndims; ++d) {
+            p.dims.push_back(static_cast<int>(u8(body + 2 + d)));
+            count *= u8(body + 2 + d);
+        }
+        const std::size_t elem = static_cast<std::size_t>(std::abs(type));
+        const std::size_t data_at = body + 2 + ndims;
+        const std::uint64_t data_bytes = count * elem;  // at most 255^255 in theory: checked before use
+        if (count > b_.size() || data_at + data_bytes > item_end) {
+            warn(fmt::format("parameter '{}' at byte {} declares {} bytes of data, more than its item holds; skipped",
+                             name, start, data_bytes));
+            if (next != 0 && next < limit) {
+                pos = next;
+                return false;
+            }
+            last = true;
+            return false;
+        }
+        const std::byte* d = b_.data() + data_at;
+        switch (p.type) {
+            case ParameterType::Char: p.chars.assign(reinterpret_cast<const char*>(d), count); break;
+            case ParameterType::Byte:
+                p.ints.resize(count);
+                for (std::size_t k = 0; k < count; ++k) p.ints[k] = std::to_integer<int>(d[k]);
+                break;
+            case ParameterType::Int16:
+                p.ints.resize(count);
+                for (std::size_t k = 0; k < count; ++k) p.ints[k] = codec_.i16(d + 2 * k);
+                break;
+            case ParameterType::Float:
+                p.floats.resize(count);
+                for (std::size_t k = 0; k < count; ++k) p.floats[k] = codec_.f32(d + 4 * k);
+                break;
+        }
+        p.description = description_at(data_at + data_bytes);
+        ParameterGroup* g = nullptr;
+        for (auto& existing : t_.parameters.groups)
+            if (existing.id == id) g = &existing;
+        if (!g) {  // a parameter may precede its group's definition
+            t_.parameters.groups.push_back(ParameterGroup{});
+            g = &t_.parameters.groups.back();
+            g->id = id;
+        }
+        if (g->find(p.name)) {
+            warn(fmt::format("parameter '{}' appears twice in group {}; the first is kept", p.name, id));
+        } else {
+            g->parameters.push_back(std::move(p));
+        }
+    }
+    if (!last) pos = next;
+    return true;
+}
+
+// ---------------------------------------------------------------------------------------------
+void Reader::resolve_layout() {
+    const ParameterTree& P = t_.parameters;
+
+    // Point count: the header describes the data block's layout.
+    t_.point_rate_hz = h_.rate;
+    if (auto r = P.number("POINT", "RATE"); r && std::isfinite(*r) && *r > 0) t_.point_rate_hz = *r;
+    if (!(std::isfinite(t_.point_rate_hz) && t_.point_rate_hz > 0)) {
+        warn("no valid point rate in the header or POINT:RATE; times are not available");
+        t_.point_rate_hz = 0.0;
+    }
+    const std::size_t points = h_.point_count;
+    if (auto used = P.find("POINT", "USED")) {
+        if (auto u = used->unsigned16(); u && *u != points)
+            warn(fmt::format("POINT:USED is {} but the header says {} points; the header's count is used", *u, points));
+    }
+
+    // Storage: a negative scale means float (C3D guide, "POINT:SCALE"). The header's copy of the scale
+    // is the one used: it describes the data block as written, and where the two disagree (c3d.org
+    // sample06, an old Motion Analysis file) the header gives the physically right coordinates and
+    // both reference readers follow it. POINT:SCALE fills in when the header's is unusable.
+    float scale = h_.scale;
+    const auto param_scale = P.number("POINT", "SCALE");
+    if (!std::isfinite(scale) || scale == 0.0f) {
+        scale = 0.0f;
+        if (param_scale && std::isfinite(*param_scale) && *param_scale != 0.0) scale = static_cast<float>(*param_scale);
+    } else if (param_scale && std::isfinite(*param_scale) && std::fabs(*param_scale - scale) > 1e-6 * std::fabs(scale)) {
+        warn(fmt::format("POINT:SCALE is {} but the header says {}; the header's scale is used", *param_scale, scale));
+    }
+    if (!std::isfinite(scale) || scale == 0.0f) {
+        warn("the point scale is zero or missing in the header and POINT:SCALE; integer data is read with scale 1");
+        scale = 1.0f;
+    }
+    t_.point_scale = scale;
+    t_.storage = scale < 0 ? Storage::Float : Storage::Integer;
+
+    // Analog channels and samples per point frame. The header word holds channels x samples, which
+    // overflows 16 bits on large systems, so ANALOG:USED is preferred when present.
+    std::size_t spf = h_.analog_per_frame;
+    std::size_t channels = 0;
+    auto analog_used = P.find("ANALOG", "USED");
+    if (spf > 0) channels = h_.analog_total / spf;
+    if (analog_used) {
+        if (auto u = analog_used->unsigned16()) {
+            if (*u > 0 && spf == 0) {
+                if (auto ar = P.number("ANALOG", "RATE"); ar && t_.point_rate_hz > 0 && *ar > 0)
+                    spf = static_cast<std::size_t>(std::lround(*ar / t_.point_rate_hz));
+                if (spf == 0 && h_.analog_total % *u == 0) spf = h_.analog_total / *u;
+            }
+            if (spf > 0 && *u != channels) {
+                if (h_.analog_total != (*u * spf) % 65536)
+                    warn(fmt::format("ANALOG:USED is {} but the header implies {} channels; ANALOG:USED is used", *u, channels));
+                channels = *u;
+            }
+        }
+    }
+    if (spf == 0) channels = 0;
+    analog_channels_ = channels;
+    t_.analog_samples_per_frame = channels > 0 ? spf : 0;
+    t_.analog_rate_hz = t_.point_rate_hz * static_cast<double>(spf);
+    if (auto ar = P.number("ANALOG", "RATE"); ar && std::isfinite(*ar) && *ar > 0) t_.analog_rate_hz = *ar;
+
+    // Data start: POINT:DATA_START, falling back to the header (c3d.org sample08).
+    std::size_t data_block = h_.data_block;
+    if (auto ds = P.find("POINT", "DATA_START")) {
+        if (auto v = ds->unsigned16(); v && *v >= 2 && (*v - 1) * kBlock <= b_.size()) {
+            if (*v != data_block && data_block >= 2)
+                warn(fmt::format("POINT:DATA_START is block {} but the header says {}; POINT:DATA_START is used", *v, data_block));
+            data_block = *v;
+        }
+    }
+    if (data_block < 2) fail(fmt::format("the data section start (block {}) is not valid", data_block), 16);
+    data_offset_ = (data_block - 1) * kBlock;
+
+    // Frames. C3D guide: the header frame numbers are 16-bit; longer trials store the true range in
+    // TRIAL:ACTUAL_START_FIELD / ACTUAL_END_FIELD (two 16-bit words, low word first), or the count in
+    // POINT:FRAMES (as a float when it overflows) or POINT:LONG_FRAMES.
+    t_.first_frame = static_cast<int>(h_.first_frame);
+    std::int64_t frames = static_cast<std::int64_t>(h_.last_frame) - static_cast<std::int64_t>(h_.first_frame) + 1;
+    header_frames_ = frames > 0 ? static_cast<std::size_t>(frames) : 0;
+    auto field32 = [&](const char* n) -> std::optional<std::int64_t> {
+        const Parameter* p = P.find("TRIAL", n);
+        if (!p) return std::nullopt;
+        if (p->type == ParameterType::Int16 && p->ints.size() >= 2)
+            return static_cast<std::int64_t>(p->unsigned16(0).value_or(0)) +
+                   65536 * static_cast<std::int64_t>(p->unsigned16(1).value_or(0));
+        if (auto v = p->number()) return static_cast<std::int64_t>(*v);
+        return std::nullopt;
+    };
+    const auto a_start = field32("ACTUAL_START_FIELD");
+    const auto a_end = field32("ACTUAL_END_FIELD");
+    std::optional<std::int64_t> param_frames;
+    if (a_start && a_end && *a_end >= *a_start && *a_start >= 1) {
+        param_frames = *a_end - *a_start + 1;
+        if (*a_start != t_.first_frame && *a_start <= std::numeric_limits<int>::max())
+            t_.first_frame = static_cast<int>(*a_start);
+    } else if (const Parameter* lf = P.find("POINT", "LONG_FRAMES")) {
+        if (auto v = lf->number(); v && *v > 0) param_frames = static_cast<std::int64_t>(*v);
+    }
+    if (!param_frames) {
+        if (const Parameter* pf = P.find("POINT", "FRAMES")) {
+            if (pf->type == ParameterType::Float) {
+                if (auto v = pf->number(); v && *v > 0) param_frames = static_cast<std::int64_t>(*v);
+            } else if (auto u = pf->unsigned16(); u && (*u > header_frames_ || header_frames_ == 0)) {
+                param_frames = *u;
+            }
+        }
+    }
+    if (param_frames && *param_frames > 0 && static_cast<std::size_t>(*param_frames) != header_frames_) {
+        // A larger parameter count is how overflowing headers are repaired; a smaller one is not
+        // trusted over the header unless the header has no frames.
+        if (static_cast<std::size_t>(*param_frames) > header_frames_ || header_frames_ == 0)
+            frames = *param_frames;
+    }
+    if (frames <= 0) {
+        warn(fmt::format("the header frame range {}..{} is empty", h_.first_frame, h_.last_frame));
+        frames = 0;
+    }
+
+    const std::size_t word = t_.storage == Storage::Float ? 4 : 2;
+    const std::size_t frame_bytes = (points * 4 + channels * spf) * word;
+    std::size_t n = static_cast<std::size_t>(frames);
+    if (data_offset_ > b_.size()) fail("the data section starts past the end of the file", 16);
+    if (frame_bytes > 0) {
+        const std::size_t available = (b_.size() - data_offset_) / frame_bytes;
+        if (available < n) {
+            warn(fmt::format("data section is truncated: {} of {} frames are complete; reading those", available, n));
+            n = available;
+        }
+    }
+    t_.frame_count = n;
+    // Labels must be known before allocating; read_labels fills them.
+    t_.point_labels.resize(points);
+}
+
+void Reader::read_labels() {
+    const ParameterTree& P = t_.parameters;
+    const std::size_t points = t_.point_labels.size();
+    auto labels = P.strings_continued("POINT", "LABELS");
+    auto descriptions = P.strings_continued("POINT", "DESCRIPTIONS");
+    stored_label_count_ = std::min(labels.size(), points);
+    if (labels.size() < points && points > 0)
+        warn(fmt::format("{} points but only {} labels; the others are named uname*N", points, labels.size()));
+    labels.resize(points);
+    for (std::size_t i = stored_label_count_; i < points; ++i) labels[i] = fmt::format("uname*{}", i + 1);
+    descriptions.resize(points);
+    t_.point_labels = std::move(labels);
+    t_.point_descriptions = std::move(descriptions);
+    t_.point_label_stored.assign(points, 0);
+    std::fill_n(t_.point_label_stored.begin(), stored_label_count_, std::uint8_t{1});
+    t_.point_units = P.find("POINT", "UNITS") ? P.find("POINT", "UNITS")->string() : std::string();
+
+    const std::size_t channels = analog_channels_;
+    auto alabels = P.strings_continued("ANALOG", "LABELS");
+    const std::size_t stored = std::min(alabels.size(), channels);
+    alabels.resize(channels);
+    for (std::size_t i = stored; i < channels; ++i) alabels[i] = fmt::format("Channel {}", i + 1);
+    if (stored < channels) warn(fmt::format("{} analog channels but only {} labels; the others are named 'Channel N'", channels, stored));
+    t_.analog_labels = std::move(alabels);
+    t_.analog_descriptions = P.strings_continued("ANALOG", "DESCRIPTIONS");
+    t_.analog_descriptions.resize(channels);
+    t_.analog_units = P.strings_continued("ANALOG", "UNITS");
+    t_.analog_units.resize(channels);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Data section (C3D guide, "The 3D point and analog data"): per frame, points as X Y Z and a fourth
+// word, then analog samples (for each sub-sample, every channel).
+template <Processor P>
+void Reader::decode_points(const std::byte* data, std::size_t frame_bytes) {
+    using C = Codec<P>;
+    const std::size_t frames = t_.frame_count;
+    const std::size_t points = t_.point_count();
+    float* xyz = t_.xyz.data();
+    std::uint8_t* valid = t_.valid.data();
+    float* residual = t_.residual.data();
+    std::uint8_t* mask = t_.camera_mask.data();
+    const float scale = t_.point_scale;
+    const float abs_scale = std::fabs(scale);
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    // C3D guide, "The 3D point residual word": the fourth word's high byte holds the cameras that saw
+    // the marker (bits 8-14), its low byte the residual in units of |POINT:SCALE|, and a negative word
+    // marks the sample invalid. Float files store the same 16-bit word converted to float.
+    auto store = [&](std::size_t k, float x, float y, float z, int word) {
+        float* dst = xyz + 3 * k;
+        if (word < 0) {
+            dst[0] = dst[1] = dst[2] = nan;
+            valid[k] = 0;
+            residual[k] = -1.0f;
+            mask[k] = 0;
+        } else {
+            dst[0] = x;
+            dst[1] = y;
+            dst[2] = z;
+            valid[k] = 1;
+            residual[k] = static_cast<float>(word & 0xFF) * abs_scale;
+            mask[k] = static_cast<std::uint8_t>((word >> 8) & 0x7F);
+        }
+    };
+    for (std::size_t f = 0; f < frames; ++f) {
+        const std::byte* p = data + f * frame_bytes;
+        if (t_.storage == Storage::Float) {
+            for (std::size_t m = 0; m < points; ++m, p += 16) {
+                const float w = C::f32(p + 12);
+                // A non-finite or out-of-range fourth word cannot be a C3D residual word: invalid.
+                const int word = (w >= 0.0f && w < 65536.0f) ? static_cast<int>(w) : -1;
+                const float x = C::f32(p), y = C::f32(p + 4), z = C::f32(p + 8);
+                store(m * frames + f, x, y, z, (std::isfinite(x) && std::isfinite(y) && std::isfinite(z)) ? word : -1);
+            }
+        } else {
+            for (std::size_t m = 0; m < points; ++m, p += 8) {
+                const auto x = static_cast<std::int16_t>(C::u16(p));
+                const auto y = static_cast<std::int16_t>(C::u16(p + 2));
+                const auto z = static_cast<std::int16_t>(C::u16(p + 4));
+                const auto w = static_cast<std::int16_t>(C::u16(p + 6));
+                store(m * frames + f, x * scale, y * scale, z * scale, w);
+            }
+        }
+    }
+}
+
+template <Processor P>
+void Reader::decode_analogs(const std::byte* data, std::size_t frame_bytes) {
+    using C = Codec<P>;
+    const ParameterTree& Pt = t_.parameters;
+    const std::size_t channels = analog_channels_;
+    const std::size_t spf = t_.analog_samples_per_frame;
+    const std::size_t frames = t_.frame_count;
+    const std::size_t total = frames * spf;
+    const bool is_float = t_.storage == Storage::Float;
+    const std::size_t word = is_float ? 4 : 2;
+    const std::size_t point_bytes = t_.point_count() * 4 * word;
+
+    // C3D guide, "ANALOG:FORMAT": UNSIGNED data (and offsets) are 0..65535, SIGNED -32768..32767.
+    std::string format = Pt.find("ANALOG", "FORMAT") ? Pt.find("ANALOG", "FORMAT")->string() : std::string();
+    const bool is_unsigned = iequals(format, "UNSIGNED");
+    double gen_scale = Pt.number("ANALOG", "GEN_SCALE").value_or(1.0);
+    if (!std::isfinite(gen_scale)) gen_scale = 1.0;
+    std::vector<double> scales = Pt.numbers_continued("ANALOG", "SCALE");
+    std::vector<double> offsets;
+    {
+        const Parameter* off = Pt.find("ANALOG", "OFFSET");
+        for (int k = 1; off; ++k) {
+            for (std::size_t i = 0; i < off->element_count(); ++i) {
+                if (is_unsigned && off->type == ParameterType::Int16)
+                    offsets.push_back(off->unsigned16(i).value_or(0));
+                else
+                    offsets.push_back(off->number(i).value_or(0.0));
+            }
+            off = Pt.find("ANALOG", "OFFSET" + std::to_string(k + 1));
+        }
+    }
+    if (scales.size() < channels)
+        warn(fmt::format("ANALOG:SCALE has {} values for {} channels; missing scales are 1", scales.size(), channels));
+    if (offsets.size() < channels && !offsets.empty())
+        warn(fmt::format("ANALOG:OFFSET has {} values for {} channels; missing offsets are 0", offsets.size(), channels));
+    scales.resize(std::max(scales.size(), channels), 1.0);
+    offsets.resize(std::max(offsets.size(), channels), 0.0);
+    std::vector<float> k(channels), o(channels);
+    for (std::size_t c = 0; c < channels; ++c) {
+        k[c] = static_cast<float>(scales[c] * gen_scale);
+        o[c] = static_cast<float>(offsets[c]);
+    }
+    float* out = t_.analog.data();
+    for (std::size_t f = 0; f < frames; ++f) {
+        const std::byte* p = data + f * frame_bytes + point_bytes;
+        for (std::size_t s = 0; s < spf; ++s) {
+            const std::size_t sample = f * spf + s;
+            for (std::size_t c = 0; c < channels; ++c, p += word) {
+                float raw;
+                if (is_float) raw = C::f32(p);
+                else if (is_unsigned) raw = static_cast<float>(C::u16(p));
+                else raw = static_cast<float>(static_cast<std::int16_t>(C::u16(p)));
+                out[c * total + sample] = (raw - o[c]) * k[c];
+            }
+        }
+    }
+}
+
+void Reader::decode_data() {
+    const std::size_t word = t_.storage == Storage::Float ? 4 : 2;
+    const std::size_t frame_bytes = (t_.point_count() * 4 + analog_channels_ * t_.analog_samples_per_frame) * word;
+    t_.allocate_points();
+    t_.analog.assign(analog_channels_ * t_.analog_sample_count(), 0.0f);
+    if (frame_bytes == 0 || t_.frame_count == 0) return;
+    const std::byte* data = b_.data() + data_offset_;
+    switch (t_.processor) {
+        case Processor::Intel: decode_points<Processor::Intel>(data, frame_bytes); decode_analogs<Processor::Intel>(data, frame_bytes); break;
+        case Processor::Dec: decode_points<Processor::Dec>(data, frame_bytes); decode_analogs<Processor::Dec>(data, frame_bytes); break;
+        case Processor::Mips: decode_points<Processor::Mips>(data, frame_bytes); decode_analogs<Processor::Mips>(data, frame_bytes); break;
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Events: the header table (C3D guide, "Header events": up to 18, 4-character labels, display flags)
+// and the EVENT group (CONTEXTS, LABELS, DESCRIPTIONS, SUBJECTS, TIMES as minutes and seconds).
+// An event found in both places is reported once.
+std::string trim(std::string s) {
+    auto not_space = [](unsigned char ch) { return !std::isspace(ch) && ch != '\0'; };
+    s.erase(s.begin(), std::find_if(s.begin(), s.end(), not_space));
+    s.erase(std::find_if(s.rbegin(), s.rend(), not_space).base(), s.end());
+    return s;
+}
+
+void Reader::read_events() {
+    const double rate = t_.point_rate_hz;
+    std::vector<Event> group_events;
+    const ParameterTree& P = t_.parameters;
+    if (const ParameterGroup* g = P.group("EVENT")) {
+        const Parameter* times = g->find("TIMES");
+        std::size_t used = 0;
+        if (auto u = P.find("EVENT", "USED")) used = u->unsigned16().value_or(0);
+        if (times && times->type == ParameterType::Float) {
+            const std::size_t available = times->floats.size() / 2;
+            if (used > available) {
+                warn(fmt::format("EVENT:USED is {} but EVENT:TIMES holds {} events; reading {}", used, available, available));
+                used = available;
+            }
+            auto contexts = P.strings("EVENT", "CONTEXTS");
+            auto labels = P.strings("EVENT", "LABELS");
+            auto descriptions = P.strings("EVENT", "DESCRIPTIONS");
+            auto subjects = P.strings("EVENT", "SUBJECTS");
+            const Parameter* icons = g->find("ICON_IDS");
+            for (std::size_t i = 0; i < used; ++i) {
+                Event e;
+                e.context = i < contexts.size() ? trim(contexts[i]) : std::string();
+                e.label = i < labels.size() ? trim(labels[i]) : std::string();
+                e.description = i < descriptions.size() ? trim(descriptions[i]) : std::string();
+                e.subject = i < subjects.size() ? trim(subjects[i]) : std::string();
+                e.time_s = 60.0 * times->floats[2 * i] + static_cast<double>(times->floats[2 * i + 1]);
+                if (!std::isfinite(e.time_s)) {
+                    warn(fmt::format("event {} ('{}') has a non-finite time; skipped", i + 1, e.label));
+                    continue;
+                }
+                e.icon_id = icons ? icons->integer(i).value_or(0) : 0;
+                e.in_group = true;
+                group_events.push_back(std::move(e));
+            }
+        } else if (used > 0) {
+            warn("EVENT:USED is set but EVENT:TIMES is missing or not float; group events are not read");
+        }
+    }
+
+    std::vector<Event> header_events;
+    const std::byte* hb = b_.data();
+    const std::uint16_t key = codec_.u16(hb + 298);
+    const std::size_t count = codec_.u16(hb + 300);
+    if (count > 0) {
+        if (count > 18) warn(fmt::format("header claims {} events; the header holds at most 18", count));
+        for (std::size_t i = 0; i < std::min<std::size_t>(count, 18); ++i) {
+            Event e;
+            const float t = codec_.f32(hb + 304 + 4 * i);
+            if (!std::isfinite(t)) continue;
+            e.time_s = t;
+            e.header_display = std::to_integer<int>(hb[376 + i]) != 0;
+            if (key == kHeaderEventKey)
+                e.label = trim(std::string(reinterpret_cast<const char*>(hb + 396 + 4 * i), 4));
+            std::replace_if(e.label.begin(), e.label.end(), [](char ch) { return !plausible_name_char(static_cast<unsigned char>(ch)); }, '?');
+            e.in_header = true;
+            header_events.push_back(std::move(e));
+        }
+    }
+
+    // Merge: a header event is the same as a group event when both fall on the same frame and the
+    // 4-character header label is the start of the group label (header labels are truncated).
+    for (Event& he : header_events) {
+        bool merged = false;
+        for (Event& ge : group_events) {
+            if (ge.in_header) continue;
+            const bool same_time = rate > 0 ? std::fabs(ge.time_s - he.time_s) * rate < 0.5 : std::fabs(ge.time_s - he.time_s) < 1e-4;
+            const std::string prefix = ge.label.substr(0, he.label.size());
+            if (same_time && iequals(prefix, he.label)) {
+                ge.in_header = true;
+                ge.header_display = he.header_display;
+                merged = true;
+                break;
+            }
+        }
+        if (!merged) group_events.push_back(std::move(he));
+    }
+    for (Event& e : group_events) e.frame_number = event_frame_number(e.time_s, rate);
+    std::stable_sort(group_events.begin(), group_events.end(),
+                     [](const Event& a, const Event& b) { return a.time_s < b.time_s; });
+    t_.events = std::move(group_events);
+}
+
+}  // namespace
+
+Trial read_c3d(std::span<const std::byte> bytes, const std::string& name) { return Reader(bytes, name).read(); }
+
+Trial read_c3d(const std::filesystem::path& path) {
+    const std::string name = path.string();
+    std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(name.c_str(), "rb"), &std::fclose);
+    if (!f) throw Error(name, "cannot open file");
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) throw Error(name, "is a directory, not a C3D file");
+    const auto size = std::filesystem::file_size(path, ec);
+    if (ec) throw Error(name, "cannot read file size: " + ec.message());
+    // One read straight into one buffer: no iostream per value.
+    std::vector<std::byte> bytes(size);
+    if (size > 0 && std::fread(bytes.data(), 1, size, f.get()) != size) throw Error(name, "cannot read file");
+    return read_c3d(std::span<const std::byte>(bytes), name);
+}
+
+}  // namespace gaitcmp

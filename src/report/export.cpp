@@ -1,0 +1,201 @@
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "gaitcmp/error.hpp"
+#include "gaitcmp/export.hpp"
+
+namespace gaitcmp {
+
+namespace {
+
+std::vector<std::size_t> selected_markers(const Trial& t, const ExportOptions& o, bool stored_only) {
+    std::vector<std::size_t> idx;
+    if (o.markers.empty()) {
+        for (std::size_t i = 0; i < t.point_count(); ++i)
+            if (!stored_only || i >= t.point_label_stored.size() || t.point_label_stored[i]) idx.push_back(i);
+        return idx;
+    }
+    for (const auto& m : o.markers) {
+        auto i = t.find_marker(m);
+        if (!i) throw Error(t.source, fmt::format("no marker labelled '{}' (export --markers)", m));
+        idx.push_back(*i);
+    }
+    return idx;
+}
+
+void append_float(std::string& out, float v) {
+    if (std::isfinite(v)) fmt::format_to(std::back_inserter(out), "{}", v);
+    else out += "null";
+}
+
+void append_point_array(std::string& out, const Trial& t, std::size_t m) {
+    const MarkerView mv = t.marker(m);
+    out += '[';
+    for (std::size_t f = 0; f < t.frame_count; ++f) {
+        if (f) out += ',';
+        if (!mv.is_valid(f)) {
+            out += "null";
+            continue;
+        }
+        out += '[';
+        append_float(out, mv.xyz(0, static_cast<Eigen::Index>(f)));
+        out += ',';
+        append_float(out, mv.xyz(1, static_cast<Eigen::Index>(f)));
+        out += ',';
+        append_float(out, mv.xyz(2, static_cast<Eigen::Index>(f)));
+        out += ']';
+    }
+    out += ']';
+}
+
+nlohmann::json events_json(const Trial& t) {
+    nlohmann::json ev = nlohmann::json::array();
+    for (const Event& e : t.events) {
+        ev.push_back({{"context", sanitize_utf8(e.context)},
+                      {"label", sanitize_utf8(e.label)},
+                      {"description", sanitize_utf8(e.description)},
+                      {"time", e.time_s},
+                      {"frame", e.frame_number},
+                      {"source", e.in_group && e.in_header ? "header+group" : e.in_group ? "group" : "header"}});
+    }
+    return ev;
+}
+
+nlohmann::json string_array(const std::vector<std::string>& v) {
+    nlohmann::json a = nlohmann::json::array();
+    for (const auto& s : v) a.push_back(sanitize_utf8(s));
+    return a;
+}
+
+}  // namespace
+
+std::string json_string(std::string_view s) { return nlohmann::json(sanitize_utf8(s)).dump(); }
+
+std::string trial_to_json(const Trial& t, const ExportOptions& o) {
+    const auto markers = selected_markers(t, o, true);
+    std::string out;
+    out.reserve(64 + markers.size() * t.frame_count * 30 + t.analog.size() * 10);
+    nlohmann::json head;
+    std::vector<std::string> labels;
+    for (auto m : markers) labels.push_back(t.point_labels[m]);
+    out += fmt::format("{{\"point_rate\":{},\"first_frame\":{},\"frames\":{},\"processor\":{},\"storage\":{},\"point_units\":{},",
+                       t.point_rate_hz, t.first_frame, t.frame_count, json_string(to_string(t.processor)),
+                       json_string(to_string(t.storage)), json_string(t.point_units));
+    out += "\"point_labels\":" + string_array(labels).dump() + ",\"points\":[";
+    for (std::size_t k = 0; k < markers.size(); ++k) {
+        if (k) out += ',';
+        append_point_array(out, t, markers[k]);
+    }
+    out += "],";
+    // Points the file does not label (no POINT:LABELS entry) are not mixed with labelled ones.
+    if (o.markers.empty()) {
+        out += "\"unlabelled_points\":[";
+        bool first = true;
+        for (std::size_t m = 0; m < t.point_count(); ++m) {
+            if (m < t.point_label_stored.size() && t.point_label_stored[m]) continue;
+            if (!first) out += ',';
+            first = false;
+            out += "{\"name\":" + json_string(t.point_labels[m]) + ",\"index\":" + std::to_string(m) + ",\"points\":";
+            append_point_array(out, t, m);
+            out += '}';
+        }
+        out += "],";
+    }
+    out += fmt::format("\"analog_rate\":{},\"analog_samples_per_frame\":{},\"analog_labels\":", t.analog_rate_hz,
+                       t.analog_samples_per_frame);
+    out += string_array(t.analog_labels).dump() + ",\"analog_units\":" + string_array(t.analog_units).dump() + ",\"analogs\":[";
+    for (std::size_t c = 0; c < t.analog_count(); ++c) {
+        if (c) out += ',';
+        out += '[';
+        const auto ch = t.analog_channel(c);
+        for (std::size_t s = 0; s < ch.size(); ++s) {
+            if (s) out += ',';
+            append_float(out, ch[s]);
+        }
+        out += ']';
+    }
+    out += "],\"events\":" + events_json(t).dump() + ",\"warnings\":" + string_array(t.warnings).dump() + "}\n";
+    return out;
+}
+
+std::string trial_to_csv(const Trial& t, const ExportOptions& o) {
+    const auto markers = selected_markers(t, o, false);
+    std::string out;
+    out += "frame,time_s";
+    for (auto m : markers)
+        for (const char* axis : {"_x", "_y", "_z"}) out += "," + csv_text(t.point_labels[m] + axis);
+    const std::size_t spf = t.analog_samples_per_frame;
+    if (o.analogs_in_csv)
+        for (std::size_t c = 0; c < t.analog_count(); ++c)
+            for (std::size_t s = 0; s < spf; ++s)
+                out += "," + csv_text(spf == 1 ? t.analog_labels[c] : fmt::format("{}_{}", t.analog_labels[c], s + 1));
+    out += '\n';
+    for (std::size_t f = 0; f < t.frame_count; ++f) {
+        // time_s = (frame_number - first_frame) / rate: 0 at the trial's first frame (README).
+        fmt::format_to(std::back_inserter(out), "{},{}", t.first_frame + static_cast<long>(f),
+                       csv_number(t.point_rate_hz > 0 ? static_cast<double>(f) / t.point_rate_hz : 0.0));
+        for (auto m : markers) {
+            const std::size_t k = m * t.frame_count + f;
+            if (t.valid[k]) fmt::format_to(std::back_inserter(out), ",{},{},{}", t.xyz[3 * k], t.xyz[3 * k + 1], t.xyz[3 * k + 2]);
+            else out += ",,,";
+        }
+        if (o.analogs_in_csv)
+            for (std::size_t c = 0; c < t.analog_count(); ++c) {
+                const auto ch = t.analog_channel(c);
+                for (std::size_t s = 0; s < spf; ++s) {
+                    out += ',';
+                    if (std::isfinite(ch[f * spf + s])) fmt::format_to(std::back_inserter(out), "{}", ch[f * spf + s]);
+                }
+            }
+        out += '\n';
+    }
+    return out;
+}
+
+nlohmann::json trial_summary_json(const Trial& t) {
+    std::size_t valid = 0;
+    for (auto v : t.valid) valid += v;
+    return {{"file", sanitize_utf8(t.source)},
+            {"processor", to_string(t.processor)},
+            {"storage", to_string(t.storage)},
+            {"point_rate", t.point_rate_hz},
+            {"analog_rate", t.analog_rate_hz},
+            {"first_frame", t.first_frame},
+            {"last_frame", t.last_frame()},
+            {"frames", t.frame_count},
+            {"duration_s", t.duration_s()},
+            {"point_count", t.point_count()},
+            {"point_units", sanitize_utf8(t.point_units)},
+            {"valid_point_samples", valid},
+            {"analog_count", t.analog_count()},
+            {"analog_samples_per_frame", t.analog_samples_per_frame},
+            {"point_labels", string_array(t.point_labels)},
+            {"analog_labels", string_array(t.analog_labels)},
+            {"events", events_json(t)},
+            {"parameter_groups", t.parameters.groups.size()},
+            {"warnings", string_array(t.warnings)}};
+}
+
+std::string trial_summary_text(const Trial& t) {
+    std::string s;
+    auto line = [&](std::string_view k, const std::string& v) { s += fmt::format("{:<18}{}\n", k, v); };
+    line("file", sanitize_utf8(t.source));
+    line("format", fmt::format("{} processor, {} storage", to_string(t.processor), to_string(t.storage)));
+    line("point rate", fmt::format("{} Hz", t.point_rate_hz));
+    line("frames", fmt::format("{}-{} ({} frames, {:.3f} s)", t.first_frame, t.last_frame(), t.frame_count, t.duration_s()));
+    line("points", fmt::format("{} ({})", t.point_count(), t.point_units.empty() ? "no units" : sanitize_utf8(t.point_units)));
+    line("analogs", fmt::format("{} channels at {} Hz ({} per frame)", t.analog_count(), t.analog_rate_hz, t.analog_samples_per_frame));
+    std::string labels;
+    for (std::size_t i = 0; i < t.point_labels.size(); ++i) labels += (i ? " " : "") + sanitize_utf8(t.point_labels[i]);
+    line("point labels", labels.empty() ? "-" : labels);
+    labels.clear();
+    for (std::size_t i = 0; i < t.analog_labels.size(); ++i) labels += (i ? " | " : "") + sanitize_utf8(t.analog_labels[i]);
+    line("analog labels", labels.empty() ? "-" : labels);
+    line("events", std::to_string(t.events.size()));
+    for (const Event& e : t.events)
+        s += fmt::format("  frame {:>6}  {:>9.4f} s  {:<8} {}\n", e.frame_number, e.time_s, sanitize_utf8(e.context), sanitize_utf8(e.label));
+    return s;
+}
+
+}  // namespace gaitcmp

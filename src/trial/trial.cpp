@@ -1,0 +1,95 @@
+#include "gaitcmp/trial.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+
+#include "gaitcmp/error.hpp"
+
+namespace gaitcmp {
+
+std::string_view to_string(Processor p) noexcept {
+    switch (p) {
+        case Processor::Intel: return "Intel";
+        case Processor::Dec: return "DEC";
+        case Processor::Mips: return "MIPS";
+    }
+    return "unknown";
+}
+
+std::string_view to_string(Storage s) noexcept { return s == Storage::Float ? "float" : "integer"; }
+
+int event_frame_number(double time_s, double rate_hz) noexcept {
+    const double f = std::round(time_s * rate_hz);
+    if (!std::isfinite(f) || std::fabs(f) > 2.0e9) return 1;
+    return static_cast<int>(f) + 1;
+}
+
+namespace {
+// Case-insensitive, ignoring leading/trailing blanks.
+bool loose_equal(std::string_view a, std::string_view b) {
+    auto trim = [](std::string_view s) {
+        while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
+        while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
+        return s;
+    };
+    return iequals(trim(a), trim(b));
+}
+
+std::optional<std::size_t> find_label(const std::vector<std::string>& labels, std::string_view label) {
+    for (std::size_t i = 0; i < labels.size(); ++i)
+        if (labels[i] == label) return i;
+    for (std::size_t i = 0; i < labels.size(); ++i)
+        if (loose_equal(labels[i], label)) return i;
+    return std::nullopt;
+}
+}  // namespace
+
+std::optional<std::size_t> Trial::find_marker(std::string_view label) const { return find_label(point_labels, label); }
+std::optional<std::size_t> Trial::find_analog(std::string_view label) const { return find_label(analog_labels, label); }
+
+MarkerView Trial::marker(std::size_t index) const {
+    const std::size_t n = frame_count;
+    return MarkerView{point_labels.at(index),
+                      Eigen::Map<const Eigen::Matrix3Xf>(xyz.data() + index * n * 3, 3, static_cast<Eigen::Index>(n)),
+                      std::span<const std::uint8_t>(valid.data() + index * n, n),
+                      std::span<const float>(residual.data() + index * n, n),
+                      std::span<const std::uint8_t>(camera_mask.data() + index * n, n)};
+}
+
+MarkerView Trial::marker(std::string_view label) const {
+    auto i = find_marker(label);
+    if (!i) throw Error(source, "no marker labelled '" + std::string(label) + "'");
+    return marker(*i);
+}
+
+std::span<const float> Trial::analog_channel(std::size_t index) const {
+    const std::size_t n = analog_sample_count();
+    if (index >= analog_count()) throw Error(source, "analog channel index out of range");
+    return {analog.data() + index * n, n};
+}
+
+void Trial::allocate_points() {
+    const std::size_t n = point_labels.size() * frame_count;
+    xyz.assign(n * 3, 0.0f);
+    valid.assign(n, 0);
+    residual.assign(n, -1.0f);
+    camera_mask.assign(n, 0);
+    point_label_stored.resize(point_labels.size(), 1);
+}
+
+std::size_t Trial::add_marker(std::string label, std::string description) {
+    point_labels.push_back(std::move(label));
+    if (point_descriptions.size() < point_labels.size() - 1) point_descriptions.resize(point_labels.size() - 1);
+    point_descriptions.push_back(std::move(description));
+    point_label_stored.resize(point_labels.size() - 1, 1);
+    point_label_stored.push_back(1);
+    const std::size_t n = frame_count;
+    xyz.resize(xyz.size() + n * 3, 0.0f);
+    valid.resize(valid.size() + n, 0);
+    residual.resize(residual.size() + n, -1.0f);
+    camera_mask.resize(camera_mask.size() + n, 0);
+    return point_labels.size() - 1;
+}
+
+}  // namespace gaitcmp

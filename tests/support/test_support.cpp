@@ -1,0 +1,75 @@
+#include "test_support.hpp"
+
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <sys/wait.h>
+
+namespace gaitcmp::testing {
+
+std::optional<std::filesystem::path> shared_data() {
+    std::filesystem::path p;
+    if (const char* env = std::getenv("GAITCMP_SHARED_DATA"); env && *env) p = env;
+    else p = GAITCMP_SHARED_DATA_DEFAULT;
+    std::error_code ec;
+    if (!std::filesystem::is_directory(p / "c3d", ec)) return std::nullopt;
+    return p;
+}
+
+std::optional<std::filesystem::path> shared_c3d(const std::string& relative) {
+    auto root = shared_data();
+    if (!root) return std::nullopt;
+    auto p = *root / "c3d" / relative;
+    std::error_code ec;
+    if (!std::filesystem::exists(p, ec)) return std::nullopt;
+    return p;
+}
+
+std::string cli_binary() {
+    if (const char* env = std::getenv("GAITCMP_BIN"); env && *env) return env;
+    return "./gaitcmp";
+}
+
+std::string shell_quote(const std::string& s) {
+    std::string q = "'";
+    for (char c : s) {
+        if (c == '\'') q += "'\\''";
+        else q += c;
+    }
+    return q + "'";
+}
+
+std::string read_text(const std::filesystem::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+TempDir::TempDir() {
+    std::random_device rd;
+    path_ = std::filesystem::temp_directory_path() / fmt::format("gaitcmp-test-{:08x}{:08x}", rd(), rd());
+    std::filesystem::create_directories(path_);
+}
+TempDir::~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+}
+
+RunResult run(const std::string& command_line) {
+    TempDir tmp;
+    const auto out = tmp / "out", err = tmp / "err";
+    const std::string full = fmt::format("{} >{} 2>{}", command_line, shell_quote(out.string()), shell_quote(err.string()));
+    const int raw = std::system(full.c_str());
+    RunResult r;
+    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + (WIFSIGNALED(raw) ? WTERMSIG(raw) : 0);
+    r.out = read_text(out);
+    r.err = read_text(err);
+    return r;
+}
+
+}  // namespace gaitcmp::testing

@@ -1,0 +1,52 @@
+#pragma once
+// Helpers shared by the tests: where the shared data is, running the CLI, temporary folders.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+namespace gaitcmp::testing {
+
+// The shared data folder: $GAITCMP_SHARED_DATA, else ../shared/data beside the repository.
+// nullopt when it does not exist.
+std::optional<std::filesystem::path> shared_data();
+// shared_data()/c3d/<relative>, or nullopt when the file is absent.
+std::optional<std::filesystem::path> shared_c3d(const std::string& relative);
+
+// The gaitcmp executable under test ($GAITCMP_BIN, set by ctest).
+std::string cli_binary();
+
+struct RunResult {
+    int status = -1;
+    std::string out;
+    std::string err;
+};
+// Runs a shell command line and captures stdout and stderr.
+RunResult run(const std::string& command_line);
+std::string shell_quote(const std::string& s);
+
+// A fresh empty folder under the system temp folder, removed at destruction.
+class TempDir {
+public:
+    TempDir();
+    ~TempDir();
+    TempDir(const TempDir&) = delete;
+    TempDir& operator=(const TempDir&) = delete;
+    const std::filesystem::path& path() const { return path_; }
+    std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+
+private:
+    std::filesystem::path path_;
+};
+
+std::string read_text(const std::filesystem::path& p);
+
+}  // namespace gaitcmp::testing
+
+// Skips the current test, with a message, when the shared data file is absent.
+#define GAITCMP_REQUIRE_SHARED(var, relative)                                                     \
+    const auto var##_opt = ::gaitcmp::testing::shared_c3d(relative);                              \
+    if (!var##_opt) GTEST_SKIP() << "shared data not found: " << relative                        \
+                                 << " (set GAITCMP_SHARED_DATA to the shared data folder)";       \
+    const std::filesystem::path var = *var##_opt
