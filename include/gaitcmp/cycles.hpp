@@ -1,0 +1,42 @@
+#pragma once
+// Gait cycles: from one foot strike to the next foot strike of the same foot (the paper's "step").
+//
+// INTERFACE CONTRACT (shared by the gait and compare layers; extend, do not rename).
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gaitcmp/events.hpp"
+#include "gaitcmp/trial.hpp"
+
+namespace gaitcmp {
+
+struct GaitCycle {
+    Side side = Side::Left;
+    int start_frame = 0;  // C3D frame number of the foot strike
+    int end_frame = 0;    // C3D frame number of the next foot strike of the same foot
+    double duration_s = 0.0;
+    std::optional<int> foot_off_frame;
+    double stance_pct = 0.0;
+    double cadence_steps_per_min = 0.0;
+    double stride_length_mm = 0.0;
+    double speed_m_s = 0.0;
+    double double_support_pct = 0.0;
+    bool complete = true;  // false for gait initiation / termination fragments (not counted as cycles)
+};
+
+struct GaitCycles {
+    std::vector<GaitCycle> cycles;  // complete and incomplete, sorted by side then start
+    std::vector<std::string> warnings;
+    // Complete cycles of one side, in time order.
+    std::vector<GaitCycle> complete(Side side) const;
+};
+
+GaitCycles gait_cycles(const Trial& trial, const GaitEvents& events);
+
+// --cycle first|middle|last|N|all: N is 1-based among the side's complete cycles.
+// Throws gaitcmp::Error naming the side when there is no complete cycle.
+std::vector<GaitCycle> select_cycles(const GaitCycles& cycles, Side side, const std::string& which,
+                                     const std::string& file_for_messages);
+
+}  // namespace gaitcmp
