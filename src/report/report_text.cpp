@@ -1,0 +1,235 @@
+// summary.json, differences.csv, tables.md / tables.csv (the paper's Tables 1-3) and the stdout table.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "gaitcmp/export.hpp"
+#include "gaitcmp/report.hpp"
+
+namespace gaitcmp {
+
+namespace {
+using nlohmann::json;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+json text(std::string_view s) { return json(sanitize_utf8(s)); }
+const char* side_name(Side s) { return s == Side::Left ? "left" : "right"; }
+
+json cycles_json(const Recording& r, Side side) {
+    json arr = json::array();
+    for (const auto& c : r.cycles_of(side)) {
+        arr.push_back({{"start_frame", c.start_frame},
+                       {"end_frame", c.end_frame},
+                       {"frames", c.frame_count()},
+                       {"duration_s", num(r.angles.rate_hz > 0 ? (c.end_frame - c.start_frame) / r.angles.rate_hz : kNaN)}});
+    }
+    return arr;
+}
+
+json recording_json(const char* role, const Recording& r) {
+    json j;
+    j["role"] = role;
+    j["file"] = text(r.file);
+    j["markerset"] = text(r.angles.markerset);
+    j["convention"] = std::string(to_string(r.angles.convention));
+    j["rate_hz"] = num(r.angles.rate_hz);
+    j["first_frame"] = r.angles.first_frame;
+    j["frames"] = r.angles.frame_count;
+    j["events_source"] = text(r.events_source);
+    j["events"] = r.events.size();
+    j["explicit_range"] = r.explicit_range;
+    j["cycles"] = {{"left", cycles_json(r, Side::Left)}, {"right", cycles_json(r, Side::Right)}};
+    json notes = json::array(), warnings = json::array();
+    for (const auto& n : r.angles.notes) notes.push_back(text(n));
+    for (const auto& w : r.warnings) warnings.push_back(text(w));
+    j["notes"] = notes;
+    j["warnings"] = warnings;
+    return j;
+}
+
+json numbers(const std::vector<double>& v) {
+    json arr = json::array();
+    for (double x : v) arr.push_back(num(x));
+    return arr;
+}
+
+std::string frame_cell(const std::optional<double>& f) {
+    if (!f) return "mean";
+    const double r = std::round(*f);
+    return std::abs(*f - r) < 1e-9 ? fmt::format("{}", static_cast<long>(r)) : fmt::format("{:.2f}", *f);
+}
+
+std::string deg_cell(double v, int decimals = 2) {
+    return std::isfinite(v) ? fmt::format("{:.{}f}", v, decimals) : std::string("-");
+}
+
+// Markdown table cells: a label from a file must not break the table.
+std::string md_cell(std::string_view s) {
+    std::string out;
+    for (char ch : sanitize_utf8(s)) {
+        if (ch == '|' || ch == '\\' || ch == '`' || ch == '*' || ch == '_' || ch == '<' || ch == '>' || ch == '[' ||
+            ch == ']')
+            out += '\\';
+        out += (ch == '\n' || ch == '\r') ? ' ' : ch;
+    }
+    return out;
+}
+}  // namespace
+
+json summary_json(const Recording& a, const Recording& b, const Comparison& cmp, const ReportContext& ctx) {
+    json j;
+    j["tool"] = ctx.version;
+    j["command_line"] = text(ctx.command_line);
+    j["options"] = {{"markerset", text(ctx.markerset)},   {"convention", ctx.convention},
+                    {"time", std::string(to_string(cmp.options.time))},
+                    {"cycle", text(ctx.cycle)},           {"side", ctx.side},
+                    {"table_frames", text(ctx.table_frames)}};
+    j["recordings"] = json::array({recording_json("A", a), recording_json("B", b)});
+    json joints = json::object();
+    for (const auto& jc : cmp.joints) {
+        const auto& m = jc.metrics;
+        json o;
+        o["side"] = side_name(jc.side);
+        o["samples"] = m.samples;
+        o["mean_abs_diff_deg"] = num(m.mean_abs_diff_deg);
+        o["max_abs_diff_deg"] = num(m.max_abs_diff_deg);
+        o["max_abs_diff_at_pct"] = num(m.max_abs_diff_at_pct);
+        o["rmsd_deg"] = num(m.rmsd_deg);
+        o["mean_signed_diff_deg"] = num(m.mean_signed_diff_deg);
+        o["pearson_r"] = num(m.pearson_r);
+        o["rom_a_deg"] = num(m.rom_a_deg);
+        o["rom_b_deg"] = num(m.rom_b_deg);
+        o["rom_diff_deg"] = num(m.rom_diff_deg);
+        if (cmp.several_cycles) {
+            o["cmc"] = num(m.cmc);
+            o["cmc_within_a"] = num(m.cmc_within_a);
+            o["cmc_within_b"] = num(m.cmc_within_b);
+            o["mean_sd_a_deg"] = num(m.mean_sd_a_deg);
+            o["mean_sd_b_deg"] = num(m.mean_sd_b_deg);
+            o["cycles_a"] = jc.cycles_a_norm.size();
+            o["cycles_b"] = jc.cycles_b_norm.size();
+        }
+        o["alignment"] = {{"time", std::string(to_string(cmp.options.time))},
+                          {"reference", std::string(1, jc.aligned.reference)},
+                          {"k", num(jc.aligned.k)},
+                          {"k_a", numbers(jc.k_a)},
+                          {"k_b", numbers(jc.k_b)},
+                          {"samples", jc.aligned.a_deg.size()}};
+        joints[sanitize_utf8(jc.name)] = o;
+    }
+    j["joints"] = joints;
+    json ranking = json::array();
+    for (std::size_t i = 0; i < cmp.ranking.size(); ++i) {
+        ranking.push_back({{"rank", i + 1}, {"joint", text(cmp.ranking[i].joint)},
+                           {"mean_abs_diff_deg", num(cmp.ranking[i].mean_abs_diff_deg)}});
+    }
+    j["ranking"] = ranking;
+    j["conclusion"] = text(cmp.conclusion);
+    json warnings = json::array();
+    for (const auto& w : cmp.warnings) warnings.push_back(text(w));
+    j["warnings"] = warnings;
+    return j;
+}
+
+std::string differences_csv(const Comparison& cmp) {
+    const bool scale = cmp.options.time == TimeMode::Scale;
+    std::size_t rows = 0;
+    bool one_rate = true;
+    for (const auto& jc : cmp.joints) {
+        rows = std::max(rows, jc.aligned.a_deg.size());
+        if (jc.aligned.reference_rate_hz != cmp.joints.front().aligned.reference_rate_hz) one_rate = false;
+    }
+    std::string out;
+    out += scale ? "sample" : "percent";
+    if (scale && one_rate) out += ",time_s";
+    for (const auto& jc : cmp.joints) {
+        if (scale && !one_rate) out += "," + csv_text(jc.name + "_time_s");
+        out += "," + csv_text(jc.name + "_A") + "," + csv_text(jc.name + "_B") + "," + csv_text(jc.name + "_absdiff");
+    }
+    out += '\n';
+    for (std::size_t i = 0; i < rows; ++i) {
+        if (scale) {
+            out += fmt::format("{}", i);
+            if (one_rate && !cmp.joints.empty())
+                out += "," + csv_number(static_cast<double>(i) / cmp.joints.front().aligned.reference_rate_hz);
+        } else {
+            out += csv_number(static_cast<double>(i));
+        }
+        for (const auto& jc : cmp.joints) {
+            const auto& al = jc.aligned;
+            const bool has = i < al.a_deg.size();
+            if (scale && !one_rate) out += "," + (has ? csv_number(al.time_s[i]) : std::string());
+            const double va = has ? al.a_deg[i] : kNaN, vb = has ? al.b_deg[i] : kNaN;
+            out += "," + csv_number(va) + "," + csv_number(vb) + "," + csv_number(std::abs(va - vb));
+        }
+        out += '\n';
+    }
+    return out;
+}
+
+std::string tables_markdown(const Recording& a, const Recording& b, const Comparison& cmp) {
+    std::string out = "# Comparison tables\n\n";
+    out += fmt::format("A: `{}`  \nB: `{}`\n\n", md_cell(a.file), md_cell(b.file));
+    out += cmp.several_cycles
+               ? "Angles are the mean curves of the chosen cycles; rows are offsets from the foot strike in frames of "
+                 "the longest cycle.\n\n"
+               : "Each row is one sample of the aligned step: its frame number in A and in B (fractional where that "
+                 "recording's step was scaled and resampled), the angles and their absolute difference, as in the "
+                 "paper's Tables 1-3.\n\n";
+    int n = 1;
+    for (const auto& jc : cmp.joints) {
+        out += fmt::format("## Table {}. {} ({})\n\n", n++, md_cell(jc.name), md_cell(joint_display_name(jc.name)));
+        out += "| offset | % cycle | frame A | angle A [°] | frame B | angle B [°] | abs. difference [°] |\n";
+        out += "|---:|---:|---:|---:|---:|---:|---:|\n";
+        for (const auto& r : jc.table) {
+            out += fmt::format("| {} | {:.1f} | {} | {} | {} | {} | {} |\n", r.offset_frames, r.percent,
+                               frame_cell(r.frame_a), deg_cell(r.angle_a_deg), frame_cell(r.frame_b),
+                               deg_cell(r.angle_b_deg), deg_cell(r.abs_diff_deg));
+        }
+        out += '\n';
+    }
+    return out;
+}
+
+std::string tables_csv(const Comparison& cmp) {
+    std::string out = "table,joint,side,offset_frames,percent,frame_a,angle_a_deg,frame_b,angle_b_deg,abs_diff_deg\n";
+    int n = 1;
+    for (const auto& jc : cmp.joints) {
+        for (const auto& r : jc.table) {
+            out += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", n, csv_text(jc.name), side_name(jc.side), r.offset_frames,
+                               csv_number(r.percent), r.frame_a ? csv_number(*r.frame_a) : std::string(),
+                               csv_number(r.angle_a_deg), r.frame_b ? csv_number(*r.frame_b) : std::string(),
+                               csv_number(r.angle_b_deg), csv_number(r.abs_diff_deg));
+        }
+        ++n;
+    }
+    return out;
+}
+
+std::string metrics_text(const Comparison& cmp) {
+    std::size_t w = 5;
+    for (const auto& jc : cmp.joints) w = std::max(w, sanitize_utf8(jc.name).size());
+    auto f = [](double v, int d) { return std::isfinite(v) ? fmt::format("{:.{}f}", v, d) : std::string("-"); };
+    std::string out = fmt::format("{:<{}}  {:>7} {:>7} {:>5} {:>7} {:>7} {:>6} {:>7} {:>7}", "joint", w, "mean|d|",
+                                  "max|d|", "at%", "RMSD", "offset", "r", "ROM A", "ROM B");
+    if (cmp.several_cycles) out += fmt::format(" {:>6} {:>6} {:>6}", "CMC", "CMC A", "CMC B");
+    out += '\n';
+    for (const auto& jc : cmp.joints) {
+        const auto& m = jc.metrics;
+        out += fmt::format("{:<{}}  {:>7} {:>7} {:>5} {:>7} {:>7} {:>6} {:>7} {:>7}", sanitize_utf8(jc.name), w,
+                           f(m.mean_abs_diff_deg, 2), f(m.max_abs_diff_deg, 2), f(m.max_abs_diff_at_pct, 0),
+                           f(m.rmsd_deg, 2), f(m.mean_signed_diff_deg, 2), f(m.pearson_r, 3), f(m.rom_a_deg, 1),
+                           f(m.rom_b_deg, 1));
+        if (cmp.several_cycles)
+            out += fmt::format(" {:>6} {:>6} {:>6}", f(m.cmc, 3), f(m.cmc_within_a, 3), f(m.cmc_within_b, 3));
+        out += '\n';
+    }
+    out += "(degrees; offset = mean(A - B); at% = where max|d| occurs, % of the cycle)\n";
+    out += sanitize_utf8(cmp.conclusion) + "\n";
+    return out;
+}
+
+}  // namespace gaitcmp

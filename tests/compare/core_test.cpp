@@ -1,0 +1,307 @@
+// The alignment maths, the metrics and the CMC against hand-computed and closed-form values.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "gaitcmp/compare.hpp"
+#include "gaitcmp/error.hpp"
+
+namespace gaitcmp {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// A recording with given angle curves (one per name), its cycles given as frame ranges.
+Recording make_recording(std::string file, int first_frame, double rate, std::vector<std::string> names,
+                         std::vector<std::vector<double>> values, std::vector<CycleRange> cycles) {
+    Recording r;
+    r.file = std::move(file);
+    r.angles.markerset = "test";
+    r.angles.rate_hz = rate;
+    r.angles.first_frame = first_frame;
+    r.angles.frame_count = values.front().size();
+    r.angles.names = std::move(names);
+    r.angles.values_deg = std::move(values);
+    r.cycles = std::move(cycles);
+    return r;
+}
+
+TEST(Alignment, ScaleFactorIsLongerOverShorter) {
+    EXPECT_DOUBLE_EQ(scale_factor(1.53, 1.02), 1.5);
+    EXPECT_DOUBLE_EQ(scale_factor(1.0, 1.0), 1.0);
+    EXPECT_TRUE(std::isnan(scale_factor(1.0, 0.0)));
+}
+
+TEST(Alignment, ShorterStepIsStretchedByK) {
+    // A: 9 samples at 10 Hz (0.8 s); B: 5 samples at 10 Hz (0.4 s). k = 0.8 / 0.4 = 2.
+    // B is linear, B_j = 10 + 3 j, so read at A's times t_i = i/10, i.e. at B's own times t_i / k,
+    // it is 10 + 1.5 i (hand-computed); A keeps its own samples.
+    std::vector<double> a = {0, 1, 2, 3, 4, 5, 6, 7, 8};
+    std::vector<double> b = {10, 13, 16, 19, 22};
+    const AlignedCurves al = align_cycles(a, 10.0, b, 10.0, TimeMode::Scale);
+    EXPECT_EQ(al.reference, 'A');
+    EXPECT_DOUBLE_EQ(al.k, 2.0);
+    ASSERT_EQ(al.a_deg.size(), 9u);
+    ASSERT_EQ(al.b_deg.size(), 9u);
+    for (std::size_t i = 0; i < 9; ++i) {
+        EXPECT_EQ(al.a_deg[i], a[i]);
+        EXPECT_NEAR(al.b_deg[i], 10 + 1.5 * static_cast<double>(i), 1e-12) << i;
+        EXPECT_NEAR(al.time_s[i], static_cast<double>(i) / 10.0, 1e-15);
+        EXPECT_NEAR(al.percent[i], 12.5 * static_cast<double>(i), 1e-12);
+    }
+    // Samples that fall on B's own samples are B's values exactly.
+    for (std::size_t i = 0; i < 9; i += 2) EXPECT_EQ(al.b_deg[i], b[i / 2]);
+}
+
+TEST(Alignment, LongerStepMayBeB) {
+    // A: 4 samples at 100 Hz (0.03 s), B: 7 samples at 100 Hz (0.06 s): k = 2, B is the reference.
+    std::vector<double> a = {1, 2, 3, 4};
+    std::vector<double> b = {0, 0, 0, 0, 0, 0, 0};
+    const AlignedCurves al = align_cycles(a, 100.0, b, 100.0, TimeMode::Scale);
+    EXPECT_EQ(al.reference, 'B');
+    EXPECT_DOUBLE_EQ(al.k, 2.0);
+    ASSERT_EQ(al.a_deg.size(), 7u);
+    const double expected[] = {1, 1.5, 2, 2.5, 3, 3.5, 4};
+    for (std::size_t i = 0; i < 7; ++i) EXPECT_NEAR(al.a_deg[i], expected[i], 1e-12);
+}
+
+TEST(Alignment, DifferentRatesScaleByDuration) {
+    // A: 1 s at 10 Hz (11 samples), B: 0.5 s at 20 Hz (11 samples). k = 2; B read at t_i / 2.
+    std::vector<double> a(11, 0.0), b(11);
+    for (std::size_t j = 0; j < 11; ++j) b[j] = 4.0 * static_cast<double>(j) / 20.0;  // 4 deg/s of B's time
+    const AlignedCurves al = align_cycles(a, 10.0, b, 20.0, TimeMode::Scale);
+    EXPECT_DOUBLE_EQ(al.k, 2.0);
+    for (std::size_t i = 0; i < 11; ++i) EXPECT_NEAR(al.b_deg[i], 4.0 * (static_cast<double>(i) / 10.0) / 2.0, 1e-12);
+}
+
+TEST(Alignment, NormalizeGives101PointsFromStrikeToStrike) {
+    // A linear ramp over 201 samples: the 0-100 % curve is the ramp at every other sample.
+    std::vector<double> a(201);
+    for (std::size_t j = 0; j < a.size(); ++j) a[j] = static_cast<double>(j);
+    const auto n = normalize_cycle(a, 100.0);
+    ASSERT_EQ(n.size(), 101u);
+    for (std::size_t p = 0; p <= 100; ++p) EXPECT_EQ(n[p], 2.0 * static_cast<double>(p));
+    // Not a multiple: 51 samples, so 1 % = 0.5 samples.
+    std::vector<double> b(51);
+    for (std::size_t j = 0; j < b.size(); ++j) b[j] = 3.0 * static_cast<double>(j);
+    const auto m = normalize_cycle(b, 50.0);
+    for (std::size_t p = 0; p <= 100; ++p) EXPECT_NEAR(m[p], 1.5 * static_cast<double>(p), 1e-12);
+}
+
+TEST(Alignment, MissingSamplesStayMissing) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    std::vector<double> a = {0, 1, 2, nan, 4, 5, 6, 7};
+    const std::vector<double> at = {0.5, 2.5, 3.0, 3.5, 4.5, 7.0, 7.5};  // sample units at 1 Hz
+    const auto r = resample_curve(a, 1.0, at);
+    EXPECT_NEAR(r[0], 0.5, 1e-12);
+    EXPECT_TRUE(std::isnan(r[1]));  // next to the missing sample
+    EXPECT_TRUE(std::isnan(r[2]));
+    EXPECT_TRUE(std::isnan(r[3]));
+    EXPECT_FALSE(std::isnan(r[4]));
+    EXPECT_EQ(r[5], 7.0);
+    EXPECT_TRUE(std::isnan(r[6]));  // past the end
+}
+
+TEST(Metrics, SinesWithOffsetAndPhaseHaveClosedFormValues) {
+    // A = sin x, B = sin(x + phi) - c over whole periods (N samples, endpoint excluded).
+    // A - B = sin x - sin(x + phi) + c, whose mean is c and mean square 2 sin^2(phi/2) + c^2;
+    // r = cos(phi); max |A - B| = 2 |sin(phi/2)| + c when c >= 0.
+    const std::size_t n = 3600;
+    const double phi = kPi / 6, c = 2.5;
+    std::vector<double> a(n), b(n), pct(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const double x = 2 * kPi * static_cast<double>(i) / static_cast<double>(n);
+        a[i] = std::sin(x);
+        b[i] = std::sin(x + phi) - c;
+        pct[i] = 100.0 * static_cast<double>(i) / static_cast<double>(n);
+    }
+    const JointMetrics m = curve_metrics(a, b, pct);
+    EXPECT_EQ(m.samples, n);
+    EXPECT_NEAR(m.mean_signed_diff_deg, c, 1e-12);
+    EXPECT_NEAR(m.rmsd_deg, std::sqrt(2 * std::pow(std::sin(phi / 2), 2) + c * c), 1e-12);
+    EXPECT_NEAR(m.pearson_r, std::cos(phi), 1e-12);
+    EXPECT_NEAR(m.max_abs_diff_deg, 2 * std::sin(phi / 2) + c, 1e-5);
+    // sin x - sin(x + phi) = -2 cos(x + phi/2) sin(phi/2) peaks where cos(x + phi/2) = -1: x = pi - phi/2,
+    // i.e. at (pi - phi/2) / (2 pi) = 45.83 % of the period.
+    EXPECT_NEAR(m.max_abs_diff_at_pct, 100.0 * (kPi - phi / 2) / (2 * kPi), 0.03);
+    // Mean of |sin x - sin(x+phi) + c| = c here, since c > 2 sin(phi/2) makes every difference positive.
+    EXPECT_NEAR(m.mean_abs_diff_deg, c, 1e-12);
+    EXPECT_NEAR(m.rom_a_deg, 2.0, 1e-5);
+    EXPECT_NEAR(m.rom_b_deg, 2.0, 1e-5);
+    EXPECT_NEAR(m.rom_diff_deg, 0.0, 1e-5);
+    EXPECT_TRUE(std::isnan(m.cmc));
+}
+
+TEST(Metrics, IdenticalCurvesDifferByNothing) {
+    std::vector<double> a = {1, 5, 2, 8, 3}, pct = {0, 25, 50, 75, 100};
+    const JointMetrics m = curve_metrics(a, a, pct);
+    EXPECT_EQ(m.mean_abs_diff_deg, 0.0);
+    EXPECT_EQ(m.rmsd_deg, 0.0);
+    EXPECT_DOUBLE_EQ(m.pearson_r, 1.0);
+    EXPECT_EQ(m.rom_a_deg, 7.0);
+}
+
+TEST(Metrics, PearsonOfOppositeRampsIsMinusOne) {
+    std::vector<double> a = {0, 1, 2, 3}, b = {3, 2, 1, 0};
+    EXPECT_DOUBLE_EQ(pearson_r(a, b), -1.0);
+    std::vector<double> flat = {1, 1, 1, 1};
+    EXPECT_TRUE(std::isnan(pearson_r(a, flat)));
+}
+
+TEST(Cmc, EqualCurvesGiveOne) {
+    std::vector<std::vector<double>> curves(3, std::vector<double>{0, 1, 4, 9, 4, 1});
+    EXPECT_DOUBLE_EQ(kadaba_cmc(curves), 1.0);
+    EXPECT_DOUBLE_EQ(mean_sd(curves), 0.0);
+}
+
+TEST(Cmc, OffsetSinesMatchKadabaFormulaByHand) {
+    // Y1 = sin, Y2 = sin + c over T points of a whole period (sum sin = 0, sum sin^2 = T/2).
+    // Ybar_t = sin + c/2: within sum = 2 T (c/2)^2 = T c^2 / 2, divided by T (N - 1) = T gives c^2 / 2.
+    // Ybar = c/2: total sum = sum (sin - c/2)^2 + (sin + c/2)^2 = T + T c^2 / 2, divided by 2T - 1.
+    // CMC = sqrt(1 - (c^2/2) (2T - 1) / (T + T c^2 / 2)).
+    const std::size_t t = 100;
+    const double c = 0.5;
+    std::vector<std::vector<double>> curves(2, std::vector<double>(t));
+    for (std::size_t i = 0; i < t; ++i) {
+        const double s = std::sin(2 * kPi * static_cast<double>(i) / static_cast<double>(t));
+        curves[0][i] = s;
+        curves[1][i] = s + c;
+    }
+    const double T = static_cast<double>(t);
+    const double expected = std::sqrt(1 - (c * c / 2) * (2 * T - 1) / (T + T * c * c / 2));
+    EXPECT_NEAR(kadaba_cmc(curves), expected, 1e-12);
+    // SD of two values s and s + c is c / sqrt(2) at every point.
+    EXPECT_NEAR(mean_sd(curves), c / std::sqrt(2.0), 1e-12);
+}
+
+TEST(Cmc, UnrelatedCurvesAreNotANumber) {
+    // Anti-phase curves: the within-point variance exceeds the total one, the CMC would be complex.
+    std::vector<std::vector<double>> curves = {{1, -1, 1, -1}, {-1, 1, -1, 1}};
+    EXPECT_TRUE(std::isnan(kadaba_cmc(curves)));
+    EXPECT_TRUE(std::isnan(kadaba_cmc(std::vector<std::vector<double>>{{1, 2, 3}})));
+}
+
+TEST(Joints, SideAndDisplayName) {
+    EXPECT_EQ(joint_side("LKnee"), Side::Left);
+    EXPECT_EQ(joint_side("RAnkle"), Side::Right);
+    EXPECT_EQ(joint_side("LeftHip"), Side::Left);
+    EXPECT_EQ(joint_side("Lumbar"), std::nullopt);
+    EXPECT_EQ(joint_side("Trunk"), std::nullopt);
+    EXPECT_EQ(joint_display_name("LKnee"), "left knee");
+    EXPECT_EQ(joint_display_name("RFootProgress"), "right foot progress");
+    EXPECT_EQ(joint_display_name("Trunk"), "Trunk");
+}
+
+TEST(Compare, RanksJointsAndConcludesInThePapersStyle) {
+    // Left cycle frames 11-20 in both (10 samples); A - B is 1 deg for LHip, 3 for LKnee, 2 for LAnkle.
+    const std::size_t n = 30;
+    auto ramp = [&](double offset) {
+        std::vector<double> v(n);
+        for (std::size_t i = 0; i < n; ++i) v[i] = static_cast<double>(i) + offset;
+        return v;
+    };
+    const std::vector<std::string> names = {"LHip", "LKnee", "LAnkle"};
+    Recording a = make_recording("a.c3d", 1, 100, names, {ramp(1), ramp(3), ramp(2)}, {{Side::Left, 11, 20}});
+    Recording b = make_recording("b.c3d", 1, 100, names, {ramp(0), ramp(0), ramp(0)}, {{Side::Left, 11, 20}});
+    const Comparison c = compare_recordings(a, b);
+    ASSERT_EQ(c.joints.size(), 3u);
+    ASSERT_EQ(c.ranking.size(), 3u);
+    EXPECT_EQ(c.ranking[0].joint, "LKnee");
+    EXPECT_EQ(c.ranking[1].joint, "LAnkle");
+    EXPECT_EQ(c.ranking[2].joint, "LHip");
+    EXPECT_NEAR(c.ranking[0].mean_abs_diff_deg, 3.0, 1e-12);
+    EXPECT_EQ(c.conclusion.rfind("The left knee differs most (mean 3.0°", 0), 0u) << c.conclusion;
+    EXPECT_NE(c.conclusion.find("the left hip least (1.0°)."), std::string::npos) << c.conclusion;
+    // Table rows every 30 frames of a 10-frame step: only the first, at the foot strike.
+    ASSERT_EQ(c.joints[0].table.size(), 1u);
+    EXPECT_EQ(*c.joints[0].table[0].frame_a, 11.0);
+    EXPECT_EQ(c.joints[0].table[0].angle_a_deg, 11.0);  // frame 11 = index 10, ramp(1) = 11
+}
+
+TEST(Compare, TableRowsAreEvery30FramesFromTheStepStart) {
+    // The paper's Tables 1-3: frames 313-466 of A against 368-521 of B (154 frames each, k = 1):
+    // rows at 313, 343, ..., 463 in A and 368, 398, ..., 518 in B.
+    const std::size_t n = 600;
+    std::vector<double> va(n), vb(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        va[i] = std::sin(static_cast<double>(i) / 20.0);
+        vb[i] = std::cos(static_cast<double>(i) / 30.0);
+    }
+    Recording a = make_recording("a", 1, 100, {"LKnee"}, {va}, {{Side::Left, 313, 466}});
+    Recording b = make_recording("b", 1, 100, {"LKnee"}, {vb}, {{Side::Left, 368, 521}});
+    const Comparison c = compare_recordings(a, b);
+    const auto& t = c.joints.at(0).table;
+    ASSERT_EQ(t.size(), 6u);
+    for (std::size_t r = 0; r < t.size(); ++r) {
+        EXPECT_EQ(*t[r].frame_a, 313.0 + 30.0 * static_cast<double>(r));
+        EXPECT_EQ(*t[r].frame_b, 368.0 + 30.0 * static_cast<double>(r));
+        EXPECT_EQ(t[r].angle_a_deg, va[312 + 30 * r]);
+        EXPECT_EQ(t[r].angle_b_deg, vb[367 + 30 * r]);
+        EXPECT_DOUBLE_EQ(t[r].abs_diff_deg, std::abs(va[312 + 30 * r] - vb[367 + 30 * r]));
+    }
+    EXPECT_DOUBLE_EQ(c.joints[0].aligned.k, 1.0);
+    EXPECT_EQ(c.joints[0].aligned.a_deg.size(), 154u);
+}
+
+TEST(Compare, SeveralCyclesGiveCmcAndMeanSd) {
+    // Three identical cycles in A, three identical ones in B offset by 1 deg: within CMC 1, SD 0.
+    const std::size_t n = 40;
+    std::vector<double> va(n), vb(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        va[i] = std::sin(2 * kPi * static_cast<double>(i % 10) / 10.0);
+        vb[i] = va[i] + 1.0;
+    }
+    const std::vector<CycleRange> cyc = {{Side::Left, 1, 11}, {Side::Left, 11, 21}, {Side::Left, 21, 31}};
+    Recording a = make_recording("a", 1, 100, {"LKnee"}, {va}, cyc);
+    Recording b = make_recording("b", 1, 100, {"LKnee"}, {vb}, cyc);
+    for (TimeMode mode : {TimeMode::Scale, TimeMode::Normalize}) {
+        CompareOptions o;
+        o.time = mode;
+        const Comparison c = compare_recordings(a, b, o);
+        ASSERT_TRUE(c.several_cycles);
+        const auto& m = c.joints.at(0).metrics;
+        EXPECT_NEAR(m.mean_signed_diff_deg, -1.0, 1e-9);
+        EXPECT_NEAR(m.cmc_within_a, 1.0, 1e-12);
+        EXPECT_NEAR(m.cmc_within_b, 1.0, 1e-12);
+        EXPECT_NEAR(m.mean_sd_a_deg, 0.0, 1e-12);
+        EXPECT_TRUE(std::isfinite(m.cmc));
+        EXPECT_LT(m.cmc, 1.0);
+    }
+}
+
+TEST(Compare, MismatchedAngleNamesAreAnError) {
+    std::vector<double> v(20, 1.0);
+    Recording a = make_recording("a.c3d", 1, 100, {"LKnee"}, {v}, {{Side::Left, 1, 10}});
+    Recording b = make_recording("b.c3d", 1, 100, {"LHip"}, {v}, {{Side::Left, 1, 10}});
+    EXPECT_THROW(compare_recordings(a, b), Error);
+}
+
+TEST(Compare, CycleOutsideTheTrialIsAnError) {
+    std::vector<double> v(20, 1.0);
+    Recording a = make_recording("a.c3d", 1, 100, {"LKnee"}, {v}, {{Side::Left, 5, 30}});
+    Recording b = make_recording("b.c3d", 1, 100, {"LKnee"}, {v}, {{Side::Left, 1, 10}});
+    try {
+        compare_recordings(a, b);
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.file(), "a.c3d");
+    }
+}
+
+TEST(Compare, NoCycleOnASideIsAnError) {
+    std::vector<double> v(20, 1.0);
+    Recording a = make_recording("a.c3d", 1, 100, {"RKnee"}, {v}, {{Side::Left, 1, 10}});
+    Recording b = make_recording("b.c3d", 1, 100, {"RKnee"}, {v}, {{Side::Right, 1, 10}});
+    EXPECT_THROW(compare_recordings(a, b), Error);
+}
+
+TEST(FrameRange, ParsesStartEnd) {
+    EXPECT_EQ(parse_frame_range("313:466", "--range-a"), (std::pair<int, int>{313, 466}));
+    EXPECT_THROW(parse_frame_range("466:313", "--range-a"), Error);
+    EXPECT_THROW(parse_frame_range("313-466", "--range-a"), Error);
+    EXPECT_THROW(parse_frame_range("a:b", "--range-a"), Error);
+}
+
+}  // namespace
+}  // namespace gaitcmp
