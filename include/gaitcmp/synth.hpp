@@ -1,0 +1,71 @@
+#pragma once
+// A synthetic walking trial with Plug-in Gait marker names and known ground truth (README,
+// "Synthetic gait"). The model is planar per leg (sagittal), walking along +X with Z up, in mm:
+//  - hip flexion, knee flexion and ankle dorsiflexion follow smooth periodic curves built from the
+//    published features of normal gait (Perry & Burnfield, "Gait Analysis", 2nd ed., ch. 4-6):
+//    knee ~5 deg at initial contact, ~18 deg loading-response peak, ~60 deg swing peak; hip ~30 deg
+//    flexion to ~-10 deg extension; ankle within about +-15 deg;
+//  - the left and right legs are half a cycle apart; segment lengths scale with height (Winter,
+//    "Biomechanics and Motor Control of Human Movement", 4th ed., table 4.1);
+//  - the pelvis height is set so that the lower foot rests on the floor, and the pelvis moves
+//    forward so that the supporting foot's contact point does not slide (rolling heel -> toe), so
+//    the pelvis oscillates vertically by itself and speed = stride length / cycle duration;
+//  - a foot is "on the ground" while its lowest sole point is within contact_tolerance_mm of the
+//    floor; Foot Strike / Foot Off events are written at the first frame on / off the ground.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "gaitcmp/trial.hpp"
+
+namespace gaitcmp {
+
+struct SynthOptions {
+    int cycles = 5;                     // gait cycles to record (ignored when frames > 0)
+    double rate_hz = 100.0;             // point rate
+    double speed_m_s = 1.3;             // mean walking speed; sets the cycle duration
+    double height_m = 1.75;             // subject height; segment lengths scale with it
+    unsigned seed = 1;                  // random variation and noise
+    double variation = 0.0;             // 0 = the nominal model, exactly; 1 = typical trial-to-trial
+                                        // differences (speed +-5%, amplitudes +-6%, 0.5 mm noise)
+    std::size_t frames = 0;             // > 0: exactly this many frames (for large files)
+    std::size_t markers = 0;            // > base count: extra markers EXTRA001... up to this total
+    double contact_tolerance_mm = 5.0;  // sole height below which a foot counts as on the ground
+    double start_phase = 0.3;           // left-leg gait phase (0 = left foot strike) of frame 1
+};
+
+// Ground-truth contact of one foot, as written into Trial::events.
+struct SynthContact {
+    std::string side;   // "Left" or "Right"
+    std::string label;  // "Foot Strike" or "Foot Off"
+    int frame_number = 1;
+    double time_s = 0.0;  // (frame_number - 1) / rate, as Trial::events
+};
+
+struct SynthResult {
+    Trial trial;  // markers, events (EVENT group, contexts Left/Right), first_frame 1
+    // The six angles of the `paper` preset, interior convention, computed in double precision
+    // from the model's segments (not from the written markers): names x frames, degrees.
+    std::vector<std::string> angle_names;  // LHip LKnee LAnkle RHip RKnee RAnkle
+    std::vector<std::vector<double>> true_angles_deg;
+    // The model's anatomical (clinical) angles: hip flexion (thigh relative to pelvis), knee
+    // flexion, ankle dorsiflexion; same names and layout.
+    std::vector<std::vector<double>> true_clinical_deg;
+    std::vector<SynthContact> true_contacts;  // sorted by frame
+    // Per frame: 1 when the foot is on the ground, and the lowest sole point's height (mm).
+    std::vector<std::uint8_t> left_on_ground, right_on_ground;
+    std::vector<double> left_sole_height_mm, right_sole_height_mm;
+    double cycle_duration_s = 0.0;
+    double stride_length_mm = 0.0;
+    double mean_speed_m_s = 0.0;
+    double noise_mm = 0.0;  // standard deviation of the marker noise added
+};
+
+// Throws gaitcmp::Error on options out of range.
+SynthResult synthesize_gait(const SynthOptions& options = {});
+
+// Labels of the markers the model always writes (Plug-in Gait lower body and trunk).
+std::vector<std::string> synth_base_marker_labels();
+
+}  // namespace gaitcmp
