@@ -37,6 +37,8 @@ int main(int argc, char** argv) {
     app.set_version_flag("--version", "gaitcmp 0.1.0");
     gaitcmp::cli::add_inspect(app);
     gaitcmp::cli::add_export(app);
+    gaitcmp::cli::add_events(app);
+    gaitcmp::cli::add_cycles(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

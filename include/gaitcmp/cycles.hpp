@@ -19,10 +19,13 @@ struct GaitCycle {
     std::optional<int> foot_off_frame;
     double stance_pct = 0.0;
     double cadence_steps_per_min = 0.0;
-    double stride_length_mm = 0.0;
-    double speed_m_s = 0.0;
-    double double_support_pct = 0.0;
+    double stride_length_mm = 0.0;  // NaN when the heel marker is missing at either foot strike
+    double speed_m_s = 0.0;         // NaN with stride_length_mm
+    double double_support_pct = 0.0;  // NaN when the other foot's events in the cycle are missing
     bool complete = true;  // false for gait initiation / termination fragments (not counted as cycles)
+    // "complete", "initiation" (before the side's first foot strike), "termination" (after its last
+    // foot strike), "no foot off" or "irregular" (duration far from the side's median).
+    std::string status = "complete";
 };
 
 struct GaitCycles {

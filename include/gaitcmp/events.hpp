@@ -2,6 +2,7 @@
 // Gait events (foot strike, foot off) from the file or detected from the markers.
 //
 // INTERFACE CONTRACT (shared by the gait and compare layers; extend, do not rename).
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -17,6 +18,8 @@ enum class DetectionMethod { Coordinate, Velocity };
 
 std::string_view to_string(Side s) noexcept;
 std::string_view to_string(GaitEventType t) noexcept;
+std::string_view to_string(EventSource s) noexcept;      // "auto", "file", "kinematic"
+std::string_view to_string(DetectionMethod m) noexcept;  // "coordinate", "velocity"
 
 struct GaitEvent {
     Side side = Side::Left;
@@ -26,9 +29,33 @@ struct GaitEvent {
     std::string source;    // "file" or "kinematic:coordinate" / "kinematic:velocity"
 };
 
+// Tuning of the kinematic detectors (README, "Gait events"). The defaults are the documented ones.
+struct DetectionOptions {
+    // Zero-lag low-pass (2nd-order Butterworth run forwards and backwards) applied to the event
+    // signals. O'Connor et al. 2007 filter at 7 Hz.
+    double cutoff_hz = 7.0;
+    // No two events of the same side and type closer than this: the fastest walking strides last
+    // about 0.8 s, so 0.5 s leaves room for running while rejecting noise peaks within one stride.
+    double min_interval_s = 0.5;
+    // A peak counts only when its prominence (height above the higher of the two surrounding
+    // troughs) is at least this fraction of the signal's 5-95 percentile range ...
+    double min_prominence_fraction = 0.25;
+    // ... and at least this absolute value (mm for positions, mm/s for velocities).
+    double min_prominence_mm = 20.0;
+    double min_prominence_mm_s = 100.0;
+    // Valid stretches shorter than this are not searched (a gap-bounded sliver has no real peak).
+    double min_segment_s = 0.15;
+    // Coordinate method: the heel is most anterior a little before it lands (it is still moving
+    // forward relative to the pelvis until its speed falls to the walking speed), so the foot strike
+    // is moved to the first minimum of the heel height within this window after Zeni's peak: the
+    // moment the heel stops descending (0 disables the refinement).
+    double strike_refine_window_s = 0.2;
+};
+
 struct EventOptions {
     EventSource source = EventSource::Auto;
     DetectionMethod method = DetectionMethod::Coordinate;
+    DetectionOptions detection;
 };
 
 struct GaitEvents {
@@ -38,5 +65,37 @@ struct GaitEvents {
 };
 
 GaitEvents gait_events(const Trial& trial, const EventOptions& options = {});
+
+// --- Label recognition (README, "Gait events: label spellings") ---
+struct EventKind {
+    Side side = Side::Left;
+    GaitEventType type = GaitEventType::FootStrike;
+};
+// The side and type of a file event from its context and label: "Foot Strike" with context
+// "Left", "RHS", "LTO", "Right Heel Strike", "HS" with context "Right", "L_FO", ... nullopt when the
+// label is not a foot strike / foot off or no side can be told.
+std::optional<EventKind> classify_event(std::string_view context, std::string_view label);
+
+// Only the file's recognised foot strike / foot off events (source "file").
+GaitEvents file_gait_events(const Trial& trial);
+// Kinematic detection, whatever the file holds. Throws gaitcmp::Error naming missing markers.
+GaitEvents detect_gait_events(const Trial& trial, DetectionMethod method, const DetectionOptions& options = {});
+
+// --- Markers used by the detectors (own small role mapping; README lists the spellings) ---
+struct EventMarkers {
+    std::vector<std::size_t> pelvis;  // SACR alone, or the PSIS/ASIS markers found (their mean)
+    std::vector<std::size_t> asis;    // LASI, RASI when both exist (pelvis orientation)
+    std::vector<std::size_t> psis;    // LPSI, RPSI (or the sacrum) when present
+    std::size_t left_heel = 0, left_toe = 0, right_heel = 0, right_toe = 0;
+};
+// Throws gaitcmp::Error naming every role that has no marker.
+EventMarkers find_event_markers(const Trial& trial);
+// Index of the first marker whose label matches one of the role spellings (subject prefix
+// "Name:", case, blanks, '_' '-' '.' ignored); nullopt when none.
+std::optional<std::size_t> find_role_marker(const Trial& trial, const std::vector<std::string_view>& spellings);
+
+// The events as C3D events (context Left/Right, label Foot Strike/Foot Off, Vicon icon ids), to
+// store in Trial::events before write_c3d.
+std::vector<Event> to_c3d_events(const GaitEvents& events, const Trial& trial);
 
 }  // namespace gaitcmp

@@ -1,0 +1,210 @@
+// `gaitcmp events` and `gaitcmp cycles` (README, "Gait events" and "Gait cycles").
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "cli.hpp"
+#include "gaitcmp/c3d.hpp"
+#include "gaitcmp/cycles.hpp"
+#include "gaitcmp/error.hpp"
+#include "gaitcmp/events.hpp"
+#include "gaitcmp/export.hpp"
+
+namespace gaitcmp::cli {
+
+namespace {
+struct EventArgs {
+    std::string source = "auto", method = "coordinate";
+};
+
+void add_event_options(CLI::App* cmd, EventArgs& a) {
+    cmd->add_option("--source", a.source, "Where events come from: auto (file if it has any, else detect), file, kinematic")
+        ->check(CLI::IsMember({"auto", "file", "kinematic"}))
+        ->capture_default_str();
+    cmd->add_option("--method", a.method, "Kinematic detector: coordinate (Zeni 2008) or velocity (O'Connor 2007)")
+        ->check(CLI::IsMember({"coordinate", "velocity"}))
+        ->capture_default_str();
+}
+
+EventOptions event_options(const EventArgs& a) {
+    EventOptions o;
+    o.source = a.source == "file" ? EventSource::File : a.source == "kinematic" ? EventSource::Kinematic : EventSource::Auto;
+    o.method = a.method == "velocity" ? DetectionMethod::Velocity : DetectionMethod::Coordinate;
+    return o;
+}
+
+void warn(const Trial& t, const std::vector<std::string>& warnings) {
+    for (const auto& w : warnings) fmt::print(stderr, "gaitcmp: warning: {}: {}\n", sanitize_utf8(t.source), w);
+}
+
+std::string events_text(const GaitEvents& ev) {
+    std::string s = fmt::format("source  {}\nevents  {}\n{:<6} {:<12} {:>7} {:>9}\n", ev.source_used, ev.events.size(),
+                                "side", "event", "frame", "time_s");
+    for (const auto& e : ev.events)
+        s += fmt::format("{:<6} {:<12} {:>7} {:>9.4f}\n", to_string(e.side), to_string(e.type), e.frame_number, e.time_s);
+    return s;
+}
+
+std::string events_csv(const GaitEvents& ev) {
+    std::string s = "side,event,frame,time_s,source\n";
+    for (const auto& e : ev.events)
+        s += fmt::format("{},{},{},{},{}\n", to_string(e.side), to_string(e.type), e.frame_number, csv_number(e.time_s),
+                         csv_text(e.source));
+    return s;
+}
+
+nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+std::string events_json(const Trial& t, const GaitEvents& ev) {
+    nlohmann::json j;
+    j["file"] = sanitize_utf8(t.source);
+    j["point_rate_hz"] = t.point_rate_hz;
+    j["source"] = ev.source_used;
+    j["events"] = nlohmann::json::array();
+    for (const auto& e : ev.events)
+        j["events"].push_back({{"side", to_string(e.side)},
+                               {"event", to_string(e.type)},
+                               {"frame", e.frame_number},
+                               {"time_s", e.time_s},
+                               {"source", e.source}});
+    j["warnings"] = ev.warnings;
+    return j.dump(1) + "\n";
+}
+
+std::string num(double v, int decimals) { return std::isfinite(v) ? fmt::format("{:.{}f}", v, decimals) : "-"; }
+}  // namespace
+
+void add_events(CLI::App& app) {
+    struct Opts {
+        std::string file, write_c3d, out;
+        EventArgs ev;
+        bool json = false, csv = false;
+    };
+    auto o = std::make_shared<Opts>();
+    auto* cmd = app.add_subcommand("events", "List gait events (foot strike, foot off) from the file or detected from the markers");
+    cmd->add_option("FILE", o->file, "C3D file")->required();
+    add_event_options(cmd, o->ev);
+    auto* j = cmd->add_flag("--json", o->json, "Print JSON");
+    cmd->add_flag("--csv", o->csv, "Print CSV")->excludes(j);
+    cmd->add_option("--write-c3d", o->write_c3d, "Also write a copy of FILE with these events in its EVENT group");
+    cmd->add_option("-o,--output", o->out, "Output file (default: stdout)");
+    cmd->callback([o] {
+        const Trial t = load(o->file);
+        const GaitEvents ev = gait_events(t, event_options(o->ev));
+        warn(t, ev.warnings);
+        if (!o->write_c3d.empty()) {
+            Trial copy = t;
+            copy.events = to_c3d_events(ev, t);
+            write_c3d(copy, o->write_c3d);
+        }
+        emit(o->out, o->json ? events_json(t, ev) : o->csv ? events_csv(ev) : events_text(ev));
+    });
+}
+
+void add_cycles(CLI::App& app) {
+    struct Opts {
+        std::string file, which = "all", side = "both", out;
+        EventArgs ev;
+        bool json = false;
+    };
+    auto o = std::make_shared<Opts>();
+    auto* cmd = app.add_subcommand("cycles", "List gait cycles per side with their spatio-temporal parameters");
+    cmd->add_option("FILE", o->file, "C3D file")->required();
+    add_event_options(cmd, o->ev);
+    cmd->add_option("--cycle", o->which, "first, middle, last, N (1-based among complete cycles) or all")->capture_default_str();
+    cmd->add_option("--side", o->side, "left, right or both")->check(CLI::IsMember({"left", "right", "both"}))->capture_default_str();
+    cmd->add_flag("--json", o->json, "Print JSON");
+    cmd->add_option("-o,--output", o->out, "Output file (default: stdout)");
+    cmd->callback([o] {
+        const Trial t = load(o->file);
+        const GaitEvents ev = gait_events(t, event_options(o->ev));
+        warn(t, ev.warnings);
+        const GaitCycles cyc = gait_cycles(t, ev);
+        std::vector<Side> sides;
+        if (o->side != "right") sides.push_back(Side::Left);
+        if (o->side != "left") sides.push_back(Side::Right);
+
+        struct Row {
+            GaitCycle c;
+            int number = 0;  // 1-based among the side's complete cycles; 0 for fragments
+        };
+        std::vector<Row> rows;
+        std::vector<std::string> failures;
+        for (Side s : sides) {
+            std::vector<GaitCycle> chosen;
+            try {
+                chosen = select_cycles(cyc, s, o->which, t.source);
+            } catch (const Error& e) {
+                // One side without a complete cycle must not hide the other side.
+                failures.push_back(e.problem());
+                continue;
+            }
+            const auto complete = cyc.complete(s);
+            auto number_of = [&](const GaitCycle& c) {
+                for (std::size_t k = 0; k < complete.size(); ++k)
+                    if (complete[k].start_frame == c.start_frame) return static_cast<int>(k + 1);
+                return 0;
+            };
+            if (o->which == "all") {
+                for (const auto& c : cyc.cycles)
+                    if (c.side == s) rows.push_back({c, c.complete ? number_of(c) : 0});
+            } else {
+                for (const auto& c : chosen) rows.push_back({c, number_of(c)});
+            }
+        }
+        for (const auto& w : cyc.warnings) fmt::print(stderr, "gaitcmp: warning: {}: {}\n", sanitize_utf8(t.source), w);
+        if (rows.empty()) {
+            std::string all;
+            for (const auto& f : failures) all += (all.empty() ? "" : "; ") + f;
+            throw Error(t.source, all);
+        }
+        for (const auto& f : failures)
+            if (f.find("no complete gait cycle") == std::string::npos)
+                throw Error(t.source, f);  // a bad --cycle value, not a missing side
+        std::string text;
+        if (o->json) {
+            nlohmann::json j;
+            j["file"] = sanitize_utf8(t.source);
+            j["events_source"] = ev.source_used;
+            j["cycles"] = nlohmann::json::array();
+            for (const auto& r : rows) {
+                const auto& c = r.c;
+                j["cycles"].push_back({{"side", to_string(c.side)},
+                                       {"number", r.number ? nlohmann::json(r.number) : nlohmann::json(nullptr)},
+                                       {"status", c.status},
+                                       {"complete", c.complete},
+                                       {"start_frame", c.start_frame},
+                                       {"end_frame", c.end_frame},
+                                       {"duration_s", c.duration_s},
+                                       {"foot_off_frame", c.foot_off_frame ? nlohmann::json(*c.foot_off_frame) : nlohmann::json(nullptr)},
+                                       {"stance_pct", number_or_null(c.stance_pct)},
+                                       {"cadence_steps_per_min", number_or_null(c.cadence_steps_per_min)},
+                                       {"stride_length_mm", number_or_null(c.stride_length_mm)},
+                                       {"speed_m_s", number_or_null(c.speed_m_s)},
+                                       {"double_support_pct", number_or_null(c.double_support_pct)}});
+            }
+            j["warnings"] = cyc.warnings;
+            for (const auto& f : failures) j["warnings"].push_back(f);
+            text = j.dump(1) + "\n";
+        } else {
+            text = fmt::format("events  {}\n{:<6} {:>3} {:<12} {:>6} {:>6} {:>7} {:>6} {:>7} {:>8} {:>7} {:>6} {:>6}\n",
+                               ev.source_used, "side", "#", "status", "start", "end", "dur_s", "off", "stance%",
+                               "steps/min", "stride", "m/s", "ds%");
+            for (const auto& r : rows) {
+                const auto& c = r.c;
+                text += fmt::format("{:<6} {:>3} {:<12} {:>6} {:>6} {:>7.3f} {:>6} {:>7} {:>8} {:>7} {:>6} {:>6}\n",
+                                    to_string(c.side), r.number ? std::to_string(r.number) : "-", c.status, c.start_frame,
+                                    c.end_frame, c.duration_s, c.foot_off_frame ? std::to_string(*c.foot_off_frame) : "-",
+                                    num(c.stance_pct, 1), num(c.cadence_steps_per_min, 1), num(c.stride_length_mm, 0),
+                                    num(c.speed_m_s, 2), num(c.double_support_pct, 1));
+            }
+        }
+        for (const auto& f : failures) fmt::print(stderr, "gaitcmp: warning: {}: {}\n", sanitize_utf8(t.source), f);
+        emit(o->out, text);
+    });
+}
+
+}  // namespace gaitcmp::cli

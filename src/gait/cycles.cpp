@@ -1,0 +1,192 @@
+// Gait cycles from gait events, and the spatio-temporal parameters of each (README, "Gait cycles").
+#include "gaitcmp/cycles.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <limits>
+
+#include "gaitcmp/error.hpp"
+
+namespace gaitcmp {
+
+std::vector<GaitCycle> GaitCycles::complete(Side side) const {
+    std::vector<GaitCycle> out;
+    for (const auto& c : cycles)
+        if (c.side == side && c.complete) out.push_back(c);
+    std::sort(out.begin(), out.end(), [](const GaitCycle& a, const GaitCycle& b) { return a.start_frame < b.start_frame; });
+    return out;
+}
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::vector<int> frames_of(const GaitEvents& ev, Side side, GaitEventType type) {
+    std::vector<int> out;
+    for (const auto& e : ev.events)
+        if (e.side == side && e.type == type) out.push_back(e.frame_number);
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+}
+
+// First frame in [lo, hi) of a sorted list.
+std::optional<int> first_in(const std::vector<int>& v, int lo, int hi) {
+    auto it = std::lower_bound(v.begin(), v.end(), lo);
+    if (it != v.end() && *it < hi) return *it;
+    return std::nullopt;
+}
+
+// Sorts v in place (a by-value copy trips GCC 12's -Wfree-nonheap-object false positive).
+double median(std::vector<double>& v) {
+    if (v.empty()) return kNaN;
+    std::sort(v.begin(), v.end());
+    const std::size_t m = v.size() / 2;
+    return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+// The heel marker of a side, for stride length; nullopt when the trial has none.
+std::optional<std::size_t> heel_marker(const Trial& t, Side side) {
+    const std::string s = side == Side::Left ? "l" : "r";
+    const std::string w = side == Side::Left ? "left" : "right";
+    std::vector<std::string> sp{s + "hee", s + "heel", s + "hel", w + "heel", w + "hee"};
+    return find_role_marker(t, std::vector<std::string_view>(sp.begin(), sp.end()));
+}
+
+double mm_per_unit(const std::string& units) {
+    std::string u;
+    for (char c : units)
+        if (std::isalpha(static_cast<unsigned char>(c))) u.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
+    if (u == "m" || u == "mete" || u == "meter" || u == "meters" || u == "metre" || u == "metres") return 1000.0;
+    if (u == "cm") return 10.0;
+    return 1.0;
+}
+}  // namespace
+
+GaitCycles gait_cycles(const Trial& trial, const GaitEvents& events) {
+    GaitCycles out;
+    const double rate = trial.point_rate_hz > 0 ? trial.point_rate_hz : 100.0;
+    const double scale = mm_per_unit(trial.point_units);
+    for (Side side : {Side::Left, Side::Right}) {
+        const Side other = side == Side::Left ? Side::Right : Side::Left;
+        const auto fs = frames_of(events, side, GaitEventType::FootStrike);
+        const auto fo = frames_of(events, side, GaitEventType::FootOff);
+        const auto ofs = frames_of(events, other, GaitEventType::FootStrike);
+        const auto ofo = frames_of(events, other, GaitEventType::FootOff);
+        const auto heel = heel_marker(trial, side);
+        std::vector<GaitCycle> side_cycles;
+
+        // Gait initiation: what the trial holds of this foot before its first foot strike.
+        if (!fs.empty() && fs.front() > trial.first_frame) {
+            GaitCycle c;
+            c.side = side;
+            c.start_frame = trial.first_frame;
+            c.end_frame = fs.front();
+            c.duration_s = (c.end_frame - c.start_frame) / rate;
+            c.foot_off_frame = first_in(fo, c.start_frame, c.end_frame);
+            c.stance_pct = c.cadence_steps_per_min = c.stride_length_mm = c.speed_m_s = c.double_support_pct = kNaN;
+            c.complete = false;
+            c.status = "initiation";
+            side_cycles.push_back(c);
+        }
+        for (std::size_t k = 0; k + 1 < fs.size(); ++k) {
+            GaitCycle c;
+            c.side = side;
+            c.start_frame = fs[k];
+            c.end_frame = fs[k + 1];
+            c.duration_s = (c.end_frame - c.start_frame) / rate;
+            c.foot_off_frame = first_in(fo, c.start_frame, c.end_frame);
+            // Two strides per minute of cadence are counted as steps: each stride has two steps.
+            c.cadence_steps_per_min = 120.0 / c.duration_s;
+            if (c.foot_off_frame) c.stance_pct = 100.0 * (*c.foot_off_frame - c.start_frame) / (c.end_frame - c.start_frame);
+            else c.stance_pct = kNaN;
+            // Stride length: the straight-line distance between the heel marker at the two foot strikes.
+            c.stride_length_mm = kNaN;
+            if (heel) {
+                const MarkerView v = trial.marker(*heel);
+                const auto a = static_cast<std::size_t>(c.start_frame - trial.first_frame);
+                const auto b = static_cast<std::size_t>(c.end_frame - trial.first_frame);
+                if (a < trial.frame_count && b < trial.frame_count && v.is_valid(a) && v.is_valid(b))
+                    c.stride_length_mm = scale * static_cast<double>((v.xyz.col(static_cast<Eigen::Index>(b)) -
+                                                                      v.xyz.col(static_cast<Eigen::Index>(a))).norm());
+            }
+            c.speed_m_s = c.stride_length_mm / 1000.0 / c.duration_s;
+            // Double support: from this foot's strike to the other foot's off (loading response), plus
+            // from the other foot's strike to this foot's off (pre-swing); Perry 1992.
+            c.double_support_pct = kNaN;
+            if (c.foot_off_frame) {
+                const auto o_off = first_in(ofo, c.start_frame, *c.foot_off_frame);
+                const auto o_strike = first_in(ofs, o_off.value_or(c.start_frame), *c.foot_off_frame + 1);
+                if (o_off && o_strike)
+                    c.double_support_pct = 100.0 * ((*o_off - c.start_frame) + (*c.foot_off_frame - *o_strike)) /
+                                           (c.end_frame - c.start_frame);
+            }
+            const std::size_t offs = static_cast<std::size_t>(std::count_if(
+                fo.begin(), fo.end(), [&](int f) { return f > c.start_frame && f < c.end_frame; }));
+            if (offs != 1) {
+                c.complete = false;
+                c.status = offs == 0 ? "no foot off" : "irregular";
+            }
+            side_cycles.push_back(c);
+        }
+        // A stride far longer or shorter than the side's median hides a missed or spurious strike.
+        {
+            std::vector<double> d;
+            for (const auto& c : side_cycles)
+                if (c.complete) d.push_back(c.duration_s);
+            const double med = median(d);
+            for (auto& c : side_cycles)
+                if (c.complete && std::isfinite(med) && (c.duration_s > 1.5 * med || c.duration_s < med / 1.5)) {
+                    c.complete = false;
+                    c.status = "irregular";
+                }
+        }
+        // Gait termination: what follows the last foot strike.
+        if (!fs.empty() && fs.back() < trial.last_frame()) {
+            GaitCycle c;
+            c.side = side;
+            c.start_frame = fs.back();
+            c.end_frame = trial.last_frame();
+            c.duration_s = (c.end_frame - c.start_frame) / rate;
+            c.foot_off_frame = first_in(fo, c.start_frame, c.end_frame + 1);
+            c.stance_pct = c.cadence_steps_per_min = c.stride_length_mm = c.speed_m_s = c.double_support_pct = kNaN;
+            c.complete = false;
+            c.status = "termination";
+            side_cycles.push_back(c);
+        }
+        const auto n_complete = std::count_if(side_cycles.begin(), side_cycles.end(), [](const GaitCycle& c) { return c.complete; });
+        if (n_complete == 0)
+            out.warnings.push_back(fmt::format("no complete gait cycle on the {} side ({} foot strikes, {} foot offs)",
+                                               side == Side::Left ? "left" : "right", fs.size(), fo.size()));
+        else if (!heel)
+            out.warnings.push_back(fmt::format("no {} heel marker: stride length and speed are unknown",
+                                               side == Side::Left ? "left" : "right"));
+        out.cycles.insert(out.cycles.end(), side_cycles.begin(), side_cycles.end());
+    }
+    return out;
+}
+
+std::vector<GaitCycle> select_cycles(const GaitCycles& cycles, Side side, const std::string& which,
+                                     const std::string& file_for_messages) {
+    const auto all = cycles.complete(side);
+    const char* name = side == Side::Left ? "left" : "right";
+    if (all.empty()) throw Error(file_for_messages, fmt::format("no complete gait cycle on the {} side", name));
+    if (which == "all") return all;
+    if (which == "first") return {all.front()};
+    if (which == "last") return {all.back()};
+    // The paper takes the middle one of three; for an even count the earlier of the two middle ones.
+    if (which == "middle") return {all[(all.size() - 1) / 2]};
+    int n = 0;
+    const auto* end = which.data() + which.size();
+    const auto r = std::from_chars(which.data(), end, n);
+    if (r.ec != std::errc{} || r.ptr != end || n < 1)
+        throw Error(file_for_messages, fmt::format("--cycle '{}': expected first, middle, last, all or a number from 1", which));
+    if (static_cast<std::size_t>(n) > all.size())
+        throw Error(file_for_messages, fmt::format("--cycle {}: the {} side has only {} complete cycle(s)", n, name, all.size()));
+    return {all[static_cast<std::size_t>(n - 1)]};
+}
+
+}  // namespace gaitcmp

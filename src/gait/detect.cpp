@@ -1,0 +1,400 @@
+// Kinematic gait-event detection: the coordinate method of Zeni et al. 2008 and the foot-velocity
+// method of O'Connor et al. 2007 (README, "Gait events").
+#include <fmt/format.h>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+
+#include "gaitcmp/error.hpp"
+#include "gaitcmp/events.hpp"
+#include "signal.hpp"
+
+namespace gaitcmp {
+
+namespace {
+std::string squash(std::string_view s) {
+    std::string out;
+    for (char c : s)
+        if (std::isalnum(static_cast<unsigned char>(c))) out.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
+    return out;
+}
+
+// The label without a subject prefix ("Matt:LHEE" -> "LHEE"), squashed.
+std::string marker_key(std::string_view label) {
+    const auto colon = label.rfind(':');
+    return squash(colon == std::string_view::npos ? label : label.substr(colon + 1));
+}
+
+// Side-prefixed spellings of one landmark: Plug-in Gait / Helen Hayes ("LHEE"), spelled out
+// ("LHEEL", "l heel", "Left Heel").
+std::vector<std::string> sided(char side, const std::vector<std::string_view>& bodies) {
+    std::vector<std::string> out;
+    const std::string word = side == 'l' ? "left" : "right";
+    for (auto b : bodies) out.push_back(std::string(1, side) + std::string(b));
+    for (auto b : bodies) out.push_back(word + std::string(b));
+    return out;
+}
+
+std::optional<std::size_t> find_any(const Trial& trial, const std::vector<std::string>& spellings) {
+    std::vector<std::string_view> v(spellings.begin(), spellings.end());
+    return find_role_marker(trial, v);
+}
+
+const std::vector<std::string_view> kHeel{"hee", "heel", "hel"};
+// The forefoot marker: Plug-in Gait's toe marker sits on the second metatarsal head, other sets
+// call it a metatarsal marker ("r met" in the c3d.org-style lowercase sets).
+const std::vector<std::string_view> kToe{"toe", "met", "mt2", "meta", "mh2"};
+const std::vector<std::string_view> kAsis{"asi", "asis"};
+const std::vector<std::string_view> kPsis{"psi", "psis"};
+}  // namespace
+
+std::optional<std::size_t> find_role_marker(const Trial& trial, const std::vector<std::string_view>& spellings) {
+    for (auto s : spellings) {
+        const std::string want = squash(s);
+        for (std::size_t i = 0; i < trial.point_labels.size(); ++i)
+            if (marker_key(trial.point_labels[i]) == want) return i;
+    }
+    return std::nullopt;
+}
+
+EventMarkers find_event_markers(const Trial& trial) {
+    EventMarkers m;
+    std::vector<std::string> missing;
+    auto need = [&](std::size_t& slot, char side, const std::vector<std::string_view>& bodies, const char* role,
+                    const char* example) {
+        if (auto i = find_any(trial, sided(side, bodies))) slot = *i;
+        else missing.push_back(fmt::format("{} {} ({})", side == 'l' ? "left" : "right", role, example));
+    };
+    need(m.left_heel, 'l', kHeel, "heel", "LHEE");
+    need(m.right_heel, 'r', kHeel, "heel", "RHEE");
+    need(m.left_toe, 'l', kToe, "toe", "LTOE");
+    need(m.right_toe, 'r', kToe, "toe", "RTOE");
+    const auto lasi = find_any(trial, sided('l', kAsis)), rasi = find_any(trial, sided('r', kAsis));
+    const auto lpsi = find_any(trial, sided('l', kPsis)), rpsi = find_any(trial, sided('r', kPsis));
+    const auto sacr = find_any(trial, {"sacr", "sacrum", "vsac", "sacral"});
+    if (lasi && rasi) m.asis = {*lasi, *rasi};
+    if (lpsi && rpsi) m.psis = {*lpsi, *rpsi};
+    else if (sacr) m.psis = {*sacr};
+    // Zeni et al. 2008: the pelvis centre is the sacral marker, or the centre of the pelvis markers.
+    if (sacr) m.pelvis = {*sacr};
+    else {
+        for (auto i : {lasi, rasi, lpsi, rpsi})
+            if (i) m.pelvis.push_back(*i);
+        if (m.pelvis.size() < 2) m.pelvis.clear();
+    }
+    if (m.pelvis.empty()) missing.push_back("pelvis (SACR, or at least two of LASI RASI LPSI RPSI)");
+    if (!missing.empty()) {
+        std::string list;
+        for (const auto& s : missing) list += (list.empty() ? "" : ", ") + s;
+        throw Error(trial.source, "kinematic event detection needs heel, toe and pelvis markers; missing: " + list);
+    }
+    return m;
+}
+
+namespace {
+using Vec3 = Eigen::Vector3d;
+
+double mm_per_unit(std::string_view units) {
+    const std::string u = squash(units);
+    if (u == "m" || u == "mete" || u == "meter" || u == "meters" || u == "metre" || u == "metres") return 1000.0;
+    if (u == "cm") return 10.0;
+    return 1.0;  // "mm", or unstated: every gait system we know writes millimetres
+}
+
+struct Track {
+    std::vector<Vec3> p;
+    std::vector<std::uint8_t> ok;
+};
+
+Track track_of(const Trial& t, std::size_t m, double scale) {
+    const MarkerView v = t.marker(m);
+    Track tr{std::vector<Vec3>(t.frame_count), std::vector<std::uint8_t>(t.frame_count, 0)};
+    for (std::size_t f = 0; f < t.frame_count; ++f) {
+        const auto i = static_cast<Eigen::Index>(f);
+        tr.p[f] = v.xyz.col(i).cast<double>() * scale;
+        tr.ok[f] = v.is_valid(f) && tr.p[f].allFinite() ? 1 : 0;
+    }
+    return tr;
+}
+
+Track mean_track(const std::vector<Track>& parts, std::size_t n) {
+    Track out{std::vector<Vec3>(n, Vec3::Zero()), std::vector<std::uint8_t>(n, 1)};
+    for (std::size_t f = 0; f < n; ++f) {
+        for (const auto& p : parts) {
+            if (!p.ok[f]) out.ok[f] = 0;
+            out.p[f] += p.p[f];
+        }
+        out.p[f] /= static_cast<double>(parts.size());
+    }
+    return out;
+}
+
+struct Frames {
+    Vec3 up = Vec3::UnitZ();
+    std::vector<Vec3> forward;  // unit, horizontal; valid where ok
+    std::vector<std::uint8_t> ok;
+};
+
+// The vertical axis: the lab axis along which the pelvis sits far (about a leg length) from the
+// heels; the other two axes span the floor. This holds for Z-up and Y-up labs alike.
+Vec3 find_up(const Track& pelvis, const Track& lheel, const Track& rheel, const std::string& file) {
+    Vec3 sum = Vec3::Zero();
+    std::size_t count = 0;
+    for (std::size_t f = 0; f < pelvis.p.size(); ++f)
+        if (pelvis.ok[f] && lheel.ok[f] && rheel.ok[f]) {
+            sum += pelvis.p[f] - 0.5 * (lheel.p[f] + rheel.p[f]);
+            ++count;
+        }
+    if (count == 0) throw Error(file, "no frame has the pelvis and both heel markers at once");
+    Eigen::Index k = 0;
+    sum.cwiseAbs().maxCoeff(&k);
+    Vec3 up = Vec3::Zero();
+    up[k] = sum[k] > 0 ? 1.0 : -1.0;
+    return up;
+}
+
+Vec3 horizontal(const Vec3& v, const Vec3& up) { return v - v.dot(up) * up; }
+
+// The direction of progression in each frame (README, "progression direction"):
+//  - when the pelvis travels (overground), the direction of its horizontal displacement over one
+//    second centred on the frame: any heading, either sign, following turns;
+//  - when it does not (treadmill, turning on the spot), the anterior axis of the pelvis: ASIS
+//    midpoint minus PSIS midpoint (or sacrum), projected on the floor and averaged over one second
+//    to remove the pelvic rotation within the stride.
+Frames progression(const Trial& t, const EventMarkers& m, const Track& pelvis, const Vec3& up, double scale) {
+    const std::size_t n = t.frame_count;
+    const auto half = static_cast<std::size_t>(std::max(1.0, std::round(0.5 * t.point_rate_hz)));
+    Frames fr{up, std::vector<Vec3>(n, Vec3::Zero()), std::vector<std::uint8_t>(n, 0)};
+
+    std::vector<Vec3> anterior(n, Vec3::Zero());
+    std::vector<std::uint8_t> anterior_ok(n, 0);
+    if (m.asis.size() == 2 && !m.psis.empty()) {
+        std::vector<Track> asis, psis;
+        for (auto i : m.asis) asis.push_back(track_of(t, i, scale));
+        for (auto i : m.psis) psis.push_back(track_of(t, i, scale));
+        const Track a = mean_track(asis, n), p = mean_track(psis, n);
+        for (std::size_t f = 0; f < n; ++f) {
+            const Vec3 d = horizontal(a.p[f] - p.p[f], up);
+            if (a.ok[f] && p.ok[f] && d.norm() > 1.0) {
+                anterior[f] = d.normalized();
+                anterior_ok[f] = 1;
+            }
+        }
+    } else if (m.asis.size() == 2) {
+        // No posterior marker: forward = up x (right - left) in a right-handed lab frame.
+        const Track l = track_of(t, m.asis[0], scale), r = track_of(t, m.asis[1], scale);
+        for (std::size_t f = 0; f < n; ++f) {
+            const Vec3 d = horizontal(up.cross(r.p[f] - l.p[f]), up);
+            if (l.ok[f] && r.ok[f] && d.norm() > 1.0) {
+                anterior[f] = d.normalized();
+                anterior_ok[f] = 1;
+            }
+        }
+    }
+    // Prefix sums for the one-second averages.
+    std::vector<Vec3> cum(n + 1, Vec3::Zero());
+    std::vector<std::size_t> cnt(n + 1, 0);
+    for (std::size_t f = 0; f < n; ++f) {
+        cum[f + 1] = cum[f] + (anterior_ok[f] ? anterior[f] : Vec3::Zero());
+        cnt[f + 1] = cnt[f] + anterior_ok[f];
+    }
+    constexpr double kMovingMmS = 150.0;  // slower than any walk; a treadmill pelvis drifts less
+    for (std::size_t f = 0; f < n; ++f) {
+        const std::size_t a = f >= half ? f - half : 0, b = std::min(n - 1, f + half);
+        // Travelled direction: the nearest valid pelvis samples to the window's ends.
+        std::size_t a2 = a, b2 = b;
+        while (a2 < f && !pelvis.ok[a2]) ++a2;
+        while (b2 > f && !pelvis.ok[b2]) --b2;
+        if (pelvis.ok[a2] && pelvis.ok[b2] && b2 > a2 && b2 - a2 >= half) {
+            const Vec3 d = horizontal(pelvis.p[b2] - pelvis.p[a2], up);
+            const double speed = d.norm() * t.point_rate_hz / static_cast<double>(b2 - a2);
+            if (speed > kMovingMmS) {
+                fr.forward[f] = d.normalized();
+                fr.ok[f] = 1;
+                continue;
+            }
+        }
+        if (cnt[b + 1] > cnt[a]) {
+            const Vec3 s = horizontal(cum[b + 1] - cum[a], up);
+            if (s.norm() > 1e-9) {
+                fr.forward[f] = s.normalized();
+                fr.ok[f] = 1;
+            }
+        }
+    }
+    return fr;
+}
+
+struct SideSignals {
+    std::vector<double> strike, off;  // events are the peaks of these
+    std::vector<std::uint8_t> ok;
+    std::vector<double> heel_height;  // coordinate method: filtered heel height, for the strike refinement
+};
+
+void filter_runs(std::vector<double>& x, const std::vector<std::uint8_t>& ok, double cutoff_hz, double rate_hz) {
+    for (const auto& [b, e] : gait_detail::valid_runs(ok))
+        gait_detail::lowpass_zero_lag(std::span<double>(x.data() + b, e - b), cutoff_hz, rate_hz);
+}
+
+// Drops runs shorter than min_len frames from the validity mask.
+void drop_short_runs(std::vector<std::uint8_t>& ok, std::size_t min_len) {
+    for (const auto& [b, e] : gait_detail::valid_runs(ok))
+        if (e - b < min_len) std::fill(ok.begin() + static_cast<std::ptrdiff_t>(b), ok.begin() + static_cast<std::ptrdiff_t>(e), 0);
+}
+
+SideSignals coordinate_signals(const Track& heel, const Track& toe, const Track& pelvis, const Frames& fr,
+                               const DetectionOptions& o, double rate_hz, std::size_t min_len) {
+    const std::size_t n = heel.p.size();
+    SideSignals s{std::vector<double>(n, 0.0), std::vector<double>(n, 0.0), std::vector<std::uint8_t>(n, 0), {}};
+    for (std::size_t f = 0; f < n; ++f) {
+        s.ok[f] = heel.ok[f] && toe.ok[f] && pelvis.ok[f] && fr.ok[f];
+        if (!s.ok[f]) continue;
+        // Zeni et al. 2008: foot strike at the maximum of (heel - pelvis centre) along the
+        // progression; foot off at the minimum of (toe - pelvis centre), i.e. the maximum of its negative.
+        s.strike[f] = (heel.p[f] - pelvis.p[f]).dot(fr.forward[f]);
+        s.off[f] = -(toe.p[f] - pelvis.p[f]).dot(fr.forward[f]);
+    }
+    drop_short_runs(s.ok, min_len);
+    filter_runs(s.strike, s.ok, o.cutoff_hz, rate_hz);
+    filter_runs(s.off, s.ok, o.cutoff_hz, rate_hz);
+    s.heel_height.assign(n, 0.0);
+    for (std::size_t f = 0; f < n; ++f)
+        if (s.ok[f]) s.heel_height[f] = heel.p[f].dot(fr.up);
+    filter_runs(s.heel_height, s.ok, o.cutoff_hz, rate_hz);
+    return s;
+}
+
+// The first local minimum of the heel height in (p, p + window], inside p's valid run; p itself when
+// there is none (the heel never stops descending within the window: keep Zeni's frame).
+std::size_t refine_strike(std::size_t p, const SideSignals& s, std::size_t window) {
+    const std::size_t n = s.ok.size();
+    for (std::size_t f = p + 1; f <= p + window && f + 1 < n; ++f) {
+        if (!s.ok[f] || !s.ok[f + 1]) break;
+        if (s.heel_height[f] <= s.heel_height[f - 1] && s.heel_height[f] < s.heel_height[f + 1]) return f;
+    }
+    return p;
+}
+
+SideSignals velocity_signals(const Track& heel, const Track& toe, const Vec3& up, const DetectionOptions& o,
+                             double rate_hz, std::size_t min_len) {
+    const std::size_t n = heel.p.size();
+    std::vector<double> z(n, 0.0);
+    SideSignals s{std::vector<double>(n, 0.0), std::vector<double>(n, 0.0), std::vector<std::uint8_t>(n, 0), {}};
+    for (std::size_t f = 0; f < n; ++f) {
+        s.ok[f] = heel.ok[f] && toe.ok[f];
+        // O'Connor et al. 2007: the foot centre is the midpoint of the heel and toe markers.
+        if (s.ok[f]) z[f] = (0.5 * (heel.p[f] + toe.p[f])).dot(up);
+    }
+    drop_short_runs(s.ok, min_len);
+    filter_runs(z, s.ok, o.cutoff_hz, rate_hz);
+    // Central differences inside each run (one-sided at the run's ends).
+    for (const auto& [b, e] : gait_detail::valid_runs(s.ok)) {
+        for (std::size_t f = b; f < e; ++f) {
+            const std::size_t lo = f > b ? f - 1 : f, hi = f + 1 < e ? f + 1 : f;
+            const double v = hi > lo ? (z[hi] - z[lo]) * rate_hz / static_cast<double>(hi - lo) : 0.0;
+            // Foot strike at the troughs of the vertical velocity (foot centre descending fastest as
+            // the forefoot comes down after heel contact); foot off at its peaks (the foot lifting).
+            s.strike[f] = -v;
+            s.off[f] = v;
+        }
+    }
+    return s;
+}
+
+std::vector<std::size_t> event_peaks(const Trial& t, const std::vector<double>& x, const std::vector<std::uint8_t>& ok,
+                                     double abs_min, const DetectionOptions& o) {
+    const double prom = std::max(abs_min, o.min_prominence_fraction * gait_detail::robust_range(x, ok));
+    const auto min_dist = static_cast<std::size_t>(std::max(1.0, std::round(o.min_interval_s * t.point_rate_hz)));
+    std::vector<std::size_t> out;
+    for (const auto& p : gait_detail::find_peaks(x, ok, prom, min_dist)) out.push_back(p.index);
+    return out;
+}
+
+void add_events(std::vector<GaitEvent>& out, const Trial& t, const std::vector<std::size_t>& indices, Side side,
+                GaitEventType type, const std::string& source) {
+    for (std::size_t i : indices) {
+        const int frame = t.first_frame + static_cast<int>(i);
+        out.push_back({side, type, frame, t.file_time_s(frame), source});
+    }
+}
+}  // namespace
+
+GaitEvents detect_gait_events(const Trial& trial, DetectionMethod method, const DetectionOptions& o) {
+    if (!(trial.point_rate_hz > 0)) throw Error(trial.source, "kinematic event detection needs a point rate");
+    const EventMarkers m = find_event_markers(trial);
+    const double scale = mm_per_unit(trial.point_units);
+    const std::size_t n = trial.frame_count;
+    GaitEvents out;
+    out.source_used = fmt::format("kinematic:{}", to_string(method));
+
+    std::vector<Track> pelvis_parts;
+    for (auto i : m.pelvis) pelvis_parts.push_back(track_of(trial, i, scale));
+    const Track pelvis = mean_track(pelvis_parts, n);
+    const Track lheel = track_of(trial, m.left_heel, scale), ltoe = track_of(trial, m.left_toe, scale);
+    const Track rheel = track_of(trial, m.right_heel, scale), rtoe = track_of(trial, m.right_toe, scale);
+    const Vec3 up = find_up(pelvis, lheel, rheel, trial.source);
+    const Frames fr = progression(trial, m, pelvis, up, scale);
+
+    // Gap report: frames where any marker the method uses is missing.
+    {
+        std::vector<std::pair<std::string, std::size_t>> per_marker;
+        std::vector<std::uint8_t> gap(n, 0);
+        auto count = [&](std::size_t idx) {
+            const MarkerView v = trial.marker(idx);
+            std::size_t c = 0;
+            for (std::size_t f = 0; f < n; ++f)
+                if (!v.is_valid(f)) {
+                    ++c;
+                    gap[f] = 1;
+                }
+            if (c) per_marker.emplace_back(std::string(v.label), c);
+        };
+        for (auto i : {m.left_heel, m.left_toe, m.right_heel, m.right_toe}) count(i);
+        if (method == DetectionMethod::Coordinate)
+            for (auto i : m.pelvis) count(i);
+        const auto frames = static_cast<std::size_t>(std::count(gap.begin(), gap.end(), 1));
+        if (frames) {
+            std::string list;
+            for (const auto& [l, c] : per_marker) list += fmt::format("{}{} {}", list.empty() ? "" : ", ", l, c);
+            out.warnings.push_back(fmt::format(
+                "{} of {} frames have marker gaps ({}); events are not searched in those frames", frames, n, list));
+        }
+        std::size_t no_dir = 0;
+        for (std::size_t f = 0; f < n; ++f)
+            if (!fr.ok[f] && !gap[f]) ++no_dir;
+        if (method == DetectionMethod::Coordinate && no_dir)
+            out.warnings.push_back(fmt::format(
+                "{} frames have no direction of progression (the pelvis stands still and no ASIS markers orient it); "
+                "they are skipped",
+                no_dir));
+    }
+
+    const auto min_len = static_cast<std::size_t>(std::max(3.0, std::round(o.min_segment_s * trial.point_rate_hz)));
+    const std::string src = out.source_used;
+    for (Side side : {Side::Left, Side::Right}) {
+        const Track& heel = side == Side::Left ? lheel : rheel;
+        const Track& toe = side == Side::Left ? ltoe : rtoe;
+        const SideSignals s = method == DetectionMethod::Coordinate
+                                  ? coordinate_signals(heel, toe, pelvis, fr, o, trial.point_rate_hz, min_len)
+                                  : velocity_signals(heel, toe, up, o, trial.point_rate_hz, min_len);
+        const double abs_min = method == DetectionMethod::Coordinate ? o.min_prominence_mm : o.min_prominence_mm_s;
+        auto strikes = event_peaks(trial, s.strike, s.ok, abs_min, o);
+        if (method == DetectionMethod::Coordinate && o.strike_refine_window_s > 0) {
+            const auto window = static_cast<std::size_t>(std::round(o.strike_refine_window_s * trial.point_rate_hz));
+            for (auto& p : strikes) p = refine_strike(p, s, window);
+        }
+        add_events(out.events, trial, strikes, side, GaitEventType::FootStrike, src);
+        add_events(out.events, trial, event_peaks(trial, s.off, s.ok, abs_min, o), side, GaitEventType::FootOff, src);
+    }
+    std::stable_sort(out.events.begin(), out.events.end(), [](const GaitEvent& a, const GaitEvent& b) {
+        if (a.frame_number != b.frame_number) return a.frame_number < b.frame_number;
+        if (a.side != b.side) return a.side < b.side;
+        return a.type < b.type;
+    });
+    return out;
+}
+
+}  // namespace gaitcmp

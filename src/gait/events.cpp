@@ -1,0 +1,173 @@
+// Gait events from the file: label recognition, and the dispatch between file and kinematic events.
+#include "gaitcmp/events.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <set>
+
+#include "gaitcmp/error.hpp"
+
+namespace gaitcmp {
+
+std::string_view to_string(Side s) noexcept { return s == Side::Left ? "Left" : "Right"; }
+std::string_view to_string(GaitEventType t) noexcept {
+    return t == GaitEventType::FootStrike ? "Foot Strike" : "Foot Off";
+}
+std::string_view to_string(EventSource s) noexcept {
+    switch (s) {
+        case EventSource::Auto: return "auto";
+        case EventSource::File: return "file";
+        case EventSource::Kinematic: return "kinematic";
+    }
+    return "auto";
+}
+std::string_view to_string(DetectionMethod m) noexcept {
+    return m == DetectionMethod::Coordinate ? "coordinate" : "velocity";
+}
+
+namespace {
+// Lower case, letters and digits only: "Foot Strike", "foot_strike" and "FOOT-STRIKE" compare equal.
+std::string squash(std::string_view s) {
+    std::string out;
+    for (char c : s)
+        if (std::isalnum(static_cast<unsigned char>(c))) out.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
+    return out;
+}
+
+// Spellings of the event types after squash() (README, "label spellings"). "Initial contact" is the
+// clinical name of foot strike (Perry, "Gait Analysis", 1992); "IC" appears in c3d.org sample18.
+struct TypeSpelling {
+    std::string_view text;
+    GaitEventType type;
+};
+constexpr std::array<TypeSpelling, 19> kTypes{{
+    {"footstrike", GaitEventType::FootStrike},   {"fs", GaitEventType::FootStrike},
+    {"heelstrike", GaitEventType::FootStrike},   {"hs", GaitEventType::FootStrike},
+    {"initialcontact", GaitEventType::FootStrike}, {"ic", GaitEventType::FootStrike},
+    {"footcontact", GaitEventType::FootStrike},  {"fc", GaitEventType::FootStrike},
+    {"heelcontact", GaitEventType::FootStrike},  {"hc", GaitEventType::FootStrike},
+    {"footoff", GaitEventType::FootOff},         {"fo", GaitEventType::FootOff},
+    {"toeoff", GaitEventType::FootOff},          {"to", GaitEventType::FootOff},
+    {"toelift", GaitEventType::FootOff},         {"footlift", GaitEventType::FootOff},
+    {"footoffground", GaitEventType::FootOff},   {"finalcontact", GaitEventType::FootOff},
+    {"lastcontact", GaitEventType::FootOff},
+}};
+
+std::optional<GaitEventType> type_of(std::string_view squashed) {
+    for (const auto& t : kTypes)
+        if (t.text == squashed) return t.type;
+    return std::nullopt;
+}
+
+std::optional<Side> side_word(std::string_view squashed) {
+    if (squashed == "left" || squashed == "l" || squashed == "lt") return Side::Left;
+    if (squashed == "right" || squashed == "r" || squashed == "rt") return Side::Right;
+    return std::nullopt;
+}
+
+struct Parsed {
+    std::optional<Side> side;
+    GaitEventType type;
+};
+// The label alone, possibly with a side prefix or suffix: "RHS", "Left Foot Off", "HS_L".
+std::optional<Parsed> parse_label(std::string_view squashed) {
+    if (auto t = type_of(squashed)) return Parsed{std::nullopt, *t};
+    static constexpr std::array<std::pair<std::string_view, Side>, 4> kAffixes{
+        {{"left", Side::Left}, {"right", Side::Right}, {"l", Side::Left}, {"r", Side::Right}}};
+    for (const auto& [affix, side] : kAffixes) {
+        if (squashed.size() > affix.size() && squashed.starts_with(affix))
+            if (auto t = type_of(squashed.substr(affix.size()))) return Parsed{side, *t};
+        if (squashed.size() > affix.size() && squashed.ends_with(affix))
+            if (auto t = type_of(squashed.substr(0, squashed.size() - affix.size()))) return Parsed{side, *t};
+    }
+    return std::nullopt;
+}
+}  // namespace
+
+std::optional<EventKind> classify_event(std::string_view context, std::string_view label) {
+    const auto parsed = parse_label(squash(label));
+    if (!parsed) return std::nullopt;
+    const auto context_side = side_word(squash(context));
+    if (parsed->side && context_side && *parsed->side != *context_side) return std::nullopt;  // contradictory
+    const auto side = parsed->side ? parsed->side : context_side;
+    if (!side) return std::nullopt;
+    return EventKind{*side, parsed->type};
+}
+
+namespace {
+void sort_events(std::vector<GaitEvent>& ev) {
+    std::stable_sort(ev.begin(), ev.end(), [](const GaitEvent& a, const GaitEvent& b) {
+        if (a.frame_number != b.frame_number) return a.frame_number < b.frame_number;
+        if (a.side != b.side) return a.side < b.side;
+        return a.type < b.type;
+    });
+}
+}  // namespace
+
+GaitEvents file_gait_events(const Trial& trial) {
+    GaitEvents out;
+    out.source_used = "file";
+    std::set<std::string> unrecognised;
+    std::set<std::tuple<int, int, int>> seen;
+    for (const Event& e : trial.events) {
+        const auto kind = classify_event(e.context, e.label);
+        if (!kind) {
+            unrecognised.insert(e.context.empty() ? e.label : e.context + " " + e.label);
+            continue;
+        }
+        // Header and EVENT-group copies of one event are merged by the reader; drop any leftover twin.
+        if (!seen.insert({static_cast<int>(kind->side), static_cast<int>(kind->type), e.frame_number}).second) continue;
+        out.events.push_back({kind->side, kind->type, e.frame_number, trial.file_time_s(e.frame_number), "file"});
+    }
+    sort_events(out.events);
+    if (!unrecognised.empty() && !out.events.empty()) {
+        std::string list;
+        for (const auto& u : unrecognised) list += (list.empty() ? "'" : ", '") + u + "'";
+        out.warnings.push_back(fmt::format("file events not taken as foot strike / foot off: {}", list));
+    }
+    return out;
+}
+
+GaitEvents gait_events(const Trial& trial, const EventOptions& options) {
+    if (options.source != EventSource::Kinematic) {
+        GaitEvents file = file_gait_events(trial);
+        if (!file.events.empty()) return file;
+        if (options.source == EventSource::File)
+            throw Error(trial.source,
+                        "the file has no foot strike / foot off events (recognised labels: Foot Strike, Foot Off, "
+                        "Heel Strike, Toe Off, HS, TO, FS, FO, IC with a side context or L/R prefix)");
+    }
+    return detect_gait_events(trial, options.method, options.detection);
+}
+
+std::vector<Event> to_c3d_events(const GaitEvents& events, const Trial& trial) {
+    std::string subject;
+    for (const Event& e : trial.events)
+        if (!e.subject.empty()) {
+            subject = e.subject;
+            break;
+        }
+    std::vector<Event> out;
+    for (const GaitEvent& g : events.events) {
+        Event e;
+        e.context = std::string(to_string(g.side));
+        e.label = std::string(to_string(g.type));
+        // Vicon Nexus's own descriptions and icon ids (1 foot strike, 2 foot off), so Nexus and Mokka
+        // draw the familiar markers.
+        e.description = g.type == GaitEventType::FootStrike ? "The instant the heel strikes the ground"
+                                                             : "The instant the toe leaves the ground";
+        e.subject = subject;
+        e.frame_number = g.frame_number;
+        e.time_s = trial.file_time_s(g.frame_number);
+        e.icon_id = g.type == GaitEventType::FootStrike ? 1 : 2;
+        e.in_group = true;
+        e.in_header = true;
+        out.push_back(std::move(e));
+    }
+    return out;
+}
+
+}  // namespace gaitcmp

@@ -1,0 +1,151 @@
+#include "signal.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace gaitcmp::gait_detail {
+
+namespace {
+struct Biquad {
+    double b0, b1, b2, a1, a2;
+};
+
+Biquad butterworth_lowpass(double cutoff_hz, double rate_hz) {
+    const double k = std::tan(std::numbers::pi * cutoff_hz / rate_hz);
+    const double q = std::numbers::sqrt2;
+    const double norm = 1.0 / (1.0 + q * k + k * k);
+    const double b0 = k * k * norm;
+    return {b0, 2.0 * b0, b0, 2.0 * (k * k - 1.0) * norm, (1.0 - q * k + k * k) * norm};
+}
+
+void run_forward(const Biquad& f, std::vector<double>& v) {
+    // Start from the steady state of a constant input equal to the first sample.
+    double x1 = v.front(), x2 = v.front(), y1 = v.front(), y2 = v.front();
+    for (double& s : v) {
+        const double x0 = s;
+        const double y0 = f.b0 * x0 + f.b1 * x1 + f.b2 * x2 - f.a1 * y1 - f.a2 * y2;
+        x2 = x1;
+        x1 = x0;
+        y2 = y1;
+        y1 = y0;
+        s = y0;
+    }
+}
+}  // namespace
+
+void lowpass_zero_lag(std::span<double> x, double cutoff_hz, double rate_hz) {
+    const std::size_t n = x.size();
+    if (n < 4 || !(rate_hz > 0) || !(cutoff_hz > 0)) return;
+    const double adjusted_hz = cutoff_hz / 0.802;
+    if (adjusted_hz >= 0.45 * rate_hz) return;
+    const Biquad f = butterworth_lowpass(adjusted_hz, rate_hz);
+    const auto pad = std::min<std::size_t>(n - 1, static_cast<std::size_t>(std::ceil(3.0 * rate_hz / adjusted_hz)));
+    std::vector<double> v;
+    v.reserve(n + 2 * pad);
+    for (std::size_t i = pad; i >= 1; --i) v.push_back(2.0 * x[0] - x[i]);
+    v.insert(v.end(), x.begin(), x.end());
+    for (std::size_t i = 1; i <= pad; ++i) v.push_back(2.0 * x[n - 1] - x[n - 1 - i]);
+    run_forward(f, v);
+    std::reverse(v.begin(), v.end());
+    run_forward(f, v);
+    std::reverse(v.begin(), v.end());
+    std::copy(v.begin() + static_cast<std::ptrdiff_t>(pad), v.begin() + static_cast<std::ptrdiff_t>(pad + n), x.begin());
+}
+
+std::vector<std::pair<std::size_t, std::size_t>> valid_runs(std::span<const std::uint8_t> valid) {
+    std::vector<std::pair<std::size_t, std::size_t>> runs;
+    std::size_t i = 0;
+    while (i < valid.size()) {
+        while (i < valid.size() && !valid[i]) ++i;
+        const std::size_t b = i;
+        while (i < valid.size() && valid[i]) ++i;
+        if (i > b) runs.emplace_back(b, i);
+    }
+    return runs;
+}
+
+std::vector<Peak> find_peaks(std::span<const double> x, std::span<const std::uint8_t> valid, double min_prominence,
+                             std::size_t min_distance) {
+    std::vector<Peak> peaks;
+    for (const auto& [b, e] : valid_runs(valid)) {
+        if (e - b < 3) continue;
+        std::size_t i = b + 1;
+        while (i + 1 < e) {
+            if (!(x[i] > x[i - 1])) {
+                ++i;
+                continue;
+            }
+            // Plateau: equal samples after the rise; the peak is its middle.
+            std::size_t j = i;
+            while (j + 1 < e && x[j + 1] == x[i]) ++j;
+            if (j + 1 < e && x[j + 1] < x[i]) {
+                const std::size_t p = (i + j) / 2;
+                const double h = x[p];
+                double left_min = h, right_min = h;
+                bool left_edge = true, right_edge = true;  // the search ran into the run's end
+                for (std::size_t k = i; k-- > b;) {
+                    if (x[k] > h) {
+                        left_edge = false;
+                        break;
+                    }
+                    left_min = std::min(left_min, x[k]);
+                }
+                for (std::size_t k = j + 1; k < e; ++k) {
+                    if (x[k] > h) {
+                        right_edge = false;
+                        break;
+                    }
+                    right_min = std::min(right_min, x[k]);
+                }
+                // A side that runs into the start or end of the data says nothing about the base there
+                // (the recording began or a gap opened): judge the peak by its other side alone, so an
+                // event a few frames from the trial's edge is still found. When both sides run into an
+                // edge, the standard (higher) base is kept.
+                double base = std::max(left_min, right_min);
+                if (left_edge && !right_edge) base = right_min;
+                if (right_edge && !left_edge) base = left_min;
+                const double prom = h - base;
+                if (prom >= min_prominence) peaks.push_back({p, h, prom});
+            }
+            i = j + 1;
+        }
+    }
+    // Strongest first, then drop neighbours closer than min_distance.
+    std::vector<std::size_t> order(peaks.size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t c) { return peaks[a].prominence > peaks[c].prominence; });
+    std::vector<std::uint8_t> keep(peaks.size(), 0);
+    std::vector<std::size_t> kept;
+    for (std::size_t k : order) {
+        bool near = false;
+        for (std::size_t q : kept) {
+            const std::size_t d = peaks[k].index > peaks[q].index ? peaks[k].index - peaks[q].index : peaks[q].index - peaks[k].index;
+            if (d < min_distance) {
+                near = true;
+                break;
+            }
+        }
+        if (!near) {
+            keep[k] = 1;
+            kept.push_back(k);
+        }
+    }
+    std::vector<Peak> out;
+    for (std::size_t k = 0; k < peaks.size(); ++k)
+        if (keep[k]) out.push_back(peaks[k]);
+    return out;
+}
+
+double robust_range(std::span<const double> x, std::span<const std::uint8_t> valid) {
+    std::vector<double> v;
+    for (std::size_t i = 0; i < x.size(); ++i)
+        if (valid[i]) v.push_back(x[i]);
+    if (v.empty()) return 0.0;
+    std::sort(v.begin(), v.end());
+    auto at = [&](double q) { return v[static_cast<std::size_t>(std::lround(q * static_cast<double>(v.size() - 1)))]; };
+    return at(0.95) - at(0.05);
+}
+
+}  // namespace gaitcmp::gait_detail

@@ -1,0 +1,136 @@
+// Kinematic event detection against the events Vicon Nexus users placed in the shared walking
+// trials (README, "Gait events: accuracy"). The reference is the file's own EVENT group.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <map>
+
+#include "gaitcmp/c3d.hpp"
+#include "gaitcmp/events.hpp"
+#include "test_support.hpp"
+
+namespace {
+using namespace gaitcmp;
+
+// Every shared walking trial that has foot strike / foot off events and heel, toe and pelvis
+// markers (data/README.md; the c3d.org sample01/02/18 files have events but no heel/toe labels,
+// others/Analysis.c3d holds normalised curves, not markers).
+const std::vector<std::string> kWalkingTrials = {
+    "pig/PiG_Motion-FlatFoot-Full.c3d", "pig/PiG_Motion-FlatFoot-One.c3d", "pig/PiG_Motion3_FF.c3d",
+    "pig/PiG_Motion3_FF_N18.c3d",       "pig/PiG_Motion3_noFF.c3d",        "c3d.org/sample04/sub_labels.c3d",
+    "c3d.org/sample09/PlugInC3D.c3d",
+};
+
+constexpr int kToleranceFrames = 3;
+
+struct Comparison {
+    std::vector<int> strike_err, off_err;  // detected - file, frames, matched events only
+    std::vector<std::string> missed, extra;
+};
+
+double median_abs(std::vector<int> v) {
+    if (v.empty()) return 0.0;
+    for (int& x : v) x = std::abs(x);
+    std::sort(v.begin(), v.end());
+    const std::size_t m = v.size() / 2;
+    return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+int max_abs(const std::vector<int>& v) {
+    int m = 0;
+    for (int x : v) m = std::max(m, std::abs(x));
+    return m;
+}
+
+std::string describe(const GaitEvent& e) { return fmt::format("{} {} {}", to_string(e.side), to_string(e.type), e.frame_number); }
+
+// Each file event is matched to the nearest unused detected event of the same side and type within
+// the tolerance. Extra: a detected event not matched, inside the span the file's events of that side
+// cover (Nexus users mark only the strides they analyse, per side).
+Comparison compare(const GaitEvents& file, const GaitEvents& detected) {
+    Comparison c;
+    std::vector<bool> used(detected.events.size(), false);
+    for (const auto& f : file.events) {
+        std::optional<std::size_t> best;
+        for (std::size_t k = 0; k < detected.events.size(); ++k) {
+            const auto& d = detected.events[k];
+            if (used[k] || d.side != f.side || d.type != f.type) continue;
+            if (std::abs(d.frame_number - f.frame_number) > kToleranceFrames) continue;
+            if (!best || std::abs(d.frame_number - f.frame_number) < std::abs(detected.events[*best].frame_number - f.frame_number))
+                best = k;
+        }
+        if (!best) {
+            c.missed.push_back(describe(f));
+            continue;
+        }
+        used[*best] = true;
+        const int err = detected.events[*best].frame_number - f.frame_number;
+        (f.type == GaitEventType::FootStrike ? c.strike_err : c.off_err).push_back(err);
+    }
+    for (Side s : {Side::Left, Side::Right}) {
+        int lo = 0, hi = -1;
+        for (const auto& f : file.events)
+            if (f.side == s) {
+                lo = hi < lo ? f.frame_number : std::min(lo, f.frame_number);
+                hi = std::max(hi, f.frame_number);
+            }
+        for (std::size_t k = 0; k < detected.events.size(); ++k) {
+            const auto& d = detected.events[k];
+            if (d.side == s && !used[k] && d.frame_number >= lo && d.frame_number <= hi) c.extra.push_back(describe(d));
+        }
+    }
+    return c;
+}
+
+std::string join(const std::vector<std::string>& v) {
+    std::string s;
+    for (const auto& x : v) s += (s.empty() ? "" : "; ") + x;
+    return s.empty() ? "-" : s;
+}
+
+void check_method(DetectionMethod method, bool assert_criteria) {
+    const auto root = testing::shared_data();
+    if (!root) GTEST_SKIP() << "shared data not found (set GAITCMP_SHARED_DATA to the shared data folder)";
+    std::string table = fmt::format("\nkinematic:{} vs the file's events (frames; error = detected - file)\n", to_string(method));
+    table += fmt::format("| {:<34} | {:>4} | {:>5} | {:>9} | {:>6} | {:>5} | {:>9} | {:>6} | {:<24} | {:<24} |\n", "trial",
+                         "Hz", "FS n", "FS med|e|", "FS max", "FO n", "FO med|e|", "FO max", "missed", "extra");
+    std::vector<int> all_fs, all_fo;
+    int trials = 0;
+    for (const auto& rel : kWalkingTrials) {
+        const auto path = testing::shared_c3d(rel);
+        if (!path) {
+            ADD_FAILURE() << "shared walking trial missing: " << rel;
+            continue;
+        }
+        const Trial t = read_c3d(*path);
+        const GaitEvents file = file_gait_events(t);
+        ASSERT_FALSE(file.events.empty()) << rel;
+        const GaitEvents det = detect_gait_events(t, method);
+        const Comparison c = compare(file, det);
+        ++trials;
+        all_fs.insert(all_fs.end(), c.strike_err.begin(), c.strike_err.end());
+        all_fo.insert(all_fo.end(), c.off_err.begin(), c.off_err.end());
+        table += fmt::format("| {:<34} | {:>4} | {:>5} | {:>9.1f} | {:>6} | {:>5} | {:>9.1f} | {:>6} | {:<24} | {:<24} |\n", rel,
+                             t.point_rate_hz, c.strike_err.size(), median_abs(c.strike_err), max_abs(c.strike_err),
+                             c.off_err.size(), median_abs(c.off_err), max_abs(c.off_err), join(c.missed), join(c.extra));
+        if (assert_criteria) {
+            EXPECT_TRUE(c.missed.empty()) << rel << ": file events with no detected event within 3 frames: " << join(c.missed);
+            EXPECT_TRUE(c.extra.empty()) << rel << ": detected events the file does not have: " << join(c.extra);
+            EXPECT_LE(median_abs(c.strike_err), 1.0) << rel << ": foot strike median |error|";
+            EXPECT_LE(median_abs(c.off_err), 2.0) << rel << ": foot off median |error|";
+        }
+    }
+    table += fmt::format("| {:<34} | {:>4} | {:>5} | {:>9.1f} | {:>6} | {:>5} | {:>9.1f} | {:>6} | {:<24} | {:<24} |\n",
+                         fmt::format("all {} trials", trials), "", all_fs.size(), median_abs(all_fs), max_abs(all_fs),
+                         all_fo.size(), median_abs(all_fo), max_abs(all_fo), "", "");
+    std::cout << table << std::flush;
+}
+
+TEST(EventAccuracy, CoordinateMethodMatchesViconEventsOnEverySharedWalkingTrial) {
+    check_method(DetectionMethod::Coordinate, true);
+}
+
+TEST(EventAccuracy, VelocityMethodErrorTable) { check_method(DetectionMethod::Velocity, false); }
+
+}  // namespace
