@@ -20,6 +20,8 @@ add_library(gaitcmp_test_support STATIC support/test_support.cpp)
 target_include_directories(gaitcmp_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(gaitcmp_test_support PUBLIC gaitcmp::gaitcmp GTest::gtest fmt::fmt)
 target_compile_definitions(gaitcmp_test_support PRIVATE GAITCMP_SHARED_DATA_DEFAULT="${GAITCMP_SHARED_DATA_DEFAULT}")
+target_compile_definitions(gaitcmp_test_support PUBLIC GAITCMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           PRIVATE GAITCMP_DEFAULT_BIN="$<TARGET_FILE:gaitcmp_cli>")
 
 # One test executable per folder: tests/<layer>/*.cpp -> test_<layer>.
 file(GLOB GAITCMP_TEST_DIRS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)

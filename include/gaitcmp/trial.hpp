@@ -17,6 +17,7 @@
 #include <string_view>
 #include <vector>
 
+#include "gaitcmp/bulk_allocator.hpp"
 #include "gaitcmp/parameters.hpp"
 
 namespace gaitcmp {
@@ -68,10 +69,10 @@ struct Trial {
     std::string point_units;
 
     // Marker-major: xyz[(m * frame_count + f) * 3 + axis]; valid/residual/camera_mask[m * frame_count + f].
-    std::vector<float> xyz;
-    std::vector<std::uint8_t> valid;
-    std::vector<float> residual;
-    std::vector<std::uint8_t> camera_mask;
+    bulk_vector<float> xyz;
+    bulk_vector<std::uint8_t> valid;
+    bulk_vector<float> residual;
+    bulk_vector<std::uint8_t> camera_mask;
 
     double analog_rate_hz = 0.0;
     std::size_t analog_samples_per_frame = 0;  // analog samples per channel per point frame
@@ -79,7 +80,7 @@ struct Trial {
     std::vector<std::string> analog_descriptions;
     std::vector<std::string> analog_units;
     // Channel-major real values: analog[c * analog_sample_count() + s].
-    std::vector<float> analog;
+    bulk_vector<float> analog;
 
     std::vector<Event> events;
     ParameterTree parameters;

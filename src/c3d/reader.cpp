@@ -10,6 +10,12 @@
 #include <limits>
 #include <memory>
 
+#include <cerrno>
+#include <cstring>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include "binary.hpp"
 #include "gaitcmp/c3d.hpp"
 
@@ -264,8 +270,9 @@ bool Reader::parse_item(std::size_t& pos, std::size_t limit, bool& last) {
         const std::size_t data_at = body + 2 + ndims;
         const std::uint64_t data_bytes = count * elem;  // at most 255^255 in theory: checked before use
         if (count > b_.size() || data_at + data_bytes > item_end) {
-            warn(fmt::format("parameter '{}' at byte {} declares {} bytes of data, more than its item holds; skipped",
-                             name, start, data_bytes));
+            warn(fmt::format("parameter section is damaged at byte {}: parameter '{}' declares {} bytes of data, more "
+                             "than its item holds; skipped",
+                             start, name, data_bytes));
             if (next != 0 && next < limit) {
                 pos = next;
                 return false;
@@ -431,6 +438,11 @@ void Reader::resolve_layout() {
     const std::size_t frame_bytes = (points * 4 + channels * spf) * word;
     std::size_t n = static_cast<std::size_t>(frames);
     if (data_offset_ > b_.size()) fail("the data section starts past the end of the file", 16);
+    if (frame_bytes == 0 && n > header_frames_) {
+        // No data to bound the count by: do not let a parameter claim billions of empty frames.
+        warn(fmt::format("the file has no point or analog data; its frame count is taken from the header ({})", header_frames_));
+        n = header_frames_;
+    }
     if (frame_bytes > 0) {
         const std::size_t available = (b_.size() - data_offset_) / frame_bytes;
         if (available < n) {
@@ -507,23 +519,31 @@ void Reader::decode_points(const std::byte* data, std::size_t frame_bytes) {
             mask[k] = static_cast<std::uint8_t>((word >> 8) & 0x7F);
         }
     };
-    for (std::size_t f = 0; f < frames; ++f) {
-        const std::byte* p = data + f * frame_bytes;
-        if (t_.storage == Storage::Float) {
-            for (std::size_t m = 0; m < points; ++m, p += 16) {
-                const float w = C::f32(p + 12);
-                // A non-finite or out-of-range fourth word cannot be a C3D residual word: invalid.
-                const int word = (w >= 0.0f && w < 65536.0f) ? static_cast<int>(w) : -1;
-                const float x = C::f32(p), y = C::f32(p + 4), z = C::f32(p + 8);
-                store(m * frames + f, x, y, z, (std::isfinite(x) && std::isfinite(y) && std::isfinite(z)) ? word : -1);
-            }
-        } else {
-            for (std::size_t m = 0; m < points; ++m, p += 8) {
-                const auto x = static_cast<std::int16_t>(C::u16(p));
-                const auto y = static_cast<std::int16_t>(C::u16(p + 2));
-                const auto z = static_cast<std::int16_t>(C::u16(p + 4));
-                const auto w = static_cast<std::int16_t>(C::u16(p + 6));
-                store(m * frames + f, x * scale, y * scale, z * scale, w);
+    // The file is frame-major, the trial marker-major. Decoding a tile of frames marker by marker
+    // keeps the tile's source bytes in cache while every marker's output is written sequentially.
+    constexpr std::size_t kTile = 32;
+    const bool is_float = t_.storage == Storage::Float;
+    for (std::size_t f0 = 0; f0 < frames; f0 += kTile) {
+        const std::size_t f1 = std::min(frames, f0 + kTile);
+        for (std::size_t m = 0; m < points; ++m) {
+            const std::size_t base = m * frames;
+            const std::byte* p = data + f0 * frame_bytes + m * (is_float ? 16 : 8);
+            if (is_float) {
+                for (std::size_t f = f0; f < f1; ++f, p += frame_bytes) {
+                    const float w = C::f32(p + 12);
+                    const float x = C::f32(p), y = C::f32(p + 4), z = C::f32(p + 8);
+                    // A non-finite or out-of-range fourth word cannot be a residual word: invalid.
+                    const bool ok = w >= 0.0f && w < 65536.0f && std::isfinite(x) && std::isfinite(y) && std::isfinite(z);
+                    store(base + f, x, y, z, ok ? static_cast<int>(w) : -1);
+                }
+            } else {
+                for (std::size_t f = f0; f < f1; ++f, p += frame_bytes) {
+                    const auto x = static_cast<std::int16_t>(C::u16(p));
+                    const auto y = static_cast<std::int16_t>(C::u16(p + 2));
+                    const auto z = static_cast<std::int16_t>(C::u16(p + 4));
+                    const auto w = static_cast<std::int16_t>(C::u16(p + 6));
+                    store(base + f, x * scale, y * scale, z * scale, w);
+                }
             }
         }
     }
@@ -700,15 +720,47 @@ Trial read_c3d(std::span<const std::byte> bytes, const std::string& name) { retu
 
 Trial read_c3d(const std::filesystem::path& path) {
     const std::string name = path.string();
-    std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(name.c_str(), "rb"), &std::fclose);
-    if (!f) throw Error(name, "cannot open file");
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec)) throw Error(name, "is a directory, not a C3D file");
-    const auto size = std::filesystem::file_size(path, ec);
-    if (ec) throw Error(name, "cannot read file size: " + ec.message());
-    // One read straight into one buffer: no iostream per value.
-    std::vector<std::byte> bytes(size);
-    if (size > 0 && std::fread(bytes.data(), 1, size, f.get()) != size) throw Error(name, "cannot read file");
+    const int fd = ::open(name.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) throw Error(name, std::string("cannot open file: ") + std::strerror(errno));
+    struct Closer {
+        int fd;
+        ~Closer() { ::close(fd); }
+    } closer{fd};
+    struct stat st {};
+    if (::fstat(fd, &st) != 0) throw Error(name, std::string("cannot read file size: ") + std::strerror(errno));
+    if (S_ISDIR(st.st_mode)) throw Error(name, "is a directory, not a C3D file");
+    const auto size = static_cast<std::size_t>(st.st_size);
+    if (S_ISREG(st.st_mode) && size > 0) {
+        // One read() into one uninitialised buffer (huge pages when large: see bulk_allocator.hpp).
+        // Measured faster here than mmap, whose 4 KiB page-cache mappings each cost a fault.
+        struct Buffer {
+            void* p;
+            std::size_t n;
+            ~Buffer() { detail::bulk_deallocate(p, n); }
+        } buf{detail::bulk_allocate(size), size};
+        auto* dst = static_cast<std::byte*>(buf.p);
+        std::size_t got = 0;
+        while (got < size) {
+            const ssize_t n = ::read(fd, dst + got, size - got);
+            if (n < 0 && errno == EINTR) continue;
+            if (n < 0) throw Error(name, std::string("cannot read file: ") + std::strerror(errno));
+            if (n == 0) break;  // the file shrank while we read it
+            got += static_cast<std::size_t>(n);
+        }
+        return read_c3d(std::span<const std::byte>(dst, got), name);
+    }
+    // Not mappable (a pipe, a special file): read it whole.
+    std::vector<std::byte> bytes;
+    std::byte chunk[65536];
+    for (;;) {
+        const ssize_t n = ::read(fd, chunk, sizeof chunk);
+        if (n < 0) {
+            if (errno == EINTR) continue;
+            throw Error(name, std::string("cannot read file: ") + std::strerror(errno));
+        }
+        if (n == 0) break;
+        bytes.insert(bytes.end(), chunk, chunk + n);
+    }
     return read_c3d(std::span<const std::byte>(bytes), name);
 }
 

@@ -31,7 +31,7 @@ std::optional<std::filesystem::path> shared_c3d(const std::string& relative) {
 
 std::string cli_binary() {
     if (const char* env = std::getenv("GAITCMP_BIN"); env && *env) return env;
-    return "./gaitcmp";
+    return GAITCMP_DEFAULT_BIN;
 }
 
 std::string shell_quote(const std::string& s) {

@@ -1,0 +1,12 @@
+# libFuzzer target over the C3D reader, built with clang: scripts/fuzz.sh configures it.
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "GAITCMP_BUILD_FUZZ needs clang (CMAKE_CXX_COMPILER=clang++)")
+endif()
+add_executable(fuzz_read_c3d fuzz_read_c3d.cpp
+  ${PROJECT_SOURCE_DIR}/src/c3d/reader.cpp ${PROJECT_SOURCE_DIR}/src/c3d/writer.cpp
+  ${PROJECT_SOURCE_DIR}/src/trial/error.cpp ${PROJECT_SOURCE_DIR}/src/trial/parameters.cpp
+  ${PROJECT_SOURCE_DIR}/src/trial/trial.cpp)
+target_include_directories(fuzz_read_c3d PRIVATE ${PROJECT_SOURCE_DIR}/include)
+target_compile_options(fuzz_read_c3d PRIVATE -fsanitize=fuzzer,address,undefined -g -O1)
+target_link_options(fuzz_read_c3d PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_libraries(fuzz_read_c3d PRIVATE Eigen3::Eigen fmt::fmt)

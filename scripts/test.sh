@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# README command 2: installs what is missing, builds, and runs the whole test suite through ctest,
+# then again under AddressSanitizer + UndefinedBehaviorSanitizer, then the C3D conformance check
+# against ../shared/data when it is present.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+./scripts/deps.sh test browser
+
+jobs=2
+shared=${GAITCMP_SHARED_DATA:-$(pwd)/../shared/data}
+export GAITCMP_SHARED_DATA=$shared
+
+echo "== Release build (warnings are errors) =="
+BUILD_DIR=build ./scripts/build.sh -DGAITCMP_WERROR=ON
+ctest --test-dir build --output-on-failure -j$jobs
+
+echo "== AddressSanitizer + UndefinedBehaviorSanitizer build =="
+BUILD_DIR=build-asan ./scripts/build.sh -DGAITCMP_WERROR=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DGAITCMP_SANITIZE=address,undefined -DGAITCMP_BUILD_BENCH=OFF
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ctest --test-dir build-asan --output-on-failure -j$jobs
+
+if [ -d "$shared/c3d" ] && [ -f "$shared/../tools/conformance.py" ]; then
+  echo "== C3D conformance against $shared/reference =="
+  ./scripts/conformance.sh build/gaitcmp
+else
+  echo "== C3D conformance skipped: no shared data at $shared =="
+fi
+echo "== all tests passed =="

@@ -1,0 +1,477 @@
+// The C3D reader against the shared reference values (agreed by two independent third-party readers)
+// and against files built byte by byte from the C3D user guide.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+
+#include "gaitcmp/c3d.hpp"
+#include "raw_c3d.hpp"
+#include "test_support.hpp"
+
+namespace gaitcmp {
+namespace {
+
+using testing::RawC3d;
+
+nlohmann::json load_reference(const std::filesystem::path& p) {
+    std::ifstream in(p);
+    return nlohmann::json::parse(in);
+}
+
+bool close(double a, double b, double tol = 1e-3) { return std::fabs(a - b) <= tol + 1e-5 * std::fabs(a); }
+
+std::vector<std::string> reference_names() {
+    std::vector<std::string> names;
+    auto root = testing::shared_data();
+    if (!root) return {"none"};
+    for (const auto& e : std::filesystem::directory_iterator(*root / "reference"))
+        if (e.path().extension() == ".json") names.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+class ReaderReference : public ::testing::TestWithParam<std::string> {};
+
+// Every shared file against its reference: header fields, labels, point samples (valid ones to
+// 1e-3, invalid ones must be invalid, never (0,0,0)), analog samples and events.
+TEST_P(ReaderReference, MatchesReference) {
+    auto root = testing::shared_data();
+    if (!root) GTEST_SKIP() << "shared data not found (set GAITCMP_SHARED_DATA)";
+    const auto ref = load_reference(*root / "reference" / GetParam());
+    const auto path = *root / "c3d" / ref["file"].get<std::string>();
+    if (!ref["readable_by_reference"].get<bool>()) {
+        // Both reference readers reject it: we must either recover it with warnings or give a
+        // clean gaitcmp::Error; anything else (a crash) fails the test.
+        try {
+            Trial t = read_c3d(path);
+            EXPECT_FALSE(t.warnings.empty()) << "a file other readers reject was read without a warning";
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos);
+        }
+        return;
+    }
+    const Trial t = read_c3d(path);
+    if (ref.contains("header") && ref["header"].contains("first_frame")) { EXPECT_EQ(t.first_frame, ref["header"]["first_frame"].get<int>()); }
+    if (ref.contains("header") && ref["header"].contains("point_rate")) { EXPECT_NEAR(t.point_rate_hz, ref["header"]["point_rate"].get<double>(), 1e-4); }
+    if (ref.contains("frames")) { EXPECT_EQ(t.frame_count, ref["frames"].get<std::size_t>()); }
+    std::vector<std::string> stored;
+    for (std::size_t i = 0; i < t.point_count(); ++i)
+        if (t.point_label_stored[i]) stored.push_back(t.point_labels[i]);
+    if (ref.contains("point_labels")) {
+        std::vector<std::string> want;
+        for (auto& l : ref["point_labels"]) {
+            std::string s = l.get<std::string>();
+            while (!s.empty() && s.back() == ' ') s.pop_back();
+            want.push_back(s);
+        }
+        EXPECT_EQ(stored, want);
+    }
+    std::map<std::string, int> label_count;
+    for (const auto& l : t.point_labels) ++label_count[l];
+    int checked = 0;
+    for (const auto& s : ref.value("point_samples", nlohmann::json::array())) {
+        std::size_t index = s["index"].get<std::size_t>();
+        const auto f = s["frame_index"].get<std::size_t>();
+        const std::string label = s["label"].get<std::string>();
+        // Reference defect (c3d.org sample06): for a repeated label the reference generator looked
+        // the marker up by label, so its samples are those of the FIRST marker with that label.
+        // We check that marker here, and check below that the later ones keep their own data.
+        if (label_count[label] > 1) index = *t.find_marker(label);
+        ASSERT_LT(index, t.point_count());
+        ASSERT_LT(f, t.frame_count);
+        const MarkerView m = t.marker(index);
+        if (!s["valid"].get<bool>()) {
+            EXPECT_FALSE(m.is_valid(f)) << label << "[" << f << "] should be invalid";
+            EXPECT_TRUE(std::isnan(m.xyz(0, static_cast<Eigen::Index>(f)))) << "invalid samples never read as numbers";
+        } else {
+            ASSERT_TRUE(m.is_valid(f)) << label << "[" << f << "] should be valid";
+            for (int a = 0; a < 3; ++a)
+                EXPECT_TRUE(close(m.xyz(a, static_cast<Eigen::Index>(f)), s["xyz"][a].get<double>()))
+                    << label << "[" << f << "] axis " << a << ": " << m.xyz(a, static_cast<Eigen::Index>(f)) << " vs " << s["xyz"][a];
+        }
+        ++checked;
+    }
+    const std::size_t nfr = std::max<std::size_t>(1, t.frame_count);
+    for (const auto& s : ref.value("analog_samples", nlohmann::json::array())) {
+        const auto c = s["index"].get<std::size_t>();
+        ASSERT_LT(c, t.analog_count());
+        const auto ch = t.analog_channel(c);
+        const std::size_t per = ch.size() / nfr;
+        const std::size_t k = s["frame_index"].get<std::size_t>() * per + s.value("subframe", 0);
+        ASSERT_LT(k, ch.size());
+        EXPECT_TRUE(close(ch[k], s["value"].get<double>())) << s["label"] << " sample " << k << ": " << ch[k] << " vs " << s["value"];
+    }
+    for (const auto& e : ref.value("events", nlohmann::json::array())) {
+        const bool found = std::any_of(t.events.begin(), t.events.end(), [&](const Event& x) {
+            const std::string ctx = e["context"].get<std::string>();
+            return x.label == e["label"].get<std::string>() && close(x.time_s, e["time"].get<double>()) &&
+                   (ctx.find_first_not_of(' ') == std::string::npos || x.context == ctx);
+        });
+        EXPECT_TRUE(found) << "event " << e["context"] << " " << e["label"] << " at " << e["time"];
+    }
+    // Event frames follow frame = round(time * rate) + 1 (README, "Conventions").
+    for (const Event& e : t.events) { EXPECT_EQ(e.frame_number, static_cast<int>(std::lround(e.time_s * t.point_rate_hz)) + 1); }
+    (void)checked;
+}
+
+INSTANTIATE_TEST_SUITE_P(SharedFiles, ReaderReference, ::testing::ValuesIn(reference_names()),
+                         [](const auto& param_info) {
+                             std::string n = param_info.param;
+                             for (char& c : n)
+                                 if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                             return n;
+                         });
+
+// c3d.org sample06 has three markers labelled RTHI (a thigh cluster): each keeps its own trajectory.
+TEST(C3dReader, DuplicateLabelsKeepTheirOwnTrajectories) {
+    GAITCMP_REQUIRE_SHARED(path, "c3d.org/sample06/MACsample.c3d");
+    const Trial t = read_c3d(path);
+    std::vector<std::size_t> rthi;
+    for (std::size_t i = 0; i < t.point_count(); ++i)
+        if (t.point_labels[i] == "RTHI") rthi.push_back(i);
+    ASSERT_EQ(rthi.size(), 3u);
+    // Frame 60 is valid for all three in this file; the three markers sit centimetres apart.
+    const auto a = t.marker(rthi[0]).xyz.col(60), b = t.marker(rthi[1]).xyz.col(60), c = t.marker(rthi[2]).xyz.col(60);
+    EXPECT_GT((a - b).norm(), 10.0f);
+    EXPECT_GT((a - c).norm(), 10.0f);
+    EXPECT_LT((a - c).norm(), 400.0f);  // still on the same thigh
+}
+
+// The six encodings of sample01 (PC, SGI/MIPS, DEC/VAX, each integer and float) hold the same data.
+TEST(C3dReader, Sample01SixEncodingsAgreeWithinIntegerScale) {
+    GAITCMP_REQUIRE_SHARED(pi, "c3d.org/sample01/Eb015pi.c3d");
+    const Trial base = read_c3d(pi);
+    ASSERT_EQ(base.processor, Processor::Intel);
+    ASSERT_EQ(base.storage, Storage::Integer);
+    const float tol = std::fabs(base.point_scale) * 1.01f;
+    struct Expect {
+        const char* file;
+        Processor p;
+        Storage s;
+    };
+    for (const Expect& e : {Expect{"Eb015pr.c3d", Processor::Intel, Storage::Float}, Expect{"Eb015si.c3d", Processor::Mips, Storage::Integer},
+                            Expect{"Eb015sr.c3d", Processor::Mips, Storage::Float}, Expect{"Eb015vi.c3d", Processor::Dec, Storage::Integer},
+                            Expect{"Eb015vr.c3d", Processor::Dec, Storage::Float}}) {
+        GAITCMP_REQUIRE_SHARED(path, std::string("c3d.org/sample01/") + e.file);
+        const Trial t = read_c3d(path);
+        SCOPED_TRACE(e.file);
+        EXPECT_EQ(t.processor, e.p);
+        EXPECT_EQ(t.storage, e.s);
+        ASSERT_EQ(t.frame_count, base.frame_count);
+        ASSERT_EQ(t.point_labels, base.point_labels);
+        ASSERT_EQ(t.analog_labels, base.analog_labels);
+        EXPECT_EQ(t.valid, base.valid);
+        float worst = 0;
+        for (std::size_t k = 0; k < base.xyz.size(); ++k)
+            if (base.valid[k / 3]) worst = std::max(worst, std::fabs(t.xyz[k] - base.xyz[k]));
+        EXPECT_LE(worst, tol);
+        ASSERT_EQ(t.analog.size(), base.analog.size());
+        for (std::size_t c = 0; c < base.analog_count(); ++c) {
+            const auto x = base.analog_channel(c), y = t.analog_channel(c);
+            for (std::size_t s = 0; s < x.size(); ++s) { ASSERT_NEAR(x[s], y[s], 1e-3 + 1e-5 * std::fabs(x[s])) << base.analog_labels[c] << " " << s; }
+        }
+        ASSERT_EQ(t.events.size(), base.events.size());
+        for (std::size_t i = 0; i < t.events.size(); ++i) {
+            EXPECT_EQ(t.events[i].label, base.events[i].label);
+            EXPECT_NEAR(t.events[i].time_s, base.events[i].time_s, 1e-5);
+        }
+    }
+}
+
+TEST(C3dReader, Sample02SixEncodingsAgreeWithinIntegerScale) {
+    GAITCMP_REQUIRE_SHARED(pi, "c3d.org/sample02/pc_int.c3d");
+    const Trial base = read_c3d(pi);
+    const float tol = std::fabs(base.point_scale) * 1.01f;
+    for (const char* f : {"pc_real.c3d", "sgi_int.c3d", "sgi_real.c3d", "DEC_INT.C3D", "Dec_real.c3d"}) {
+        GAITCMP_REQUIRE_SHARED(path, std::string("c3d.org/sample02/") + f);
+        const Trial t = read_c3d(path);
+        SCOPED_TRACE(f);
+        ASSERT_EQ(t.frame_count, base.frame_count);
+        EXPECT_EQ(t.valid, base.valid);
+        float worst = 0;
+        for (std::size_t k = 0; k < base.xyz.size(); ++k)
+            if (base.valid[k / 3]) worst = std::max(worst, std::fabs(t.xyz[k] - base.xyz[k]));
+        EXPECT_LE(worst, tol);
+    }
+}
+
+// sample08: the parameter section and the data can be anywhere; B, C and D defeat readers that
+// ignore the header pointers. All four hold identical data.
+TEST(C3dReader, HeaderPointersLocateParametersAndData) {
+    GAITCMP_REQUIRE_SHARED(a, "c3d.org/sample08/TESTAPI.c3d");
+    const Trial ta = read_c3d(a);
+    for (const char* f : {"TESTBPI.c3d", "TESTCPI.c3d", "TESTDPI.c3d"}) {
+        GAITCMP_REQUIRE_SHARED(path, std::string("c3d.org/sample08/") + f);
+        const Trial t = read_c3d(path);
+        SCOPED_TRACE(f);
+        EXPECT_EQ(t.point_labels, ta.point_labels);
+        EXPECT_EQ(t.valid, ta.valid);
+        ASSERT_EQ(t.xyz.size(), ta.xyz.size());
+        for (std::size_t k = 0; k < t.xyz.size(); ++k)
+            if (ta.valid[k / 3]) { ASSERT_EQ(t.xyz[k], ta.xyz[k]); }
+        EXPECT_EQ(t.analog, ta.analog);
+    }
+}
+
+// The data section is found through POINT:DATA_START; when that is absent, through the header.
+TEST(C3dReader, DataStartFallsBackToHeader) {
+    RawC3d r;
+    r.points = 1;
+    r.last_frame = 2;
+    r.scale = -1.0f;
+    r.data_block = 6;  // blocks 3..5 are junk
+    r.int_param("POINT", "USED", {1});
+    r.string_param("POINT", "LABELS", {"A"});
+    for (int f = 0; f < 2; ++f)
+        for (float v : {1.0f + static_cast<float>(f), 2.0f, 3.0f, 0.0f}) r.putf(r.data, v);
+    const Trial t = read_c3d(r.bytes(), "raw");
+    ASSERT_EQ(t.frame_count, 2u);
+    EXPECT_EQ(t.marker("A").xyz(0, 1), 2.0f);
+
+    r.int_param("POINT", "DATA_START", {7});  // wins over the header when valid
+    r.data.insert(r.data.begin(), 512, 0xFF);  // 0xFFFF... words would be NaN/invalid if read
+    const Trial t2 = read_c3d(r.bytes(), "raw");
+    EXPECT_EQ(t2.marker("A").xyz(0, 0), 1.0f);
+}
+
+// C3D guide, "The 3D point residual word": high byte = cameras, low byte = residual / |scale|,
+// negative word = invalid.
+TEST(C3dReader, ResidualWordDecodesCamerasResidualAndInvalid) {
+    for (float scale : {0.5f, -0.5f}) {
+        RawC3d r;
+        r.points = 1;
+        r.last_frame = 3;
+        r.scale = scale;
+        r.int_param("POINT", "USED", {1});
+        r.float_param("POINT", "SCALE", {scale});
+        r.string_param("POINT", "LABELS", {"M"});
+        const int words[3] = {(0x05 << 8) | 7, -1, (0x7F << 8) | 255};
+        for (int f = 0; f < 3; ++f) {
+            if (scale > 0) {
+                for (int v : {10, 20, 30}) r.put16(r.data, v);
+                r.put16(r.data, words[f]);
+            } else {
+                for (float v : {5.0f, 10.0f, 15.0f}) r.putf(r.data, v);
+                r.putf(r.data, static_cast<float>(words[f]));
+            }
+        }
+        const Trial t = read_c3d(r.bytes(), "raw");
+        SCOPED_TRACE(scale);
+        const MarkerView m = t.marker("M");
+        EXPECT_TRUE(m.is_valid(0));
+        EXPECT_FLOAT_EQ(m.xyz(0, 0), 5.0f);
+        EXPECT_FLOAT_EQ(m.xyz(2, 0), 15.0f);
+        EXPECT_FLOAT_EQ(m.residual[0], 7 * 0.5f);
+        EXPECT_EQ(m.camera_mask[0], 0x05);
+        EXPECT_FALSE(m.is_valid(1));
+        EXPECT_TRUE(std::isnan(m.xyz(0, 1)));
+        EXPECT_LT(m.residual[1], 0.0f);
+        EXPECT_FLOAT_EQ(m.residual[2], 255 * 0.5f);
+        EXPECT_EQ(m.camera_mask[2], 0x7F);
+    }
+}
+
+// Frame counts above 65535: the header's 16-bit last frame overflows. The true range comes from
+// TRIAL:ACTUAL_START_FIELD/ACTUAL_END_FIELD, POINT:LONG_FRAMES or a float POINT:FRAMES.
+TEST(C3dReader, FrameCountsAbove65535) {
+    const int frames = 70001;
+    enum Variant { ActualFields, LongFrames, FloatFrames };
+    for (Variant v : {ActualFields, LongFrames, FloatFrames}) {
+        RawC3d r;
+        r.points = 1;
+        r.first_frame = 1;
+        r.last_frame = 65535;  // saturated
+        r.int_param("POINT", "USED", {1});
+        r.string_param("POINT", "LABELS", {"M"});
+        if (v == ActualFields) {
+            r.int_param("TRIAL", "ACTUAL_START_FIELD", {1, 0});
+            r.int_param("TRIAL", "ACTUAL_END_FIELD", {frames & 0xFFFF, frames >> 16});
+        } else if (v == LongFrames) {
+            r.float_param("POINT", "LONG_FRAMES", {static_cast<float>(frames)});
+        } else {
+            r.float_param("POINT", "FRAMES", {static_cast<float>(frames)});
+        }
+        for (int f = 0; f < frames; ++f)
+            for (float x : {static_cast<float>(f), 0.0f, 0.0f, 0.0f}) r.putf(r.data, x);
+        const Trial t = read_c3d(r.bytes(), "raw");
+        SCOPED_TRACE(static_cast<int>(v));
+        ASSERT_EQ(t.frame_count, static_cast<std::size_t>(frames));
+        EXPECT_EQ(t.first_frame, 1);
+        EXPECT_EQ(t.last_frame(), frames);
+        EXPECT_EQ(t.marker("M").xyz(0, frames - 1), static_cast<float>(frames - 1));
+    }
+}
+
+// ANALOG:FORMAT UNSIGNED: data and OFFSET are 0..65535 (an offset of 32768 is stored as the int16
+// word 0x8000). Several analog samples per frame are interleaved channel by channel.
+TEST(C3dReader, UnsignedAnalogsAndSeveralSamplesPerFrame) {
+    RawC3d r;
+    r.points = 0;
+    r.last_frame = 2;
+    r.scale = 0.1f;  // integer storage
+    r.analog_per_frame = 3;
+    r.analog_total = 2 * 3;
+    r.int_param("POINT", "USED", {0});
+    r.int_param("ANALOG", "USED", {2});
+    r.string_param("ANALOG", "LABELS", {"EMG1", "EMG2"});
+    r.string_param("ANALOG", "FORMAT", {"UNSIGNED"});
+    r.int_param("ANALOG", "OFFSET", {static_cast<std::int16_t>(0x8000), 100});
+    r.float_param("ANALOG", "SCALE", {0.5f, 2.0f});
+    r.float_param("ANALOG", "GEN_SCALE", {0.1f});
+    r.float_param("ANALOG", "RATE", {300.0f});
+    // frame f, sub-sample s: EMG1 raw = 40000 + 10*(3f+s), EMG2 raw = 200 + (3f+s)
+    for (int f = 0; f < 2; ++f)
+        for (int s = 0; s < 3; ++s) {
+            r.put16(r.data, 40000 + 10 * (3 * f + s));
+            r.put16(r.data, 200 + 3 * f + s);
+        }
+    const Trial t = read_c3d(r.bytes(), "raw");
+    ASSERT_EQ(t.analog_count(), 2u);
+    ASSERT_EQ(t.analog_samples_per_frame, 3u);
+    EXPECT_DOUBLE_EQ(t.analog_rate_hz, 300.0);
+    const auto a = t.analog_channel(0), b = t.analog_channel(1);
+    ASSERT_EQ(a.size(), 6u);
+    for (int k = 0; k < 6; ++k) {
+        EXPECT_NEAR(a[k], (40000.0 + 10 * k - 32768.0) * 0.5 * 0.1, 1e-3) << k;
+        EXPECT_NEAR(b[k], (200.0 + k - 100.0) * 2.0 * 0.1, 1e-4) << k;
+    }
+}
+
+// Signed analog data (the default) keeps negative raw words negative.
+TEST(C3dReader, SignedAnalogOffsetAndScale) {
+    RawC3d r;
+    r.last_frame = 1;
+    r.scale = 0.1f;
+    r.analog_per_frame = 1;
+    r.analog_total = 1;
+    r.int_param("ANALOG", "USED", {1});
+    r.int_param("ANALOG", "OFFSET", {-10});
+    r.float_param("ANALOG", "SCALE", {0.25f});
+    r.put16(r.data, -1000);
+    const Trial t = read_c3d(r.bytes(), "raw");
+    EXPECT_NEAR(t.analog_channel(0)[0], (-1000.0 + 10.0) * 0.25, 1e-4);
+}
+
+// Header events (4-character labels) and EVENT-group events; one that is in both is reported once.
+TEST(C3dReader, HeaderAndGroupEventsMergeWhenIdentical) {
+    RawC3d r;
+    r.last_frame = 300;
+    r.rate = 100.0f;
+    r.header_event_times = {1.0f, 2.5f};
+    r.header_event_labels = {"RHS", "LTO"};
+    r.int_param("EVENT", "USED", {2});
+    r.string_param("EVENT", "CONTEXTS", {"Right", "Left"});
+    r.string_param("EVENT", "LABELS", {"RHS", "Foot Strike"});
+    r.string_param("EVENT", "DESCRIPTIONS", {"heel", "foot contact"});
+    r.float_param("EVENT", "TIMES", {0.0f, 1.0f, 1.0f, 0.5f}, {2, 2});  // 1.0 s and 1 min 0.5 s
+    const Trial t = read_c3d(r.bytes(), "raw");
+    ASSERT_EQ(t.events.size(), 3u);
+    EXPECT_EQ(t.events[0].label, "RHS");
+    EXPECT_EQ(t.events[0].context, "Right");
+    EXPECT_TRUE(t.events[0].in_header && t.events[0].in_group);
+    EXPECT_EQ(t.events[0].frame_number, 101);  // round(1.0 * 100) + 1
+    EXPECT_EQ(t.events[1].label, "LTO");
+    EXPECT_TRUE(t.events[1].in_header && !t.events[1].in_group);
+    EXPECT_EQ(t.events[1].frame_number, 251);
+    EXPECT_EQ(t.events[2].label, "Foot Strike");
+    EXPECT_NEAR(t.events[2].time_s, 60.5, 1e-6);
+    EXPECT_EQ(t.events[2].frame_number, 6051);
+    EXPECT_EQ(t.events[2].description, "foot contact");
+}
+
+// The full parameter tree with typed access.
+TEST(C3dReader, ParameterTreeTypedAccess) {
+    GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-Full.c3d");
+    const Trial t = read_c3d(path);
+    const Parameter* used = t.parameters.find("POINT:USED");
+    ASSERT_NE(used, nullptr);
+    EXPECT_EQ(used->type, ParameterType::Int16);
+    EXPECT_EQ(used->integer(), static_cast<int>(t.point_count()));
+    const Parameter* rate = t.parameters.find("point", "rate");  // case-insensitive
+    ASSERT_NE(rate, nullptr);
+    EXPECT_EQ(rate->type, ParameterType::Float);
+    EXPECT_DOUBLE_EQ(*rate->number(), 100.0);
+    const auto labels = t.parameters.strings_continued("POINT", "LABELS");
+    ASSERT_GE(labels.size(), t.point_count());
+    EXPECT_EQ(labels[0], t.point_labels[0]);
+    EXPECT_EQ(t.point_units, "mm");
+}
+
+// sample18: a corrupt parameter section. What parses is kept (the point labels, scale and rate are
+// before the damage), the damage is reported, and the data is read.
+TEST(C3dReader, CorruptParameterSectionIsRecovered) {
+    GAITCMP_REQUIRE_SHARED(path, "c3d.org/sample18/bad_parameter_section.c3d");
+    const Trial t = read_c3d(path);
+    EXPECT_FALSE(t.warnings.empty());
+    const bool mentions = std::any_of(t.warnings.begin(), t.warnings.end(),
+                                      [](const std::string& w) { return w.find("LABELS") != std::string::npos; });
+    EXPECT_TRUE(mentions);
+    EXPECT_EQ(t.point_count(), 45u);           // header word 2
+    EXPECT_EQ(t.frame_count, 332u);            // header frames 1..332
+    EXPECT_DOUBLE_EQ(t.point_rate_hz, 120.0);  // POINT:RATE survives
+    EXPECT_EQ(t.analog_count(), 32u);
+    ASSERT_NE(t.parameters.find("EVENT", "CONTEXTS"), nullptr);  // parsed before the damage
+    std::size_t valid = 0;
+    for (auto v : t.valid) valid += v;
+    EXPECT_GT(valid, t.valid.size() / 4);
+}
+
+// sample20 (PhaseSpace): no parameters at all. Everything comes from the header: 40 points,
+// frames 1..701 at 30 Hz, float data. The points have no labels, so they are named uname*N and
+// flagged as not stored.
+TEST(C3dReader, MissingParametersFallBackToHeader) {
+    GAITCMP_REQUIRE_SHARED(path, "c3d.org/sample20/phasespace_sample.c3d");
+    const Trial t = read_c3d(path);
+    EXPECT_EQ(t.point_count(), 40u);
+    EXPECT_EQ(t.frame_count, 701u);
+    EXPECT_DOUBLE_EQ(t.point_rate_hz, 30.0);
+    EXPECT_EQ(t.storage, Storage::Float);
+    EXPECT_EQ(t.point_labels[0], "uname*1");
+    EXPECT_EQ(t.point_label_stored[0], 0);
+    EXPECT_FALSE(t.warnings.empty());
+    // 40 * 16 bytes * 701 frames from block 3 = exactly the file's data.
+    std::size_t valid = 0;
+    for (auto v : t.valid) valid += v;
+    EXPECT_GT(valid, 0u);
+}
+
+// A data section cut short: the complete frames are read, identical to the full file's, with a
+// warning.
+TEST(C3dReader, TruncatedDataKeepsCompleteFrames) {
+    GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-Full.c3d");
+    const Trial full = read_c3d(path);
+    std::ifstream in(path, std::ios::binary);
+    std::vector<char> raw((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::size_t frame_bytes = (full.point_count() * 4 + full.analog_count() * full.analog_samples_per_frame) * 4;
+    const std::size_t data_at = (static_cast<std::size_t>(*full.parameters.find("POINT:DATA_START")->integer()) - 1) * 512;
+    const std::size_t keep = 100;
+    raw.resize(data_at + keep * frame_bytes + frame_bytes / 2);
+    const Trial t = read_c3d(std::as_bytes(std::span(raw)), "cut.c3d");
+    ASSERT_EQ(t.frame_count, keep);
+    ASSERT_FALSE(t.warnings.empty());
+    EXPECT_NE(t.warnings.back().find("truncated"), std::string::npos);
+    for (std::size_t m = 0; m < t.point_count(); ++m)
+        for (std::size_t f = 0; f < keep; ++f) {
+            ASSERT_EQ(t.marker(m).is_valid(f), full.marker(m).is_valid(f));
+            if (t.marker(m).is_valid(f)) { ASSERT_EQ(t.marker(m).xyz.col(static_cast<Eigen::Index>(f)), full.marker(m).xyz.col(static_cast<Eigen::Index>(f))); }
+        }
+}
+
+TEST(C3dReader, UnrecoverableFilesGiveErrorsNamingTheFile) {
+    EXPECT_THROW(read_c3d(std::span<const std::byte>(), "empty.c3d"), Error);
+    std::vector<std::byte> junk(1024, std::byte{0x41});
+    try {
+        read_c3d(junk, "junk.c3d");
+        FAIL() << "junk was read";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.file(), "junk.c3d");
+        EXPECT_NE(std::string(e.what()).find("not a C3D file"), std::string::npos);
+    }
+    EXPECT_THROW(read_c3d(std::filesystem::path("/nonexistent/x.c3d")), Error);
+}
+
+}  // namespace
+}  // namespace gaitcmp
