@@ -34,7 +34,7 @@ json recording_json(const char* role, const Recording& r) {
     j["role"] = role;
     j["file"] = text(r.file);
     j["markerset"] = text(r.angles.markerset);
-    j["convention"] = std::string(to_string(r.angles.convention));
+    j["convention"] = r.angles.convention == Convention::Clinical ? "clinical" : "interior";
     j["rate_hz"] = num(r.angles.rate_hz);
     j["first_frame"] = r.angles.first_frame;
     j["frames"] = r.angles.frame_count;
