@@ -382,6 +382,24 @@ TEST(C3dReader, HeaderAndGroupEventsMergeWhenIdentical) {
     EXPECT_EQ(t.events[2].description, "foot contact");
 }
 
+// shd01: ANALOG:FORMAT UNSIGNED with OFFSET words above 0x7FFF (contested between the reference
+// readers). Read unsigned, the vertical force is the standing subject's weight.
+TEST(C3dReader, UnsignedOffsetsGivePhysicalForces) {
+    GAITCMP_REQUIRE_SHARED(path, "others/shd01.c3d");
+    const Trial t = read_c3d(path);
+    const auto fz = t.find_analog("Fz");
+    ASSERT_TRUE(fz);
+    const Parameter* off = t.parameters.find("ANALOG", "OFFSET");
+    ASSERT_NE(off, nullptr);
+    ASSERT_GT(*off->unsigned16(*fz), 32767u) << "the test needs an offset word above 0x7FFF";
+    const auto ch = t.analog_channel(*fz);
+    double mean = 0;
+    for (float v : ch) mean += v;
+    mean /= static_cast<double>(ch.size());
+    EXPECT_GT(mean, 300.0);   // a person's weight in newtons: between ~30 and ~150 kg
+    EXPECT_LT(mean, 1500.0);
+}
+
 // The full parameter tree with typed access.
 TEST(C3dReader, ParameterTreeTypedAccess) {
     GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-Full.c3d");
