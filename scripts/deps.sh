@@ -5,7 +5,7 @@ set -euo pipefail
 
 build_pkgs=(cmake g++ make pkg-config libeigen3-dev libcli11-dev nlohmann-json3-dev libfmt-dev
             libtomlplusplus-dev libboost-dev libplplot-dev plplot-driver-cairo)
-test_pkgs=(libgtest-dev libgmock-dev libbenchmark-dev python3)
+test_pkgs=(libgtest-dev libgmock-dev libbenchmark-dev python3 time)
 browser_pkgs=(chromium)
 
 want=()
