@@ -14,6 +14,13 @@ echo "== Release build (warnings are errors) =="
 BUILD_DIR=build ./scripts/build.sh -DGAITCMP_WERROR=ON
 ctest --test-dir build --output-on-failure -j$jobs
 
+echo "== install, then find_package(gaitcmp) from a separate project =="
+rm -rf build/install-test build/consumer
+cmake --install build --prefix build/install-test >/dev/null
+cmake -S tests/install_consumer -B build/consumer -DCMAKE_PREFIX_PATH="$(pwd)/build/install-test" >/dev/null
+cmake --build build/consumer >/dev/null
+build/consumer/consumer build/consumer/out.c3d
+
 echo "== AddressSanitizer + UndefinedBehaviorSanitizer build =="
 BUILD_DIR=build-asan ./scripts/build.sh -DGAITCMP_WERROR=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DGAITCMP_SANITIZE=address,undefined -DGAITCMP_BUILD_BENCH=OFF

@@ -340,6 +340,28 @@ TEST(C3dReader, UnsignedAnalogsAndSeveralSamplesPerFrame) {
     }
 }
 
+// 40 channels x 2000 samples per frame = 80 000 analog words per frame: header word 3 overflows to
+// 80000 mod 65536; the channel count comes from ANALOG:USED.
+TEST(C3dReader, AnalogWordCountOverflowingTheHeader) {
+    RawC3d r;
+    r.last_frame = 2;
+    r.scale = -1.0f;
+    r.analog_per_frame = 2000;
+    r.analog_total = (40 * 2000) & 0xFFFF;
+    r.int_param("ANALOG", "USED", {40});
+    r.float_param("ANALOG", "RATE", {200000.0f});
+    r.rate = 100.0f;
+    for (int f = 0; f < 2; ++f)
+        for (int s = 0; s < 2000; ++s)
+            for (int c = 0; c < 40; ++c) r.putf(r.data, static_cast<float>(c * 10000 + f * 2000 + s));
+    const Trial t = read_c3d(r.bytes(), "raw");
+    ASSERT_EQ(t.analog_count(), 40u);
+    ASSERT_EQ(t.analog_samples_per_frame, 2000u);
+    ASSERT_EQ(t.frame_count, 2u);
+    EXPECT_EQ(t.analog_channel(39)[3999], 39 * 10000.0f + 3999.0f);
+    EXPECT_EQ(t.analog_channel(7)[2000], 7 * 10000.0f + 2000.0f);
+}
+
 // Signed analog data (the default) keeps negative raw words negative.
 TEST(C3dReader, SignedAnalogOffsetAndScale) {
     RawC3d r;

@@ -90,15 +90,16 @@ std::string join(const std::vector<std::string>& v) {
 }
 
 void check_method(DetectionMethod method, bool assert_criteria) {
-    const auto root = testing::shared_data();
+    const auto root = gaitcmp::testing::shared_data();
     if (!root) GTEST_SKIP() << "shared data not found (set GAITCMP_SHARED_DATA to the shared data folder)";
     std::string table = fmt::format("\nkinematic:{} vs the file's events (frames; error = detected - file)\n", to_string(method));
     table += fmt::format("| {:<34} | {:>4} | {:>5} | {:>9} | {:>6} | {:>5} | {:>9} | {:>6} | {:<24} | {:<24} |\n", "trial",
                          "Hz", "FS n", "FS med|e|", "FS max", "FO n", "FO med|e|", "FO max", "missed", "extra");
     std::vector<int> all_fs, all_fo;
     int trials = 0;
+    std::string signed_errors;
     for (const auto& rel : kWalkingTrials) {
-        const auto path = testing::shared_c3d(rel);
+        const auto path = gaitcmp::testing::shared_c3d(rel);
         if (!path) {
             ADD_FAILURE() << "shared walking trial missing: " << rel;
             continue;
@@ -106,9 +107,20 @@ void check_method(DetectionMethod method, bool assert_criteria) {
         const Trial t = read_c3d(*path);
         const GaitEvents file = file_gait_events(t);
         ASSERT_FALSE(file.events.empty()) << rel;
-        const GaitEvents det = detect_gait_events(t, method);
+        GaitEvents det;
+        try {
+            det = detect_gait_events(t, method);
+        } catch (const Error& e) {
+            ADD_FAILURE() << rel << ": " << e.what();
+            continue;
+        }
         const Comparison c = compare(file, det);
         ++trials;
+        signed_errors += rel + " FS:";
+        for (int e : c.strike_err) signed_errors += fmt::format(" {:+d}", e);
+        signed_errors += "  FO:";
+        for (int e : c.off_err) signed_errors += fmt::format(" {:+d}", e);
+        signed_errors += "\n";
         all_fs.insert(all_fs.end(), c.strike_err.begin(), c.strike_err.end());
         all_fo.insert(all_fo.end(), c.off_err.begin(), c.off_err.end());
         table += fmt::format("| {:<34} | {:>4} | {:>5} | {:>9.1f} | {:>6} | {:>5} | {:>9.1f} | {:>6} | {:<24} | {:<24} |\n", rel,
@@ -125,6 +137,7 @@ void check_method(DetectionMethod method, bool assert_criteria) {
                          fmt::format("all {} trials", trials), "", all_fs.size(), median_abs(all_fs), max_abs(all_fs),
                          all_fo.size(), median_abs(all_fo), max_abs(all_fo), "", "");
     std::cout << table << std::flush;
+    if (std::getenv("GAITCMP_EVENT_ERRORS")) std::cout << signed_errors << std::flush;
 }
 
 TEST(EventAccuracy, CoordinateMethodMatchesViconEventsOnEverySharedWalkingTrial) {

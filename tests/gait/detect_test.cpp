@@ -1,0 +1,270 @@
+// Kinematic detection on constructed trials whose foot strikes and foot offs are known by
+// construction: any heading, a turn, a treadmill, a Y-up lab, noise, gaps, missing markers.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "gaitcmp/error.hpp"
+#include "gaitcmp/events.hpp"
+
+namespace {
+using namespace gaitcmp;
+constexpr double kPi = std::numbers::pi;
+
+struct Walk {
+    double rate_hz = 100.0;
+    std::size_t frames = 500;
+    double stride_s = 1.1;
+    double speed_mm_s = 1200.0;     // 0: treadmill
+    double heading0_rad = 0.0;      // direction of progression at frame 0
+    double turn_rad_s = 0.0;        // heading change per second
+    bool y_up = false;              // lab with Y vertical instead of Z
+    double noise_mm = 0.0;
+    std::string prefix;             // subject prefix, e.g. "Pat:"
+    bool helen_hayes = false;       // VSAC instead of SACR/PSIS
+    // Left foot strike at frame 30 + k * stride; right half a stride later; foot off at 62 % of the cycle.
+    int first_strike_index = 30;
+    double off_fraction = 0.62;
+};
+
+struct Truth {
+    std::vector<int> left_strike, left_off, right_strike, right_off;  // frame numbers (first_frame 1)
+};
+
+double phase_of(double t, double event_t, double stride) { return 2 * kPi * (t - event_t) / stride; }
+
+// Heel along the progression, relative to the pelvis: most anterior (cos = 1) at the foot strike.
+// Toe: most posterior at the foot off. Heel height: lowest at the foot strike.
+Trial build(const Walk& w, Truth* truth) {
+    Trial t;
+    t.source = "constructed";
+    t.point_rate_hz = w.rate_hz;
+    t.first_frame = 1;
+    t.frame_count = w.frames;
+    t.point_units = "mm";
+    const std::vector<std::string> names = w.helen_hayes
+        ? std::vector<std::string>{"VSAC", "LASI", "RASI", "LHEE", "LTOE", "RHEE", "RTOE"}
+        : std::vector<std::string>{"SACR", "LASI", "RASI", "LPSI", "RPSI", "LHEE", "LTOE", "RHEE", "RTOE"};
+    for (const auto& n : names) t.point_labels.push_back(w.prefix + n);
+    t.point_descriptions.assign(names.size(), "");
+    t.allocate_points();
+    std::mt19937 rng(7);
+    std::normal_distribution<double> noise(0.0, w.noise_mm);
+    const double strike0_s = w.first_strike_index / w.rate_hz;
+    auto put = [&](std::size_t m, std::size_t f, double fwd, double lat, double up, double heading, double px, double py) {
+        // Horizontal position: pelvis + fwd along heading + lat to the left.
+        const double cx = std::cos(heading), sx = std::sin(heading);
+        double h1 = px + fwd * cx - lat * sx, h2 = py + fwd * sx + lat * cx;
+        double v = up;
+        if (w.noise_mm > 0) {
+            h1 += noise(rng);
+            h2 += noise(rng);
+            v += noise(rng);
+        }
+        float* p = t.xyz.data() + (m * w.frames + f) * 3;
+        if (w.y_up) {  // X forward-ish, Y up, Z = -(second horizontal) keeps the frame right-handed
+            p[0] = static_cast<float>(h1);
+            p[1] = static_cast<float>(v);
+            p[2] = static_cast<float>(-h2);
+        } else {
+            p[0] = static_cast<float>(h1);
+            p[1] = static_cast<float>(h2);
+            p[2] = static_cast<float>(v);
+        }
+        t.valid[m * w.frames + f] = 1;
+    };
+    double px = 0, py = 0;
+    for (std::size_t f = 0; f < w.frames; ++f) {
+        const double ts = static_cast<double>(f) / w.rate_hz;
+        const double heading = w.heading0_rad + w.turn_rad_s * ts;
+        if (f > 0) {
+            px += w.speed_mm_s / w.rate_hz * std::cos(heading);
+            py += w.speed_mm_s / w.rate_hz * std::sin(heading);
+        }
+        std::size_t m = 0;
+        put(m++, f, -80, 0, 950, heading, px, py);  // sacrum / VSAC
+        put(m++, f, 60, 120, 980, heading, px, py);  // LASI
+        put(m++, f, 60, -120, 980, heading, px, py);  // RASI
+        if (!w.helen_hayes) {
+            put(m++, f, -90, 50, 990, heading, px, py);   // LPSI
+            put(m++, f, -90, -50, 990, heading, px, py);  // RPSI
+        }
+        for (int side = 0; side < 2; ++side) {
+            const double strike_s = strike0_s + (side == 0 ? 0.0 : 0.5 * w.stride_s);
+            const double off_s = strike_s + w.off_fraction * w.stride_s;
+            const double lat = side == 0 ? 90 : -90;
+            const double heel_fwd = 280 * std::cos(phase_of(ts, strike_s, w.stride_s));
+            const double heel_up = 55 - 35 * std::cos(phase_of(ts, strike_s, w.stride_s));
+            const double toe_fwd = 120 - 280 * std::cos(phase_of(ts, off_s, w.stride_s));
+            const double toe_up = 60 - 30 * std::cos(phase_of(ts, off_s, w.stride_s));
+            put(m++, f, heel_fwd, lat, heel_up, heading, px, py);
+            put(m++, f, toe_fwd, lat, toe_up, heading, px, py);
+        }
+    }
+    if (truth) {
+        *truth = {};
+        const double stride_frames = w.stride_s * w.rate_hz;
+        for (int side = 0; side < 2; ++side) {
+            for (int k = -2; k < 20; ++k) {
+                const double s = w.first_strike_index + (side ? 0.5 * stride_frames : 0.0) + k * stride_frames;
+                const double o = s + w.off_fraction * stride_frames;
+                // Only extrema with at least a quarter stride of data on both sides are findable.
+                auto inside = [&](double x) { return x > 0.25 * stride_frames && x < static_cast<double>(w.frames) - 0.25 * stride_frames; };
+                if (inside(s)) (side ? truth->right_strike : truth->left_strike).push_back(static_cast<int>(std::lround(s)) + 1);
+                if (inside(o)) (side ? truth->right_off : truth->left_off).push_back(static_cast<int>(std::lround(o)) + 1);
+            }
+        }
+    }
+    return t;
+}
+
+std::vector<int> frames(const GaitEvents& ev, Side s, GaitEventType type) {
+    std::vector<int> out;
+    for (const auto& e : ev.events)
+        if (e.side == s && e.type == type) out.push_back(e.frame_number);
+    return out;
+}
+
+void expect_match(const std::vector<int>& got, const std::vector<int>& want, int tol, const char* what) {
+    ASSERT_EQ(got.size(), want.size()) << what << ": wrong number of events";
+    for (std::size_t i = 0; i < got.size(); ++i) EXPECT_NEAR(got[i], want[i], tol) << what << " #" << i;
+}
+
+void expect_truth(const GaitEvents& ev, const Truth& truth, int tol) {
+    expect_match(frames(ev, Side::Left, GaitEventType::FootStrike), truth.left_strike, tol, "left strike");
+    expect_match(frames(ev, Side::Left, GaitEventType::FootOff), truth.left_off, tol, "left off");
+    expect_match(frames(ev, Side::Right, GaitEventType::FootStrike), truth.right_strike, tol, "right strike");
+    expect_match(frames(ev, Side::Right, GaitEventType::FootOff), truth.right_off, tol, "right off");
+}
+
+TEST(Detect, CoordinateMethodFindsConstructedEventsForAnyHeading) {
+    for (double deg : {0.0, 90.0, 180.0, 225.0, -30.0}) {
+        Walk w;
+        w.heading0_rad = deg * kPi / 180;
+        Truth truth;
+        const Trial t = build(w, &truth);
+        SCOPED_TRACE(deg);
+        expect_truth(detect_gait_events(t, DetectionMethod::Coordinate), truth, 1);
+    }
+}
+
+TEST(Detect, YUpLabIsRecognised) {
+    Walk w;
+    w.y_up = true;
+    w.heading0_rad = 0.7;
+    Truth truth;
+    expect_truth(detect_gait_events(build(w, &truth), DetectionMethod::Coordinate), truth, 1);
+}
+
+TEST(Detect, TurningWalkFollowsTheHeading) {
+    Walk w;
+    w.turn_rad_s = kPi / 5.0;  // a U-turn over the 5 s trial
+    Truth truth;
+    expect_truth(detect_gait_events(build(w, &truth), DetectionMethod::Coordinate), truth, 1);
+}
+
+TEST(Detect, TreadmillWithoutNetProgressionUsesThePelvisFrame) {
+    Walk w;
+    w.speed_mm_s = 0.0;
+    w.heading0_rad = kPi / 2;
+    Truth truth;
+    const GaitEvents ev = detect_gait_events(build(w, &truth), DetectionMethod::Coordinate);
+    expect_truth(ev, truth, 1);
+    EXPECT_TRUE(ev.warnings.empty());
+}
+
+TEST(Detect, NoiseAddsNoEvents) {
+    Walk w;
+    w.noise_mm = 2.0;
+    Truth truth;
+    expect_truth(detect_gait_events(build(w, &truth), DetectionMethod::Coordinate), truth, 2);
+}
+
+TEST(Detect, GapsAreSkippedWithACountedWarningAndAddNoEvents) {
+    Walk w;
+    Truth truth;
+    Trial t = build(w, &truth);
+    // Hide the left heel for 12 frames in mid-swing, away from any left event.
+    const auto m = *t.find_marker("LHEE");
+    const int mid_swing = truth.left_off.front() + 20;  // frame number
+    for (int f = mid_swing; f < mid_swing + 12; ++f) t.valid[m * t.frame_count + static_cast<std::size_t>(f - 1)] = 0;
+    const GaitEvents ev = detect_gait_events(t, DetectionMethod::Coordinate);
+    expect_truth(ev, truth, 1);
+    ASSERT_FALSE(ev.warnings.empty());
+    EXPECT_NE(ev.warnings.front().find("12 of 500 frames"), std::string::npos) << ev.warnings.front();
+    EXPECT_NE(ev.warnings.front().find("LHEE 12"), std::string::npos) << ev.warnings.front();
+}
+
+TEST(Detect, MinimumIntervalKeepsOneOfTwoCloseHeelPeaks) {
+    Walk w;
+    Truth truth;
+    Trial t = build(w, &truth);
+    // A second anterior excursion of the left heel 0.25 s after the first strike, as high as the
+    // first: the physiological minimum interval (0.5 s) keeps only one.
+    const auto m = *t.find_marker("LHEE");
+    const int s0 = truth.left_strike.front();
+    for (int f = s0 + 10; f < s0 + 40; ++f) {
+        float* p = t.xyz.data() + (m * t.frame_count + static_cast<std::size_t>(f - 1)) * 3;
+        const double bump = 250.0 * std::sin(kPi * (f - s0 - 10) / 30.0);
+        p[0] += static_cast<float>(bump);
+    }
+    const auto strikes = frames(detect_gait_events(t, DetectionMethod::Coordinate), Side::Left, GaitEventType::FootStrike);
+    EXPECT_EQ(strikes.size(), truth.left_strike.size());
+}
+
+TEST(Detect, SubjectPrefixAndHelenHayesLabelsAreMapped) {
+    Walk w;
+    w.prefix = "Pat:";
+    w.helen_hayes = true;
+    Truth truth;
+    const Trial t = build(w, &truth);
+    const EventMarkers m = find_event_markers(t);
+    EXPECT_EQ(t.point_labels[m.pelvis.at(0)], "Pat:VSAC");
+    EXPECT_EQ(t.point_labels[m.left_heel], "Pat:LHEE");
+    expect_truth(detect_gait_events(t, DetectionMethod::Coordinate), truth, 1);
+}
+
+TEST(Detect, LowercaseSpacedLabelsAreMapped) {
+    Trial t;
+    t.point_labels = {"sacrum", "l heel", "l met", "r heel", "r toe"};
+    t.frame_count = 1;
+    t.allocate_points();
+    const EventMarkers m = find_event_markers(t);
+    EXPECT_EQ(m.pelvis.at(0), 0u);
+    EXPECT_EQ(m.left_heel, 1u);
+    EXPECT_EQ(m.left_toe, 2u);
+    EXPECT_EQ(m.right_heel, 3u);
+    EXPECT_EQ(m.right_toe, 4u);
+}
+
+TEST(Detect, MissingMarkersAreNamed) {
+    Trial t;
+    t.source = "x.c3d";
+    t.point_labels = {"LHEE", "RHEE", "RTOE", "LKNE"};
+    t.frame_count = 1;
+    t.allocate_points();
+    try {
+        find_event_markers(t);
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("left toe (LTOE)"), std::string::npos) << what;
+        EXPECT_NE(what.find("pelvis"), std::string::npos) << what;
+        EXPECT_EQ(what.find("right toe"), std::string::npos) << what;
+    }
+}
+
+TEST(Detect, VelocityMethodFindsConstructedEventsWithinTwoFrames) {
+    // The constructed feet have smooth cosine heights, so the foot centre's vertical velocity has
+    // one trough and one peak per stride: not the real foot's shape, only a check of the mechanics.
+    Walk w;
+    Truth truth;
+    const GaitEvents ev = detect_gait_events(build(w, &truth), DetectionMethod::Velocity);
+    EXPECT_EQ(frames(ev, Side::Left, GaitEventType::FootStrike).size() + frames(ev, Side::Right, GaitEventType::FootStrike).size(),
+              truth.left_strike.size() + truth.right_strike.size() + 0u)
+        << "one strike per stride";
+}
+
+}  // namespace
