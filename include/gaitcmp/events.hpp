@@ -50,6 +50,14 @@ struct DetectionOptions {
     // is moved to the first minimum of the heel height within this window after Zeni's peak: the
     // moment the heel stops descending (0 disables the refinement).
     double strike_refine_window_s = 0.2;
+    // The heel has stopped descending once it is this far above its lowest point (above marker noise).
+    double strike_refine_hysteresis_mm = 3.0;
+    // The strike is the first frame within this height of the heel's lowest point (the heel pad
+    // compresses by a millimetre or more after contact).
+    double strike_contact_mm = 1.0;
+    // Velocity method: a foot strike trough counts only while the foot centre is within this
+    // fraction of its height range (5-95 percentile) above its lowest position.
+    double strike_height_fraction = 0.35;
 };
 
 struct EventOptions {

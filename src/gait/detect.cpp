@@ -231,7 +231,8 @@ Frames progression(const Trial& t, const EventMarkers& m, const Track& pelvis, c
 struct SideSignals {
     std::vector<double> strike, off;  // events are the peaks of these
     std::vector<std::uint8_t> ok;
-    std::vector<double> heel_height;  // coordinate method: filtered heel height, for the strike refinement
+    std::vector<double> heel_height;  // coordinate method: heel height, for the strike refinement
+    std::vector<std::uint8_t> strike_eligible;  // velocity method: foot centre low enough for a strike
 };
 
 void filter_runs(std::vector<double>& x, const std::vector<std::uint8_t>& ok, double cutoff_hz, double rate_hz) {
@@ -248,7 +249,7 @@ void drop_short_runs(std::vector<std::uint8_t>& ok, std::size_t min_len) {
 SideSignals coordinate_signals(const Track& heel, const Track& toe, const Track& pelvis, const Frames& fr,
                                const DetectionOptions& o, double rate_hz, std::size_t min_len) {
     const std::size_t n = heel.p.size();
-    SideSignals s{std::vector<double>(n, 0.0), std::vector<double>(n, 0.0), std::vector<std::uint8_t>(n, 0), {}};
+    SideSignals s{std::vector<double>(n, 0.0), std::vector<double>(n, 0.0), std::vector<std::uint8_t>(n, 0), {}, {}};
     for (std::size_t f = 0; f < n; ++f) {
         s.ok[f] = heel.ok[f] && toe.ok[f] && pelvis.ok[f] && fr.ok[f];
         if (!s.ok[f]) continue;
@@ -260,29 +261,36 @@ SideSignals coordinate_signals(const Track& heel, const Track& toe, const Track&
     drop_short_runs(s.ok, min_len);
     filter_runs(s.strike, s.ok, o.cutoff_hz, rate_hz);
     filter_runs(s.off, s.ok, o.cutoff_hz, rate_hz);
+    // The heel height is left unfiltered: its minimum at contact is a sharp V (fast descent, slow
+    // rise), and a low-pass filter moves such a minimum towards the slow side, i.e. later.
     s.heel_height.assign(n, 0.0);
     for (std::size_t f = 0; f < n; ++f)
         if (s.ok[f]) s.heel_height[f] = heel.p[f].dot(fr.up);
-    filter_runs(s.heel_height, s.ok, o.cutoff_hz, rate_hz);
     return s;
 }
 
-// The first local minimum of the heel height in (p, p + window], inside p's valid run; p itself when
-// there is none (the heel never stops descending within the window: keep Zeni's frame).
-std::size_t refine_strike(std::size_t p, const SideSignals& s, std::size_t window) {
+// From Zeni's frame p, follow the heel down to its lowest point (until it has risen `hysteresis_mm`
+// above the lowest so far, so marker noise cannot end the descent early, or the window ends); the
+// strike is the first frame within `contact_mm` of that lowest height: the heel has reached the
+// floor, and what follows is the heel pad being compressed. p itself when the heel only rises.
+std::size_t refine_strike(std::size_t p, const SideSignals& s, std::size_t window, double hysteresis_mm,
+                          double contact_mm) {
     const std::size_t n = s.ok.size();
-    for (std::size_t f = p + 1; f <= p + window && f + 1 < n; ++f) {
-        if (!s.ok[f] || !s.ok[f + 1]) break;
-        if (s.heel_height[f] <= s.heel_height[f - 1] && s.heel_height[f] < s.heel_height[f + 1]) return f;
+    std::size_t best = p;
+    for (std::size_t f = p + 1; f <= p + window && f < n && s.ok[f]; ++f) {
+        if (s.heel_height[f] < s.heel_height[best]) best = f;
+        else if (s.heel_height[f] > s.heel_height[best] + hysteresis_mm) break;
     }
-    return p;
+    std::size_t first = best;
+    while (first > p && s.heel_height[first - 1] <= s.heel_height[best] + contact_mm) --first;
+    return first;
 }
 
 SideSignals velocity_signals(const Track& heel, const Track& toe, const Vec3& up, const DetectionOptions& o,
                              double rate_hz, std::size_t min_len) {
     const std::size_t n = heel.p.size();
     std::vector<double> z(n, 0.0);
-    SideSignals s{std::vector<double>(n, 0.0), std::vector<double>(n, 0.0), std::vector<std::uint8_t>(n, 0), {}};
+    SideSignals s{std::vector<double>(n, 0.0), std::vector<double>(n, 0.0), std::vector<std::uint8_t>(n, 0), {}, {}};
     for (std::size_t f = 0; f < n; ++f) {
         s.ok[f] = heel.ok[f] && toe.ok[f];
         // O'Connor et al. 2007: the foot centre is the midpoint of the heel and toe markers.
@@ -290,6 +298,20 @@ SideSignals velocity_signals(const Track& heel, const Track& toe, const Vec3& up
     }
     drop_short_runs(s.ok, min_len);
     filter_runs(z, s.ok, o.cutoff_hz, rate_hz);
+    // O'Connor's heel strike is the trough of the forefoot coming down just after heel contact, not
+    // the deeper mid-swing descent: only troughs where the foot centre is in the lowest part of its
+    // height range count.
+    {
+        std::vector<double> zs;
+        for (std::size_t f = 0; f < n; ++f)
+            if (s.ok[f]) zs.push_back(z[f]);
+        std::sort(zs.begin(), zs.end());
+        const double lo = zs.empty() ? 0.0 : zs[static_cast<std::size_t>(0.05 * static_cast<double>(zs.size() - 1))];
+        const double hi = zs.empty() ? 0.0 : zs[static_cast<std::size_t>(0.95 * static_cast<double>(zs.size() - 1))];
+        s.strike_eligible.assign(n, 0);
+        for (std::size_t f = 0; f < n; ++f)
+            s.strike_eligible[f] = s.ok[f] && z[f] <= lo + o.strike_height_fraction * (hi - lo) ? 1 : 0;
+    }
     // Central differences inside each run (one-sided at the run's ends).
     for (const auto& [b, e] : gait_detail::valid_runs(s.ok)) {
         for (std::size_t f = b; f < e; ++f) {
@@ -305,11 +327,11 @@ SideSignals velocity_signals(const Track& heel, const Track& toe, const Vec3& up
 }
 
 std::vector<std::size_t> event_peaks(const Trial& t, const std::vector<double>& x, const std::vector<std::uint8_t>& ok,
-                                     double abs_min, const DetectionOptions& o) {
+                                     double abs_min, const DetectionOptions& o, std::span<const std::uint8_t> eligible = {}) {
     const double prom = std::max(abs_min, o.min_prominence_fraction * gait_detail::robust_range(x, ok));
     const auto min_dist = static_cast<std::size_t>(std::max(1.0, std::round(o.min_interval_s * t.point_rate_hz)));
     std::vector<std::size_t> out;
-    for (const auto& p : gait_detail::find_peaks(x, ok, prom, min_dist)) out.push_back(p.index);
+    for (const auto& p : gait_detail::find_peaks(x, ok, prom, min_dist, eligible)) out.push_back(p.index);
     return out;
 }
 
@@ -381,10 +403,11 @@ GaitEvents detect_gait_events(const Trial& trial, DetectionMethod method, const 
                                   ? coordinate_signals(heel, toe, pelvis, fr, o, trial.point_rate_hz, min_len)
                                   : velocity_signals(heel, toe, up, o, trial.point_rate_hz, min_len);
         const double abs_min = method == DetectionMethod::Coordinate ? o.min_prominence_mm : o.min_prominence_mm_s;
-        auto strikes = event_peaks(trial, s.strike, s.ok, abs_min, o);
+        auto strikes = event_peaks(trial, s.strike, s.ok, abs_min, o, s.strike_eligible);
         if (method == DetectionMethod::Coordinate && o.strike_refine_window_s > 0) {
             const auto window = static_cast<std::size_t>(std::round(o.strike_refine_window_s * trial.point_rate_hz));
-            for (auto& p : strikes) p = refine_strike(p, s, window);
+            for (auto& p : strikes)
+                p = refine_strike(p, s, window, o.strike_refine_hysteresis_mm, o.strike_contact_mm);
         }
         add_events(out.events, trial, strikes, side, GaitEventType::FootStrike, src);
         add_events(out.events, trial, event_peaks(trial, s.off, s.ok, abs_min, o), side, GaitEventType::FootOff, src);

@@ -66,7 +66,7 @@ std::vector<std::pair<std::size_t, std::size_t>> valid_runs(std::span<const std:
 }
 
 std::vector<Peak> find_peaks(std::span<const double> x, std::span<const std::uint8_t> valid, double min_prominence,
-                             std::size_t min_distance) {
+                             std::size_t min_distance, std::span<const std::uint8_t> eligible) {
     std::vector<Peak> peaks;
     for (const auto& [b, e] : valid_runs(valid)) {
         if (e - b < 3) continue;
@@ -106,7 +106,7 @@ std::vector<Peak> find_peaks(std::span<const double> x, std::span<const std::uin
                 if (left_edge && !right_edge) base = right_min;
                 if (right_edge && !left_edge) base = left_min;
                 const double prom = h - base;
-                if (prom >= min_prominence) peaks.push_back({p, h, prom});
+                if (prom >= min_prominence && (eligible.empty() || eligible[p])) peaks.push_back({p, h, prom});
             }
             i = j + 1;
         }

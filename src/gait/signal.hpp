@@ -31,8 +31,10 @@ std::vector<std::pair<std::size_t, std::size_t>> valid_runs(std::span<const std:
 // rising above the peak is ignored (the data stops, not the movement). Peaks with prominence below
 // min_prominence are dropped; then, strongest prominence first, a peak closer than min_distance
 // frames to one already kept is dropped. Returned in time order.
+// When `eligible` is not empty, peaks at samples where it is 0 are dropped before the distance rule
+// (their prominence still shapes the others').
 std::vector<Peak> find_peaks(std::span<const double> x, std::span<const std::uint8_t> valid, double min_prominence,
-                             std::size_t min_distance);
+                             std::size_t min_distance, std::span<const std::uint8_t> eligible = {});
 
 // The 5th-95th percentile range of the valid samples (0 when there are none): the signal's typical
 // excursion, robust to a few outliers.
