@@ -39,6 +39,9 @@ int main(int argc, char** argv) {
     gaitcmp::cli::add_export(app);
     gaitcmp::cli::add_events(app);
     gaitcmp::cli::add_cycles(app);
+    gaitcmp::cli::add_synth(app);
+    gaitcmp::cli::add_angles(app);
+    gaitcmp::cli::add_markersets(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

@@ -18,10 +18,21 @@ struct MarkerSet;  // gaitcmp/markerset.hpp
 enum class Convention { Interior, Clinical };
 std::string_view to_string(Convention c) noexcept;
 
+// Parses "interior" / "clinical"; nullopt otherwise.
+std::optional<Convention> parse_convention(std::string_view s) noexcept;
+
 struct AngleOptions {
     Convention convention = Convention::Interior;
     int max_gap_frames = 10;           // gaps up to this many frames are filled by cubic spline
     std::optional<double> lowpass_hz;  // zero-lag 4th-order Butterworth; off by default (as the paper)
+};
+
+// Gap filling of one marker used by the angles.
+struct MarkerGapFill {
+    std::string label;
+    std::size_t frames_filled = 0;
+    std::size_t gaps_filled = 0;
+    std::size_t gaps_left = 0;  // longer than max_gap_frames, or at a trial end
 };
 
 // Angle curves of one trial: names x frames, NaN where an angle is not defined (a marker invalid).
@@ -35,6 +46,8 @@ struct JointAngles {
     std::vector<std::vector<double>> values_deg;  // [angle][frame_index]; NaN = no angle
     std::vector<std::string> notes;               // processing stated in every output (gap fill, filter)
     std::vector<std::string> warnings;
+    std::vector<MarkerGapFill> gap_fill;      // every marker the angles read, in first-use order
+    std::vector<std::string> clinical_names;  // per angle, e.g. "knee flexion" (from the marker set)
 
     // Index of an angle by name; nullopt when absent.
     std::optional<std::size_t> find(std::string_view name) const;
@@ -46,5 +59,20 @@ struct JointAngles {
 // of the markers). Throws gaitcmp::Error naming the angle and the missing label when a marker set
 // entry cannot be resolved.
 JointAngles compute_joint_angles(const Trial& trial, const MarkerSet& markerset, const AngleOptions& options = {});
+
+// The two-vector angle of one frame (degrees, in [0, 180]); NaN when a vector has zero length.
+// v1 = p2 - p1, v2 = p4 - p3.
+double two_vector_angle_deg(const Eigen::Vector3d& p1, const Eigen::Vector3d& p2, const Eigen::Vector3d& p3,
+                            const Eigen::Vector3d& p4) noexcept;
+
+// Outputs of `gaitcmp angles` (README, "Angles"): CSV frame,time_s,NAME... with empty cells for
+// NaN, and JSON {point_rate, first_frame, frames, markerset, convention, angles, notes, ...}.
+std::string angles_to_csv(const JointAngles& angles);
+std::string angles_to_json(const JointAngles& angles);
+// The trial with one extra point per angle, as Plug-in Gait stores angles (x = angle in degrees,
+// y = z = 0, invalid where the angle is NaN), labelled with the angle name (LKnee, ...; Vicon's own
+// are LKneeAngles, so both can sit in one file); an existing point of that label is replaced. The
+// labels are listed in POINT:ANGLES, as Vicon does.
+Trial trial_with_angle_points(const Trial& trial, const JointAngles& angles);
 
 }  // namespace gaitcmp

@@ -34,11 +34,11 @@ struct Amplitudes {
 // normal gait in Perry & Burnfield (2010), ch. 4-6:
 //  - hip: ~31 deg flexion at initial contact, ~-10 deg peak extension near 42% (terminal stance),
 //    ~34 deg peak flexion in late swing;
-double hip_flexion_deg(double phi, const Amplitudes& a) { return a.hip * (12.0 + 22.0 * std::cos(2.0 * kPi * (phi - 0.97))); }
+double hip_flexion_deg(double phi, const Amplitudes& a) { return a.hip * (12.0 + 22.0 * std::cos(2.0 * kPi * (phi - 0.99))); }
 //  - knee: ~5 deg at initial contact, ~18 deg loading-response flexion at ~13%, near extension in
 //    mid/terminal stance, ~60 deg peak flexion at ~72% (initial/mid swing);
 double knee_flexion_deg(double phi, const Amplitudes& a) {
-    return a.knee * (1.0 + 16.0 * bump(phi, 0.13, 0.06) + 58.0 * bump(phi, 0.71, 0.115));
+    return a.knee * (1.0 + 16.0 * bump(phi, 0.13, 0.06) + 58.0 * bump(phi, 0.72, 0.10) + 15.0 * bump(phi, 0.9, 0.04));
 }
 //  - ankle: slight plantarflexion in loading response, ~10 deg dorsiflexion in terminal stance,
 //    ~-15 deg plantarflexion just after toe off, back to neutral in swing.
@@ -288,6 +288,22 @@ SynthResult synthesize_gait(const SynthOptions& o) {
             xyz[2] = static_cast<float>(p.z);
         }
     }
+
+    // A swing foot skims the floor for a few frames before it lands (the model has no toe
+    // clearance control); off-ground spells shorter than 12% of a cycle are part of the contact,
+    // so a foot strike is the first touch of the landing foot.
+    const auto min_air = static_cast<std::size_t>(std::ceil(0.12 * cycle_s * o.rate_hz));
+    auto debounce = [&](std::vector<std::uint8_t>& on) {
+        std::size_t f = 0;
+        while (f < n) {
+            if (on[f]) { ++f; continue; }
+            const std::size_t a = f;
+            while (f < n && !on[f]) ++f;
+            if (a > 0 && f < n && f - a < min_air) std::fill(on.begin() + static_cast<std::ptrdiff_t>(a), on.begin() + static_cast<std::ptrdiff_t>(f), std::uint8_t{1});
+        }
+    };
+    debounce(res.left_on_ground);
+    debounce(res.right_on_ground);
 
     // Contacts: a foot strikes at the first frame on the ground and leaves at the first frame off it.
     auto contacts = [&](const std::vector<std::uint8_t>& on, const char* side) {

@@ -1,0 +1,66 @@
+// `gaitcmp angles` and `gaitcmp markersets`.
+#include <fmt/format.h>
+
+#include <memory>
+
+#include "cli.hpp"
+#include "gaitcmp/angles.hpp"
+#include "gaitcmp/c3d.hpp"
+#include "gaitcmp/export.hpp"
+#include "gaitcmp/markerset.hpp"
+#include "gaitcmp/plot.hpp"
+
+namespace gaitcmp::cli {
+
+void add_angles(CLI::App& app) {
+    struct Opts {
+        std::string file, markerset = "paper", convention = "interior", format = "csv", out, plot, write_c3d;
+        int max_gap = 10;
+        double lowpass_hz = 0.0;
+    };
+    auto o = std::make_shared<Opts>();
+    auto* cmd = app.add_subcommand("angles", "Joint angles by the paper's two-vector method");
+    cmd->add_option("FILE", o->file, "C3D file")->required();
+    cmd->add_option("--markerset", o->markerset, "Preset name (paper, pig-sagittal, helen-hayes) or a .toml file")->capture_default_str();
+    cmd->add_option("--convention", o->convention, "interior (the paper's angles) or clinical (flexion-style)")
+        ->check(CLI::IsMember({"interior", "clinical"}))
+        ->capture_default_str();
+    cmd->add_option("--format", o->format, "csv or json")->check(CLI::IsMember({"csv", "json"}))->capture_default_str();
+    cmd->add_option("-o,--output", o->out, "Output file (default: stdout)");
+    cmd->add_option("--max-gap", o->max_gap, "Fill marker gaps of at most this many frames by cubic spline (0: off)")
+        ->check(CLI::Range(0, 100000))
+        ->capture_default_str();
+    cmd->add_option("--lowpass", o->lowpass_hz, "Zero-lag 4th-order Butterworth low-pass of the markers at HZ (default off)")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--plot", o->plot, "Draw the whole-trial curves to OUT.png, OUT.svg or OUT.pdf");
+    cmd->add_option("--write-c3d", o->write_c3d, "Write the trial with each angle as a point (x = angle, y = z = 0)");
+    cmd->callback([o] {
+        const Trial t = load(o->file);
+        const MarkerSet ms = load_markerset(o->markerset);
+        AngleOptions ao;
+        ao.convention = *parse_convention(o->convention);
+        ao.max_gap_frames = o->max_gap;
+        if (o->lowpass_hz > 0) ao.lowpass_hz = o->lowpass_hz;
+        const JointAngles a = compute_joint_angles(t, ms, ao);
+        for (const auto& w : a.warnings) fmt::print(stderr, "gaitcmp: warning: {}: {}\n", sanitize_utf8(t.source), sanitize_utf8(w));
+        if (!o->plot.empty()) plot_angles(a, o->plot, t.source);
+        if (!o->write_c3d.empty()) write_c3d(trial_with_angle_points(t, a), o->write_c3d);
+        emit(o->out, o->format == "json" ? angles_to_json(a) : angles_to_csv(a));
+    });
+}
+
+void add_markersets(CLI::App& app) {
+    auto name = std::make_shared<std::string>();
+    auto* cmd = app.add_subcommand("markersets", "List the marker-set presets, or print one");
+    auto* show = cmd->add_subcommand("show", "Print a preset's TOML file");
+    show->add_option("NAME", *name, "Preset name")->required();
+    show->callback([name] { emit("", std::string(markerset_preset_text(*name))); });
+    cmd->callback([cmd, show] {
+        if (show->parsed()) return;
+        std::string s;
+        for (const auto& p : markerset_presets()) s += fmt::format("{:<14} {}\n", p.name, p.description);
+        emit("", s);
+    });
+}
+
+}  // namespace gaitcmp::cli

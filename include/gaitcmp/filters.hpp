@@ -1,0 +1,44 @@
+#pragma once
+// Marker-trajectory processing before the angles: gap filling by cubic spline and the zero-lag
+// Butterworth low-pass filter of biomechanics (Winter, "Biomechanics and Motor Control of Human
+// Movement", 4th ed., section 3.4.4).
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+namespace gaitcmp {
+
+// A second-order IIR section, y[n] = b0 x[n] + b1 x[n-1] + b2 x[n-2] - a1 y[n-1] - a2 y[n-2].
+struct Biquad {
+    double b0 = 1, b1 = 0, b2 = 0, a1 = 0, a2 = 0;
+};
+
+// Second-order Butterworth low-pass by the bilinear transform with frequency pre-warping, so the
+// digital filter is -3 dB exactly at cutoff_hz (Oppenheim & Schafer, "Discrete-Time Signal
+// Processing", 3rd ed., section 7.2). Boost has no IIR design, so it is written here: it is three
+// lines of algebra. Throws gaitcmp::Error unless 0 < cutoff_hz < rate_hz / 2.
+Biquad butterworth_lowpass(double cutoff_hz, double rate_hz);
+
+// Runs the section forward then backward over the samples (zero phase lag; the magnitude response
+// is squared, so 4th order effective and -6 dB at the cutoff). The ends are padded by odd
+// reflection and the filter starts in its steady state, as scipy.signal.filtfilt does, so a
+// constant or a straight line passes unchanged.
+void filtfilt(const Biquad& section, std::span<double> samples);
+
+struct GapFill {
+    std::size_t frames_filled = 0;
+    std::size_t gaps_filled = 0;
+    std::size_t gaps_left = 0;  // gaps longer than the limit, at a trial end, or without context
+};
+
+// Fills invalid runs of at most max_gap_frames frames between valid samples of one marker
+// (xyz: frames x 3 interleaved, as Trial stores a marker) with a modified-Akima cubic spline
+// (boost::math::interpolators::makima) through up to 8 valid samples on each side. Runs at the ends
+// of the trial, longer runs and runs with fewer than 2 valid samples on a side stay invalid.
+GapFill fill_gaps(std::span<float> xyz, std::span<std::uint8_t> valid, int max_gap_frames);
+
+// Low-pass filters each coordinate of a marker over each run of valid samples separately (an
+// invalid sample is never read). Runs shorter than 4 samples are left as they are.
+void lowpass_marker(std::span<float> xyz, std::span<const std::uint8_t> valid, const Biquad& section);
+
+}  // namespace gaitcmp

@@ -1,0 +1,185 @@
+#pragma once
+// GENERATED from markersets/*.toml (the test Markersets.EmbeddedPresetsMatchFiles checks they agree).
+// The preset texts are compiled in so an installed binary always has them.
+#include <string_view>
+
+namespace gaitcmp::detail {
+
+struct PresetText {
+    std::string_view name;
+    std::string_view text;
+};
+
+inline constexpr PresetText kPresets[] = {
+    {"paper", R"toml(# The paper's six two-vector joint angles (Skublewska-Paszowska & Smolka 2014, eq. 1), mapped onto
+# Plug-in Gait markers as closely as the paper's anatomical descriptions allow. Interior angles:
+# knee ~180 deg when straight, ankle ~90 deg at neutral, hip ~180 deg upright.
+name = "paper"
+description = "The paper's two-vector angles on Plug-in Gait markers (interior: knee ~180 straight, ankle ~90 neutral, hip ~180 upright)"
+
+[points]
+# Alternative labels of the same landmarks in other labs' files.
+LASI = ["LASI", "L_ASIS", "l asis", "ASISl"]
+RASI = ["RASI", "R_ASIS", "r asis", "ASISr"]
+LTHI = ["LTHI", "L_THI", "l thigh"]
+RTHI = ["RTHI", "R_THI", "r thigh"]
+LKNE = ["LKNE", "L_FLE", "l knee 1"]
+RKNE = ["RKNE", "R_FLE", "r knee 1"]
+LTIB = ["LTIB", "LSHA", "L_TIB", "l shank"]
+RTIB = ["RTIB", "RSHA", "R_TIB", "r shank"]
+LANK = ["LANK", "L_FAL", "l ankle"]
+RANK = ["RANK", "R_FAL", "r ankle"]
+LHEE = ["LHEE", "L_FCC", "l heel"]
+RHEE = ["RHEE", "R_FCC", "r heel"]
+LTOE = ["LTOE", "L_FM2", "l toe"]
+RTOE = ["RTOE", "R_FM2", "r toe"]
+CLAV = ["CLAV", "STRN", "SJN"]
+
+# Hip: "waist, chest, hip, knee". The waist -> chest vector is the trunk (ASIS -> clavicle); the
+# hip -> knee vector is the thigh (thigh marker -> lateral knee). Upright they point opposite ways
+# (~180 deg). Because it measures the thigh against the TRUNK, not the pelvis, and arccos is
+# unsigned, it is not clinical hip flexion: trunk lean enters it, and hip extension folds back to
+# the same values as flexion (README, "Angles").
+[[angle]]
+name = "LHip"
+v1 = ["LASI", "CLAV"]
+v2 = ["LTHI", "LKNE"]
+clinical = { offset_deg = 180.0, sign = -1.0, name = "trunk-thigh flexion (unsigned)" }
+
+# Knee: "hip, below the knee, shin, ankle". Read literally (hip -> knee against shin -> ankle) both
+# vectors point down the leg and give the flexion (~0 deg straight), not the ~165 deg the paper's
+# tables report; the first vector is therefore taken from the knee up to the thigh, which gives the
+# interior angle (180 deg straight) the tables show.
+[[angle]]
+name = "LKnee"
+v1 = ["LKNE", "LTHI"]
+v2 = ["LTIB", "LANK"]
+clinical = { offset_deg = 180.0, sign = -1.0, name = "knee flexion" }
+
+# Ankle: "ankle, shin, heel, mid-foot": up the shank (ankle -> tibia marker) against the foot
+# (heel -> toe marker on the second metatarsal head), ~90 deg at neutral.
+[[angle]]
+name = "LAnkle"
+v1 = ["LANK", "LTIB"]
+v2 = ["LHEE", "LTOE"]
+clinical = { offset_deg = 90.0, sign = -1.0, name = "ankle dorsiflexion" }
+
+[[angle]]
+name = "RHip"
+v1 = ["RASI", "CLAV"]
+v2 = ["RTHI", "RKNE"]
+clinical = { offset_deg = 180.0, sign = -1.0, name = "trunk-thigh flexion (unsigned)" }
+
+[[angle]]
+name = "RKnee"
+v1 = ["RKNE", "RTHI"]
+v2 = ["RTIB", "RANK"]
+clinical = { offset_deg = 180.0, sign = -1.0, name = "knee flexion" }
+
+[[angle]]
+name = "RAnkle"
+v1 = ["RANK", "RTIB"]
+v2 = ["RHEE", "RTOE"]
+clinical = { offset_deg = 90.0, sign = -1.0, name = "ankle dorsiflexion" }
+)toml"},
+    {"pig-sagittal", R"toml(# Plug-in Gait markers, vectors chosen to track Vicon's clinical sagittal angles (hip and knee
+# flexion, ankle dorsiflexion); chosen by a search over marker pairs on the shared PiG trials
+# (README, "Validation").
+name = "pig-sagittal"
+description = "Plug-in Gait markers, vectors chosen to track clinical sagittal hip/knee/ankle angles"
+
+[points]
+LPSI = ["LPSI", "SACR"]
+RPSI = ["RPSI", "SACR"]
+
+# Hip: pelvis (PSIS -> ASIS) against thigh (ASIS -> lateral knee). The pelvis is the proximal
+# segment of clinical hip flexion; the offset (90 deg) leaves the pelvic tilt in, which the
+# validation removes with the mean.
+[[angle]]
+name = "LHip"
+v1 = ["LPSI", "LASI"]
+v2 = ["LASI", "LKNE"]
+clinical = { offset_deg = 90.0, sign = -1.0, name = "hip flexion (+ pelvic tilt offset)" }
+
+[[angle]]
+name = "LKnee"
+v1 = ["LKNE", "LTHI"]
+v2 = ["LTIB", "LANK"]
+clinical = { offset_deg = 180.0, sign = -1.0, name = "knee flexion" }
+
+[[angle]]
+name = "LAnkle"
+v1 = ["LANK", "LKNE"]
+v2 = ["LHEE", "LTOE"]
+clinical = { offset_deg = 90.0, sign = -1.0, name = "ankle dorsiflexion (+ foot offset)" }
+
+[[angle]]
+name = "RHip"
+v1 = ["RPSI", "RASI"]
+v2 = ["RASI", "RKNE"]
+clinical = { offset_deg = 90.0, sign = -1.0, name = "hip flexion (+ pelvic tilt offset)" }
+
+[[angle]]
+name = "RKnee"
+v1 = ["RKNE", "RTHI"]
+v2 = ["RTIB", "RANK"]
+clinical = { offset_deg = 180.0, sign = -1.0, name = "knee flexion" }
+
+[[angle]]
+name = "RAnkle"
+v1 = ["RANK", "RKNE"]
+v2 = ["RHEE", "RTOE"]
+clinical = { offset_deg = 90.0, sign = -1.0, name = "ankle dorsiflexion (+ foot offset)" }
+)toml"},
+    {"helen-hayes", R"toml(# Helen Hayes marker set (Kadaba et al. 1990): ASIS, sacrum (VSAC), thigh and shank wands, lateral
+# knee and malleolus, heel and toe. Same vector choices as pig-sagittal, with the sacrum marker for
+# the back of the pelvis and the shank wand (SHA) for the tibia.
+name = "helen-hayes"
+description = "Helen Hayes markers (VSAC, THI, KNE, SHA, ANK, HEE, TOE), sagittal vectors as pig-sagittal"
+
+[points]
+VSAC = ["VSAC", "SACR", "SACRUM"]
+
+# Hip: pelvis (sacrum -> ASIS) against thigh (ASIS -> lateral knee): the pelvis, not the trunk, is
+# the proximal segment of clinical hip flexion. ~90 deg minus pelvic tilt when the thigh is vertical.
+[[angle]]
+name = "LHip"
+v1 = ["VSAC", "LASI"]
+v2 = ["LASI", "LKNE"]
+clinical = { offset_deg = 90.0, sign = -1.0, name = "hip flexion (+ pelvic tilt offset)" }
+
+# Knee: up the thigh (knee -> thigh wand) against down the shank (shank wand -> malleolus).
+[[angle]]
+name = "LKnee"
+v1 = ["LKNE", "LTHI"]
+v2 = ["LSHA", "LANK"]
+clinical = { offset_deg = 180.0, sign = -1.0, name = "knee flexion" }
+
+# Ankle: up the shank (malleolus -> lateral knee) against the foot (heel -> toe).
+[[angle]]
+name = "LAnkle"
+v1 = ["LANK", "LKNE"]
+v2 = ["LHEE", "LTOE"]
+clinical = { offset_deg = 90.0, sign = -1.0, name = "ankle dorsiflexion (+ foot offset)" }
+
+[[angle]]
+name = "RHip"
+v1 = ["VSAC", "RASI"]
+v2 = ["RASI", "RKNE"]
+clinical = { offset_deg = 90.0, sign = -1.0, name = "hip flexion (+ pelvic tilt offset)" }
+
+[[angle]]
+name = "RKnee"
+v1 = ["RKNE", "RTHI"]
+v2 = ["RSHA", "RANK"]
+clinical = { offset_deg = 180.0, sign = -1.0, name = "knee flexion" }
+
+[[angle]]
+name = "RAnkle"
+v1 = ["RANK", "RKNE"]
+v2 = ["RHEE", "RTOE"]
+clinical = { offset_deg = 90.0, sign = -1.0, name = "ankle dorsiflexion (+ foot offset)" }
+)toml"},
+};
+
+}  // namespace gaitcmp::detail
