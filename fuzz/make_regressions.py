@@ -32,6 +32,8 @@ cases = {}
 cases["huge-point-count"] = header(points=65535, last=65535) + params(item("POINT", -1, b"\x00")) + bytearray(512)
 # A parameter whose 7 dimensions of 255 multiply to 7e16 elements.
 cases["huge-dims"] = header() + params(item("POINT", -1, b"\x00"), param("LABELS", 1, -1, [255] * 7, b"")) + bytearray(512)
+# Dimensions whose product is 2^64: a 64-bit multiply wraps to 0 elements.
+cases["dims-product-wraps"] = header() + params(item("ANALOG", -1, b"\x00"), param("OFFSET", 1, 2, [128] * 9 + [2], b"")) + bytearray(512)
 # A pointer that points back at its own item (an endless loop for a naive reader).
 cases["pointer-loop"] = header() + params(item("POINT", -1, b"\x00"), param("USED", 1, 2, [], b"\x01\x00", next_ptr=-6)) + bytearray(512)
 # Header event count 300 (at most 18 fit) and NaN / infinite event times.

@@ -264,7 +264,8 @@ bool Reader::parse_item(std::size_t& pos, std::size_t limit, bool& last) {
         std::uint64_t count = 1;
         for (std::size_t d = 0; d < ndims; ++d) {
             p.dims.push_back(static_cast<int>(u8(body + 2 + d)));
-            count *= u8(body + 2 + d);
+            // Saturate: 255 dimensions of 255 would overflow 64 bits and wrap to a small count.
+            count = std::min<std::uint64_t>(count * u8(body + 2 + d), std::uint64_t{b_.size()} + 1);
         }
         const std::size_t elem = static_cast<std::size_t>(std::abs(type));
         const std::size_t data_at = body + 2 + ndims;
@@ -571,7 +572,8 @@ void Reader::decode_analogs(const std::byte* data, std::size_t frame_bytes) {
     {
         const Parameter* off = Pt.find("ANALOG", "OFFSET");
         for (int k = 1; off; ++k) {
-            for (std::size_t i = 0; i < off->element_count(); ++i) {
+            const std::size_t stored = off->type == ParameterType::Float ? off->floats.size() : off->ints.size();
+            for (std::size_t i = 0; i < stored; ++i) {
                 if (is_unsigned && off->type == ParameterType::Int16)
                     offsets.push_back(off->unsigned16(i).value_or(0));
                 else

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 namespace gaitcmp {
@@ -22,8 +23,13 @@ std::string rstrip(std::string_view s) {
 }  // namespace
 
 std::size_t Parameter::element_count() const {
+    // Saturating: a damaged file may declare dimensions whose product overflows.
     std::size_t n = 1;
-    for (int d : dims) n *= static_cast<std::size_t>(d);
+    for (int d : dims) {
+        const auto k = static_cast<std::size_t>(std::max(d, 0));
+        if (k != 0 && n > std::numeric_limits<std::size_t>::max() / k) return std::numeric_limits<std::size_t>::max();
+        n *= k;
+    }
     return n;
 }
 
