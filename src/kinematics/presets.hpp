@@ -89,95 +89,113 @@ name = "pig-sagittal"
 description = "Plug-in Gait markers, vectors chosen to track clinical sagittal hip/knee/ankle angles"
 
 [points]
-LPSI = ["LPSI", "SACR"]
-RPSI = ["RPSI", "SACR"]
+# Pelvis midline: mid-PSIS (or the sacrum marker) -> mid-ASIS, the pelvis's forward axis.
+PSIS = { midpoint = [["LPSI", "SACR"], ["RPSI", "SACR"]] }
+ASIS = { midpoint = ["LASI", "RASI"] }
+# A point on the femur's long axis without a hip joint centre: the mean of ASIS, PSIS and twice the
+# thigh wand (searched: this weighting tracks Vicon's knee flexion best on the shared trials).
+LTHIGH = { midpoint = ["LASI", ["LPSI", "SACR"], "LTHI", "LTHI"] }
+RTHIGH = { midpoint = ["RASI", ["RPSI", "SACR"], "RTHI", "RTHI"] }
+# Foot: from between the heel and the lateral malleolus to the toe marker, close to Plug-in Gait's
+# ankle-joint-centre -> toe foot axis.
+LHEEL = { midpoint = ["LANK", "LHEE"] }
+RHEEL = { midpoint = ["RANK", "RHEE"] }
 
-# Hip: pelvis (PSIS -> ASIS) against thigh (ASIS -> lateral knee). The pelvis is the proximal
-# segment of clinical hip flexion; the offset (90 deg) leaves the pelvic tilt in, which the
+# Hip: pelvis midline (mid-PSIS -> mid-ASIS) against thigh (ASIS -> lateral knee). The pelvis is the
+# proximal segment of clinical hip flexion; the midline is insensitive to pelvic rotation, which the
+# one-sided PSIS -> ASIS vector picks up. The offset (90 deg) leaves the pelvic tilt in, which the
 # validation removes with the mean.
 [[angle]]
 name = "LHip"
-v1 = ["LPSI", "LASI"]
+v1 = ["PSIS", "ASIS"]
 v2 = ["LASI", "LKNE"]
 clinical = { offset_deg = 90.0, sign = -1.0, name = "hip flexion (+ pelvic tilt offset)" }
 
+# Knee: up the thigh (knee -> thigh axis point) against down the shank (knee -> malleolus). The tibia
+# wand is left out: its direction depends on how it was placed (|r| fell to 0.19 on PiG_Motion3).
 [[angle]]
 name = "LKnee"
-v1 = ["LKNE", "LTHI"]
-v2 = ["LTIB", "LANK"]
+v1 = ["LKNE", "LTHIGH"]
+v2 = ["LKNE", "LANK"]
 clinical = { offset_deg = 180.0, sign = -1.0, name = "knee flexion" }
 
+# Ankle: up the shank (malleolus -> lateral knee) against the foot (heel/malleolus -> toe).
 [[angle]]
 name = "LAnkle"
 v1 = ["LANK", "LKNE"]
-v2 = ["LHEE", "LTOE"]
+v2 = ["LHEEL", "LTOE"]
 clinical = { offset_deg = 90.0, sign = -1.0, name = "ankle dorsiflexion (+ foot offset)" }
 
 [[angle]]
 name = "RHip"
-v1 = ["RPSI", "RASI"]
+v1 = ["PSIS", "ASIS"]
 v2 = ["RASI", "RKNE"]
 clinical = { offset_deg = 90.0, sign = -1.0, name = "hip flexion (+ pelvic tilt offset)" }
 
 [[angle]]
 name = "RKnee"
-v1 = ["RKNE", "RTHI"]
-v2 = ["RTIB", "RANK"]
+v1 = ["RKNE", "RTHIGH"]
+v2 = ["RKNE", "RANK"]
 clinical = { offset_deg = 180.0, sign = -1.0, name = "knee flexion" }
 
 [[angle]]
 name = "RAnkle"
 v1 = ["RANK", "RKNE"]
-v2 = ["RHEE", "RTOE"]
+v2 = ["RHEEL", "RTOE"]
 clinical = { offset_deg = 90.0, sign = -1.0, name = "ankle dorsiflexion (+ foot offset)" }
 )toml"},
     {"helen-hayes", R"toml(# Helen Hayes marker set (Kadaba et al. 1990): ASIS, sacrum (VSAC), thigh and shank wands, lateral
 # knee and malleolus, heel and toe. Same vector choices as pig-sagittal, with the sacrum marker for
-# the back of the pelvis and the shank wand (SHA) for the tibia.
+# the back of the pelvis (the shank wand is not used, as in pig-sagittal).
 name = "helen-hayes"
 description = "Helen Hayes markers (VSAC, THI, KNE, SHA, ANK, HEE, TOE), sagittal vectors as pig-sagittal"
 
 [points]
 VSAC = ["VSAC", "SACR", "SACRUM"]
+ASIS = { midpoint = ["LASI", "RASI"] }
+LTHIGH = { midpoint = ["LASI", "VSAC", "LTHI", "LTHI"] }
+RTHIGH = { midpoint = ["RASI", "VSAC", "RTHI", "RTHI"] }
+LHEEL = { midpoint = ["LANK", "LHEE"] }
+RHEEL = { midpoint = ["RANK", "RHEE"] }
 
 # Hip: pelvis (sacrum -> ASIS) against thigh (ASIS -> lateral knee): the pelvis, not the trunk, is
 # the proximal segment of clinical hip flexion. ~90 deg minus pelvic tilt when the thigh is vertical.
 [[angle]]
 name = "LHip"
-v1 = ["VSAC", "LASI"]
+v1 = ["VSAC", "ASIS"]
 v2 = ["LASI", "LKNE"]
 clinical = { offset_deg = 90.0, sign = -1.0, name = "hip flexion (+ pelvic tilt offset)" }
 
-# Knee: up the thigh (knee -> thigh wand) against down the shank (shank wand -> malleolus).
+# Knee: up the thigh (knee -> thigh axis point) against down the shank (knee -> malleolus).
 [[angle]]
 name = "LKnee"
-v1 = ["LKNE", "LTHI"]
-v2 = ["LSHA", "LANK"]
+v1 = ["LKNE", "LTHIGH"]
+v2 = ["LKNE", "LANK"]
 clinical = { offset_deg = 180.0, sign = -1.0, name = "knee flexion" }
 
-# Ankle: up the shank (malleolus -> lateral knee) against the foot (heel -> toe).
+# Ankle: up the shank (malleolus -> lateral knee) against the foot (heel/malleolus -> toe).
 [[angle]]
 name = "LAnkle"
 v1 = ["LANK", "LKNE"]
-v2 = ["LHEE", "LTOE"]
+v2 = ["LHEEL", "LTOE"]
 clinical = { offset_deg = 90.0, sign = -1.0, name = "ankle dorsiflexion (+ foot offset)" }
 
 [[angle]]
 name = "RHip"
-v1 = ["VSAC", "RASI"]
+v1 = ["VSAC", "ASIS"]
 v2 = ["RASI", "RKNE"]
 clinical = { offset_deg = 90.0, sign = -1.0, name = "hip flexion (+ pelvic tilt offset)" }
 
 [[angle]]
 name = "RKnee"
-v1 = ["RKNE", "RTHI"]
-v2 = ["RSHA", "RANK"]
+v1 = ["RKNE", "RTHIGH"]
+v2 = ["RKNE", "RANK"]
 clinical = { offset_deg = 180.0, sign = -1.0, name = "knee flexion" }
 
 [[angle]]
 name = "RAnkle"
 v1 = ["RANK", "RKNE"]
-v2 = ["RHEE", "RTOE"]
+v2 = ["RHEEL", "RTOE"]
 clinical = { offset_deg = 90.0, sign = -1.0, name = "ankle dorsiflexion (+ foot offset)" }
 )toml"},
 };
