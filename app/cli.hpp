@@ -19,6 +19,7 @@ Trial load(const std::string& path);
 
 void add_inspect(CLI::App& app);
 void add_export(CLI::App& app);
+void add_compare(CLI::App& app);  // cmd_compare.cpp
 void add_events(CLI::App& app);  // gaitcmp events
 void add_cycles(CLI::App& app);  // gaitcmp cycles
 void add_angles(CLI::App& app);      // cmd_angles.cpp

@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
     app.set_version_flag("--version", "gaitcmp 0.1.0");
     gaitcmp::cli::add_inspect(app);
     gaitcmp::cli::add_export(app);
+    gaitcmp::cli::add_compare(app);
     gaitcmp::cli::add_events(app);
     gaitcmp::cli::add_cycles(app);
     gaitcmp::cli::add_synth(app);

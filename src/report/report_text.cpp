@@ -172,7 +172,7 @@ std::string differences_csv(const Comparison& cmp) {
 
 std::string tables_markdown(const Recording& a, const Recording& b, const Comparison& cmp) {
     std::string out = "# Comparison tables\n\n";
-    out += fmt::format("A: `{}`  \nB: `{}`\n\n", md_cell(a.file), md_cell(b.file));
+    out += fmt::format("A: {}  \nB: {}\n\n", md_cell(a.file), md_cell(b.file));
     out += cmp.several_cycles
                ? "Angles are the mean curves of the chosen cycles; rows are offsets from the foot strike in frames of "
                  "the longest cycle.\n\n"

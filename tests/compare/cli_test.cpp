@@ -1,0 +1,380 @@
+// `gaitcmp compare` end to end: on the two shared same-subject recordings, on synthetic ones, and on
+// bad inputs. Asserts structure and invariants, never numbers copied from the program's output.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "test_support.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using gaitcmp::testing::cli_binary;
+using gaitcmp::testing::read_text;
+using gaitcmp::testing::run;
+using gaitcmp::testing::RunResult;
+using gaitcmp::testing::shell_quote;
+using gaitcmp::testing::TempDir;
+using nlohmann::json;
+
+const char* const kFull = "pig/PiG_Motion-FlatFoot-Full.c3d";
+const char* const kOne = "pig/PiG_Motion-FlatFoot-One.c3d";
+const std::vector<std::string> kJoints = {"LHip", "LKnee", "LAnkle", "RHip", "RKnee", "RAnkle"};
+
+RunResult compare(const fs::path& a, const fs::path& b, const std::string& args) {
+    return run(fmt::format("{} compare {} {} {}", shell_quote(cli_binary()), shell_quote(a.string()),
+                           shell_quote(b.string()), args));
+}
+
+std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
+    std::vector<std::vector<std::string>> rows;
+    std::istringstream in(text);
+    std::string line;
+    while (std::getline(in, line)) {
+        std::vector<std::string> cells;
+        std::size_t start = 0;
+        while (true) {
+            const auto comma = line.find(',', start);
+            cells.push_back(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+            if (comma == std::string::npos) break;
+            start = comma + 1;
+        }
+        rows.push_back(cells);
+    }
+    return rows;
+}
+
+// Nothing but `keep` in `parent`: no staging folder left behind.
+void expect_only(const fs::path& parent, const std::set<std::string>& keep) {
+    for (const auto& e : fs::directory_iterator(parent))
+        EXPECT_TRUE(keep.contains(e.path().filename().string())) << "left behind: " << e.path();
+}
+
+bool is_png(const fs::path& p) {
+    const std::string s = read_text(p);
+    return s.size() > 24 && s.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0;
+}
+
+// Invariants every joint's metrics obey, whatever the data.
+void expect_metric_invariants(const json& m, const std::string& joint) {
+    SCOPED_TRACE(joint);
+    ASSERT_GT(m["samples"].get<int>(), 0);
+    const double mean = m["mean_abs_diff_deg"], mx = m["max_abs_diff_deg"], rmsd = m["rmsd_deg"];
+    const double off = m["mean_signed_diff_deg"], r = m["pearson_r"], at = m["max_abs_diff_at_pct"];
+    EXPECT_GE(mean, 0.0);
+    EXPECT_LE(mean, rmsd + 1e-9);  // mean |d| <= sqrt(mean d^2) <= max |d|
+    EXPECT_LE(rmsd, mx + 1e-9);
+    EXPECT_LE(std::abs(off), mean + 1e-9);
+    EXPECT_LE(std::abs(r), 1.0);
+    EXPECT_GE(at, 0.0);
+    EXPECT_LE(at, 100.0);
+    const double ra = m["rom_a_deg"], rb = m["rom_b_deg"];
+    EXPECT_GE(ra, 0.0);
+    EXPECT_GE(rb, 0.0);
+    EXPECT_NEAR(m["rom_diff_deg"].get<double>(), ra - rb, 1e-9);
+}
+
+TEST(CompareCli, RealSameSubjectRecordingsGiveCompleteOutputs) {
+    GAITCMP_REQUIRE_SHARED(full, kFull);
+    GAITCMP_REQUIRE_SHARED(one, kOne);
+    TempDir tmp;
+    const fs::path out = tmp / "out";
+    const RunResult r = compare(full, one, "-o " + shell_quote(out.string()));
+    ASSERT_EQ(r.status, 0) << r.err;
+    expect_only(tmp.path(), {"out"});
+    for (const char* f : {"summary.json", "differences.csv", "tables.md", "tables.csv", "report.html", "plots"})
+        EXPECT_TRUE(fs::exists(out / f)) << f;
+
+    const json s = json::parse(read_text(out / "summary.json"));
+    ASSERT_EQ(s["recordings"].size(), 2u);
+    EXPECT_EQ(s["options"]["markerset"], "paper");
+    EXPECT_EQ(s["options"]["time"], "scale");
+    for (const auto& rec : s["recordings"]) {
+        EXPECT_EQ(rec["markerset"], "paper");
+        const int first = rec["first_frame"], last = first + rec["frames"].get<int>() - 1;
+        for (const char* side : {"left", "right"}) {
+            ASSERT_EQ(rec["cycles"][side].size(), 1u) << "the middle complete cycle of each side";
+            const auto& c = rec["cycles"][side][0];
+            EXPECT_GE(c["start_frame"].get<int>(), first);
+            EXPECT_LE(c["end_frame"].get<int>(), last);
+            EXPECT_LT(c["start_frame"].get<int>(), c["end_frame"].get<int>());
+            EXPECT_NEAR(c["duration_s"].get<double>(), (c["end_frame"].get<int>() - c["start_frame"].get<int>()) / 100.0,
+                        1e-9);
+            // Walking: a stride lasts between 0.7 and 2 s.
+            EXPECT_GT(c["duration_s"].get<double>(), 0.7);
+            EXPECT_LT(c["duration_s"].get<double>(), 2.0);
+        }
+    }
+    ASSERT_EQ(s["joints"].size(), kJoints.size());
+    std::size_t max_samples = 0;
+    for (const auto& name : kJoints) {
+        ASSERT_TRUE(s["joints"].contains(name)) << name;
+        const auto& m = s["joints"][name];
+        expect_metric_invariants(m, name);
+        const auto& al = m["alignment"];
+        EXPECT_GE(al["k"].get<double>(), 1.0);
+        // The aligned step has the longer cycle's frame count (paper eq. 5: resampled at its times).
+        const std::string side = m["side"];
+        const auto& ca = s["recordings"][0]["cycles"][side][0];
+        const auto& cb = s["recordings"][1]["cycles"][side][0];
+        const int fa = ca["end_frame"].get<int>() - ca["start_frame"].get<int>() + 1;
+        const int fb = cb["end_frame"].get<int>() - cb["start_frame"].get<int>() + 1;
+        EXPECT_EQ(al["samples"].get<int>(), std::max(fa, fb));
+        EXPECT_NEAR(al["k"].get<double>(), static_cast<double>(std::max(fa, fb) - 1) / (std::min(fa, fb) - 1), 1e-12);
+        max_samples = std::max(max_samples, al["samples"].get<std::size_t>());
+    }
+    // Same subject, same task: the knee curves (the largest, most repeatable sagittal motion) go
+    // together, even though B walks more slowly (its strides are longer).
+    for (const char* knee : {"LKnee", "RKnee"}) {
+        EXPECT_GT(s["joints"][knee]["pearson_r"].get<double>(), 0.5) << knee;
+        EXPECT_LT(s["joints"][knee]["mean_abs_diff_deg"].get<double>(), 20.0) << knee;
+    }
+    // Ranking: every joint once, most different first; the conclusion names the first and the last.
+    ASSERT_EQ(s["ranking"].size(), kJoints.size());
+    std::set<std::string> ranked;
+    for (std::size_t i = 0; i < s["ranking"].size(); ++i) {
+        ranked.insert(s["ranking"][i]["joint"].get<std::string>());
+        if (i > 0) {
+            EXPECT_GE(s["ranking"][i - 1]["mean_abs_diff_deg"].get<double>(), s["ranking"][i]["mean_abs_diff_deg"].get<double>());
+        }
+        EXPECT_EQ(s["ranking"][i]["mean_abs_diff_deg"], s["joints"][s["ranking"][i]["joint"].get<std::string>()]["mean_abs_diff_deg"]);
+    }
+    EXPECT_EQ(ranked.size(), kJoints.size());
+    const std::string conclusion = s["conclusion"];
+    EXPECT_EQ(conclusion.rfind("The ", 0), 0u) << conclusion;
+    EXPECT_NE(conclusion.find("differs most"), std::string::npos) << conclusion;
+    EXPECT_NE(conclusion.find("least"), std::string::npos) << conclusion;
+
+    // differences.csv: header + one row per aligned sample; per joint A, B, |A - B| consistent.
+    const auto rows = csv_rows(read_text(out / "differences.csv"));
+    ASSERT_EQ(rows.size(), max_samples + 1);
+    ASSERT_EQ(rows[0].size(), 2 + 3 * kJoints.size());
+    EXPECT_EQ(rows[0][0], "sample");
+    EXPECT_EQ(rows[0][1], "time_s");
+    for (std::size_t i = 1; i < rows.size(); ++i) {
+        EXPECT_NEAR(std::stod(rows[i][1]), static_cast<double>(i - 1) / 100.0, 1e-9);
+        for (std::size_t j = 0; j < kJoints.size(); ++j) {
+            const auto& a = rows[i][2 + 3 * j];
+            const auto& b = rows[i][3 + 3 * j];
+            const auto& d = rows[i][4 + 3 * j];
+            if (a.empty() || b.empty()) continue;
+            EXPECT_NEAR(std::stod(d), std::abs(std::stod(a) - std::stod(b)), 1e-6);
+        }
+    }
+
+    // tables.csv: rows every 30 frames from each side's step start; frame A of the first row is the
+    // cycle's first frame.
+    const auto t = csv_rows(read_text(out / "tables.csv"));
+    std::map<std::string, std::vector<std::vector<std::string>>> per_joint;
+    for (std::size_t i = 1; i < t.size(); ++i) per_joint[t[i][1]].push_back(t[i]);
+    for (const auto& name : kJoints) {
+        const auto& jr = per_joint[name];
+        const int n = s["joints"][name]["alignment"]["samples"];
+        EXPECT_EQ(static_cast<int>(jr.size()), (n + 29) / 30) << name;
+        const std::string side = s["joints"][name]["side"];
+        EXPECT_EQ(std::stod(jr.at(0)[5]), s["recordings"][0]["cycles"][side][0]["start_frame"].get<double>());
+        EXPECT_EQ(std::stod(jr.at(0)[7]), s["recordings"][1]["cycles"][side][0]["start_frame"].get<double>());
+        for (std::size_t k = 0; k < jr.size(); ++k) EXPECT_EQ(jr[k][3], std::to_string(30 * k));
+    }
+    EXPECT_NE(read_text(out / "tables.md").find("## Table 6."), std::string::npos);
+
+    // plots: PNG and SVG for each figure, at least the overlays, the whole trials and the panel.
+    std::set<std::string> pngs, svgs;
+    for (const auto& e : fs::directory_iterator(out / "plots")) {
+        const auto name = e.path().stem().string();
+        if (e.path().extension() == ".png") {
+            pngs.insert(name);
+            EXPECT_TRUE(is_png(e.path())) << e.path();
+        } else if (e.path().extension() == ".svg") {
+            svgs.insert(name);
+            EXPECT_NE(read_text(e.path()).find("<svg"), std::string::npos) << e.path();
+        }
+    }
+    EXPECT_EQ(pngs, svgs);
+    EXPECT_GE(pngs.size(), kJoints.size() + 3);
+    for (const auto& name : kJoints) EXPECT_TRUE(pngs.contains("overlay_" + name)) << name;
+    EXPECT_TRUE(pngs.contains("summary_panel"));
+
+    const std::string html = read_text(out / "report.html");
+    EXPECT_NE(html.find("PiG_Motion-FlatFoot-One.c3d -o"), std::string::npos) << "the command line is in the report";
+    std::size_t imgs = 0;
+    for (std::size_t p = html.find("<img "); p != std::string::npos; p = html.find("<img ", p + 1)) ++imgs;
+    EXPECT_EQ(imgs, pngs.size());
+
+    // stdout: the aligned table (a line per joint) and the conclusion.
+    for (const auto& name : kJoints) EXPECT_NE(r.out.find("\n" + name + " "), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find(conclusion), std::string::npos);
+
+    // The report in a real browser: renders, every image decodes.
+    const std::string script = std::string(GAITCMP_SOURCE_DIR) + "/tests/compare/browser_check.sh";
+    const auto br = run(fmt::format("{} {} {} {}", shell_quote(script), shell_quote((out / "report.html").string()),
+                                    shell_quote((tmp / "browser").string()), pngs.size()));
+    if (br.status == 77) {
+        GTEST_SKIP() << "chromium not available";
+    }
+    EXPECT_EQ(br.status, 0) << br.out << br.err;
+    EXPECT_NE(br.out.find(fmt::format("images decoded: {} of {}", pngs.size(), pngs.size())), std::string::npos) << br.out;
+    // Keep a copy of the screenshot for a person to look at.
+    std::error_code ec;
+    fs::copy_file(tmp / "browser" / "screenshot.png", fs::temp_directory_path() / "gaitcmp-compare-report-screenshot.png",
+                  fs::copy_options::overwrite_existing, ec);
+
+    // Stable: the same command gives the same numbers.
+    const fs::path out2 = tmp / "out2";
+    ASSERT_EQ(compare(full, one, "--no-plots -o " + shell_quote(out2.string())).status, 0);
+    const json s2 = json::parse(read_text(out2 / "summary.json"));
+    EXPECT_EQ(s2["joints"], s["joints"]);
+    EXPECT_EQ(read_text(out2 / "differences.csv"), read_text(out / "differences.csv"));
+    EXPECT_FALSE(fs::exists(out2 / "plots"));
+}
+
+TEST(CompareCli, ExplicitRangesAreExactlyTheFramesAsked) {
+    GAITCMP_REQUIRE_SHARED(full, kFull);
+    GAITCMP_REQUIRE_SHARED(one, kOne);
+    // Different lengths on purpose: 101 and 121 frames.
+    const RunResult r = compare(full, one, "--range-a 250:350 --range-b 400:520 --format json --no-plots");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const json s = json::parse(r.out);
+    EXPECT_EQ(s["options"]["cycle"], "range");
+    for (const char* side : {"left", "right"}) {
+        EXPECT_EQ(s["recordings"][0]["cycles"][side][0]["start_frame"], 250);
+        EXPECT_EQ(s["recordings"][0]["cycles"][side][0]["end_frame"], 350);
+        EXPECT_EQ(s["recordings"][1]["cycles"][side][0]["start_frame"], 400);
+        EXPECT_EQ(s["recordings"][1]["cycles"][side][0]["end_frame"], 520);
+    }
+    EXPECT_TRUE(s["recordings"][0]["explicit_range"].get<bool>());
+    for (const auto& name : kJoints) {
+        const auto& al = s["joints"][name]["alignment"];
+        EXPECT_EQ(al["samples"], 121) << name;
+        EXPECT_EQ(al["reference"], "B");
+        EXPECT_DOUBLE_EQ(al["k"].get<double>(), 120.0 / 100.0);
+    }
+    // Tables: frame B runs 400, 430, ... (B is the reference); frame A = 250 + offset / k.
+    TempDir tmp;
+    ASSERT_EQ(compare(full, one, "--range-a 250:350 --range-b 400:520 --no-plots -o " + shell_quote((tmp / "o").string())).status, 0);
+    const auto t = csv_rows(read_text(tmp / "o" / "tables.csv"));
+    ASSERT_GT(t.size(), 5u);
+    EXPECT_EQ(t[1][1], "LHip");
+    for (std::size_t k = 0; k < 5; ++k) {
+        EXPECT_EQ(std::stod(t[1 + k][7]), 400.0 + 30.0 * static_cast<double>(k));
+        EXPECT_NEAR(std::stod(t[1 + k][5]), 250.0 + 30.0 * static_cast<double>(k) / 1.2, 1e-6);
+    }
+    // Outside the trial: a clear error.
+    const RunResult bad = compare(full, one, "--range-a 1:100 --range-b 400:520");
+    EXPECT_EQ(bad.status, 2);
+    EXPECT_NE(bad.err.find("gaitcmp: error: "), std::string::npos);
+    EXPECT_NE(bad.err.find("not within the trial"), std::string::npos) << bad.err;
+}
+
+TEST(CompareCli, NormalizeAndAllCycles) {
+    GAITCMP_REQUIRE_SHARED(full, kFull);
+    GAITCMP_REQUIRE_SHARED(one, kOne);
+    TempDir tmp;
+    const RunResult r = compare(full, one, "--time normalize --cycle all -o " + shell_quote((tmp / "o").string()));
+    ASSERT_EQ(r.status, 0) << r.err;
+    const json s = json::parse(read_text(tmp / "o" / "summary.json"));
+    for (const auto& name : kJoints) {
+        const auto& m = s["joints"][name];
+        expect_metric_invariants(m, name);
+        EXPECT_EQ(m["samples"], 101);
+        const std::string side = m["side"];
+        EXPECT_EQ(m["cycles_a"].get<std::size_t>(), s["recordings"][0]["cycles"][side].size());
+        EXPECT_EQ(m["cycles_b"].get<std::size_t>(), s["recordings"][1]["cycles"][side].size());
+        for (const char* k : {"cmc", "cmc_within_a", "cmc_within_b"}) {
+            ASSERT_TRUE(m.contains(k)) << k;
+            if (!m[k].is_null()) {
+                EXPECT_GE(m[k].get<double>(), 0.0);
+                EXPECT_LE(m[k].get<double>(), 1.0);
+            }
+        }
+    }
+    // The Full trial has more than one complete cycle on each side, so its within-CMC exists.
+    EXPECT_GT(s["joints"]["LKnee"]["cycles_a"].get<int>(), 1);
+    EXPECT_FALSE(s["joints"]["LKnee"]["cmc_within_a"].is_null());
+    EXPECT_FALSE(s["joints"]["LKnee"]["mean_sd_a_deg"].is_null());
+    const auto rows = csv_rows(read_text(tmp / "o" / "differences.csv"));
+    ASSERT_EQ(rows.size(), 102u);
+    EXPECT_EQ(rows[0][0], "percent");
+    EXPECT_NE(r.out.find("CMC"), std::string::npos);
+}
+
+TEST(CompareCli, SyntheticRecordingsAndSelfComparison) {
+    TempDir tmp;
+    const std::string bin = shell_quote(cli_binary());
+    ASSERT_EQ(run(fmt::format("{} synth -o {} --seed 1 --variation 0.5", bin, shell_quote((tmp / "a.c3d").string()))).status, 0);
+    ASSERT_EQ(run(fmt::format("{} synth -o {} --seed 2 --variation 0.5", bin, shell_quote((tmp / "b.c3d").string()))).status, 0);
+    const RunResult r = compare(tmp / "a.c3d", tmp / "b.c3d", "--no-plots -o " + shell_quote((tmp / "o").string()));
+    ASSERT_EQ(r.status, 0) << r.err;
+    const json s = json::parse(read_text(tmp / "o" / "summary.json"));
+    for (const auto& name : kJoints) expect_metric_invariants(s["joints"][name], name);
+    // A recording against itself: no difference at all, r = 1 (where defined), k = 1.
+    const RunResult self = compare(tmp / "a.c3d", tmp / "a.c3d", "--format json --no-plots");
+    ASSERT_EQ(self.status, 0) << self.err;
+    const json z = json::parse(self.out);
+    for (const auto& name : kJoints) {
+        const auto& m = z["joints"][name];
+        EXPECT_EQ(m["mean_abs_diff_deg"].get<double>(), 0.0) << name;
+        EXPECT_EQ(m["max_abs_diff_deg"].get<double>(), 0.0) << name;
+        EXPECT_EQ(m["alignment"]["k"].get<double>(), 1.0) << name;
+        EXPECT_NEAR(m["pearson_r"].get<double>(), 1.0, 1e-12) << name;
+    }
+}
+
+// Every bad input: status 2, "gaitcmp: error: FILE: what", and no output folder at all.
+void expect_clean_failure(const RunResult& r, const fs::path& parent, const std::string& message_part) {
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_EQ(r.err.find("gaitcmp: error: ") != std::string::npos, true) << r.err;
+    EXPECT_NE(r.err.find(message_part), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(parent / "out"));
+    for (const auto& e : fs::directory_iterator(parent))
+        EXPECT_EQ(e.path().filename().string().find(".out."), std::string::npos) << "left behind: " << e.path();
+}
+
+TEST(CompareCli, MismatchedMarkerSetsFailCleanly) {
+    GAITCMP_REQUIRE_SHARED(full, kFull);
+    GAITCMP_REQUIRE_SHARED(hh, "others/Gait.c3d");  // Helen Hayes markers: no LTIB, LHEE, ...
+    TempDir tmp;
+    const RunResult r = compare(full, hh, "-o " + shell_quote((tmp / "out").string()));
+    expect_clean_failure(r, tmp.path(), "Gait.c3d");
+}
+
+TEST(CompareCli, NoCompleteCycleFailsCleanly) {
+    TempDir tmp;
+    const std::string bin = shell_quote(cli_binary());
+    // 60 frames at 100 Hz is half a stride: no foot strikes twice.
+    ASSERT_EQ(run(fmt::format("{} synth -o {} --frames 60", bin, shell_quote((tmp / "short.c3d").string()))).status, 0);
+    ASSERT_EQ(run(fmt::format("{} synth -o {}", bin, shell_quote((tmp / "long.c3d").string()))).status, 0);
+    fs::create_directories(tmp / "w");
+    const RunResult r = compare(tmp / "long.c3d", tmp / "short.c3d", "-o " + shell_quote((tmp / "w" / "out").string()));
+    expect_clean_failure(r, tmp / "w", "short.c3d");
+    EXPECT_NE(r.err.find("cycle"), std::string::npos) << r.err;
+}
+
+TEST(CompareCli, UnwritableOutputFolderFailsCleanly) {
+    TempDir tmp;
+    const std::string bin = shell_quote(cli_binary());
+    ASSERT_EQ(run(fmt::format("{} synth -o {}", bin, shell_quote((tmp / "a.c3d").string()))).status, 0);
+    fs::create_directories(tmp / "w");
+    std::ofstream(tmp / "w" / "file") << "not a folder";
+    const RunResult r = compare(tmp / "a.c3d", tmp / "a.c3d", "-o " + shell_quote((tmp / "w" / "file" / "out").string()));
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_NE(r.err.find("gaitcmp: error: "), std::string::npos);
+    EXPECT_NE(r.err.find("output folder"), std::string::npos) << r.err;
+    expect_only(tmp / "w", {"file"});
+    // A folder that is not a previous output is never replaced.
+    fs::create_directories(tmp / "w" / "mine");
+    std::ofstream(tmp / "w" / "mine" / "notes.txt") << "keep";
+    const RunResult r2 = compare(tmp / "a.c3d", tmp / "a.c3d", "-o " + shell_quote((tmp / "w" / "mine").string()));
+    EXPECT_EQ(r2.status, 2);
+    EXPECT_EQ(read_text(tmp / "w" / "mine" / "notes.txt"), "keep");
+    expect_only(tmp / "w", {"file", "mine"});
+}
+
+}  // namespace
