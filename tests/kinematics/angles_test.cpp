@@ -1,0 +1,296 @@
+// Joint angles, marker sets, filters and the synthetic trial, against values known beforehand:
+// analytic geometry, the generator's ground truth, and Vicon's stored angles in the PiG files.
+#include <gtest/gtest.h>
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "gaitcmp/angles.hpp"
+#include "gaitcmp/c3d.hpp"
+#include "gaitcmp/filters.hpp"
+#include "gaitcmp/markerset.hpp"
+#include "gaitcmp/synth.hpp"
+#include "test_support.hpp"
+
+using namespace gaitcmp;
+using gaitcmp::testing::TempDir;
+
+namespace {
+
+// A trial whose markers are the given points, constant over `frames` frames.
+Trial constant_trial(const std::vector<std::pair<std::string, Eigen::Vector3f>>& pts, std::size_t frames = 3) {
+    Trial t;
+    t.source = "test";
+    t.point_rate_hz = 100;
+    t.frame_count = frames;
+    for (const auto& p : pts) t.point_labels.push_back(p.first);
+    t.point_descriptions.assign(pts.size(), "");
+    t.allocate_points();
+    for (std::size_t m = 0; m < pts.size(); ++m)
+        for (std::size_t f = 0; f < frames; ++f) {
+            for (int k = 0; k < 3; ++k) t.xyz[(m * frames + f) * 3 + k] = pts[m].second[k];
+            t.valid[m * frames + f] = 1;
+            t.residual[m * frames + f] = 0;
+        }
+    return t;
+}
+
+const char* kKneeOnly = R"(name = "knee-only"
+[[angle]]
+name = "LKnee"
+v1 = ["LKNE", "LTHI"]
+v2 = ["LTIB", "LANK"]
+clinical = { offset_deg = 180.0, sign = -1.0 }
+)";
+
+}  // namespace
+
+TEST(Angles, KneeIs180WhenLegStraight) {
+    const Trial t = constant_trial({{"LTHI", {0, 0, 700}}, {"LKNE", {0, 0, 500}}, {"LTIB", {0, 0, 300}}, {"LANK", {0, 0, 80}}});
+    const JointAngles a = compute_joint_angles(t, parse_markerset(kKneeOnly, "t"));
+    ASSERT_EQ(a.names.size(), 1u);
+    for (double v : a.values_deg[0]) EXPECT_NEAR(v, 180.0, 1e-9);
+}
+
+TEST(Angles, RightAngleIs90AndClinicalFlexionIs90) {
+    // Shank horizontal: thigh up, shank forward.
+    const Trial t = constant_trial({{"LTHI", {0, 0, 700}}, {"LKNE", {0, 0, 500}}, {"LTIB", {100, 0, 500}}, {"LANK", {400, 0, 500}}});
+    const MarkerSet ms = parse_markerset(kKneeOnly, "t");
+    EXPECT_NEAR(compute_joint_angles(t, ms).values_deg[0][0], 90.0, 1e-9);
+    AngleOptions o;
+    o.convention = Convention::Clinical;
+    EXPECT_NEAR(compute_joint_angles(t, ms, o).values_deg[0][0], 90.0, 1e-9);
+    // 60 degrees of flexion: interior 120.
+    const double c = std::cos(60.0 * std::numbers::pi / 180), s = std::sin(60.0 * std::numbers::pi / 180);
+    const Trial t2 = constant_trial({{"LTHI", {0, 0, 700}},
+                                     {"LKNE", {0, 0, 500}},
+                                     {"LTIB", {0, 0, 500}},
+                                     {"LANK", {static_cast<float>(-400 * s), 0, static_cast<float>(500 - 400 * c)}}});
+    EXPECT_NEAR(compute_joint_angles(t2, ms).values_deg[0][0], 120.0, 1e-4);
+    EXPECT_NEAR(compute_joint_angles(t2, ms, o).values_deg[0][0], 60.0, 1e-4);
+}
+
+TEST(Angles, InvalidMarkerGivesNaNNotZeroAngle) {
+    Trial t = constant_trial({{"LTHI", {0, 0, 700}}, {"LKNE", {0, 0, 500}}, {"LTIB", {0, 0, 300}}, {"LANK", {0, 0, 80}}}, 40);
+    // LANK invalid (and zeroed) over 20 frames: longer than the gap limit, at the trial end.
+    for (std::size_t f = 20; f < 40; ++f) {
+        t.valid[3 * 40 + f] = 0;
+        for (int k = 0; k < 3; ++k) t.xyz[(3 * 40 + f) * 3 + k] = 0;
+    }
+    const JointAngles a = compute_joint_angles(t, parse_markerset(kKneeOnly, "t"));
+    EXPECT_NEAR(a.values_deg[0][19], 180.0, 1e-9);
+    for (std::size_t f = 20; f < 40; ++f) EXPECT_TRUE(std::isnan(a.values_deg[0][f])) << f;
+    EXPECT_NE(angles_to_csv(a).find("\n40,0.39,\n"), std::string::npos);
+    EXPECT_NE(angles_to_json(a).find("null"), std::string::npos);
+}
+
+TEST(Angles, ShortGapIsFilledBySplineAndCounted) {
+    // A marker moving on a straight line: the spline through it reproduces the line.
+    const std::size_t n = 60;
+    Trial t = constant_trial({{"LTHI", {0, 0, 700}}, {"LKNE", {0, 0, 500}}, {"LTIB", {0, 0, 300}}, {"LANK", {0, 0, 80}}}, n);
+    for (std::size_t f = 0; f < n; ++f) t.xyz[(3 * n + f) * 3 + 0] = static_cast<float>(2.0 * static_cast<double>(f));
+    for (std::size_t f = 30; f < 35; ++f) t.valid[3 * n + f] = 0;
+    const MarkerSet ms = parse_markerset(kKneeOnly, "t");
+    const JointAngles a = compute_joint_angles(t, ms);
+    ASSERT_EQ(a.gap_fill.size(), 4u);
+    EXPECT_EQ(a.gap_fill[3].label, "LANK");
+    EXPECT_EQ(a.gap_fill[3].frames_filled, 5u);
+    for (std::size_t f = 30; f < 35; ++f) {
+        const double dx = 2.0 * static_cast<double>(f);
+        EXPECT_NEAR(a.values_deg[0][f], 180.0 - std::atan2(dx, 220.0) * 180 / std::numbers::pi, 1e-3) << f;
+    }
+    AngleOptions o;
+    o.max_gap_frames = 4;
+    EXPECT_TRUE(std::isnan(compute_joint_angles(t, ms, o).values_deg[0][32]));
+}
+
+TEST(Filters, ButterworthKeepsDcAndHalvesPowerAtCutoffEachPass) {
+    const double fs = 100, fc = 6;
+    const Biquad q = butterworth_lowpass(fc, fs);
+    EXPECT_NEAR((q.b0 + q.b1 + q.b2) / (1 + q.a1 + q.a2), 1.0, 1e-12);
+    // Forward-backward: |H|^2 at the cutoff is 1/2, so a sine at fc comes out at half amplitude.
+    std::vector<double> x(2000);
+    for (std::size_t i = 0; i < x.size(); ++i) x[i] = std::sin(2 * std::numbers::pi * fc * static_cast<double>(i) / fs);
+    std::vector<double> y = x;
+    filtfilt(q, y);
+    for (std::size_t i = 500; i < 1500; ++i) EXPECT_NEAR(y[i], 0.5 * x[i], 2e-3) << i;  // zero lag: no phase shift
+    std::vector<double> line(100);
+    for (std::size_t i = 0; i < line.size(); ++i) line[i] = 3.0 + 0.5 * static_cast<double>(i);
+    std::vector<double> l2 = line;
+    filtfilt(q, l2);
+    for (std::size_t i = 0; i < line.size(); ++i) EXPECT_NEAR(l2[i], line[i], 1e-6);
+    EXPECT_THROW(butterworth_lowpass(60, 100), Error);
+}
+
+TEST(Markersets, AlternativeLabelsSubjectPrefixAndMidpoints) {
+    const char* ms_text = R"(name = "alt"
+[points]
+KNEE = ["LKNE", "L_FLE", "l knee 1"]
+MID = { midpoint = ["A", "B"] }
+[[angle]]
+name = "X"
+v1 = ["KNEE", "Daphnee:HIP"]
+v2 = ["MID", ["LANK", "l ankle"]]
+)";
+    // Thigh up from the knee; MID = (0,0,300) -> ankle straight down: 180 degrees.
+    const Trial t = constant_trial({{"l knee 1", {0, 0, 500}},
+                                    {"HIP", {0, 0, 900}},
+                                    {"Daphnee:A", {-50, 0, 300}},
+                                    {"Daphnee:B", {50, 0, 300}},
+                                    {"L ANKLE", {0, 0, 80}}});
+    const JointAngles a = compute_joint_angles(t, parse_markerset(ms_text, "t"));
+    EXPECT_NEAR(a.values_deg[0][0], 180.0, 1e-9);
+}
+
+TEST(Markersets, MissingLabelErrorNamesAngleAndCloseLabels) {
+    const Trial t = constant_trial({{"LTHI", {0, 0, 700}}, {"LKNEE", {0, 0, 500}}, {"LTIB", {0, 0, 300}}, {"LANK", {0, 0, 80}}});
+    try {
+        compute_joint_angles(t, parse_markerset(kKneeOnly, "t"));
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        const std::string w = e.what();
+        EXPECT_NE(w.find("LKnee"), std::string::npos) << w;
+        EXPECT_NE(w.find("'LKNE'"), std::string::npos) << w;
+        EXPECT_NE(w.find("'LKNEE'"), std::string::npos) << w;
+    }
+}
+
+TEST(Markersets, PresetsParseAndEmbeddedCopiesMatchFiles) {
+    for (const char* name : {"paper", "pig-sagittal", "helen-hayes"}) {
+        const MarkerSet ms = load_markerset(name);
+        EXPECT_EQ(ms.name, name);
+        for (const char* a : {"LHip", "LKnee", "LAnkle", "RHip", "RKnee", "RAnkle"}) EXPECT_NE(ms.find(a), nullptr) << name << a;
+        const auto file = markerset_source_dir() / (std::string(name) + ".toml");
+        if (!std::filesystem::exists(file)) continue;  // an installed library without its source tree
+        std::ifstream in(file);
+        std::stringstream ss;
+        ss << in.rdbuf();
+        EXPECT_EQ(ss.str(), markerset_preset_text(name)) << "run python3 src/kinematics/embed_presets.py";
+    }
+    EXPECT_THROW(load_markerset("no-such-preset"), Error);
+}
+
+TEST(Synth, AnglesRecoverGroundTruthThroughC3d) {
+    SynthOptions so;
+    so.cycles = 3;
+    const SynthResult r = synthesize_gait(so);
+    TempDir dir;
+    write_c3d(r.trial, dir / "s.c3d");
+    const Trial back = read_c3d(dir / "s.c3d");
+    const JointAngles a = compute_joint_angles(back, load_markerset("paper"));
+    ASSERT_EQ(a.names, r.angle_names);
+    double worst = 0;
+    for (std::size_t i = 0; i < a.names.size(); ++i)
+        for (std::size_t f = 0; f < a.frame_count; ++f) worst = std::max(worst, std::fabs(a.values_deg[i][f] - r.true_angles_deg[i][f]));
+    EXPECT_LT(worst, 1e-3);
+    // The paper's magnitudes: knee near 180 when straightest, ankle near 90, hip near 180 minus flexion.
+    for (std::size_t f = 0; f < a.frame_count; ++f) {
+        EXPECT_NEAR(a.values_deg[1][f], 180.0 - r.true_clinical_deg[1][f], 1e-3);
+        EXPECT_NEAR(a.values_deg[2][f], 90.0 - r.true_clinical_deg[2][f], 1e-3);
+    }
+}
+
+TEST(Synth, EventsAreWhereTheFeetTouchAndLeaveTheGround) {
+    SynthOptions so;
+    so.cycles = 6;
+    const SynthResult r = synthesize_gait(so);
+    ASSERT_GE(r.trial.events.size(), 20u);
+    for (const Event& e : r.trial.events) {
+        const auto& h = e.context == "Left" ? r.left_sole_height_mm : r.right_sole_height_mm;
+        const auto f = static_cast<std::size_t>(e.frame_number - 1);
+        ASSERT_GT(f, 0u);
+        EXPECT_EQ(e.frame_number, event_frame_number(e.time_s, r.trial.point_rate_hz));
+        if (e.label == "Foot Strike") {
+            EXPECT_LE(h[f], so.contact_tolerance_mm) << e.context << " FS " << e.frame_number;
+            EXPECT_GT(h[f - 1], so.contact_tolerance_mm) << e.context << " FS " << e.frame_number;
+        } else {
+            EXPECT_GT(h[f], so.contact_tolerance_mm) << e.context << " FO " << e.frame_number;
+            EXPECT_LE(h[f - 1], so.contact_tolerance_mm) << e.context << " FO " << e.frame_number;
+        }
+    }
+}
+
+TEST(Synth, SeedAndVariationMakeTrialsDifferAndNominalIsDeterministic) {
+    SynthOptions a;
+    a.cycles = 2;
+    EXPECT_EQ(synthesize_gait(a).trial.xyz, synthesize_gait(a).trial.xyz);
+    SynthOptions b = a, c = a;
+    b.variation = c.variation = 1.0;
+    c.seed = 2;
+    const SynthResult rb = synthesize_gait(b), rc = synthesize_gait(c);
+    EXPECT_NE(rb.cycle_duration_s, rc.cycle_duration_s);
+    EXPECT_NE(rb.trial.xyz, rc.trial.xyz);
+}
+
+TEST(Synth, FilePassesInspectAndAnglesCli) {
+    TempDir dir;
+    const std::string bin = gaitcmp::testing::cli_binary();
+    const auto out = (dir / "s.c3d").string();
+    auto r = gaitcmp::testing::run(bin + " synth --cycles 2 -o " + gaitcmp::testing::shell_quote(out));
+    ASSERT_EQ(r.status, 0) << r.err;
+    r = gaitcmp::testing::run(bin + " inspect " + gaitcmp::testing::shell_quote(out));
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.out.find("Foot Strike"), std::string::npos);
+    r = gaitcmp::testing::run(bin + " angles " + gaitcmp::testing::shell_quote(out));
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(r.out.substr(0, r.out.find('\n')), "frame,time_s,LHip,LKnee,LAnkle,RHip,RKnee,RAnkle");
+    r = gaitcmp::testing::run(bin + " angles " + gaitcmp::testing::shell_quote(out) + " --markerset nosuch");
+    EXPECT_EQ(r.status, 2);
+}
+
+namespace {
+std::pair<double, double> pearson_and_rms(const std::vector<double>& a, const std::vector<double>& b) {
+    double ma = 0, mb = 0;
+    int n = 0;
+    for (std::size_t i = 0; i < a.size(); ++i)
+        if (std::isfinite(a[i]) && std::isfinite(b[i])) ma += a[i], mb += b[i], ++n;
+    ma /= n;
+    mb /= n;
+    double sab = 0, saa = 0, sbb = 0, d2 = 0;
+    for (std::size_t i = 0; i < a.size(); ++i)
+        if (std::isfinite(a[i]) && std::isfinite(b[i])) {
+            const double x = a[i] - ma, y = b[i] - mb;
+            sab += x * y, saa += x * x, sbb += y * y, d2 += (x - y) * (x - y);
+        }
+    return {sab / std::sqrt(saa * sbb), std::sqrt(d2 / n)};
+}
+}  // namespace
+
+// Vicon's Plug-in Gait sagittal angles (component x of LHipAngles...) are an independent reference.
+TEST(Validation, PigSagittalTracksViconSagittalAngles) {
+    GAITCMP_REQUIRE_SHARED(full, "pig/PiG_Motion-FlatFoot-Full.c3d");
+    GAITCMP_REQUIRE_SHARED(one, "pig/PiG_Motion-FlatFoot-One.c3d");
+    GAITCMP_REQUIRE_SHARED(m3, "pig/PiG_Motion3_FF.c3d");
+    AngleOptions o;
+    o.convention = Convention::Clinical;
+    for (const auto& path : {full, one, m3}) {
+        const Trial t = read_c3d(path);
+        for (const char* preset : {"pig-sagittal", "paper"}) {
+            std::optional<JointAngles> a;
+            try {
+                a = compute_joint_angles(t, load_markerset(preset), o);
+            } catch (const Error&) {
+                continue;  // PiG_Motion3 has no trunk markers for the paper's hip
+            }
+            for (const char* side : {"L", "R"})
+                for (const char* joint : {"Hip", "Knee", "Ankle"}) {
+                    const std::string name = std::string(side) + joint;
+                    auto vi = t.find_marker(name + "Angles");
+                    if (!vi) vi = t.find_marker(name + "AnglesV");
+                    ASSERT_TRUE(vi) << path << " " << name;
+                    const MarkerView v = t.marker(*vi);
+                    std::vector<double> ref(t.frame_count);
+                    for (std::size_t f = 0; f < t.frame_count; ++f) ref[f] = v.is_valid(f) ? v.xyz(0, static_cast<Eigen::Index>(f)) : NAN;
+                    const auto [r, rms] = pearson_and_rms(a->values_deg[*a->find(name)], ref);
+                    std::printf("validation %-12s %-28s %-7s r=%+.4f rms=%.2f deg\n", preset, path.filename().c_str(), name.c_str(), r, rms);
+                    if (std::string(preset) != "pig-sagittal") continue;
+                    const double need = std::string(joint) == "Hip" ? 0.99 : std::string(joint) == "Knee" ? 0.97 : 0.76;
+                    EXPECT_GT(std::fabs(r), need) << path << " " << name;
+                }
+        }
+    }
+}
