@@ -110,8 +110,8 @@ GaitCycles gait_cycles(const Trial& trial, const GaitEvents& events) {
                 const auto a = static_cast<std::size_t>(c.start_frame - trial.first_frame);
                 const auto b = static_cast<std::size_t>(c.end_frame - trial.first_frame);
                 if (a < trial.frame_count && b < trial.frame_count && v.is_valid(a) && v.is_valid(b))
-                    c.stride_length_mm = scale * static_cast<double>((v.xyz.col(static_cast<Eigen::Index>(b)) -
-                                                                      v.xyz.col(static_cast<Eigen::Index>(a))).norm());
+                    c.stride_length_mm = scale * (v.xyz.col(static_cast<Eigen::Index>(b)).cast<double>() -
+                                                  v.xyz.col(static_cast<Eigen::Index>(a)).cast<double>()).norm();
             }
             c.speed_m_s = c.stride_length_mm / 1000.0 / c.duration_s;
             // Double support: from this foot's strike to the other foot's off (loading response), plus

@@ -85,14 +85,14 @@ std::vector<Peak> find_peaks(std::span<const double> x, std::span<const std::uin
                 double left_min = h, right_min = h;
                 bool left_edge = true, right_edge = true;  // the search ran into the run's end
                 for (std::size_t k = i; k-- > b;) {
-                    if (x[k] > h) {
+                    if (x[k] >= h) {  // an equally high peak bounds the search too
                         left_edge = false;
                         break;
                     }
                     left_min = std::min(left_min, x[k]);
                 }
                 for (std::size_t k = j + 1; k < e; ++k) {
-                    if (x[k] > h) {
+                    if (x[k] >= h) {  // an equally high peak bounds the search too
                         right_edge = false;
                         break;
                     }
