@@ -229,10 +229,11 @@ Figure overlay_figure(const JointComparison& jc, const Comparison& cmp) {
     fig.title = fmt::format("{} ({}): mean |A-B| {:.1f}°, RMSD {:.1f}°, r {:.3f}", jc.name, joint_display_name(jc.name),
                             m.mean_abs_diff_deg, m.rmsd_deg, m.pearson_r);
     const auto& x = x_of(jc, cmp);
-    const std::string xl = scale_mode(cmp)
-                               ? fmt::format("time from foot strike [s] ({} scaled by k = {:.3f})",
-                                             jc.aligned.reference == 'A' ? "B" : "A", jc.aligned.k)
-                               : std::string("gait cycle [%]");
+    std::string xl = "gait cycle [%]";
+    if (scale_mode(cmp) && cmp.several_cycles) xl = "time from foot strike [s] (every cycle scaled onto the longest)";
+    else if (scale_mode(cmp))
+        xl = fmt::format("time from foot strike [s] ({} scaled by k = {:.3f})", jc.aligned.reference == 'A' ? "B" : "A",
+                         jc.aligned.k);
     Panel top;
     top.title = cmp.several_cycles ? "mean of the chosen cycles (bands: ± 1 SD)" : "aligned cycle";
     top.x_label = xl;
