@@ -221,7 +221,9 @@ TEST(ReportBrowser, PageRendersAndItsImagesDecodeInChromium) {
     const auto r = gaitcmp::testing::run(fmt::format("{} {} {} 2", gaitcmp::testing::shell_quote(script),
                                                      gaitcmp::testing::shell_quote(page.string()),
                                                      gaitcmp::testing::shell_quote((tmp / "browser").string())));
-    if (r.status == 77) GTEST_SKIP() << "chromium not available: " << r.err;
+    if (r.status == 77) {
+        GTEST_SKIP() << "chromium not available: " << r.err;
+    }
     ASSERT_EQ(r.status, 0) << r.out << r.err;
     EXPECT_NE(r.out.find("images decoded: 2 of 2 (fig-one=1x1 fig-two=1x1)"), std::string::npos) << r.out;
 }
