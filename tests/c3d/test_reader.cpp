@@ -140,26 +140,27 @@ TEST(C3dReader, DuplicateLabelsKeepTheirOwnTrajectories) {
     EXPECT_LT((a - c).norm(), 400.0f);  // still on the same thigh
 }
 
-// The six encodings of sample01 (PC, SGI/MIPS, DEC/VAX, each integer and float) hold the same data.
-TEST(C3dReader, Sample01SixEncodingsAgreeWithinIntegerScale) {
-    GAITCMP_REQUIRE_SHARED(pi, "c3d.org/sample01/Eb015pi.c3d");
+struct Encoding {
+    const char* file;
+    Processor processor;
+    Storage storage;
+    std::size_t events_missing = 0;  // events of the base file this encoding does not store
+};
+
+// Reads `base` and each encoding, and checks every one holds the same data: labels, validity, points
+// within the integer file's scale, analogs, events.
+void expect_encodings_agree(const std::string& folder, const char* base_file, const std::vector<Encoding>& encodings) {
+    GAITCMP_REQUIRE_SHARED(pi, folder + base_file);
     const Trial base = read_c3d(pi);
     ASSERT_EQ(base.processor, Processor::Intel);
     ASSERT_EQ(base.storage, Storage::Integer);
     const float tol = std::fabs(base.point_scale) * 1.01f;
-    struct Expect {
-        const char* file;
-        Processor p;
-        Storage s;
-    };
-    for (const Expect& e : {Expect{"Eb015pr.c3d", Processor::Intel, Storage::Float}, Expect{"Eb015si.c3d", Processor::Mips, Storage::Integer},
-                            Expect{"Eb015sr.c3d", Processor::Mips, Storage::Float}, Expect{"Eb015vi.c3d", Processor::Dec, Storage::Integer},
-                            Expect{"Eb015vr.c3d", Processor::Dec, Storage::Float}}) {
-        GAITCMP_REQUIRE_SHARED(path, std::string("c3d.org/sample01/") + e.file);
+    for (const Encoding& e : encodings) {
+        GAITCMP_REQUIRE_SHARED(path, folder + e.file);
         const Trial t = read_c3d(path);
         SCOPED_TRACE(e.file);
-        EXPECT_EQ(t.processor, e.p);
-        EXPECT_EQ(t.storage, e.s);
+        EXPECT_EQ(t.processor, e.processor);
+        EXPECT_EQ(t.storage, e.storage);
         ASSERT_EQ(t.frame_count, base.frame_count);
         ASSERT_EQ(t.point_labels, base.point_labels);
         ASSERT_EQ(t.analog_labels, base.analog_labels);
@@ -173,7 +174,7 @@ TEST(C3dReader, Sample01SixEncodingsAgreeWithinIntegerScale) {
             const auto x = base.analog_channel(c), y = t.analog_channel(c);
             for (std::size_t s = 0; s < x.size(); ++s) { ASSERT_NEAR(x[s], y[s], 1e-3 + 1e-5 * std::fabs(x[s])) << base.analog_labels[c] << " " << s; }
         }
-        ASSERT_EQ(t.events.size(), base.events.size());
+        ASSERT_EQ(t.events.size() + e.events_missing, base.events.size());
         for (std::size_t i = 0; i < t.events.size(); ++i) {
             EXPECT_EQ(t.events[i].label, base.events[i].label);
             EXPECT_NEAR(t.events[i].time_s, base.events[i].time_s, 1e-5);
@@ -181,21 +182,20 @@ TEST(C3dReader, Sample01SixEncodingsAgreeWithinIntegerScale) {
     }
 }
 
+// The six encodings of sample01 (PC, SGI/MIPS, DEC/VAX, each integer and float) hold the same data.
+TEST(C3dReader, Sample01SixEncodingsAgreeWithinIntegerScale) {
+    expect_encodings_agree("c3d.org/sample01/", "Eb015pi.c3d",
+                           {{"Eb015pr.c3d", Processor::Intel, Storage::Float}, {"Eb015si.c3d", Processor::Mips, Storage::Integer},
+                            {"Eb015sr.c3d", Processor::Mips, Storage::Float}, {"Eb015vi.c3d", Processor::Dec, Storage::Integer},
+                            {"Eb015vr.c3d", Processor::Dec, Storage::Float}});
+}
+
+// DEC_INT.C3D's header holds 8 of the 9 events (no final "EOF"); the reference readers agree.
 TEST(C3dReader, Sample02SixEncodingsAgreeWithinIntegerScale) {
-    GAITCMP_REQUIRE_SHARED(pi, "c3d.org/sample02/pc_int.c3d");
-    const Trial base = read_c3d(pi);
-    const float tol = std::fabs(base.point_scale) * 1.01f;
-    for (const char* f : {"pc_real.c3d", "sgi_int.c3d", "sgi_real.c3d", "DEC_INT.C3D", "Dec_real.c3d"}) {
-        GAITCMP_REQUIRE_SHARED(path, std::string("c3d.org/sample02/") + f);
-        const Trial t = read_c3d(path);
-        SCOPED_TRACE(f);
-        ASSERT_EQ(t.frame_count, base.frame_count);
-        EXPECT_EQ(t.valid, base.valid);
-        float worst = 0;
-        for (std::size_t k = 0; k < base.xyz.size(); ++k)
-            if (base.valid[k / 3]) worst = std::max(worst, std::fabs(t.xyz[k] - base.xyz[k]));
-        EXPECT_LE(worst, tol);
-    }
+    expect_encodings_agree("c3d.org/sample02/", "pc_int.c3d",
+                           {{"pc_real.c3d", Processor::Intel, Storage::Float}, {"sgi_int.c3d", Processor::Mips, Storage::Integer},
+                            {"sgi_real.c3d", Processor::Mips, Storage::Float}, {"DEC_INT.C3D", Processor::Dec, Storage::Integer, 1},
+                            {"Dec_real.c3d", Processor::Dec, Storage::Float}});
 }
 
 // sample08: the parameter section and the data can be anywhere; B, C and D defeat readers that
