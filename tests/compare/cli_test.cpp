@@ -28,8 +28,14 @@ const char* const kFull = "pig/PiG_Motion-FlatFoot-Full.c3d";
 const char* const kOne = "pig/PiG_Motion-FlatFoot-One.c3d";
 const std::vector<std::string> kJoints = {"LHip", "LKnee", "LAnkle", "RHip", "RKnee", "RAnkle"};
 
+// Under ASan, PLplot's drivers (cairo, fontconfig) keep caches for the process's lifetime: the
+// suppressions name those libraries only.
+std::string lsan_env() {
+    return "LSAN_OPTIONS=" + shell_quote("suppressions=" + std::string(GAITCMP_SOURCE_DIR) + "/tests/compare/lsan.supp:print_suppressions=0") + " ";
+}
+
 RunResult compare(const fs::path& a, const fs::path& b, const std::string& args) {
-    return run(fmt::format("{} compare {} {} {}", shell_quote(cli_binary()), shell_quote(a.string()),
+    return run(fmt::format("{}{} compare {} {} {}", lsan_env(), shell_quote(cli_binary()), shell_quote(a.string()),
                            shell_quote(b.string()), args));
 }
 
