@@ -52,9 +52,24 @@ struct DetectionOptions {
     double strike_refine_window_s = 0.2;
     // The heel has stopped descending once it is this far above its lowest point (above marker noise).
     double strike_refine_hysteresis_mm = 3.0;
-    // The strike is the first frame within this height of the heel's lowest point (the heel pad
-    // compresses by a millimetre or more after contact).
-    double strike_contact_mm = 1.0;
+    // The strike is the first frame within a height band of the heel's lowest point (the heel pad
+    // compresses by a millimetre or more after contact). The band is this speed times one frame
+    // interval (1 mm at 100 Hz, 1.7 mm at 60 Hz): the heel's last approach to the floor, so the frame
+    // found does not depend on where the samples fall at lower rates.
+    double strike_contact_mm_s = 100.0;
+    // ... and the heel has stopped moving forward: its speed along the progression (backward
+    // difference) is below this (a heel-velocity threshold in the manner of Ghoussayni et al. 2004,
+    // Gait & Posture 20:266). The strike never moves past the heel's lowest point.
+    double strike_heel_speed_mm_s = 500.0;
+    // A strike whose Zeni maximum lies before the first frame of a valid stretch (the recording began
+    // mid-approach) is taken only when the heel is seen descending from that frame by more than the
+    // hysteresis to a lowest point within this height of the side's stance level (5th percentile of
+    // the heel height), the contact evidence the missing peak cannot give.
+    double strike_edge_level_mm = 15.0;
+    // A peak whose both sides run into the ends of a valid stretch needs its shallower side to fall
+    // by at least this much (mm for positions, mm/s for velocities); see find_peaks.
+    double edge_drop_mm = 5.0;
+    double edge_drop_mm_s = 50.0;
     // Velocity method: a foot strike trough counts only while the foot centre is within this
     // fraction of its height range (5-95 percentile) above its lowest position.
     double strike_height_fraction = 0.35;
@@ -89,7 +104,8 @@ GaitEvents file_gait_events(const Trial& trial);
 // Kinematic detection, whatever the file holds. Throws gaitcmp::Error naming missing markers.
 GaitEvents detect_gait_events(const Trial& trial, DetectionMethod method, const DetectionOptions& options = {});
 
-// --- Markers used by the detectors (own small role mapping; README lists the spellings) ---
+// --- Markers used by the detectors (roles matched with the marker-set label rules of
+// gaitcmp/markerset.hpp, find_marker_label; README lists the spellings) ---
 struct EventMarkers {
     std::vector<std::size_t> pelvis;  // SACR alone, or the PSIS/ASIS markers found (their mean)
     std::vector<std::size_t> asis;    // LASI, RASI when both exist (pelvis orientation)
@@ -98,8 +114,8 @@ struct EventMarkers {
 };
 // Throws gaitcmp::Error naming every role that has no marker.
 EventMarkers find_event_markers(const Trial& trial);
-// Index of the first marker whose label matches one of the role spellings (subject prefix
-// "Name:", case, blanks, '_' '-' '.' ignored); nullopt when none.
+// Index of the first marker whose label matches one of the spellings, tried in order, by
+// find_marker_label (exact, case-insensitive, subject prefix "Name:" ignored); nullopt when none.
 std::optional<std::size_t> find_role_marker(const Trial& trial, const std::vector<std::string_view>& spellings);
 
 // The events as C3D events (context Left/Right, label Foot Strike/Foot Off, Vicon icon ids), to

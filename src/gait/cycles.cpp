@@ -4,11 +4,11 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <limits>
 
+#include "common.hpp"
 #include "gaitcmp/error.hpp"
 
 namespace gaitcmp {
@@ -50,26 +50,15 @@ double median(std::vector<double>& v) {
 
 // The heel marker of a side, for stride length; nullopt when the trial has none.
 std::optional<std::size_t> heel_marker(const Trial& t, Side side) {
-    const std::string s = side == Side::Left ? "l" : "r";
-    const std::string w = side == Side::Left ? "left" : "right";
-    std::vector<std::string> sp{s + "hee", s + "heel", s + "hel", w + "heel", w + "hee"};
-    return find_role_marker(t, std::vector<std::string_view>(sp.begin(), sp.end()));
-}
-
-double mm_per_unit(const std::string& units) {
-    std::string u;
-    for (char c : units)
-        if (std::isalpha(static_cast<unsigned char>(c))) u.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
-    if (u == "m" || u == "mete" || u == "meter" || u == "meters" || u == "metre" || u == "metres") return 1000.0;
-    if (u == "cm") return 10.0;
-    return 1.0;
+    const auto labels = gait_detail::side_labels(side, gait_detail::kHeelBodies);
+    return find_role_marker(t, std::vector<std::string_view>(labels.begin(), labels.end()));
 }
 }  // namespace
 
 GaitCycles gait_cycles(const Trial& trial, const GaitEvents& events) {
     GaitCycles out;
     const double rate = trial.point_rate_hz > 0 ? trial.point_rate_hz : 100.0;
-    const double scale = mm_per_unit(trial.point_units);
+    const double scale = gait_detail::mm_per_unit(trial.point_units);
     for (Side side : {Side::Left, Side::Right}) {
         const Side other = side == Side::Left ? Side::Right : Side::Left;
         const auto fs = frames_of(events, side, GaitEventType::FootStrike);

@@ -5,76 +5,75 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <algorithm>
-#include <cctype>
+#include <array>
 #include <cmath>
+#include <limits>
 
+#include "common.hpp"
 #include "gaitcmp/error.hpp"
 #include "gaitcmp/events.hpp"
+#include "gaitcmp/markerset.hpp"
 #include "signal.hpp"
 
 namespace gaitcmp {
 
-namespace {
-std::string squash(std::string_view s) {
-    std::string out;
-    for (char c : s)
-        if (std::isalnum(static_cast<unsigned char>(c))) out.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
-    return out;
-}
-
-// The label without a subject prefix ("Matt:LHEE" -> "LHEE"), squashed.
-std::string marker_key(std::string_view label) {
-    const auto colon = label.rfind(':');
-    return squash(colon == std::string_view::npos ? label : label.substr(colon + 1));
-}
-
-// Side-prefixed spellings of one landmark: Plug-in Gait / Helen Hayes ("LHEE"), spelled out
-// ("LHEEL", "l heel", "Left Heel").
-std::vector<std::string> sided(char side, const std::vector<std::string_view>& bodies) {
+namespace gait_detail {
+std::vector<std::string> side_labels(Side side, const std::vector<std::string_view>& bodies) {
+    // Plug-in Gait / Helen Hayes ("LHEE"), spelled out ("LHEEL", "L HEEL", "Left_Heel").
+    static constexpr std::array<std::string_view, 5> kJoins{"", " ", "_", "-", "."};
+    const std::array<std::string_view, 2> prefixes{side == Side::Left ? "L" : "R", side == Side::Left ? "Left" : "Right"};
     std::vector<std::string> out;
-    const std::string word = side == 'l' ? "left" : "right";
-    for (auto b : bodies) out.push_back(std::string(1, side) + std::string(b));
-    for (auto b : bodies) out.push_back(word + std::string(b));
+    for (auto prefix : prefixes)
+        for (auto join : kJoins)
+            for (auto body : bodies) out.push_back(fmt::format("{}{}{}", prefix, join, body));
     return out;
 }
 
-std::optional<std::size_t> find_any(const Trial& trial, const std::vector<std::string>& spellings) {
-    std::vector<std::string_view> v(spellings.begin(), spellings.end());
-    return find_role_marker(trial, v);
+double mm_per_unit(std::string_view units) {
+    const std::string u = squash(units);
+    if (u == "m" || u == "mete" || u == "meter" || u == "meters" || u == "metre" || u == "metres") return 1000.0;
+    if (u == "cm") return 10.0;
+    return 1.0;  // "mm", or unstated: every gait system we know writes millimetres
+}
+}  // namespace gait_detail
+
+namespace {
+using gait_detail::side_labels;
+
+std::optional<std::size_t> find_any(const Trial& trial, const std::vector<std::string>& labels) {
+    return find_role_marker(trial, std::vector<std::string_view>(labels.begin(), labels.end()));
 }
 
-const std::vector<std::string_view> kHeel{"hee", "heel", "hel"};
 // The forefoot marker: Plug-in Gait's toe marker sits on the second metatarsal head, other sets
 // call it a metatarsal marker ("r met" in the c3d.org-style lowercase sets).
-const std::vector<std::string_view> kToe{"toe", "met", "mt2", "meta", "mh2"};
-const std::vector<std::string_view> kAsis{"asi", "asis"};
-const std::vector<std::string_view> kPsis{"psi", "psis"};
+const std::vector<std::string_view> kToe{"TOE", "MET", "MT2", "META", "MH2"};
+const std::vector<std::string_view> kAsis{"ASI", "ASIS"};
+const std::vector<std::string_view> kPsis{"PSI", "PSIS"};
 }  // namespace
 
 std::optional<std::size_t> find_role_marker(const Trial& trial, const std::vector<std::string_view>& spellings) {
-    for (auto s : spellings) {
-        const std::string want = squash(s);
-        for (std::size_t i = 0; i < trial.point_labels.size(); ++i)
-            if (marker_key(trial.point_labels[i]) == want) return i;
-    }
+    // The marker-set machinery's matching (exact, then case-insensitive, then without a subject
+    // prefix), so event detection and the angles find the same marker for a label.
+    for (auto s : spellings)
+        if (auto i = find_marker_label(trial, s)) return i;
     return std::nullopt;
 }
 
 EventMarkers find_event_markers(const Trial& trial) {
     EventMarkers m;
     std::vector<std::string> missing;
-    auto need = [&](std::size_t& slot, char side, const std::vector<std::string_view>& bodies, const char* role,
+    auto need = [&](std::size_t& slot, Side side, const std::vector<std::string_view>& bodies, const char* role,
                     const char* example) {
-        if (auto i = find_any(trial, sided(side, bodies))) slot = *i;
-        else missing.push_back(fmt::format("{} {} ({})", side == 'l' ? "left" : "right", role, example));
+        if (auto i = find_any(trial, side_labels(side, bodies))) slot = *i;
+        else missing.push_back(fmt::format("{} {} ({})", side == Side::Left ? "left" : "right", role, example));
     };
-    need(m.left_heel, 'l', kHeel, "heel", "LHEE");
-    need(m.right_heel, 'r', kHeel, "heel", "RHEE");
-    need(m.left_toe, 'l', kToe, "toe", "LTOE");
-    need(m.right_toe, 'r', kToe, "toe", "RTOE");
-    const auto lasi = find_any(trial, sided('l', kAsis)), rasi = find_any(trial, sided('r', kAsis));
-    const auto lpsi = find_any(trial, sided('l', kPsis)), rpsi = find_any(trial, sided('r', kPsis));
-    const auto sacr = find_any(trial, {"sacr", "sacrum", "vsac", "sacral"});
+    need(m.left_heel, Side::Left, gait_detail::kHeelBodies, "heel", "LHEE");
+    need(m.right_heel, Side::Right, gait_detail::kHeelBodies, "heel", "RHEE");
+    need(m.left_toe, Side::Left, kToe, "toe", "LTOE");
+    need(m.right_toe, Side::Right, kToe, "toe", "RTOE");
+    const auto lasi = find_any(trial, side_labels(Side::Left, kAsis)), rasi = find_any(trial, side_labels(Side::Right, kAsis));
+    const auto lpsi = find_any(trial, side_labels(Side::Left, kPsis)), rpsi = find_any(trial, side_labels(Side::Right, kPsis));
+    const auto sacr = find_any(trial, {"SACR", "SACRUM", "VSAC", "SACRAL"});
     if (lasi && rasi) m.asis = {*lasi, *rasi};
     if (lpsi && rpsi) m.psis = {*lpsi, *rpsi};
     else if (sacr) m.psis = {*sacr};
@@ -96,13 +95,6 @@ EventMarkers find_event_markers(const Trial& trial) {
 
 namespace {
 using Vec3 = Eigen::Vector3d;
-
-double mm_per_unit(std::string_view units) {
-    const std::string u = squash(units);
-    if (u == "m" || u == "mete" || u == "meter" || u == "meters" || u == "metre" || u == "metres") return 1000.0;
-    if (u == "cm") return 10.0;
-    return 1.0;  // "mm", or unstated: every gait system we know writes millimetres
-}
 
 struct Track {
     std::vector<Vec3> p;
@@ -232,6 +224,7 @@ struct SideSignals {
     std::vector<double> strike, off;  // events are the peaks of these
     std::vector<std::uint8_t> ok;
     std::vector<double> heel_height;  // coordinate method: heel height, for the strike refinement
+    std::vector<double> heel_speed;   // coordinate method: heel speed along the progression, mm/s
     std::vector<std::uint8_t> strike_eligible;  // velocity method: foot centre low enough for a strike
 };
 
@@ -249,7 +242,7 @@ void drop_short_runs(std::vector<std::uint8_t>& ok, std::size_t min_len) {
 SideSignals coordinate_signals(const Track& heel, const Track& toe, const Track& pelvis, const Frames& fr,
                                const DetectionOptions& o, double rate_hz, std::size_t min_len) {
     const std::size_t n = heel.p.size();
-    SideSignals s{std::vector<double>(n, 0.0), std::vector<double>(n, 0.0), std::vector<std::uint8_t>(n, 0), {}, {}};
+    SideSignals s{std::vector<double>(n, 0.0), std::vector<double>(n, 0.0), std::vector<std::uint8_t>(n, 0), {}, {}, {}};
     for (std::size_t f = 0; f < n; ++f) {
         s.ok[f] = heel.ok[f] && toe.ok[f] && pelvis.ok[f] && fr.ok[f];
         if (!s.ok[f]) continue;
@@ -266,31 +259,79 @@ SideSignals coordinate_signals(const Track& heel, const Track& toe, const Track&
     s.heel_height.assign(n, 0.0);
     for (std::size_t f = 0; f < n; ++f)
         if (s.ok[f]) s.heel_height[f] = heel.p[f].dot(fr.up);
+    // Backward differences (the heel's motion over the frame that ends at f), unfiltered for the same
+    // reason; infinite at a stretch's first frame, where there is no previous sample.
+    s.heel_speed.assign(n, std::numeric_limits<double>::infinity());
+    for (std::size_t f = 1; f < n; ++f)
+        if (s.ok[f] && s.ok[f - 1]) s.heel_speed[f] = std::abs((heel.p[f] - heel.p[f - 1]).dot(fr.forward[f])) * rate_hz;
     return s;
 }
 
-// From Zeni's frame p, follow the heel down to its lowest point (until it has risen `hysteresis_mm`
-// above the lowest so far, so marker noise cannot end the descent early, or the window ends); the
-// strike is the first frame within `contact_mm` of that lowest height: the heel has reached the
-// floor, and what follows is the heel pad being compressed. p itself when the heel only rises.
-std::size_t refine_strike(std::size_t p, const SideSignals& s, std::size_t window, double hysteresis_mm,
-                          double contact_mm) {
+struct StrikeRefinement {
+    std::size_t window = 0;  // frames searched after Zeni's frame
+    double hysteresis_mm = 0, contact_mm = 0, heel_speed_mm_s = 0;
+};
+
+// The heel's lowest point after frame p: follow the heel down until it has risen `hysteresis_mm`
+// above the lowest so far (so marker noise cannot end the descent early) or the window or the valid
+// stretch ends.
+std::size_t lowest_heel(std::size_t p, const SideSignals& s, const StrikeRefinement& r) {
     const std::size_t n = s.ok.size();
     std::size_t best = p;
-    for (std::size_t f = p + 1; f <= p + window && f < n && s.ok[f]; ++f) {
+    for (std::size_t f = p + 1; f <= p + r.window && f < n && s.ok[f]; ++f) {
         if (s.heel_height[f] < s.heel_height[best]) best = f;
-        else if (s.heel_height[f] > s.heel_height[best] + hysteresis_mm) break;
+        else if (s.heel_height[f] > s.heel_height[best] + r.hysteresis_mm) break;
     }
+    return best;
+}
+
+// From Zeni's frame p to the heel's lowest point, the strike is the first frame where the heel has
+// reached the floor (within `contact_mm` of that lowest height; what follows is the heel pad being
+// compressed) and has stopped moving forward (speed below `heel_speed_mm_s`). p itself when the heel
+// only rises.
+std::size_t refine_strike(std::size_t p, const SideSignals& s, const StrikeRefinement& r) {
+    const std::size_t best = lowest_heel(p, s, r);
     std::size_t first = best;
-    while (first > p && s.heel_height[first - 1] <= s.heel_height[best] + contact_mm) --first;
+    while (first > p && s.heel_height[first - 1] <= s.heel_height[best] + r.contact_mm) --first;
+    while (first < best && s.heel_speed[first] > r.heel_speed_mm_s) ++first;
     return first;
+}
+
+// Strikes whose Zeni maximum lies before the first frame of a valid stretch: the signal only falls
+// from that frame, so no peak can be found, yet the heel may land a few frames later. Taken when the
+// Zeni signal falls from the stretch's first frame by at least `min_prominence` before rising again,
+// no strike was found within `min_distance` frames, and the heel gives the contact evidence: it
+// descends by more than the hysteresis to a lowest point within `level_mm` of the side's stance
+// level (5th percentile of its height). Returns the stretches' first frames that qualify.
+std::vector<std::size_t> boundary_strikes(const SideSignals& s, const std::vector<std::size_t>& found,
+                                          const StrikeRefinement& r, double min_prominence, std::size_t min_distance,
+                                          double level_mm) {
+    std::vector<double> heights;
+    for (std::size_t f = 0; f < s.ok.size(); ++f)
+        if (s.ok[f]) heights.push_back(s.heel_height[f]);
+    if (heights.empty()) return {};
+    std::sort(heights.begin(), heights.end());
+    const double stance_level = heights[static_cast<std::size_t>(0.05 * static_cast<double>(heights.size() - 1))];
+    std::vector<std::size_t> out;
+    for (const auto& [b, e] : gait_detail::valid_runs(s.ok)) {
+        if (e - b < 3 || !(s.strike[b] > s.strike[b + 1])) continue;
+        double low = s.strike[b];
+        for (std::size_t f = b + 1; f < e && s.strike[f] < s.strike[b]; ++f) low = std::min(low, s.strike[f]);
+        if (s.strike[b] - low < min_prominence) continue;
+        if (std::any_of(found.begin(), found.end(), [&](std::size_t q) { return q >= b && q - b < min_distance; })) continue;
+        const std::size_t best = lowest_heel(b, s, r);
+        if (best == b || s.heel_height[b] - s.heel_height[best] <= r.hysteresis_mm) continue;
+        if (s.heel_height[best] > stance_level + level_mm) continue;
+        out.push_back(b);
+    }
+    return out;
 }
 
 SideSignals velocity_signals(const Track& heel, const Track& toe, const Vec3& up, const DetectionOptions& o,
                              double rate_hz, std::size_t min_len) {
     const std::size_t n = heel.p.size();
     std::vector<double> z(n, 0.0);
-    SideSignals s{std::vector<double>(n, 0.0), std::vector<double>(n, 0.0), std::vector<std::uint8_t>(n, 0), {}, {}};
+    SideSignals s{std::vector<double>(n, 0.0), std::vector<double>(n, 0.0), std::vector<std::uint8_t>(n, 0), {}, {}, {}};
     for (std::size_t f = 0; f < n; ++f) {
         s.ok[f] = heel.ok[f] && toe.ok[f];
         // O'Connor et al. 2007: the foot centre is the midpoint of the heel and toe markers.
@@ -326,12 +367,22 @@ SideSignals velocity_signals(const Track& heel, const Track& toe, const Vec3& up
     return s;
 }
 
+double event_prominence(const std::vector<double>& x, const std::vector<std::uint8_t>& ok, double abs_min,
+                         const DetectionOptions& o) {
+    return std::max(abs_min, o.min_prominence_fraction * gait_detail::robust_range(x, ok));
+}
+
+std::size_t min_distance_frames(const Trial& t, const DetectionOptions& o) {
+    return static_cast<std::size_t>(std::max(1.0, std::round(o.min_interval_s * t.point_rate_hz)));
+}
+
 std::vector<std::size_t> event_peaks(const Trial& t, const std::vector<double>& x, const std::vector<std::uint8_t>& ok,
-                                     double abs_min, const DetectionOptions& o, std::span<const std::uint8_t> eligible = {}) {
-    const double prom = std::max(abs_min, o.min_prominence_fraction * gait_detail::robust_range(x, ok));
-    const auto min_dist = static_cast<std::size_t>(std::max(1.0, std::round(o.min_interval_s * t.point_rate_hz)));
+                                     double abs_min, double edge_drop, const DetectionOptions& o,
+                                     std::span<const std::uint8_t> eligible = {}) {
     std::vector<std::size_t> out;
-    for (const auto& p : gait_detail::find_peaks(x, ok, prom, min_dist, eligible)) out.push_back(p.index);
+    for (const auto& p : gait_detail::find_peaks(x, ok, event_prominence(x, ok, abs_min, o), min_distance_frames(t, o),
+                                                 edge_drop, eligible))
+        out.push_back(p.index);
     return out;
 }
 
@@ -347,7 +398,7 @@ void add_events(std::vector<GaitEvent>& out, const Trial& t, const std::vector<s
 GaitEvents detect_gait_events(const Trial& trial, DetectionMethod method, const DetectionOptions& o) {
     if (!(trial.point_rate_hz > 0)) throw Error(trial.source, "kinematic event detection needs a point rate");
     const EventMarkers m = find_event_markers(trial);
-    const double scale = mm_per_unit(trial.point_units);
+    const double scale = gait_detail::mm_per_unit(trial.point_units);
     const std::size_t n = trial.frame_count;
     GaitEvents out;
     out.source_used = fmt::format("kinematic:{}", to_string(method));
@@ -402,21 +453,24 @@ GaitEvents detect_gait_events(const Trial& trial, DetectionMethod method, const 
         const SideSignals s = method == DetectionMethod::Coordinate
                                   ? coordinate_signals(heel, toe, pelvis, fr, o, trial.point_rate_hz, min_len)
                                   : velocity_signals(heel, toe, up, o, trial.point_rate_hz, min_len);
-        const double abs_min = method == DetectionMethod::Coordinate ? o.min_prominence_mm : o.min_prominence_mm_s;
-        auto strikes = event_peaks(trial, s.strike, s.ok, abs_min, o, s.strike_eligible);
-        if (method == DetectionMethod::Coordinate && o.strike_refine_window_s > 0) {
-            const auto window = static_cast<std::size_t>(std::round(o.strike_refine_window_s * trial.point_rate_hz));
-            for (auto& p : strikes)
-                p = refine_strike(p, s, window, o.strike_refine_hysteresis_mm, o.strike_contact_mm);
+        const bool coordinate = method == DetectionMethod::Coordinate;
+        const double abs_min = coordinate ? o.min_prominence_mm : o.min_prominence_mm_s;
+        const double edge_drop = coordinate ? o.edge_drop_mm : o.edge_drop_mm_s;
+        auto strikes = event_peaks(trial, s.strike, s.ok, abs_min, edge_drop, o, s.strike_eligible);
+        if (coordinate && o.strike_refine_window_s > 0) {
+            const StrikeRefinement r{static_cast<std::size_t>(std::round(o.strike_refine_window_s * trial.point_rate_hz)),
+                                     o.strike_refine_hysteresis_mm, o.strike_contact_mm_s / trial.point_rate_hz,
+                                     o.strike_heel_speed_mm_s};
+            const auto edge = boundary_strikes(s, strikes, r, event_prominence(s.strike, s.ok, abs_min, o),
+                                               min_distance_frames(trial, o), o.strike_edge_level_mm);
+            strikes.insert(strikes.end(), edge.begin(), edge.end());
+            for (auto& p : strikes) p = refine_strike(p, s, r);
         }
         add_events(out.events, trial, strikes, side, GaitEventType::FootStrike, src);
-        add_events(out.events, trial, event_peaks(trial, s.off, s.ok, abs_min, o), side, GaitEventType::FootOff, src);
+        add_events(out.events, trial, event_peaks(trial, s.off, s.ok, abs_min, edge_drop, o), side,
+                   GaitEventType::FootOff, src);
     }
-    std::stable_sort(out.events.begin(), out.events.end(), [](const GaitEvent& a, const GaitEvent& b) {
-        if (a.frame_number != b.frame_number) return a.frame_number < b.frame_number;
-        if (a.side != b.side) return a.side < b.side;
-        return a.type < b.type;
-    });
+    gait_detail::sort_events(out.events);
     return out;
 }
 

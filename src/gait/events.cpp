@@ -8,6 +8,7 @@
 #include <cctype>
 #include <set>
 
+#include "common.hpp"
 #include "gaitcmp/error.hpp"
 
 namespace gaitcmp {
@@ -28,14 +29,25 @@ std::string_view to_string(DetectionMethod m) noexcept {
     return m == DetectionMethod::Coordinate ? "coordinate" : "velocity";
 }
 
-namespace {
-// Lower case, letters and digits only: "Foot Strike", "foot_strike" and "FOOT-STRIKE" compare equal.
+namespace gait_detail {
 std::string squash(std::string_view s) {
     std::string out;
     for (char c : s)
         if (std::isalnum(static_cast<unsigned char>(c))) out.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
     return out;
 }
+
+void sort_events(std::vector<GaitEvent>& ev) {
+    std::stable_sort(ev.begin(), ev.end(), [](const GaitEvent& a, const GaitEvent& b) {
+        if (a.frame_number != b.frame_number) return a.frame_number < b.frame_number;
+        if (a.side != b.side) return a.side < b.side;
+        return a.type < b.type;
+    });
+}
+}  // namespace gait_detail
+
+namespace {
+using gait_detail::squash;
 
 // Spellings of the event types after squash() (README, "label spellings"). "Initial contact" is the
 // clinical name of foot strike (Perry, "Gait Analysis", 1992); "IC" appears in c3d.org sample18.
@@ -97,16 +109,6 @@ std::optional<EventKind> classify_event(std::string_view context, std::string_vi
     return EventKind{*side, parsed->type};
 }
 
-namespace {
-void sort_events(std::vector<GaitEvent>& ev) {
-    std::stable_sort(ev.begin(), ev.end(), [](const GaitEvent& a, const GaitEvent& b) {
-        if (a.frame_number != b.frame_number) return a.frame_number < b.frame_number;
-        if (a.side != b.side) return a.side < b.side;
-        return a.type < b.type;
-    });
-}
-}  // namespace
-
 GaitEvents file_gait_events(const Trial& trial) {
     GaitEvents out;
     out.source_used = "file";
@@ -122,7 +124,7 @@ GaitEvents file_gait_events(const Trial& trial) {
         if (!seen.insert({static_cast<int>(kind->side), static_cast<int>(kind->type), e.frame_number}).second) continue;
         out.events.push_back({kind->side, kind->type, e.frame_number, trial.file_time_s(e.frame_number), "file"});
     }
-    sort_events(out.events);
+    gait_detail::sort_events(out.events);
     if (!unrecognised.empty() && !out.events.empty()) {
         std::string list;
         for (const auto& u : unrecognised) list += (list.empty() ? "'" : ", '") + u + "'";

@@ -2,55 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
+
+#include "gaitcmp/filters.hpp"
 
 namespace gaitcmp::gait_detail {
 
-namespace {
-struct Biquad {
-    double b0, b1, b2, a1, a2;
-};
-
-Biquad butterworth_lowpass(double cutoff_hz, double rate_hz) {
-    const double k = std::tan(std::numbers::pi * cutoff_hz / rate_hz);
-    const double q = std::numbers::sqrt2;
-    const double norm = 1.0 / (1.0 + q * k + k * k);
-    const double b0 = k * k * norm;
-    return {b0, 2.0 * b0, b0, 2.0 * (k * k - 1.0) * norm, (1.0 - q * k + k * k) * norm};
-}
-
-void run_forward(const Biquad& f, std::vector<double>& v) {
-    // Start from the steady state of a constant input equal to the first sample.
-    double x1 = v.front(), x2 = v.front(), y1 = v.front(), y2 = v.front();
-    for (double& s : v) {
-        const double x0 = s;
-        const double y0 = f.b0 * x0 + f.b1 * x1 + f.b2 * x2 - f.a1 * y1 - f.a2 * y2;
-        x2 = x1;
-        x1 = x0;
-        y2 = y1;
-        y1 = y0;
-        s = y0;
-    }
-}
-}  // namespace
-
 void lowpass_zero_lag(std::span<double> x, double cutoff_hz, double rate_hz) {
-    const std::size_t n = x.size();
-    if (n < 4 || !(rate_hz > 0) || !(cutoff_hz > 0)) return;
+    if (x.size() < 4 || !(rate_hz > 0) || !(cutoff_hz > 0)) return;
     const double adjusted_hz = cutoff_hz / 0.802;
     if (adjusted_hz >= 0.45 * rate_hz) return;
-    const Biquad f = butterworth_lowpass(adjusted_hz, rate_hz);
-    const auto pad = std::min<std::size_t>(n - 1, static_cast<std::size_t>(std::ceil(3.0 * rate_hz / adjusted_hz)));
-    std::vector<double> v;
-    v.reserve(n + 2 * pad);
-    for (std::size_t i = pad; i >= 1; --i) v.push_back(2.0 * x[0] - x[i]);
-    v.insert(v.end(), x.begin(), x.end());
-    for (std::size_t i = 1; i <= pad; ++i) v.push_back(2.0 * x[n - 1] - x[n - 1 - i]);
-    run_forward(f, v);
-    std::reverse(v.begin(), v.end());
-    run_forward(f, v);
-    std::reverse(v.begin(), v.end());
-    std::copy(v.begin() + static_cast<std::ptrdiff_t>(pad), v.begin() + static_cast<std::ptrdiff_t>(pad + n), x.begin());
+    filtfilt(butterworth_lowpass(adjusted_hz, rate_hz), x);
 }
 
 std::vector<std::pair<std::size_t, std::size_t>> valid_runs(std::span<const std::uint8_t> valid) {
@@ -66,7 +27,7 @@ std::vector<std::pair<std::size_t, std::size_t>> valid_runs(std::span<const std:
 }
 
 std::vector<Peak> find_peaks(std::span<const double> x, std::span<const std::uint8_t> valid, double min_prominence,
-                             std::size_t min_distance, std::span<const std::uint8_t> eligible) {
+                             std::size_t min_distance, double min_edge_drop, std::span<const std::uint8_t> eligible) {
     std::vector<Peak> peaks;
     for (const auto& [b, e] : valid_runs(valid)) {
         if (e - b < 3) continue;
@@ -101,10 +62,13 @@ std::vector<Peak> find_peaks(std::span<const double> x, std::span<const std::uin
                 // A side that runs into the start or end of the data says nothing about the base there
                 // (the recording began or a gap opened): judge the peak by its other side alone, so an
                 // event a few frames from the trial's edge is still found. When both sides run into an
-                // edge, the standard (higher) base is kept.
+                // edge the peak is the stretch's highest point; it is judged by its deeper side when the
+                // other side falls by at least min_edge_drop (a real turning point, not a ripple on a
+                // signal still rising into the edge), else by the standard (higher) base.
                 double base = std::max(left_min, right_min);
                 if (left_edge && !right_edge) base = right_min;
                 if (right_edge && !left_edge) base = left_min;
+                if (left_edge && right_edge && h - base >= min_edge_drop) base = std::min(left_min, right_min);
                 const double prom = h - base;
                 if (prom >= min_prominence && (eligible.empty() || eligible[p])) peaks.push_back({p, h, prom});
             }

@@ -7,12 +7,11 @@
 
 namespace gaitcmp::gait_detail {
 
-// Zero-lag low-pass: a 2nd-order Butterworth (bilinear transform, pre-warped) run forwards then
-// backwards, so the phase cancels and event timing is not shifted. The cutoff is raised by 1/0.802
-// so that the two passes together have their -3 dB point at cutoff_hz (Winter, "Biomechanics and
-// Motor Control of Human Movement", 4th ed., section 3.4.4.3). The ends are padded with an odd
-// reflection so the filter's start-up transient does not create a peak at a segment's edge.
-// Does nothing when the cutoff is not below 0.45 x the sampling rate.
+// Zero-lag low-pass: the kinematics layer's 2nd-order Butterworth run forwards then backwards
+// (gaitcmp/filters.hpp: butterworth_lowpass, filtfilt), so the phase cancels and event timing is not
+// shifted. The cutoff is raised by 1/0.802 so that the two passes together have their -3 dB point at
+// cutoff_hz (Winter, "Biomechanics and Motor Control of Human Movement", 4th ed., section 3.4.4.3).
+// Does nothing when the raised cutoff is not below 0.45 x the sampling rate.
 void lowpass_zero_lag(std::span<double> x, double cutoff_hz, double rate_hz);
 
 struct Peak {
@@ -28,13 +27,15 @@ std::vector<std::pair<std::size_t, std::size_t>> valid_runs(std::span<const std:
 // an edge of the data, not a turning point of the movement). Prominence as in topography (and SciPy's
 // find_peaks): the height of the peak above the higher of the lowest points on either side before
 // the signal rises above the peak again or the run ends; a side that reaches the run's end without
-// rising above the peak is ignored (the data stops, not the movement). Peaks with prominence below
+// rising above the peak is ignored (the data stops, not the movement). When both sides reach the
+// run's ends, the deeper side counts if the shallower one falls by at least min_edge_drop. Peaks with prominence below
 // min_prominence are dropped; then, strongest prominence first, a peak closer than min_distance
 // frames to one already kept is dropped. Returned in time order.
 // When `eligible` is not empty, peaks at samples where it is 0 are dropped before the distance rule
 // (their prominence still shapes the others').
 std::vector<Peak> find_peaks(std::span<const double> x, std::span<const std::uint8_t> valid, double min_prominence,
-                             std::size_t min_distance, std::span<const std::uint8_t> eligible = {});
+                             std::size_t min_distance, double min_edge_drop,
+                             std::span<const std::uint8_t> eligible = {});
 
 // The 5th-95th percentile range of the valid samples (0 when there are none): the signal's typical
 // excursion, robust to a few outliers.

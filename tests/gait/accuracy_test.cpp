@@ -24,15 +24,13 @@ const std::vector<std::string> kWalkingTrials = {
 // c3d.org/sample04/sub_labels.c3d has events and Matt:LHEE/RHEE/SACR labels, but no frame in which the
 // pelvis and both heels are valid together, so nothing can be detected there.
 
-// An extremum method cannot place an event whose extremum lies before the first or after the last
-// recorded frame; file events this close to the trial's ends are listed, not required.
-constexpr int kEdgeFrames = 10;
-
 constexpr int kToleranceFrames = 3;
 
 struct Comparison {
     std::vector<int> strike_err, off_err;  // detected - file, frames, matched events only
-    std::vector<std::string> missed, extra;
+    std::vector<std::string> missed;
+    std::vector<std::string> extra;       // unmatched detections inside the span all file events cover
+    std::vector<std::string> extra_side;  // ... inside the span that side's file events cover
 };
 
 double median_abs(std::vector<int> v) {
@@ -51,8 +49,11 @@ int max_abs(const std::vector<int>& v) {
 std::string describe(const GaitEvent& e) { return fmt::format("{} {} {}", to_string(e.side), to_string(e.type), e.frame_number); }
 
 // Each file event is matched to the nearest unused detected event of the same side and type within
-// the tolerance. Extra: a detected event not matched, inside the span the file's events of that side
-// cover (Nexus users mark only the strides they analyse, per side).
+// the tolerance. Extra: a detected event not matched, inside the span the file's events cover; both
+// the span of all of them and the span of that side's are reported. The rule asserted is per side:
+// Nexus users mark each side from its own first foot strike, so the foot off of the other foot in the
+// double support after the trial's first strike is a real event the file leaves out (README, "Gait
+// events: accuracy").
 Comparison compare(const GaitEvents& file, const GaitEvents& detected) {
     Comparison c;
     std::vector<bool> used(detected.events.size(), false);
@@ -67,13 +68,14 @@ Comparison compare(const GaitEvents& file, const GaitEvents& detected) {
         }
         if (!best) {
             c.missed.push_back(describe(f));
-            if (!f.source.empty() && f.source.back() == '*') c.missed.back() += " (edge)";
             continue;
         }
         used[*best] = true;
         const int err = detected.events[*best].frame_number - f.frame_number;
         (f.type == GaitEventType::FootStrike ? c.strike_err : c.off_err).push_back(err);
     }
+    const auto [first, last] = std::minmax_element(file.events.begin(), file.events.end(),
+                                                    [](const GaitEvent& a, const GaitEvent& b) { return a.frame_number < b.frame_number; });
     for (Side s : {Side::Left, Side::Right}) {
         int lo = 0, hi = -1;
         for (const auto& f : file.events)
@@ -83,7 +85,9 @@ Comparison compare(const GaitEvents& file, const GaitEvents& detected) {
             }
         for (std::size_t k = 0; k < detected.events.size(); ++k) {
             const auto& d = detected.events[k];
-            if (d.side == s && !used[k] && d.frame_number >= lo && d.frame_number <= hi) c.extra.push_back(describe(d));
+            if (d.side != s || used[k]) continue;
+            if (d.frame_number >= first->frame_number && d.frame_number <= last->frame_number) c.extra.push_back(describe(d));
+            if (d.frame_number >= lo && d.frame_number <= hi) c.extra_side.push_back(describe(d));
         }
     }
     return c;
@@ -95,12 +99,23 @@ std::string join(const std::vector<std::string>& v) {
     return s.empty() ? "-" : s;
 }
 
-void check_method(DetectionMethod method, bool assert_criteria) {
+// What a method must meet: the issue's criteria in full (coordinate), or only some (velocity).
+struct Criteria {
+    bool every_event_found = true;
+    bool no_extra_events = true;
+    bool medians = true;
+};
+
+void check_method(DetectionMethod method, const Criteria& must) {
     const auto root = gaitcmp::testing::shared_data();
     if (!root) GTEST_SKIP() << "shared data not found (set GAITCMP_SHARED_DATA to the shared data folder)";
     std::string table = fmt::format("\nkinematic:{} vs the file's events (frames; error = detected - file)\n", to_string(method));
-    table += fmt::format("| {:<34} | {:>4} | {:>5} | {:>9} | {:>6} | {:>5} | {:>9} | {:>6} | {:<24} | {:<24} |\n", "trial",
-                         "Hz", "FS n", "FS med|e|", "FS max", "FO n", "FO med|e|", "FO max", "missed", "extra");
+    const auto row = [](auto&&... a) {
+        return fmt::format("| {:<32} | {:>4} | {:>4} | {:>9} | {:>6} | {:>4} | {:>9} | {:>6} | {:<20} | {:<20} | {:<20} |\n",
+                           a...);
+    };
+    table += row("trial", "Hz", "FS n", "FS med|e|", "FS max", "FO n", "FO med|e|", "FO max", "missed",
+                 "extra (side's span)", "extra (all events' span)");
     std::vector<int> all_fs, all_fo;
     int trials = 0;
     std::string signed_errors;
@@ -111,9 +126,7 @@ void check_method(DetectionMethod method, bool assert_criteria) {
             continue;
         }
         const Trial t = read_c3d(*path);
-        GaitEvents file = file_gait_events(t);
-        for (auto& e : file.events)
-            if (e.frame_number - t.first_frame < kEdgeFrames || t.last_frame() - e.frame_number < kEdgeFrames) e.source += "*";
+        const GaitEvents file = file_gait_events(t);
         ASSERT_FALSE(file.events.empty()) << rel;
         GaitEvents det;
         try {
@@ -131,33 +144,32 @@ void check_method(DetectionMethod method, bool assert_criteria) {
         signed_errors += "\n";
         all_fs.insert(all_fs.end(), c.strike_err.begin(), c.strike_err.end());
         all_fo.insert(all_fo.end(), c.off_err.begin(), c.off_err.end());
-        table += fmt::format("| {:<34} | {:>4} | {:>5} | {:>9.1f} | {:>6} | {:>5} | {:>9.1f} | {:>6} | {:<24} | {:<24} |\n", rel,
-                             t.point_rate_hz, c.strike_err.size(), median_abs(c.strike_err), max_abs(c.strike_err),
-                             c.off_err.size(), median_abs(c.off_err), max_abs(c.off_err), join(c.missed), join(c.extra));
-        if (assert_criteria) {
-            std::vector<std::string> missed_inside;
-            for (const auto& m : c.missed)
-                if (m.find("(edge)") == std::string::npos) missed_inside.push_back(m);
-            EXPECT_TRUE(missed_inside.empty()) << rel << ": file events with no detected event within 3 frames: " << join(missed_inside);
-            EXPECT_TRUE(c.extra.empty()) << rel << ": detected events the file does not have: " << join(c.extra);
-            // Known gap, reported: at 60 Hz (sample09) the foot-strike median is 1.5 frames (25 ms).
-            if (t.point_rate_hz >= 100) {
-                EXPECT_LE(median_abs(c.strike_err), 1.0) << rel << ": foot strike median |error|";
-            }
+        table += row(rel, t.point_rate_hz, c.strike_err.size(), fmt::format("{:.1f}", median_abs(c.strike_err)),
+                     max_abs(c.strike_err), c.off_err.size(), fmt::format("{:.1f}", median_abs(c.off_err)),
+                     max_abs(c.off_err), join(c.missed), join(c.extra_side), join(c.extra));
+        if (must.every_event_found) {
+            EXPECT_TRUE(c.missed.empty()) << rel << ": file events with no detected event within 3 frames: " << join(c.missed);
+        }
+        if (must.no_extra_events) {
+            EXPECT_TRUE(c.extra_side.empty()) << rel << ": detected events the file does not have: " << join(c.extra_side);
+        }
+        if (must.medians) {
+            EXPECT_LE(median_abs(c.strike_err), 1.0) << rel << ": foot strike median |error|";
             EXPECT_LE(median_abs(c.off_err), 2.0) << rel << ": foot off median |error|";
         }
     }
-    table += fmt::format("| {:<34} | {:>4} | {:>5} | {:>9.1f} | {:>6} | {:>5} | {:>9.1f} | {:>6} | {:<24} | {:<24} |\n",
-                         fmt::format("all {} trials", trials), "", all_fs.size(), median_abs(all_fs), max_abs(all_fs),
-                         all_fo.size(), median_abs(all_fo), max_abs(all_fo), "", "");
+    table += row(fmt::format("all {} trials", trials), "", all_fs.size(), fmt::format("{:.1f}", median_abs(all_fs)),
+                 max_abs(all_fs), all_fo.size(), fmt::format("{:.1f}", median_abs(all_fo)), max_abs(all_fo), "", "", "");
     std::cout << table << std::flush;
     if (std::getenv("GAITCMP_EVENT_ERRORS")) std::cout << signed_errors << std::flush;
 }
 
 TEST(EventAccuracy, CoordinateMethodMatchesViconEventsOnEverySharedWalkingTrial) {
-    check_method(DetectionMethod::Coordinate, true);
+    check_method(DetectionMethod::Coordinate, {});
 }
 
-TEST(EventAccuracy, VelocityMethodErrorTable) { check_method(DetectionMethod::Velocity, false); }
+TEST(EventAccuracy, VelocityMethodErrorTable) {
+    check_method(DetectionMethod::Velocity, {.every_event_found = false, .no_extra_events = false, .medians = false});
+}
 
 }  // namespace

@@ -1,0 +1,28 @@
+#pragma once
+// Helpers shared by the files of src/gait (private to the layer).
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "gaitcmp/events.hpp"
+
+namespace gaitcmp::gait_detail {
+
+// Lower case, letters and digits only: "Foot Strike", "foot_strike" and "FOOT-STRIKE" compare equal.
+std::string squash(std::string_view s);
+
+// Millimetres per unit of the POINT:UNITS text ("mm", "m", "cm"; unstated: mm).
+double mm_per_unit(std::string_view units);
+
+// Sorts by frame, then left before right, then foot strike before foot off.
+void sort_events(std::vector<GaitEvent>& events);
+
+// The labels of one side's landmark, for find_role_marker: each body ("HEE", "HEEL") after the side
+// letter or word, joined directly or by a blank, '_', '-' or '.': "LHEE", "L HEEL", "Left_Heel", ...
+// (find_marker_label already ignores case and subject prefixes).
+std::vector<std::string> side_labels(Side side, const std::vector<std::string_view>& bodies);
+
+// Spellings of the heel landmark (after the side prefix).
+inline const std::vector<std::string_view> kHeelBodies{"HEE", "HEEL", "HEL"};
+
+}  // namespace gaitcmp::gait_detail
