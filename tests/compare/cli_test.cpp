@@ -11,6 +11,7 @@
 #include <set>
 #include <sstream>
 
+#include "gaitcmp/c3d.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -227,6 +228,18 @@ TEST(CompareCli, RealSameSubjectRecordingsGiveCompleteOutputs) {
     }
     EXPECT_EQ(br.status, 0) << br.out << br.err;
     EXPECT_NE(br.out.find(fmt::format("images decoded: {} of {}", pngs.size(), pngs.size())), std::string::npos) << br.out;
+    // The browser decoded each image at the size its PNG header states (IHDR width and height).
+    for (const auto& name : pngs) {
+        const std::string png = read_text(out / "plots" / (name + ".png"));
+        auto be32 = [&](std::size_t at) {
+            return (static_cast<unsigned>(static_cast<unsigned char>(png[at])) << 24) |
+                   (static_cast<unsigned>(static_cast<unsigned char>(png[at + 1])) << 16) |
+                   (static_cast<unsigned>(static_cast<unsigned char>(png[at + 2])) << 8) |
+                   static_cast<unsigned>(static_cast<unsigned char>(png[at + 3]));
+        };
+        const std::string expected = fmt::format("fig-{}={}x{}", name, be32(16), be32(20));
+        EXPECT_NE(br.out.find(expected), std::string::npos) << expected << " not in " << br.out;
+    }
     // Keep a copy of the screenshot for a person to look at.
     std::error_code ec;
     fs::copy_file(tmp / "browser" / "screenshot.png", fs::temp_directory_path() / "gaitcmp-compare-report-screenshot.png",
@@ -354,9 +367,16 @@ TEST(CompareCli, MismatchedMarkerSetsFailCleanly) {
 TEST(CompareCli, NoCompleteCycleFailsCleanly) {
     TempDir tmp;
     const std::string bin = shell_quote(cli_binary());
-    // 60 frames at 100 Hz is half a stride: no foot strikes twice.
-    ASSERT_EQ(run(fmt::format("{} synth -o {} --frames 60", bin, shell_quote((tmp / "short.c3d").string()))).status, 0);
     ASSERT_EQ(run(fmt::format("{} synth -o {}", bin, shell_quote((tmp / "long.c3d").string()))).status, 0);
+    // The same walk with only its first foot strike of each foot: no cycle ends.
+    gaitcmp::Trial t = gaitcmp::read_c3d(tmp / "long.c3d");
+    std::vector<gaitcmp::Event> kept;
+    std::set<std::string> seen;
+    for (const auto& e : t.events)
+        if (e.label == "Foot Strike" && seen.insert(e.context).second) kept.push_back(e);
+    ASSERT_EQ(kept.size(), 2u);
+    t.events = kept;
+    gaitcmp::write_c3d(t, tmp / "short.c3d");
     fs::create_directories(tmp / "w");
     const RunResult r = compare(tmp / "long.c3d", tmp / "short.c3d", "-o " + shell_quote((tmp / "w" / "out").string()));
     expect_clean_failure(r, tmp / "w", "short.c3d");
