@@ -7,8 +7,6 @@
 #include <fmt/format.h>
 #include <plplot/plstream.h>
 
-#include <dlfcn.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -37,18 +35,13 @@ std::mutex& plplot_mutex() {
 }
 
 bool driver_available(const std::string& dev) {
-    // plgDevs is in the C library libplplot, which pkg-config's plplot-c++ does not put on the link
-    // line (only libplplotcxx, which loads it); it is looked up at run time instead.
-    using GDevs = void (*)(const char***, const char***, int*);
-    auto* gdevs = reinterpret_cast<GDevs>(dlsym(RTLD_DEFAULT, "plgDevs"));
-    if (!gdevs) return false;
     constexpr int kMax = 256;
     const char* menu[kMax];
     const char* names[kMax];
     const char** pm = menu;
     const char** pn = names;
     int n = kMax;
-    gdevs(&pm, &pn, &n);
+    plgDevs(&pm, &pn, &n);  // in libplplot, linked with libplplotcxx (src/CMakeLists.txt)
     for (int i = 0; i < n; ++i)
         if (names[i] && dev == names[i]) return true;
     return false;
