@@ -255,6 +255,19 @@ TEST(Detect, LowercaseSpacedLabelsAreMapped) {
     EXPECT_EQ(m.right_toe, 4u);
 }
 
+TEST(Detect, SeparatedAndSpelledOutSideLabelsAreMappedLikeMarkerSetLabels) {
+    Trial t;
+    t.point_labels = {"Pat:L_HEEL", "Left.Toe", "R-HEE", "RIGHT TOE", "lasi", "RASI", "Pat:LPSI", "RPSI"};
+    t.frame_count = 1;
+    t.allocate_points();
+    const EventMarkers m = find_event_markers(t);
+    EXPECT_EQ(m.left_heel, 0u);
+    EXPECT_EQ(m.left_toe, 1u);
+    EXPECT_EQ(m.right_heel, 2u);
+    EXPECT_EQ(m.right_toe, 3u);
+    EXPECT_EQ(m.pelvis, (std::vector<std::size_t>{4, 5, 6, 7}));  // no sacrum: the four pelvis markers
+}
+
 TEST(Detect, MissingMarkersAreNamed) {
     Trial t;
     t.source = "x.c3d";
