@@ -2,10 +2,9 @@
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "GAITCMP_BUILD_FUZZ needs clang (CMAKE_CXX_COMPILER=clang++)")
 endif()
-add_executable(fuzz_read_c3d fuzz_read_c3d.cpp
-  ${PROJECT_SOURCE_DIR}/src/c3d/reader.cpp ${PROJECT_SOURCE_DIR}/src/c3d/writer.cpp
-  ${PROJECT_SOURCE_DIR}/src/trial/error.cpp ${PROJECT_SOURCE_DIR}/src/trial/parameters.cpp
-  ${PROJECT_SOURCE_DIR}/src/trial/trial.cpp)
+# Only the layers the reader needs: the data model and the C3D code.
+file(GLOB FUZZ_READER_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/c3d/*.cpp ${PROJECT_SOURCE_DIR}/src/trial/*.cpp)
+add_executable(fuzz_read_c3d fuzz_read_c3d.cpp ${FUZZ_READER_SOURCES})
 target_include_directories(fuzz_read_c3d PRIVATE ${PROJECT_SOURCE_DIR}/include)
 target_compile_options(fuzz_read_c3d PRIVATE -fsanitize=fuzzer,address,undefined -g -O1)
 target_link_options(fuzz_read_c3d PRIVATE -fsanitize=fuzzer,address,undefined)

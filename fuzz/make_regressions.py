@@ -34,6 +34,10 @@ cases["huge-point-count"] = header(points=65535, last=65535) + params(item("POIN
 cases["huge-dims"] = header() + params(item("POINT", -1, b"\x00"), param("LABELS", 1, -1, [255] * 7, b"")) + bytearray(512)
 # Dimensions whose product is 2^64: a 64-bit multiply wraps to 0 elements.
 cases["dims-product-wraps"] = header() + params(item("ANALOG", -1, b"\x00"), param("OFFSET", 1, 2, [128] * 9 + [2], b"")) + bytearray(512)
+# Found by libFuzzer (2026-12-13): a Char parameter with 255 dimensions whose product overflows before
+# a zero dimension makes it empty; a saturating element count must still be zero.
+cases["char-dims-overflow-then-zero"] = header() + params(item("POINT", -1, b"\x00"),
+                                                           param("DESCRIPTIONS", 1, -1, [255] * 90 + [0] + [32] * 10, b"")) + bytearray(512)
 # A pointer that points back at its own item (an endless loop for a naive reader).
 cases["pointer-loop"] = header() + params(item("POINT", -1, b"\x00"), param("USED", 1, 2, [], b"\x01\x00", next_ptr=-6)) + bytearray(512)
 # Header event count 300 (at most 18 fit) and NaN / infinite event times.

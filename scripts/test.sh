@@ -24,7 +24,9 @@ build/consumer/consumer build/consumer/out.c3d
 echo "== AddressSanitizer + UndefinedBehaviorSanitizer build =="
 BUILD_DIR=build-asan ./scripts/build.sh -DGAITCMP_WERROR=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DGAITCMP_SANITIZE=address,undefined -DGAITCMP_BUILD_BENCH=OFF
+# PLplot's cairo driver (fontconfig, pango, libltdl) keeps process-lifetime caches: suppressed, see the file.
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  LSAN_OPTIONS=suppressions=$(pwd)/tests/compare/lsan.supp:print_suppressions=0 \
   ctest --test-dir build-asan --output-on-failure -j$jobs
 
 if [ -d "$shared/c3d" ] && [ -f "$shared/../tools/conformance.py" ]; then

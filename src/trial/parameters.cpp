@@ -24,10 +24,12 @@ std::string rstrip(std::string_view s) {
 
 std::size_t Parameter::element_count() const {
     // Saturating: a damaged file may declare dimensions whose product overflows.
+    // A zero dimension makes the product zero whatever comes before it (fuzzer finding).
+    if (std::any_of(dims.begin(), dims.end(), [](int d) { return d <= 0; })) return 0;
     std::size_t n = 1;
     for (int d : dims) {
-        const auto k = static_cast<std::size_t>(std::max(d, 0));
-        if (k != 0 && n > std::numeric_limits<std::size_t>::max() / k) return std::numeric_limits<std::size_t>::max();
+        const auto k = static_cast<std::size_t>(d);
+        if (n > std::numeric_limits<std::size_t>::max() / k) return std::numeric_limits<std::size_t>::max();
         n *= k;
     }
     return n;
@@ -80,7 +82,8 @@ std::vector<std::string> Parameter::strings() const {
     }
     const std::size_t width = static_cast<std::size_t>(dims[0]);
     if (width == 0) return out;
-    const std::size_t count = element_count() / width;
+    // Never trust the declared count beyond the bytes actually held.
+    const std::size_t count = std::min(element_count() / width, (chars.size() + width - 1) / width);
     out.reserve(count);
     for (std::size_t k = 0; k < count && k * width < chars.size(); ++k)
         out.push_back(rstrip(std::string_view(chars).substr(k * width, width)));
