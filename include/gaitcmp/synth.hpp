@@ -7,11 +7,17 @@
 //    flexion to ~-10 deg extension; ankle within about +-15 deg;
 //  - the left and right legs are half a cycle apart; segment lengths scale with height (Winter,
 //    "Biomechanics and Motor Control of Human Movement", 4th ed., table 4.1);
-//  - the pelvis height is set so that the lower foot rests on the floor, and the pelvis moves
+//  - each foot is a rigid sole: initial contact at phase 0 on the heel, heel rocker to foot flat
+//    at 8%, heel off at 30%, roll over the toe tip, toe off at 60%; in double support (50-60%) the
+//    trailing foot's pitch keeps its toe tip on the floor level with the leading foot, and in
+//    terminal stance (30-50%) the heel rises as much as the other foot needs to clear the floor by
+//    18 mm, descending only in the last ~5% of its swing (zero vertical speed at contact);
+//  - the pelvis height is set so that the supporting foot rests on the floor, and the pelvis moves
 //    forward so that the supporting foot's contact point does not slide (rolling heel -> toe), so
 //    the pelvis oscillates vertically by itself and speed = stride length / cycle duration;
 //  - a foot is "on the ground" while its lowest sole point is within contact_tolerance_mm of the
 //    floor; Foot Strike / Foot Off events are written at the first frame on / off the ground.
+//    These are the model's physical contacts, never the output of an event detector.
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -29,9 +35,11 @@ struct SynthOptions {
     unsigned seed = 1;                  // random variation and noise
     double variation = 0.0;             // 0 = the nominal model, exactly; 1 = typical trial-to-trial
                                         // differences (speed +-5%, amplitudes +-6%, 0.5 mm noise)
+    double noise_mm = -1.0;             // marker noise standard deviation; < 0: 0.5 mm x variation
     std::size_t frames = 0;             // > 0: exactly this many frames (for large files)
     std::size_t markers = 0;            // > base count: extra markers EXTRA001... up to this total
-    double contact_tolerance_mm = 5.0;  // sole height below which a foot counts as on the ground
+    double contact_tolerance_mm = 0.01;  // sole height at or below which a foot is on the floor: the
+                                         // model's contacts are exact, this absorbs rounding only
     double start_phase = 0.3;           // left-leg gait phase (0 = left foot strike) of frame 1
 };
 

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -30,21 +31,85 @@ struct Amplitudes {
     double hip = 1.0, knee = 1.0, ankle = 1.0;
 };
 
+// C2 smoothstep on [0, 1] (0 and 1 with zero first and second derivatives at the ends), so curves
+// pieced from it are smooth across the pieces.
+double smoothstep(double t) {
+    t = std::clamp(t, 0.0, 1.0);
+    return t * t * t * (t * (6.0 * t - 15.0) + 10.0);
+}
+
+// The designed timing (fractions of the cycle, 0 = initial contact; Perry & Burnfield 2010, ch. 4):
+// foot flat at 8% (end of the heel rocker), heel off at 30%, contralateral initial contact at 50%,
+// toe off at 60%.
+constexpr double kFootFlat = 0.08;
+constexpr double kHeelOff = 0.30;
+constexpr double kToeOff = 0.60;
+
+// A smooth periodic curve through extrema (phase, value): C2 smoothstep pieces between them, so
+// each keypoint is a turning point with zero slope and the curve repeats every cycle.
+struct Key {
+    double phase, value;
+};
+template <std::size_t N>
+double through_keys(double phi, const std::array<Key, N>& k) {
+    for (std::size_t i = 0; i < N; ++i) {
+        const Key& a = k[i];
+        const Key& b = k[(i + 1) % N];
+        const double end = i + 1 < N ? b.phase : b.phase + 1.0;
+        double p = phi;
+        if (p < a.phase) p += 1.0;
+        if (p >= a.phase && p < end) return a.value + (b.value - a.value) * smoothstep((p - a.phase) / (end - a.phase));
+    }
+    return k[0].value;
+}
+
 // Designed sagittal curves (degrees; phase in cycles, 0 = initial contact), after the features of
 // normal gait in Perry & Burnfield (2010), ch. 4-6:
-//  - hip: ~31 deg flexion at initial contact, ~-10 deg peak extension near 42% (terminal stance),
-//    ~34 deg peak flexion in late swing;
-double hip_flexion_deg(double phi, const Amplitudes& a) { return a.hip * (12.0 + 22.0 * std::cos(2.0 * kPi * (phi - 0.99))); }
-//  - knee: ~5 deg at initial contact, ~18 deg loading-response flexion at ~13%, near extension in
-//    mid/terminal stance, ~60 deg peak flexion at ~72% (initial/mid swing);
-double knee_flexion_deg(double phi, const Amplitudes& a) {
-    return a.knee * (1.0 + 16.0 * bump(phi, 0.13, 0.06) + 58.0 * bump(phi, 0.72, 0.10) + 15.0 * bump(phi, 0.9, 0.04));
+//  - hip: 30 deg flexion at initial contact, held through loading response, extending to -10 deg
+//    at 50% (terminal stance), flexing to 35 deg at 87% and retracting to 30 deg at contact
+//    (terminal swing: the retraction lowers the swing foot onto the floor);
+double hip_flexion_deg(double phi, const Amplitudes& a) {
+    static constexpr std::array<Key, 3> keys{{{0.0, 30.0}, {0.5, -10.0}, {0.87, 35.0}}};
+    return a.hip * through_keys(phi, keys);
 }
-//  - ankle: slight plantarflexion in loading response, ~10 deg dorsiflexion in terminal stance,
-//    ~-15 deg plantarflexion just after toe off, back to neutral in swing.
-double ankle_dorsiflexion_deg(double phi, const Amplitudes& a) {
-    return a.ankle * (-6.0 * bump(phi, 0.05, 0.035) + 12.0 * bump(phi, 0.47, 0.09) - 18.0 * bump(phi, 0.63, 0.05) +
-                      7.0 * bump(phi, 0.86, 0.09));
+//  - knee: 5 deg at initial contact, ~18 deg loading-response flexion at 13%, 3-5 deg in mid and
+//    terminal stance (the stance leg long), ~25 deg at toe off, ~60 deg peak flexion at 74%
+//    (initial/mid swing, for toe clearance), back to ~5 deg in the last ~5% of swing;
+double knee_flexion_deg(double phi, const Amplitudes& a) {
+    // The pre-swing bump makes the knee flex faster around toe off than the swing peak alone.
+    return a.knee * (3.0 + 15.0 * bump(phi, 0.13, 0.05) + 12.0 * bump(phi, 0.64, 0.04) + 57.0 * bump(phi, 0.745, 0.085));
+}
+
+// The foot's pitch (degrees above the horizontal, toe up > 0) while the floor sets it:
+//  - ~14 deg toe up at initial contact, rolling over the heel to flat at 8% (heel rocker);
+//  - flat until heel off (ankle rocker: the shank rotates over the flat foot, which is what
+//    dorsiflexes the ankle);
+//  - from heel off to 50% the heel rises (forefoot rocker) exactly as much as the other foot's
+//    terminal-swing clearance needs (solved in synthesize_gait): the stance leg lengthens while
+//    the swing leg's hip retracts and its knee extends to land;
+//  - in double support, 50-60%, the floor closes the chain: the pitch is the one that keeps the
+//    toe tip on the floor while the other foot is on it too (solved in synthesize_gait);
+//  - after toe off it continues at its toe-off rate, blended into the swing curve below.
+struct PitchPlan {
+    double at_toe_off_deg = -40.0, rate_at_toe_off_deg = -300.0;  // degrees, degrees per cycle
+};
+double stance_foot_pitch_deg(double phi, const Amplitudes& a, const PitchPlan& plan) {
+    if (phi < kFootFlat) return a.ankle * 14.0 * (1.0 - smoothstep(phi / kFootFlat));
+    if (phi < kHeelOff) return 0.0;
+    if (phi < 0.5) return 0.0;  // set by the contralateral swing foot's clearance (synthesize_gait)
+    if (phi < 0.86) return plan.at_toe_off_deg + plan.rate_at_toe_off_deg * (phi - kToeOff);
+    return a.ankle * 14.0;  // the pitch at initial contact, approached from the swing curve
+}
+//  - ankle dorsiflexion in swing, where the ankle muscles set it: plantarflexion just after toe
+//    off, ~9 deg dorsiflexion by mid swing so the toe clears the floor where the swing foot is
+//    lowest (~80%), then the stance pitch of initial contact (ankle about neutral) takes over.
+double swing_ankle_deg(double phi, const Amplitudes& a) { return a.ankle * (-10.0 * bump(phi, 0.61, 0.035) + 9.0); }
+// Weight of the stance pitch: 1 in stance, 0 in mid swing, C2 transitions in early and late swing.
+double stance_weight(double phi) {
+    if (phi < kToeOff) return 1.0;
+    if (phi < 0.70) return 1.0 - smoothstep((phi - kToeOff) / (0.70 - kToeOff));
+    if (phi < 0.86) return 0.0;
+    return smoothstep((phi - 0.86) / (1.0 - 0.86));
 }
 
 struct V3 {
@@ -82,23 +147,28 @@ struct Leg {
     double hip_deg, knee_deg, ankle_deg;
 };
 
-Leg leg_at(const Body& b, double phi, double side /* +1 left, -1 right */, const Amplitudes& amp) {
+// pitch_deg: the foot's pitch when the floor closes the chain (double support), else NaN.
+Leg leg_at(const Body& b, double phi, double side /* +1 left, -1 right */, const Amplitudes& amp, const PitchPlan& plan,
+           double pitch_deg = std::numeric_limits<double>::quiet_NaN()) {
     Leg L{};
     L.hip_deg = hip_flexion_deg(phi, amp);
     L.knee_deg = knee_flexion_deg(phi, amp);
-    L.ankle_deg = ankle_dorsiflexion_deg(phi, amp);
     // Absolute segment angles from the downward vertical, positive forward: the thigh is flexed
-    // relative to the (anteriorly tilted) pelvis, the shank relative to the thigh, the foot's
-    // forward axis is perpendicular to the shank at neutral dorsiflexion.
-    const double th_t = (L.hip_deg - b.pelvis_tilt_deg) * kDeg;
-    const double th_s = th_t - L.knee_deg * kDeg;
-    const double th_f = th_s + L.ankle_deg * kDeg;
-    const double y = side * b.hip_half_width_mm;
-    const V3 hip{0, y, 0};
+    // relative to the (anteriorly tilted) pelvis, the shank relative to the thigh. The foot's
+    // forward axis (perpendicular to the shank at neutral dorsiflexion) has pitch th_f above the
+    // horizontal: the stance pitch while the floor sets it, shank + swing ankle in swing.
+    const double th_t_deg = L.hip_deg - b.pelvis_tilt_deg;
+    const double th_s_deg = th_t_deg - L.knee_deg;
+    const double w = stance_weight(phi);
+    const double th_f_deg = std::isfinite(pitch_deg) ? pitch_deg
+                            : w * stance_foot_pitch_deg(phi, amp, plan) + (1.0 - w) * (th_s_deg + swing_ankle_deg(phi, amp));
+    L.ankle_deg = th_f_deg - th_s_deg;
+    const double th_t = th_t_deg * kDeg, th_s = th_s_deg * kDeg, th_f = th_f_deg * kDeg;
     const V3 d_t{std::sin(th_t), 0, -std::cos(th_t)};
     const V3 d_s{std::sin(th_s), 0, -std::cos(th_s)};
     const V3 f{std::cos(th_f), 0, std::sin(th_f)};
     const V3 u{-std::sin(th_f), 0, std::cos(th_f)};
+    const V3 hip{0, side * b.hip_half_width_mm, 0};
     const V3 knee = hip + b.thigh_mm * d_t;
     const V3 ankle = knee + b.shank_mm * d_s;
     const V3 knee_out{0, side * b.knee_marker_out_mm, 0};
@@ -106,16 +176,17 @@ Leg leg_at(const Body& b, double phi, double side /* +1 left, -1 right */, const
     // THI/KNE share one lateral offset and TIB/ANK another, so KNE->THI and TIB->ANK lie in
     // sagittal planes (the paper knee is then exactly 180 - flexion); HEE and TOE sit at the same
     // height in the foot frame (HEE->TOE is the foot's forward axis, paper ankle = 90 - dorsiflexion).
+    // HEE is on the back of the calcaneus, TOE over the second metatarsal head (Plug-in Gait).
     L.thi = hip + 0.6 * b.thigh_mm * d_t + knee_out;
     L.kne = knee + knee_out;
     L.tib = knee + 0.6 * b.shank_mm * d_s + ankle_out;
     L.ank = ankle + ankle_out;
-    L.hee = ankle - 0.25 * b.foot_mm * f - 0.6 * b.ankle_height_mm * u;
-    L.toe = ankle + 0.55 * b.foot_mm * f - 0.6 * b.ankle_height_mm * u;
-    // The foot rolls over the heel, then pivots on the metatarsal heads (under the TOE marker) in
-    // terminal stance (Perry & Burnfield's heel, ankle and forefoot rockers).
-    L.heel_sole = ankle - 0.2 * b.foot_mm * f - b.ankle_height_mm * u;
-    L.toe_sole = ankle + 0.55 * b.foot_mm * f - b.ankle_height_mm * u;
+    L.hee = ankle - 0.26 * b.foot_mm * f - 0.6 * b.ankle_height_mm * u;
+    L.toe = ankle + 0.50 * b.foot_mm * f - 0.6 * b.ankle_height_mm * u;
+    // The rigid, flat sole touches the floor at the back of the heel (heel rocker), lies flat
+    // (ankle rocker), then rolls over its front end, the toe tip (forefoot and toe rockers).
+    L.heel_sole = ankle - 0.22 * b.foot_mm * f - b.ankle_height_mm * u;
+    L.toe_sole = ankle + 0.68 * b.foot_mm * f - b.ankle_height_mm * u;
     return L;
 }
 
@@ -144,7 +215,30 @@ Torso torso(const Body& b, double height_mm) {
 
 double lowest_sole_z(const Leg& l) { return std::min(l.heel_sole.z, l.toe_sole.z); }
 
+// The pitch (degrees) that puts the toe tip of leg `l` at height z_mm (pelvis frame), its ankle
+// joint fixed: 0.68 F sin(p) - h cos(p) = z - ankle_z, the branch near horizontal.
+double toe_on_floor_pitch_deg(const Body& b, const Leg& l, double z_mm) {
+    const double a = 0.68 * b.foot_mm, h = b.ankle_height_mm;
+    const double r = std::hypot(a, h);
+    return (std::atan2(h, a) + std::asin(std::clamp((z_mm - l.ank.z) / r, -1.0, 1.0))) / kDeg;
+}
+
 double wrap01(double p) { return p - std::floor(p); }
+
+// The swing foot's designed height above the floor in terminal swing (mm; swing phase s, landing
+// at s = 1): a plateau of kClearanceMm that the heel leaves only in the last few percent, landing
+// with zero vertical speed relative to the floor (c(1) = c'(1) = 0).
+constexpr double kClearanceMm = 18.0;
+double terminal_swing_clearance_mm(double s) {
+    const double d = 1.0 - s;
+    return kClearanceMm * (1.0 - std::exp(-20000.0 * d * d / kClearanceMm));
+}
+
+// A smooth minimum: within tau * ln 2 of min(a, b), and equal to it to within tau * exp(-|a - b| / tau).
+double soft_min(double a, double b, double tau) {
+    const double m = std::min(a, b);
+    return m - tau * std::log(std::exp((m - a) / tau) + std::exp((m - b) / tau));
+}
 
 }  // namespace
 
@@ -176,34 +270,74 @@ SynthResult synthesize_gait(const SynthOptions& o) {
     amp.knee = 1.0 + 0.06 * v * normal(rng);
     amp.ankle = 1.0 + 0.06 * v * normal(rng);
     const double speed_mm_s = 1000.0 * o.speed_m_s * (1.0 + 0.05 * v * normal(rng));
-    const double noise_mm = 0.5 * v;
+    const double noise_mm = o.noise_mm >= 0.0 ? o.noise_mm : 0.5 * v;
     const double start_phase = wrap01(o.start_phase + 0.05 * v * normal(rng));
 
     const double height_mm = 1000.0 * o.height_m;
     const Body body(height_mm);
     const Torso tor = torso(body, height_mm);
 
+    // Both legs at left phase phi (right phase phi + 0.5), in the pelvis frame. In double support
+    // the trailing foot's pitch is the one that keeps its toe tip level with the leading foot's
+    // lowest sole point, so both rest on the floor (a rigid model with prescribed angles would
+    // otherwise lift one of them or push it through the floor).
+    PitchPlan plan;
+    auto legs_with = [&](double phi, const PitchPlan& pp) {
+        const double pl = wrap01(phi), pr = wrap01(phi + 0.5);
+        Leg l = leg_at(body, pl, +1, amp, pp), r = leg_at(body, pr, -1, amp, pp);
+        // Terminal stance (heel off to contralateral contact): the heel rises as much as the other
+        // foot's clearance needs, the stance foot staying flat while it is not needed. The swing
+        // foot's lowest point is taken as a smooth minimum of its heel and toe (at most 2 mm below
+        // the true one, exact at landing) so the stance pitch has no corner where they swap; the
+        // heel rise fades in over 6% after heel off.
+        auto terminal = [&](double ps, const Leg& stance, const Leg& swing, double side) {
+            const double low = soft_min(swing.heel_sole.z, swing.toe_sole.z, 3.0);
+            const double z = low - terminal_swing_clearance_mm(ps + 0.5);
+            const double rise = smoothstep((ps - kHeelOff) / 0.06);
+            return leg_at(body, ps, side, amp, pp, rise * soft_min(0.0, toe_on_floor_pitch_deg(body, stance, z), 0.5));
+        };
+        if (pl >= kHeelOff && pl < 0.5) l = terminal(pl, l, r, +1);
+        else if (pr >= kHeelOff && pr < 0.5) r = terminal(pr, r, l, -1);
+        if (pr >= 0.5 && pr < kToeOff) r = leg_at(body, pr, -1, amp, pp, toe_on_floor_pitch_deg(body, r, lowest_sole_z(l)));
+        else if (pl >= 0.5 && pl < kToeOff) l = leg_at(body, pl, +1, amp, pp, toe_on_floor_pitch_deg(body, l, lowest_sole_z(r)));
+        return std::make_pair(l, r);
+    };
+    // The trailing pitch and its rate at toe off (left phase 0.1, right 0.6) start the early-swing
+    // piece, so the pitch is continuous there; at contralateral contact (right phase 0.5) the
+    // terminal-stance solution meets the double-support one because the clearance is then zero.
+    {
+        auto trailing_pitch = [&](double phi_l) {
+            const Leg l = leg_at(body, phi_l, +1, amp, plan), r = leg_at(body, phi_l + 0.5, -1, amp, plan);
+            return toe_on_floor_pitch_deg(body, r, lowest_sole_z(l));
+        };
+        constexpr double kEps = 1e-6;
+        plan.at_toe_off_deg = trailing_pitch(kToeOff - 0.5);
+        plan.rate_at_toe_off_deg = (plan.at_toe_off_deg - trailing_pitch(kToeOff - 0.5 - kEps)) / kEps;
+    }
+    auto legs = [&](double phi) { return legs_with(phi, plan); };
+    // Which foot is in its designed stance at left phase phi.
+    auto in_stance = [](double phi) { return wrap01(phi) < kToeOff; };
+
     // One cycle tabulated: the pelvis's forward displacement X(phi) that keeps the supporting
-    // (lower) foot's contact point from sliding, with X(0) = 0 and X(1) = stride length.
+    // feet's contact points from sliding (in double support each slides half of the difference,
+    // a few millimetres), with X(0) = 0 and X(1) = stride length.
     constexpr std::size_t kSteps = 4000;
     std::vector<double> table_x(kSteps + 1, 0.0);
     {
-        auto support = [&](double phi, bool& left) {
-            const Leg l = leg_at(body, wrap01(phi), +1, amp), r = leg_at(body, wrap01(phi + 0.5), -1, amp);
-            left = lowest_sole_z(l) <= lowest_sole_z(r);
-            return std::make_pair(l, r);
+        auto contact_x = [](const Leg& now, const Leg& before) {
+            const bool heel = now.heel_sole.z <= now.toe_sole.z;
+            return heel ? now.heel_sole.x - before.heel_sole.x : now.toe_sole.x - before.toe_sole.x;
         };
         for (std::size_t i = 1; i <= kSteps; ++i) {
             const double p0 = static_cast<double>(i - 1) / kSteps, p1 = static_cast<double>(i) / kSteps;
-            bool left1 = true, left0 = true;
-            const auto [l1, r1] = support(p1, left1);
-            const auto [l0, r0] = support(p0, left0);
-            // The point that supports at p1, followed from p0: the heel or toe of the same foot.
-            const Leg& s1 = left1 ? l1 : r1;
-            const Leg& s0 = left1 ? l0 : r0;
-            const bool heel = s1.heel_sole.z <= s1.toe_sole.z;
-            const double dx = (heel ? s1.heel_sole.x - s0.heel_sole.x : s1.toe_sole.x - s0.toe_sole.x);
-            table_x[i] = table_x[i - 1] - dx;
+            const double mid = 0.5 * (p0 + p1);
+            const auto [l1, r1] = legs(p1);
+            const auto [l0, r0] = legs(p0);
+            double slide = 0.0;
+            int feet = 0;
+            if (in_stance(mid)) slide += contact_x(l1, l0), ++feet;
+            if (in_stance(mid + 0.5)) slide += contact_x(r1, r0), ++feet;
+            table_x[i] = table_x[i - 1] - slide / feet;
         }
     }
     const double stride_mm = table_x[kSteps];
@@ -251,10 +385,10 @@ SynthResult synthesize_gait(const SynthOptions& o) {
     for (std::size_t f = 0; f < n; ++f) {
         const double time_s = static_cast<double>(f) / o.rate_hz;
         const double phase_total = start_phase + time_s / cycle_s;
-        const double phi_l = wrap01(phase_total), phi_r = wrap01(phase_total + 0.5);
-        const Leg l = leg_at(body, phi_l, +1, amp), r = leg_at(body, phi_r, -1, amp);
-        // The lower foot rests on the floor (z = 0).
-        const double pz = -std::min(lowest_sole_z(l), lowest_sole_z(r));
+        const auto [l, r] = legs(phase_total);
+        const double low_l = lowest_sole_z(l), low_r = lowest_sole_z(r);
+        // The supporting foot (both in double support, where low_l == low_r) rests on the floor, z = 0.
+        const double pz = -std::min(low_l, low_r);
         const V3 P{pelvis_x(phase_total), 0.0, pz};
         pts = {tor.lasi, tor.rasi, tor.lpsi, tor.rpsi, l.thi, l.kne, l.tib, l.ank, l.hee, l.toe, r.thi,
                r.kne, r.tib, r.ank, r.hee, r.toe, tor.c7,  tor.t10, tor.clav, tor.strn, tor.rbak};
@@ -274,8 +408,8 @@ SynthResult synthesize_gait(const SynthOptions& o) {
         res.true_clinical_deg[3][f] = r.hip_deg;
         res.true_clinical_deg[4][f] = r.knee_deg;
         res.true_clinical_deg[5][f] = r.ankle_deg;
-        res.left_sole_height_mm[f] = lowest_sole_z(l) + pz;
-        res.right_sole_height_mm[f] = lowest_sole_z(r) + pz;
+        res.left_sole_height_mm[f] = low_l + pz;
+        res.right_sole_height_mm[f] = low_r + pz;
         res.left_on_ground[f] = res.left_sole_height_mm[f] <= o.contact_tolerance_mm ? 1 : 0;
         res.right_on_ground[f] = res.right_sole_height_mm[f] <= o.contact_tolerance_mm ? 1 : 0;
 
@@ -288,23 +422,6 @@ SynthResult synthesize_gait(const SynthOptions& o) {
             xyz[2] = static_cast<float>(p.z);
         }
     }
-
-    // A swing foot skims the floor for a few frames before it lands (the model has no toe
-    // clearance control); off-ground spells shorter than 12% of a cycle are part of the contact,
-    // so a foot strike is the first touch of the landing foot.
-    const auto min_air = static_cast<std::size_t>(std::ceil(0.12 * cycle_s * o.rate_hz));
-    auto debounce = [&](std::vector<std::uint8_t>& on) {
-        std::size_t f = 0;
-        while (f < n) {
-            if (on[f]) { ++f; continue; }
-            const std::size_t a = f;
-            while (f < n && !on[f]) ++f;
-            if (a > 0 && f < n && f - a < min_air) std::fill(on.begin() + static_cast<std::ptrdiff_t>(a), on.begin() + static_cast<std::ptrdiff_t>(f), std::uint8_t{1});
-        }
-    };
-    debounce(res.left_on_ground);
-    debounce(res.right_on_ground);
-
     // Contacts: a foot strikes at the first frame on the ground and leaves at the first frame off it.
     auto contacts = [&](const std::vector<std::uint8_t>& on, const char* side) {
         for (std::size_t f = 1; f < n; ++f) {
