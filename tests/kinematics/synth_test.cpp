@@ -1,0 +1,147 @@
+// The synthetic walk's physics, against the values it was designed to (README, "Synthetic gait";
+// gaitcmp/synth.hpp): the published features of normal gait (Perry & Burnfield 2010, ch. 4-6) and
+// the ground contacts read back from the model's own sole heights.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "gaitcmp/synth.hpp"
+
+namespace {
+using namespace gaitcmp;
+
+// Frame indices (0-based) of one side's true contacts of one kind.
+std::vector<std::size_t> contact_frames(const SynthResult& r, const std::string& side, const std::string& label) {
+    std::vector<std::size_t> out;
+    for (const auto& c : r.true_contacts)
+        if (c.side == side && c.label == label) out.push_back(static_cast<std::size_t>(c.frame_number - 1));
+    return out;
+}
+
+// One complete stride of one side: strike, the foot off inside it, the next strike.
+struct Stride {
+    std::size_t strike, off, next;
+};
+std::vector<Stride> strides(const SynthResult& r, const std::string& side) {
+    const auto fs = contact_frames(r, side, "Foot Strike"), fo = contact_frames(r, side, "Foot Off");
+    std::vector<Stride> out;
+    for (std::size_t i = 0; i + 1 < fs.size(); ++i) {
+        const auto off = std::find_if(fo.begin(), fo.end(), [&](std::size_t f) { return f > fs[i] && f < fs[i + 1]; });
+        if (off != fo.end()) out.push_back({fs[i], *off, fs[i + 1]});
+    }
+    return out;
+}
+
+// The nominal walk and two varied ones (speed, cycle duration and amplitudes differ; no noise, so
+// the sole heights are the model's).
+std::vector<SynthOptions> walks(double rate_hz) {
+    std::vector<SynthOptions> out;
+    for (unsigned seed : {1u, 2u, 3u}) {
+        SynthOptions o;
+        o.seed = seed;
+        o.cycles = 5;
+        o.rate_hz = rate_hz;
+        o.variation = seed == 1 ? 0.0 : 1.0;
+        o.noise_mm = 0.0;
+        out.push_back(o);
+    }
+    return out;
+}
+
+TEST(SynthPhysics, KneeIsAboutFiveDegreesAtTheTrueInitialContact) {
+    for (const SynthOptions& o : walks(100.0)) {
+        const SynthResult r = synthesize_gait(o);
+        int checked = 0;
+        for (const auto& c : r.true_contacts) {
+            if (c.label != "Foot Strike") continue;
+            const std::size_t knee = c.side == "Left" ? 1 : 4;
+            const double deg = r.true_clinical_deg[knee][static_cast<std::size_t>(c.frame_number - 1)];
+            EXPECT_NEAR(deg, 5.0, 3.0) << "seed " << o.seed << " " << c.side << " strike at frame " << c.frame_number;
+            ++checked;
+        }
+        EXPECT_GE(checked, 8) << "seed " << o.seed;
+    }
+}
+
+TEST(SynthPhysics, StanceIs58To64PercentWithDoubleSupportOnBothSides) {
+    for (const SynthOptions& o : walks(1000.0)) {
+        const SynthResult r = synthesize_gait(o);
+        for (const std::string side : {"Left", "Right"}) {
+            const auto& other = side == "Left" ? r.right_on_ground : r.left_on_ground;
+            const auto st = strides(r, side);
+            ASSERT_GE(st.size(), 3u) << side;
+            for (const Stride& s : st) {
+                const double len = static_cast<double>(s.next - s.strike);
+                EXPECT_GE(100.0 * static_cast<double>(s.off - s.strike) / len, 58.0) << side << " " << s.strike;
+                EXPECT_LE(100.0 * static_cast<double>(s.off - s.strike) / len, 64.0) << side << " " << s.strike;
+                // Loading response: the other foot is still down when this one strikes, and it is
+                // down again (its own strike) before this one leaves: two double-support periods,
+                // each about 10% of the cycle (Perry & Burnfield: 0-10% and 50-60%).
+                std::size_t first = 0, second = 0;
+                for (std::size_t f = s.strike; f < s.off; ++f) {
+                    if (!other[f]) continue;
+                    if (f < s.strike + (s.off - s.strike) / 2) ++first;
+                    else ++second;
+                }
+                EXPECT_NEAR(100.0 * static_cast<double>(first) / len, 10.0, 3.0) << side << " initial double support, strike " << s.strike;
+                EXPECT_NEAR(100.0 * static_cast<double>(second) / len, 10.0, 3.0) << side << " terminal double support, strike " << s.strike;
+            }
+        }
+    }
+}
+
+TEST(SynthPhysics, SwingFootClearsTheFloorByFiveMillimetresFrom65To95Percent) {
+    for (const SynthOptions& o : walks(1000.0)) {
+        const SynthResult r = synthesize_gait(o);
+        for (const std::string side : {"Left", "Right"}) {
+            const auto& h = side == "Left" ? r.left_sole_height_mm : r.right_sole_height_mm;
+            for (const Stride& s : strides(r, side)) {
+                const double len = static_cast<double>(s.next - s.strike);
+                double lowest = 1e9;
+                for (std::size_t f = s.strike + static_cast<std::size_t>(std::ceil(0.65 * len));
+                     f <= s.strike + static_cast<std::size_t>(std::floor(0.95 * len)); ++f)
+                    lowest = std::min(lowest, h[f]);
+                EXPECT_GE(lowest, 5.0) << "seed " << o.seed << " " << side << " stride from frame " << s.strike;
+                // ... and lands exactly at the next strike, not before: it is in the air until then.
+                for (std::size_t f = s.off; f < s.next; ++f) ASSERT_GT(h[f], o.contact_tolerance_mm) << side << " frame " << f;
+                EXPECT_LE(h[s.next], o.contact_tolerance_mm);
+            }
+        }
+    }
+}
+
+TEST(SynthPhysics, JointCurvesHaveTheShapeOfNormalGait) {
+    SynthOptions o;
+    o.rate_hz = 1000.0;
+    o.cycles = 3;
+    const SynthResult r = synthesize_gait(o);
+    const auto st = strides(r, "Left");
+    ASSERT_GE(st.size(), 1u);
+    const Stride s = st.front();
+    const double len = static_cast<double>(s.next - s.strike);
+    auto at = [&](std::size_t joint, double pct) { return r.true_clinical_deg[joint][s.strike + static_cast<std::size_t>(pct / 100.0 * len)]; };
+    double loading = -1e9, swing_peak = -1e9, swing_peak_pct = 0, hip_min = 1e9, hip_max = -1e9, ankle_min = 1e9, ankle_max = -1e9;
+    for (int pct = 0; pct < 100; ++pct) {
+        if (pct <= 25) loading = std::max(loading, at(1, pct));
+        if (at(1, pct) > swing_peak) swing_peak = at(1, pct), swing_peak_pct = pct;
+        hip_min = std::min(hip_min, at(0, pct));
+        hip_max = std::max(hip_max, at(0, pct));
+        ankle_min = std::min(ankle_min, at(2, pct));
+        ankle_max = std::max(ankle_max, at(2, pct));
+    }
+    EXPECT_GE(loading, 15.0);  // loading-response knee flexion 15-20 deg
+    EXPECT_LE(loading, 20.0);
+    EXPECT_NEAR(swing_peak, 60.0, 5.0);  // ~60 deg in initial/mid swing
+    EXPECT_NEAR(swing_peak_pct, 73.0, 4.0);
+    EXPECT_NEAR(at(0, 0), 30.0, 3.0);  // hip ~30 deg flexion at contact ...
+    EXPECT_NEAR(hip_min, -10.0, 2.0);  // ... to ~-10 deg extension
+    EXPECT_LE(hip_max, 37.0);
+    EXPECT_GE(ankle_min, -16.0);  // ankle within about +-15 deg
+    EXPECT_LE(ankle_max, 16.0);
+    EXPECT_LE(at(1, 45), 8.0);  // the stance knee stays near extension through terminal stance
+}
+
+}  // namespace
