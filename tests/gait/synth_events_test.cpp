@@ -71,9 +71,14 @@ TEST(SynthEvents, DetectedFootStrikesMatchTheGeneratorsContactsWithinOneFrame) {
 // by more than one frame. Measured at 100 Hz, 6 cycles, detected - true frame per event:
 //  - foot off (Zeni: the TOE marker most posterior relative to the pelvis), always late: nominal
 //    walk +3..+4 at 1.0 m/s, +2..+3 at 1.3 m/s, +2..+3 at 1.6 m/s; with variation 1, +2..+5
-//    (seed 4 at 1.0 m/s: +4 on all 12). The model's toe tip is at rest when it leaves the floor (the
-//    foot rolls over it), so the TOE marker is still slower than the pelvis at toe off and the
-//    toe - pelvis minimum comes 2-5 frames later, once the swing foot has reached walking speed.
+//    (seed 4 at 1.0 m/s: +4 on all 12). Cause, measured on the nominal walk: the model's pelvis
+//    does not move at a near-constant speed. Its forward speed (prescribed joint curves, feet kept
+//    from sliding) runs from -0.06 m/s at 48% of the supporting leg's cycle to 2.4 m/s at the end of
+//    double support (the trailing leg's toe off), for a 1.3 m/s mean; at toe off the TOE marker
+//    moves at about 0.4 m/s, so the toe - pelvis minimum comes only when the pelvis has slowed and
+//    the swing foot has sped up, 2-5 frames later. Real walking keeps the pelvis within about
+//    +-10% of its mean speed; the generator needs a prescribed pelvis progression with the stance
+//    legs solved to it (a closed chain in double support) before this can pass.
 //    The real Vicon trials are held to a 2-frame median for foot off (accuracy_test.cpp), not 1.
 //  - foot strike with the default 0.5 mm marker noise (variation 1): -2..+2 over seeds 2-5 at
 //    1.0-1.6 m/s (here one strike, seed 4: -2); the noise moves the heel's lowest point and its
