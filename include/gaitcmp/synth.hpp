@@ -13,7 +13,8 @@
 //    terminal stance (30-50%) the heel rises as much as the other foot needs to clear the floor by
 //    18 mm, descending only in the last ~5% of its swing (zero vertical speed at contact);
 //  - the pelvis height is set so that the supporting foot rests on the floor, and the pelvis moves
-//    forward so that the supporting foot's contact point does not slide (rolling heel -> toe), so
+//    forward so that the supporting foot's contact point does not slide (rolling heel -> toe; in
+//    double support each foot slides by half the difference, 18.5 mm on the nominal walk), so
 //    the pelvis oscillates vertically by itself and speed = stride length / cycle duration;
 //  - a foot is "on the ground" while its lowest sole point is within contact_tolerance_mm of the
 //    floor; Foot Strike / Foot Off events are written at the first frame on / off the ground.

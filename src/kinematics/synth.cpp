@@ -320,7 +320,8 @@ SynthResult synthesize_gait(const SynthOptions& o) {
 
     // One cycle tabulated: the pelvis's forward displacement X(phi) that keeps the supporting
     // feet's contact points from sliding (in double support each slides half of the difference,
-    // a few millimetres), with X(0) = 0 and X(1) = stride length.
+    // 18.5 mm on the nominal walk: the chain is closed in height only), with X(0) = 0 and
+    // X(1) = stride length.
     constexpr std::size_t kSteps = 4000;
     std::vector<double> table_x(kSteps + 1, 0.0);
     {
