@@ -225,6 +225,8 @@ struct SideSignals {
     std::vector<std::uint8_t> ok;
     std::vector<double> heel_height;  // coordinate method: heel height, for the strike refinement
     std::vector<double> heel_speed;   // coordinate method: heel speed along the progression, mm/s
+    std::vector<double> toe_height;   // coordinate method: toe height, for the foot-off refinement
+    std::vector<double> toe_rise;     // coordinate method: toe vertical speed (backward difference), mm/s
     std::vector<std::uint8_t> strike_eligible;  // velocity method: foot centre low enough for a strike
 };
 
@@ -242,7 +244,7 @@ void drop_short_runs(std::vector<std::uint8_t>& ok, std::size_t min_len) {
 SideSignals coordinate_signals(const Track& heel, const Track& toe, const Track& pelvis, const Frames& fr,
                                const DetectionOptions& o, double rate_hz, std::size_t min_len) {
     const std::size_t n = heel.p.size();
-    SideSignals s{std::vector<double>(n, 0.0), std::vector<double>(n, 0.0), std::vector<std::uint8_t>(n, 0), {}, {}, {}};
+    SideSignals s{std::vector<double>(n, 0.0), std::vector<double>(n, 0.0), std::vector<std::uint8_t>(n, 0), {}, {}, {}, {}, {}};
     for (std::size_t f = 0; f < n; ++f) {
         s.ok[f] = heel.ok[f] && toe.ok[f] && pelvis.ok[f] && fr.ok[f];
         if (!s.ok[f]) continue;
@@ -264,6 +266,14 @@ SideSignals coordinate_signals(const Track& heel, const Track& toe, const Track&
     s.heel_speed.assign(n, std::numeric_limits<double>::infinity());
     for (std::size_t f = 1; f < n; ++f)
         if (s.ok[f] && s.ok[f - 1]) s.heel_speed[f] = std::abs((heel.p[f] - heel.p[f - 1]).dot(fr.forward[f])) * rate_hz;
+    // The toe likewise, unfiltered: its lift-off is a change of slope a low-pass filter would smear.
+    // The rise is minus infinity at a stretch's first frame, where there is no previous sample.
+    s.toe_height.assign(n, 0.0);
+    s.toe_rise.assign(n, -std::numeric_limits<double>::infinity());
+    for (std::size_t f = 0; f < n; ++f)
+        if (s.ok[f]) s.toe_height[f] = toe.p[f].dot(fr.up);
+    for (std::size_t f = 1; f < n; ++f)
+        if (s.ok[f] && s.ok[f - 1]) s.toe_rise[f] = (s.toe_height[f] - s.toe_height[f - 1]) * rate_hz;
     return s;
 }
 
@@ -295,6 +305,36 @@ std::size_t refine_strike(std::size_t p, const SideSignals& s, const StrikeRefin
     while (first > p && s.heel_height[first - 1] <= s.heel_height[best] + r.contact_mm) --first;
     while (first < best && s.heel_speed[first] > r.heel_speed_mm_s) ++first;
     return first;
+}
+
+struct OffRefinement {
+    std::size_t window = 0;    // frames searched before and after Zeni's frame
+    std::size_t lookback = 0;  // frames before a candidate over which the toe's stance level is taken
+    double rise_mm_s = 0, clearance_mm = 0;
+};
+
+// The toe has left the floor at frame f: it rises faster than the threshold over the frame ending
+// at f, and stands above the lowest point of its valid samples in the `lookback` frames before f.
+bool toe_lifted(std::size_t f, const SideSignals& s, const OffRefinement& r) {
+    if (!s.ok[f] || !(s.toe_rise[f] > r.rise_mm_s)) return false;
+    double level = s.toe_height[f];
+    for (std::size_t g = f; g > 0 && f - g < r.lookback && s.ok[g - 1]; --g) level = std::min(level, s.toe_height[g - 1]);
+    return s.toe_height[f] - level >= r.clearance_mm;
+}
+
+// From Zeni's frame p: when the toe is already lifting there, back to the first frame of that lift
+// (every frame from it to p lifted); otherwise forward to the first lifted frame. At most `window`
+// frames either way, inside p's valid stretch; p itself when the toe does not lift within reach.
+std::size_t refine_off(std::size_t p, const SideSignals& s, const OffRefinement& r) {
+    const std::size_t n = s.ok.size();
+    if (toe_lifted(p, s, r)) {
+        std::size_t first = p;
+        while (first > 0 && p - first < r.window && toe_lifted(first - 1, s, r)) --first;
+        return first;
+    }
+    for (std::size_t f = p + 1; f <= p + r.window && f < n && s.ok[f]; ++f)
+        if (toe_lifted(f, s, r)) return f;
+    return p;
 }
 
 // Strikes whose Zeni maximum lies before the first frame of a valid stretch: the signal only falls
@@ -331,7 +371,7 @@ SideSignals velocity_signals(const Track& heel, const Track& toe, const Vec3& up
                              double rate_hz, std::size_t min_len) {
     const std::size_t n = heel.p.size();
     std::vector<double> z(n, 0.0);
-    SideSignals s{std::vector<double>(n, 0.0), std::vector<double>(n, 0.0), std::vector<std::uint8_t>(n, 0), {}, {}, {}};
+    SideSignals s{std::vector<double>(n, 0.0), std::vector<double>(n, 0.0), std::vector<std::uint8_t>(n, 0), {}, {}, {}, {}, {}};
     for (std::size_t f = 0; f < n; ++f) {
         s.ok[f] = heel.ok[f] && toe.ok[f];
         // O'Connor et al. 2007: the foot centre is the midpoint of the heel and toe markers.
@@ -467,8 +507,14 @@ GaitEvents detect_gait_events(const Trial& trial, DetectionMethod method, const 
             for (auto& p : strikes) p = refine_strike(p, s, r);
         }
         add_events(out.events, trial, strikes, side, GaitEventType::FootStrike, src);
-        add_events(out.events, trial, event_peaks(trial, s.off, s.ok, abs_min, edge_drop, o), side,
-                   GaitEventType::FootOff, src);
+        auto offs = event_peaks(trial, s.off, s.ok, abs_min, edge_drop, o);
+        if (coordinate && o.off_refine_window_s > 0) {
+            const OffRefinement r{static_cast<std::size_t>(std::round(o.off_refine_window_s * trial.point_rate_hz)),
+                                  static_cast<std::size_t>(std::round(0.3 * trial.point_rate_hz)), o.off_toe_rise_mm_s,
+                                  o.off_clearance_mm};
+            for (auto& p : offs) p = refine_off(p, s, r);
+        }
+        add_events(out.events, trial, offs, side, GaitEventType::FootOff, src);
     }
     gait_detail::sort_events(out.events);
     return out;
