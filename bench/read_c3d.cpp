@@ -61,7 +61,8 @@ void report(benchmark::State& state, std::size_t bytes, std::size_t frames) {
     state.counters["file_MB"] = static_cast<double>(bytes) / 1e6;
 }
 
-// Whole read_c3d(path): open, one fread, decode.
+// Whole read_c3d(path): open, one read, decode. Memory freed by the previous iteration is reused, as
+// when a program reads a series of trials.
 void read_file(benchmark::State& state, const std::filesystem::path& p) {
     if (!std::filesystem::exists(p)) {
         state.SkipWithError(("missing " + p.string()).c_str());
@@ -69,6 +70,25 @@ void read_file(benchmark::State& state, const std::filesystem::path& p) {
     }
     std::size_t frames = 0;
     for (auto _ : state) {
+        gaitcmp::Trial t = gaitcmp::read_c3d(p);
+        frames = t.frame_count;
+        benchmark::DoNotOptimize(t.xyz.data());
+    }
+    report(state, std::filesystem::file_size(p), frames);
+}
+
+// The same, but every read gets fresh memory (the allocator's cache of freed blocks is emptied
+// between iterations): what the first read in a new process pays in page faults.
+void read_file_cold(benchmark::State& state, const std::filesystem::path& p) {
+    if (!std::filesystem::exists(p)) {
+        state.SkipWithError(("missing " + p.string()).c_str());
+        return;
+    }
+    std::size_t frames = 0;
+    for (auto _ : state) {
+        state.PauseTiming();
+        gaitcmp::detail::bulk_release_cache();
+        state.ResumeTiming();
         gaitcmp::Trial t = gaitcmp::read_c3d(p);
         frames = t.frame_count;
         benchmark::DoNotOptimize(t.xyz.data());
@@ -112,9 +132,11 @@ void decode_only(benchmark::State& state, const std::filesystem::path& p) {
 }  // namespace
 
 BENCHMARK_CAPTURE(read_file, pig_full, shared_pig())->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(read_file_cold, pig_full, shared_pig())->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(decode_only, pig_full, shared_pig())->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(plain_read, pig_full, shared_pig())->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(read_file, large_200x100000, large_file())->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK_CAPTURE(read_file_cold, large_200x100000, large_file())->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK_CAPTURE(decode_only, large_200x100000, large_file())->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK_CAPTURE(plain_read, large_200x100000, large_file())->Unit(benchmark::kMillisecond)->MinTime(2.0);
 

@@ -40,8 +40,8 @@ for name, b in rows.items():
 for case in sorted({n.split('/')[1] for n in rows if n.count('/') >= 1}):
     plain = next((b for n, b in rows.items() if n.startswith("plain_read/" + case)), None)
     if not plain: continue
-    for kind in ("read_file", "decode_only"):
-        b = next((b for n, b in rows.items() if n.startswith(kind + "/" + case)), None)
+    for kind in ("read_file", "read_file_cold", "decode_only"):
+        b = next((b for n, b in rows.items() if n.startswith(kind + "/" + case + "/") or n == kind + "/" + case), None)
         if b: print(f"  ratio {kind}/plain_read for {case}: {b['real_time']/plain['real_time']:.2f}x")
 PY
 done

@@ -612,9 +612,20 @@ void Reader::decode_analogs(const std::byte* data, std::size_t frame_bytes) {
 void Reader::decode_data() {
     const std::size_t word = t_.storage == Storage::Float ? 4 : 2;
     const std::size_t frame_bytes = (t_.point_count() * 4 + analog_channels_ * t_.analog_samples_per_frame) * word;
-    t_.allocate_points();
-    t_.analog.assign(analog_channels_ * t_.analog_sample_count(), 0.0f);
-    if (frame_bytes == 0 || t_.frame_count == 0) return;
+    if (frame_bytes == 0 || t_.frame_count == 0) {
+        t_.allocate_points();
+        t_.analog.assign(analog_channels_ * t_.analog_sample_count(), 0.0f);
+        return;
+    }
+    // The decoders below write every element, so the storage is not zeroed first (bulk_vector's
+    // resize(n) leaves elements uninitialised): one pass over the decoded memory instead of two.
+    const std::size_t samples = t_.point_count() * t_.frame_count;
+    t_.xyz.resize(samples * 3);
+    t_.valid.resize(samples);
+    t_.residual.resize(samples);
+    t_.camera_mask.resize(samples);
+    t_.point_label_stored.resize(t_.point_count(), 1);
+    t_.analog.resize(analog_channels_ * t_.analog_sample_count());
     const std::byte* data = b_.data() + data_offset_;
     switch (t_.processor) {
         case Processor::Intel: decode_points<Processor::Intel>(data, frame_bytes); decode_analogs<Processor::Intel>(data, frame_bytes); break;
