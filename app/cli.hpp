@@ -1,9 +1,8 @@
 #pragma once
-// The gaitcmp command line: each subcommand registers itself and runs through `run_guarded`, which
-// turns gaitcmp::Error into "gaitcmp: error: FILE: what" and exit status 2.
+// The gaitcmp command line: each subcommand registers itself on the CLI11 app; main() catches
+// gaitcmp::Error once and turns it into "gaitcmp: error: FILE: what" and exit status 2.
 #include <CLI/CLI.hpp>
 
-#include <functional>
 #include <string>
 
 #include "gaitcmp/trial.hpp"

@@ -1,0 +1,75 @@
+// `gaitcmp angles --plot` and `--write-c3d` outputs: the figure files decode as PNG / SVG, and the
+// angle points written to C3D hold the same values as the JSON output.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+
+#include "gaitcmp/c3d.hpp"
+#include "test_support.hpp"
+
+namespace gaitcmp {
+namespace {
+
+using testing::run;
+using testing::shell_quote;
+
+TEST(AnglesCli, PlotWritesDecodablePngAndSvg) {
+    testing::TempDir dir;
+    const std::string bin = shell_quote(testing::cli_binary());
+    const auto c3d = (dir / "walk.c3d").string();
+    ASSERT_EQ(run(bin + " synth --cycles 3 -o " + shell_quote(c3d)).status, 0);
+    const auto png = dir / "angles.png", svg = dir / "angles.svg";
+    auto r = run(bin + " angles " + shell_quote(c3d) + " --plot " + shell_quote(png.string()) + " -o " + shell_quote((dir / "a.csv").string()));
+    ASSERT_EQ(r.status, 0) << r.err;
+    const std::string p = testing::read_text(png);
+    ASSERT_GT(p.size(), 24u);
+    EXPECT_EQ(p.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));  // PNG signature
+    EXPECT_EQ(p.substr(12, 4), "IHDR");
+    const auto be32 = [&](std::size_t at) {
+        return (static_cast<unsigned>(static_cast<unsigned char>(p[at])) << 24) | (static_cast<unsigned>(static_cast<unsigned char>(p[at + 1])) << 16) |
+               (static_cast<unsigned>(static_cast<unsigned char>(p[at + 2])) << 8) | static_cast<unsigned>(static_cast<unsigned char>(p[at + 3]));
+    };
+    EXPECT_GE(be32(16), 400u);  // width
+    EXPECT_GE(be32(20), 300u);  // height
+    r = run(bin + " angles " + shell_quote(c3d) + " --plot " + shell_quote(svg.string()) + " -o " + shell_quote((dir / "b.csv").string()));
+    ASSERT_EQ(r.status, 0) << r.err;
+    const std::string s = testing::read_text(svg);
+    EXPECT_NE(s.find("<svg"), std::string::npos);
+    EXPECT_NE(s.find("</svg>"), std::string::npos);
+    // An unknown figure type is refused before anything is written.
+    r = run(bin + " angles " + shell_quote(c3d) + " --plot " + shell_quote((dir / "x.bmp").string()));
+    EXPECT_NE(r.status, 0);
+    EXPECT_FALSE(std::filesystem::exists(dir / "x.bmp"));
+}
+
+TEST(AnglesCli, WriteC3dStoresEachAngleAsAPointLikePlugInGait) {
+    testing::TempDir dir;
+    const std::string bin = shell_quote(testing::cli_binary());
+    const auto c3d = (dir / "walk.c3d").string(), out = (dir / "angles.c3d").string();
+    ASSERT_EQ(run(bin + " synth --cycles 3 -o " + shell_quote(c3d)).status, 0);
+    const auto r = run(bin + " angles " + shell_quote(c3d) + " --format json --write-c3d " + shell_quote(out));
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    const Trial t = read_c3d(out);
+    for (const char* name : {"LHip", "LKnee", "LAnkle", "RHip", "RKnee", "RAnkle"}) {
+        SCOPED_TRACE(name);
+        const MarkerView m = t.marker(name);
+        const auto& values = j["angles"][name];
+        ASSERT_EQ(values.size(), t.frame_count);
+        for (std::size_t f = 0; f < t.frame_count; ++f) {
+            if (values[f].is_null()) {
+                EXPECT_FALSE(m.is_valid(f));
+                continue;
+            }
+            ASSERT_TRUE(m.is_valid(f));
+            // x = angle; the JSON prints angles to 0.001 deg, the C3D point is a float.
+            EXPECT_NEAR(m.xyz(0, static_cast<Eigen::Index>(f)), values[f].get<double>(), 6e-4);
+            EXPECT_EQ(m.xyz(1, static_cast<Eigen::Index>(f)), 0.0f);                           // y = z = 0
+            EXPECT_EQ(m.xyz(2, static_cast<Eigen::Index>(f)), 0.0f);
+        }
+    }
+}
+
+}  // namespace
+}  // namespace gaitcmp
