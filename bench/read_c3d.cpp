@@ -61,40 +61,30 @@ void report(benchmark::State& state, std::size_t bytes, std::size_t frames) {
     state.counters["file_MB"] = static_cast<double>(bytes) / 1e6;
 }
 
-// Whole read_c3d(path): open, one read, decode. Memory freed by the previous iteration is reused, as
-// when a program reads a series of trials.
-void read_file(benchmark::State& state, const std::filesystem::path& p) {
+// Whole read_c3d(path): open, one read, decode. Warm: memory freed by the previous iteration is
+// reused, as when a program reads a series of trials. Cold: the allocator's cache of freed blocks is
+// emptied between iterations, so every read gets fresh memory: what the first read in a new process
+// pays in page faults.
+void read_whole(benchmark::State& state, const std::filesystem::path& p, bool cold) {
     if (!std::filesystem::exists(p)) {
         state.SkipWithError(("missing " + p.string()).c_str());
         return;
     }
     std::size_t frames = 0;
     for (auto _ : state) {
+        if (cold) {
+            state.PauseTiming();
+            gaitcmp::detail::bulk_release_cache();
+            state.ResumeTiming();
+        }
         gaitcmp::Trial t = gaitcmp::read_c3d(p);
         frames = t.frame_count;
         benchmark::DoNotOptimize(t.xyz.data());
     }
     report(state, std::filesystem::file_size(p), frames);
 }
-
-// The same, but every read gets fresh memory (the allocator's cache of freed blocks is emptied
-// between iterations): what the first read in a new process pays in page faults.
-void read_file_cold(benchmark::State& state, const std::filesystem::path& p) {
-    if (!std::filesystem::exists(p)) {
-        state.SkipWithError(("missing " + p.string()).c_str());
-        return;
-    }
-    std::size_t frames = 0;
-    for (auto _ : state) {
-        state.PauseTiming();
-        gaitcmp::detail::bulk_release_cache();
-        state.ResumeTiming();
-        gaitcmp::Trial t = gaitcmp::read_c3d(p);
-        frames = t.frame_count;
-        benchmark::DoNotOptimize(t.xyz.data());
-    }
-    report(state, std::filesystem::file_size(p), frames);
-}
+void read_file(benchmark::State& state, const std::filesystem::path& p) { read_whole(state, p, false); }
+void read_file_cold(benchmark::State& state, const std::filesystem::path& p) { read_whole(state, p, true); }
 
 // The floor: the same bytes copied from the page cache into one buffer (allocated and touched once,
 // so no page faults are counted), nothing decoded.
