@@ -23,4 +23,10 @@ static void BM_JointAngles100kFrames(benchmark::State& state) {
 }
 BENCHMARK(BM_JointAngles100kFrames)->Unit(benchmark::kMillisecond);
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+    benchmark::Initialize(&argc, argv);
+    benchmark::AddCustomContext("measures", "six paper-preset joint angles on a 100 000-frame synthetic trial: angle-frames/s and frames/s");
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}
