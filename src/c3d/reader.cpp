@@ -336,7 +336,7 @@ void Reader::resolve_layout() {
     // Storage: a negative scale means float (C3D guide, "POINT:SCALE"). The header's copy of the scale
     // is the one used: it describes the data block as written, and where the two disagree (c3d.org
     // sample06, an old Motion Analysis file) the header gives the physically right coordinates and
-    // both reference readers follow it. POINT:SCALE fills in when the header's is unusable.
+    // the reference reader (BTK) follows it. POINT:SCALE fills in when the header's is unusable.
     float scale = h_.scale;
     const auto param_scale = P.number("POINT", "SCALE");
     if (!std::isfinite(scale) || scale == 0.0f) {
