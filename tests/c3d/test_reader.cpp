@@ -71,7 +71,6 @@ TEST_P(ReaderReference, MatchesReference) {
     }
     std::map<std::string, int> label_count;
     for (const auto& l : t.point_labels) ++label_count[l];
-    int checked = 0;
     for (const auto& s : ref.value("point_samples", nlohmann::json::array())) {
         std::size_t index = s["index"].get<std::size_t>();
         const auto f = s["frame_index"].get<std::size_t>();
@@ -92,7 +91,6 @@ TEST_P(ReaderReference, MatchesReference) {
                 EXPECT_TRUE(close(m.xyz(a, static_cast<Eigen::Index>(f)), s["xyz"][a].get<double>()))
                     << label << "[" << f << "] axis " << a << ": " << m.xyz(a, static_cast<Eigen::Index>(f)) << " vs " << s["xyz"][a];
         }
-        ++checked;
     }
     const std::size_t nfr = std::max<std::size_t>(1, t.frame_count);
     for (const auto& s : ref.value("analog_samples", nlohmann::json::array())) {
@@ -114,7 +112,6 @@ TEST_P(ReaderReference, MatchesReference) {
     }
     // Event frames follow frame = round(time * rate) + 1 (README, "Conventions").
     for (const Event& e : t.events) { EXPECT_EQ(e.frame_number, static_cast<int>(std::lround(e.time_s * t.point_rate_hz)) + 1); }
-    (void)checked;
 }
 
 INSTANTIATE_TEST_SUITE_P(SharedFiles, ReaderReference, ::testing::ValuesIn(reference_names()),
