@@ -1,6 +1,6 @@
 // The synthetic gait generator (gaitcmp/synth.hpp). Everything is a function of the gait phase
-// phi (0 = the leg's designed initial contact), so one cycle is tabulated once and every frame reads
-// it; the per-frame work is a few trigonometric calls per leg.
+// (0 = a leg's initial contact); the per-frame work is a few trigonometric calls and two
+// closed-form inverse-kinematics solutions per leg.
 #include "gaitcmp/synth.hpp"
 
 #include <fmt/format.h>
@@ -19,6 +19,7 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 constexpr double kDeg = kPi / 180.0;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // A smooth periodic bump (von Mises): 1 at phase mu, width ~sigma cycles, every derivative
 // continuous across the cycle boundary (a wrapped Gaussian is not).
@@ -65,52 +66,31 @@ double through_keys(double phi, const std::array<Key, N>& k) {
 
 // Designed sagittal curves (degrees; phase in cycles, 0 = initial contact), after the features of
 // normal gait in Perry & Burnfield (2010), ch. 4-6:
-//  - hip: 30 deg flexion at initial contact, held through loading response, extending to -10 deg
-//    at 50% (terminal stance), flexing to 35 deg at 87% and retracting to 30 deg at contact
-//    (terminal swing: the retraction lowers the swing foot onto the floor);
+//  - hip, the swing leg's (in stance the floor and the pelvis set the thigh, see Walker): -10 deg
+//    extension at 50%, flexing to 35 deg at 87% and retracting to 30 deg at contact (terminal
+//    swing: the retraction lowers the swing foot onto the floor);
 double hip_flexion_deg(double phi, const Amplitudes& a) {
     static constexpr std::array<Key, 3> keys{{{0.0, 30.0}, {0.5, -10.0}, {0.87, 35.0}}};
     return a.hip * through_keys(phi, keys);
 }
-//  - knee: 5 deg at initial contact, ~18 deg loading-response flexion at 13%, 3-5 deg in mid and
-//    terminal stance (the stance leg long), ~25 deg at toe off, ~60 deg peak flexion at 74%
-//    (initial/mid swing, for toe clearance), back to ~5 deg in the last ~5% of swing;
+//  - knee, in stance and swing: 5 deg at initial contact, ~18 deg loading-response flexion at
+//    13%, 3-5 deg in mid and terminal stance (the stance leg long), ~25 deg at toe off, ~60 deg
+//    peak flexion at 74% (initial/mid swing, for toe clearance), back to ~5 deg in the last ~5% of
+//    swing;
 double knee_flexion_deg(double phi, const Amplitudes& a) {
     // The pre-swing bump makes the knee flex faster around toe off than the swing peak alone.
-    return a.knee * (3.0 + 15.0 * bump(phi, 0.13, 0.05) + 12.0 * bump(phi, 0.64, 0.04) + 57.0 * bump(phi, 0.745, 0.085));
+    return a.knee * (3.0 + 15.0 * bump(phi, 0.13, 0.05) + 25.0 * bump(phi, 0.615, 0.05) + 54.0 * bump(phi, 0.73, 0.08));
 }
-
-// The foot's pitch (degrees above the horizontal, toe up > 0) while the floor sets it:
-//  - ~14 deg toe up at initial contact, rolling over the heel to flat at 8% (heel rocker);
-//  - flat until heel off (ankle rocker: the shank rotates over the flat foot, which is what
-//    dorsiflexes the ankle);
-//  - from heel off to 50% the heel rises (forefoot rocker) exactly as much as the other foot's
-//    terminal-swing clearance needs (solved in synthesize_gait): the stance leg lengthens while
-//    the swing leg's hip retracts and its knee extends to land;
-//  - in double support, 50-60%, the floor closes the chain: the pitch is the one that keeps the
-//    toe tip on the floor while the other foot is on it too (solved in synthesize_gait);
-//  - after toe off it continues at its toe-off rate, blended into the swing curve below.
-struct PitchPlan {
-    double at_toe_off_deg = -40.0, rate_at_toe_off_deg = -300.0;  // degrees, degrees per cycle
-};
-double stance_foot_pitch_deg(double phi, const Amplitudes& a, const PitchPlan& plan) {
-    if (phi < kFootFlat) return a.ankle * 14.0 * (1.0 - smoothstep(phi / kFootFlat));
-    if (phi < kHeelOff) return 0.0;
-    if (phi < 0.5) return 0.0;  // set by the contralateral swing foot's clearance (synthesize_gait)
-    if (phi < 0.86) return plan.at_toe_off_deg + plan.rate_at_toe_off_deg * (phi - kToeOff);
-    return a.ankle * 14.0;  // the pitch at initial contact, approached from the swing curve
-}
+//  - the foot's pitch at initial contact (toe up), rolling over the heel to flat at 8%;
+double heel_rocker_pitch_deg(double phi, const Amplitudes& a) { return a.ankle * 14.0 * (1.0 - smoothstep(phi / kFootFlat)); }
 //  - ankle dorsiflexion in swing, where the ankle muscles set it: plantarflexion just after toe
 //    off, ~9 deg dorsiflexion by mid swing so the toe clears the floor where the swing foot is
-//    lowest (~80%), then the stance pitch of initial contact (ankle about neutral) takes over.
+//    lowest (~80%), then the pitch of initial contact (ankle about neutral) takes over.
 double swing_ankle_deg(double phi, const Amplitudes& a) { return a.ankle * (-10.0 * bump(phi, 0.61, 0.035) + 9.0); }
-// Weight of the stance pitch: 1 in stance, 0 in mid swing, C2 transitions in early and late swing.
-double stance_weight(double phi) {
-    if (phi < kToeOff) return 1.0;
-    if (phi < 0.70) return 1.0 - smoothstep((phi - kToeOff) / (0.70 - kToeOff));
-    if (phi < 0.86) return 0.0;
-    return smoothstep((phi - 0.86) / (1.0 - 0.86));
-}
+// Weight of the stance values in swing (hip, foot pitch): 1 at toe off, 0 from 70% of the cycle,
+// a C2 transition between; the foot pitch's weight returns to 1 from 86% to contact.
+double early_swing_weight(double phi) { return phi < 0.70 ? 1.0 - smoothstep((phi - kToeOff) / (0.70 - kToeOff)) : 0.0; }
+double pitch_weight(double phi) { return phi < 0.86 ? early_swing_weight(phi) : smoothstep((phi - 0.86) / (1.0 - 0.86)); }
 
 struct V3 {
     double x = 0, y = 0, z = 0;
@@ -138,32 +118,41 @@ struct Body {
           hip_half_width_mm(0.05 * height_mm),
           knee_marker_out_mm(0.045 * height_mm),
           ankle_marker_out_mm(0.035 * height_mm) {}
+    // The rigid, flat sole runs from the back of the heel, 0.22 foot lengths behind the ankle
+    // joint, to the toe tip, 0.68 in front of it, ankle_height below it.
+    double heel_back_mm() const { return 0.22 * foot_mm; }
+    double toe_front_mm() const { return 0.78 * foot_mm; }
+    double sole_mm() const { return heel_back_mm() + toe_front_mm(); }
+    // Hip-joint-to-ankle-joint distance at a knee flexion.
+    double reach_mm(double knee_deg) const {
+        return std::sqrt(thigh_mm * thigh_mm + shank_mm * shank_mm + 2.0 * thigh_mm * shank_mm * std::cos(knee_deg * kDeg));
+    }
 };
 
-// One leg in the pelvis-origin frame (x forward, y left, z up; origin = mid-point of the hip joints).
+// A leg's joint angles: hip flexion (thigh relative to the pelvis), knee flexion, and the foot's
+// pitch above the horizontal (toe up > 0), all degrees.
+struct Pose {
+    double hip_deg, knee_deg, pitch_deg;
+};
+
+// One leg in the pelvis frame (x forward, y left, z up; origin = mid-point of the hip joints).
 struct Leg {
     V3 thi, kne, tib, ank, hee, toe;  // markers
     V3 heel_sole, toe_sole;           // floor contact points
     double hip_deg, knee_deg, ankle_deg;
 };
 
-// pitch_deg: the foot's pitch when the floor closes the chain (double support), else NaN.
-Leg leg_at(const Body& b, double phi, double side /* +1 left, -1 right */, const Amplitudes& amp, const PitchPlan& plan,
-           double pitch_deg = std::numeric_limits<double>::quiet_NaN()) {
+Leg place_leg(const Body& b, const Pose& pose, double side /* +1 left, -1 right */) {
     Leg L{};
-    L.hip_deg = hip_flexion_deg(phi, amp);
-    L.knee_deg = knee_flexion_deg(phi, amp);
+    L.hip_deg = pose.hip_deg;
+    L.knee_deg = pose.knee_deg;
     // Absolute segment angles from the downward vertical, positive forward: the thigh is flexed
     // relative to the (anteriorly tilted) pelvis, the shank relative to the thigh. The foot's
-    // forward axis (perpendicular to the shank at neutral dorsiflexion) has pitch th_f above the
-    // horizontal: the stance pitch while the floor sets it, shank + swing ankle in swing.
-    const double th_t_deg = L.hip_deg - b.pelvis_tilt_deg;
-    const double th_s_deg = th_t_deg - L.knee_deg;
-    const double w = stance_weight(phi);
-    const double th_f_deg = std::isfinite(pitch_deg) ? pitch_deg
-                            : w * stance_foot_pitch_deg(phi, amp, plan) + (1.0 - w) * (th_s_deg + swing_ankle_deg(phi, amp));
-    L.ankle_deg = th_f_deg - th_s_deg;
-    const double th_t = th_t_deg * kDeg, th_s = th_s_deg * kDeg, th_f = th_f_deg * kDeg;
+    // forward axis (perpendicular to the shank at neutral dorsiflexion) has pitch th_f.
+    const double th_t_deg = pose.hip_deg - b.pelvis_tilt_deg;
+    const double th_s_deg = th_t_deg - pose.knee_deg;
+    L.ankle_deg = pose.pitch_deg - th_s_deg;
+    const double th_t = th_t_deg * kDeg, th_s = th_s_deg * kDeg, th_f = pose.pitch_deg * kDeg;
     const V3 d_t{std::sin(th_t), 0, -std::cos(th_t)};
     const V3 d_s{std::sin(th_s), 0, -std::cos(th_s)};
     const V3 f{std::cos(th_f), 0, std::sin(th_f)};
@@ -183,14 +172,12 @@ Leg leg_at(const Body& b, double phi, double side /* +1 left, -1 right */, const
     L.ank = ankle + ankle_out;
     L.hee = ankle - 0.26 * b.foot_mm * f - 0.6 * b.ankle_height_mm * u;
     L.toe = ankle + 0.50 * b.foot_mm * f - 0.6 * b.ankle_height_mm * u;
-    // The rigid, flat sole touches the floor at the back of the heel (heel rocker), lies flat
-    // (ankle rocker), then rolls over its front end, the toe tip (forefoot and toe rockers).
-    L.heel_sole = ankle - 0.22 * b.foot_mm * f - b.ankle_height_mm * u;
-    L.toe_sole = ankle + 0.68 * b.foot_mm * f - b.ankle_height_mm * u;
+    L.heel_sole = ankle - b.heel_back_mm() * f - b.ankle_height_mm * u;
+    L.toe_sole = ankle + b.toe_front_mm() * f - b.ankle_height_mm * u;
     return L;
 }
 
-// Pelvis and trunk markers in the pelvis-origin frame. The pelvis is tilted anteriorly; the trunk
+// Pelvis and trunk markers in the pelvis frame. The pelvis is tilted anteriorly; the trunk
 // stays upright.
 struct Torso {
     V3 lasi, rasi, lpsi, rpsi, c7, t10, clav, strn, rbak;
@@ -213,16 +200,6 @@ Torso torso(const Body& b, double height_mm) {
     return t;
 }
 
-double lowest_sole_z(const Leg& l) { return std::min(l.heel_sole.z, l.toe_sole.z); }
-
-// The pitch (degrees) that puts the toe tip of leg `l` at height z_mm (pelvis frame), its ankle
-// joint fixed: 0.68 F sin(p) - h cos(p) = z - ankle_z, the branch near horizontal.
-double toe_on_floor_pitch_deg(const Body& b, const Leg& l, double z_mm) {
-    const double a = 0.68 * b.foot_mm, h = b.ankle_height_mm;
-    const double r = std::hypot(a, h);
-    return (std::atan2(h, a) + std::asin(std::clamp((z_mm - l.ank.z) / r, -1.0, 1.0))) / kDeg;
-}
-
 double wrap01(double p) { return p - std::floor(p); }
 
 // The swing foot's designed height above the floor in terminal swing (mm; swing phase s, landing
@@ -231,7 +208,7 @@ double wrap01(double p) { return p - std::floor(p); }
 constexpr double kClearanceMm = 18.0;
 double terminal_swing_clearance_mm(double s) {
     const double d = 1.0 - s;
-    return kClearanceMm * (1.0 - std::exp(-20000.0 * d * d / kClearanceMm));
+    return kClearanceMm * (1.0 - std::exp(-278.0 * d * d));
 }
 
 // A smooth minimum: within tau * ln 2 of min(a, b), and equal to it to within tau * exp(-|a - b| / tau).
@@ -239,6 +216,185 @@ double soft_min(double a, double b, double tau) {
     const double m = std::min(a, b);
     return m - tau * std::log(std::exp((m - a) / tau) + std::exp((m - b) / tau));
 }
+
+// Sagittal points (x forward, z up) for the stance solutions below.
+struct P2 {
+    double x = 0, z = 0;
+};
+
+// The walking model. The pelvis (hip-joint centre) moves forward at a prescribed, nearly constant
+// speed: X(phase) = S (phase + a / (4 pi) sin(4 pi (phase - 0.05))), S the stride length, so its
+// speed is v (1 + a cos(...)), fastest in the middle of each double support and slowest in mid
+// stance, as the body's centre of mass (inverted pendulum; Winter 2009). Each foot is a rigid sole
+// that, on the floor, does not slide: it lands on the back of the heel where the swing placed it,
+// rolls over the heel to flat (heel rocker, 0-8%), stays flat (ankle rocker) and rolls over the
+// toe tip from heel off (30%) to toe off (60%). The stance legs are solved to that (inverse
+// kinematics of the thigh-shank pair with the designed knee curve), which closes the chain:
+//  - the leg in its first half cycle (phase 0-50%: loading response, mid and terminal stance)
+//    carries the pelvis: its ankle position on the floor, its knee flexion and the pelvis's
+//    forward position give the pelvis height and the hip angle; from heel off its heel rises as
+//    much as the other foot's terminal-swing clearance needs;
+//  - the other leg, in double support (50-60%), keeps its toe tip on the floor: its pitch is the
+//    one that makes the hip-ankle distance its knee's; in swing (60-100%) the designed curves set
+//    hip, knee and ankle, blended in early swing from the values and rates at toe off.
+// The stride length S is the one at which the trailing hip is extended to the designed -10 deg
+// (times the subject's hip amplitude) at contralateral contact.
+class Walker {
+public:
+    Walker(const Body& body, const Amplitudes& amp, double speed_ripple) : b_(body), amp_(amp), ripple_(speed_ripple) {
+        const Leg ic = place_leg(b_, {hip_flexion_deg(0.0, amp_), knee_flexion_deg(0.0, amp_), heel_rocker_pitch_deg(0.0, amp_)}, 1.0);
+        heel_at_contact_x_ = ic.heel_sole.x;
+        solve_stride();
+        // The trailing leg's hip and pitch at toe off, and their rates (one-sided), start the
+        // early-swing blends, so hip and pitch are continuous there with continuous slopes.
+        constexpr double kEps = 1e-6;
+        const Pose a = trailing(kToeOff - kEps), c = trailing(kToeOff - 2.0 * kEps);
+        hip_off_ = a.hip_deg;
+        hip_off_rate_ = (a.hip_deg - c.hip_deg) / kEps;
+        pitch_off_ = a.pitch_deg;
+        pitch_off_rate_ = (a.pitch_deg - c.pitch_deg) / kEps;
+    }
+
+    double stride_mm() const { return stride_; }
+    // Pelvis forward displacement at total left phase (cycles since a left contact).
+    double pelvis_x(double phase) const { return stride_ * (phase + ripple_ / (4.0 * kPi) * std::sin(4.0 * kPi * (phase - 0.05))); }
+
+    struct State {
+        Leg left, right;  // pelvis frame
+        double pelvis_z;  // hip-joint centre height above the floor
+    };
+    State at(double phase) const {
+        const double pl = wrap01(phase), pr = wrap01(phase + 0.5);
+        const bool left_leads = pl < 0.5;
+        const double lead = left_leads ? pl : pr, other = lead + 0.5;
+        const double lead_side = left_leads ? 1.0 : -1.0;
+        State s{};
+        Leg swing{};
+        if (other >= kToeOff) swing = place_leg(b_, swing_pose(other), -lead_side);
+        double z = 0.0;
+        const Pose lp = leader(lead, swing, z);
+        const Leg lead_leg = place_leg(b_, lp, lead_side);
+        const Leg other_leg = other < kToeOff ? place_leg(b_, trailing(other, z), -lead_side) : swing;
+        s.left = left_leads ? lead_leg : other_leg;
+        s.right = left_leads ? other_leg : lead_leg;
+        s.pelvis_z = z;
+        return s;
+    }
+
+private:
+    // Pelvis progression since the leg's contact, at the leg's phase psi (the ripple has half a
+    // cycle's period, so it is the same for both legs).
+    double advance(double psi) const { return pelvis_x(psi) - pelvis_x(0.0); }
+    // Where the leg's heel and toe tip rest on the floor, relative to the hip joints, at phase psi.
+    double heel_x(double psi) const { return heel_at_contact_x_ - advance(psi); }
+    double toe_x(double psi) const { return heel_x(psi) + b_.sole_mm(); }
+
+    // The ankle joint of a foot resting on its heel's back / toe tip at (x, 0) with pitch p.
+    P2 ankle_on_heel(double x, double pitch_deg) const {
+        const double p = pitch_deg * kDeg;
+        return {x + b_.heel_back_mm() * std::cos(p) - b_.ankle_height_mm * std::sin(p),
+                b_.heel_back_mm() * std::sin(p) + b_.ankle_height_mm * std::cos(p)};
+    }
+    P2 ankle_on_toe(double x, double pitch_deg) const {
+        const double p = pitch_deg * kDeg;
+        return {x - b_.toe_front_mm() * std::cos(p) - b_.ankle_height_mm * std::sin(p),
+                -b_.toe_front_mm() * std::sin(p) + b_.ankle_height_mm * std::cos(p)};
+    }
+    // The pitch at which a foot pivoting on its toe tip at (x, 0) has its ankle at distance d from
+    // the hip at (0, hip_z): the ankle runs on a circle of radius r round the toe tip, A = T - r
+    // (cos q, sin q) with q = pitch - atan(h / toe), and |A - H| = d fixes q. NaN when unreachable.
+    double toe_pivot_pitch_deg(double x, double hip_z, double d) const {
+        const double r = std::hypot(b_.toe_front_mm(), b_.ankle_height_mm);
+        const double delta = std::atan2(b_.ankle_height_mm, b_.toe_front_mm());
+        const double wx = x, wz = -hip_z, w = std::hypot(wx, wz);  // toe tip - hip
+        const double c = (w * w + r * r - d * d) / (2.0 * r * w);
+        if (!(std::abs(c) <= 1.0)) return kNaN;
+        // The branch with the ankle above and behind the toe tip (heel up, not foot tucked under).
+        const double q = std::atan2(wz, wx) + std::acos(c);
+        return (q + delta) / kDeg;
+    }
+    // The hip flexion that puts the ankle joint at A (relative to the hip joint; the distance sets
+    // the knee flexion): the thigh is ahead of the hip-ankle line by the triangle's angle at the hip.
+    double hip_for_ankle(P2 a) const {
+        const double d = std::hypot(a.x, a.z);
+        const double c = (b_.thigh_mm * b_.thigh_mm + d * d - b_.shank_mm * b_.shank_mm) / (2.0 * b_.thigh_mm * d);
+        const double thigh = std::atan2(a.x, -a.z) + std::acos(std::clamp(c, -1.0, 1.0));
+        return thigh / kDeg + b_.pelvis_tilt_deg;
+    }
+    // The pelvis height that puts the hip joint at distance d from the ankle A (above it).
+    static double hip_height(P2 a, double d) { return a.z + std::sqrt(std::max(0.0, d * d - a.x * a.x)); }
+
+    // The leading leg (phase 0-50%) and the pelvis height it sets. `swing` is the other leg when it
+    // is in swing (used from heel off: the heel rises as much as the swing foot's clearance needs).
+    Pose leader(double psi, const Leg& swing, double& pelvis_z) const {
+        const double knee = knee_flexion_deg(psi, amp_), d = b_.reach_mm(knee);
+        double pitch = 0.0;
+        P2 a;
+        if (psi < kHeelOff) {
+            pitch = psi < kFootFlat ? heel_rocker_pitch_deg(psi, amp_) : 0.0;
+            a = ankle_on_heel(heel_x(psi), pitch);
+        } else {
+            // The swing foot's lowest point (a smooth minimum of heel and toe, at most 2 mm below the
+            // true one and exact at landing, so the pitch has no corner where they swap) must be at the
+            // designed clearance: that puts the hip at a known height, and the toe pivot gives the pitch.
+            // The heel rise fades in over 6% after heel off; the foot stays flat while it is not needed.
+            const double low = soft_min(swing.heel_sole.z, swing.toe_sole.z, 3.0);
+            const double hip_z = terminal_swing_clearance_mm(psi + 0.5) - low;
+            const double needed = toe_pivot_pitch_deg(toe_x(psi), hip_z, d);
+            const double rise = smoothstep((psi - kHeelOff) / 0.06);
+            // The corner where the rise starts is rounded by 3 deg, narrowing to none at landing
+            // (the pitch is then exactly the one that puts the swing heel on the floor).
+            const double tau = 3.0 * smoothstep((0.5 - psi) / 0.1) + 1e-3;
+            if (std::isfinite(needed)) pitch = rise * soft_min(0.0, needed, tau);
+            a = ankle_on_toe(toe_x(psi), pitch);
+        }
+        pelvis_z = hip_height(a, d);
+        return {hip_for_ankle({a.x, a.z - pelvis_z}), knee, pitch};
+    }
+    // The trailing leg in double support (phase 50-60%), toe tip on the floor, the pelvis at pelvis_z.
+    Pose trailing(double psi, double pelvis_z) const {
+        const double knee = knee_flexion_deg(psi, amp_), d = b_.reach_mm(knee);
+        const double pitch = toe_pivot_pitch_deg(toe_x(psi), pelvis_z, d);
+        const P2 a = ankle_on_toe(toe_x(psi), pitch);
+        return {hip_for_ankle({a.x, a.z - pelvis_z}), knee, pitch};
+    }
+    // The same, with the pelvis height the leading leg (phase psi - 0.5 < 10%, on its heel) sets.
+    Pose trailing(double psi) const {
+        double z = 0.0;
+        (void)leader(psi - 0.5, Leg{}, z);
+        return trailing(psi, z);
+    }
+    Pose swing_pose(double psi) const {
+        const double w = early_swing_weight(psi), dt = psi - kToeOff;
+        const double hip = w * (hip_off_ + hip_off_rate_ * dt) + (1.0 - w) * hip_flexion_deg(psi, amp_);
+        const double knee = knee_flexion_deg(psi, amp_);
+        const double shank = hip - b_.pelvis_tilt_deg - knee;
+        const double stance_pitch = psi < 0.86 ? pitch_off_ + pitch_off_rate_ * dt : heel_rocker_pitch_deg(0.0, amp_);
+        const double wp = pitch_weight(psi);
+        return {hip, knee, wp * stance_pitch + (1.0 - wp) * (shank + swing_ankle_deg(psi, amp_))};
+    }
+    // Bisection on the stride length: a longer stride leaves the trailing foot further behind and
+    // extends its hip more (or makes it unreachable).
+    void solve_stride() {
+        const double target = hip_flexion_deg(0.5, amp_);
+        double lo = 0.2 * b_.reach_mm(0.0), hi = 4.0 * b_.reach_mm(0.0);
+        for (int i = 0; i < 100; ++i) {
+            stride_ = 0.5 * (lo + hi);
+            const double hip = trailing(0.5).hip_deg;
+            if (!std::isfinite(hip) || hip < target) hi = stride_;
+            else lo = stride_;
+        }
+        stride_ = 0.5 * (lo + hi);
+    }
+
+    Body b_;
+    Amplitudes amp_;
+    double ripple_;
+    double stride_ = 0.0, heel_at_contact_x_ = 0.0;
+    double hip_off_ = 0.0, hip_off_rate_ = 0.0, pitch_off_ = 0.0, pitch_off_rate_ = 0.0;
+};
+
+double lowest_sole_z(const Leg& l) { return std::min(l.heel_sole.z, l.toe_sole.z); }
 
 }  // namespace
 
@@ -277,80 +433,11 @@ SynthResult synthesize_gait(const SynthOptions& o) {
     const Body body(height_mm);
     const Torso tor = torso(body, height_mm);
 
-    // Both legs at left phase phi (right phase phi + 0.5), in the pelvis frame. In double support
-    // the trailing foot's pitch is the one that keeps its toe tip level with the leading foot's
-    // lowest sole point, so both rest on the floor (a rigid model with prescribed angles would
-    // otherwise lift one of them or push it through the floor).
-    PitchPlan plan;
-    auto legs_with = [&](double phi, const PitchPlan& pp) {
-        const double pl = wrap01(phi), pr = wrap01(phi + 0.5);
-        Leg l = leg_at(body, pl, +1, amp, pp), r = leg_at(body, pr, -1, amp, pp);
-        // Terminal stance (heel off to contralateral contact): the heel rises as much as the other
-        // foot's clearance needs, the stance foot staying flat while it is not needed. The swing
-        // foot's lowest point is taken as a smooth minimum of its heel and toe (at most 2 mm below
-        // the true one, exact at landing) so the stance pitch has no corner where they swap; the
-        // heel rise fades in over 6% after heel off.
-        auto terminal = [&](double ps, const Leg& stance, const Leg& swing, double side) {
-            const double low = soft_min(swing.heel_sole.z, swing.toe_sole.z, 3.0);
-            const double z = low - terminal_swing_clearance_mm(ps + 0.5);
-            const double rise = smoothstep((ps - kHeelOff) / 0.06);
-            return leg_at(body, ps, side, amp, pp, rise * soft_min(0.0, toe_on_floor_pitch_deg(body, stance, z), 0.5));
-        };
-        if (pl >= kHeelOff && pl < 0.5) l = terminal(pl, l, r, +1);
-        else if (pr >= kHeelOff && pr < 0.5) r = terminal(pr, r, l, -1);
-        if (pr >= 0.5 && pr < kToeOff) r = leg_at(body, pr, -1, amp, pp, toe_on_floor_pitch_deg(body, r, lowest_sole_z(l)));
-        else if (pl >= 0.5 && pl < kToeOff) l = leg_at(body, pl, +1, amp, pp, toe_on_floor_pitch_deg(body, l, lowest_sole_z(r)));
-        return std::make_pair(l, r);
-    };
-    // The trailing pitch and its rate at toe off (left phase 0.1, right 0.6) start the early-swing
-    // piece, so the pitch is continuous there; at contralateral contact (right phase 0.5) the
-    // terminal-stance solution meets the double-support one because the clearance is then zero.
-    {
-        auto trailing_pitch = [&](double phi_l) {
-            const Leg l = leg_at(body, phi_l, +1, amp, plan), r = leg_at(body, phi_l + 0.5, -1, amp, plan);
-            return toe_on_floor_pitch_deg(body, r, lowest_sole_z(l));
-        };
-        constexpr double kEps = 1e-6;
-        plan.at_toe_off_deg = trailing_pitch(kToeOff - 0.5);
-        plan.rate_at_toe_off_deg = (plan.at_toe_off_deg - trailing_pitch(kToeOff - 0.5 - kEps)) / kEps;
-    }
-    auto legs = [&](double phi) { return legs_with(phi, plan); };
-    // Which foot is in its designed stance at left phase phi.
-    auto in_stance = [](double phi) { return wrap01(phi) < kToeOff; };
-
-    // One cycle tabulated: the pelvis's forward displacement X(phi) that keeps the supporting
-    // feet's contact points from sliding (in double support each slides half of the difference,
-    // 18.5 mm on the nominal walk: the chain is closed in height only), with X(0) = 0 and
-    // X(1) = stride length.
-    constexpr std::size_t kSteps = 4000;
-    std::vector<double> table_x(kSteps + 1, 0.0);
-    {
-        auto contact_x = [](const Leg& now, const Leg& before) {
-            const bool heel = now.heel_sole.z <= now.toe_sole.z;
-            return heel ? now.heel_sole.x - before.heel_sole.x : now.toe_sole.x - before.toe_sole.x;
-        };
-        for (std::size_t i = 1; i <= kSteps; ++i) {
-            const double p0 = static_cast<double>(i - 1) / kSteps, p1 = static_cast<double>(i) / kSteps;
-            const double mid = 0.5 * (p0 + p1);
-            const auto [l1, r1] = legs(p1);
-            const auto [l0, r0] = legs(p0);
-            double slide = 0.0;
-            int feet = 0;
-            if (in_stance(mid)) slide += contact_x(l1, l0), ++feet;
-            if (in_stance(mid + 0.5)) slide += contact_x(r1, r0), ++feet;
-            table_x[i] = table_x[i - 1] - slide / feet;
-        }
-    }
-    const double stride_mm = table_x[kSteps];
+    // The pelvis's forward speed ripples by +-6% round its mean (real walking: within about +-10%).
+    const Walker walker(body, amp, 0.06);
+    const double stride_mm = walker.stride_mm();
     if (!(stride_mm > 100.0)) throw Error(src, "the model produced no forward progression");
     const double cycle_s = stride_mm / speed_mm_s;
-    auto pelvis_x = [&](double phase_total) {
-        const double c = std::floor(phase_total);
-        const double f = (phase_total - c) * kSteps;
-        const auto i = std::min<std::size_t>(static_cast<std::size_t>(f), kSteps - 1);
-        const double w = f - static_cast<double>(i);
-        return c * stride_mm + (1.0 - w) * table_x[i] + w * table_x[i + 1];
-    };
 
     std::size_t n = o.frames;
     if (n == 0) n = static_cast<std::size_t>(std::llround(o.cycles * cycle_s * o.rate_hz)) + 1;
@@ -386,11 +473,11 @@ SynthResult synthesize_gait(const SynthOptions& o) {
     for (std::size_t f = 0; f < n; ++f) {
         const double time_s = static_cast<double>(f) / o.rate_hz;
         const double phase_total = start_phase + time_s / cycle_s;
-        const auto [l, r] = legs(phase_total);
+        const Walker::State w = walker.at(phase_total);
+        const Leg &l = w.left, &r = w.right;
         const double low_l = lowest_sole_z(l), low_r = lowest_sole_z(r);
-        // The supporting foot (both in double support, where low_l == low_r) rests on the floor, z = 0.
-        const double pz = -std::min(low_l, low_r);
-        const V3 P{pelvis_x(phase_total), 0.0, pz};
+        const double pz = w.pelvis_z;
+        const V3 P{walker.pelvis_x(phase_total), 0.0, pz};
         pts = {tor.lasi, tor.rasi, tor.lpsi, tor.rpsi, l.thi, l.kne, l.tib, l.ank, l.hee, l.toe, r.thi,
                r.kne, r.tib, r.ank, r.hee, r.toe, tor.c7,  tor.t10, tor.clav, tor.strn, tor.rbak};
         for (auto& p : pts) p = p + P;
