@@ -66,21 +66,27 @@ struct DetectionOptions {
     // hysteresis to a lowest point within this height of the side's stance level (5th percentile of
     // the heel height), the contact evidence the missing peak cannot give.
     double strike_edge_level_mm = 15.0;
-    // Coordinate method, foot off: the toe is most posterior relative to the pelvis only roughly when
-    // it lifts (the minimum moves with the pelvis's speed changes within the stride), so the foot off
-    // is moved to the first frame of the toe's lift: the start of the run of frames, containing or
-    // following Zeni's frame within this window, in which the toe marker rises faster than
-    // `off_toe_rise_mm_s` (0 disables the refinement). When the toe is not rising that fast within
-    // the window, Zeni's frame is kept.
+    // Coordinate method, foot off: the toe marker is most posterior relative to the pelvis only
+    // roughly when the foot leaves the floor (it must first reach the pelvis's speed), so the foot
+    // off is moved to the lift of the foot's toe tip (placed from HEE and TOE, see below): from Zeni's
+    // frame, within this window, the first frame of the tip's lift, extrapolated back to the lift-off
+    // instant (README, "Gait events"; 0 disables the refinement). Zeni's frame is kept when the tip
+    // does not lift within the window.
     double off_refine_window_s = 0.03;
-    // Vertical speed of the toe marker (backward difference, unfiltered) above which it has left the
-    // floor: a foot-marker velocity threshold in the manner of Ghoussayni et al. 2004 (Gait & Posture
-    // 20:266), set from the shared Vicon trials, whose toe markers rise at 230-460 mm/s in the frame
-    // of the files' foot offs (README, "Gait events: accuracy").
+    // The tip has lifted when it rises faster than this (backward difference, unfiltered; a
+    // foot-marker velocity threshold in the manner of Ghoussayni et al. 2004, Gait & Posture
+    // 20:266), set from the shared Vicon trials (README, "Gait events: accuracy") ...
     double off_toe_rise_mm_s = 300.0;
-    // ... and the toe is at least this far above its lowest point of the preceding 0.3 s (its stance
-    // level), so a noise spike on a toe at rest is not a lift.
+    // ... and stands at least this far above its lowest point of the preceding 0.3 s (its stance
+    // level), so noise on a tip at rest is not a lift.
     double off_clearance_mm = 3.0;
+    // Where the toe tip is: this many HEE-TOE distances ahead of TOE along the foot. Plug-in Gait
+    // puts TOE over the second metatarsal head, about 73% of the foot's length from the back of the
+    // heel where HEE is, so the tip is (1 - 0.73) / 0.73 = 0.37 HEE-TOE distances further on.
+    double off_tip_ahead = 0.37;
+    // The TOE marker's height above the sole when the trial does not give a plausible one (its
+    // stance height above the lab origin, taken as the floor).
+    double off_marker_height_mm = 30.0;
     // A peak whose both sides run into the ends of a valid stretch needs its shallower side to fall
     // by at least this much (mm for positions, mm/s for velocities); see find_peaks.
     double edge_drop_mm = 5.0;

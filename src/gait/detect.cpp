@@ -225,8 +225,8 @@ struct SideSignals {
     std::vector<std::uint8_t> ok;
     std::vector<double> heel_height;  // coordinate method: heel height, for the strike refinement
     std::vector<double> heel_speed;   // coordinate method: heel speed along the progression, mm/s
-    std::vector<double> toe_height;   // coordinate method: toe height, for the foot-off refinement
-    std::vector<double> toe_rise;     // coordinate method: toe vertical speed (backward difference), mm/s
+    std::vector<double> toe_height;   // coordinate method: toe-tip height, for the foot-off refinement
+    std::vector<double> toe_rise;     // coordinate method: toe-tip vertical speed (backward difference), mm/s
     std::vector<std::uint8_t> strike_eligible;  // velocity method: foot centre low enough for a strike
 };
 
@@ -266,12 +266,37 @@ SideSignals coordinate_signals(const Track& heel, const Track& toe, const Track&
     s.heel_speed.assign(n, std::numeric_limits<double>::infinity());
     for (std::size_t f = 1; f < n; ++f)
         if (s.ok[f] && s.ok[f - 1]) s.heel_speed[f] = std::abs((heel.p[f] - heel.p[f - 1]).dot(fr.forward[f])) * rate_hz;
-    // The toe likewise, unfiltered: its lift-off is a change of slope a low-pass filter would smear.
-    // The rise is minus infinity at a stretch's first frame, where there is no previous sample.
+    // The toe tip, unfiltered like the heel (its lift-off is a change of slope a low-pass filter would
+    // smear). It is where the foot last touches the floor, but no marker is there: it is placed on the
+    // foot's sagittal axis from HEE to TOE (one rigid segment; Plug-in Gait puts both markers at the
+    // same height above the sole), `off_tip_ahead` HEE-TOE distances ahead of TOE, and the TOE
+    // marker's height above the sole below it. That height is the marker's stance height (2nd
+    // percentile of its height over the trial: labs put the origin on the floor), or
+    // `off_marker_height_mm` when that is implausible (below 5 mm or above 150 mm: an origin off the
+    // floor). The TOE marker itself rises while the foot rolls over its toes (it sits ~7 cm behind the
+    // tip), so its own lift says little about the tip's.
     s.toe_height.assign(n, 0.0);
     s.toe_rise.assign(n, -std::numeric_limits<double>::infinity());
+    std::vector<double> stance;
     for (std::size_t f = 0; f < n; ++f)
-        if (s.ok[f]) s.toe_height[f] = toe.p[f].dot(fr.up);
+        if (s.ok[f]) stance.push_back(toe.p[f].dot(fr.up));
+    double marker_height = o.off_marker_height_mm;
+    if (!stance.empty()) {
+        std::nth_element(stance.begin(), stance.begin() + static_cast<std::ptrdiff_t>(stance.size() / 50), stance.end());
+        const double h = stance[stance.size() / 50];
+        if (h >= 5.0 && h <= 150.0) marker_height = h;
+    }
+    for (std::size_t f = 0; f < n; ++f) {
+        if (!s.ok[f]) continue;
+        const Vec3 d = toe.p[f] - heel.p[f];
+        const double along = d.dot(fr.forward[f]), up = d.dot(fr.up), len = std::hypot(along, up);
+        if (!(len > 0.0)) {
+            s.ok[f] = 0;
+            continue;
+        }
+        // Axis e1 = (along, up) / len; the sole's normal e2 = (-up, along) / len.
+        s.toe_height[f] = toe.p[f].dot(fr.up) + o.off_tip_ahead * up - marker_height * along / len;
+    }
     for (std::size_t f = 1; f < n; ++f)
         if (s.ok[f] && s.ok[f - 1]) s.toe_rise[f] = (s.toe_height[f] - s.toe_height[f - 1]) * rate_hz;
     return s;
@@ -309,32 +334,50 @@ std::size_t refine_strike(std::size_t p, const SideSignals& s, const StrikeRefin
 
 struct OffRefinement {
     std::size_t window = 0;    // frames searched before and after Zeni's frame
-    std::size_t lookback = 0;  // frames before a candidate over which the toe's stance level is taken
+    std::size_t lookback = 0;  // frames before a candidate over which the tip's stance level is taken
     double rise_mm_s = 0, clearance_mm = 0;
 };
 
-// The toe has left the floor at frame f: it rises faster than the threshold over the frame ending
-// at f, and stands above the lowest point of its valid samples in the `lookback` frames before f.
-bool toe_lifted(std::size_t f, const SideSignals& s, const OffRefinement& r) {
-    if (!s.ok[f] || !(s.toe_rise[f] > r.rise_mm_s)) return false;
+// The tip's stance level before frame f: the lowest of its valid samples in the `lookback` frames
+// before f (and f itself).
+double tip_level(std::size_t f, const SideSignals& s, const OffRefinement& r) {
     double level = s.toe_height[f];
     for (std::size_t g = f; g > 0 && f - g < r.lookback && s.ok[g - 1]; --g) level = std::min(level, s.toe_height[g - 1]);
-    return s.toe_height[f] - level >= r.clearance_mm;
+    return level;
 }
 
-// From Zeni's frame p: when the toe is already lifting there, back to the first frame of that lift
-// (every frame from it to p lifted); otherwise forward to the first lifted frame. At most `window`
-// frames either way, inside p's valid stretch; p itself when the toe does not lift within reach.
+// The toe tip has left the floor at frame f: it rises faster than the threshold over the frame
+// ending at f, and stands at least `clearance_mm` above its stance level.
+bool toe_lifted(std::size_t f, const SideSignals& s, const OffRefinement& r) {
+    return s.ok[f] && s.toe_rise[f] > r.rise_mm_s && s.toe_height[f] - tip_level(f, s, r) >= r.clearance_mm;
+}
+
+// From Zeni's frame p, the first lifted frame: when the tip is already lifting at p, back to the
+// first frame of that lift (every frame from it to p lifted); otherwise forward to the first lifted
+// frame. At most `window` frames either way, inside p's valid stretch. Then the lift's start is
+// extrapolated back from that frame f and the next: a point at rest that starts to move rises as
+// the square of the time, so sqrt(height above the stance level) is linear in time and its zero is
+// the lift-off instant t0; the foot off is the first frame at or after t0 (the first frame off the
+// floor), at most one frame before f and never more than `window` frames before p. p itself when
+// the tip does not lift within reach.
 std::size_t refine_off(std::size_t p, const SideSignals& s, const OffRefinement& r) {
     const std::size_t n = s.ok.size();
+    std::size_t f = p;
     if (toe_lifted(p, s, r)) {
-        std::size_t first = p;
-        while (first > 0 && p - first < r.window && toe_lifted(first - 1, s, r)) --first;
-        return first;
+        while (f > 0 && p - f < r.window && toe_lifted(f - 1, s, r)) --f;
+    } else {
+        std::size_t g = p + 1;
+        while (g <= p + r.window && g < n && s.ok[g] && !toe_lifted(g, s, r)) ++g;
+        if (g > p + r.window || g >= n || !s.ok[g]) return p;
+        f = g;
     }
-    for (std::size_t f = p + 1; f <= p + r.window && f < n && s.ok[f]; ++f)
-        if (toe_lifted(f, s, r)) return f;
-    return p;
+    if (f + 1 >= n || !s.ok[f + 1]) return f;
+    const double level = tip_level(f, s, r);
+    const double a = s.toe_height[f] - level, b = s.toe_height[f + 1] - level;
+    if (!(a > 0.0) || !(b > a)) return f;
+    const double t0 = static_cast<double>(f) - std::sqrt(a) / (std::sqrt(b) - std::sqrt(a));
+    const double earliest = std::max(static_cast<double>(f) - 1.0, static_cast<double>(p) - static_cast<double>(r.window));
+    return static_cast<std::size_t>(std::ceil(std::max(earliest, t0) - 1e-9));
 }
 
 // Strikes whose Zeni maximum lies before the first frame of a valid stretch: the signal only falls
