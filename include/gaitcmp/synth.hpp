@@ -39,7 +39,7 @@ struct SynthOptions {
     double noise_mm = -1.0;             // marker noise standard deviation; < 0: 0.5 mm x variation
     std::size_t frames = 0;             // > 0: exactly this many frames (for large files)
     std::size_t markers = 0;            // > base count: extra markers EXTRA001... up to this total
-    double contact_tolerance_mm = 0.01;  // sole height at or below which a foot is on the floor: the
+    double contact_tolerance_mm = 1e-6;  // sole height at or below which a foot is on the floor: the
                                          // model's contacts are exact, this absorbs rounding only
     double start_phase = 0.3;           // left-leg gait phase (0 = left foot strike) of frame 1
 };

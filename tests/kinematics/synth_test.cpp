@@ -113,6 +113,101 @@ TEST(SynthPhysics, SwingFootClearsTheFloorByFiveMillimetresFrom65To95Percent) {
     }
 }
 
+// Marker position (mm) of label `m` at frame f.
+struct P3 {
+    double x, y, z;
+};
+P3 marker(const SynthResult& r, const std::string& label, std::size_t f) {
+    const Trial& t = r.trial;
+    const auto it = std::find(t.point_labels.begin(), t.point_labels.end(), label);
+    const auto m = static_cast<std::size_t>(it - t.point_labels.begin());
+    const float* p = t.xyz.data() + (m * t.frame_count + f) * 3;
+    return {p[0], p[1], p[2]};
+}
+
+// The pelvis (mean of the four pelvis markers) moves forward at a nearly constant speed, as in real
+// walking (within about +-10% of the mean over a stride), and oscillates vertically by a few cm.
+TEST(SynthPhysics, PelvisMovesForwardWithinTenPercentOfItsMeanSpeed) {
+    for (const SynthOptions& o : walks(1000.0)) {
+        const SynthResult r = synthesize_gait(o);
+        const std::size_t n = r.trial.frame_count;
+        auto pelvis = [&](std::size_t f) {
+            P3 c{0, 0, 0};
+            for (const char* l : {"LASI", "RASI", "LPSI", "RPSI"}) {
+                const P3 p = marker(r, l, f);
+                c = {c.x + p.x / 4, c.y + p.y / 4, c.z + p.z / 4};
+            }
+            return c;
+        };
+        const double mean = (pelvis(n - 1).x - pelvis(0).x) / (static_cast<double>(n - 1) / o.rate_hz) / 1000.0;
+        double lo = 1e9, hi = -1e9, zlo = 1e9, zhi = -1e9;
+        for (std::size_t f = 5; f + 5 < n; ++f) {
+            const double v = (pelvis(f + 5).x - pelvis(f - 5).x) / (10.0 / o.rate_hz) / 1000.0;
+            lo = std::min(lo, v);
+            hi = std::max(hi, v);
+            zlo = std::min(zlo, pelvis(f).z);
+            zhi = std::max(zhi, pelvis(f).z);
+        }
+        EXPECT_NEAR(mean, r.mean_speed_m_s, 0.02 * r.mean_speed_m_s) << "seed " << o.seed;
+        EXPECT_GE(lo, 0.9 * mean) << "seed " << o.seed;
+        EXPECT_LE(hi, 1.1 * mean) << "seed " << o.seed;
+        EXPECT_GE(zhi - zlo, 15.0) << "seed " << o.seed;  // real walking: a few centimetres
+        EXPECT_LE(zhi - zlo, 60.0) << "seed " << o.seed;
+    }
+}
+
+// A foot on the floor does not slide. While it is flat (10-28% of the stride) HEE and TOE stand
+// still; while it rolls over the heel (0-7%) and over the toe tip (36% to toe off) it turns about a
+// fixed point on the floor: the point found from two frames (where the perpendicular bisectors of
+// the HEE and TOE displacements meet) is at floor level, and every frame of the roll keeps both
+// markers at their distances from it.
+TEST(SynthPhysics, FeetDoNotSlideOnTheFloor) {
+    for (const SynthOptions& o : walks(1000.0)) {
+        const SynthResult r = synthesize_gait(o);
+        for (const std::string side : {"Left", "Right"}) {
+            const std::string hee = side.substr(0, 1) + "HEE", toe = side.substr(0, 1) + "TOE";
+            for (const Stride& s : strides(r, side)) {
+                const double len = static_cast<double>(s.next - s.strike);
+                auto at = [&](double pct) { return s.strike + static_cast<std::size_t>(pct / 100.0 * len); };
+                const P3 h0 = marker(r, hee, at(10)), t0 = marker(r, toe, at(10));
+                for (std::size_t f = at(10); f <= at(28); ++f) {
+                    const P3 h = marker(r, hee, f), t = marker(r, toe, f);
+                    ASSERT_NEAR(h.x, h0.x, 0.01) << side << " flat foot, frame " << f;
+                    ASSERT_NEAR(h.z, h0.z, 0.01) << side << " flat foot, frame " << f;
+                    ASSERT_NEAR(t.x, t0.x, 0.01) << side << " flat foot, frame " << f;
+                    ASSERT_NEAR(t.z, t0.z, 0.01) << side << " flat foot, frame " << f;
+                }
+                auto roll = [&](std::size_t a, std::size_t b, const char* what) {
+                    // Rotation centre in the sagittal (x, z) plane from frames a and b, in coordinates
+                    // relative to HEE at frame a (the products below would lose precision far from it).
+                    const P3 o0 = marker(r, hee, a);
+                    auto rel = [&](const std::string& l, std::size_t f) {
+                        const P3 p = marker(r, l, f);
+                        return P3{p.x - o0.x, p.y, p.z - o0.z};
+                    };
+                    const P3 ha = rel(hee, a), hb = rel(hee, b), ta = rel(toe, a), tb = rel(toe, b);
+                    // (p - mid) . d = 0 for both markers' displacements d.
+                    const double d1x = hb.x - ha.x, d1z = hb.z - ha.z, d2x = tb.x - ta.x, d2z = tb.z - ta.z;
+                    const double c1 = d1x * (ha.x + hb.x) / 2 + d1z * (ha.z + hb.z) / 2;
+                    const double c2 = d2x * (ta.x + tb.x) / 2 + d2z * (ta.z + tb.z) / 2;
+                    const double det = d1x * d2z - d1z * d2x;
+                    ASSERT_GT(std::abs(det), 1.0) << what;
+                    const double px = (c1 * d2z - c2 * d1z) / det, pz = (d1x * c2 - d2x * c1) / det;
+                    EXPECT_NEAR(pz + o0.z, 0.0, 0.1) << side << " " << what << " pivot height, stride from frame " << s.strike;
+                    const double rh = std::hypot(ha.x - px, ha.z - pz), rt = std::hypot(ta.x - px, ta.z - pz);
+                    for (std::size_t f = a; f <= b; ++f) {
+                        const P3 h = rel(hee, f), t = rel(toe, f);
+                        ASSERT_NEAR(std::hypot(h.x - px, h.z - pz), rh, 0.05) << side << " " << what << ", frame " << f;
+                        ASSERT_NEAR(std::hypot(t.x - px, t.z - pz), rt, 0.05) << side << " " << what << ", frame " << f;
+                    }
+                };
+                roll(s.strike, at(7), "heel rocker");
+                roll(at(36), s.off - 1, "toe rocker");
+            }
+        }
+    }
+}
+
 TEST(SynthPhysics, JointCurvesHaveTheShapeOfNormalGait) {
     SynthOptions o;
     o.rate_hz = 1000.0;
