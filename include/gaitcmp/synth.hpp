@@ -7,15 +7,16 @@
 //    flexion to ~-10 deg extension; ankle within about +-15 deg;
 //  - the left and right legs are half a cycle apart; segment lengths scale with height (Winter,
 //    "Biomechanics and Motor Control of Human Movement", 4th ed., table 4.1);
-//  - each foot is a rigid sole: initial contact at phase 0 on the heel, heel rocker to foot flat
-//    at 8%, heel off at 30%, roll over the toe tip, toe off at 60%; in double support (50-60%) the
-//    trailing foot's pitch keeps its toe tip on the floor level with the leading foot, and in
-//    terminal stance (30-50%) the heel rises as much as the other foot needs to clear the floor by
-//    18 mm, descending only in the last ~5% of its swing (zero vertical speed at contact);
-//  - the pelvis height is set so that the supporting foot rests on the floor, and the pelvis moves
-//    forward so that the supporting foot's contact point does not slide (rolling heel -> toe; in
-//    double support each foot slides by half the difference, 18.5 mm on the nominal walk), so
-//    the pelvis oscillates vertically by itself and speed = stride length / cycle duration;
+//  - each foot is a rigid sole (heel back 0.22 foot lengths behind the ankle, toe tip 0.78 in
+//    front): initial contact at phase 0 on the heel, heel rocker to foot flat at 8%, heel off at
+//    30%, roll over the toe tip, toe off at 60%; on the floor a foot never slides;
+//  - the pelvis moves forward at a prescribed, nearly constant speed (+-6% round the mean, fastest
+//    in double support); the stance legs are solved to it and to the non-sliding feet (inverse
+//    kinematics with the designed knee curve), which gives the pelvis height and the stance hip
+//    angles; from heel off the stance heel rises as much as the other foot needs to clear the floor
+//    by 18 mm, landing with zero vertical speed; in double support the trailing foot's pitch keeps
+//    its toe tip on the floor; the stride is the one that extends the trailing hip to -10 deg at
+//    contralateral contact, and the cycle lasts stride / speed (README, "Synthetic gait");
 //  - a foot is "on the ground" while its lowest sole point is within contact_tolerance_mm of the
 //    floor; Foot Strike / Foot Off events are written at the first frame on / off the ground.
 //    These are the model's physical contacts, never the output of an event detector.

@@ -74,11 +74,12 @@ double hip_flexion_deg(double phi, const Amplitudes& a) {
     return a.hip * through_keys(phi, keys);
 }
 //  - knee, in stance and swing: 5 deg at initial contact, ~18 deg loading-response flexion at
-//    13%, 3-5 deg in mid and terminal stance (the stance leg long), ~25 deg at toe off, ~60 deg
-//    peak flexion at 74% (initial/mid swing, for toe clearance), back to ~5 deg in the last ~5% of
+//    13%, 3-5 deg in mid and terminal stance (the stance leg long), ~40 deg at toe off, ~60 deg
+//    peak flexion at ~71% (initial/mid swing, for toe clearance), back to ~5 deg in the last ~5% of
 //    swing;
 double knee_flexion_deg(double phi, const Amplitudes& a) {
-    // The pre-swing bump makes the knee flex faster around toe off than the swing peak alone.
+    // The pre-swing bump flexes the knee to ~40 deg by toe off (Perry & Burnfield), which pitches the
+    // trailing foot down ~50 deg there.
     return a.knee * (3.0 + 15.0 * bump(phi, 0.13, 0.05) + 25.0 * bump(phi, 0.615, 0.05) + 54.0 * bump(phi, 0.73, 0.08));
 }
 //  - the foot's pitch at initial contact (toe up), rolling over the heel to flat at 8%;
@@ -119,7 +120,8 @@ struct Body {
           knee_marker_out_mm(0.045 * height_mm),
           ankle_marker_out_mm(0.035 * height_mm) {}
     // The rigid, flat sole runs from the back of the heel, 0.22 foot lengths behind the ankle
-    // joint, to the toe tip, 0.68 in front of it, ankle_height below it.
+    // joint, to the toe tip, 0.78 in front of it (the whole foot length: Winter's 0.152 x height),
+    // ankle_height below it. TOE (placed in place_leg) is 0.28 foot lengths behind the tip.
     double heel_back_mm() const { return 0.22 * foot_mm; }
     double toe_front_mm() const { return 0.78 * foot_mm; }
     double sole_mm() const { return heel_back_mm() + toe_front_mm(); }
