@@ -272,10 +272,24 @@ public:
         const double lead_side = left_leads ? 1.0 : -1.0;
         State s{};
         Leg swing{};
-        if (other >= kToeOff) swing = place_leg(b_, swing_pose(other), -lead_side);
+        Pose sp{};
+        if (other >= kToeOff) swing = place_leg(b_, sp = swing_pose(other), -lead_side);
         double z = 0.0;
         const Pose lp = leader(lead, swing, z);
         const Leg lead_leg = place_leg(b_, lp, lead_side);
+        if (other >= kToeOff) {
+            // Mid swing: the ankle dorsiflexes as much as the toe tip needs to clear the floor by
+            // kMinToeClearanceMm (a short hip and knee swing would otherwise drag it), faded in
+            // after toe off and out before the foot turns to its contact pitch. Raising the toe can
+            // only raise the foot's lowest point, so the pelvis height found above still holds.
+            const double fade = smoothstep((other - 0.62) / 0.06) * (1.0 - smoothstep((other - 0.80) / 0.05));
+            if (fade > 0.0) {
+                const double needed = toe_clearance_pitch_deg(swing, z, kMinToeClearanceMm);
+                const double raised = -soft_min(-sp.pitch_deg, -needed, 1.0);
+                sp.pitch_deg += fade * (raised - sp.pitch_deg);
+                swing = place_leg(b_, sp, -lead_side);
+            }
+        }
         const Leg other_leg = other < kToeOff ? place_leg(b_, trailing(other, z), -lead_side) : swing;
         s.left = left_leads ? lead_leg : other_leg;
         s.right = left_leads ? other_leg : lead_leg;
@@ -314,6 +328,14 @@ private:
         // The branch with the ankle above and behind the toe tip (heel up, not foot tucked under).
         const double q = std::atan2(wz, wx) + std::acos(c);
         return (q + delta) / kDeg;
+    }
+    // The pitch (toe up, the ankle joint fixed) at which the toe tip of swing leg l is `clearance`
+    // above the floor, the pelvis at pelvis_z: toe_front sin p - h cos p = clearance - ankle height.
+    double toe_clearance_pitch_deg(const Leg& l, double pelvis_z, double clearance) const {
+        const double r = std::hypot(b_.toe_front_mm(), b_.ankle_height_mm);
+        const double delta = std::atan2(b_.ankle_height_mm, b_.toe_front_mm());
+        const double ankle_z = l.ank.z + pelvis_z;
+        return (delta + std::asin(std::clamp((clearance - ankle_z) / r, -1.0, 1.0))) / kDeg;
     }
     // The hip flexion that puts the ankle joint at A (relative to the hip joint; the distance sets
     // the knee flexion): the thigh is ahead of the hip-ankle line by the triangle's angle at the hip.
@@ -369,24 +391,43 @@ private:
     Pose swing_pose(double psi) const {
         const double w = early_swing_weight(psi), dt = psi - kToeOff;
         const double hip = w * (hip_off_ + hip_off_rate_ * dt) + (1.0 - w) * hip_flexion_deg(psi, amp_);
-        const double knee = knee_flexion_deg(psi, amp_);
+        // The extra knee flexion (zero, with zero slope, at toe off; it swings the shank back and so
+        // lifts the foot) makes the toe tip rise from the floor at once: carried on at its toe-off
+        // rates alone, the foot can keep rolling toe-down for a few milliseconds and dip its tip
+        // through the floor by a few hundredths of a millimetre.
+        const double knee = knee_flexion_deg(psi, amp_) + kToeOffLiftDegPerCycle2 * dt * dt * w;
         const double shank = hip - b_.pelvis_tilt_deg - knee;
         const double stance_pitch = psi < 0.86 ? pitch_off_ + pitch_off_rate_ * dt : heel_rocker_pitch_deg(0.0, amp_);
         const double wp = pitch_weight(psi);
         return {hip, knee, wp * stance_pitch + (1.0 - wp) * (shank + swing_ankle_deg(psi, amp_))};
     }
-    // Bisection on the stride length: a longer stride leaves the trailing foot further behind and
-    // extends its hip more (or makes it unreachable).
+    // The stride length, by bisection: a longer stride leaves the trailing foot further behind, which
+    // extends its hip more and raises its heel more at contralateral contact (or makes it
+    // unreachable). The stride is the longest whose trailing hip is not extended past the designed
+    // angle there, but at least the shortest whose heel is raised by kMinHeelRiseDeg: with less, the
+    // swing heel could not land without the stance heel going through the floor.
+    static constexpr double kMinHeelRiseDeg = 10.0;
+    static constexpr double kToeOffLiftDegPerCycle2 = 1000.0;
+    static constexpr double kMinToeClearanceMm = 8.0;
     void solve_stride() {
+        auto bisect = [&](auto too_long) {
+            double lo = 0.2 * b_.reach_mm(0.0), hi = 4.0 * b_.reach_mm(0.0);
+            for (int i = 0; i < 100; ++i) {
+                stride_ = 0.5 * (lo + hi);
+                (too_long() ? hi : lo) = stride_;
+            }
+            return 0.5 * (lo + hi);
+        };
         const double target = hip_flexion_deg(0.5, amp_);
-        double lo = 0.2 * b_.reach_mm(0.0), hi = 4.0 * b_.reach_mm(0.0);
-        for (int i = 0; i < 100; ++i) {
-            stride_ = 0.5 * (lo + hi);
+        const double by_hip = bisect([&] {
             const double hip = trailing(0.5).hip_deg;
-            if (!std::isfinite(hip) || hip < target) hi = stride_;
-            else lo = stride_;
-        }
-        stride_ = 0.5 * (lo + hi);
+            return !std::isfinite(hip) || hip < target;
+        });
+        const double by_rise = bisect([&] {
+            const double pitch = trailing(0.5).pitch_deg;
+            return !std::isfinite(pitch) || pitch < -kMinHeelRiseDeg;
+        });
+        stride_ = std::max(by_hip, by_rise);
     }
 
     Body b_;
@@ -424,9 +465,12 @@ SynthResult synthesize_gait(const SynthOptions& o) {
     // Trial-to-trial differences of one healthy subject (Kadaba et al. 1989 report within-subject
     // sagittal repeatability of a few degrees; speed differs by a few percent between trials).
     Amplitudes amp;
-    amp.hip = 1.0 + 0.06 * v * normal(rng);
-    amp.knee = 1.0 + 0.06 * v * normal(rng);
-    amp.ankle = 1.0 + 0.06 * v * normal(rng);
+    // Each amplitude within two standard deviations of variation 1 (+-12%): beyond, a short hip and
+    // knee swing drags the toe (checked below in any case).
+    auto amplitude = [&] { return std::clamp(1.0 + 0.06 * v * normal(rng), 0.88, 1.12); };
+    amp.hip = amplitude();
+    amp.knee = amplitude();
+    amp.ankle = amplitude();
     const double speed_mm_s = 1000.0 * o.speed_m_s * (1.0 + 0.05 * v * normal(rng));
     const double noise_mm = o.noise_mm >= 0.0 ? o.noise_mm : 0.5 * v;
     const double start_phase = wrap01(o.start_phase + 0.05 * v * normal(rng));
@@ -483,6 +527,13 @@ SynthResult synthesize_gait(const SynthOptions& o) {
         pts = {tor.lasi, tor.rasi, tor.lpsi, tor.rpsi, l.thi, l.kne, l.tib, l.ank, l.hee, l.toe, r.thi,
                r.kne, r.tib, r.ank, r.hee, r.toe, tor.c7,  tor.t10, tor.clav, tor.strn, tor.rbak};
         for (auto& p : pts) p = p + P;
+        // Options far from normal walking (a tiny subject, extreme variation) can ask a leg to reach
+        // further than it can: say so rather than write NaN markers.
+        const bool finite = std::all_of(pts.begin(), pts.end(), [](const V3& p) { return std::isfinite(p.x) && std::isfinite(p.z); });
+        if (!finite || !std::isfinite(l.ankle_deg) || !std::isfinite(r.ankle_deg))
+            throw Error(src, fmt::format("the walking model has no solution at frame {} (height {} m, speed {} m/s, variation {}, "
+                                         "seed {}): a leg cannot reach the floor; use options closer to normal walking",
+                                         f + 1, o.height_m, o.speed_m_s, o.variation, o.seed));
 
         // Ground truth, in double precision from the exact marker positions (paper preset).
         const V3 &lasi = pts[0], &rasi = pts[1], &clav = pts[18];
@@ -512,6 +563,27 @@ SynthResult synthesize_gait(const SynthOptions& o) {
             xyz[2] = static_cast<float>(p.z);
         }
     }
+    // The walk must be physical: no sole below the floor, and each foot's stance and swing whole
+    // (a toe touching down in mid swing would be a contact the model did not design).
+    auto physical = [&](const std::vector<double>& h, const std::vector<std::uint8_t>& on, const char* side) {
+        const auto low = std::min_element(h.begin(), h.end());
+        if (low != h.end() && *low < -0.01)
+            throw Error(src, fmt::format("with seed {} and variation {} the {} foot passes {:.2f} mm through the floor at frame {}; "
+                                         "use a smaller --variation or another --seed",
+                                         o.seed, o.variation, side, -*low, low - h.begin() + 1));
+        const auto min_run = static_cast<std::size_t>(0.3 * cycle_s * o.rate_hz);
+        std::size_t begin = 0;
+        for (std::size_t f = 1; f <= n; ++f) {
+            if (f < n && on[f] == on[begin]) continue;
+            if (begin > 0 && f < n && f - begin < min_run)
+                throw Error(src, fmt::format("with seed {} and variation {} the {} foot is {} for only {} frames from frame {}; "
+                                             "use a smaller --variation or another --seed",
+                                             o.seed, o.variation, side, on[begin] ? "down" : "up", f - begin, begin + 1));
+            begin = f;
+        }
+    };
+    physical(res.left_sole_height_mm, res.left_on_ground, "left");
+    physical(res.right_sole_height_mm, res.right_on_ground, "right");
     // Contacts: a foot strikes at the first frame on the ground and leaves at the first frame off it.
     auto contacts = [&](const std::vector<std::uint8_t>& on, const char* side) {
         for (std::size_t f = 1; f < n; ++f) {

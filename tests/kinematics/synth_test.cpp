@@ -208,6 +208,25 @@ TEST(SynthPhysics, FeetDoNotSlideOnTheFloor) {
     }
 }
 
+// Trial-to-trial variation (speed, cycle duration, amplitudes) keeps every walk physical: the
+// generator rejects a walk whose sole goes below the floor or whose stance or swing is broken (a toe
+// dragging in mid swing); none of these seeds may be rejected, and each walk has its contacts.
+TEST(SynthPhysics, VariedWalksArePhysical) {
+    for (double variation : {1.0, 2.0})
+        for (unsigned seed = 1; seed <= 100; ++seed) {
+            SynthOptions o;
+            o.seed = seed;
+            o.variation = variation;
+            o.noise_mm = 0.0;
+            SynthResult r;
+            ASSERT_NO_THROW(r = synthesize_gait(o)) << "seed " << seed << " variation " << variation;
+            EXPECT_GE(r.true_contacts.size(), 16u) << "seed " << seed << " variation " << variation;
+            const double low = std::min(*std::min_element(r.left_sole_height_mm.begin(), r.left_sole_height_mm.end()),
+                                        *std::min_element(r.right_sole_height_mm.begin(), r.right_sole_height_mm.end()));
+            EXPECT_GE(low, -0.01) << "seed " << seed << " variation " << variation;
+        }
+}
+
 TEST(SynthPhysics, JointCurvesHaveTheShapeOfNormalGait) {
     SynthOptions o;
     o.rate_hz = 1000.0;
