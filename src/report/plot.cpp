@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <mutex>
 #include <system_error>
 
@@ -95,7 +96,10 @@ void draw_panel(plstream& pls, const Panel& p) {
     }
     const double pad = 0.06 * (ymax - ymin);
     ymin -= pad;
-    ymax += pad + (p.legend ? 0.12 * (ymax - ymin) : 0.0);  // room for the legend
+    const bool marker_labels = std::any_of(p.markers.begin(), p.markers.end(), [](const auto& m) { return !m.label.empty(); });
+    const double span = ymax - ymin;
+    ymax += pad + (p.legend ? 0.12 * span : 0.0);  // room for the legend
+    ymin -= marker_labels ? 0.14 * span : 0.0;     // room for two rows of event labels along the bottom
 
     pls.adv(0);
     pls.vsta();
@@ -133,6 +137,10 @@ void draw_panel(plstream& pls, const Panel& p) {
     }
     pls.lsty(1);
     pls.width(1.0);
+    // Event labels go in two rows along the bottom: a label closer to the previous one in its row
+    // than about its own width moves to the other row (a foot strike and the other foot's foot off
+    // are often a tenth of a second apart).
+    double row_end[2] = {-std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
     for (const auto& m : p.markers) {
         if (!std::isfinite(m.x) || m.x < xmin || m.x > xmax) continue;
         set_colour(pls, m.colour);
@@ -140,8 +148,12 @@ void draw_panel(plstream& pls, const Panel& p) {
         pls.join(m.x, ymin, m.x, ymax);
         pls.lsty(1);
         if (!m.label.empty()) {
-            pls.schr(0, 0.6);
-            pls.ptex(m.x, ymax - 0.03 * (ymax - ymin), 0.0, 1.0, 0.0, plplot_escape(m.label).c_str());
+            // Horizontal, centred on its line, in the band kept free along the bottom.
+            const double half = 0.008 * (xmax - xmin) * static_cast<double>(m.label.size());
+            const int row = m.x - half > row_end[0] ? 0 : m.x - half > row_end[1] ? 1 : 0;
+            row_end[row] = m.x + half;
+            pls.schr(0, 0.7);
+            pls.ptex(m.x, ymin + (0.025 + 0.055 * row) * (ymax - ymin), 1.0, 0.0, 0.5, plplot_escape(m.label).c_str());
             pls.schr(0, 0.8);
         }
     }
