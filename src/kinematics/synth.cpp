@@ -280,8 +280,10 @@ public:
         if (other >= kToeOff) {
             // Mid swing: the ankle dorsiflexes as much as the toe tip needs to clear the floor by
             // kMinToeClearanceMm (a short hip and knee swing would otherwise drag it), faded in
-            // after toe off and out before the foot turns to its contact pitch. Raising the toe can
-            // only raise the foot's lowest point, so the pelvis height found above still holds.
+            // after toe off and out before the foot turns to its contact pitch. Raising the toe
+            // lowers the heel a little; where this overlaps terminal swing (80-85%), the pelvis
+            // height above came from the unadjusted foot, and synthesize_gait's floor check guards
+            // the result (no sole below the floor).
             const double fade = smoothstep((other - 0.62) / 0.06) * (1.0 - smoothstep((other - 0.80) / 0.05));
             if (fade > 0.0) {
                 const double needed = toe_clearance_pitch_deg(swing, z, kMinToeClearanceMm);
