@@ -8,6 +8,8 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <utility>
+#include <vector>
 
 #include "common.hpp"
 #include "gaitcmp/error.hpp"
@@ -263,9 +265,28 @@ SideSignals coordinate_signals(const Track& heel, const Track& toe, const Track&
         if (s.ok[f]) s.heel_height[f] = heel.p[f].dot(fr.up);
     // Backward differences (the heel's motion over the frame that ends at f), unfiltered for the same
     // reason; infinite at a stretch's first frame, where there is no previous sample.
+    // The speed is relative to the floor the foot stands on: on a treadmill the belt carries the
+    // stance heel backwards, so the floor's speed is taken as the median of the heel's velocity along
+    // the progression over its lowest 10% of frames (stance; 0 over ground).
+    std::vector<double> velocity(n, 0.0);
+    std::vector<std::pair<double, double>> low;  // (height, velocity)
+    for (std::size_t f = 1; f < n; ++f)
+        if (s.ok[f] && s.ok[f - 1]) {
+            velocity[f] = (heel.p[f] - heel.p[f - 1]).dot(fr.forward[f]) * rate_hz;
+            low.emplace_back(s.heel_height[f], velocity[f]);
+        }
+    double floor_speed = 0.0;
+    if (low.size() >= 10) {
+        const auto cut = low.begin() + static_cast<std::ptrdiff_t>(low.size() / 10);
+        std::nth_element(low.begin(), cut, low.end());
+        std::vector<double> v;
+        for (auto it = low.begin(); it != cut; ++it) v.push_back(it->second);
+        std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+        floor_speed = v[v.size() / 2];
+    }
     s.heel_speed.assign(n, std::numeric_limits<double>::infinity());
     for (std::size_t f = 1; f < n; ++f)
-        if (s.ok[f] && s.ok[f - 1]) s.heel_speed[f] = std::abs((heel.p[f] - heel.p[f - 1]).dot(fr.forward[f])) * rate_hz;
+        if (s.ok[f] && s.ok[f - 1]) s.heel_speed[f] = std::abs(velocity[f] - floor_speed);
     // The toe tip, unfiltered like the heel (its lift-off is a change of slope a low-pass filter would
     // smear). It is where the foot last touches the floor, but no marker is there: it is placed on the
     // foot's sagittal axis from HEE to TOE (one rigid segment; Plug-in Gait puts both markers at the
@@ -552,7 +573,20 @@ GaitEvents detect_gait_events(const Trial& trial, DetectionMethod method, const 
         add_events(out.events, trial, strikes, side, GaitEventType::FootStrike, src);
         auto offs = event_peaks(trial, s.off, s.ok, abs_min, edge_drop, o);
         if (coordinate && o.off_refine_window_s > 0) {
-            const OffRefinement r{static_cast<std::size_t>(std::round(o.off_refine_window_s * trial.point_rate_hz)),
+            // The window is for a 1 s stride and scales with this side's stride duration (the median
+            // interval of its strikes, 0.5-2 s): everything in a slower stride, Zeni's lag included,
+            // takes longer.
+            double stride_s = 1.0;
+            if (strikes.size() >= 2) {
+                std::vector<std::size_t> sorted = strikes;
+                std::sort(sorted.begin(), sorted.end());
+                std::vector<double> intervals;
+                for (std::size_t i = 1; i < sorted.size(); ++i)
+                    intervals.push_back(static_cast<double>(sorted[i] - sorted[i - 1]) / trial.point_rate_hz);
+                std::nth_element(intervals.begin(), intervals.begin() + static_cast<std::ptrdiff_t>(intervals.size() / 2), intervals.end());
+                stride_s = std::clamp(intervals[intervals.size() / 2], 0.5, 2.0);
+            }
+            const OffRefinement r{static_cast<std::size_t>(std::round(o.off_refine_window_s * stride_s * trial.point_rate_hz)),
                                   static_cast<std::size_t>(std::round(0.3 * trial.point_rate_hz)), o.off_toe_rise_mm_s,
                                   o.off_clearance_mm};
             for (auto& p : offs) p = refine_off(p, s, r);

@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <cmath>
 #include <iostream>
+#include <numbers>
 #include <string>
 
 #include "gaitcmp/events.hpp"
@@ -94,6 +96,51 @@ TEST(SynthEvents, DetectedFootOffsMatchTheGeneratorsContactsWithinTwoFrames) {
     }
     std::cout << table << std::flush;
     EXPECT_GE(2 * within_one, total) << within_one << " of " << total << " foot offs within one frame";
+}
+
+// The same walks on a treadmill: the markers are carried back at the walk's mean speed (the belt)
+// and turned to a heading of 135 deg, so there is no net progression (the detector falls back to
+// the pelvis's own axis) and the stance foot moves with the belt. Foot strikes within one frame,
+// foot offs within two, as over ground.
+TEST(SynthEvents, TreadmillWalksMatchTheGeneratorsContacts) {
+    for (unsigned seed : {1u, 2u, 3u})
+        for (double speed : {1.0, 1.3, 1.6}) {
+            SynthOptions o;
+            o.seed = seed;
+            o.cycles = 6;
+            o.variation = seed == 1 ? 0.0 : 1.0;
+            o.noise_mm = 0.0;
+            o.speed_m_s = speed;
+            SynthResult r = synthesize_gait(o);
+            Trial& t = r.trial;
+            const std::size_t n = t.frame_count;
+            const double belt_mm_s = 1000.0 * r.mean_speed_m_s, c = std::cos(135.0 * std::numbers::pi / 180.0),
+                         sn = std::sin(135.0 * std::numbers::pi / 180.0);
+            for (std::size_t m = 0; m < t.point_labels.size(); ++m)
+                for (std::size_t f = 0; f < n; ++f) {
+                    float* p = t.xyz.data() + (m * n + f) * 3;
+                    const double x = p[0] - belt_mm_s * static_cast<double>(f) / o.rate_hz, y = p[1];
+                    p[0] = static_cast<float>(c * x - sn * y);
+                    p[1] = static_cast<float>(sn * x + c * y);
+                }
+            EventOptions eo;
+            eo.source = EventSource::Kinematic;
+            const GaitEvents det = gait_events(t, eo);
+            int checked = 0;
+            for (const auto& truth : r.true_contacts) {
+                if (truth.frame_number < 16 || static_cast<int>(n) - truth.frame_number < 15) continue;
+                const auto kind = classify_event(truth.side, truth.label);
+                ASSERT_TRUE(kind);
+                int best = 1 << 20;
+                for (const auto& d : det.events)
+                    if (d.side == kind->side && d.type == kind->type && std::abs(d.frame_number - truth.frame_number) < std::abs(best))
+                        best = d.frame_number - truth.frame_number;
+                EXPECT_LE(std::abs(best), kind->type == GaitEventType::FootStrike ? 1 : 2)
+                    << "seed " << seed << " speed " << speed << " " << truth.side << " " << truth.label << " at " << truth.frame_number;
+                ++checked;
+            }
+            EXPECT_GE(checked, 16) << "seed " << seed << " speed " << speed;
+        }
 }
 
 }  // namespace
