@@ -58,8 +58,10 @@ struct DetectionOptions {
     // found does not depend on where the samples fall at lower rates.
     double strike_contact_mm_s = 100.0;
     // ... and the heel has stopped moving forward: its speed along the progression (backward
-    // difference) is below this (a heel-velocity threshold in the manner of Ghoussayni et al. 2004,
-    // Gait & Posture 20:266). The strike never moves past the heel's lowest point.
+    // difference) relative to the floor is below this (a heel-velocity threshold in the manner of
+    // Ghoussayni et al. 2004, Gait & Posture 20:266). The floor's speed is the median heel velocity
+    // over the heel's lowest 10% of frames: 0 over ground, the belt's on a treadmill. The strike
+    // never moves past the heel's lowest point.
     double strike_heel_speed_mm_s = 500.0;
     // A strike whose Zeni maximum lies before the first frame of a valid stretch (the recording began
     // mid-approach) is taken only when the heel is seen descending from that frame by more than the
