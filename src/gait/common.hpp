@@ -14,6 +14,10 @@ std::string squash(std::string_view s);
 // Millimetres per unit of the POINT:UNITS text ("mm", "m", "cm"; unstated: mm).
 double mm_per_unit(std::string_view units);
 
+// The median (mean of the middle two for an even count); NaN when empty. Sorts v in place (a by-value
+// copy trips GCC 12's -Wfree-nonheap-object false positive).
+double median(std::vector<double>& v);
+
 // Sorts by frame, then left before right, then foot strike before foot off.
 void sort_events(std::vector<GaitEvent>& events);
 

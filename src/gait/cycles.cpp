@@ -40,14 +40,6 @@ std::optional<int> first_in(const std::vector<int>& v, int lo, int hi) {
     return std::nullopt;
 }
 
-// Sorts v in place (a by-value copy trips GCC 12's -Wfree-nonheap-object false positive).
-double median(std::vector<double>& v) {
-    if (v.empty()) return kNaN;
-    std::sort(v.begin(), v.end());
-    const std::size_t m = v.size() / 2;
-    return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
-}
-
 // The heel marker of a side, for stride length; nullopt when the trial has none.
 std::optional<std::size_t> heel_marker(const Trial& t, Side side) {
     const auto labels = gait_detail::side_labels(side, gait_detail::kHeelBodies);
@@ -126,7 +118,7 @@ GaitCycles gait_cycles(const Trial& trial, const GaitEvents& events) {
             std::vector<double> d;
             for (const auto& c : side_cycles)
                 if (c.complete) d.push_back(c.duration_s);
-            const double med = median(d);
+            const double med = gait_detail::median(d);
             for (auto& c : side_cycles)
                 if (c.complete && std::isfinite(med) && (c.duration_s > 1.5 * med || c.duration_s < med / 1.5)) {
                     c.complete = false;

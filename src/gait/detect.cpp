@@ -281,8 +281,7 @@ SideSignals coordinate_signals(const Track& heel, const Track& toe, const Track&
         std::nth_element(low.begin(), cut, low.end());
         std::vector<double> v;
         for (auto it = low.begin(); it != cut; ++it) v.push_back(it->second);
-        std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-        floor_speed = v[v.size() / 2];
+        floor_speed = gait_detail::median(v);
     }
     s.heel_speed.assign(n, std::numeric_limits<double>::infinity());
     for (std::size_t f = 1; f < n; ++f)
@@ -583,8 +582,7 @@ GaitEvents detect_gait_events(const Trial& trial, DetectionMethod method, const 
                 std::vector<double> intervals;
                 for (std::size_t i = 1; i < sorted.size(); ++i)
                     intervals.push_back(static_cast<double>(sorted[i] - sorted[i - 1]) / trial.point_rate_hz);
-                std::nth_element(intervals.begin(), intervals.begin() + static_cast<std::ptrdiff_t>(intervals.size() / 2), intervals.end());
-                stride_s = std::clamp(intervals[intervals.size() / 2], 0.5, 2.0);
+                stride_s = std::clamp(gait_detail::median(intervals), 0.5, 2.0);
             }
             const OffRefinement r{static_cast<std::size_t>(std::round(o.off_refine_window_s * stride_s * trial.point_rate_hz)),
                                   static_cast<std::size_t>(std::round(0.3 * trial.point_rate_hz)), o.off_toe_rise_mm_s,

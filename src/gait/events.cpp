@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <limits>
 #include <set>
 
 #include "common.hpp"
@@ -30,6 +31,13 @@ std::string_view to_string(DetectionMethod m) noexcept {
 }
 
 namespace gait_detail {
+double median(std::vector<double>& v) {
+    if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+    std::sort(v.begin(), v.end());
+    const std::size_t m = v.size() / 2;
+    return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
 std::string squash(std::string_view s) {
     std::string out;
     for (char c : s)

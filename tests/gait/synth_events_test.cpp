@@ -20,6 +20,15 @@ struct Walk {
     double variation, speed_m_s, height_m, noise_mm;
 };
 
+// Detected frame - true frame of the detected event of the truth's side and type nearest to it.
+int nearest_error(const GaitEvents& det, const EventKind& kind, int true_frame) {
+    int best = 1 << 20;
+    for (const auto& d : det.events)
+        if (d.side == kind.side && d.type == kind.type && std::abs(d.frame_number - true_frame) < std::abs(best))
+            best = d.frame_number - true_frame;
+    return best;
+}
+
 // Per true contact of `type` (away from the trial's ends, where an extremum has no data on one
 // side): detected frame - true frame of the nearest detected event of the same side and type.
 std::vector<int> errors(const Walk& w, GaitEventType type, int& checked) {
@@ -43,11 +52,7 @@ std::vector<int> errors(const Walk& w, GaitEventType type, int& checked) {
         EXPECT_TRUE(kind);
         if (!kind || kind->type != type) continue;
         if (truth.frame_number - first < 15 || last - truth.frame_number < 15) continue;
-        int best = 1 << 20;
-        for (const auto& d : det.events)
-            if (d.side == kind->side && d.type == kind->type && std::abs(d.frame_number - truth.frame_number) < std::abs(best))
-                best = d.frame_number - truth.frame_number;
-        out.push_back(best);
+        out.push_back(nearest_error(det, *kind, truth.frame_number));
         ++checked;
     }
     return out;
@@ -131,10 +136,7 @@ TEST(SynthEvents, TreadmillWalksMatchTheGeneratorsContacts) {
                 if (truth.frame_number < 16 || static_cast<int>(n) - truth.frame_number < 15) continue;
                 const auto kind = classify_event(truth.side, truth.label);
                 ASSERT_TRUE(kind);
-                int best = 1 << 20;
-                for (const auto& d : det.events)
-                    if (d.side == kind->side && d.type == kind->type && std::abs(d.frame_number - truth.frame_number) < std::abs(best))
-                        best = d.frame_number - truth.frame_number;
+                const int best = nearest_error(det, *kind, truth.frame_number);
                 EXPECT_LE(std::abs(best), kind->type == GaitEventType::FootStrike ? 1 : 2)
                     << "seed " << seed << " speed " << speed << " " << truth.side << " " << truth.label << " at " << truth.frame_number;
                 ++checked;
