@@ -119,11 +119,15 @@ struct Body {
           hip_half_width_mm(0.05 * height_mm),
           knee_marker_out_mm(0.045 * height_mm),
           ankle_marker_out_mm(0.035 * height_mm) {}
-    // The rigid, flat sole runs from the back of the heel, 0.22 foot lengths behind the ankle
-    // joint, to the toe tip, 0.78 in front of it (the whole foot length: Winter's 0.152 x height),
-    // ankle_height below it. TOE (placed in place_leg) is 0.28 foot lengths behind the tip.
+    // The sole, ankle_height below the ankle joint, runs from the back of the heel, 0.22 foot
+    // lengths behind the ankle joint, to the toe tip, 0.78 in front of it (the whole foot length:
+    // Winter's 0.152 x height). It has two segments: the foot, rigid, from the heel to the ball
+    // (the metatarsal heads, under TOE, 0.50 foot lengths in front of the ankle), and the toes,
+    // from the ball to the tip, hinged at the ball (metatarsophalangeal joint).
     double heel_back_mm() const { return 0.22 * foot_mm; }
+    double ball_front_mm() const { return 0.50 * foot_mm; }
     double toe_front_mm() const { return 0.78 * foot_mm; }
+    double toe_length_mm() const { return toe_front_mm() - ball_front_mm(); }
     double sole_mm() const { return heel_back_mm() + toe_front_mm(); }
     // Hip-joint-to-ankle-joint distance at a knee flexion.
     double reach_mm(double knee_deg) const {
@@ -131,16 +135,17 @@ struct Body {
     }
 };
 
-// A leg's joint angles: hip flexion (thigh relative to the pelvis), knee flexion, and the foot's
-// pitch above the horizontal (toe up > 0), all degrees.
+// A leg's joint angles: hip flexion (thigh relative to the pelvis), knee flexion, the foot's pitch
+// above the horizontal (toe up > 0) and the toes' extension relative to the foot (up > 0), all
+// degrees.
 struct Pose {
-    double hip_deg, knee_deg, pitch_deg;
+    double hip_deg, knee_deg, pitch_deg, toe_deg = 0.0;
 };
 
 // One leg in the pelvis frame (x forward, y left, z up; origin = mid-point of the hip joints).
 struct Leg {
     V3 thi, kne, tib, ank, hee, toe;  // markers
-    V3 heel_sole, toe_sole;           // floor contact points
+    V3 heel_sole, ball_sole, toe_sole;  // the sole's heel, ball and toe tip
     double hip_deg, knee_deg, ankle_deg;
 };
 
@@ -175,7 +180,9 @@ Leg place_leg(const Body& b, const Pose& pose, double side /* +1 left, -1 right 
     L.hee = ankle - 0.26 * b.foot_mm * f - 0.6 * b.ankle_height_mm * u;
     L.toe = ankle + 0.50 * b.foot_mm * f - 0.6 * b.ankle_height_mm * u;
     L.heel_sole = ankle - b.heel_back_mm() * f - b.ankle_height_mm * u;
-    L.toe_sole = ankle + b.toe_front_mm() * f - b.ankle_height_mm * u;
+    L.ball_sole = ankle + b.ball_front_mm() * f - b.ankle_height_mm * u;
+    const double th_toe = (pose.pitch_deg + pose.toe_deg) * kDeg;
+    L.toe_sole = L.ball_sole + b.toe_length_mm() * V3{std::cos(th_toe), 0, std::sin(th_toe)};
     return L;
 }
 
@@ -228,16 +235,19 @@ struct P2 {
 // speed: X(phase) = S (phase + a / (4 pi) sin(4 pi (phase - 0.05))), S the stride length, so its
 // speed is v (1 + a cos(...)), fastest in the middle of each double support and slowest in mid
 // stance, as the body's centre of mass (inverted pendulum; Winter 2009). Each foot is a rigid sole
-// that, on the floor, does not slide: it lands on the back of the heel where the swing placed it,
-// rolls over the heel to flat (heel rocker, 0-8%), stays flat (ankle rocker) and rolls over the
-// toe tip from heel off (30%) to toe off (60%). The stance legs are solved to that (inverse
+// with hinged toes that, on the floor, does not slide: it lands on the back of the heel where the
+// swing placed it, rolls over the heel to flat (heel rocker, 0-8%), stays flat (ankle rocker),
+// rolls over the ball from heel off (30%) with the toes flat on the floor (forefoot rocker), and in
+// pre-swing (from 54%) the toes peel off: they turn about their tip, lifting the ball, until the
+// tip leaves the floor at toe off (60%). The stance legs are solved to that (inverse
 // kinematics of the thigh-shank pair with the designed knee curve), which closes the chain:
 //  - the leg in its first half cycle (phase 0-50%: loading response, mid and terminal stance)
 //    carries the pelvis: its ankle position on the floor, its knee flexion and the pelvis's
 //    forward position give the pelvis height and the hip angle; from heel off its heel rises as
 //    much as the other foot's terminal-swing clearance needs;
-//  - the other leg, in double support (50-60%), keeps its toe tip on the floor: its pitch is the
-//    one that makes the hip-ankle distance its knee's; in swing (60-100%) the designed curves set
+//  - the other leg, in double support (50-60%), keeps its toe tip on the floor: the toes' peel
+//    sets where its ball is, and its pitch round the ball is the one that makes the hip-ankle
+//    distance its knee's; in swing (60-100%) the designed curves set
 //    hip, knee and ankle, blended in early swing from the values and rates at toe off.
 // The stride length S is the one at which the trailing hip is extended to the designed -10 deg
 // (times the subject's hip amplitude) at contralateral contact.
@@ -255,6 +265,8 @@ public:
         hip_off_rate_ = (a.hip_deg - c.hip_deg) / kEps;
         pitch_off_ = a.pitch_deg;
         pitch_off_rate_ = (a.pitch_deg - c.pitch_deg) / kEps;
+        toe_off_ = a.toe_deg;
+        toe_off_rate_ = (a.toe_deg - c.toe_deg) / kEps;
     }
 
     double stride_mm() const { return stride_; }
@@ -306,33 +318,49 @@ private:
     // Where the leg's heel and toe tip rest on the floor, relative to the hip joints, at phase psi.
     double heel_x(double psi) const { return heel_at_contact_x_ - advance(psi); }
     double toe_x(double psi) const { return heel_x(psi) + b_.sole_mm(); }
+    double ball_x(double psi) const { return toe_x(psi) - b_.toe_length_mm(); }
+    // The toes' turn about their tip (ball up, degrees): none until they start to peel, growing as
+    // the square of the time to the turn that lifts the ball kBallRiseAtToeOff at toe off (the ball
+    // leaves the floor smoothly and rises fastest as the tip leaves it).
+    double toe_peel_deg(double psi) const {
+        if (psi <= kToePeel) return 0.0;
+        const double s = (psi - kToePeel) / (kToeOff - kToePeel);
+        return std::asin(kBallRiseAtToeOff * b_.foot_mm / b_.toe_length_mm()) / kDeg * s * s;
+    }
+    // Where the ball of a foot whose toe tip is on the floor is, at the leg's phase psi.
+    P2 ball_at(double psi) const {
+        const double g = toe_peel_deg(psi) * kDeg;
+        return {toe_x(psi) - b_.toe_length_mm() * std::cos(g), b_.toe_length_mm() * std::sin(g)};
+    }
 
-    // The ankle joint of a foot resting on its heel's back / toe tip at (x, 0) with pitch p.
+    // The ankle joint of a foot resting on its heel's back at (x, 0) / its ball at B with pitch p.
     P2 ankle_on_heel(double x, double pitch_deg) const {
         const double p = pitch_deg * kDeg;
         return {x + b_.heel_back_mm() * std::cos(p) - b_.ankle_height_mm * std::sin(p),
                 b_.heel_back_mm() * std::sin(p) + b_.ankle_height_mm * std::cos(p)};
     }
-    P2 ankle_on_toe(double x, double pitch_deg) const {
+    P2 ankle_on_ball(P2 ball, double pitch_deg) const {
         const double p = pitch_deg * kDeg;
-        return {x - b_.toe_front_mm() * std::cos(p) - b_.ankle_height_mm * std::sin(p),
-                -b_.toe_front_mm() * std::sin(p) + b_.ankle_height_mm * std::cos(p)};
+        return {ball.x - b_.ball_front_mm() * std::cos(p) - b_.ankle_height_mm * std::sin(p),
+                ball.z - b_.ball_front_mm() * std::sin(p) + b_.ankle_height_mm * std::cos(p)};
     }
-    // The pitch at which a foot pivoting on its toe tip at (x, 0) has its ankle at distance d from
-    // the hip at (0, hip_z): the ankle runs on a circle of radius r round the toe tip, A = T - r
-    // (cos q, sin q) with q = pitch - atan(h / toe), and |A - H| = d fixes q. NaN when unreachable.
-    double toe_pivot_pitch_deg(double x, double hip_z, double d) const {
-        const double r = std::hypot(b_.toe_front_mm(), b_.ankle_height_mm);
-        const double delta = std::atan2(b_.ankle_height_mm, b_.toe_front_mm());
-        const double wx = x, wz = -hip_z, w = std::hypot(wx, wz);  // toe tip - hip
+    // The pitch at which a foot pivoting on its ball at B has its ankle at distance d from the hip
+    // at (0, hip_z): the ankle runs on a circle of radius r round the ball, A = B - r (cos q, sin q)
+    // with q = pitch - atan(h / ball_front), and |A - H| = d fixes q. NaN when unreachable.
+    double ball_pivot_pitch_deg(P2 ball, double hip_z, double d) const {
+        const double r = std::hypot(b_.ball_front_mm(), b_.ankle_height_mm);
+        const double delta = std::atan2(b_.ankle_height_mm, b_.ball_front_mm());
+        const double wx = ball.x, wz = ball.z - hip_z, w = std::hypot(wx, wz);  // ball - hip
         const double c = (w * w + r * r - d * d) / (2.0 * r * w);
         if (!(std::abs(c) <= 1.0)) return kNaN;
-        // The branch with the ankle above and behind the toe tip (heel up, not foot tucked under).
+        // The branch with the ankle above and behind the ball (heel up, not foot tucked under).
         const double q = std::atan2(wz, wx) + std::acos(c);
         return (q + delta) / kDeg;
     }
     // The pitch (toe up, the ankle joint fixed) at which the toe tip of swing leg l is `clearance`
     // above the floor, the pelvis at pelvis_z: toe_front sin p - h cos p = clearance - ankle height.
+    // The toes are taken in line with the foot: where they are still extended after toe off, their
+    // tip is higher than that, so the clearance is at least the one asked for.
     double toe_clearance_pitch_deg(const Leg& l, double pelvis_z, double clearance) const {
         const double r = std::hypot(b_.toe_front_mm(), b_.ankle_height_mm);
         const double delta = std::atan2(b_.ankle_height_mm, b_.toe_front_mm());
@@ -362,27 +390,29 @@ private:
         } else {
             // The swing foot's lowest point (a smooth minimum of heel and toe, at most 2 mm below the
             // true one and exact at landing, so the pitch has no corner where they swap) must be at the
-            // designed clearance: that puts the hip at a known height, and the toe pivot gives the pitch.
+            // designed clearance: that puts the hip at a known height, and the pivot on the ball gives
+            // the pitch (the toes stay flat on the floor).
             // The heel rise fades in over 6% after heel off; the foot stays flat while it is not needed.
             const double low = soft_min(swing.heel_sole.z, swing.toe_sole.z, 3.0);
             const double hip_z = terminal_swing_clearance_mm(psi + 0.5) - low;
-            const double needed = toe_pivot_pitch_deg(toe_x(psi), hip_z, d);
+            const double needed = ball_pivot_pitch_deg({ball_x(psi), 0.0}, hip_z, d);
             const double rise = smoothstep((psi - kHeelOff) / 0.06);
             // The corner where the rise starts is rounded by 3 deg, narrowing to none at landing
             // (the pitch is then exactly the one that puts the swing heel on the floor).
             const double tau = 3.0 * smoothstep((0.5 - psi) / 0.1) + 1e-3;
             if (std::isfinite(needed)) pitch = rise * soft_min(0.0, needed, tau);
-            a = ankle_on_toe(toe_x(psi), pitch);
+            a = ankle_on_ball({ball_x(psi), 0.0}, pitch);
         }
         pelvis_z = hip_height(a, d);
-        return {hip_for_ankle({a.x, a.z - pelvis_z}), knee, pitch};
+        return {hip_for_ankle({a.x, a.z - pelvis_z}), knee, pitch, psi < kHeelOff ? 0.0 : -pitch};
     }
     // The trailing leg in double support (phase 50-60%), toe tip on the floor, the pelvis at pelvis_z.
     Pose trailing(double psi, double pelvis_z) const {
         const double knee = knee_flexion_deg(psi, amp_), d = b_.reach_mm(knee);
-        const double pitch = toe_pivot_pitch_deg(toe_x(psi), pelvis_z, d);
-        const P2 a = ankle_on_toe(toe_x(psi), pitch);
-        return {hip_for_ankle({a.x, a.z - pelvis_z}), knee, pitch};
+        const P2 ball = ball_at(psi);
+        const double pitch = ball_pivot_pitch_deg(ball, pelvis_z, d);
+        const P2 a = ankle_on_ball(ball, pitch);
+        return {hip_for_ankle({a.x, a.z - pelvis_z}), knee, pitch, -toe_peel_deg(psi) - pitch};
     }
     // The same, with the pelvis height the leading leg (phase psi - 0.5 < 10%, on its heel) sets.
     Pose trailing(double psi) const {
@@ -401,7 +431,10 @@ private:
         const double shank = hip - b_.pelvis_tilt_deg - knee;
         const double stance_pitch = psi < 0.86 ? pitch_off_ + pitch_off_rate_ * dt : heel_rocker_pitch_deg(0.0, amp_);
         const double wp = pitch_weight(psi);
-        return {hip, knee, wp * stance_pitch + (1.0 - wp) * (shank + swing_ankle_deg(psi, amp_))};
+        // The toes, carried on at their toe-off extension and rate, return in line with the foot
+        // by kToesInLine.
+        const double toes = (toe_off_ + toe_off_rate_ * dt) * (1.0 - smoothstep(dt / (kToesInLine - kToeOff)));
+        return {hip, knee, wp * stance_pitch + (1.0 - wp) * (shank + swing_ankle_deg(psi, amp_)), toes};
     }
     // The stride length, by bisection: a longer stride leaves the trailing foot further behind, which
     // extends its hip more and raises its heel more at contralateral contact (or makes it
@@ -411,6 +444,12 @@ private:
     static constexpr double kMinHeelRiseDeg = 10.0;
     static constexpr double kToeOffLiftDegPerCycle2 = 1000.0;
     static constexpr double kMinToeClearanceMm = 8.0;
+    // The toes start to peel at 54% (real feet: the pivot leaves the ball 50-80 ms before toe off)
+    // and have lifted the ball by 0.04 foot lengths (~11 mm) at toe off (TOE rises ~10 mm by the
+    // foot off in the Vicon trials); in swing they are back in line with the foot by 66%.
+    static constexpr double kToePeel = 0.50;
+    static constexpr double kBallRiseAtToeOff = 0.19;
+    static constexpr double kToesInLine = 0.66;
     void solve_stride() {
         auto bisect = [&](auto too_long) {
             double lo = 0.2 * b_.reach_mm(0.0), hi = 4.0 * b_.reach_mm(0.0);
@@ -436,10 +475,10 @@ private:
     Amplitudes amp_;
     double ripple_;
     double stride_ = 0.0, heel_at_contact_x_ = 0.0;
-    double hip_off_ = 0.0, hip_off_rate_ = 0.0, pitch_off_ = 0.0, pitch_off_rate_ = 0.0;
+    double hip_off_ = 0.0, hip_off_rate_ = 0.0, pitch_off_ = 0.0, pitch_off_rate_ = 0.0, toe_off_ = 0.0, toe_off_rate_ = 0.0;
 };
 
-double lowest_sole_z(const Leg& l) { return std::min(l.heel_sole.z, l.toe_sole.z); }
+double lowest_sole_z(const Leg& l) { return std::min({l.heel_sole.z, l.ball_sole.z, l.toe_sole.z}); }
 
 }  // namespace
 

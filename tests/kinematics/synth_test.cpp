@@ -157,10 +157,12 @@ TEST(SynthPhysics, PelvisMovesForwardWithinTenPercentOfItsMeanSpeed) {
 }
 
 // A foot on the floor does not slide. While it is flat (10-28% of the stride) HEE and TOE stand
-// still; while it rolls over the heel (0-7%) and over the toe tip (36% to toe off) it turns about a
-// fixed point on the floor: the point found from two frames (where the perpendicular bisectors of
-// the HEE and TOE displacements meet) is at floor level, and every frame of the roll keeps both
-// markers at their distances from it.
+// still; while it rolls over the heel (0-7%) and over the ball (36-49%, the toes flat on the floor)
+// it turns about a fixed point on the floor: the point found from two frames (where the
+// perpendicular bisectors of the HEE and TOE displacements meet) is at floor level, and every frame
+// of the roll keeps both markers at their distances from it. While the toes peel off (51% to toe
+// off) that ball point, carried with the foot, rises on a circle round a fixed point on the floor
+// (the toe tip, found from three frames).
 TEST(SynthPhysics, FeetDoNotSlideOnTheFloor) {
     for (const SynthOptions& o : walks(1000.0)) {
         const SynthResult r = synthesize_gait(o);
@@ -177,32 +179,60 @@ TEST(SynthPhysics, FeetDoNotSlideOnTheFloor) {
                     ASSERT_NEAR(t.x, t0.x, 0.01) << side << " flat foot, frame " << f;
                     ASSERT_NEAR(t.z, t0.z, 0.01) << side << " flat foot, frame " << f;
                 }
-                auto roll = [&](std::size_t a, std::size_t b, const char* what) {
-                    // Rotation centre in the sagittal (x, z) plane from frames a and b, in coordinates
-                    // relative to HEE at frame a (the products below would lose precision far from it).
-                    const P3 o0 = marker(r, hee, a);
-                    auto rel = [&](const std::string& l, std::size_t f) {
-                        const P3 p = marker(r, l, f);
-                        return P3{p.x - o0.x, p.y, p.z - o0.z};
-                    };
-                    const P3 ha = rel(hee, a), hb = rel(hee, b), ta = rel(toe, a), tb = rel(toe, b);
-                    // (p - mid) . d = 0 for both markers' displacements d.
-                    const double d1x = hb.x - ha.x, d1z = hb.z - ha.z, d2x = tb.x - ta.x, d2z = tb.z - ta.z;
-                    const double c1 = d1x * (ha.x + hb.x) / 2 + d1z * (ha.z + hb.z) / 2;
-                    const double c2 = d2x * (ta.x + tb.x) / 2 + d2z * (ta.z + tb.z) / 2;
+                // Sagittal (x, z) positions relative to HEE at frame `a` (the products below would lose
+                // precision far from it).
+                struct P2 {
+                    double x, z;
+                };
+                auto rel = [&](const std::string& l, std::size_t f, std::size_t a) {
+                    const P3 p = marker(r, l, f), o0 = marker(r, hee, a);
+                    return P2{p.x - o0.x, p.z - o0.z};
+                };
+                // Where the perpendicular bisectors of the displacements a0->a1 and b0->b1 meet.
+                auto centre = [](P2 a0, P2 a1, P2 b0, P2 b1, P2& c) {
+                    const double d1x = a1.x - a0.x, d1z = a1.z - a0.z, d2x = b1.x - b0.x, d2z = b1.z - b0.z;
+                    const double c1 = d1x * (a0.x + a1.x) / 2 + d1z * (a0.z + a1.z) / 2;
+                    const double c2 = d2x * (b0.x + b1.x) / 2 + d2z * (b0.z + b1.z) / 2;
                     const double det = d1x * d2z - d1z * d2x;
-                    ASSERT_GT(std::abs(det), 1.0) << what;
-                    const double px = (c1 * d2z - c2 * d1z) / det, pz = (d1x * c2 - d2x * c1) / det;
-                    EXPECT_NEAR(pz + o0.z, 0.0, 0.1) << side << " " << what << " pivot height, stride from frame " << s.strike;
-                    const double rh = std::hypot(ha.x - px, ha.z - pz), rt = std::hypot(ta.x - px, ta.z - pz);
+                    c = {(c1 * d2z - c2 * d1z) / det, (d1x * c2 - d2x * c1) / det};
+                    return std::abs(det) > 1.0;
+                };
+                // The rotation centre of a roll from frame a to b, relative to HEE at a, checked.
+                auto roll = [&](std::size_t a, std::size_t b, const char* what) {
+                    P2 c{};
+                    EXPECT_TRUE(centre(rel(hee, a, a), rel(hee, b, a), rel(toe, a, a), rel(toe, b, a), c)) << what;
+                    EXPECT_NEAR(c.z + marker(r, hee, a).z, 0.0, 0.1) << side << " " << what << " pivot height, stride from frame " << s.strike;
+                    const P2 ha = rel(hee, a, a), ta = rel(toe, a, a);
+                    const double rh = std::hypot(ha.x - c.x, ha.z - c.z), rt = std::hypot(ta.x - c.x, ta.z - c.z);
                     for (std::size_t f = a; f <= b; ++f) {
-                        const P3 h = rel(hee, f), t = rel(toe, f);
-                        ASSERT_NEAR(std::hypot(h.x - px, h.z - pz), rh, 0.05) << side << " " << what << ", frame " << f;
-                        ASSERT_NEAR(std::hypot(t.x - px, t.z - pz), rt, 0.05) << side << " " << what << ", frame " << f;
+                        const P2 h = rel(hee, f, a), t = rel(toe, f, a);
+                        EXPECT_NEAR(std::hypot(h.x - c.x, h.z - c.z), rh, 0.05) << side << " " << what << ", frame " << f;
+                        EXPECT_NEAR(std::hypot(t.x - c.x, t.z - c.z), rt, 0.05) << side << " " << what << ", frame " << f;
                     }
+                    return c;
                 };
                 roll(s.strike, at(7), "heel rocker");
-                roll(at(36), s.off - 1, "toe rocker");
+                const std::size_t fa = at(36);
+                const P2 ball = roll(fa, at(49), "forefoot rocker");
+                // The ball in the foot's frame (along HEE->TOE and across it), then carried with the foot.
+                const P2 h = rel(hee, fa, fa), t = rel(toe, fa, fa);
+                const double ax = t.x - h.x, az = t.z - h.z, l2 = ax * ax + az * az;
+                const double u = ((ball.x - h.x) * ax + (ball.z - h.z) * az) / l2, v = ((ball.z - h.z) * ax - (ball.x - h.x) * az) / l2;
+                auto ball_at = [&](std::size_t f) {
+                    const P2 hf = rel(hee, f, fa), tf = rel(toe, f, fa);
+                    const double bx = tf.x - hf.x, bz = tf.z - hf.z;
+                    return P2{hf.x + u * bx - v * bz, hf.z + u * bz + v * bx};
+                };
+                const std::size_t p0 = at(51), p2 = s.off - 1, p1 = (p0 + p2) / 2;
+                const double floor_z = -marker(r, hee, fa).z;
+                EXPECT_NEAR(ball_at(p0).z, floor_z, 1.0) << side << " ball on the floor as the toes start to peel";
+                EXPECT_GT(ball_at(p2).z - floor_z, 20.0) << side << " ball lifted by toe off";
+                P2 tip{};
+                ASSERT_TRUE(centre(ball_at(p0), ball_at(p1), ball_at(p1), ball_at(p2), tip)) << side << " toe peel";
+                EXPECT_NEAR(tip.z, floor_z, 0.1) << side << " toe tip height, stride from frame " << s.strike;
+                const double radius = std::hypot(ball_at(p0).x - tip.x, ball_at(p0).z - tip.z);
+                for (std::size_t f = p0; f <= p2; ++f)
+                    EXPECT_NEAR(std::hypot(ball_at(f).x - tip.x, ball_at(f).z - tip.z), radius, 0.05) << side << " toe peel, frame " << f;
             }
         }
     }
