@@ -7,15 +7,16 @@
 //    flexion to ~-10 deg extension; ankle within about +-15 deg;
 //  - the left and right legs are half a cycle apart; segment lengths scale with height (Winter,
 //    "Biomechanics and Motor Control of Human Movement", 4th ed., table 4.1);
-//  - each foot is a rigid sole (heel back 0.22 foot lengths behind the ankle, toe tip 0.78 in
-//    front): initial contact at phase 0 on the heel, heel rocker to foot flat at 8%, heel off at
-//    30%, roll over the toe tip, toe off at 60%; on the floor a foot never slides;
+//  - each foot is a rigid sole (heel back 0.22 foot lengths behind the ankle, ball 0.50 and toe
+//    tip 0.78 in front) with toes hinged at the ball: initial contact at phase 0 on the heel, heel
+//    rocker to foot flat at 8%, heel off at 30%, roll over the ball with the toes flat, the toes
+//    peel off (turning about their tip) from 50%, toe off at 60%; on the floor a foot never slides;
 //  - the pelvis moves forward at a prescribed, nearly constant speed (+-6% round the mean, fastest
 //    in double support); the stance legs are solved to it and to the non-sliding feet (inverse
 //    kinematics with the designed knee curve), which gives the pelvis height and the stance hip
 //    angles; from heel off the stance heel rises as much as the other foot needs to clear the floor
-//    by 18 mm, landing with zero vertical speed; in double support the trailing foot's pitch keeps
-//    its toe tip on the floor; the stride is the one that extends the trailing hip to -10 deg at
+//    by 18 mm, landing with zero vertical speed; in double support the trailing foot keeps its toe
+//    tip on the floor (the peel sets its ball, the reach its pitch); the stride is the one that extends the trailing hip to -10 deg at
 //    contralateral contact, and the cycle lasts stride / speed (README, "Synthetic gait");
 //  - a foot is "on the ground" while its lowest sole point is within contact_tolerance_mm of the
 //    floor; Foot Strike / Foot Off events are written at the first frame on / off the ground.

@@ -76,22 +76,25 @@ TEST(SynthEvents, DetectedFootStrikesMatchTheGeneratorsContactsWithinOneFrame) {
 }
 
 // Foot offs (Zeni + the toe-tip lift refinement, DetectionOptions::off_*) against the physical
-// toe-offs, printed per walk. Measured at 100 Hz, 6 cycles, detected - true frame: 0..+2 at 1.0-1.6 m/s
-// without noise and with 0.5 mm noise (+2 mostly at 1.0 m/s, where the tip rises more slowly than
-// the 300 mm/s threshold set from the Vicon trials in its first frame off the floor). The issue asks
-// for one frame; this model's rigid, toe-less foot leaves the floor with its tip, while on the Vicon
-// trials the tip placed from HEE/TOE lifts 2-3 frames before the files' foot offs (the real toes
-// stay down while the forefoot rises), so a threshold that is exact here is 2-3 frames early there
-// (README, "Gait events: accuracy"). Asserted: within 2 frames, and at least half within 1.
-TEST(SynthEvents, DetectedFootOffsMatchTheGeneratorsContactsWithinTwoFrames) {
-    const Walk walks[] = {{1, 0.0, 1.0, 1.75, 0.0}, {1, 0.0, 1.3, 1.75, 0.0}, {1, 0.0, 1.6, 1.75, 0.0}, {2, 1.0, 1.3, 1.75, -1.0}};
+// toe-offs (the toe tip leaving the floor after the toes peel off), printed per walk. The nominal
+// model (no variation, no noise) at slow, normal and fast speeds and short and tall subjects: every
+// foot off within one frame at 100 Hz (asserted). With trial-to-trial variation and 0.5 mm noise:
+// within two (asserted), and at least 90% within one. Measured over a wider set (README, "Gait
+// events: accuracy"): 221 of 224 noise-free foot offs within one frame, the other 3 two frames early,
+// in varied walks at 1.3-1.5 m/s, where the toes peel off faster than the 300 mm/s threshold (set
+// from the Vicon trials) allows for.
+TEST(SynthEvents, DetectedFootOffsMatchTheGeneratorsContacts) {
+    const Walk walks[] = {{1, 0.0, 1.0, 1.75, 0.0}, {1, 0.0, 1.3, 1.75, 0.0}, {1, 0.0, 1.6, 1.75, 0.0},
+                          {1, 0.0, 1.3, 1.60, 0.0}, {1, 0.0, 1.3, 1.90, 0.0}, {2, 1.0, 1.3, 1.75, -1.0},
+                          {3, 1.0, 1.1, 1.70, -1.0}, {4, 1.0, 1.5, 1.80, -1.0}};
     int within_one = 0, total = 0;
     std::string table = "\nfoot off, detected - true frame (coordinate method, 100 Hz):\n";
     for (const Walk& w : walks) {
+        const bool nominal = w.variation == 0.0 && w.noise_mm == 0.0;
         int checked = 0;
         table += describe(w) + ":";
         for (int e : errors(w, GaitEventType::FootOff, checked)) {
-            EXPECT_LE(std::abs(e), 2) << describe(w) << ": foot off error " << e;
+            EXPECT_LE(std::abs(e), nominal ? 1 : 2) << describe(w) << ": foot off error " << e;
             table += " " + std::to_string(e);
             within_one += std::abs(e) <= 1 ? 1 : 0;
             ++total;
@@ -100,7 +103,7 @@ TEST(SynthEvents, DetectedFootOffsMatchTheGeneratorsContactsWithinTwoFrames) {
         EXPECT_GE(checked, 8) << describe(w);
     }
     std::cout << table << std::flush;
-    EXPECT_GE(2 * within_one, total) << within_one << " of " << total << " foot offs within one frame";
+    EXPECT_GE(10 * within_one, 9 * total) << within_one << " of " << total << " foot offs within one frame";
 }
 
 // The same walks on a treadmill: the markers are carried back at the walk's mean speed (the belt)
