@@ -319,13 +319,15 @@ private:
     double heel_x(double psi) const { return heel_at_contact_x_ - advance(psi); }
     double toe_x(double psi) const { return heel_x(psi) + b_.sole_mm(); }
     double ball_x(double psi) const { return toe_x(psi) - b_.toe_length_mm(); }
-    // The toes' turn about their tip (ball up, degrees): none until they start to peel, growing as
-    // the square of the time to the turn that lifts the ball kBallRiseAtToeOff at toe off (the ball
-    // leaves the floor smoothly and rises fastest as the tip leaves it).
+    // The toes' turn about their tip (ball up, degrees): none until they start to peel, then
+    // 1 - cos(pi s / 2) of the turn that lifts the ball kBallRiseAtToeOff at toe off (s = 0..1 over
+    // the peel): the ball leaves the floor smoothly (zero speed, finite acceleration) and rises
+    // fastest, pi / 2 times its mean rate, as the tip leaves the floor. (A turn growing as s^2, twice
+    // the mean rate at the end, put 3 of 224 detected foot offs 2 frames early in fast varied walks.)
     double toe_peel_deg(double psi) const {
         if (psi <= kToePeel) return 0.0;
         const double s = (psi - kToePeel) / (kToeOff - kToePeel);
-        return std::asin(kBallRiseAtToeOff * b_.foot_mm / b_.toe_length_mm()) / kDeg * s * s;
+        return std::asin(kBallRiseAtToeOff * b_.foot_mm / b_.toe_length_mm()) / kDeg * (1.0 - std::cos(0.5 * kPi * s));
     }
     // Where the ball of a foot whose toe tip is on the floor is, at the leg's phase psi.
     P2 ball_at(double psi) const {

@@ -76,25 +76,24 @@ TEST(SynthEvents, DetectedFootStrikesMatchTheGeneratorsContactsWithinOneFrame) {
 }
 
 // Foot offs (Zeni + the toe-tip lift refinement, DetectionOptions::off_*) against the physical
-// toe-offs (the toe tip leaving the floor after the toes peel off), printed per walk. The nominal
-// model (no variation, no noise) at slow, normal and fast speeds and short and tall subjects: every
-// foot off within one frame at 100 Hz (asserted). With trial-to-trial variation and 0.5 mm noise:
-// within two (asserted), and at least 90% within one. Measured over a wider set (README, "Gait
-// events: accuracy"): 221 of 224 noise-free foot offs within one frame, the other 3 two frames early,
-// in varied walks at 1.3-1.5 m/s, where the toes peel off faster than the 300 mm/s threshold (set
-// from the Vicon trials) allows for.
+// toe-offs (the toe tip leaving the floor after the toes peel off), printed per walk. Without
+// marker noise, at slow, normal and fast speeds, short and tall subjects, and with trial-to-trial
+// variation (seeds 6 and 9 are the walks whose foot offs came 2 frames early with an earlier peel
+// profile): every foot off within one frame at 100 Hz. With 0.5 mm marker noise: within two, and at
+// least 90% within one (README, "Gait events: accuracy", has the wider set).
 TEST(SynthEvents, DetectedFootOffsMatchTheGeneratorsContacts) {
-    const Walk walks[] = {{1, 0.0, 1.0, 1.75, 0.0}, {1, 0.0, 1.3, 1.75, 0.0}, {1, 0.0, 1.6, 1.75, 0.0},
-                          {1, 0.0, 1.3, 1.60, 0.0}, {1, 0.0, 1.3, 1.90, 0.0}, {2, 1.0, 1.3, 1.75, -1.0},
+    const Walk walks[] = {{1, 0.0, 1.0, 1.75, 0.0},  {1, 0.0, 1.3, 1.75, 0.0},  {1, 0.0, 1.6, 1.75, 0.0},
+                          {1, 0.0, 1.3, 1.60, 0.0},  {1, 0.0, 1.3, 1.90, 0.0},  {2, 1.0, 1.3, 1.75, 0.0},
+                          {6, 1.0, 1.32, 1.75, 0.0}, {9, 1.0, 1.53, 1.75, 0.0}, {2, 1.0, 1.3, 1.75, -1.0},
                           {3, 1.0, 1.1, 1.70, -1.0}, {4, 1.0, 1.5, 1.80, -1.0}};
     int within_one = 0, total = 0;
     std::string table = "\nfoot off, detected - true frame (coordinate method, 100 Hz):\n";
     for (const Walk& w : walks) {
-        const bool nominal = w.variation == 0.0 && w.noise_mm == 0.0;
+        const bool noise_free = w.noise_mm == 0.0;
         int checked = 0;
         table += describe(w) + ":";
         for (int e : errors(w, GaitEventType::FootOff, checked)) {
-            EXPECT_LE(std::abs(e), nominal ? 1 : 2) << describe(w) << ": foot off error " << e;
+            EXPECT_LE(std::abs(e), noise_free ? 1 : 2) << describe(w) << ": foot off error " << e;
             table += " " + std::to_string(e);
             within_one += std::abs(e) <= 1 ? 1 : 0;
             ++total;
@@ -108,8 +107,8 @@ TEST(SynthEvents, DetectedFootOffsMatchTheGeneratorsContacts) {
 
 // The same walks on a treadmill: the markers are carried back at the walk's mean speed (the belt)
 // and turned to a heading of 135 deg, so there is no net progression (the detector falls back to
-// the pelvis's own axis) and the stance foot moves with the belt. Foot strikes within one frame,
-// foot offs within two, as over ground.
+// the pelvis's own axis) and the stance foot moves with the belt. Every contact within one frame,
+// as over ground.
 TEST(SynthEvents, TreadmillWalksMatchTheGeneratorsContacts) {
     for (unsigned seed : {1u, 2u, 3u})
         for (double speed : {1.0, 1.3, 1.6}) {
@@ -140,7 +139,7 @@ TEST(SynthEvents, TreadmillWalksMatchTheGeneratorsContacts) {
                 const auto kind = classify_event(truth.side, truth.label);
                 ASSERT_TRUE(kind);
                 const int best = nearest_error(det, *kind, truth.frame_number);
-                EXPECT_LE(std::abs(best), kind->type == GaitEventType::FootStrike ? 1 : 2)
+                EXPECT_LE(std::abs(best), 1)
                     << "seed " << seed << " speed " << speed << " " << truth.side << " " << truth.label << " at " << truth.frame_number;
                 ++checked;
             }

@@ -283,8 +283,9 @@ TEST(SynthPhysics, JointCurvesHaveTheShapeOfNormalGait) {
     EXPECT_NEAR(at(0, 0), 30.0, 3.0);  // hip ~30 deg flexion at contact ...
     EXPECT_NEAR(hip_min, -10.0, 2.0);  // ... to ~-10 deg extension
     EXPECT_LE(hip_max, 37.0);
-    EXPECT_GE(ankle_min, -16.0);  // ankle within about +-15 deg
-    EXPECT_LE(ankle_max, 16.0);
+    EXPECT_GE(ankle_min, -21.0);  // peak plantar flexion 15-20 deg around toe off / initial swing ...
+    EXPECT_LE(ankle_min, -10.0);
+    EXPECT_LE(ankle_max, 16.0);  // ... and dorsiflexion within about 15 deg
     EXPECT_LE(at(1, 45), 8.0);  // the stance knee stays near extension through terminal stance
 }
 
