@@ -213,11 +213,14 @@ double wrap01(double p) { return p - std::floor(p); }
 
 // The swing foot's designed height above the floor in terminal swing (mm; swing phase s, landing
 // at s = 1): a plateau of kClearanceMm that the heel leaves only in the last few percent, landing
-// with zero vertical speed relative to the floor (c(1) = c'(1) = 0).
+// at kLandingMmPerCycle (c(1) = 0, -c'(1) = kClearanceMm k): 100 mm/s in a 1 s cycle, where the
+// Vicon trials' HEE markers descend at 10-210 mm/s at their foot strikes. A landing with zero
+// vertical speed would leave the heel within marker noise of the floor for frames before contact.
 constexpr double kClearanceMm = 18.0;
+constexpr double kLandingMmPerCycle = 100.0;
 double terminal_swing_clearance_mm(double s) {
     const double d = 1.0 - s;
-    return kClearanceMm * (1.0 - std::exp(-278.0 * d * d));
+    return kClearanceMm * (1.0 - std::exp(-278.0 * d * d - kLandingMmPerCycle / kClearanceMm * d));
 }
 
 // A smooth minimum: within tau * ln 2 of min(a, b), and equal to it to within tau * exp(-|a - b| / tau).
