@@ -63,37 +63,27 @@ std::string describe(const Walk& w) {
            " height " + std::to_string(w.height_m) + " noise " + std::to_string(w.noise_mm);
 }
 
-// Without marker noise, at slow, normal and fast speeds, short and tall subjects, and trial-to-trial
-// variation of speed, cycle duration and amplitudes: every foot strike within one frame at 100 Hz.
-TEST(SynthEvents, DetectedFootStrikesMatchTheGeneratorsContactsWithinOneFrame) {
-    const Walk walks[] = {{1, 0.0, 1.3, 1.75, 0.0}, {1, 0.0, 1.0, 1.75, 0.0}, {1, 0.0, 1.6, 1.75, 0.0}, {1, 0.0, 1.3, 1.60, 0.0},
-                          {1, 0.0, 1.3, 1.90, 0.0}, {2, 1.0, 1.3, 1.75, 0.0}, {3, 1.0, 1.1, 1.70, 0.0}, {4, 1.0, 1.5, 1.80, 0.0}};
-    for (const Walk& w : walks) {
-        int checked = 0;
-        for (int e : errors(w, GaitEventType::FootStrike, checked)) EXPECT_LE(std::abs(e), 1) << describe(w) << ": error " << e;
-        EXPECT_GE(checked, 8) << describe(w);
-    }
-}
+// Walks without marker noise at slow, normal and fast speeds, short and tall subjects, and with
+// trial-to-trial variation of speed, cycle duration and amplitudes (seeds 6 and 9 are the walks
+// whose foot offs came 2 frames early with an earlier toe-peel profile), then varied walks with
+// 0.5 mm marker noise.
+const Walk kWalks[] = {{1, 0.0, 1.0, 1.75, 0.0},  {1, 0.0, 1.3, 1.75, 0.0},  {1, 0.0, 1.6, 1.75, 0.0},
+                       {1, 0.0, 1.3, 1.60, 0.0},  {1, 0.0, 1.3, 1.90, 0.0},  {2, 1.0, 1.3, 1.75, 0.0},
+                       {3, 1.0, 1.1, 1.70, 0.0},  {4, 1.0, 1.5, 1.80, 0.0},  {6, 1.0, 1.32, 1.75, 0.0},
+                       {9, 1.0, 1.53, 1.75, 0.0}, {2, 1.0, 1.3, 1.75, -1.0}, {3, 1.0, 1.1, 1.70, -1.0},
+                       {4, 1.0, 1.5, 1.80, -1.0}};
 
-// Foot offs (Zeni + the toe-tip lift refinement, DetectionOptions::off_*) against the physical
-// toe-offs (the toe tip leaving the floor after the toes peel off), printed per walk. Without
-// marker noise, at slow, normal and fast speeds, short and tall subjects, and with trial-to-trial
-// variation (seeds 6 and 9 are the walks whose foot offs came 2 frames early with an earlier peel
-// profile): every foot off within one frame at 100 Hz. With 0.5 mm marker noise: within two, and at
-// least 90% within one (README, "Gait events: accuracy", has the wider set).
-TEST(SynthEvents, DetectedFootOffsMatchTheGeneratorsContacts) {
-    const Walk walks[] = {{1, 0.0, 1.0, 1.75, 0.0},  {1, 0.0, 1.3, 1.75, 0.0},  {1, 0.0, 1.6, 1.75, 0.0},
-                          {1, 0.0, 1.3, 1.60, 0.0},  {1, 0.0, 1.3, 1.90, 0.0},  {2, 1.0, 1.3, 1.75, 0.0},
-                          {6, 1.0, 1.32, 1.75, 0.0}, {9, 1.0, 1.53, 1.75, 0.0}, {2, 1.0, 1.3, 1.75, -1.0},
-                          {3, 1.0, 1.1, 1.70, -1.0}, {4, 1.0, 1.5, 1.80, -1.0}};
+// Every contact of `type` within one frame of the generator's at 100 Hz without noise; with noise
+// within two, and at least 90% within one. The errors are printed per walk.
+void expect_contacts_match(GaitEventType type) {
     int within_one = 0, total = 0;
-    std::string table = "\nfoot off, detected - true frame (coordinate method, 100 Hz):\n";
-    for (const Walk& w : walks) {
+    std::string table = "\n" + std::string(to_string(type)) + ", detected - true frame (coordinate method, 100 Hz):\n";
+    for (const Walk& w : kWalks) {
         const bool noise_free = w.noise_mm == 0.0;
         int checked = 0;
         table += describe(w) + ":";
-        for (int e : errors(w, GaitEventType::FootOff, checked)) {
-            EXPECT_LE(std::abs(e), noise_free ? 1 : 2) << describe(w) << ": foot off error " << e;
+        for (int e : errors(w, type, checked)) {
+            EXPECT_LE(std::abs(e), noise_free ? 1 : 2) << describe(w) << ": " << to_string(type) << " error " << e;
             table += " " + std::to_string(e);
             within_one += std::abs(e) <= 1 ? 1 : 0;
             ++total;
@@ -102,8 +92,16 @@ TEST(SynthEvents, DetectedFootOffsMatchTheGeneratorsContacts) {
         EXPECT_GE(checked, 8) << describe(w);
     }
     std::cout << table << std::flush;
-    EXPECT_GE(10 * within_one, 9 * total) << within_one << " of " << total << " foot offs within one frame";
+    EXPECT_GE(10 * within_one, 9 * total) << within_one << " of " << total << " within one frame";
 }
+
+// Foot strikes: the heel refinement (DetectionOptions::strike_*) against the heel sole reaching the
+// floor.
+TEST(SynthEvents, DetectedFootStrikesMatchTheGeneratorsContacts) { expect_contacts_match(GaitEventType::FootStrike); }
+
+// Foot offs: the toe-tip lift refinement (DetectionOptions::off_*) against the toe tip leaving the
+// floor after the toes peel off (README, "Gait events: accuracy", has a wider set).
+TEST(SynthEvents, DetectedFootOffsMatchTheGeneratorsContacts) { expect_contacts_match(GaitEventType::FootOff); }
 
 // The same walks on a treadmill: the markers are carried back at the walk's mean speed (the belt)
 // and turned to a heading of 135 deg, so there is no net progression (the detector falls back to
