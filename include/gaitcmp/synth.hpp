@@ -4,7 +4,8 @@
 //  - hip flexion, knee flexion and ankle dorsiflexion follow smooth periodic curves built from the
 //    published features of normal gait (Perry & Burnfield, "Gait Analysis", 2nd ed., ch. 4-6):
 //    knee ~5 deg at initial contact, ~18 deg loading-response peak, ~60 deg swing peak; hip ~30 deg
-//    flexion to ~-10 deg extension; ankle within about +-15 deg;
+//    flexion to ~-10 deg extension; ankle from ~-19 deg plantar flexion (initial swing) to ~11 deg
+//    dorsiflexion;
 //  - the left and right legs are half a cycle apart; segment lengths scale with height (Winter,
 //    "Biomechanics and Motor Control of Human Movement", 4th ed., table 4.1);
 //  - each foot is a rigid sole (heel back 0.22 foot lengths behind the ankle, ball 0.50 and toe

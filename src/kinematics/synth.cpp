@@ -241,7 +241,7 @@ struct P2 {
 // with hinged toes that, on the floor, does not slide: it lands on the back of the heel where the
 // swing placed it, rolls over the heel to flat (heel rocker, 0-8%), stays flat (ankle rocker),
 // rolls over the ball from heel off (30%) with the toes flat on the floor (forefoot rocker), and in
-// pre-swing (from 54%) the toes peel off: they turn about their tip, lifting the ball, until the
+// pre-swing (from 50%) the toes peel off: they turn about their tip, lifting the ball, until the
 // tip leaves the floor at toe off (60%). The stance legs are solved to that (inverse
 // kinematics of the thigh-shank pair with the designed knee curve), which closes the chain:
 //  - the leg in its first half cycle (phase 0-50%: loading response, mid and terminal stance)
@@ -250,8 +250,8 @@ struct P2 {
 //    much as the other foot's terminal-swing clearance needs;
 //  - the other leg, in double support (50-60%), keeps its toe tip on the floor: the toes' peel
 //    sets where its ball is, and its pitch round the ball is the one that makes the hip-ankle
-//    distance its knee's; in swing (60-100%) the designed curves set
-//    hip, knee and ankle, blended in early swing from the values and rates at toe off.
+//    distance its knee's; in swing (60-100%) the designed curves set hip, knee and ankle, blended
+//    in early swing from the values and rates at toe off.
 // The stride length S is the one at which the trailing hip is extended to the designed -10 deg
 // (times the subject's hip amplitude) at contralateral contact.
 class Walker {
@@ -449,9 +449,11 @@ private:
     static constexpr double kMinHeelRiseDeg = 10.0;
     static constexpr double kToeOffLiftDegPerCycle2 = 1000.0;
     static constexpr double kMinToeClearanceMm = 8.0;
-    // The toes start to peel at 54% (real feet: the pivot leaves the ball 50-80 ms before toe off)
-    // and have lifted the ball by 0.04 foot lengths (~11 mm) at toe off (TOE rises ~10 mm by the
-    // foot off in the Vicon trials); in swing they are back in line with the foot by 66%.
+    // The toes start to peel at contralateral contact (50%; on the Vicon trials the foot leaves its
+    // ball 5-10 frames before the foot off) and have lifted the ball by 0.19 foot lengths (50 mm at
+    // 1.75 m; the Vicon trials: about 20-60 mm at the foot off) at toe off: about the least with
+    // which the trailing leg, with the designed knee and hip, reaches the floor in every varied walk
+    // (with 0.18, 3 of 200 cannot). In swing the toes are back in line with the foot by 66%.
     static constexpr double kToePeel = 0.50;
     static constexpr double kBallRiseAtToeOff = 0.19;
     static constexpr double kToesInLine = 0.66;

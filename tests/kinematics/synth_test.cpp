@@ -204,11 +204,14 @@ TEST(SynthPhysics, FeetDoNotSlideOnTheFloor) {
                     EXPECT_NEAR(c.z + marker(r, hee, a).z, 0.0, 0.1) << side << " " << what << " pivot height, stride from frame " << s.strike;
                     const P2 ha = rel(hee, a, a), ta = rel(toe, a, a);
                     const double rh = std::hypot(ha.x - c.x, ha.z - c.z), rt = std::hypot(ta.x - c.x, ta.z - c.z);
+                    double worst = 0.0;
+                    std::size_t worst_frame = a;
                     for (std::size_t f = a; f <= b; ++f) {
                         const P2 h = rel(hee, f, a), t = rel(toe, f, a);
-                        EXPECT_NEAR(std::hypot(h.x - c.x, h.z - c.z), rh, 0.05) << side << " " << what << ", frame " << f;
-                        EXPECT_NEAR(std::hypot(t.x - c.x, t.z - c.z), rt, 0.05) << side << " " << what << ", frame " << f;
+                        const double dev = std::max(std::abs(std::hypot(h.x - c.x, h.z - c.z) - rh), std::abs(std::hypot(t.x - c.x, t.z - c.z) - rt));
+                        if (dev > worst) worst = dev, worst_frame = f;
                     }
+                    EXPECT_LE(worst, 0.05) << side << " " << what << ", frame " << worst_frame;
                     return c;
                 };
                 roll(s.strike, at(7), "heel rocker");
@@ -231,8 +234,13 @@ TEST(SynthPhysics, FeetDoNotSlideOnTheFloor) {
                 ASSERT_TRUE(centre(ball_at(p0), ball_at(p1), ball_at(p1), ball_at(p2), tip)) << side << " toe peel";
                 EXPECT_NEAR(tip.z, floor_z, 0.1) << side << " toe tip height, stride from frame " << s.strike;
                 const double radius = std::hypot(ball_at(p0).x - tip.x, ball_at(p0).z - tip.z);
-                for (std::size_t f = p0; f <= p2; ++f)
-                    EXPECT_NEAR(std::hypot(ball_at(f).x - tip.x, ball_at(f).z - tip.z), radius, 0.05) << side << " toe peel, frame " << f;
+                double worst = 0.0;
+                std::size_t worst_frame = p0;
+                for (std::size_t f = p0; f <= p2; ++f) {
+                    const double dev = std::abs(std::hypot(ball_at(f).x - tip.x, ball_at(f).z - tip.z) - radius);
+                    if (dev > worst) worst = dev, worst_frame = f;
+                }
+                EXPECT_LE(worst, 0.05) << side << " toe peel, frame " << worst_frame;
             }
         }
     }
