@@ -169,6 +169,7 @@ void add_cycles(CLI::App& app) {
             nlohmann::json j;
             j["file"] = sanitize_utf8(t.source);
             j["events_source"] = ev.source_used;
+            j["floor_speed_m_s"] = cyc.floor_speed_m_s;
             j["cycles"] = nlohmann::json::array();
             for (const auto& r : rows) {
                 const auto& c = r.c;
@@ -190,7 +191,9 @@ void add_cycles(CLI::App& app) {
             for (const auto& f : failures) j["warnings"].push_back(f);
             text = j.dump(1) + "\n";
         } else {
-            text = fmt::format("events  {}\n{:<6} {:>3} {:<12} {:>6} {:>6} {:>7} {:>6} {:>7} {:>8} {:>7} {:>6} {:>6}\n",
+            if (cyc.floor_speed_m_s > 0)
+                text = fmt::format("floor   moving at {:.2f} m/s (treadmill): strides and speeds are over the belt\n", cyc.floor_speed_m_s);
+            text += fmt::format("events  {}\n{:<6} {:>3} {:<12} {:>6} {:>6} {:>7} {:>6} {:>7} {:>8} {:>7} {:>6} {:>6}\n",
                                ev.source_used, "side", "#", "status", "start", "end", "dur_s", "off", "stance%",
                                "steps/min", "stride", "m/s", "ds%");
             for (const auto& r : rows) {

@@ -19,7 +19,9 @@ struct GaitCycle {
     std::optional<int> foot_off_frame;
     double stance_pct = 0.0;
     double cadence_steps_per_min = 0.0;
-    double stride_length_mm = 0.0;  // NaN when the heel marker is missing at either foot strike
+    // Heel to heel over the floor (on a treadmill: relative to the belt, see floor_speed_m_s); NaN
+    // when the heel marker is missing at either foot strike.
+    double stride_length_mm = 0.0;
     double speed_m_s = 0.0;         // NaN with stride_length_mm
     double double_support_pct = 0.0;  // NaN when the other foot's events in the cycle are missing
     bool complete = true;  // false for gait initiation / termination fragments (not counted as cycles)
@@ -31,6 +33,9 @@ struct GaitCycle {
 struct GaitCycles {
     std::vector<GaitCycle> cycles;  // complete and incomplete, sorted by side then start
     std::vector<std::string> warnings;
+    // The speed of the floor under the feet: 0 over ground, the belt's on a treadmill (README, "Gait
+    // cycles": from the heel of the flat foot; below 0.1 m/s the floor is taken to stand still).
+    double floor_speed_m_s = 0.0;
     // Complete cycles of one side, in time order.
     std::vector<GaitCycle> complete(Side side) const;
 };

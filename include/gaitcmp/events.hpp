@@ -138,6 +138,10 @@ struct EventMarkers {
 };
 // Throws gaitcmp::Error naming every role that has no marker.
 EventMarkers find_event_markers(const Trial& trial);
+// The lab's vertical axis (a unit lab axis, its sign pointing up): the one along which the pelvis
+// sits farthest from the heels, so Z-up and Y-up labs alike. Throws gaitcmp::Error naming missing
+// markers, or when no frame has the pelvis and both heels.
+Eigen::Vector3d vertical_axis(const Trial& trial);
 // Index of the first marker whose label matches one of the spellings, tried in order, by
 // find_marker_label (exact, case-insensitive, subject prefix "Name:" ignored); nullopt when none.
 std::optional<std::size_t> find_role_marker(const Trial& trial, const std::vector<std::string_view>& spellings);

@@ -3,7 +3,10 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/Core>
+
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <limits>
@@ -45,12 +48,61 @@ std::optional<std::size_t> heel_marker(const Trial& t, Side side) {
     const auto labels = gait_detail::side_labels(side, gait_detail::kHeelBodies);
     return find_role_marker(t, std::vector<std::string_view>(labels.begin(), labels.end()));
 }
+
+// Below this the floor is taken to stand still: over ground the heel marker of a flat foot drifts by
+// a few mm/s (soft tissue, marker wobble; its first rise is not counted, see floor_velocity);
+// treadmill belts run at 0.2 m/s and more.
+constexpr double kMovingFloorMmS = 100.0;
+
+// The velocity of the floor under the feet (file units per second): zero over ground, the belt's on
+// a treadmill, where the belt carries the stance foot back. The heel of a flat foot stands still on
+// the floor, so the floor moves as the heel does horizontally from 10% to 25% of each stride (foot
+// flat runs from about 8% to heel off at about 30%, Perry & Burnfield 2010, though the heel marker
+// often starts to rise earlier, which the vertical axis leaves out); the component-wise median over
+// both sides' strides, or zero when its speed is below kMovingFloorMmS. Without the pelvis markers
+// the vertical axis is unknown: zero, with a warning when the heels do move (3-D median).
+Eigen::Vector3d floor_velocity(const Trial& t, const GaitEvents& events, double rate, double scale,
+                               std::vector<std::string>& warnings) {
+    std::optional<Eigen::Vector3d> up;
+    try {
+        up = vertical_axis(t);
+    } catch (const Error&) {
+    }
+    std::array<std::vector<double>, 3> v;
+    for (Side side : {Side::Left, Side::Right}) {
+        const auto heel = heel_marker(t, side);
+        if (!heel) continue;
+        const MarkerView m = t.marker(*heel);
+        const auto fs = frames_of(events, side, GaitEventType::FootStrike);
+        for (std::size_t k = 0; k + 1 < fs.size(); ++k) {
+            const double len = fs[k + 1] - fs[k];
+            const auto a = static_cast<std::size_t>(fs[k] - t.first_frame + std::lround(0.10 * len));
+            const auto b = static_cast<std::size_t>(fs[k] - t.first_frame + std::lround(0.25 * len));
+            if (b <= a || b >= t.frame_count || !m.is_valid(a) || !m.is_valid(b)) continue;
+            Eigen::Vector3d d = (m.xyz.col(static_cast<Eigen::Index>(b)) - m.xyz.col(static_cast<Eigen::Index>(a))).cast<double>();
+            if (up) d -= d.dot(*up) * *up;
+            for (int i = 0; i < 3; ++i) v[static_cast<std::size_t>(i)].push_back(d[i] * rate / static_cast<double>(b - a));
+        }
+    }
+    if (v[0].empty()) return Eigen::Vector3d::Zero();
+    const Eigen::Vector3d out(gait_detail::median(v[0]), gait_detail::median(v[1]), gait_detail::median(v[2]));
+    if (scale * out.norm() < kMovingFloorMmS) return Eigen::Vector3d::Zero();
+    if (!up) {
+        warnings.push_back(fmt::format("the heels move at {:.2f} m/s while the feet are flat, but without the pelvis markers a "
+                                       "treadmill belt cannot be told from the heel rising: strides are measured in the lab",
+                                       scale * out.norm() / 1000.0));
+        return Eigen::Vector3d::Zero();
+    }
+    return out;
+}
 }  // namespace
 
 GaitCycles gait_cycles(const Trial& trial, const GaitEvents& events) {
     GaitCycles out;
     const double rate = trial.point_rate_hz > 0 ? trial.point_rate_hz : 100.0;
     const double scale = gait_detail::mm_per_unit(trial.point_units);
+    const Eigen::Vector3d floor_v = floor_velocity(trial, events, rate, scale, out.warnings);
+    out.floor_speed_m_s = scale * floor_v.norm() / 1000.0;
     for (Side side : {Side::Left, Side::Right}) {
         const Side other = side == Side::Left ? Side::Right : Side::Left;
         const auto fs = frames_of(events, side, GaitEventType::FootStrike);
@@ -84,7 +136,8 @@ GaitCycles gait_cycles(const Trial& trial, const GaitEvents& events) {
             c.cadence_steps_per_min = 120.0 / c.duration_s;
             if (c.foot_off_frame) c.stance_pct = 100.0 * (*c.foot_off_frame - c.start_frame) / (c.end_frame - c.start_frame);
             else c.stance_pct = kNaN;
-            // Stride length: the straight-line distance between the heel marker at the two foot strikes.
+            // Stride length: the straight-line distance between the heel marker at the two foot strikes,
+            // over the floor (on a treadmill the belt carried the first footprint back meanwhile).
             c.stride_length_mm = kNaN;
             if (heel) {
                 const MarkerView v = trial.marker(*heel);
@@ -92,7 +145,8 @@ GaitCycles gait_cycles(const Trial& trial, const GaitEvents& events) {
                 const auto b = static_cast<std::size_t>(c.end_frame - trial.first_frame);
                 if (a < trial.frame_count && b < trial.frame_count && v.is_valid(a) && v.is_valid(b))
                     c.stride_length_mm = scale * (v.xyz.col(static_cast<Eigen::Index>(b)).cast<double>() -
-                                                  v.xyz.col(static_cast<Eigen::Index>(a)).cast<double>()).norm();
+                                                  v.xyz.col(static_cast<Eigen::Index>(a)).cast<double>() -
+                                                  floor_v * c.duration_s).norm();
             }
             c.speed_m_s = c.stride_length_mm / 1000.0 / c.duration_s;
             // Double support: from this foot's strike to the other foot's off (loading response), plus

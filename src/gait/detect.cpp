@@ -150,6 +150,12 @@ Vec3 find_up(const Track& pelvis, const Track& lheel, const Track& rheel, const 
     return up;
 }
 
+Track pelvis_track(const Trial& t, const EventMarkers& m, double scale) {
+    std::vector<Track> parts;
+    for (auto i : m.pelvis) parts.push_back(track_of(t, i, scale));
+    return mean_track(parts, t.frame_count);
+}
+
 Vec3 horizontal(const Vec3& v, const Vec3& up) { return v - v.dot(up) * up; }
 
 // The direction of progression in each frame (README, "progression direction"):
@@ -506,9 +512,7 @@ GaitEvents detect_gait_events(const Trial& trial, DetectionMethod method, const 
     GaitEvents out;
     out.source_used = fmt::format("kinematic:{}", to_string(method));
 
-    std::vector<Track> pelvis_parts;
-    for (auto i : m.pelvis) pelvis_parts.push_back(track_of(trial, i, scale));
-    const Track pelvis = mean_track(pelvis_parts, n);
+    const Track pelvis = pelvis_track(trial, m, scale);
     const Track lheel = track_of(trial, m.left_heel, scale), ltoe = track_of(trial, m.left_toe, scale);
     const Track rheel = track_of(trial, m.right_heel, scale), rtoe = track_of(trial, m.right_toe, scale);
     const Vec3 up = find_up(pelvis, lheel, rheel, trial.source);
@@ -593,6 +597,13 @@ GaitEvents detect_gait_events(const Trial& trial, DetectionMethod method, const 
     }
     gait_detail::sort_events(out.events);
     return out;
+}
+
+Eigen::Vector3d vertical_axis(const Trial& trial) {
+    const EventMarkers m = find_event_markers(trial);
+    const double scale = gait_detail::mm_per_unit(trial.point_units);
+    return find_up(pelvis_track(trial, m, scale), track_of(trial, m.left_heel, scale), track_of(trial, m.right_heel, scale),
+                   trial.source);
 }
 
 }  // namespace gaitcmp

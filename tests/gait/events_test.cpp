@@ -3,10 +3,14 @@
 
 #include <cmath>
 
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
 #include "gaitcmp/c3d.hpp"
 #include "gaitcmp/cycles.hpp"
 #include "gaitcmp/error.hpp"
 #include "gaitcmp/events.hpp"
+#include "gaitcmp/synth.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -155,6 +159,29 @@ TEST(Cycles, FullTrialStridesComeFromItsFootStrikes) {
     EXPECT_NEAR(right[0].speed_m_s, expected / 1000.0 / 1.01, 1e-9);
 }
 
+// Stride length and speed over the floor: a synthetic walk's cycles (its own contacts as the events)
+// give the generator's stride and speed over ground, and the same on a treadmill (belt at the walking
+// speed, heading 135 deg), where the heel barely moves in the lab between strikes.
+TEST(Cycles, StridesAreOverTheFloorAlsoOnATreadmill) {
+    for (const bool treadmill : {false, true}) {
+        SynthOptions o;
+        o.noise_mm = 0.0;
+        SynthResult r = synthesize_gait(o);
+        if (treadmill) gaitcmp::testing::to_treadmill(r.trial, 1000.0 * r.mean_speed_m_s, 135.0);
+        const GaitCycles c = gait_cycles(r.trial, file_gait_events(r.trial));
+        EXPECT_NEAR(c.floor_speed_m_s, treadmill ? r.mean_speed_m_s : 0.0, 1e-3) << "treadmill " << treadmill;
+        for (Side side : {Side::Left, Side::Right}) {
+            const auto cycles = c.complete(side);
+            ASSERT_GE(cycles.size(), 3u);
+            for (const auto& cy : cycles) {
+                EXPECT_NEAR(cy.stride_length_mm, r.stride_length_mm, 0.5) << "treadmill " << treadmill << " " << to_string(side);
+                // The speed over one stride: the stride over its duration in whole frames.
+                EXPECT_NEAR(cy.speed_m_s, r.stride_length_mm / 1000.0 / cy.duration_s, 1e-3);
+            }
+        }
+    }
+}
+
 TEST(EventsCli, WriteC3dStoresTheDetectedEventsInTheEventGroup) {
     GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion3_FF.c3d");
     gaitcmp::testing::TempDir dir;
@@ -189,6 +216,33 @@ TEST(EventsCli, CyclesReportsTheOtherSideWhenOneHasNoCompleteCycle) {
     EXPECT_NE(r.err.find("no complete gait cycle on the left side"), std::string::npos) << r.err;
     EXPECT_NE(r.out.find("Right"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find(" 255 "), std::string::npos) << r.out;  // the middle right stride 255 -> 358
+}
+
+// The cycles command on a treadmill walk: the floor's speed is reported (text and JSON) and the
+// strides are over the belt.
+TEST(EventsCli, CyclesOnATreadmillReportTheBeltAndStridesOverIt) {
+    gaitcmp::testing::TempDir dir;
+    SynthOptions o;
+    o.noise_mm = 0.0;
+    SynthResult r = synthesize_gait(o);
+    gaitcmp::testing::to_treadmill(r.trial, 1000.0 * r.mean_speed_m_s, 135.0);
+    const auto file = dir / "treadmill.c3d";
+    write_c3d(r.trial, file);
+    const std::string cmd = shell_quote(gaitcmp::testing::cli_binary()) + " cycles " + shell_quote(file.string());
+    const auto text = run(cmd);
+    ASSERT_EQ(text.status, 0) << text.err;
+    EXPECT_NE(text.out.find(fmt::format("floor   moving at {:.2f} m/s (treadmill)", r.mean_speed_m_s)), std::string::npos) << text.out;
+    const auto json = run(cmd + " --json --cycle all");
+    ASSERT_EQ(json.status, 0) << json.err;
+    const auto j = nlohmann::json::parse(json.out);
+    EXPECT_NEAR(j["floor_speed_m_s"].get<double>(), r.mean_speed_m_s, 1e-3);
+    int complete = 0;
+    for (const auto& c : j["cycles"])
+        if (c["complete"].get<bool>()) {
+            EXPECT_NEAR(c["stride_length_mm"].get<double>(), r.stride_length_mm, 0.5);
+            ++complete;
+        }
+    EXPECT_GE(complete, 6);
 }
 
 TEST(EventsCli, MissingMarkersExitWithStatusTwoAndNameThem) {

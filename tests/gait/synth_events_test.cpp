@@ -11,6 +11,7 @@
 
 #include "gaitcmp/events.hpp"
 #include "gaitcmp/synth.hpp"
+#include "test_support.hpp"
 
 namespace {
 using namespace gaitcmp;
@@ -119,15 +120,7 @@ TEST(SynthEvents, TreadmillWalksMatchTheGeneratorsContacts) {
             SynthResult r = synthesize_gait(o);
             Trial& t = r.trial;
             const std::size_t n = t.frame_count;
-            const double belt_mm_s = 1000.0 * r.mean_speed_m_s, c = std::cos(135.0 * std::numbers::pi / 180.0),
-                         sn = std::sin(135.0 * std::numbers::pi / 180.0);
-            for (std::size_t m = 0; m < t.point_labels.size(); ++m)
-                for (std::size_t f = 0; f < n; ++f) {
-                    float* p = t.xyz.data() + (m * n + f) * 3;
-                    const double x = p[0] - belt_mm_s * static_cast<double>(f) / o.rate_hz, y = p[1];
-                    p[0] = static_cast<float>(c * x - sn * y);
-                    p[1] = static_cast<float>(sn * x + c * y);
-                }
+            gaitcmp::testing::to_treadmill(t, 1000.0 * r.mean_speed_m_s, 135.0);
             EventOptions eo;
             eo.source = EventSource::Kinematic;
             const GaitEvents det = gait_events(t, eo);

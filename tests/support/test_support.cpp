@@ -2,9 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <numbers>
 #include <random>
 #include <sstream>
 #include <sys/wait.h>
@@ -70,6 +72,18 @@ RunResult run(const std::string& command_line) {
     r.out = read_text(out);
     r.err = read_text(err);
     return r;
+}
+
+void to_treadmill(Trial& t, double belt_mm_s, double heading_deg) {
+    const double c = std::cos(heading_deg * std::numbers::pi / 180.0), sn = std::sin(heading_deg * std::numbers::pi / 180.0);
+    const std::size_t n = t.frame_count;
+    for (std::size_t m = 0; m < t.point_labels.size(); ++m)
+        for (std::size_t f = 0; f < n; ++f) {
+            float* p = t.xyz.data() + (m * n + f) * 3;
+            const double x = p[0] - belt_mm_s * static_cast<double>(f) / t.point_rate_hz, y = p[1];
+            p[0] = static_cast<float>(c * x - sn * y);
+            p[1] = static_cast<float>(sn * x + c * y);
+        }
 }
 
 }  // namespace gaitcmp::testing

@@ -6,6 +6,8 @@
 #include <optional>
 #include <string>
 
+#include "gaitcmp/trial.hpp"
+
 namespace gaitcmp::testing {
 
 // The shared data folder: $GAITCMP_SHARED_DATA, else ../shared/data beside the repository.
@@ -41,6 +43,10 @@ private:
 };
 
 std::string read_text(const std::filesystem::path& p);
+
+// Puts a trial walking along +X on a treadmill: every marker is carried back along X at belt_mm_s
+// (the belt; from frame 0), then the lab is turned about Z so the walk heads heading_deg from +X.
+void to_treadmill(Trial& t, double belt_mm_s, double heading_deg);
 
 }  // namespace gaitcmp::testing
 
