@@ -52,8 +52,11 @@ int main(int argc, char** argv) {
     } catch (const CLI::CallForVersion& e) {
         return app.exit(e);
     } catch (const CLI::ParseError& e) {
-        app.exit(e);
-        return 1;  // a bad command line
+        // A bad command line: one line naming the command, and status 1.
+        const auto used = app.get_subcommands();
+        const std::string command = used.empty() ? "gaitcmp" : "gaitcmp " + used.front()->get_name();
+        fmt::print(stderr, "gaitcmp: error: {}: {} (see {} --help)\n", command, gaitcmp::sanitize_utf8(e.what()), command);
+        return 1;
     } catch (const gaitcmp::Error& e) {
         fmt::print(stderr, "gaitcmp: error: {}\n", gaitcmp::sanitize_utf8(e.what()));
         return 2;

@@ -40,11 +40,14 @@ Trial hostile_trial() {
     return t;
 }
 
-TEST(Cli, BadCommandLineExitsOne) {
+TEST(Cli, BadCommandLineExitsOneWithOneLineNamingTheCommand) {
     EXPECT_EQ(run(cli() + " --no-such-flag").status, 1);
     EXPECT_EQ(run(cli()).status, 1);
-    EXPECT_EQ(run(cli() + " export").status, 1);
     EXPECT_EQ(run(cli() + " export x.c3d --format xml").status, 1);
+    const auto r = run(cli() + " export");
+    EXPECT_EQ(r.status, 1);
+    EXPECT_EQ(r.err, "gaitcmp: error: gaitcmp export: FILE is required (see gaitcmp export --help)\n");
+    EXPECT_TRUE(r.out.empty()) << r.out;
 }
 
 TEST(Cli, BadInputExitsTwoWithOneLineNamingTheFile) {
