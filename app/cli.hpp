@@ -15,10 +15,14 @@ void print_warnings(const Trial& trial);
 void emit(const std::string& out_path, const std::string& text);
 // Reads a C3D file and prints its warnings.
 Trial load(const std::string& path);
+// The command line as the process received it, each argument shell-quoted when it needs to be, so
+// it can be pasted back into a shell.
+std::string shell_command_line(int argc, const char* const* argv);
 
 void add_inspect(CLI::App& app);
 void add_export(CLI::App& app);
-void add_compare(CLI::App& app);  // cmd_compare.cpp
+// command_line: the invocation, shell-quoted (shell_command_line), recorded in the report.
+void add_compare(CLI::App& app, const std::string& command_line);  // cmd_compare.cpp
 void add_events(CLI::App& app);  // gaitcmp events
 void add_cycles(CLI::App& app);  // gaitcmp cycles
 void add_angles(CLI::App& app);      // cmd_angles.cpp

@@ -1,9 +1,7 @@
 // `gaitcmp compare A.c3d B.c3d`: the paper's comparison of two recordings, with its outputs.
 #include <fmt/format.h>
 
-#include <fstream>
 #include <memory>
-#include <sstream>
 
 #include "cli.hpp"
 #include "gaitcmp/compare.hpp"
@@ -16,33 +14,6 @@ namespace gaitcmp::cli {
 
 namespace {
 
-// The command line exactly as the process received it (Linux: /proc/self/cmdline), each argument
-// shell-quoted when it needs to be, so it can be pasted back into a shell.
-std::string this_command_line() {
-    std::ifstream in("/proc/self/cmdline", std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    const std::string raw = ss.str();
-    std::string out;
-    std::size_t start = 0;
-    while (start < raw.size()) {
-        std::size_t end = raw.find('\0', start);
-        if (end == std::string::npos) end = raw.size();
-        const std::string arg = raw.substr(start, end - start);
-        const bool plain = !arg.empty() && arg.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
-                                                                 "0123456789_-./:=,+@%") == std::string::npos;
-        if (!out.empty()) out += ' ';
-        if (plain) {
-            out += arg;
-        } else {
-            out += '\'';
-            for (char ch : arg) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-            out += '\'';
-        }
-        start = end + 1;
-    }
-    return out.empty() ? std::string("gaitcmp compare") : out;
-}
 
 // --table-frames every:N | F1,F2,... (offsets in frames from the step start).
 void parse_table_frames(const std::string& spec, CompareOptions& o) {
@@ -89,7 +60,7 @@ std::string cycles_line(const char* role, const Recording& r) {
 
 }  // namespace
 
-void add_compare(CLI::App& app) {
+void add_compare(CLI::App& app, const std::string& command_line) {
     struct Opts {
         std::string a, b, out, markerset = "paper", convention = "interior", side = "both", cycle = "middle";
         std::string range_a, range_b, time = "scale", table_frames = "every:30", format = "text", events = "auto";
@@ -121,7 +92,7 @@ void add_compare(CLI::App& app) {
     cmd->add_option("--max-gap", o->max_gap, "Fill marker gaps up to this many frames")->capture_default_str();
     cmd->add_option("--lowpass", o->lowpass_hz, "Low-pass the markers at HZ (off by default)");
     cmd->add_flag("--no-plots", o->no_plots, "Skip the figures (and their images in the report)");
-    cmd->callback([o] {
+    cmd->callback([o, command_line] {
         CompareOptions co;
         co.time = o->time == "scale" ? TimeMode::Scale : TimeMode::Normalize;
         parse_table_frames(o->table_frames, co);
@@ -152,7 +123,7 @@ void add_compare(CLI::App& app) {
         for (const auto& w : cmp.warnings) fmt::print(stderr, "gaitcmp: warning: {}\n", sanitize_utf8(w));
 
         ReportContext ctx;
-        ctx.command_line = this_command_line();
+        ctx.command_line = command_line;
         ctx.markerset = o->markerset;
         ctx.convention = o->convention;
         ctx.cycle = o->range_a.empty() ? o->cycle : "range";

@@ -29,6 +29,24 @@ Trial load(const std::string& path) {
     return t;
 }
 
+std::string shell_command_line(int argc, const char* const* argv) {
+    std::string out;
+    for (int i = 0; i < argc; ++i) {
+        const std::string arg = argv[i];
+        const bool plain = !arg.empty() && arg.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                                                 "0123456789_-./:=,+@%") == std::string::npos;
+        if (!out.empty()) out += ' ';
+        if (plain) {
+            out += arg;
+        } else {
+            out += '\'';
+            for (char ch : arg) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+            out += '\'';
+        }
+    }
+    return out;
+}
+
 }  // namespace gaitcmp::cli
 
 int main(int argc, char** argv) {
@@ -37,7 +55,7 @@ int main(int argc, char** argv) {
     app.set_version_flag("--version", "gaitcmp 0.1.0");
     gaitcmp::cli::add_inspect(app);
     gaitcmp::cli::add_export(app);
-    gaitcmp::cli::add_compare(app);
+    gaitcmp::cli::add_compare(app, gaitcmp::cli::shell_command_line(argc, argv));
     gaitcmp::cli::add_events(app);
     gaitcmp::cli::add_cycles(app);
     gaitcmp::cli::add_synth(app);
