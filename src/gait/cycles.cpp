@@ -49,8 +49,8 @@ std::optional<std::size_t> heel_marker(const Trial& t, Side side) {
     return find_role_marker(t, std::vector<std::string_view>(labels.begin(), labels.end()));
 }
 
-// Below this the floor is taken to stand still: over ground the heel marker of a flat foot drifts by
-// a few mm/s (soft tissue, marker wobble; its first rise is not counted, see floor_velocity);
+// Below this the floor is taken to stand still: over ground the heel marker of a flat foot drifts
+// horizontally by a few cm/s (0.03-0.04 m/s on the Vicon trials: soft tissue, marker wobble);
 // treadmill belts run at 0.2 m/s and more.
 constexpr double kMovingFloorMmS = 100.0;
 
@@ -67,6 +67,7 @@ Eigen::Vector3d floor_velocity(const Trial& t, const GaitEvents& events, double 
     try {
         up = vertical_axis(t);
     } catch (const Error&) {
+        // No pelvis or heel markers: the vertical stays unknown (handled below).
     }
     std::array<std::vector<double>, 3> v;
     for (Side side : {Side::Left, Side::Right}) {
