@@ -5,6 +5,7 @@
 #include "gaitcmp/angles.hpp"
 #include "gaitcmp/markerset.hpp"
 #include "gaitcmp/synth.hpp"
+#include "bench_main.hpp"
 
 static void BM_JointAngles100kFrames(benchmark::State& state) {
     gaitcmp::SynthOptions o;
@@ -24,9 +25,6 @@ static void BM_JointAngles100kFrames(benchmark::State& state) {
 BENCHMARK(BM_JointAngles100kFrames)->Unit(benchmark::kMillisecond);
 
 int main(int argc, char** argv) {
-    benchmark::Initialize(&argc, argv);
-    benchmark::AddCustomContext("measures", "six paper-preset joint angles on a 100 000-frame synthetic trial: angle-frames/s and frames/s");
-    benchmark::RunSpecifiedBenchmarks();
-    benchmark::Shutdown();
-    return 0;
+    return gaitcmp::bench::run_benchmarks(argc, argv,
+                                          "six paper-preset joint angles on a 100 000-frame synthetic trial: angle-frames/s and frames/s");
 }

@@ -14,6 +14,7 @@
 #include "gaitcmp/cycles.hpp"
 #include "gaitcmp/markerset.hpp"
 #include "gaitcmp/report.hpp"
+#include "bench_main.hpp"
 
 namespace {
 
@@ -176,9 +177,6 @@ BENCHMARK(BM_Compare)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(5);
 }  // namespace
 
 int main(int argc, char** argv) {
-    benchmark::Initialize(&argc, argv);
-    benchmark::AddCustomContext("measures", "gaitcmp compare on the two shared PiG trials: whole (with and without plots) and per stage");
-    benchmark::RunSpecifiedBenchmarks();
-    benchmark::Shutdown();
-    return 0;
+    return gaitcmp::bench::run_benchmarks(argc, argv,
+                                          "gaitcmp compare on the two shared PiG trials: whole (with and without plots) and per stage");
 }

@@ -11,6 +11,7 @@
 #include <memory>
 
 #include "gaitcmp/c3d.hpp"
+#include "bench_main.hpp"
 
 namespace {
 
@@ -131,9 +132,6 @@ BENCHMARK_CAPTURE(decode_only, large_200x100000, large_file())->Unit(benchmark::
 BENCHMARK_CAPTURE(plain_read, large_200x100000, large_file())->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 int main(int argc, char** argv) {
-    benchmark::Initialize(&argc, argv);
-    benchmark::AddCustomContext("measures", "gaitcmp::read_c3d throughput vs a plain fread of the same bytes");
-    benchmark::RunSpecifiedBenchmarks();
-    benchmark::Shutdown();
-    return 0;
+    return gaitcmp::bench::run_benchmarks(argc, argv,
+                                          "gaitcmp::read_c3d throughput vs a plain fread of the same bytes");
 }
