@@ -61,6 +61,9 @@ int main(int argc, char** argv) {
     gaitcmp::cli::add_synth(app);
     gaitcmp::cli::add_angles(app);
     gaitcmp::cli::add_markersets(app);
+    gaitcmp::cli::add_forceplates(app);
+    gaitcmp::cli::add_spm(app);
+    gaitcmp::cli::add_model(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

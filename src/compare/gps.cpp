@@ -1,0 +1,176 @@
+// Normative data, Gait Variable Scores and the Gait Profile Score (Baker et al. 2009).
+//
+// Baker R et al. (2009), The Gait Profile Score and Movement Analysis Profile, Gait & Posture
+// 30:265-269:
+//   GVS_i = sqrt( (1/T) sum_t (x_i,t - xbar_i,t^ref)^2 ),  t = the T = 51 points 0, 2, ..., 100 % of
+//   the cycle, x the patient's curve, xbar^ref the normative mean;
+//   GPS = sqrt( (1/N) sum_i GVS_i^2 ),  N = 9 per side, 15 overall (pelvis from the left side only,
+//   the pelvis being one segment).
+// The condition's GVS is the mean of its cycles' GVS (the convention, as in Baker's MAP of a
+// session); the GPS values are then the RMS of those GVS.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "gaitcmp/error.hpp"
+#include "gaitcmp/gps.hpp"
+
+namespace gaitcmp {
+
+namespace {
+// Linear interpolation of y (at the increasing abscissae x) at xq; x must span xq.
+double interpolate(const std::vector<double>& x, const std::vector<double>& y, double xq) {
+    const auto it = std::lower_bound(x.begin(), x.end(), xq);
+    const auto i = static_cast<std::size_t>(it - x.begin());
+    if (i < x.size() && x[i] == xq) return y[i];
+    const double w = (xq - x[i - 1]) / (x[i] - x[i - 1]);
+    return y[i - 1] + w * (y[i] - y[i - 1]);
+}
+
+std::vector<double> numbers(const nlohmann::json& j, const std::string& path, const std::string& what) {
+    if (!j.is_array()) throw Error(path, what + " is not an array of numbers");
+    std::vector<double> v;
+    for (const auto& x : j) {
+        if (!x.is_number()) throw Error(path, what + " holds a value that is not a number");
+        v.push_back(x.get<double>());
+        if (!std::isfinite(v.back())) throw Error(path, what + " holds a non-finite value");
+    }
+    return v;
+}
+
+void check_percent(const std::vector<double>& percent, const std::string& path) {
+    if (percent.size() < 2 || percent.front() > 0 || percent.back() < 100)
+        throw Error(path, "\"percent\" must span 0 to 100 % of the cycle");
+    for (std::size_t i = 1; i < percent.size(); ++i)
+        if (!(percent[i] > percent[i - 1])) throw Error(path, "\"percent\" must increase");
+}
+
+nlohmann::json parse_file(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw Error(path, "cannot open the normative file");
+    try {
+        return nlohmann::json::parse(in);
+    } catch (const nlohmann::json::exception& e) {
+        throw Error(path, std::string("not valid JSON: ") + e.what());
+    }
+}
+
+void read_bands(NormativeData& d, const nlohmann::json& group, const std::vector<double>& percent) {
+    for (const auto& [variable, components] : group.items()) {
+        if (!components.is_object()) continue;
+        for (const auto& [component, stats] : components.items()) {
+            if (stats.is_null()) continue;
+            const std::string key = variable + "." + component;
+            if (!stats.is_object() || !stats.contains("mean") || !stats.contains("sd"))
+                throw Error(d.file, key + " (speed " + d.speed + ") needs \"mean\" and \"sd\"");
+            NormativeBand b{percent, numbers(stats["mean"], d.file, key + " mean"), numbers(stats["sd"], d.file, key + " sd")};
+            if (b.mean.size() != percent.size() || b.sd.size() != percent.size())
+                throw Error(d.file, fmt::format("{} (speed {}) has {} means and {} SDs for {} percentages", key, d.speed,
+                                                b.mean.size(), b.sd.size(), percent.size()));
+            d.bands.emplace(key, std::move(b));
+        }
+    }
+}
+}  // namespace
+
+const NormativeBand& NormativeData::band(const std::string& variable) const {
+    const auto it = bands.find(normative_key(variable));
+    if (it == bands.end()) throw Error(file, "no normative data for " + normative_key(variable) + " (speed " + speed + ")");
+    return it->second;
+}
+
+NormativeData load_normative(const std::string& path, const std::string& speed) {
+    if (std::find(kNormativeSpeeds.begin(), kNormativeSpeeds.end(), speed) == kNormativeSpeeds.end())
+        throw Error(path, "unknown speed group '" + speed + "' (VerySlow, Slow, Free, Fast or VeryFast)");
+    const nlohmann::json j = parse_file(path);
+    if (!j.is_object() || !j.contains("percent") || !j.contains("speeds") || !j["speeds"].is_object())
+        throw Error(path, "not a normative file: it needs \"percent\" and \"speeds\"");
+    NormativeData d;
+    d.file = path;
+    d.speed = speed;
+    d.name = j.value("name", std::string());
+    d.reference = j.value("reference", std::string());
+    const std::vector<double> percent = numbers(j["percent"], path, "\"percent\"");
+    check_percent(percent, path);
+    if (!j["speeds"].contains(speed) || !j["speeds"][speed].is_object()) throw Error(path, "no speed group " + speed);
+    read_bands(d, j["speeds"][speed], percent);
+    return d;
+}
+
+std::string normative_key(const std::string& pig_variable) {
+    const bool sided = pig_variable.size() > 1 && (pig_variable[0] == 'L' || pig_variable[0] == 'R') &&
+                       std::isupper(static_cast<unsigned char>(pig_variable[1]));
+    return sided ? pig_variable.substr(1) : pig_variable;
+}
+
+double gvs_cycle_deg(const Eigen::Ref<const Eigen::RowVectorXd>& curve, const NormativeBand& band) {
+    const Eigen::Index n = curve.size();
+    double sum = 0;
+    for (int k = 0; k <= 50; ++k) {
+        const double percent = 2.0 * k;
+        // The curve's point at this percentage: exact for 101 (or 51) points, interpolated otherwise.
+        const double pos = percent / 100.0 * static_cast<double>(n - 1);
+        const auto i = std::min(static_cast<Eigen::Index>(pos), n - 2);
+        const double w = pos - static_cast<double>(i);
+        const double x = w == 0 ? curve(i) : curve(i) + w * (curve(i + 1) - curve(i));
+        const double d = x - interpolate(band.percent, band.mean, percent);
+        sum += d * d;
+    }
+    return std::sqrt(sum / 51.0);
+}
+
+namespace {
+double condition_gvs(const CycleCurves& curves, const std::string& variable, const NormativeData& norm,
+                     const std::string& source, int& cycles) {
+    const auto it = curves.find(variable);
+    if (it == curves.end() || it->second.rows() == 0) throw Error(source, "no cycles of " + variable + " for the GPS");
+    const Eigen::MatrixXd& y = it->second;
+    if (y.cols() < 2) throw Error(source, variable + ": a cycle needs at least 2 points");
+    if (!y.allFinite()) throw Error(source, variable + ": the curves hold NaN or infinite values");
+    const NormativeBand& band = norm.band(variable);
+    double sum = 0;
+    for (Eigen::Index c = 0; c < y.rows(); ++c) sum += gvs_cycle_deg(y.row(c), band);
+    cycles = static_cast<int>(y.rows());
+    return sum / static_cast<double>(y.rows());
+}
+
+double rms(const std::vector<double>& v) {
+    double s = 0;
+    for (double x : v) s += x * x;
+    return std::sqrt(s / static_cast<double>(v.size()));
+}
+}  // namespace
+
+GpsResult gait_profile_score(const CycleCurves& curves, const NormativeData& norm, const std::string& source) {
+    GpsResult r;
+    std::vector<double> left, right, overall;
+    for (const char side : {'L', 'R'}) {
+        for (const std::string_view v : kGpsVariables) {
+            const std::string name = std::string(1, side) + std::string(v);
+            const double gvs = condition_gvs(curves, name, norm, source, r.cycles[name]);
+            r.gvs_deg[name] = gvs;
+            (side == 'L' ? left : right).push_back(gvs);
+            if (side == 'L' || !v.starts_with("Pelvis")) overall.push_back(gvs);
+        }
+    }
+    r.left_gps_deg = rms(left);
+    r.right_gps_deg = rms(right);
+    r.gps_deg = rms(overall);
+    return r;
+}
+
+nlohmann::json gps_json(const GpsResult& r) {
+    nlohmann::json j;
+    j["gps_deg"] = r.gps_deg;
+    j["left_gps_deg"] = r.left_gps_deg;
+    j["right_gps_deg"] = r.right_gps_deg;
+    j["gvs_deg"] = r.gvs_deg;
+    j["cycles"] = r.cycles;
+    return j;
+}
+
+}  // namespace gaitcmp
