@@ -50,10 +50,13 @@ endif()
 if(GAITCMP_BUILD_FUZZ)
   add_subdirectory(fuzz)
 endif()
+if(GAITCMP_PYTHON)
+  add_subdirectory(python)
+endif()
 
 # Installation and the CMake package, so another project can call find_package(gaitcmp).
 include(CMakePackageConfigHelpers)
-install(TARGETS gaitcmp gaitcmp_cli EXPORT gaitcmpTargets
+install(TARGETS gaitcmp ${GAITCMP_LAYER_TARGETS} gaitcmp_cli EXPORT gaitcmpTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -27,11 +27,14 @@ target_compile_definitions(gaitcmp_test_support PUBLIC GAITCMP_SOURCE_DIR="${PRO
 file(GLOB GAITCMP_TEST_DIRS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${GAITCMP_TEST_DIRS})
   get_filename_component(layer ${dir} NAME)
-  # support: shared helpers; data: test inputs; install_consumer: a separate project (scripts/test.sh)
-  if(IS_DIRECTORY ${dir} AND NOT layer MATCHES "^(support|data|install_consumer)$")
+  # support: shared helpers; data: test inputs; install_consumer: a separate project (scripts/test.sh);
+  # layering: the build's own layer checks (below)
+  if(IS_DIRECTORY ${dir} AND NOT layer MATCHES "^(support|data|install_consumer|layering)$")
     file(GLOB layer_sources CONFIGURE_DEPENDS ${dir}/*.cpp)
     if(layer_sources)
       gaitcmp_add_test(test_${layer} ${layer_sources})
     endif()
   endif()
 endforeach()
+
+add_subdirectory(layering)

@@ -60,15 +60,6 @@ struct JointAngles {
 // entry cannot be resolved.
 JointAngles compute_joint_angles(const Trial& trial, const MarkerSet& markerset, const AngleOptions& options = {});
 
-// The two-vector angle of one frame (degrees, in [0, 180]); NaN when a vector has zero length.
-// v1 = p2 - p1, v2 = p4 - p3.
-double two_vector_angle_deg(const Eigen::Vector3d& p1, const Eigen::Vector3d& p2, const Eigen::Vector3d& p3,
-                            const Eigen::Vector3d& p4) noexcept;
-
-// Outputs of `gaitcmp angles` (README, "Angles"): CSV frame,time_s,NAME... with empty cells for
-// NaN, and JSON {point_rate, first_frame, frames, markerset, convention, angles, notes, ...}.
-std::string angles_to_csv(const JointAngles& angles);
-std::string angles_to_json(const JointAngles& angles);
 // The trial with one extra point per angle, as Plug-in Gait stores angles (x = angle in degrees,
 // y = z = 0, invalid where the angle is NaN), labelled with the angle name (LKnee, ...; Vicon's own
 // are LKneeAngles, so both can sit in one file); an existing point of that label is replaced. The

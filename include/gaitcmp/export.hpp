@@ -1,7 +1,6 @@
 #pragma once
-// Exporting a trial's data as JSON or CSV, and the text escaping every output shares. Labels and
-// descriptions come from untrusted files: CSV cells are protected against formula injection and
-// HTML text is escaped.
+// Exporting a trial's data, and the joint angles, as JSON or CSV. Text from the file goes through
+// gaitcmp/text.hpp (UTF-8 repair, CSV formula protection).
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
@@ -10,6 +9,8 @@
 #include <string_view>
 #include <vector>
 
+#include "gaitcmp/angles.hpp"
+#include "gaitcmp/text.hpp"
 #include "gaitcmp/trial.hpp"
 
 namespace gaitcmp {
@@ -22,23 +23,15 @@ struct ExportOptions {
 // The JSON document of `gaitcmp export --format json` (README, "export"), streamed as text (a
 // document object per sample would cost more than the reading itself).
 std::string trial_to_json(const Trial& trial, const ExportOptions& options = {});
-// A JSON string literal, escaped, with invalid UTF-8 replaced.
-std::string json_string(std::string_view s);
 // One row per frame: frame,time_s,LABEL_x,LABEL_y,LABEL_z,... with empty cells for invalid samples.
 std::string trial_to_csv(const Trial& trial, const ExportOptions& options = {});
 // The summary of `gaitcmp inspect`.
 nlohmann::json trial_summary_json(const Trial& trial);
 std::string trial_summary_text(const Trial& trial);
 
-// A CSV cell holding text: quoted when needed, and prefixed with ' when it would start a formula.
-std::string csv_text(std::string_view s);
-// A number cell; empty when not finite.
-std::string csv_number(double v);
-std::string html_escape(std::string_view s);
-// Replaces bytes that are not valid UTF-8 so the JSON library can always serialise the text.
-std::string sanitize_utf8(std::string_view s);
-
-// Writes `content` to `path` completely or not at all (temporary file, then rename).
-void write_file_atomic(const std::filesystem::path& path, std::string_view content);
+// Outputs of `gaitcmp angles` (README, "Angles"): CSV frame,time_s,NAME... with empty cells for
+// NaN, and JSON {point_rate, first_frame, frames, markerset, convention, angles, notes, ...}.
+std::string angles_to_csv(const JointAngles& angles);
+std::string angles_to_json(const JointAngles& angles);
 
 }  // namespace gaitcmp

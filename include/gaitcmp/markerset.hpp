@@ -71,8 +71,6 @@ struct PresetInfo {
 std::vector<PresetInfo> markerset_presets();
 // The TOML text of a preset; throws gaitcmp::Error listing the presets when unknown.
 std::string_view markerset_preset_text(std::string_view name);
-// The source-tree folder of the preset files (for the test that checks the embedded copies).
-std::filesystem::path markerset_source_dir();
 
 // A resolved endpoint: marker indices whose mean is the point.
 struct ResolvedPoint {

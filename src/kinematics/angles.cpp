@@ -9,7 +9,6 @@
 #include <numbers>
 
 #include "gaitcmp/error.hpp"
-#include "gaitcmp/export.hpp"
 #include "gaitcmp/filters.hpp"
 #include "gaitcmp/markerset.hpp"
 
@@ -27,14 +26,6 @@ std::optional<std::size_t> JointAngles::find(std::string_view name) const {
     for (std::size_t i = 0; i < names.size(); ++i)
         if (names[i] == name) return i;
     return std::nullopt;
-}
-
-double two_vector_angle_deg(const Eigen::Vector3d& p1, const Eigen::Vector3d& p2, const Eigen::Vector3d& p3,
-                            const Eigen::Vector3d& p4) noexcept {
-    const Eigen::Vector3d a = p2 - p1, b = p4 - p3;
-    const double c = a.dot(b) / std::sqrt(a.squaredNorm() * b.squaredNorm());
-    if (!std::isfinite(c)) return std::numeric_limits<double>::quiet_NaN();
-    return std::acos(std::clamp(c, -1.0, 1.0)) * (180.0 / std::numbers::pi);
 }
 
 namespace {
@@ -185,52 +176,6 @@ JointAngles compute_joint_angles(const Trial& trial, const MarkerSet& ms, const 
                                 : std::string("low-pass: off (as in the paper)"));
     if (left > 0) out.warnings.push_back(fmt::format("{} marker gaps were too long (or at a trial end) to fill; their frames have no angle", left));
     return out;
-}
-
-std::string angles_to_csv(const JointAngles& a) {
-    std::string s = "frame,time_s";
-    for (const auto& nme : a.names) s += "," + csv_text(nme);
-    s += "\n";
-    for (std::size_t f = 0; f < a.frame_count; ++f) {
-        s += fmt::format("{},{}", a.first_frame + static_cast<long long>(f), csv_number(a.time_s(f)));
-        for (const auto& v : a.values_deg) {
-            s += ',';
-            s += csv_number(v[f]);
-        }
-        s += '\n';
-    }
-    return s;
-}
-
-std::string angles_to_json(const JointAngles& a) {
-    std::string s = "{\n";
-    s += fmt::format(" \"point_rate\": {},\n \"first_frame\": {},\n \"frames\": {},\n", a.rate_hz, a.first_frame, a.frame_count);
-    s += fmt::format(" \"markerset\": {},\n \"convention\": {},\n", json_string(a.markerset), json_string(to_string(a.convention)));
-    s += " \"angles\": {";
-    for (std::size_t i = 0; i < a.names.size(); ++i) {
-        s += i ? ",\n  " : "\n  ";
-        s += json_string(a.names[i]) + ": [";
-        for (std::size_t f = 0; f < a.frame_count; ++f) {
-            if (f) s += ',';
-            const double v = a.values_deg[i][f];
-            s += std::isfinite(v) ? fmt::format("{:.6g}", v) : std::string("null");
-        }
-        s += "]";
-    }
-    s += "\n },\n \"clinical_names\": [";
-    for (std::size_t i = 0; i < a.clinical_names.size(); ++i) s += (i ? ", " : "") + json_string(a.clinical_names[i]);
-    s += "],\n \"gap_fill\": [";
-    for (std::size_t i = 0; i < a.gap_fill.size(); ++i) {
-        const auto& g = a.gap_fill[i];
-        s += fmt::format("{}{{\"marker\": {}, \"frames_filled\": {}, \"gaps_filled\": {}, \"gaps_left\": {}}}", i ? ", " : "",
-                         json_string(g.label), g.frames_filled, g.gaps_filled, g.gaps_left);
-    }
-    s += "],\n \"notes\": [";
-    for (std::size_t i = 0; i < a.notes.size(); ++i) s += (i ? ", " : "") + json_string(a.notes[i]);
-    s += "],\n \"warnings\": [";
-    for (std::size_t i = 0; i < a.warnings.size(); ++i) s += (i ? ", " : "") + json_string(a.warnings[i]);
-    s += "]\n}\n";
-    return s;
 }
 
 Trial trial_with_angle_points(const Trial& trial, const JointAngles& a) {

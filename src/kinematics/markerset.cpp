@@ -152,7 +152,7 @@ MarkerSet parse_markerset(std::string_view text, const std::string& source) {
 
 std::vector<PresetInfo> markerset_presets() {
     std::vector<PresetInfo> r;
-    for (const auto& p : detail::kPresets) {
+    for (const auto& p : presets::kPresets) {
         const MarkerSet ms = parse_markerset(p.text, "preset:" + std::string(p.name));
         r.push_back({ms.name, ms.description});
     }
@@ -161,15 +161,13 @@ std::vector<PresetInfo> markerset_presets() {
 
 std::string_view markerset_preset_text(std::string_view name) {
     std::vector<std::string> names;
-    for (const auto& p : detail::kPresets) {
+    for (const auto& p : presets::kPresets) {
         if (p.name == name) return p.text;
         names.emplace_back(p.name);
     }
     throw Error(std::string(name), fmt::format("no marker-set preset named '{}' (presets: {}; or give a .toml file)", name,
                                                fmt::join(names, ", ")));
 }
-
-std::filesystem::path markerset_source_dir() { return GAITCMP_MARKERSET_DIR; }
 
 MarkerSet load_markerset(const std::string& name_or_path) {
     const bool is_file = name_or_path.find('/') != std::string::npos || name_or_path.ends_with(".toml");

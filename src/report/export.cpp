@@ -70,8 +70,6 @@ nlohmann::json string_array(const std::vector<std::string>& v) {
 
 }  // namespace
 
-std::string json_string(std::string_view s) { return nlohmann::json(sanitize_utf8(s)).dump(); }
-
 std::string trial_to_json(const Trial& t, const ExportOptions& o) {
     const auto markers = selected_markers(t, o, true);
     std::string out;

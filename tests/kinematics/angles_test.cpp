@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "gaitcmp/angles.hpp"
+#include "gaitcmp/export.hpp"
 #include "gaitcmp/c3d.hpp"
 #include "gaitcmp/filters.hpp"
 #include "gaitcmp/markerset.hpp"
@@ -164,12 +165,11 @@ TEST(Markersets, PresetsParseAndEmbeddedCopiesMatchFiles) {
         const MarkerSet ms = load_markerset(name);
         EXPECT_EQ(ms.name, name);
         for (const char* a : {"LHip", "LKnee", "LAnkle", "RHip", "RKnee", "RAnkle"}) EXPECT_NE(ms.find(a), nullptr) << name << a;
-        const auto file = markerset_source_dir() / (std::string(name) + ".toml");
-        if (!std::filesystem::exists(file)) continue;  // an installed library without its source tree
-        std::ifstream in(file);
+        std::ifstream in(std::filesystem::path(GAITCMP_SOURCE_DIR) / "markersets" / (std::string(name) + ".toml"));
+        ASSERT_TRUE(in) << name;
         std::stringstream ss;
         ss << in.rdbuf();
-        EXPECT_EQ(ss.str(), markerset_preset_text(name)) << "run python3 src/kinematics/embed_presets.py";
+        EXPECT_EQ(ss.str(), markerset_preset_text(name)) << name;
     }
     EXPECT_THROW(load_markerset("no-such-preset"), Error);
 }

@@ -2,10 +2,14 @@
 
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <random>
 
+#include <nlohmann/json.hpp>
+#include <utf8.h>
+
 #include "gaitcmp/error.hpp"
-#include "gaitcmp/export.hpp"
+#include "gaitcmp/text.hpp"
 
 namespace gaitcmp {
 
@@ -47,26 +51,34 @@ std::string html_escape(std::string_view s) {
     return out;
 }
 
+namespace {
+bool is_control(unsigned char c) { return c < 0x20 && c != '\t' && c != '\n'; }
+}  // namespace
+
+bool is_clean_utf8(std::string_view s) {
+    for (char ch : s)
+        if (is_control(static_cast<unsigned char>(ch))) return false;
+    // utfcpp rejects overlong forms (C0 80), surrogates (ED A0 80) and code points above U+10FFFF.
+    return utf8::is_valid(s.begin(), s.end());
+}
+
 std::string sanitize_utf8(std::string_view s) {
+    if (is_clean_utf8(s)) return std::string(s);
+    std::string repaired;
+    repaired.reserve(s.size() + 8);
+    utf8::replace_invalid(s.begin(), s.end(), std::back_inserter(repaired), 0xFFFDu);
     std::string out;
-    out.reserve(s.size());
-    std::size_t i = 0;
-    while (i < s.size()) {
-        const auto c = static_cast<unsigned char>(s[i]);
-        std::size_t len = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
-        bool ok = len > 0 && i + len <= s.size();
-        for (std::size_t k = 1; ok && k < len; ++k) ok = (static_cast<unsigned char>(s[i + k]) >> 6) == 0x2;
-        if (ok && len == 1 && c < 0x20 && c != '\t' && c != '\n') ok = false;  // control bytes
-        if (ok) {
-            out.append(s.substr(i, len));
-            i += len;
-        } else {
+    out.reserve(repaired.size());
+    for (char ch : repaired) {
+        if (is_control(static_cast<unsigned char>(ch)))
             out += "\xEF\xBF\xBD";  // U+FFFD
-            ++i;
-        }
+        else
+            out += ch;
     }
     return out;
 }
+
+std::string json_string(std::string_view s) { return nlohmann::json(sanitize_utf8(s)).dump(); }
 
 void write_file_atomic(const std::filesystem::path& path, std::string_view content) {
     std::random_device rd;

@@ -1,0 +1,29 @@
+#pragma once
+// Text that leaves the program: escaping for CSV, HTML and JSON, UTF-8 repair, and whole-or-nothing
+// file writes. Labels and descriptions come from untrusted files, so every layer that writes text
+// uses these (they live in the lowest layer for that reason).
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+namespace gaitcmp {
+
+// A CSV cell holding text: quoted when needed, and prefixed with ' when it would start a formula.
+std::string csv_text(std::string_view s);
+// A number cell; empty when not finite.
+std::string csv_number(double v);
+std::string html_escape(std::string_view s);
+// A JSON string literal, escaped, with invalid UTF-8 replaced.
+std::string json_string(std::string_view s);
+
+// True when s is valid UTF-8 (no overlong forms, no surrogates) without control bytes other than
+// tab and newline.
+bool is_clean_utf8(std::string_view s);
+// s with every invalid UTF-8 sequence and every control byte (other than tab and newline) replaced by
+// U+FFFD, so any output format can carry it.
+std::string sanitize_utf8(std::string_view s);
+
+// Writes `content` to `path` completely or not at all (temporary file, then rename).
+void write_file_atomic(const std::filesystem::path& path, std::string_view content);
+
+}  // namespace gaitcmp
