@@ -1,0 +1,102 @@
+// Subject measurements: the PROCESSING group, Vicon subject files (.vsk) and NAME=VALUE overrides.
+#include <fmt/format.h>
+#include <pugixml.hpp>
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+
+#include "gaitcmp/error.hpp"
+#include "gaitcmp/model.hpp"
+#include "gaitcmp/parameters.hpp"
+
+namespace gaitcmp {
+
+namespace {
+
+// .vsk files spell sides out (LeftLegLength); PROCESSING abbreviates them (LLegLength).
+std::string processing_name(std::string_view name) {
+    auto starts = [&](std::string_view p) {
+        return name.size() > p.size() && iequals(name.substr(0, p.size()), p);
+    };
+    if (starts("Left")) return "L" + std::string(name.substr(4));
+    if (starts("Right")) return "R" + std::string(name.substr(5));
+    return std::string(name);
+}
+
+std::optional<double> parse_number(std::string_view s) {
+    while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
+    while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
+    if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+    double v = 0.0;
+    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (ec != std::errc{} || end != s.data() + s.size() || !std::isfinite(v)) return std::nullopt;
+    return v;
+}
+
+}  // namespace
+
+void SubjectMeasurements::set(std::string_view name, double value, std::string source) {
+    for (auto& m : values_) {
+        if (iequals(m.name, name)) {
+            m.value = value;
+            m.source = std::move(source);
+            return;
+        }
+    }
+    values_.push_back({std::string(name), value, std::move(source)});
+}
+
+const Measurement* SubjectMeasurements::find(std::string_view name) const {
+    for (const auto& m : values_)
+        if (iequals(m.name, name)) return &m;
+    return nullptr;
+}
+
+std::optional<double> SubjectMeasurements::value(std::string_view name) const {
+    const Measurement* m = find(name);
+    return m ? std::optional<double>(m->value) : std::nullopt;
+}
+
+SubjectMeasurements measurements_from_processing(const Trial& trial) {
+    SubjectMeasurements m;
+    const ParameterGroup* g = trial.parameters.group("PROCESSING");
+    if (!g) return m;
+    for (const auto& p : g->parameters) {
+        if (p.type == ParameterType::Char || m.find(p.name)) continue;
+        if (auto v = p.number(); v && std::isfinite(*v)) m.set(p.name, *v, "PROCESSING");
+    }
+    return m;
+}
+
+void merge_vsk(SubjectMeasurements& m, const std::filesystem::path& vsk) {
+    pugi::xml_document doc;
+    const pugi::xml_parse_result r = doc.load_file(vsk.c_str());
+    const std::string file = vsk.string();
+    if (!r) throw Error(file, fmt::format("not a readable Vicon subject file: {} (at byte {})", r.description(), r.offset));
+    std::size_t n = 0;
+    // <KinematicModel><Parameters><Parameter NAME="LeftLegLength" VALUE="940" .../> (Vicon's .vsk).
+    for (const pugi::xpath_node& node : doc.select_nodes("//Parameters/Parameter")) {
+        const pugi::xml_node p = node.node();
+        const std::string name = p.attribute("NAME").as_string();
+        const pugi::xml_attribute value_attr = p.attribute("VALUE");
+        if (name.empty() || !value_attr) continue;
+        const auto v = parse_number(value_attr.as_string());
+        if (!v) throw Error(file, fmt::format("parameter {} has a value that is not a number: '{}'", name, value_attr.as_string()));
+        m.set(processing_name(name), *v, "vsk " + file);
+        ++n;
+    }
+    if (n == 0) throw Error(file, "no <Parameter NAME=... VALUE=...> in <Parameters>: not a Vicon subject file");
+}
+
+void apply_setting(SubjectMeasurements& m, std::string_view setting) {
+    const auto eq = setting.find('=');
+    if (eq == std::string_view::npos || eq == 0)
+        throw Error("--set", fmt::format("'{}' is not NAME=VALUE", setting));
+    const auto v = parse_number(setting.substr(eq + 1));
+    if (!v) throw Error("--set", fmt::format("'{}': the value is not a number", setting));
+    m.set(processing_name(setting.substr(0, eq)), *v, "--set");
+}
+
+}  // namespace gaitcmp

@@ -1,0 +1,256 @@
+// The Plug-in Gait dynamic model and static calibration.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "gaitcmp/error.hpp"
+#include "gaitcmp/model.hpp"
+#include "segments.hpp"
+
+namespace gaitcmp {
+
+using namespace pig;
+
+namespace {
+
+constexpr double kDeg = 180.0 / std::numbers::pi;
+
+// How each output component follows from the YXZ angles (a, b, c) of distal-in-proximal: the
+// angle used, its sign and an offset in degrees, for the left and the right side. These are the
+// Plug-in Gait conventions (PiG guide, "Angle definitions"): flexion, adduction and internal
+// rotation positive on both sides, which mirrors the frontal and transverse signs between sides;
+// the ankle's foot frame has Z along the foot, so dorsiflexion is -(a + 90) and its frontal and
+// transverse angles swap; the pelvis and the foot progression are measured in the lab frame of the
+// walking direction. Checked against Vicon's stored segment frames and angles (docs/model.md).
+struct Component {
+    int angle;  // 0 = a, 1 = b, 2 = c
+    double sign, offset_deg;
+};
+using Convention = std::array<std::array<Component, 3>, 2>;  // [side][component]
+constexpr Convention kPelvis{{{{{0, 1, 0}, {1, 1, 0}, {2, -1, 0}}}, {{{0, 1, 0}, {1, -1, 0}, {2, 1, 0}}}}};
+constexpr Convention kHip{{{{{0, -1, 0}, {1, -1, 0}, {2, -1, 0}}}, {{{0, -1, 0}, {1, 1, 0}, {2, 1, 0}}}}};
+constexpr Convention kKnee{{{{{0, 1, 0}, {1, -1, 0}, {2, -1, 0}}}, {{{0, 1, 0}, {1, 1, 0}, {2, 1, 0}}}}};
+constexpr Convention kAnkle{{{{{0, -1, -90}, {2, -1, 0}, {1, -1, 0}}}, {{{0, -1, -90}, {2, 1, 0}, {1, 1, 0}}}}};
+constexpr Convention kFootProgress{{{{{0, 1, 0}, {2, 1, 0}, {1, -1, 0}}}, {{{0, 1, 0}, {2, -1, 0}, {1, 1, 0}}}}};
+
+// Degrees in (-180, 180].
+double wrap_deg(double d) {
+    if (d > 180.0) return d - 360.0;
+    if (d <= -180.0) return d + 360.0;
+    return d;
+}
+
+std::array<double, 3> convert(const Euler& e, const Convention& c, Side side) {
+    const double abc[3] = {e.a * kDeg, e.b * kDeg, e.c * kDeg};
+    std::array<double, 3> out{};
+    for (int k = 0; k < 3; ++k) {
+        const Component& comp = c[side][k];
+        out[k] = wrap_deg(comp.sign * abc[comp.angle] + comp.offset_deg);
+    }
+    return out;
+}
+
+// Output indices: the ten angles in pig_angle_names() order, then the six joint centres.
+enum : std::size_t { kPelvisOut = 0, kHipOut = 2, kKneeOut = 4, kAnkleOut = 6, kFootOut = 8, kHjcOut = 10, kKjcOut = 12, kAjcOut = 14, kOutputs = 16 };
+const char* const kPointNames[] = {"LHJC", "RHJC", "LKJC", "RKJC", "LAJC", "RAJC"};
+
+// The walking direction: the lab's horizontal axis (X or Y, Z up) along which the mid-ASIS point
+// moved most between the first and last frames where it is visible, with that sign. A trial where it
+// moves less than 200 mm (standing) takes the direction the pelvis faces (its mean X axis) instead.
+// Nexus, like this, snaps the direction to a lab axis (PiG guide, "Progression frame").
+void progression(const Markers& m, std::size_t frames, PigResult& r) {
+    std::optional<Vec3> first, last;
+    Vec3 facing = Vec3::Zero(), la, ra;
+    for (std::size_t f = 0; f < frames; ++f) {
+        if (!m.lasi.get(f, la) || !m.rasi.get(f, ra)) continue;
+        const Vec3 mid = 0.5 * (la + ra);
+        if (!first) first = mid;
+        last = mid;
+        facing += Vec3(0, 0, 1).cross(la - ra);  // up x (right-to-left) = anterior
+    }
+    Vec3 dir = first ? Vec3(*last - *first) : Vec3::UnitX();
+    dir.z() = 0;
+    if (dir.norm() < 200.0) {
+        dir = facing;
+        r.warnings.push_back("the pelvis moves less than 200 mm: the progression direction is the one it faces");
+    }
+    r.progression_axis = std::abs(dir.y()) > std::abs(dir.x()) ? 1 : 0;
+    r.progression_sign = dir[r.progression_axis] < 0 ? -1 : 1;
+}
+
+Axes lab_axes(const PigResult& r) {
+    Vec3 x = Vec3::Zero();
+    x[r.progression_axis] = r.progression_sign;
+    const Vec3 z = Vec3::UnitZ();
+    return axes_from(x, z.cross(x), z);
+}
+
+void put(ModelOutput& o, std::size_t f, const std::array<double, 3>& v) {
+    o.values[f] = v;
+    o.valid[f] = 1;
+}
+
+void put_point(ModelOutput& o, std::size_t f, const Vec3& v) { put(o, f, {v.x(), v.y(), v.z()}); }
+
+void store_frame(const SegmentFrame& s, const Axes& lab, std::size_t f, std::vector<ModelOutput>& out) {
+    for (int side = 0; side < 2; ++side) {
+        const Side sd = static_cast<Side>(side);
+        const LimbFrame& l = s.limb[side];
+        if (s.pelvis) put(out[kPelvisOut + side], f, convert(yxz(lab, s.pelvis_axes), kPelvis, sd));
+        if (l.hip) put_point(out[kHjcOut + side], f, l.hjc);
+        if (l.knee) {
+            put(out[kHipOut + side], f, convert(yxz(s.pelvis_axes, l.femur), kHip, sd));
+            put_point(out[kKjcOut + side], f, l.kjc);
+        }
+        if (l.ankle) {
+            // The knee uses the tibia without torsion (PiG guide, "Tibia").
+            put(out[kKneeOut + side], f, convert(yxz(l.femur, l.tibia_untorsioned), kKnee, sd));
+            put_point(out[kAjcOut + side], f, l.ajc);
+        }
+        if (l.foot) {
+            put(out[kAnkleOut + side], f, convert(yxz(l.tibia, l.foot_axes), kAnkle, sd));
+            put(out[kFootOut + side], f, convert(yxz(lab, l.foot_axes), kFootProgress, sd));
+        }
+    }
+}
+
+std::vector<ModelOutput> empty_outputs(std::size_t frames) {
+    std::vector<ModelOutput> out(kOutputs);
+    const auto& angles = pig_angle_names();
+    for (std::size_t i = 0; i < kOutputs; ++i) {
+        out[i].name = i < kHjcOut ? angles[i] : kPointNames[i - kHjcOut];
+        out[i].is_angle = i < kHjcOut;
+        out[i].values.assign(frames, {0.0, 0.0, 0.0});
+        out[i].valid.assign(frames, 0);
+    }
+    return out;
+}
+
+}  // namespace
+
+const std::vector<std::string>& pig_angle_names() {
+    static const std::vector<std::string> names = {
+        "LPelvisAngles", "RPelvisAngles", "LHipAngles",   "RHipAngles",          "LKneeAngles",
+        "RKneeAngles",   "LAnkleAngles",  "RAnkleAngles", "LFootProgressAngles", "RFootProgressAngles"};
+    return names;
+}
+
+const ModelOutput* PigResult::find(std::string_view name) const {
+    for (const auto& o : outputs)
+        if (o.name == name) return &o;
+    return nullptr;
+}
+
+PigResult pig_dynamic(const Trial& trial, const SubjectMeasurements& subject) {
+    const Markers m = find_markers(trial, false);
+    const std::size_t n = trial.frame_count;
+    PigResult r;
+    r.point_rate_hz = trial.point_rate_hz;
+    r.first_frame = trial.first_frame;
+    r.frames = n;
+    const bool has_iad = subject.value("InterAsisDistance").value_or(0.0) > 0;
+    const ModelParams p = resolve_params(subject, r.subject, trial.source, true, has_iad ? 0.0 : mean_asis_distance(m, n));
+    if (!has_iad) r.warnings.push_back("no InterAsisDistance: measured as the mean LASI-RASI distance of this trial");
+    progression(m, n, r);
+    const Axes lab = lab_axes(r);
+    r.outputs = empty_outputs(n);
+    SegmentFrame s;
+    for (std::size_t f = 0; f < n; ++f) {
+        compute_segments(m, p, f, s);
+        store_frame(s, lab, f, r.outputs);
+    }
+    return r;
+}
+
+PigStatic pig_static(const Trial& trial, const SubjectMeasurements& subject, const PigOptions& options) {
+    const Markers m = find_markers(trial, true);
+    const std::size_t n = trial.frame_count;
+    PigStatic out;
+    out.flat_foot = options.flat_foot;
+    const bool has_iad = subject.value("InterAsisDistance").value_or(0.0) > 0;
+    const double iad = has_iad ? 0.0 : mean_asis_distance(m, n);
+    if (!has_iad && std::isfinite(iad)) out.InterAsisDistance = iad;
+    SubjectMeasurements used;
+    const ModelParams p = resolve_params(subject, used, trial.source, false, iad);
+    static const char* const sole[] = {"LSoleDelta", "RSoleDelta"};
+    double sum_plant[2] = {0, 0}, sum_rot[2] = {0, 0};
+    std::size_t count[2] = {0, 0};
+    SegmentFrame s;
+    for (std::size_t f = 0; f < n; ++f) {
+        compute_segments(m, p, f, s);
+        for (int side = 0; side < 2; ++side) {
+            const LimbFrame& l = s.limb[side];
+            Vec3 toe, hee;
+            if (!l.foot || !m.limb[side].toe.get(f, toe) || !m.limb[side].hee.get(f, hee)) continue;
+            // The anatomical foot: Z from the toe marker to the heel marker; with the flat-foot
+            // option the heel is taken at the toe's height plus the sole delta, so the foot's long
+            // axis is parallel to the floor (PiG guide, "Static offsets").
+            if (options.flat_foot) hee.z() = toe.z() + subject.value(sole[side]).value_or(0.0);
+            const Vec3 z = (hee - toe).normalized();
+            const Vec3 x = l.tibia.col(1).cross(z).normalized();
+            const Axes anatomical = axes_from(x, z.cross(x), z);
+            // The offsets are the YXZ angles of the anatomical foot in the uncorrected one: plantar
+            // flexion about Y, rotation about X (the PiG guide's "StaticPlantFlex", "StaticRotOff").
+            const Axes& u = l.foot_uncorrected;
+            const double r02 = u.col(0).dot(anatomical.col(2)), r22 = u.col(2).dot(anatomical.col(2));
+            const double r12 = u.col(1).dot(anatomical.col(2));
+            const double plant = std::atan(-r02 / r22), rot = std::atan(r12 / std::sqrt(r02 * r02 + r22 * r22));
+            if (!std::isfinite(plant) || !std::isfinite(rot)) continue;
+            sum_plant[side] += plant;
+            sum_rot[side] += rot;
+            ++count[side];
+        }
+    }
+    if (count[0] == 0 || count[1] == 0)
+        throw Error(trial.source, fmt::format("no frame of the static trial has every marker the {} foot offsets need",
+                                              count[0] == 0 ? "left" : "right"));
+    out.frames_used = std::min(count[0], count[1]);
+    // The mean over the frames; the right rotation is stored with the opposite sign (as Nexus does).
+    out.LStaticPlantFlex = sum_plant[0] / static_cast<double>(count[0]);
+    out.LStaticRotOff = sum_rot[0] / static_cast<double>(count[0]);
+    out.RStaticPlantFlex = sum_plant[1] / static_cast<double>(count[1]);
+    out.RStaticRotOff = -sum_rot[1] / static_cast<double>(count[1]);
+    if (count[0] != count[1] || count[0] != n)
+        out.warnings.push_back(fmt::format("static offsets from {} (left) and {} (right) of {} frames (the others miss a marker)",
+                                           count[0], count[1], n));
+    return out;
+}
+
+void apply_static(SubjectMeasurements& m, const PigStatic& s, const std::string& static_name) {
+    const std::string src = "static " + static_name;
+    m.set("LStaticPlantFlex", s.LStaticPlantFlex, src);
+    m.set("LStaticRotOff", s.LStaticRotOff, src);
+    m.set("RStaticPlantFlex", s.RStaticPlantFlex, src);
+    m.set("RStaticRotOff", s.RStaticRotOff, src);
+    if (s.InterAsisDistance) m.set("InterAsisDistance", *s.InterAsisDistance, src);
+}
+
+Trial trial_with_model_outputs(const Trial& trial, const PigResult& r) {
+    if (r.frames != trial.frame_count) throw Error(trial.source, "model outputs and trial differ in frame count");
+    Trial t = trial;
+    for (const auto& o : r.outputs) {
+        const auto found = std::find(t.point_labels.begin(), t.point_labels.end(), o.name);
+        const std::size_t idx = found != t.point_labels.end()
+                                    ? static_cast<std::size_t>(found - t.point_labels.begin())
+                                    : t.add_marker(o.name, o.is_angle ? "Plug-in Gait angle (gaitcmp), degrees" : "Plug-in Gait joint centre (gaitcmp)");
+        const std::size_t n = t.frame_count;
+        for (std::size_t f = 0; f < n; ++f) {
+            float* xyz = t.xyz.data() + (idx * n + f) * 3;
+            const bool ok = o.valid[f] != 0;
+            for (int k = 0; k < 3; ++k) xyz[k] = ok ? static_cast<float>(o.values[f][k]) : 0.0f;
+            t.valid[idx * n + f] = ok ? 1 : 0;
+            t.residual[idx * n + f] = ok ? 0.0f : -1.0f;
+            t.camera_mask[idx * n + f] = 0;
+        }
+    }
+    std::vector<std::string> angles;
+    for (const auto& p : t.parameters.strings("POINT", "ANGLES")) angles.push_back(p);
+    for (const auto& name : pig_angle_names())
+        if (std::find(angles.begin(), angles.end(), name) == angles.end()) angles.push_back(name);
+    t.parameters.set("POINT", Parameter::make_strings("ANGLES", angles));
+    return t;
+}
+
+}  // namespace gaitcmp

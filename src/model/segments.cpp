@@ -1,0 +1,222 @@
+// Plug-in Gait segments: pelvis, hip joint centres, femur, tibia and foot of one frame.
+#include "segments.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "gaitcmp/error.hpp"
+
+namespace gaitcmp::pig {
+
+namespace {
+
+MarkerInput input(const Trial& t, std::size_t index) {
+    return {t.xyz.data() + index * t.frame_count * 3, t.valid.data() + index * t.frame_count};
+}
+
+MarkerInput require(const Trial& t, const char* label, const char* needed_for) {
+    const auto i = t.find_marker(label);
+    if (!i) throw Error(t.source, fmt::format("marker {} is not in the file (Plug-in Gait needs it for the {})", label, needed_for));
+    return input(t, *i);
+}
+
+double required(const SubjectMeasurements& subject, SubjectMeasurements& used, const std::string& trial, const char* name) {
+    const Measurement* m = subject.find(name);
+    if (!m)
+        throw Error(trial, fmt::format("subject measurement {} is missing (give it in the PROCESSING group, a .vsk file "
+                                       "or --set {}=VALUE)", name, name));
+    used.set(m->name, m->value, m->source);
+    return m->value;
+}
+
+double optional_value(const SubjectMeasurements& subject, SubjectMeasurements& used, const char* name, double fallback,
+                      const char* fallback_source) {
+    if (const Measurement* m = subject.find(name)) {
+        used.set(m->name, m->value, m->source);
+        return m->value;
+    }
+    used.set(name, fallback, fallback_source);
+    return fallback;
+}
+
+// The hip joint centre in the pelvis frame: Davis et al. (1991) with the constants of the Plug-in
+// Gait guide: C = 0.115 leg length - 15.3 (mean of both legs), theta = 0.5 rad, beta = 0.314 rad,
+// the ASIS-trochanter distance plus the marker radius along the pelvis's sagittal plane.
+Vec3 davis_hjc(double mean_leg_mm, double asis_trochanter_mm, double inter_asis_mm, double marker_radius_mm, Side side) {
+    constexpr double theta = 0.5, beta = 0.314;
+    const double c = mean_leg_mm * 0.115 - 15.3;
+    const double lateral = c * std::sin(theta) - inter_asis_mm / 2.0;  // < 0: towards the side
+    const double x = (-asis_trochanter_mm - marker_radius_mm) * std::cos(beta) + c * std::cos(theta) * std::sin(beta);
+    const double z = (-asis_trochanter_mm - marker_radius_mm) * std::sin(beta) - c * std::cos(theta) * std::cos(beta);
+    return {x, side == Left ? -lateral : lateral, z};
+}
+
+}  // namespace
+
+Markers find_markers(const Trial& t, bool with_heels) {
+    Markers m;
+    m.lasi = require(t, "LASI", "pelvis");
+    m.rasi = require(t, "RASI", "pelvis");
+    const auto lpsi = t.find_marker("LPSI"), rpsi = t.find_marker("RPSI"), sacr = t.find_marker("SACR");
+    if (lpsi && rpsi) {
+        m.lpsi = input(t, *lpsi);
+        m.rpsi = input(t, *rpsi);
+    } else if (sacr) {
+        // PiG guide: SACR may replace the two posterior markers.
+        m.use_sacrum = true;
+        m.sacr = input(t, *sacr);
+    } else {
+        require(t, lpsi ? "RPSI" : "LPSI", "pelvis (or SACR instead of LPSI and RPSI)");
+    }
+    static const char* const thi[] = {"LTHI", "RTHI"};
+    static const char* const kne[] = {"LKNE", "RKNE"};
+    static const char* const tib[] = {"LTIB", "RTIB"};
+    static const char* const ank[] = {"LANK", "RANK"};
+    static const char* const toe[] = {"LTOE", "RTOE"};
+    static const char* const hee[] = {"LHEE", "RHEE"};
+    for (int s = 0; s < 2; ++s) {
+        m.limb[s].thi = require(t, thi[s], "knee joint centre");
+        m.limb[s].kne = require(t, kne[s], "knee joint centre");
+        m.limb[s].tib = require(t, tib[s], "ankle joint centre");
+        m.limb[s].ank = require(t, ank[s], "ankle joint centre");
+        m.limb[s].toe = require(t, toe[s], "foot");
+        if (with_heels) m.limb[s].hee = require(t, hee[s], "static foot offsets");
+    }
+    return m;
+}
+
+double mean_asis_distance(const Markers& m, std::size_t frames) {
+    double sum = 0.0;
+    std::size_t n = 0;
+    Vec3 l, r;
+    for (std::size_t f = 0; f < frames; ++f) {
+        if (!m.lasi.get(f, l) || !m.rasi.get(f, r)) continue;
+        sum += (l - r).norm();
+        ++n;
+    }
+    return n ? sum / static_cast<double>(n) : std::nan("");
+}
+
+ModelParams resolve_params(const SubjectMeasurements& subject, SubjectMeasurements& used, const std::string& trial,
+                           bool need_offsets, double measured_iad) {
+    static const char* const leg[] = {"LLegLength", "RLegLength"};
+    static const char* const knee[] = {"LKneeWidth", "RKneeWidth"};
+    static const char* const ankle[] = {"LAnkleWidth", "RAnkleWidth"};
+    static const char* const asis_troc[] = {"LAsisTrocanterDistance", "RAsisTrocanterDistance"};
+    static const char* const torsion[] = {"LTibialTorsion", "RTibialTorsion"};
+    static const char* const plant[] = {"LStaticPlantFlex", "RStaticPlantFlex"};
+    static const char* const rot[] = {"LStaticRotOff", "RStaticRotOff"};
+    // PiG's default marker diameter is 14 mm; the radius is added to every joint offset.
+    const double radius = optional_value(subject, used, "MarkerDiameter", 14.0, "default") / 2.0;
+    const double legs[2] = {required(subject, used, trial, leg[0]), required(subject, used, trial, leg[1])};
+    double iad = subject.value("InterAsisDistance").value_or(0.0);
+    if (iad > 0) {
+        used.set("InterAsisDistance", iad, subject.find("InterAsisDistance")->source);
+    } else {
+        if (!std::isfinite(measured_iad))
+            throw Error(trial, "subject measurement InterAsisDistance is missing and LASI/RASI are never both visible to measure it");
+        iad = measured_iad;
+        used.set("InterAsisDistance", iad, "measured (mean LASI-RASI distance of this trial)");
+    }
+    ModelParams p;
+    for (int s = 0; s < 2; ++s) {
+        LimbParams& l = p.limb[s];
+        double at = subject.value(asis_troc[s]).value_or(0.0);
+        if (at > 0) {
+            used.set(asis_troc[s], at, subject.find(asis_troc[s])->source);
+        } else {
+            at = 0.1288 * legs[s] - 48.56;  // Davis et al. (1991) regression
+            used.set(asis_troc[s], at, "computed (0.1288 leg length - 48.56, Davis 1991)");
+        }
+        l.hjc_pelvis = davis_hjc((legs[0] + legs[1]) / 2.0, at, iad, radius, static_cast<Side>(s));
+        l.knee_delta = required(subject, used, trial, knee[s]) / 2.0 + radius;
+        l.ankle_delta = required(subject, used, trial, ankle[s]) / 2.0 + radius;
+        const double tt = optional_value(subject, used, torsion[s], 0.0, "default") * std::numbers::pi / 180.0;
+        l.torsion_cos = std::cos(tt);
+        l.torsion_sin = std::sin(tt);
+        if (!need_offsets) continue;
+        const double pf = required(subject, used, trial, plant[s]);
+        // The right rotation offset is stored with the opposite sign (PiG: the offsets are
+        // measured in each side's own anatomical sense).
+        const double ro = s == Left ? required(subject, used, trial, rot[s]) : -required(subject, used, trial, rot[s]);
+        l.plant_cos = std::cos(pf);
+        l.plant_sin = std::sin(pf);
+        l.rot_cos = std::cos(ro);
+        l.rot_sin = std::sin(ro);
+    }
+    return p;
+}
+
+namespace {
+
+bool pelvis(const Markers& m, std::size_t f, Vec3& origin, Axes& axes) {
+    Vec3 la, ra, back;
+    if (!m.lasi.get(f, la) || !m.rasi.get(f, ra)) return false;
+    if (m.use_sacrum) {
+        if (!m.sacr.get(f, back)) return false;
+    } else {
+        Vec3 lp, rp;
+        if (!m.lpsi.get(f, lp) || !m.rpsi.get(f, rp)) return false;
+        back = 0.5 * (lp + rp);
+    }
+    // Kadaba 1990: origin mid-ASIS, Y from RASI to LASI, X towards the origin from the sacrum made
+    // perpendicular to Y, Z = X x Y.
+    origin = 0.5 * (la + ra);
+    const Vec3 y = (la - ra).normalized();
+    const Vec3 b = origin - back;
+    const Vec3 x = (b - b.dot(y) * y).normalized();
+    axes = axes_from(x, y, x.cross(y));
+    return true;
+}
+
+void limb(const LimbMarkers& m, const LimbParams& p, Side side, std::size_t f, const Vec3& pel_origin,
+          const Axes& pel, LimbFrame& out) {
+    out.hip = true;
+    out.hjc = pel_origin + pel * p.hjc_pelvis;
+    Vec3 thi, kne, tib, ank, toe;
+    out.knee = m.thi.get(f, thi) && m.kne.get(f, kne);
+    if (!out.knee) return;
+    out.kjc = chord(thi, out.hjc, kne, p.knee_delta);
+    // Femur: Z from the knee to the hip centre, Y along the knee marker's line through the knee
+    // centre (perpendicular to Z by the chord construction), pointing left on both sides.
+    out.femur = frame_zy(out.hjc - out.kjc, side == Left ? Vec3(kne - out.kjc) : Vec3(out.kjc - kne));
+    out.knee = out.femur.allFinite();
+    out.ankle = out.knee && m.tib.get(f, tib) && m.ank.get(f, ank);
+    if (!out.ankle) return;
+    out.ajc = chord(tib, out.kjc, ank, p.ankle_delta);
+    out.tibia_untorsioned = frame_zy(out.kjc - out.ajc, side == Left ? Vec3(ank - out.ajc) : Vec3(out.ajc - ank));
+    // Tibial torsion turns the ankle's flexion axis about the tibia's Z (PiG guide, "Tibia").
+    const Vec3 x0 = out.tibia_untorsioned.col(0), y0 = out.tibia_untorsioned.col(1);
+    out.tibia = axes_from(p.torsion_cos * x0 - p.torsion_sin * y0, p.torsion_sin * x0 + p.torsion_cos * y0,
+                          out.tibia_untorsioned.col(2));
+    out.ankle = out.tibia.allFinite();
+    out.foot = out.ankle && m.toe.get(f, toe);
+    if (!out.foot) return;
+    // The uncorrected foot (PiG guide, "Foot"): Z from the toe marker to the ankle centre (pointing
+    // back), X = (ankle flexion axis) x Z, Y = Z x X.
+    const Vec3 z = (out.ajc - toe).normalized();
+    const Vec3 x = out.tibia.col(1).cross(z).normalized();
+    out.foot_uncorrected = axes_from(x, z.cross(x), z);
+    // The static offsets: plantar flexion about the foot's Y, then rotation about its new X.
+    const Vec3 x1 = p.plant_cos * x + p.plant_sin * z;
+    const Vec3 z1 = -p.plant_sin * x + p.plant_cos * z;
+    const Vec3 y0f = out.foot_uncorrected.col(1);
+    out.foot_axes = axes_from(x1, p.rot_cos * y0f - p.rot_sin * z1, p.rot_sin * y0f + p.rot_cos * z1);
+    out.foot = out.foot_axes.allFinite();
+}
+
+}  // namespace
+
+void compute_segments(const Markers& m, const ModelParams& p, std::size_t f, SegmentFrame& out) {
+    Vec3 origin;
+    out.pelvis = pelvis(m, f, origin, out.pelvis_axes) && out.pelvis_axes.allFinite();
+    for (int s = 0; s < 2; ++s) {
+        LimbFrame& l = out.limb[s];
+        l.hip = l.knee = l.ankle = l.foot = false;
+        if (out.pelvis) limb(m.limb[s], p.limb[s], static_cast<Side>(s), f, origin, out.pelvis_axes, l);
+    }
+}
+
+}  // namespace gaitcmp::pig

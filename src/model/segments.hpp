@@ -1,0 +1,78 @@
+#pragma once
+// The Plug-in Gait segments of one frame, shared by the dynamic model and the static calibration.
+// Internal to src/model.
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "gaitcmp/model.hpp"
+#include "geometry.hpp"
+
+namespace gaitcmp::pig {
+
+enum Side : int { Left = 0, Right = 1 };
+
+struct MarkerInput {
+    const float* xyz = nullptr;
+    const std::uint8_t* valid = nullptr;
+    bool get(std::size_t f, Vec3& out) const {
+        if (!valid[f]) return false;
+        const float* p = xyz + f * 3;
+        out = Vec3(p[0], p[1], p[2]);
+        return true;
+    }
+};
+
+struct LimbMarkers {
+    MarkerInput thi, kne, tib, ank, toe, hee;
+};
+
+struct Markers {
+    MarkerInput lasi, rasi, lpsi, rpsi, sacr;
+    bool use_sacrum = false;  // SACR instead of the mean of LPSI and RPSI
+    std::array<LimbMarkers, 2> limb;
+};
+
+// Looks up every marker the model needs; throws Error naming the trial and the first one absent.
+// `with_heels`: the static calibration also needs LHEE and RHEE.
+Markers find_markers(const Trial& trial, bool with_heels);
+
+struct LimbParams {
+    Vec3 hjc_pelvis = Vec3::Zero();  // hip joint centre in the pelvis frame (Davis 1991)
+    double knee_delta = 0.0;         // knee width / 2 + marker radius
+    double ankle_delta = 0.0;        // ankle width / 2 + marker radius
+    double torsion_cos = 1.0, torsion_sin = 0.0;
+    // Static offsets as rotations of the uncorrected foot frame (PiG guide, "Foot").
+    double plant_cos = 1.0, plant_sin = 0.0, rot_cos = 1.0, rot_sin = 0.0;
+};
+
+struct ModelParams {
+    std::array<LimbParams, 2> limb;
+};
+
+// The subject's measurements resolved into model parameters. `used` receives every value used, with
+// its source (computed ones included). Throws Error naming `trial_name` and a missing measurement.
+// `need_offsets`: the dynamic model needs the static offsets; the static calibration does not.
+// `measured_iad`: the inter-ASIS distance measured on the trial, used when the subject has none.
+ModelParams resolve_params(const SubjectMeasurements& subject, SubjectMeasurements& used, const std::string& trial_name,
+                           bool need_offsets, double measured_iad);
+
+struct LimbFrame {
+    bool hip = false, knee = false, ankle = false, foot = false;
+    Vec3 hjc, kjc, ajc;
+    Axes femur, tibia, tibia_untorsioned, foot_uncorrected, foot_axes;
+};
+
+struct SegmentFrame {
+    bool pelvis = false;
+    Axes pelvis_axes;
+    std::array<LimbFrame, 2> limb;
+};
+
+// Every segment of frame f (the foot with the static offsets of `p`).
+void compute_segments(const Markers& m, const ModelParams& p, std::size_t f, SegmentFrame& out);
+
+// Mean |LASI - RASI| over the frames with both markers; NaN when there is none.
+double mean_asis_distance(const Markers& m, std::size_t frames);
+
+}  // namespace gaitcmp::pig

@@ -1,0 +1,364 @@
+// Plug-in Gait against Vicon Nexus's own outputs stored in the shared trials, and analytic checks.
+//
+// The expected values are Vicon's: the angles (LHipAngles, ... or LHipAnglesV in the Motion3 files),
+// the segment frames (LFEP = hip centre, LFEO = knee centre, LTIO = ankle centre) and the static
+// offsets Nexus wrote in the PROCESSING groups. Which calibration matches which motion file is in
+// ../shared/data/README.md; the marker diameter of the -One and -Full subjects (16 mm, not PiG's
+// default 14 mm) is explained in docs/model.md and tested below.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "gaitcmp/c3d.hpp"
+#include "gaitcmp/error.hpp"
+#include "gaitcmp/model.hpp"
+#include "test_support.hpp"
+
+namespace gaitcmp {
+namespace {
+
+struct Diff {
+    double max = 0.0;
+    std::size_t compared = 0, reference = 0;
+};
+
+// |gaitcmp - Vicon| over the frames where Vicon has a value (not invalid, not all zero), modulo 360.
+Diff angle_diff(const Trial& t, const PigResult& r, const std::string& name) {
+    auto idx = t.find_marker(name);
+    if (!idx) idx = t.find_marker(name + "V");  // the Motion3 files suffix Vicon's outputs with V
+    EXPECT_TRUE(idx) << "no Vicon output " << name << " in " << t.source;
+    Diff d;
+    const ModelOutput* o = r.find(name);
+    if (!idx || !o) return d;
+    const MarkerView v = t.marker(*idx);
+    for (std::size_t f = 0; f < t.frame_count; ++f) {
+        if (!v.is_valid(f) || (v.xyz(0, f) == 0 && v.xyz(1, f) == 0 && v.xyz(2, f) == 0)) continue;
+        ++d.reference;
+        if (!o->valid[f]) continue;
+        ++d.compared;
+        for (int k = 0; k < 3; ++k) {
+            const double x = std::fmod(std::abs(o->values[f][k] - v.xyz(k, f)), 360.0);
+            d.max = std::max(d.max, std::min(x, 360.0 - x));
+        }
+    }
+    return d;
+}
+
+double point_diff(const Trial& t, const PigResult& r, const std::string& ours, const std::string& vicon) {
+    const MarkerView v = t.marker(vicon);
+    const ModelOutput* o = r.find(ours);
+    double m = 0.0;
+    for (std::size_t f = 0; f < t.frame_count; ++f) {
+        if (!v.is_valid(f) || !o->valid[f]) continue;
+        const double dx = o->values[f][0] - v.xyz(0, f), dy = o->values[f][1] - v.xyz(1, f), dz = o->values[f][2] - v.xyz(2, f);
+        m = std::max(m, std::sqrt(dx * dx + dy * dy + dz * dz));
+    }
+    return m;
+}
+
+void expect_all_angles_match(const Trial& t, const PigResult& r, double tol_deg) {
+    for (const auto& name : pig_angle_names()) {
+        const Diff d = angle_diff(t, r, name);
+        EXPECT_GT(d.reference, 100u) << name;
+        EXPECT_EQ(d.compared, d.reference) << name << ": a value missing where Vicon has one";
+        EXPECT_LE(d.max, tol_deg) << t.source << " " << name;
+        std::printf("  %-40s %-20s max |d| %.6f deg over %zu frames\n", t.source.substr(t.source.rfind('/') + 1).c_str(),
+                    name.c_str(), d.max, d.compared);
+    }
+}
+
+// Observed 2e-4 deg at most; Vicon's float32 storage alone accounts for ~1e-5.
+constexpr double kTolDeg = 1e-3;
+
+SubjectMeasurements subject_of(const Trial& t, double marker_diameter_mm) {
+    SubjectMeasurements s = measurements_from_processing(t);
+    s.set("MarkerDiameter", marker_diameter_mm, "test");
+    return s;
+}
+
+TEST(PigVicon, FlatFootOneWalkingPlusXMatchesViconAngles) {
+    GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-One.c3d");
+    const Trial t = read_c3d(path);
+    const PigResult r = pig_dynamic(t, subject_of(t, 16.0));
+    EXPECT_EQ(r.progression_axis, 0);
+    EXPECT_EQ(r.progression_sign, 1);
+    expect_all_angles_match(t, r, kTolDeg);
+    for (const char* s : {"L", "R"}) {
+        EXPECT_LT(point_diff(t, r, std::string(s) + "HJC", std::string(s) + "FEP"), 1e-3) << s;
+        EXPECT_LT(point_diff(t, r, std::string(s) + "KJC", std::string(s) + "FEO"), 1e-3) << s;
+        EXPECT_LT(point_diff(t, r, std::string(s) + "AJC", std::string(s) + "TIO"), 1e-3) << s;
+    }
+}
+
+TEST(PigVicon, FlatFootFullMatchesViconAngles) {
+    GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-Full.c3d");
+    const Trial t = read_c3d(path);
+    expect_all_angles_match(t, pig_dynamic(t, subject_of(t, 16.0)), kTolDeg);
+}
+
+// With PiG's default 14 mm markers the hip centres of the -One subject sit exactly 1 mm (the change
+// of marker radius) from Vicon's, along the Davis offset direction: Nexus used 16 mm markers there.
+TEST(PigVicon, DefaultMarkerDiameterExplainsTheOneMillimetreHipShift) {
+    GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-One.c3d");
+    const Trial t = read_c3d(path);
+    const PigResult r = pig_dynamic(t, measurements_from_processing(t));
+    ASSERT_TRUE(r.subject.find("MarkerDiameter"));
+    EXPECT_EQ(r.subject.find("MarkerDiameter")->source, "default");
+    const MarkerView v = t.marker("LFEP");
+    const ModelOutput* o = r.find("LHJC");
+    for (std::size_t f = 0; f < t.frame_count; f += 17) {
+        if (!v.is_valid(f) || !o->valid[f]) continue;
+        const double dx = o->values[f][0] - v.xyz(0, f), dy = o->values[f][1] - v.xyz(1, f), dz = o->values[f][2] - v.xyz(2, f);
+        EXPECT_NEAR(std::sqrt(dx * dx + dy * dy + dz * dz), 1.0, 2e-3) << "frame " << f;
+    }
+    // ... and the angles then differ by a few tenths of a degree at most.
+    EXPECT_LT(angle_diff(t, r, "LHipAngles").max, 1.0);
+    EXPECT_GT(angle_diff(t, r, "LHipAngles").max, 0.01);
+}
+
+Trial static_then_dynamic(const std::string& motion, const std::string& calibration, bool flat, PigResult& r, PigStatic& st) {
+    const auto m = testing::shared_c3d(motion);
+    const auto c = testing::shared_c3d(calibration);
+    Trial t = read_c3d(*m);
+    SubjectMeasurements s = measurements_from_processing(t);
+    // The static trial recomputes the offsets: the PROCESSING values must not leak into them.
+    for (const char* n : {"LStaticPlantFlex", "RStaticPlantFlex", "LStaticRotOff", "RStaticRotOff"}) s.set(n, 99.0, "poison");
+    st = pig_static(read_c3d(*c), s, PigOptions{flat});
+    apply_static(s, st, calibration);
+    r = pig_dynamic(t, s);
+    return t;
+}
+
+// Motion3 walks along +Y. Its _FF and _noFF outputs were computed with the offsets of
+// PiG_Calibration3_FF / _noFF (with and without the flat-foot option), not with the values left in
+// their PROCESSING groups (shared data README).
+TEST(PigVicon, Motion3WalkingPlusYMatchesViconWithOurStaticCalibration) {
+    GAITCMP_REQUIRE_SHARED(m1, "pig/PiG_Motion3_FF.c3d");
+    GAITCMP_REQUIRE_SHARED(m2, "pig/PiG_Calibration3_noFF.c3d");
+    struct Case {
+        const char *motion, *calibration;
+        bool flat;
+    };
+    for (const Case& c : {Case{"pig/PiG_Motion3_FF.c3d", "pig/PiG_Calibration3_FF.c3d", true},
+                          Case{"pig/PiG_Motion3_noFF.c3d", "pig/PiG_Calibration3_noFF.c3d", false},
+                          Case{"pig/PiG_Motion3_FF_N18.c3d", "pig/PiG_Calibration3_FF_N18.c3d", true}}) {
+        PigResult r;
+        PigStatic st;
+        const Trial t = static_then_dynamic(c.motion, c.calibration, c.flat, r, st);
+        EXPECT_EQ(r.progression_axis, 1) << c.motion;
+        EXPECT_EQ(r.progression_sign, 1) << c.motion;
+        expect_all_angles_match(t, r, kTolDeg);
+    }
+}
+
+TEST(PigVicon, Motion3N18MatchesViconWithItsProcessingValues) {
+    GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion3_FF_N18.c3d");
+    const Trial t = read_c3d(path);
+    const PigResult r = pig_dynamic(t, measurements_from_processing(t));
+    // Its ASIS-trochanter distances are 0 in PROCESSING: computed from leg length (Davis 1991).
+    EXPECT_NE(r.subject.find("LAsisTrocanterDistance")->source.find("computed"), std::string::npos);
+    EXPECT_NEAR(*r.subject.value("LAsisTrocanterDistance"), 0.1288 * 920 - 48.56, 1e-9);
+    expect_all_angles_match(t, r, kTolDeg);
+}
+
+// The static offsets computed from each calibration trial equal those Nexus stored (radians).
+TEST(PigStaticOffsets, EqualNexusProcessingValues) {
+    GAITCMP_REQUIRE_SHARED(probe, "pig/PiG_Calibration3_FF.c3d");
+    struct Case {
+        const char *calibration, *stored_in;
+        bool flat;
+        double diameter;
+    };
+    constexpr double kTolRad = 1e-3 * 3.14159265358979 / 180.0;  // 0.001 deg (target 0.01 deg)
+    for (const Case& c : {Case{"pig/PiG_Calibration-FlatFoot-One.c3d", "pig/PiG_Motion-FlatFoot-One.c3d", true, 16},
+                          Case{"pig/PiG_Calibration-FlatFoot-Full.c3d", "pig/PiG_Motion-FlatFoot-Full.c3d", true, 16},
+                          Case{"pig/PiG_Calibration3_FF_N18.c3d", "pig/PiG_Motion3_FF_N18.c3d", true, 14},
+                          Case{"pig/PiG_Calibration3_FF.c3d", "pig/PiG_Calibration3_FF.c3d", true, 14},
+                          Case{"pig/PiG_Calibration3_noFF.c3d", "pig/PiG_Calibration3_noFF.c3d", false, 14},
+                          Case{"pig/PiG_Calibration2-NoOption.c3d", "pig/PiG_Calibration2-NoOption.c3d", false, 14}}) {
+        const Trial cal = read_c3d(*testing::shared_c3d(c.calibration));
+        const Trial stored = read_c3d(*testing::shared_c3d(c.stored_in));
+        const SubjectMeasurements nexus = measurements_from_processing(stored);
+        SubjectMeasurements s = subject_of(cal, c.diameter);
+        const PigStatic st = pig_static(cal, s, PigOptions{c.flat});
+        EXPECT_NEAR(st.LStaticPlantFlex, *nexus.value("LStaticPlantFlex"), kTolRad) << c.calibration;
+        EXPECT_NEAR(st.RStaticPlantFlex, *nexus.value("RStaticPlantFlex"), kTolRad) << c.calibration;
+        EXPECT_NEAR(st.LStaticRotOff, *nexus.value("LStaticRotOff"), kTolRad) << c.calibration;
+        EXPECT_NEAR(st.RStaticRotOff, *nexus.value("RStaticRotOff"), kTolRad) << c.calibration;
+        std::printf("  %-40s plantflex L %+.4f R %+.4f  rotoff L %+.4f R %+.4f deg from Nexus\n", c.calibration,
+                    (st.LStaticPlantFlex - *nexus.value("LStaticPlantFlex")) * 180 / 3.14159265358979,
+                    (st.RStaticPlantFlex - *nexus.value("RStaticPlantFlex")) * 180 / 3.14159265358979,
+                    (st.LStaticRotOff - *nexus.value("LStaticRotOff")) * 180 / 3.14159265358979,
+                    (st.RStaticRotOff - *nexus.value("RStaticRotOff")) * 180 / 3.14159265358979);
+    }
+    // The flat-foot option matters: without it the -One offsets move by more than 0.1 deg.
+    const Trial cal = read_c3d(*testing::shared_c3d("pig/PiG_Calibration-FlatFoot-One.c3d"));
+    const PigStatic no_ff = pig_static(cal, subject_of(cal, 16), PigOptions{false});
+    EXPECT_GT(std::abs(no_ff.LStaticPlantFlex - 0.19717158377170563) * 180 / 3.14159265358979, 0.1);
+}
+
+// Every marker turned about the vertical by `deg` (the lab turned under the subject).
+void rotate_about_vertical(Trial& t, double deg) {
+    const double c = std::cos(deg * 3.14159265358979323846 / 180.0), s = std::sin(deg * 3.14159265358979323846 / 180.0);
+    for (std::size_t i = 0; i + 2 < t.xyz.size(); i += 3) {
+        const double x = t.xyz[i], y = t.xyz[i + 1];
+        t.xyz[i] = static_cast<float>(c * x - s * y);
+        t.xyz[i + 1] = static_cast<float>(s * x + c * y);
+    }
+}
+
+// Walking along -X, -Y and +Y (the -One trial turned by 180, 270 and 90 deg; written to C3D and read
+// back) gives the same angles: still Vicon's, within the float rounding of the turned markers.
+TEST(PigAnalytic, EveryWalkingDirectionGivesTheSameAngles) {
+    GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-One.c3d");
+    const Trial original = read_c3d(path);
+    testing::TempDir dir;
+    struct Case {
+        double deg;
+        int axis, sign;
+    };
+    for (const Case& c : {Case{90, 1, 1}, Case{180, 0, -1}, Case{270, 1, -1}}) {
+        Trial t = original;
+        rotate_about_vertical(t, c.deg);
+        const auto file = dir / "turned.c3d";
+        write_c3d(t, file);
+        const Trial back = read_c3d(file);
+        const PigResult r = pig_dynamic(back, subject_of(back, 16.0));
+        EXPECT_EQ(r.progression_axis, c.axis) << c.deg;
+        EXPECT_EQ(r.progression_sign, c.sign) << c.deg;
+        for (const auto& name : pig_angle_names()) {
+            // Compared with the unturned file's Vicon outputs (the turned file's are turned too, but
+            // angle "points" are not positions: use the original's).
+            Trial ref = original;
+            const Diff d = angle_diff(ref, r, name);
+            EXPECT_EQ(d.compared, d.reference) << name;
+            EXPECT_LE(d.max, 2e-3) << c.deg << " deg " << name;
+        }
+    }
+}
+
+TEST(PigAnalytic, MissingMarkerFramesGiveNoValueOnlyWhereNeeded) {
+    GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-One.c3d");
+    Trial t = read_c3d(path);
+    const PigResult full = pig_dynamic(t, subject_of(t, 16.0));
+    const std::size_t kne = *t.find_marker("LKNE");
+    for (std::size_t f = 100; f < 103; ++f) t.valid[kne * t.frame_count + f] = 0;
+    const PigResult r = pig_dynamic(t, subject_of(t, 16.0));
+    for (std::size_t f = 99; f < 104; ++f) {
+        const bool gap = f >= 100 && f < 103;
+        for (const char* name : {"LHipAngles", "LKneeAngles", "LAnkleAngles", "LFootProgressAngles", "LKJC", "LAJC"})
+            EXPECT_EQ(r.find(name)->valid[f] == 0, gap) << name << " frame " << f;
+        for (const char* name : {"LPelvisAngles", "RHipAngles", "RKneeAngles", "RAnkleAngles", "LHJC"}) {
+            ASSERT_TRUE(r.find(name)->valid[f]) << name << " frame " << f;
+            for (int k = 0; k < 3; ++k) EXPECT_EQ(r.find(name)->values[f][k], full.find(name)->values[f][k]) << name;
+        }
+    }
+}
+
+TEST(PigErrors, MarkerAbsentFromTheFileIsNamed) {
+    GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-One.c3d");
+    Trial t = read_c3d(path);
+    *std::find(t.point_labels.begin(), t.point_labels.end(), "LTOE") = "XTOE";
+    try {
+        pig_dynamic(t, measurements_from_processing(t));
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("LTOE"), std::string::npos) << e.what();
+    }
+}
+
+TEST(PigErrors, MissingMeasurementIsNamed) {
+    GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-One.c3d");
+    Trial t = read_c3d(path);
+    t.parameters.erase("PROCESSING", "RKneeWidth");
+    // The reader kept the first of each duplicated name; erase removes that one only: check it is gone.
+    SubjectMeasurements s = measurements_from_processing(t);
+    while (s.find("RKneeWidth")) {
+        t.parameters.erase("PROCESSING", "RKneeWidth");
+        s = measurements_from_processing(t);
+    }
+    try {
+        pig_dynamic(t, s);
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("RKneeWidth"), std::string::npos) << e.what();
+    }
+}
+
+TEST(PigSubject, VskOverridesProcessingAndSetOverridesVsk) {
+    GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-One.c3d");
+    const Trial t = read_c3d(path);
+    testing::TempDir dir;
+    const auto vsk = dir / "subject.vsk";
+    std::ofstream(vsk) << R"(<?xml version="1.0" encoding="UTF-8" standalone="no" ?>
+<KinematicModel MODEL="PlugInGait">
+  <Parameters>
+    <Parameter NAME="LeftKneeWidth" VALUE="111.5" PRIOR="0"/>
+    <Parameter NAME="MarkerDiameter" VALUE="16"/>
+    <Parameter NAME="RightAnkleWidth" VALUE="71"/>
+  </Parameters>
+</KinematicModel>
+)";
+    SubjectMeasurements s = measurements_from_processing(t);
+    EXPECT_EQ(s.find("LKneeWidth")->source, "PROCESSING");
+    merge_vsk(s, vsk);
+    EXPECT_DOUBLE_EQ(*s.value("LKneeWidth"), 111.5);
+    EXPECT_EQ(s.find("LKneeWidth")->source.rfind("vsk ", 0), 0u);
+    apply_setting(s, "RightAnkleWidth=72.5");
+    EXPECT_DOUBLE_EQ(*s.value("RAnkleWidth"), 72.5);
+    EXPECT_EQ(s.find("RAnkleWidth")->source, "--set");
+    const PigResult r = pig_dynamic(t, s);
+    EXPECT_EQ(r.subject.find("MarkerDiameter")->value, 16.0);
+    EXPECT_THROW(apply_setting(s, "LKneeWidth"), Error);
+    EXPECT_THROW(apply_setting(s, "LKneeWidth=abc"), Error);
+    const auto bad = dir / "bad.vsk";
+    std::ofstream(bad) << "<KinematicModel><Parameters>";
+    EXPECT_THROW(merge_vsk(s, bad), Error);
+}
+
+TEST(PigCli, JsonContractAndStatusCodes) {
+    GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-One.c3d");
+    GAITCMP_REQUIRE_SHARED(cal, "pig/PiG_Calibration-FlatFoot-One.c3d");
+    const std::string bin = testing::shell_quote(testing::cli_binary());
+    testing::TempDir dir;
+    const auto out_c3d = (dir / "with_model.c3d").string();
+    auto r = testing::run(bin + " model " + testing::shell_quote(path.string()) + " --static " + testing::shell_quote(cal.string()) +
+                          " --flat-foot --set MarkerDiameter=16 --write-c3d " + testing::shell_quote(out_c3d));
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["model"], "pig");
+    EXPECT_EQ(j["point_rate"], 100.0);
+    EXPECT_EQ(j["first_frame"], 342);
+    EXPECT_EQ(j["frames"], 255);
+    ASSERT_EQ(j["outputs"]["LKneeAngles"].size(), 255u);
+    EXPECT_TRUE(j["outputs"].contains("RAJC"));
+    EXPECT_EQ(j["subject"]["MarkerDiameter"]["source"], "--set");
+    EXPECT_EQ(j["subject"]["LKneeWidth"]["source"], "PROCESSING");
+    EXPECT_NEAR(j["static"]["LStaticPlantFlex"].get<double>(), 0.19717158377170563, 2e-5);
+    EXPECT_TRUE(j["subject"]["LStaticPlantFlex"]["source"].get<std::string>().rfind("static ", 0) == 0);
+    EXPECT_TRUE(j.contains("warnings"));
+    // The written trial carries the outputs as points.
+    const Trial back = read_c3d(out_c3d);
+    ASSERT_TRUE(back.find_marker("LKJC"));
+    // CSV: one row per frame.
+    r = testing::run(bin + " model " + testing::shell_quote(path.string()) + " --format csv");
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(r.out.rfind("frame,time_s,LPelvisAngles_X,LPelvisAngles_Y,LPelvisAngles_Z,", 0), 0u);
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 256);
+    // Bad --set: command line error (1). Missing measurement in a file: input error (2), named.
+    EXPECT_EQ(testing::run(bin + " model " + testing::shell_quote(path.string()) + " --set KneeWidth").status, 1);
+    Trial t = read_c3d(path);
+    while (measurements_from_processing(t).find("LKneeWidth")) t.parameters.erase("PROCESSING", "LKneeWidth");
+    const auto no_knee = (dir / "no_knee.c3d").string();
+    write_c3d(t, no_knee);
+    r = testing::run(bin + " model " + testing::shell_quote(no_knee));
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.err.find("LKneeWidth"), std::string::npos) << r.err;
+    EXPECT_EQ(testing::run(bin + " model " + testing::shell_quote(no_knee) + " --set LeftKneeWidth=110").status, 0);
+}
+
+}  // namespace
+}  // namespace gaitcmp
