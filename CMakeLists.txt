@@ -12,6 +12,7 @@ option(GAITCMP_WERROR "Treat warnings as errors" ON)
 option(GAITCMP_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GAITCMP_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(GAITCMP_BUILD_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(GAITCMP_PYTHON "Build the Python module (pybind11; skipped with a message when pybind11 is missing or under GAITCMP_SANITIZE)" ON)
 set(GAITCMP_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
 
 include(GNUInstallDirs)

@@ -1,0 +1,269 @@
+// The analysis functions: each returns the document the matching CLI command prints as JSON, built
+// by the library (angles_to_json, summary_json) or, where the CLI assembles it in app/ (events,
+// cycles), from the same library results with the same fields. tests/test_analysis.py checks every
+// one against the CLI's own output.
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <optional>
+
+#include "common.hpp"
+#include "gaitcmp/angles.hpp"
+#include "gaitcmp/compare.hpp"
+#include "gaitcmp/cycles.hpp"
+#include "gaitcmp/error.hpp"
+#include "gaitcmp/events.hpp"
+#include "gaitcmp/export.hpp"
+#include "gaitcmp/markerset.hpp"
+#include "gaitcmp/report.hpp"
+
+namespace gaitcmp::python {
+
+namespace {
+
+using nlohmann::json;
+
+json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+template <class T>
+T one_of(const std::string& what, const std::string& value, std::initializer_list<std::pair<const char*, T>> choices) {
+    std::string names;
+    for (const auto& [name, v] : choices) {
+        if (value == name) return v;
+        names += (names.empty() ? "" : ", ") + std::string(name);
+    }
+    throw py::value_error(what + " must be one of " + names + ", not '" + value + "'");
+}
+
+EventOptions event_options(const std::string& source, const std::string& method) {
+    EventOptions o;
+    o.source = one_of<EventSource>("source", source,
+                                   {{"auto", EventSource::Auto}, {"file", EventSource::File}, {"kinematic", EventSource::Kinematic}});
+    o.method = one_of<DetectionMethod>("method", method,
+                                       {{"coordinate", DetectionMethod::Coordinate}, {"velocity", DetectionMethod::Velocity}});
+    return o;
+}
+
+AngleOptions angle_options(const std::string& convention, int max_gap, std::optional<double> lowpass_hz) {
+    AngleOptions ao;
+    ao.convention = one_of<Convention>("convention", convention,
+                                       {{"interior", Convention::Interior}, {"clinical", Convention::Clinical}});
+    if (max_gap < 0) throw py::value_error("max_gap must be >= 0");
+    ao.max_gap_frames = max_gap;
+    if (lowpass_hz) {
+        if (!(*lowpass_hz > 0)) throw py::value_error("lowpass must be a positive frequency in Hz");
+        ao.lowpass_hz = lowpass_hz;
+    }
+    return ao;
+}
+
+std::vector<Side> sides_of(const std::string& side) {
+    one_of<int>("side", side, {{"left", 0}, {"right", 1}, {"both", 2}});
+    std::vector<Side> sides;
+    if (side != "right") sides.push_back(Side::Left);
+    if (side != "left") sides.push_back(Side::Right);
+    return sides;
+}
+
+// `gaitcmp events --json`.
+json events_document(const Trial& t, const GaitEvents& ev) {
+    json j;
+    j["file"] = sanitize_utf8(t.source);
+    j["point_rate_hz"] = t.point_rate_hz;
+    j["source"] = ev.source_used;
+    j["events"] = json::array();
+    for (const auto& e : ev.events)
+        j["events"].push_back({{"side", to_string(e.side)},
+                               {"event", to_string(e.type)},
+                               {"frame", e.frame_number},
+                               {"time_s", e.time_s},
+                               {"source", e.source}});
+    j["warnings"] = ev.warnings;
+    return j;
+}
+
+json cycle_json(const GaitCycle& c, int number) {
+    return {{"side", to_string(c.side)},
+            {"number", number ? json(number) : json(nullptr)},
+            {"status", c.status},
+            {"complete", c.complete},
+            {"start_frame", c.start_frame},
+            {"end_frame", c.end_frame},
+            {"duration_s", c.duration_s},
+            {"foot_off_frame", c.foot_off_frame ? json(*c.foot_off_frame) : json(nullptr)},
+            {"stance_pct", number_or_null(c.stance_pct)},
+            {"cadence_steps_per_min", number_or_null(c.cadence_steps_per_min)},
+            {"stride_length_mm", number_or_null(c.stride_length_mm)},
+            {"speed_m_s", number_or_null(c.speed_m_s)},
+            {"double_support_pct", number_or_null(c.double_support_pct)}};
+}
+
+// `gaitcmp cycles --json`: the cycles of the chosen sides (every cycle with "all", else the chosen
+// complete ones), numbered 1.. among the side's complete cycles. A side without a complete cycle is
+// a warning while another side has one, as in the CLI.
+json cycles_document(const Trial& t, const GaitEvents& ev, const GaitCycles& cyc, const std::string& which,
+                     const std::vector<Side>& sides) {
+    json rows = json::array();
+    std::vector<std::string> failures;
+    for (Side s : sides) {
+        std::vector<GaitCycle> chosen;
+        try {
+            chosen = select_cycles(cyc, s, which, t.source);
+        } catch (const Error& e) {
+            failures.push_back(e.problem());
+            continue;
+        }
+        const auto complete = cyc.complete(s);
+        auto number_of = [&](const GaitCycle& c) {
+            for (std::size_t k = 0; k < complete.size(); ++k)
+                if (complete[k].start_frame == c.start_frame) return static_cast<int>(k + 1);
+            return 0;
+        };
+        if (which == "all") {
+            for (const auto& c : cyc.cycles)
+                if (c.side == s) rows.push_back(cycle_json(c, c.complete ? number_of(c) : 0));
+        } else {
+            for (const auto& c : chosen) rows.push_back(cycle_json(c, number_of(c)));
+        }
+    }
+    if (rows.empty()) {
+        std::string all;
+        for (const auto& f : failures) all += (all.empty() ? "" : "; ") + f;
+        throw Error(t.source, all);
+    }
+    for (const auto& f : failures)
+        if (f.find("no complete gait cycle") == std::string::npos) throw Error(t.source, f);
+    json j;
+    j["file"] = sanitize_utf8(t.source);
+    j["events_source"] = ev.source_used;
+    j["floor_speed_m_s"] = cyc.floor_speed_m_s;
+    j["cycles"] = std::move(rows);
+    j["warnings"] = cyc.warnings;
+    for (const auto& f : failures) j["warnings"].push_back(f);
+    return j;
+}
+
+py::object angles_fn(const py::object& trial_or_path, const std::string& markerset, const std::string& convention,
+                     int max_gap, std::optional<double> lowpass) {
+    const AngleOptions ao = angle_options(convention, max_gap, lowpass);
+    const auto t = trial_from(trial_or_path);
+    std::string doc;
+    {
+        py::gil_scoped_release nogil;
+        const MarkerSet ms = load_markerset(markerset);
+        doc = angles_to_json(compute_joint_angles(*t, ms, ao));
+    }
+    return json_text_to_python(doc);
+}
+
+py::object events_fn(const py::object& trial_or_path, const std::string& source, const std::string& method) {
+    const EventOptions eo = event_options(source, method);
+    const auto t = trial_from(trial_or_path);
+    json doc;
+    {
+        py::gil_scoped_release nogil;
+        doc = events_document(*t, gait_events(*t, eo));
+    }
+    return to_python(doc);
+}
+
+py::object cycles_fn(const py::object& trial_or_path, const std::string& source, const std::string& method,
+                     const std::string& cycle, const std::string& side) {
+    const EventOptions eo = event_options(source, method);
+    const auto sides = sides_of(side);
+    const auto t = trial_from(trial_or_path);
+    json doc;
+    {
+        py::gil_scoped_release nogil;
+        const GaitEvents ev = gait_events(*t, eo);
+        const GaitCycles cyc = gait_cycles(*t, ev);
+        doc = cycles_document(*t, ev, cyc, cycle, sides);
+    }
+    return to_python(doc);
+}
+
+struct CompareArgs {
+    std::string markerset, convention, side, cycle, time, events;
+    std::optional<std::string> range_a, range_b;
+    py::object table_frames;
+    int max_gap = 10;
+    std::optional<double> lowpass;
+};
+
+// table_frames: an int N (a row every N frames, the CLI's every:N) or a list of offsets.
+std::string table_frames_of(const py::object& spec, CompareOptions& co) {
+    if (py::isinstance<py::int_>(spec)) {
+        co.table_every_frames = spec.cast<int>();
+        if (co.table_every_frames < 1) throw py::value_error("table_frames must be >= 1");
+        return "every:" + std::to_string(co.table_every_frames);
+    }
+    std::string text;
+    for (const auto& item : spec) {
+        const int offset = item.cast<int>();
+        if (offset < 0) throw py::value_error("table_frames offsets must be >= 0");
+        co.table_offsets.push_back(offset);
+        text += (text.empty() ? "" : ",") + std::to_string(offset);
+    }
+    if (co.table_offsets.empty()) throw py::value_error("table_frames must be an int or a non-empty list of offsets");
+    return text;
+}
+
+py::object compare_fn(const py::object& a_in, const py::object& b_in, const CompareArgs& args) {
+    CompareOptions co;
+    co.time = one_of<TimeMode>("time", args.time, {{"scale", TimeMode::Scale}, {"normalize", TimeMode::Normalize}});
+    ReportContext ctx;
+    ctx.table_frames = table_frames_of(args.table_frames, co);
+    if (sides_of(args.side).size() == 1) co.only_side = args.side == "left" ? Side::Left : Side::Right;
+    if (args.range_a.has_value() != args.range_b.has_value()) throw py::value_error("range_a and range_b go together");
+    RecordingOptions ro;
+    ro.angles = angle_options(args.convention, args.max_gap, args.lowpass);
+    ro.events = event_options(args.events, "coordinate");
+    ro.cycle = args.cycle;
+    ro.only_side = co.only_side;
+    ctx.command_line = "gaitcmp.compare (Python)";
+    ctx.markerset = args.markerset;
+    ctx.convention = args.convention;
+    ctx.cycle = args.range_a ? "range" : args.cycle;
+    ctx.side = args.side;
+    const auto ta = trial_from(a_in);
+    const auto tb = trial_from(b_in);
+    json doc;
+    {
+        py::gil_scoped_release nogil;
+        RecordingOptions ro_a = ro, ro_b = ro;
+        if (args.range_a) {
+            ro_a.range = parse_frame_range(*args.range_a, "range_a");
+            ro_b.range = parse_frame_range(*args.range_b, "range_b");
+        }
+        const MarkerSet ms = load_markerset(args.markerset);
+        const Recording a = prepare_recording(*ta, ms, ro_a);
+        const Recording b = prepare_recording(*tb, ms, ro_b);
+        doc = summary_json(a, b, compare_recordings(a, b, co), ctx);
+    }
+    return to_python(doc);
+}
+
+}  // namespace
+
+void bind_analysis(py::module_& m) {
+    m.def("angles", &angles_fn, py::arg("trial_or_path"), py::arg("markerset") = "paper", py::arg("convention") = "interior",
+          py::arg("max_gap") = 10, py::arg("lowpass") = py::none(),
+          "Joint angles: the document of `gaitcmp angles --format json` (angles: {NAME: [deg or None]}, ...)");
+    m.def("events", &events_fn, py::arg("trial_or_path"), py::arg("source") = "auto", py::arg("method") = "coordinate",
+          "Foot strikes and foot offs: the document of `gaitcmp events --json`");
+    m.def("cycles", &cycles_fn, py::arg("trial_or_path"), py::arg("source") = "auto", py::arg("method") = "coordinate",
+          py::arg("cycle") = "all", py::arg("side") = "both",
+          "Gait cycles with their spatio-temporal parameters: the document of `gaitcmp cycles --json`");
+    m.def("compare", [](const py::object& a, const py::object& b, const std::string& markerset, const std::string& convention,
+                        const std::string& side, const std::string& cycle, std::optional<std::string> range_a,
+                        std::optional<std::string> range_b, const std::string& time, const py::object& table_frames,
+                        const std::string& events, int max_gap, std::optional<double> lowpass) {
+        return compare_fn(a, b, CompareArgs{markerset, convention, side, cycle, time, events, range_a, range_b, table_frames, max_gap, lowpass});
+    }, py::arg("a"), py::arg("b"), py::kw_only(), py::arg("markerset") = "paper", py::arg("convention") = "interior",
+          py::arg("side") = "both", py::arg("cycle") = "middle", py::arg("range_a") = py::none(), py::arg("range_b") = py::none(),
+          py::arg("time") = "scale", py::arg("table_frames") = 30, py::arg("events") = "auto", py::arg("max_gap") = 10,
+          py::arg("lowpass") = py::none(),
+          "The comparison of two recordings: the summary.json document of `gaitcmp compare`");
+}
+
+}  // namespace gaitcmp::python

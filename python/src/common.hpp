@@ -1,0 +1,36 @@
+#pragma once
+// Shared helpers of the Python module (docs/python.md): text and JSON conversion, and the
+// "trial or path" argument every analysis function takes. No analysis happens here: the module only
+// converts between Python and the C++ library.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <string_view>
+
+#include "gaitcmp/trial.hpp"
+
+namespace gaitcmp::python {
+
+namespace py = pybind11;
+
+// Text from a file as a Python str: invalid UTF-8 is replaced (sanitize_utf8), so no label can make
+// the conversion fail.
+py::str text(std::string_view s);
+
+// nlohmann::json -> Python (dict, list, str, int, float, bool, None). Non-finite numbers become None,
+// as they do when the CLI dumps the same document.
+py::object to_python(const nlohmann::json& j);
+// A JSON text -> Python, through the standard json module (the CLI's documents, as text).
+py::object json_text_to_python(const std::string& json_text);
+
+// A Trial object, or a path (str or os.PathLike) read with read_c3d (without the GIL).
+std::shared_ptr<const Trial> trial_from(const py::object& trial_or_path);
+
+void bind_trial(py::module_& m);
+void bind_analysis(py::module_& m);
+void bind_optional(py::module_& m);
+
+}  // namespace gaitcmp::python

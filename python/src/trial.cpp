@@ -1,0 +1,291 @@
+// gaitcmp.Trial: the C++ Trial, with its sample arrays exposed as numpy views of its own memory.
+//
+// Views: each array is built on the Trial's buffer with the Python Trial object as its base, so the
+// array keeps the trial alive after `del trial`; the arrays are read-only because the trial's
+// invariants (an invalid sample is NaN, `valid` says which) must hold when it is written back.
+#include <pybind11/stl.h>
+
+#include <cstring>
+#include <filesystem>
+#include <vector>
+
+#include "common.hpp"
+#include "gaitcmp/c3d.hpp"
+#include "gaitcmp/export.hpp"
+#include "gaitcmp/synth.hpp"
+
+namespace gaitcmp::python {
+
+namespace {
+
+using TrialPtr = std::shared_ptr<Trial>;
+
+template <class T>
+py::array read_only_view(const T* data, std::vector<py::ssize_t> shape, const py::handle& owner) {
+    std::vector<py::ssize_t> strides(shape.size());
+    py::ssize_t step = static_cast<py::ssize_t>(sizeof(T));
+    for (std::size_t i = shape.size(); i-- > 0;) {
+        strides[i] = step;
+        step *= shape[i];
+    }
+    // An empty trial may have no buffer at all: numpy then owns a zero-length one.
+    py::array_t<T> a(shape, strides, step == 0 ? nullptr : data, step == 0 ? py::handle() : owner);
+    py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+    return a;
+}
+
+py::ssize_t ssize(std::size_t n) { return static_cast<py::ssize_t>(n); }
+
+py::list texts(const std::vector<std::string>& v) {
+    py::list out;
+    for (const auto& s : v) out.append(text(s));
+    return out;
+}
+
+py::list events_of(const Trial& t) {
+    py::list out;
+    for (const auto& e : t.events) {
+        py::dict d;
+        d["context"] = text(e.context);
+        d["label"] = text(e.label);
+        d["time_s"] = e.time_s;
+        d["frame"] = e.frame_number;
+        d["description"] = text(e.description);
+        d["subject"] = text(e.subject);
+        d["icon_id"] = e.icon_id;
+        out.append(std::move(d));
+    }
+    return out;
+}
+
+std::string_view type_name(ParameterType t) {
+    switch (t) {
+        case ParameterType::Char: return "char";
+        case ParameterType::Byte: return "byte";
+        case ParameterType::Int16: return "int16";
+        case ParameterType::Float: return "float";
+    }
+    return "?";
+}
+
+// A parameter's value, typed: Char -> str (one string) or list of str; numbers -> int / float for a
+// scalar (no dimensions), else a numpy array whose shape is the C3D dimensions reversed (C3D's first
+// dimension varies fastest, numpy's last).
+py::object parameter_value(const Parameter& p) {
+    if (p.type == ParameterType::Char) {
+        if (p.dims.size() <= 1) return text(p.string());
+        return texts(p.strings());
+    }
+    std::vector<py::ssize_t> shape;
+    for (auto it = p.dims.rbegin(); it != p.dims.rend(); ++it) shape.push_back(*it);
+    if (p.type == ParameterType::Float) {
+        if (shape.empty()) return p.floats.empty() ? py::object(py::none()) : py::object(py::float_(p.floats[0]));
+        py::array_t<float> a(shape);
+        if (static_cast<std::size_t>(a.size()) != p.floats.size()) return py::cast(p.floats);
+        std::memcpy(a.mutable_data(), p.floats.data(), p.floats.size() * sizeof(float));
+        return a;
+    }
+    if (shape.empty()) return p.ints.empty() ? py::object(py::none()) : py::object(py::int_(p.ints[0]));
+    py::array_t<std::int32_t> a(shape);
+    if (static_cast<std::size_t>(a.size()) != p.ints.size()) return py::cast(p.ints);
+    std::memcpy(a.mutable_data(), p.ints.data(), p.ints.size() * sizeof(std::int32_t));
+    return a;
+}
+
+py::dict parameter_details(const Parameter& p) {
+    py::dict d;
+    d["name"] = text(p.name);
+    d["description"] = text(p.description);
+    d["type"] = py::str(std::string(type_name(p.type)));
+    d["dims"] = py::cast(p.dims);
+    d["locked"] = p.locked;
+    d["value"] = parameter_value(p);
+    return d;
+}
+
+// Dict-like views of the parameter tree; they hold the trial, so they outlive `del trial`.
+struct GroupView {
+    TrialPtr trial;
+    std::size_t index = 0;
+    const ParameterGroup& group() const { return trial->parameters.groups[index]; }
+    const Parameter& at(const std::string& name) const {
+        const Parameter* p = group().find(name);
+        if (!p) throw py::key_error(name);
+        return *p;
+    }
+};
+struct ParametersView {
+    TrialPtr trial;
+    GroupView at(const std::string& name) const {
+        const auto& gs = trial->parameters.groups;
+        for (std::size_t i = 0; i < gs.size(); ++i)
+            if (iequals(gs[i].name, name)) return GroupView{trial, i};
+        throw py::key_error(name);
+    }
+};
+
+py::list group_keys(const GroupView& g) {
+    py::list out;
+    for (const auto& p : g.group().parameters) out.append(text(p.name));
+    return out;
+}
+py::list tree_keys(const ParametersView& v) {
+    py::list out;
+    for (const auto& g : v.trial->parameters.groups) out.append(text(g.name));
+    return out;
+}
+
+void bind_parameters(py::module_& m) {
+    py::class_<GroupView>(m, "ParameterGroup", "One parameter group: a read-only mapping NAME -> typed value")
+        .def_property_readonly("name", [](const GroupView& g) { return text(g.group().name); })
+        .def_property_readonly("description", [](const GroupView& g) { return text(g.group().description); })
+        .def("__getitem__", [](const GroupView& g, const std::string& n) { return parameter_value(g.at(n)); })
+        .def("__contains__", [](const GroupView& g, const std::string& n) { return g.group().find(n) != nullptr; })
+        .def("__len__", [](const GroupView& g) { return g.group().parameters.size(); })
+        .def("keys", &group_keys)
+        .def("__iter__", [](const GroupView& g) { return py::iter(group_keys(g)); })
+        .def("items", [](const GroupView& g) {
+            py::list out;
+            for (const auto& p : g.group().parameters) out.append(py::make_tuple(text(p.name), parameter_value(p)));
+            return out;
+        })
+        .def("get", [](const GroupView& g, const std::string& n, py::object dflt) {
+            const Parameter* p = g.group().find(n);
+            return p ? parameter_value(*p) : dflt;
+        }, py::arg("name"), py::arg("default") = py::none())
+        .def("details", [](const GroupView& g, const std::string& n) { return parameter_details(g.at(n)); },
+             "type (char, byte, int16, float), dims (C3D order), description, locked and value of one parameter")
+        .def("__repr__", [](const GroupView& g) { return "<gaitcmp.ParameterGroup " + sanitize_utf8(g.group().name) + ">"; });
+
+    py::class_<ParametersView>(m, "Parameters", "The parameter tree: a read-only mapping GROUP -> ParameterGroup (names case-insensitive)")
+        .def("__getitem__", &ParametersView::at)
+        .def("__contains__", [](const ParametersView& v, const std::string& n) { return v.trial->parameters.group(n) != nullptr; })
+        .def("__len__", [](const ParametersView& v) { return v.trial->parameters.groups.size(); })
+        .def("keys", &tree_keys)
+        .def("__iter__", [](const ParametersView& v) { return py::iter(tree_keys(v)); })
+        .def("items", [](const ParametersView& v) {
+            py::list out;
+            for (std::size_t i = 0; i < v.trial->parameters.groups.size(); ++i)
+                out.append(py::make_tuple(text(v.trial->parameters.groups[i].name), GroupView{v.trial, i}));
+            return out;
+        })
+        .def("to_dict", [](const ParametersView& v) {
+            py::dict out;
+            for (const auto& g : v.trial->parameters.groups) {
+                py::dict group;
+                for (const auto& p : g.parameters) group[text(p.name)] = parameter_value(p);
+                out[text(g.name)] = std::move(group);
+            }
+            return out;
+        }, "A plain nested dict copy {GROUP: {NAME: value}}");
+}
+
+Storage parse_storage(const std::string& s) {
+    if (s == "float") return Storage::Float;
+    if (s == "integer") return Storage::Integer;
+    throw py::value_error("storage must be 'float' or 'integer', not '" + s + "'");
+}
+
+void bind_trial_arrays(py::class_<Trial, TrialPtr>& c) {
+    c.def_property_readonly("points", [](const py::object& self) {
+         const Trial& t = self.cast<const Trial&>();
+         return read_only_view(t.xyz.data(), {ssize(t.point_count()), ssize(t.frame_count), 3}, self);
+     }, "float32 markers x frames x 3 (the file's POINT:UNITS), NaN where invalid; a read-only view of the trial")
+        .def_property_readonly("valid", [](const py::object& self) {
+            const Trial& t = self.cast<const Trial&>();
+            return read_only_view(reinterpret_cast<const bool*>(t.valid.data()), {ssize(t.point_count()), ssize(t.frame_count)}, self);
+        }, "bool markers x frames: the sample is valid (a view)")
+        .def_property_readonly("residuals", [](const py::object& self) {
+            const Trial& t = self.cast<const Trial&>();
+            return read_only_view(t.residual.data(), {ssize(t.point_count()), ssize(t.frame_count)}, self);
+        }, "float32 markers x frames: C3D residual, -1 where invalid (a view)")
+        .def_property_readonly("camera_masks", [](const py::object& self) {
+            const Trial& t = self.cast<const Trial&>();
+            return read_only_view(t.camera_mask.data(), {ssize(t.point_count()), ssize(t.frame_count)}, self);
+        }, "uint8 markers x frames: bit i = camera i+1 contributed (a view)")
+        .def_property_readonly("analogs", [](const py::object& self) {
+            const Trial& t = self.cast<const Trial&>();
+            return read_only_view(t.analog.data(), {ssize(t.analog_count()), ssize(t.analog_sample_count())}, self);
+        }, "float32 channels x samples, real values (a view)");
+}
+
+void bind_trial_class(py::module_& m) {
+    py::class_<Trial, TrialPtr> c(m, "Trial", "A C3D trial (gaitcmp::Trial); read it with gaitcmp.read_c3d");
+    bind_trial_arrays(c);
+    c.def_property_readonly("source", [](const Trial& t) { return text(t.source); })
+        .def_property_readonly("point_labels", [](const Trial& t) { return texts(t.point_labels); })
+        .def_property_readonly("point_descriptions", [](const Trial& t) { return texts(t.point_descriptions); })
+        .def_property_readonly("point_units", [](const Trial& t) { return text(t.point_units); })
+        .def_property_readonly("point_rate", [](const Trial& t) { return t.point_rate_hz; })
+        .def_property_readonly("first_frame", [](const Trial& t) { return t.first_frame; })
+        .def_property_readonly("last_frame", [](const Trial& t) { return t.last_frame(); })
+        .def_property_readonly("frames", [](const Trial& t) { return t.frame_count; })
+        .def_property_readonly("analog_labels", [](const Trial& t) { return texts(t.analog_labels); })
+        .def_property_readonly("analog_units", [](const Trial& t) { return texts(t.analog_units); })
+        .def_property_readonly("analog_rate", [](const Trial& t) { return t.analog_rate_hz; })
+        .def_property_readonly("analog_samples_per_frame", [](const Trial& t) { return t.analog_samples_per_frame; })
+        .def_property_readonly("events", [](const Trial& t) { return events_of(t); })
+        .def_property_readonly("parameters", [](const TrialPtr& t) { return ParametersView{t}; })
+        .def_property_readonly("processor", [](const Trial& t) { return py::str(std::string(to_string(t.processor))); })
+        .def_property_readonly("storage", [](const Trial& t) { return py::str(std::string(to_string(t.storage))); })
+        .def_property_readonly("warnings", [](const Trial& t) { return texts(t.warnings); })
+        .def("marker_index", [](const Trial& t, const std::string& label) -> py::object {
+            const auto i = t.find_marker(label);
+            return i ? py::object(py::int_(*i)) : py::object(py::none());
+        }, py::arg("label"), "Index of a marker by label (exact, then case- and blank-insensitive); None when absent")
+        .def("__repr__", [](const Trial& t) {
+            return "<gaitcmp.Trial " + sanitize_utf8(t.source) + ": " + std::to_string(t.point_count()) + " markers x " +
+                   std::to_string(t.frame_count) + " frames at " + std::to_string(t.point_rate_hz) + " Hz>";
+        })
+        // Pickled as the C3D bytes write_c3d would write (for multiprocessing and Dask workers).
+        .def(py::pickle(
+            [](const Trial& t) {
+                std::vector<std::byte> bytes;
+                {
+                    py::gil_scoped_release nogil;
+                    bytes = encode_c3d(t);
+                }
+                return py::make_tuple(py::bytes(reinterpret_cast<const char*>(bytes.data()), bytes.size()), text(t.source));
+            },
+            [](const py::tuple& state) {
+                const std::string bytes = state[0].cast<std::string>();
+                const std::string name = state[1].cast<std::string>();
+                py::gil_scoped_release nogil;
+                return std::make_shared<Trial>(read_c3d(std::as_bytes(std::span(bytes.data(), bytes.size())), name));
+            }));
+}
+
+}  // namespace
+
+void bind_trial(py::module_& m) {
+    bind_parameters(m);
+    bind_trial_class(m);
+    m.def("read_c3d", [](const py::object& path) {
+        return std::const_pointer_cast<Trial>(trial_from(path));
+    }, py::arg("path"), "Reads a C3D file (str or os.PathLike). Raises C3DError for a bad file.");
+    m.def("write_c3d", [](const Trial& t, const py::object& path, const std::string& storage) {
+        const std::string p = py::module_::import("os").attr("fspath")(path).cast<std::string>();
+        const WriteOptions o{parse_storage(storage)};
+        py::gil_scoped_release nogil;
+        write_c3d(t, std::filesystem::path(p), o);
+    }, py::arg("trial"), py::arg("path"), py::arg("storage") = "float",
+          "Writes an Intel C3D file, completely or not at all; storage 'float' or 'integer'.");
+    m.def("synth", [](int cycles, double rate, double speed, double height, unsigned seed, double variation,
+                      std::size_t frames, std::size_t markers) {
+        SynthOptions o;
+        o.cycles = cycles;
+        o.rate_hz = rate;
+        o.speed_m_s = speed;
+        o.height_m = height;
+        o.seed = seed;
+        o.variation = variation;
+        o.frames = frames;
+        o.markers = markers;
+        py::gil_scoped_release nogil;
+        return std::make_shared<Trial>(synthesize_gait(o).trial);
+    }, py::arg("cycles") = 5, py::arg("rate") = 100.0, py::arg("speed") = 1.3, py::arg("height") = 1.75, py::arg("seed") = 1u,
+          py::arg("variation") = 0.0, py::arg("frames") = 0, py::arg("markers") = 0,
+          "A synthetic walking trial (gaitcmp synth; README, 'Synthetic gait').");
+}
+
+}  // namespace gaitcmp::python
