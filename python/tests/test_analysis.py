@@ -1,0 +1,102 @@
+"""The dict-returning functions equal the CLI's JSON documents for the same inputs."""
+import math
+
+import pytest
+
+import gaitcmp
+from conftest import cli_json, run_cli
+
+GAIT_FILES = ["c3d/pig/PiG_Motion-FlatFoot-Full.c3d", "c3d/pig/PiG_Motion-FlatFoot-One.c3d",
+              "c3d/pig/PiG_Motion3_FF.c3d", "c3d/c3d.org/sample09/PlugInC3D.c3d"]
+
+
+def same(a, b, path="$"):
+    """Equal documents; floats equal to the last bit except for JSON's text round trip (1e-12)."""
+    if isinstance(a, float) or isinstance(b, float):
+        assert isinstance(a, (int, float)) and isinstance(b, (int, float)), f"{path}: {a!r} vs {b!r}"
+        assert math.isclose(a, b, rel_tol=1e-12, abs_tol=1e-12), f"{path}: {a!r} vs {b!r}"
+    elif isinstance(a, dict):
+        assert isinstance(b, dict) and set(a) == set(b), f"{path}: keys {sorted(a)} vs {sorted(b)}"
+        for k in a:
+            same(a[k], b[k], f"{path}.{k}")
+    elif isinstance(a, list):
+        assert isinstance(b, list) and len(a) == len(b), f"{path}: length {len(a)} vs {len(b)}"
+        for i, (x, y) in enumerate(zip(a, b)):
+            same(x, y, f"{path}[{i}]")
+    else:
+        assert a == b, f"{path}: {a!r} vs {b!r}"
+
+
+@pytest.mark.parametrize("name", GAIT_FILES)
+@pytest.mark.parametrize("markerset,convention", [("pig-sagittal", "clinical"), ("paper", "interior")])
+def test_angles_equal_cli(shared, gaitcmp_bin, name, markerset, convention):
+    path = shared / name
+    proc = run_cli(gaitcmp_bin, "angles", path, "--markerset", markerset, "--convention", convention,
+                   "--format", "json", check=False)
+    if proc.returncode != 0:  # e.g. the paper set needs CLAV: the module must fail the same way
+        with pytest.raises(gaitcmp.C3DError):
+            gaitcmp.angles(path, markerset=markerset, convention=convention)
+        return
+    import json
+    same(gaitcmp.angles(str(path), markerset=markerset, convention=convention), json.loads(proc.stdout))
+
+
+@pytest.mark.parametrize("name", GAIT_FILES)
+@pytest.mark.parametrize("source", ["auto", "kinematic"])
+def test_events_equal_cli(shared, gaitcmp_bin, name, source):
+    path = shared / name
+    same(gaitcmp.events(path, source=source), cli_json(gaitcmp_bin, "events", path, "--source", source, "--json"))
+
+
+@pytest.mark.parametrize("name", GAIT_FILES)
+@pytest.mark.parametrize("cycle,side", [("all", "both"), ("middle", "left"), ("1", "right")])
+def test_cycles_equal_cli(shared, gaitcmp_bin, name, cycle, side):
+    path = shared / name
+    doc = gaitcmp.cycles(gaitcmp.read_c3d(path), cycle=cycle, side=side)
+    same(doc, cli_json(gaitcmp_bin, "cycles", path, "--cycle", cycle, "--side", side, "--json"))
+    assert doc["cycles"], "the test files all have complete cycles"
+
+
+def test_cycles_of_a_synthetic_walk_match_its_truth(tmp_path):
+    # Independent of the CLI: the generator's contacts are known before the code runs.
+    t = gaitcmp.synth(cycles=4, speed=1.3)
+    doc = gaitcmp.cycles(t, source="file")
+    strikes = {side: [e["frame"] for e in t.events if e["context"] == side and e["label"] == "Foot Strike"]
+               for side in ("Left", "Right")}
+    for c in doc["cycles"]:
+        if c["complete"]:
+            s = strikes[c["side"]]
+            assert c["start_frame"] in s and s[s.index(c["start_frame"]) + 1] == c["end_frame"]
+            assert c["speed_m_s"] == pytest.approx(1.3, rel=0.05)
+
+
+@pytest.mark.parametrize("options,cli", [
+    ({}, []),
+    ({"markerset": "pig-sagittal", "convention": "clinical", "time": "normalize", "cycle": "all"},
+     ["--markerset", "pig-sagittal", "--convention", "clinical", "--time", "normalize", "--cycle", "all"]),
+    ({"markerset": "pig-sagittal", "side": "left", "table_frames": [0, 10, 20]},
+     ["--markerset", "pig-sagittal", "--side", "left", "--table-frames", "0,10,20"]),
+])
+def test_compare_equals_cli_summary(shared, gaitcmp_bin, options, cli, tmp_path):
+    a = shared / "c3d/pig/PiG_Motion-FlatFoot-Full.c3d"
+    b = shared / "c3d/pig/PiG_Motion-FlatFoot-One.c3d"
+    proc = run_cli(gaitcmp_bin, "compare", a, b, *cli, "--format", "json", "--no-plots", check=False)
+    if proc.returncode != 0:
+        with pytest.raises(gaitcmp.C3DError):
+            gaitcmp.compare(a, b, **options)
+        return
+    import json
+    expected = json.loads(proc.stdout)
+    got = gaitcmp.compare(str(a), gaitcmp.read_c3d(b), **options)
+    # The command line is the one place where the two differ: it records how each was called.
+    for doc in (expected, got):
+        doc.pop("command_line", None)
+        doc.get("context", {}).pop("command_line", None)
+    same(got, expected)
+
+
+def test_trial_and_path_give_the_same_documents(shared):
+    path = shared / "c3d/pig/PiG_Motion-FlatFoot-One.c3d"
+    t = gaitcmp.read_c3d(path)
+    assert gaitcmp.cycles(t) == gaitcmp.cycles(path)
+    assert gaitcmp.events(t) == gaitcmp.events(str(path))
