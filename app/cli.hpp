@@ -28,6 +28,7 @@ void add_cycles(CLI::App& app);  // gaitcmp cycles
 void add_angles(CLI::App& app);      // cmd_angles.cpp
 void add_markersets(CLI::App& app);  // cmd_angles.cpp
 void add_synth(CLI::App& app);       // cmd_synth.cpp
+void add_batch(CLI::App& app);       // cmd_batch.cpp
 void add_forceplates(CLI::App& app);  // cmd_forceplates.cpp
 void add_spm(CLI::App& app);         // cmd_spm.cpp
 void add_model(CLI::App& app);       // cmd_model.cpp

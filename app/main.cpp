@@ -59,6 +59,7 @@ int main(int argc, char** argv) {
     gaitcmp::cli::add_events(app);
     gaitcmp::cli::add_cycles(app);
     gaitcmp::cli::add_synth(app);
+    gaitcmp::cli::add_batch(app);
     gaitcmp::cli::add_angles(app);
     gaitcmp::cli::add_markersets(app);
     gaitcmp::cli::add_forceplates(app);

@@ -1,0 +1,318 @@
+// `gaitcmp batch DIR|FILES... -o OUT`: events and gait cycles of every C3D file of an archive, on N
+// threads (docs/python.md, "Batch"). Each file is independent: a bad one becomes a row with its error.
+// Rows are in file-path order whatever the number of jobs, so the tables do not depend on it.
+// No plotting here: PLplot is not thread-safe (notes/dependencies.md).
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <new>
+#include <thread>
+#include <vector>
+
+#include "cli.hpp"
+#include "gaitcmp/angles.hpp"
+#include "gaitcmp/c3d.hpp"
+#include "gaitcmp/cycles.hpp"
+#include "gaitcmp/error.hpp"
+#include "gaitcmp/events.hpp"
+#include "gaitcmp/export.hpp"
+#include "gaitcmp/markerset.hpp"
+#include "gaitcmp/text.hpp"
+
+namespace gaitcmp::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct BatchOptions {
+    std::vector<std::string> inputs;
+    std::string out, events = "auto", method = "coordinate", markerset = "paper", convention = "interior";
+    unsigned jobs = 0;
+    bool angles = false;
+};
+
+struct InputFile {
+    fs::path path;     // as found: DIR/relative, or the argument itself
+    std::string name;  // the `file` column: relative to DIR when one folder is given, else the path
+};
+
+// Everything one file contributes to the two tables (already formatted as CSV rows) and its angles.
+struct FileResult {
+    std::string trial_row;
+    std::vector<std::string> cycle_rows;
+    std::string angles_csv;  // written to OUT/angles/<name>.csv when --angles
+};
+
+const char* const kTrialsHeader =
+    "file,status,error,point_rate_hz,frames,markers,analog_channels,events_source,cycles_left,cycles_right,read_warnings,angles\n";
+const char* const kCyclesHeader =
+    "file,side,cycle,start_frame,end_frame,foot_off_frame,duration_s,stance_pct,cadence_steps_per_min,stride_length_mm,"
+    "speed_m_s,double_support_pct\n";
+
+bool is_c3d_name(const fs::path& p) {
+    std::string ext = p.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return ext == ".c3d";
+}
+
+// Every C3D file under each folder (recursive, .c3d in any case) and every other argument as a file,
+// sorted by the `file` column and without duplicates.
+std::vector<InputFile> collect_inputs(const std::vector<std::string>& args) {
+    std::vector<InputFile> files;
+    const bool relative = args.size() == 1 && fs::is_directory(args.front());
+    for (const auto& arg : args) {
+        std::error_code ec;
+        if (!fs::is_directory(arg, ec)) {
+            files.push_back({fs::path(arg), arg});
+            continue;
+        }
+        const auto opts = fs::directory_options::skip_permission_denied;
+        for (auto it = fs::recursive_directory_iterator(arg, opts, ec); !ec && it != fs::recursive_directory_iterator();
+             it.increment(ec)) {
+            std::error_code fec;
+            if (!it->is_regular_file(fec) || !is_c3d_name(it->path())) continue;
+            files.push_back({it->path(), relative ? it->path().lexically_relative(arg).generic_string() : it->path().string()});
+        }
+        if (ec) throw Error(arg, "cannot list folder: " + ec.message());
+    }
+    std::sort(files.begin(), files.end(), [](const InputFile& a, const InputFile& b) { return a.name < b.name; });
+    files.erase(std::unique(files.begin(), files.end(), [](const InputFile& a, const InputFile& b) { return a.name == b.name; }),
+                files.end());
+    return files;
+}
+
+std::string cycle_row(const std::string& file_cell, const GaitCycle& c, std::size_t number) {
+    return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", file_cell, to_string(c.side), number, c.start_frame, c.end_frame,
+                       c.foot_off_frame ? std::to_string(*c.foot_off_frame) : std::string(), csv_number(c.duration_s),
+                       csv_number(c.stance_pct), csv_number(c.cadence_steps_per_min), csv_number(c.stride_length_mm),
+                       csv_number(c.speed_m_s), csv_number(c.double_support_pct));
+}
+
+// The complete cycles of both sides, as `gaitcmp cycles --cycle all` lists them; throws the same
+// error as that command when neither side has one.
+std::vector<GaitCycle> complete_cycles(const Trial& t, const GaitCycles& cyc, std::size_t& left, std::size_t& right) {
+    std::vector<GaitCycle> all;
+    std::string failures;
+    for (Side s : {Side::Left, Side::Right}) {
+        try {
+            select_cycles(cyc, s, "all", t.source);
+        } catch (const Error& e) {
+            failures += (failures.empty() ? "" : "; ") + e.problem();
+        }
+        const auto c = cyc.complete(s);
+        (s == Side::Left ? left : right) = c.size();
+        all.insert(all.end(), c.begin(), c.end());
+    }
+    if (all.empty()) throw Error(t.source, failures);
+    return all;
+}
+
+std::string message_of(const std::exception_ptr& p) {
+    try {
+        std::rethrow_exception(p);
+    } catch (const std::bad_alloc&) {
+        return "out of memory";
+    } catch (const std::exception& e) {
+        return sanitize_utf8(e.what());
+    } catch (...) {
+        return "unknown error";
+    }
+}
+
+struct Analysis {
+    EventOptions events;
+    const MarkerSet* markerset = nullptr;  // with --angles
+    AngleOptions angles;
+};
+
+// Where a trial's angles go under OUT: its `file` name without a root, "." or ".." (a name given
+// as ../x.c3d or /data/x.c3d stays inside OUT/angles).
+std::string angles_name(const std::string& name) {
+    fs::path rel;
+    for (const auto& part : fs::path(name).relative_path())
+        if (part != "." && part != ".." && !part.empty()) rel /= part;
+    return "angles/" + rel.generic_string() + ".csv";
+}
+
+FileResult process_file(const InputFile& in, const Analysis& an) {
+    FileResult r;
+    const std::string file_cell = csv_text(sanitize_utf8(in.name));
+    std::unique_ptr<Trial> t;
+    try {
+        t = std::make_unique<Trial>(read_c3d(in.path));
+    } catch (...) {
+        r.trial_row = fmt::format("{},unreadable,{},,,,,,,,,\n", file_cell, csv_text(message_of(std::current_exception())));
+        return r;
+    }
+    std::string status = "ok", error, source;
+    std::size_t left = 0, right = 0;
+    try {
+        const GaitEvents ev = gait_events(*t, an.events);
+        source = ev.source_used;
+        const GaitCycles cyc = gait_cycles(*t, ev);
+        const auto cycles = complete_cycles(*t, cyc, left, right);
+        std::size_t k_left = 0, k_right = 0;
+        for (const auto& c : cycles) r.cycle_rows.push_back(cycle_row(file_cell, c, c.side == Side::Left ? ++k_left : ++k_right));
+    } catch (...) {
+        status = "no cycles";
+        error = message_of(std::current_exception());
+    }
+    std::string angles_cell;
+    if (an.markerset) {
+        try {
+            r.angles_csv = angles_to_csv(compute_joint_angles(*t, *an.markerset, an.angles));
+            angles_cell = angles_name(in.name);
+        } catch (...) {
+            angles_cell = "error: " + message_of(std::current_exception());
+        }
+    }
+    r.trial_row = fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", file_cell, status, csv_text(error), csv_number(t->point_rate_hz),
+                              t->frame_count, t->point_count(), t->analog_count(), csv_text(source), left, right,
+                              t->warnings.size(), csv_text(sanitize_utf8(angles_cell)));
+    return r;
+}
+
+// A progress bar on stderr, only when stderr is a terminal, redrawn at most every 100 ms.
+class Progress {
+public:
+    explicit Progress(std::size_t total) : total_(total), enabled_(isatty(STDERR_FILENO) == 1) {}
+    void step() {
+        const std::size_t done = ++done_;
+        if (!enabled_) return;
+        std::lock_guard lock(mutex_);
+        const auto now = std::chrono::steady_clock::now();
+        if (done != total_ && now - last_ < std::chrono::milliseconds(100)) return;
+        last_ = now;
+        const std::size_t width = 40, filled = total_ ? done * width / total_ : width;
+        fmt::print(stderr, "\r[{}{}] {}/{} files", std::string(filled, '#'), std::string(width - filled, ' '), done, total_);
+        if (done == total_) fmt::print(stderr, "\n");
+        std::fflush(stderr);
+    }
+
+private:
+    std::size_t total_;
+    bool enabled_;
+    std::atomic<std::size_t> done_{0};
+    std::mutex mutex_;
+    std::chrono::steady_clock::time_point last_{};
+};
+
+std::vector<FileResult> run_jobs(const std::vector<InputFile>& files, const Analysis& an, unsigned jobs) {
+    std::vector<FileResult> results(files.size());
+    std::atomic<std::size_t> next{0};
+    Progress progress(files.size());
+    auto worker = [&] {
+        for (std::size_t i = next++; i < files.size(); i = next++) {
+            try {
+                results[i] = process_file(files[i], an);
+            } catch (...) {  // formatting or allocation failed: still one row, never a stopped batch
+                results[i].trial_row = fmt::format("{},error,{},,,,,,,,,\n", csv_text(sanitize_utf8(files[i].name)),
+                                                   csv_text(message_of(std::current_exception())));
+            }
+            progress.step();
+        }
+    };
+    std::vector<std::thread> threads;
+    const unsigned n = std::max(1u, std::min<unsigned>(jobs, static_cast<unsigned>(std::max<std::size_t>(files.size(), 1))));
+    for (unsigned k = 1; k < n; ++k) threads.emplace_back(worker);
+    worker();
+    for (auto& th : threads) th.join();
+    return results;
+}
+
+// OUT is built in a sibling folder and renamed at the end, so it is complete or absent. An existing
+// OUT is replaced only when it is empty or a previous batch output (trials.csv and known entries).
+void check_replaceable(const fs::path& out) {
+    std::error_code ec;
+    if (!fs::exists(out, ec)) return;
+    if (!fs::is_directory(out, ec)) throw Error(out.string(), "exists and is not a folder; not replaced");
+    bool batch_output = fs::exists(out / "trials.csv", ec), empty = true;
+    for (const auto& e : fs::directory_iterator(out, ec)) {
+        empty = false;
+        const std::string n = e.path().filename().string();
+        if (n != "trials.csv" && n != "cycles.csv" && n != "angles") batch_output = false;
+    }
+    if (!empty && !batch_output) throw Error(out.string(), "exists and is not a gaitcmp batch output; not replaced");
+}
+
+void write_outputs(const fs::path& out, const std::vector<InputFile>& files, const std::vector<FileResult>& results,
+                   const fs::path& staging) {
+    std::string trials = kTrialsHeader, cycles = kCyclesHeader;
+    for (std::size_t i = 0; i < results.size(); ++i) {
+        trials += results[i].trial_row;
+        for (const auto& row : results[i].cycle_rows) cycles += row;
+        if (results[i].angles_csv.empty()) continue;
+        const fs::path p = staging / angles_name(files[i].name);
+        fs::create_directories(p.parent_path());
+        write_file_atomic(p, results[i].angles_csv);
+    }
+    write_file_atomic(staging / "cycles.csv", cycles);
+    write_file_atomic(staging / "trials.csv", trials);
+    std::error_code ec;
+    const fs::path old = out.parent_path() / fmt::format(".{}.old-{}", out.filename().string(), getpid());
+    if (fs::exists(out, ec)) fs::rename(out, old);
+    fs::rename(staging, out, ec);
+    if (ec) {
+        if (fs::exists(old)) fs::rename(old, out);
+        throw Error(out.string(), "cannot create the output folder: " + ec.message());
+    }
+    fs::remove_all(old, ec);
+}
+
+void run_batch(const BatchOptions& o) {
+    const fs::path out = fs::absolute(fs::path(o.out)).lexically_normal();
+    check_replaceable(out);
+    const auto files = collect_inputs(o.inputs);
+    Analysis an;
+    an.events.source = o.events == "file" ? EventSource::File : o.events == "kinematic" ? EventSource::Kinematic : EventSource::Auto;
+    an.events.method = o.method == "velocity" ? DetectionMethod::Velocity : DetectionMethod::Coordinate;
+    std::unique_ptr<MarkerSet> ms;
+    if (o.angles) {
+        ms = std::make_unique<MarkerSet>(load_markerset(o.markerset));
+        an.markerset = ms.get();
+        an.angles.convention = *parse_convention(o.convention);
+    }
+    const fs::path staging = out.parent_path() / fmt::format(".{}.tmp-{}", out.filename().string(), getpid());
+    std::error_code ec;
+    fs::remove_all(staging, ec);
+    if (!fs::create_directories(staging, ec) || ec) throw Error(out.string(), "cannot create the output folder: " + ec.message());
+    try {
+        const unsigned jobs = o.jobs ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
+        write_outputs(out, files, run_jobs(files, an, jobs), staging);
+    } catch (...) {
+        fs::remove_all(staging, ec);
+        throw;
+    }
+}
+
+}  // namespace
+
+void add_batch(CLI::App& app) {
+    auto o = std::make_shared<BatchOptions>();
+    auto* cmd = app.add_subcommand("batch", "Events and gait cycles of every C3D file under folders, on several threads");
+    cmd->add_option("INPUTS", o->inputs, "Folders (searched recursively for *.c3d, any case) and/or C3D files")->required();
+    cmd->add_option("-o,--output", o->out, "Output folder: cycles.csv, trials.csv (and angles/ with --angles)")->required();
+    cmd->add_option("-j,--jobs", o->jobs, "Worker threads (default: all cores)")->check(CLI::Range(1u, 1024u));
+    cmd->add_option("--events", o->events, "Where events come from: auto (file if it has any, else detect), file, kinematic")
+        ->check(CLI::IsMember({"auto", "file", "kinematic"}))
+        ->capture_default_str();
+    cmd->add_option("--method", o->method, "Kinematic detector: coordinate or velocity")
+        ->check(CLI::IsMember({"coordinate", "velocity"}))
+        ->capture_default_str();
+    cmd->add_flag("--angles", o->angles, "Also write each trial's joint angles to OUT/angles/FILE.csv");
+    cmd->add_option("--markerset", o->markerset, "Marker set of --angles: preset or TOML file")->capture_default_str();
+    cmd->add_option("--convention", o->convention, "Convention of --angles: interior or clinical")
+        ->check(CLI::IsMember({"interior", "clinical"}))
+        ->capture_default_str();
+    cmd->callback([o] { run_batch(*o); });
+}
+
+}  // namespace gaitcmp::cli
