@@ -1,0 +1,274 @@
+// Ground reaction wrench of each force plate (docs/forceplates.md).
+//
+// Per plate: the channels (real units from ANALOG:SCALE/OFFSET, minus the FORCE_PLATFORM:ZERO
+// baseline, times CAL_MATRIX for type 4) give the force and the moment about the sensor origin in the
+// plate frame, by the C3D guide's definition of each type; the moment is moved to the centre of the
+// working surface (ORIGIN); the centre of pressure is where the wrench's central axis meets the surface
+// (Shimba T., J Biomech 17(1):53-60, 1984, as BTK's GroundReactionWrenchFilter); everything is then
+// turned into the lab frame with the axes given by CORNERS.
+#include "gaitcmp/forceplates.hpp"
+
+#include <Eigen/Geometry>
+#include <fmt/format.h>
+
+#include <array>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include "plate_description.hpp"
+
+namespace gaitcmp {
+
+namespace {
+
+using kinetics::PlateDescription;
+using kinetics::ZeroRange;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// A plate whose normal force is below -kReversedLoadN (and more negative than it is ever positive)
+// reports the force on the plate rather than on the subject: the ground cannot pull a foot down by
+// more than noise. 50 N is a tenth of a light adult's weight, far above plate noise (~1 N).
+constexpr double kReversedLoadN = 50.0;
+
+// The plate's channels as a channels x samples matrix.
+Eigen::MatrixXd channel_data(const Trial& trial, const PlateDescription& d) {
+    const auto samples = static_cast<Eigen::Index>(trial.analog_sample_count());
+    Eigen::MatrixXd c(static_cast<Eigen::Index>(d.channels.size()), samples);
+    for (std::size_t k = 0; k < d.channels.size(); ++k) {
+        const auto ch = trial.analog_channel(d.channels[k]);
+        for (Eigen::Index s = 0; s < samples; ++s) c(static_cast<Eigen::Index>(k), s) = ch[static_cast<std::size_t>(s)];
+    }
+    return c;
+}
+
+// Subtracts each (calibrated) channel's mean over the ZERO frames. The frames must be unloaded: a
+// baseline whose vertical force is a load (above kReversedLoadN) is not subtracted, with a warning.
+void subtract_baseline(Eigen::MatrixXd& c, const std::optional<ZeroRange>& zero, ForcePlate& plate,
+                       std::vector<std::string>& warnings) {
+    if (!zero || zero->end_sample <= zero->first_sample || zero->end_sample > static_cast<std::size_t>(c.cols())) return;
+    const auto first = static_cast<Eigen::Index>(zero->first_sample);
+    const auto n = static_cast<Eigen::Index>(zero->end_sample - zero->first_sample);
+    const Eigen::VectorXd baseline = c.middleCols(first, n).rowwise().mean();
+    if (!baseline.allFinite()) return;
+    const double fz = plate.type == 3 ? baseline.segment(4, 4).sum() : baseline(2);
+    if (std::abs(fz) > kReversedLoadN) {
+        warnings.push_back(fmt::format("force plate {}: the FORCE_PLATFORM:ZERO frames carry a load ({:.0f} N vertical); "
+                                       "no baseline is subtracted",
+                                       plate.number, fz));
+        return;
+    }
+    c.colwise() -= baseline;
+    plate.baseline_subtracted = true;
+}
+
+// Force and moment about the working-surface centre, plate frame; COP and free moment filled later.
+struct PlateWrench {
+    Eigen::Matrix3Xd force, moment, cop, free_moment;
+};
+
+// The vector from the sensor origin to the surface centre. The guide puts the origin below the
+// surface with z pointing down, so ORIGIN's z is negative; files that store it positive (Vicon Nexus
+// among them) have the whole vector reversed, and it is reversed back (as BTK and Visual3D do).
+Eigen::Vector3d surface_offset(Eigen::Vector3d o) { return o.z() > 0 ? Eigen::Vector3d(-o) : o; }
+
+// Types 2 and 4 (AMTI, Bertec: Fx Fy Fz Mx My Mz about the sensor origin).
+void six_component(const Eigen::MatrixXd& c, const Eigen::Vector3d& origin, PlateWrench& w) {
+    const Eigen::Vector3d o = surface_offset(origin);
+    w.force = c.topRows(3);
+    w.moment = c.middleRows(3, 3);
+    // M_surface = M_origin + F x (surface - origin)
+    for (Eigen::Index s = 0; s < c.cols(); ++s) w.moment.col(s) += w.force.col(s).cross(o);
+}
+
+// Type 3 (Kistler: fx12 fx34 fy14 fy23 fz1 fz2 fz3 fz4; ORIGIN = a, b, az0 with a and b the sensor
+// offsets from the centre). C3D guide, TYPE-3; the same equations as Kistler's manual and Visual3D.
+void kistler(const Eigen::MatrixXd& c, const Eigen::Vector3d& origin, PlateWrench& w) {
+    const double a = origin.x(), b = origin.y();
+    const Eigen::Vector3d o = surface_offset(Eigen::Vector3d(0, 0, origin.z()));
+    const Eigen::Index n = c.cols();
+    w.force.resize(3, n);
+    w.moment.resize(3, n);
+    for (Eigen::Index s = 0; s < n; ++s) {
+        const auto v = c.col(s);
+        w.force.col(s) << v(0) + v(1), v(2) + v(3), v(4) + v(5) + v(6) + v(7);
+        w.moment.col(s) << b * (v(4) + v(5) - v(6) - v(7)), a * (v(5) + v(6) - v(4) - v(7)),
+            b * (v(1) - v(0)) + a * (v(2) - v(3));
+        w.moment.col(s) += w.force.col(s).cross(o);
+    }
+}
+
+// Type 1: Fx Fy Fz, the COP (x, y, on the surface, from its centre) and the free moment Tz.
+void type1(const Eigen::MatrixXd& c, PlateWrench& w) {
+    const Eigen::Index n = c.cols();
+    w.force = c.topRows(3);
+    w.moment.resize(3, n);
+    w.cop.resize(3, n);
+    w.free_moment.resize(3, n);
+    for (Eigen::Index s = 0; s < n; ++s) {
+        w.cop.col(s) << c(3, s), c(4, s), 0.0;
+        w.free_moment.col(s) << 0.0, 0.0, c(5, s);
+        w.moment.col(s) = w.free_moment.col(s) + w.cop.col(s).cross(w.force.col(s));  // M_S = M_P + P x F
+    }
+}
+
+// The point where the central axis of the wrench meets the surface z = 0: the axis passes through
+// P0 = F x M / |F|^2 along F, so P = P0 - (P0z / Fz) F; the moment there, M + F x P, is parallel to F.
+void central_axis(PlateWrench& w, double min_force_n) {
+    const Eigen::Index n = w.force.cols();
+    w.cop.resize(3, n);
+    w.free_moment.resize(3, n);
+    for (Eigen::Index s = 0; s < n; ++s) {
+        const Eigen::Vector3d f = w.force.col(s), m = w.moment.col(s);
+        if (!(std::abs(f.z()) >= min_force_n) || !m.allFinite()) {
+            w.cop.col(s).setConstant(kNaN);
+            w.free_moment.col(s).setConstant(kNaN);
+            continue;
+        }
+        const Eigen::Vector3d p0 = f.cross(m) / f.squaredNorm();
+        const Eigen::Vector3d p = p0 - (p0.z() / f.z()) * f;
+        w.cop.col(s) = p;
+        w.free_moment.col(s) = m + f.cross(p);
+    }
+}
+
+// The plate's axes in the lab from its corners: x from corner 2 to corner 1, y from corner 4 to corner
+// 1 (made orthogonal to x), z = x cross y, pointing into the plate (C3D guide, CORNERS).
+Eigen::Matrix3d plate_axes(const std::array<Eigen::Vector3d, 4>& c) {
+    const Eigen::Vector3d x = (c[0] - c[1]).normalized();
+    const Eigen::Vector3d y = ((c[0] - c[3]) - x.dot(c[0] - c[3]) * x).normalized();
+    Eigen::Matrix3d r;
+    r << x, y, x.cross(y);
+    return r;
+}
+
+// ANALOG:SCALE of the plate's channels divided by the matrix diagonal, when it is one constant for
+// the forces and one for the moments: the file's channels were already multiplied by the diagonal
+// (shd01: SCALE = 0.0305 x CAL(k,k) for every channel, N.mm for N.m), and the guide says to reset
+// such scales before applying the matrix. Returns the moment/force ratio of the two constants
+// (1000 when the file's moments are N.mm and the matrix's N.m), or nullopt when the channels are
+// unscaled (the usual case: one SCALE for all six channels).
+std::optional<double> prescaled_moment_ratio(const Trial& trial, const PlateDescription& d) {
+    if (d.channels.size() != 6 || !d.cal_matrix) return std::nullopt;
+    const std::vector<double> scale = trial.parameters.numbers_continued("ANALOG", "SCALE");
+    std::array<double, 6> r{};
+    for (std::size_t k = 0; k < 6; ++k) {
+        const double diag = (*d.cal_matrix)(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k));
+        if (d.channels[k] >= scale.size() || diag == 0 || !std::isfinite(scale[d.channels[k]])) return std::nullopt;
+        r[k] = scale[d.channels[k]] / diag;
+    }
+    auto same = [&](std::size_t a, std::size_t b) { return std::abs(r[a] - r[b]) <= 0.01 * std::abs(r[a]) && r[a] != 0; };
+    bool equal_scales = true;
+    for (std::size_t k = 1; k < 6; ++k) equal_scales = equal_scales && scale[d.channels[k]] == scale[d.channels[0]];
+    if (equal_scales || !same(0, 1) || !same(0, 2) || !same(3, 4) || !same(3, 5)) return std::nullopt;
+    return r[3] / r[0];
+}
+
+void apply_cal_matrix(const Trial& trial, const PlateDescription& d, Eigen::MatrixXd& c, ForcePlate& plate,
+                      std::vector<std::string>& warnings) {
+    // Type 4 is defined by its 6 x 6 matrix; an 8 x 8 one on a type 3 plate is the same correction
+    // (Visual3D's type 7). Type 2 data are scaled by ANALOG:SCALE alone (C3D guide, CAL_MATRIX).
+    if (d.type != 4 && !(d.type == 3 && d.cal_matrix)) return;
+    if (!d.cal_matrix) {
+        warnings.push_back(fmt::format("force plate {} (type 4) has no 6 x 6 FORCE_PLATFORM:CAL_MATRIX; its channels are used as stored",
+                                       d.number));
+        return;
+    }
+    Eigen::MatrixXd cal = *d.cal_matrix;
+    if (const auto u = prescaled_moment_ratio(trial, d)) {
+        // corrected = U CAL diag(CAL)^-1 U^-1 stored, U = diag(1, 1, 1, u, u, u): the matrix's
+        // off-diagonal terms on channels already scaled by its diagonal, moments in the file's unit.
+        Eigen::VectorXd unit = Eigen::VectorXd::Ones(6);
+        unit.tail(3).setConstant(*u);
+        const Eigen::VectorXd diag = cal.diagonal();
+        cal = unit.asDiagonal() * cal * diag.cwiseInverse().asDiagonal() * unit.cwiseInverse().asDiagonal();
+        warnings.push_back(fmt::format("force plate {}: ANALOG:SCALE already holds the CAL_MATRIX diagonal (scale / diagonal is one "
+                                       "constant per group); only the matrix's cross-talk terms are applied",
+                                       d.number));
+    }
+    c = cal * c;
+    plate.cal_matrix_applied = true;
+}
+
+// The plate's wrench in the lab frame: F = R f, M = R m, COP = R p + centre.
+void to_lab(const PlateWrench& w, ForcePlate& plate) {
+    const Eigen::Matrix3d& r = plate.rotation;
+    plate.force = r * w.force;
+    plate.moment = r * w.moment;
+    plate.cop = (r * w.cop).colwise() + plate.centre;
+    plate.free_moment = r * w.free_moment;
+}
+
+// A plate reporting the force on itself is turned into the reaction on the subject (the COP does
+// not change). The sign is read from the first loading (the first stretch of samples beyond
+// kReversedLoadN): a later stretch can be a saturated channel (sample21's data do not match its
+// parameters and end pinned at the ADC limit).
+void ensure_reaction(ForcePlate& plate, std::vector<std::string>& warnings) {
+    double sum = 0.0;
+    for (std::size_t s = 0; s < plate.sample_count(); ++s) {
+        const double fz = plate.normal_force(s);
+        if (std::abs(fz) > kReversedLoadN) {
+            sum += fz;
+        } else if (sum != 0.0) {
+            break;
+        }
+    }
+    if (sum >= 0.0) return;
+    plate.force = -plate.force;
+    plate.moment = -plate.moment;
+    plate.free_moment = -plate.free_moment;
+    plate.reversed = true;
+    warnings.push_back(fmt::format("force plate {}: its channels give the force on the plate (vertical force negative under load); "
+                                   "reversed to the ground reaction on the subject",
+                                   plate.number));
+}
+
+ForcePlate compute_plate(const Trial& trial, const PlateDescription& d, const std::optional<ZeroRange>& zero,
+                         const ForcePlateOptions& options, std::vector<std::string>& warnings) {
+    ForcePlate plate;
+    plate.number = d.number;
+    plate.type = d.type;
+    plate.channels = d.channels;
+    plate.corners = d.corners;
+    plate.rotation = plate_axes(d.corners);
+    plate.centre = (d.corners[0] + d.corners[1] + d.corners[2] + d.corners[3]) / 4.0;
+    Eigen::MatrixXd c = channel_data(trial, d);
+    apply_cal_matrix(trial, d, c, plate, warnings);
+    if (options.subtract_zero_baseline) subtract_baseline(c, zero, plate, warnings);
+    PlateWrench w;
+    if (d.type == 1) {
+        plate.origin = d.origin;
+        type1(c, w);
+        for (Eigen::Index s = 0; s < c.cols(); ++s)
+            if (!(std::abs(w.force(2, s)) >= options.cop_min_force_n)) {
+                w.cop.col(s).setConstant(kNaN);
+                w.free_moment.col(s).setConstant(kNaN);
+            }
+    } else {
+        plate.origin = d.type == 3 ? surface_offset(Eigen::Vector3d(0, 0, d.origin.z())) : surface_offset(d.origin);
+        if (d.type == 3) {
+            kistler(c, d.origin, w);
+        } else {
+            six_component(c, d.origin, w);
+        }
+        central_axis(w, options.cop_min_force_n);
+    }
+    to_lab(w, plate);
+    ensure_reaction(plate, warnings);
+    return plate;
+}
+
+}  // namespace
+
+ForcePlates force_plates(const Trial& trial, const ForcePlateOptions& options) {
+    ForcePlates out;
+    out.analog_rate_hz = trial.analog_rate_hz;
+    out.length_unit = trial.point_units;
+    const std::vector<PlateDescription> descriptions = kinetics::read_plate_descriptions(trial, out.warnings);
+    if (descriptions.empty()) return out;
+    const std::optional<ZeroRange> zero = kinetics::zero_range(trial, out.warnings);
+    for (const auto& d : descriptions) out.plates.push_back(compute_plate(trial, d, zero, options, out.warnings));
+    return out;
+}
+
+}  // namespace gaitcmp
