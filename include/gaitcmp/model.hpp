@@ -73,7 +73,7 @@ struct PigStatic {
 struct ModelOutput {
     std::string name;  // LHipAngles, RKneeAngles, ..., LHJC, RKJC, LAJC, ...
     bool is_angle = true;
-    std::vector<std::array<double, 3>> values;
+    std::vector<std::array<double, 3>> values;  // meaningful only where valid[f]
     std::vector<std::uint8_t> valid;
 };
 
@@ -102,6 +102,8 @@ void apply_static(SubjectMeasurements& m, const PigStatic& s, const std::string&
 // L/RAnkleWidth, L/RStaticPlantFlex, L/RStaticRotOff. Throws Error naming the trial and what is
 // missing (a measurement, or a marker absent from the file).
 PigResult pig_dynamic(const Trial& trial, const SubjectMeasurements& subject);
+// The same into `out`, reusing its storage (for repeated runs on trials of similar length).
+void pig_dynamic(const Trial& trial, const SubjectMeasurements& subject, PigResult& out);
 
 // The trial with every valid output added as a point (angles as x/y/z in degrees), named as Vicon
 // names them; an output whose name the trial already has replaces that point's samples.

@@ -13,6 +13,9 @@ using Vec3 = Eigen::Vector3d;
 // lab coordinates (Kadaba 1990; the Plug-in Gait guide keeps the same directions for both sides).
 using Axes = Eigen::Matrix3d;
 
+// v / |v| with one division (Eigen's normalized() divides each component).
+inline Vec3 unit(const Vec3& v) { return v * (1.0 / std::sqrt(v.squaredNorm())); }
+
 inline Axes axes_from(const Vec3& x, const Vec3& y, const Vec3& z) {
     Axes a;
     a.col(0) = x;
@@ -24,8 +27,8 @@ inline Axes axes_from(const Vec3& x, const Vec3& y, const Vec3& z) {
 // The frame whose Z is along `z` and whose Y is `y_hint` made perpendicular to Z (Gram-Schmidt);
 // X = Y x Z completes a right-handed frame.
 inline Axes frame_zy(const Vec3& z_dir, const Vec3& y_hint) {
-    const Vec3 z = z_dir.normalized();
-    const Vec3 y = (y_hint - y_hint.dot(z) * z).normalized();
+    const Vec3 z = unit(z_dir);
+    const Vec3 y = unit(y_hint - y_hint.dot(z) * z);
     return axes_from(y.cross(z), y, z);
 }
 
@@ -37,15 +40,15 @@ inline Axes frame_zy(const Vec3& z_dir, const Vec3& y_hint) {
 // about the plane's normal. NaN when delta exceeds the marker-to-proximal distance.
 inline Vec3 chord(const Vec3& wand, const Vec3& proximal, const Vec3& marker, double delta) {
     const Vec3 v2 = proximal - marker;
-    const Vec3 n = (wand - marker).cross(v2).normalized();
-    const double len = v2.norm();
-    const double c = delta / len;  // cos(theta)
+    const Vec3 n = unit((wand - marker).cross(v2));
+    const double c = delta / v2.norm();  // cos(theta)
     // cos(2 theta), sin(2 theta) without trigonometric calls.
     const double cos2 = 2.0 * c * c - 1.0;
     const double sin2 = 2.0 * c * std::sqrt(1.0 - c * c);  // NaN when c > 1
-    // Rodrigues' rotation of v2 about n (n is perpendicular to v2).
+    // Rodrigues' rotation of v2 about n (n is perpendicular to v2, so r keeps |v2|): from the
+    // circle's centre, half of it reaches the circle.
     const Vec3 r = v2 * cos2 + n.cross(v2) * sin2;
-    return 0.5 * (proximal + marker) + r * (0.5 * len / r.norm());
+    return 0.5 * (proximal + marker + r);
 }
 
 // The YXZ Euler angles (radians) of the distal frame in the proximal one, R = P^T D = Ry(a) Rx(b)

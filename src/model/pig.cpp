@@ -95,10 +95,11 @@ void put(ModelOutput& o, std::size_t f, const std::array<double, 3>& v) {
 void put_point(ModelOutput& o, std::size_t f, const Vec3& v) { put(o, f, {v.x(), v.y(), v.z()}); }
 
 void store_frame(const SegmentFrame& s, const Axes& lab, std::size_t f, std::vector<ModelOutput>& out) {
+    const Euler pelvis = s.pelvis ? yxz(lab, s.pelvis_axes) : Euler{};
     for (int side = 0; side < 2; ++side) {
         const Side sd = static_cast<Side>(side);
         const LimbFrame& l = s.limb[side];
-        if (s.pelvis) put(out[kPelvisOut + side], f, convert(yxz(lab, s.pelvis_axes), kPelvis, sd));
+        if (s.pelvis) put(out[kPelvisOut + side], f, convert(pelvis, kPelvis, sd));
         if (l.hip) put_point(out[kHjcOut + side], f, l.hjc);
         if (l.knee) {
             put(out[kHipOut + side], f, convert(yxz(s.pelvis_axes, l.femur), kHip, sd));
@@ -116,16 +117,15 @@ void store_frame(const SegmentFrame& s, const Axes& lab, std::size_t f, std::vec
     }
 }
 
-std::vector<ModelOutput> empty_outputs(std::size_t frames) {
-    std::vector<ModelOutput> out(kOutputs);
+void reset_outputs(std::vector<ModelOutput>& out, std::size_t frames) {
+    out.resize(kOutputs);
     const auto& angles = pig_angle_names();
     for (std::size_t i = 0; i < kOutputs; ++i) {
         out[i].name = i < kHjcOut ? angles[i] : kPointNames[i - kHjcOut];
         out[i].is_angle = i < kHjcOut;
-        out[i].values.assign(frames, {0.0, 0.0, 0.0});
+        out[i].values.resize(frames);  // meaningful only where valid
         out[i].valid.assign(frames, 0);
     }
-    return out;
 }
 
 }  // namespace
@@ -144,9 +144,16 @@ const ModelOutput* PigResult::find(std::string_view name) const {
 }
 
 PigResult pig_dynamic(const Trial& trial, const SubjectMeasurements& subject) {
+    PigResult r;
+    pig_dynamic(trial, subject, r);
+    return r;
+}
+
+void pig_dynamic(const Trial& trial, const SubjectMeasurements& subject, PigResult& r) {
     const Markers m = find_markers(trial, false);
     const std::size_t n = trial.frame_count;
-    PigResult r;
+    r.subject = SubjectMeasurements{};
+    r.warnings.clear();
     r.point_rate_hz = trial.point_rate_hz;
     r.first_frame = trial.first_frame;
     r.frames = n;
@@ -155,13 +162,12 @@ PigResult pig_dynamic(const Trial& trial, const SubjectMeasurements& subject) {
     if (!has_iad) r.warnings.push_back("no InterAsisDistance: measured as the mean LASI-RASI distance of this trial");
     progression(m, n, r);
     const Axes lab = lab_axes(r);
-    r.outputs = empty_outputs(n);
+    reset_outputs(r.outputs, n);
     SegmentFrame s;
     for (std::size_t f = 0; f < n; ++f) {
         compute_segments(m, p, f, s);
         store_frame(s, lab, f, r.outputs);
     }
-    return r;
 }
 
 PigStatic pig_static(const Trial& trial, const SubjectMeasurements& subject, const PigOptions& options) {

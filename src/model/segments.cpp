@@ -164,9 +164,9 @@ bool pelvis(const Markers& m, std::size_t f, Vec3& origin, Axes& axes) {
     // Kadaba 1990: origin mid-ASIS, Y from RASI to LASI, X towards the origin from the sacrum made
     // perpendicular to Y, Z = X x Y.
     origin = 0.5 * (la + ra);
-    const Vec3 y = (la - ra).normalized();
+    const Vec3 y = unit(la - ra);
     const Vec3 b = origin - back;
-    const Vec3 x = (b - b.dot(y) * y).normalized();
+    const Vec3 x = unit(b - b.dot(y) * y);
     axes = axes_from(x, y, x.cross(y));
     return true;
 }
@@ -196,8 +196,8 @@ void limb(const LimbMarkers& m, const LimbParams& p, Side side, std::size_t f, c
     if (!out.foot) return;
     // The uncorrected foot (PiG guide, "Foot"): Z from the toe marker to the ankle centre (pointing
     // back), X = (ankle flexion axis) x Z, Y = Z x X.
-    const Vec3 z = (out.ajc - toe).normalized();
-    const Vec3 x = out.tibia.col(1).cross(z).normalized();
+    const Vec3 z = unit(out.ajc - toe);
+    const Vec3 x = unit(out.tibia.col(1).cross(z));
     out.foot_uncorrected = axes_from(x, z.cross(x), z);
     // The static offsets: plantar flexion about the foot's Y, then rotation about its new X.
     const Vec3 x1 = p.plant_cos * x + p.plant_sin * z;
