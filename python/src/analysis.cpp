@@ -246,6 +246,12 @@ py::object compare_fn(const py::object& a_in, const py::object& b_in, const Comp
 }  // namespace
 
 void bind_analysis(py::module_& m) {
+    // The CSV cell writers of the CLI's tables, so Python code writing the same tables (examples/
+    // dask_batch.py) produces the same bytes.
+    m.def("csv_text", [](const std::string& s) { return text(csv_text(sanitize_utf8(s))); }, py::arg("text"),
+          "A CSV text cell as gaitcmp writes it: quoted when needed, ' before a leading = + - @ (formula injection)");
+    m.def("csv_number", [](double v) { return csv_number(v); }, py::arg("value"),
+          "A CSV number cell as gaitcmp writes it (9 significant digits; empty for NaN or infinity)");
     m.def("angles", &angles_fn, py::arg("trial_or_path"), py::arg("markerset") = "paper", py::arg("convention") = "interior",
           py::arg("max_gap") = 10, py::arg("lowpass") = py::none(),
           "Joint angles: the document of `gaitcmp angles --format json` (angles: {NAME: [deg or None]}, ...)");

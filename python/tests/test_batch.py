@@ -1,0 +1,118 @@
+"""`gaitcmp batch`: tables independent of --jobs, a bad file is a row, cycles equal `gaitcmp cycles`."""
+import csv
+import io
+import math
+import os
+
+import pytest
+
+from conftest import cli_json, run_cli
+
+MOTION = ["pig/PiG_Motion-FlatFoot-Full.c3d", "pig/PiG_Motion-FlatFoot-One.c3d", "pig/PiG_Motion3_FF.c3d",
+          "c3d.org/sample09/PlugInC3D.c3d", "others/Gait.c3d"]
+
+
+def table(path):
+    with open(path, newline="", encoding="utf-8") as f:
+        return list(csv.DictReader(f))
+
+
+def batch(binary, out, *args, check=True):
+    return run_cli(binary, "batch", *args, "-o", out, check=check)
+
+
+@pytest.fixture(scope="module")
+def synth_dir(tmp_path_factory, gaitcmp_bin):
+    """A small archive: synthetic walks in nested folders, a .C3D name, an empty file, garbage, a
+    file whose name starts a spreadsheet formula, and a text file that is not listed."""
+    d = tmp_path_factory.mktemp("archive")
+    (d / "sub" / "deeper").mkdir(parents=True)
+    for i, rel in enumerate(["walk1.c3d", "sub/walk2.C3D", "sub/deeper/walk3.c3d", "=cmd.c3d"]):
+        run_cli(gaitcmp_bin, "synth", "-o", d / rel, "--cycles", 4, "--seed", i + 1, "--variation", 1)
+    (d / "empty.c3d").write_bytes(b"")
+    (d / "sub" / "garbage.c3d").write_bytes(b"not a c3d file at all" * 50)
+    (d / "notes.txt").write_text("not a trial")
+    return d
+
+
+def test_jobs_1_and_2_give_identical_tables(synth_dir, gaitcmp_bin, tmp_path):
+    batch(gaitcmp_bin, tmp_path / "j1", synth_dir, "--jobs", 1)
+    batch(gaitcmp_bin, tmp_path / "j2", synth_dir, "--jobs", 2)
+    for name in ("cycles.csv", "trials.csv"):
+        assert (tmp_path / "j1" / name).read_bytes() == (tmp_path / "j2" / name).read_bytes()
+
+
+def test_jobs_1_and_2_identical_on_shared_data(shared, gaitcmp_bin, tmp_path):
+    batch(gaitcmp_bin, tmp_path / "j1", shared / "c3d", "--jobs", 1)
+    batch(gaitcmp_bin, tmp_path / "j2", shared / "c3d", "--jobs", 2)
+    for name in ("cycles.csv", "trials.csv"):
+        assert (tmp_path / "j1" / name).read_bytes() == (tmp_path / "j2" / name).read_bytes()
+    trials = table(tmp_path / "j1" / "trials.csv")
+    c3d_files = [os.path.relpath(os.path.join(r, n), shared / "c3d") for r, _, ns in os.walk(shared / "c3d")
+                 for n in ns if n.lower().endswith(".c3d")]
+    assert [t["file"] for t in trials] == sorted(c3d_files)
+
+
+def test_bad_files_are_rows_and_names_are_escaped(synth_dir, gaitcmp_bin, tmp_path):
+    proc = batch(gaitcmp_bin, tmp_path / "out", synth_dir)
+    assert proc.returncode == 0 and proc.stderr == ""  # not a terminal: no progress bar
+    trials = {t["file"]: t for t in table(tmp_path / "out" / "trials.csv")}
+    assert sorted(trials) == ["'=cmd.c3d", "empty.c3d", "sub/deeper/walk3.c3d", "sub/garbage.c3d", "sub/walk2.C3D",
+                              "walk1.c3d"]
+    assert trials["empty.c3d"]["status"] == "unreadable" and "empty.c3d" in trials["empty.c3d"]["error"]
+    assert trials["sub/garbage.c3d"]["status"] == "unreadable" and "garbage.c3d" in trials["sub/garbage.c3d"]["error"]
+    for name in ("walk1.c3d", "sub/walk2.C3D", "sub/deeper/walk3.c3d", "'=cmd.c3d"):
+        t = trials[name]
+        assert (t["status"], t["error"], t["events_source"], t["point_rate_hz"]) == ("ok", "", "file", "100")
+        assert int(t["cycles_left"]) >= 3 and int(t["cycles_right"]) >= 3
+    cycles = table(tmp_path / "out" / "cycles.csv")
+    assert {c["file"] for c in cycles} == {"walk1.c3d", "sub/walk2.C3D", "sub/deeper/walk3.c3d", "'=cmd.c3d"}
+    assert len(cycles) == sum(int(t["cycles_left"]) + int(t["cycles_right"]) for t in trials.values() if t["status"] == "ok")
+
+
+def test_cycles_equal_the_cycles_command(shared, gaitcmp_bin, tmp_path):
+    files = [shared / "c3d" / m for m in MOTION]
+    batch(gaitcmp_bin, tmp_path / "out", *files)
+    rows = table(tmp_path / "out" / "cycles.csv")
+    for f in files:
+        ref = [c for c in cli_json(gaitcmp_bin, "cycles", f, "--json")["cycles"] if c["complete"]]
+        got = [r for r in rows if r["file"] == str(f)]
+        assert len(got) == len(ref) > 0, f
+        for r, c in zip(got, ref):
+            assert (r["side"], int(r["cycle"]), int(r["start_frame"]), int(r["end_frame"])) == \
+                (c["side"], c["number"], c["start_frame"], c["end_frame"])
+            assert r["foot_off_frame"] == ("" if c["foot_off_frame"] is None else str(c["foot_off_frame"]))
+            for k in ("duration_s", "stance_pct", "cadence_steps_per_min", "stride_length_mm", "speed_m_s",
+                      "double_support_pct"):
+                if c[k] is None:
+                    assert r[k] == "", (f, k)
+                else:  # written with 9 significant digits
+                    assert math.isclose(float(r[k]), c[k], rel_tol=5e-9, abs_tol=1e-12), (f, k, r[k], c[k])
+
+
+def test_angles_files_equal_the_angles_command(shared, gaitcmp_bin, tmp_path):
+    f = shared / "c3d" / MOTION[0]
+    batch(gaitcmp_bin, tmp_path / "out", f, shared / "c3d" / "pig" / "PiG_Motion3_FF.c3d", "--angles",
+          "--markerset", "pig-sagittal")
+    trials = {t["file"]: t for t in table(tmp_path / "out" / "trials.csv")}
+    rel = trials[str(f)]["angles"]
+    assert rel.startswith("angles/") and rel.endswith("PiG_Motion-FlatFoot-Full.c3d.csv")
+    expected = run_cli(gaitcmp_bin, "angles", f, "--markerset", "pig-sagittal").stdout
+    assert (tmp_path / "out" / rel).read_text() == expected
+
+
+def test_output_folder_is_replaced_only_when_it_is_a_batch_output(synth_dir, gaitcmp_bin, tmp_path):
+    out = tmp_path / "out"
+    batch(gaitcmp_bin, out, synth_dir / "walk1.c3d")
+    first = (out / "trials.csv").read_text()
+    batch(gaitcmp_bin, out, synth_dir / "walk1.c3d", synth_dir / "empty.c3d")  # a previous output: replaced
+    assert (out / "trials.csv").read_text() != first and len(table(out / "trials.csv")) == 2
+    other = tmp_path / "precious"
+    other.mkdir()
+    (other / "thesis.tex").write_text("keep me")
+    proc = batch(gaitcmp_bin, other, synth_dir, check=False)
+    assert proc.returncode == 2 and proc.stderr.startswith("gaitcmp: error: ") and proc.stderr.count("\n") == 1
+    assert sorted(os.listdir(other)) == ["thesis.tex"]
+    assert not [n for n in os.listdir(tmp_path) if ".tmp-" in n]  # no staging folder left behind
+    proc = run_cli(gaitcmp_bin, "batch", synth_dir, check=False)  # no -o: a bad command line
+    assert proc.returncode == 1
