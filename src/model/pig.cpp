@@ -128,6 +128,47 @@ void reset_outputs(std::vector<ModelOutput>& out, std::size_t frames) {
     }
 }
 
+// A diagnostic, never an input: when the trial carries Vicon's own hip joint centres (the femur
+// frames' proximal points LFEP and RFEP), the distance of ours from them along the direction a
+// change of marker radius moves the Davis hip centre tells which marker diameter Nexus used. The
+// files record no marker diameter, so the user is told the value to give with --set.
+struct ViconHipCheck {
+    bool active = false;
+    MarkerInput fep[2];
+    std::vector<double> along;
+    double worst_across = 0.0;
+
+    explicit ViconHipCheck(const Trial& t) {
+        const auto l = t.find_marker("LFEP"), r = t.find_marker("RFEP");
+        if (!l || !r) return;
+        active = true;
+        fep[0] = {t.xyz.data() + *l * t.frame_count * 3, t.valid.data() + *l * t.frame_count};
+        fep[1] = {t.xyz.data() + *r * t.frame_count * 3, t.valid.data() + *r * t.frame_count};
+    }
+    void add(const SegmentFrame& s, std::size_t f) {
+        if (!s.pelvis) return;
+        // d(HJC)/d(radius) in the pelvis frame (Davis 1991, beta = 0.314 rad).
+        const Vec3 u = s.pelvis_axes * Vec3(-std::cos(0.314), 0.0, -std::sin(0.314));
+        for (int side = 0; side < 2; ++side) {
+            Vec3 v;
+            if (!fep[side].get(f, v)) continue;
+            const Vec3 d = v - s.limb[side].hjc;
+            const double a = d.dot(u);
+            along.push_back(a);
+            worst_across = std::max(worst_across, (d - a * u).norm());
+        }
+    }
+    std::optional<std::string> warning(double diameter_mm) {
+        if (along.size() < 10) return std::nullopt;
+        std::nth_element(along.begin(), along.begin() + static_cast<std::ptrdiff_t>(along.size() / 2), along.end());
+        const double shift = along[along.size() / 2];
+        if (std::abs(shift) < 0.25 || worst_across > 0.05) return std::nullopt;
+        return fmt::format("Vicon's hip joint centres stored in this file (LFEP, RFEP) are {:.3f} mm from these along the marker-radius "
+                           "direction: Nexus used MarkerDiameter={:g} mm, not {:g}; give --set MarkerDiameter={:g} to reproduce its outputs",
+                           shift, diameter_mm + 2.0 * shift, diameter_mm, std::round(2.0 * (diameter_mm / 2.0 + shift) * 10.0) / 10.0);
+    }
+};
+
 }  // namespace
 
 const std::vector<std::string>& pig_angle_names() {
@@ -163,11 +204,14 @@ void pig_dynamic(const Trial& trial, const SubjectMeasurements& subject, PigResu
     progression(m, n, r);
     const Axes lab = lab_axes(r);
     reset_outputs(r.outputs, n);
+    ViconHipCheck check(trial);
     SegmentFrame s;
     for (std::size_t f = 0; f < n; ++f) {
         compute_segments(m, p, f, s);
         store_frame(s, lab, f, r.outputs);
+        if (check.active) check.add(s, f);
     }
+    if (auto w = check.warning(*r.subject.value("MarkerDiameter"))) r.warnings.push_back(*w);
 }
 
 PigStatic pig_static(const Trial& trial, const SubjectMeasurements& subject, const PigOptions& options) {

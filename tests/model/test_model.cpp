@@ -107,6 +107,11 @@ TEST(PigVicon, DefaultMarkerDiameterExplainsTheOneMillimetreHipShift) {
     const PigResult r = pig_dynamic(t, measurements_from_processing(t));
     ASSERT_TRUE(r.subject.find("MarkerDiameter"));
     EXPECT_EQ(r.subject.find("MarkerDiameter")->source, "default");
+    // The diagnostic names the diameter Nexus used (a warning: the value is never taken silently).
+    const bool told = std::any_of(r.warnings.begin(), r.warnings.end(),
+                                  [](const std::string& w) { return w.find("MarkerDiameter=16") != std::string::npos; });
+    EXPECT_TRUE(told);
+    EXPECT_TRUE(pig_dynamic(t, subject_of(t, 16.0)).warnings.empty());
     const MarkerView v = t.marker("LFEP");
     const ModelOutput* o = r.find("LHJC");
     for (std::size_t f = 0; f < t.frame_count; f += 17) {
