@@ -193,7 +193,7 @@ TEST(PigStaticOffsets, EqualNexusProcessingValues) {
         EXPECT_NEAR(st.RStaticPlantFlex, *nexus.value("RStaticPlantFlex"), kTolRad) << c.calibration;
         EXPECT_NEAR(st.LStaticRotOff, *nexus.value("LStaticRotOff"), kTolRad) << c.calibration;
         EXPECT_NEAR(st.RStaticRotOff, *nexus.value("RStaticRotOff"), kTolRad) << c.calibration;
-        std::printf("  %-40s plantflex L %+.4f R %+.4f  rotoff L %+.4f R %+.4f deg from Nexus\n", c.calibration,
+        std::printf("  %-40s plantflex L %+.6f R %+.6f  rotoff L %+.6f R %+.6f deg from Nexus\n", c.calibration,
                     (st.LStaticPlantFlex - *nexus.value("LStaticPlantFlex")) * 180 / 3.14159265358979,
                     (st.RStaticPlantFlex - *nexus.value("RStaticPlantFlex")) * 180 / 3.14159265358979,
                     (st.LStaticRotOff - *nexus.value("LStaticRotOff")) * 180 / 3.14159265358979,
