@@ -68,7 +68,7 @@ void progression(const Markers& m, std::size_t frames, PigResult& r) {
         const Vec3 mid = 0.5 * (la + ra);
         if (!first) first = mid;
         last = mid;
-        facing += Vec3(0, 0, 1).cross(la - ra);  // up x (right-to-left) = anterior
+        facing += (la - ra).cross(Vec3::UnitZ());  // (right-to-left) x up = anterior
     }
     Vec3 dir = first ? Vec3(*last - *first) : Vec3::UnitX();
     dir.z() = 0;

@@ -169,6 +169,21 @@ TEST(PigVicon, Motion3N18MatchesViconWithItsProcessingValues) {
     expect_all_angles_match(t, r, kTolDeg);
 }
 
+// A standing trial: the progression direction is the one the pelvis faces; the pelvis angles are
+// then Vicon's (the static trial stores them too).
+TEST(PigVicon, StandingTrialUsesTheDirectionThePelvisFaces) {
+    GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Calibration3_FF_N18.c3d");
+    const Trial t = read_c3d(path);
+    const PigResult r = pig_dynamic(t, measurements_from_processing(t));
+    EXPECT_TRUE(std::any_of(r.warnings.begin(), r.warnings.end(),
+                            [](const std::string& w) { return w.find("faces") != std::string::npos; }));
+    for (const char* name : {"LPelvisAngles", "RPelvisAngles"}) {
+        const Diff d = angle_diff(t, r, name);
+        EXPECT_EQ(d.compared, d.reference);
+        EXPECT_LE(d.max, kTolDeg) << name;
+    }
+}
+
 // The static offsets computed from each calibration trial equal those Nexus stored (radians).
 TEST(PigStaticOffsets, EqualNexusProcessingValues) {
     GAITCMP_REQUIRE_SHARED(probe, "pig/PiG_Calibration3_FF.c3d");
