@@ -1,0 +1,277 @@
+// Force plates on hand-built trials: a known load on a known plate of each type, written into the
+// channels by the physics of the plate (C3D guide, types 1-4), must come back as that load: force,
+// centre of pressure and free moment in the lab. And bad descriptions: warnings, never a crash.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+#include "gaitcmp/forceplates.hpp"
+#include "test_support.hpp"
+
+namespace gaitcmp {
+namespace {
+
+// The plate: its axes in the lab are x = -X, y = +Y, z = -Z (pointing into the plate, as Vicon's
+// plates), the surface centre at (300, 200, 0), 500 x 400 mm.
+const Eigen::Vector3d kCentre(300, 200, 0);
+Eigen::Matrix3d plate_rotation() {
+    Eigen::Matrix3d r;
+    r << -1, 0, 0, 0, 1, 0, 0, 0, -1;
+    return r;
+}
+
+std::vector<float> corners() {
+    const Eigen::Matrix3d r = plate_rotation();
+    std::vector<float> out;
+    for (const auto& c : {Eigen::Vector3d(250, 200, 0), Eigen::Vector3d(-250, 200, 0), Eigen::Vector3d(-250, -200, 0),
+                          Eigen::Vector3d(250, -200, 0)}) {
+        const Eigen::Vector3d lab = kCentre + r * c;
+        for (int a = 0; a < 3; ++a) out.push_back(static_cast<float>(lab(a)));
+    }
+    return out;
+}
+
+Parameter with_dims(Parameter p, std::vector<int> dims) {
+    p.dims = std::move(dims);
+    return p;
+}
+
+// A one-plate trial whose channels hold `values` (one column per analog sample, in the type's order).
+Trial plate_trial(int type, const Eigen::MatrixXd& values, const Eigen::Vector3d& origin,
+                  const std::optional<Eigen::MatrixXd>& cal = std::nullopt) {
+    Trial t;
+    t.source = "hand-built";
+    t.point_rate_hz = 100;
+    t.analog_rate_hz = 200;
+    t.analog_samples_per_frame = 2;
+    t.frame_count = static_cast<std::size_t>(values.cols()) / 2;
+    t.point_units = "mm";
+    const auto n = static_cast<std::size_t>(values.rows());
+    for (std::size_t c = 0; c < n; ++c) {
+        t.analog_labels.push_back("CH" + std::to_string(c + 1));
+        t.analog_units.push_back("");
+        t.analog_descriptions.push_back("");
+    }
+    t.analog.resize(n * t.analog_sample_count());
+    for (std::size_t c = 0; c < n; ++c)
+        for (std::size_t s = 0; s < t.analog_sample_count(); ++s)
+            t.analog[c * t.analog_sample_count() + s] = static_cast<float>(values(static_cast<Eigen::Index>(c), static_cast<Eigen::Index>(s)));
+    std::vector<std::int32_t> channels;
+    for (std::size_t c = 0; c < n; ++c) channels.push_back(static_cast<std::int32_t>(c + 1));
+    t.parameters.set("FORCE_PLATFORM", Parameter::make_ints("USED", {1}));
+    t.parameters.set("FORCE_PLATFORM", Parameter::make_ints("TYPE", {type}));
+    t.parameters.set("FORCE_PLATFORM", with_dims(Parameter::make_ints("CHANNEL", channels), {static_cast<int>(n), 1}));
+    t.parameters.set("FORCE_PLATFORM", with_dims(Parameter::make_floats("CORNERS", corners()), {3, 4, 1}));
+    t.parameters.set("FORCE_PLATFORM", with_dims(Parameter::make_floats("ORIGIN", {static_cast<float>(origin.x()), static_cast<float>(origin.y()),
+                                                                                      static_cast<float>(origin.z())}),
+                                                 {3, 1}));
+    if (cal) {
+        std::vector<float> v;
+        for (Eigen::Index col = 0; col < cal->cols(); ++col)
+            for (Eigen::Index row = 0; row < cal->rows(); ++row) v.push_back(static_cast<float>((*cal)(row, col)));
+        t.parameters.set("FORCE_PLATFORM", with_dims(Parameter::make_floats("CAL_MATRIX", v), {static_cast<int>(cal->rows()),
+                                                                                               static_cast<int>(cal->cols()), 1}));
+    }
+    return t;
+}
+
+// The load: reaction on the subject F (lab), applied at the surface point P (lab), plus a torque T
+// about the vertical (lab), in plate coordinates.
+struct Load {
+    Eigen::Vector3d force_lab, point_lab, torque_lab;
+    Eigen::Vector3d f() const { return plate_rotation().transpose() * force_lab; }
+    Eigen::Vector3d p() const { return plate_rotation().transpose() * (point_lab - kCentre); }
+    Eigen::Vector3d t() const { return plate_rotation().transpose() * torque_lab; }
+};
+
+const Eigen::Vector3d kOrigin(1.5, -2.0, -40.0);  // sensor origin -> surface centre (plate frame)
+
+// Types 2 and 4: Fx Fy Fz and the moment about the sensor origin, (ORIGIN + p) x f + t.
+Eigen::VectorXd six_channels(const Load& l) {
+    Eigen::VectorXd v(6);
+    v << l.f(), (kOrigin + l.p()).cross(l.f()) + l.t();
+    return v;
+}
+
+// Type 3: sensors at (+-a, +-b) in the sensor plane, the surface az0 above it (ORIGIN z < 0); the
+// vertical sensors carry the moment about the sensor plane's centre, the horizontal ones the twist.
+Eigen::VectorXd kistler_channels(const Load& l, double a, double b, double az0) {
+    const Eigen::Vector3d f = l.f(), r = l.p() + Eigen::Vector3d(0, 0, az0);
+    const Eigen::Vector3d m = r.cross(f) + l.t();
+    Eigen::VectorXd v(8);
+    const double q = f.z() / 4, mx = m.x() / (4 * b), my = m.y() / (4 * a);
+    v << f.x() / 2 - m.z() / (2 * b), f.x() / 2 + m.z() / (2 * b), f.y() / 2, f.y() / 2,  //
+        q + mx - my, q + mx + my, q - mx + my, q - mx - my;
+    return v;
+}
+
+Eigen::MatrixXd repeat(const Eigen::VectorXd& v, int samples) { return v.replicate(1, samples); }
+
+void expect_load(const ForcePlates& fp, const Load& l, double tol = 1e-3) {
+    ASSERT_EQ(fp.plates.size(), 1u);
+    const ForcePlate& p = fp.plates[0];
+    ASSERT_EQ(p.sample_count(), 8u);
+    for (Eigen::Index s = 0; s < 8; ++s) {
+        EXPECT_LT((p.force.col(s) - l.force_lab).norm(), tol * 10) << "sample " << s;
+        EXPECT_LT((p.cop.col(s) - l.point_lab).norm(), tol) << "sample " << s << ": " << p.cop.col(s).transpose();
+        EXPECT_LT((p.free_moment.col(s) - l.torque_lab).norm(), tol * 100) << "sample " << s;
+        // The moment about the surface centre: (P - centre) x F + T.
+        const Eigen::Vector3d m = (l.point_lab - kCentre).cross(l.force_lab) + l.torque_lab;
+        EXPECT_LT((p.moment.col(s) - m).norm(), tol * 100) << "sample " << s;
+    }
+}
+
+const Load kSlanted{{30, -20, 700}, {350, 150, 0}, {0, 0, 0}};
+const Load kTwisted{{0, 0, 650}, {180, 260, 0}, {0, 0, 2500}};
+
+TEST(ForcePlatesAnalytic, Type2PointLoadGivesItsForceAndCop) {
+    for (const Load& l : {kSlanted, kTwisted}) expect_load(force_plates(plate_trial(2, repeat(six_channels(l), 8), kOrigin)), l);
+}
+
+TEST(ForcePlatesAnalytic, Type2OriginStoredPositiveIsReversed) {
+    // Vicon Nexus stores ORIGIN with z > 0: the whole vector is the opposite of the guide's.
+    expect_load(force_plates(plate_trial(2, repeat(six_channels(kSlanted), 8), -kOrigin)), kSlanted);
+}
+
+TEST(ForcePlatesAnalytic, Type4CrossTalkIsRemovedByTheCalibrationMatrix) {
+    Eigen::MatrixXd cal(6, 6);  // c3d.org sample10's matrix (N/V, N.mm/V), full of cross-talk
+    cal << 1.527, -0.005, 0, 0, 0.002, -0.002, 0.014, 1.539, -0.009, 0.002, -0.001, -0.005, 0.046, -0.019, 5.988, 0, 0, -0.002,
+        -4.284, 17.16, 13.233, 741.871, -1.682, -3.25, -5.494, 5.668, 13.25, -0.539, 739.631, -0.594, 2.856, -9.639, 4.609,
+        -0.597, 2.042, 391.879;
+    for (const Load& l : {kSlanted, kTwisted}) {
+        const Eigen::VectorXd volts = cal.partialPivLu().solve(six_channels(l));
+        const ForcePlates fp = force_plates(plate_trial(4, repeat(volts, 8), kOrigin, cal));
+        ASSERT_EQ(fp.plates.size(), 1u);
+        EXPECT_TRUE(fp.plates[0].cal_matrix_applied);
+        expect_load(fp, l, 2e-3);
+    }
+}
+
+TEST(ForcePlatesAnalytic, Type3KistlerSensorsGiveTheLoad) {
+    const Eigen::Vector3d origin(120, 200, -58);  // a, b, az0
+    for (const Load& l : {kSlanted, kTwisted})
+        expect_load(force_plates(plate_trial(3, repeat(kistler_channels(l, 120, 200, -58), 8), origin)), l);
+}
+
+TEST(ForcePlatesAnalytic, Type1StoresTheCopItself) {
+    for (const Load& l : {kSlanted, kTwisted}) {
+        Eigen::VectorXd v(6);
+        v << l.f(), l.p().x(), l.p().y(), l.t().z();
+        expect_load(force_plates(plate_trial(1, repeat(v, 8), Eigen::Vector3d::Zero())), l);
+    }
+}
+
+TEST(ForcePlatesAnalytic, NoCopBelowTheThreshold) {
+    const Load light{{0, 0, 5}, {350, 150, 0}, {0, 0, 0}};
+    const ForcePlates fp = force_plates(plate_trial(2, repeat(six_channels(light), 8), kOrigin));
+    ASSERT_EQ(fp.plates.size(), 1u);
+    EXPECT_FALSE(fp.plates[0].cop.col(0).allFinite());
+    EXPECT_FALSE(fp.plates[0].free_moment.col(0).allFinite());
+    EXPECT_NEAR(fp.plates[0].force(2, 0), 5.0, 1e-4);
+    const nlohmann::json j = force_plates_to_json(fp);
+    EXPECT_TRUE(j["plates"][0]["cop"][0].is_null());
+}
+
+TEST(ForcePlatesAnalytic, ForceOnThePlateIsReversedToTheReaction) {
+    Load on_plate = kSlanted;
+    on_plate.force_lab = -kSlanted.force_lab;  // the file stores the subject's push on the plate
+    const ForcePlates fp = force_plates(plate_trial(2, repeat(six_channels(on_plate), 8), kOrigin));
+    ASSERT_EQ(fp.plates.size(), 1u);
+    EXPECT_TRUE(fp.plates[0].reversed);
+    expect_load(fp, kSlanted);
+}
+
+TEST(ForcePlatesAnalytic, ZeroBaselineIsSubtractedOnlyWhenThePlateIsEmpty) {
+    Eigen::MatrixXd values = repeat(six_channels(kSlanted), 8);
+    Eigen::VectorXd offset(6);
+    offset << 2, -3, 15, 100, -200, 50;
+    values.rightCols(4) += repeat(six_channels(kSlanted), 4);  // frames 3-4 add a second load
+    values.colwise() += offset;
+    values.leftCols(4).colwise() -= six_channels(kSlanted);     // frames 1-2: empty plate, offset only
+    Trial t = plate_trial(2, values, kOrigin);
+    t.parameters.set("FORCE_PLATFORM", Parameter::make_ints("ZERO", {1, 2}));
+    ForcePlates fp = force_plates(t);
+    ASSERT_EQ(fp.plates.size(), 1u);
+    EXPECT_TRUE(fp.plates[0].baseline_subtracted);
+    EXPECT_NEAR(fp.plates[0].force.col(0).norm(), 0.0, 1e-3);
+    EXPECT_NEAR(fp.plates[0].force(2, 7), 2 * 700.0, 1e-2);
+    // ZERO over loaded frames (3-4) is not a baseline.
+    t.parameters.set("FORCE_PLATFORM", Parameter::make_ints("ZERO", {3, 4}));
+    fp = force_plates(t);
+    EXPECT_FALSE(fp.plates[0].baseline_subtracted);
+    EXPECT_FALSE(fp.warnings.empty());
+    // Vicon's 1 0 and the guide's 0 0 mean none.
+    for (const auto& z : {std::vector<std::int32_t>{1, 0}, std::vector<std::int32_t>{0, 0}, std::vector<std::int32_t>{0, 2}}) {
+        t.parameters.set("FORCE_PLATFORM", Parameter::make_ints("ZERO", z));
+        EXPECT_FALSE(force_plates(t).plates[0].baseline_subtracted);
+    }
+}
+
+bool mentions(const ForcePlates& fp, const std::string& text) {
+    return std::any_of(fp.warnings.begin(), fp.warnings.end(), [&](const std::string& w) { return w.find(text) != std::string::npos; });
+}
+
+TEST(ForcePlatesAnalytic, BadDescriptionsSkipThePlateWithAReason) {
+    const Trial good = plate_trial(2, repeat(six_channels(kSlanted), 8), kOrigin);
+    {
+        Trial t = good;
+        t.parameters.set("FORCE_PLATFORM", with_dims(Parameter::make_ints("CHANNEL", {1, 2, 3, 4, 5, 9}), {6, 1}));
+        const ForcePlates fp = force_plates(t);
+        EXPECT_TRUE(fp.plates.empty());
+        EXPECT_TRUE(mentions(fp, "analog channel 9 but the trial has 6"));
+    }
+    {
+        Trial t = good;
+        t.parameters.set("FORCE_PLATFORM", Parameter::make_ints("TYPE", {6}));
+        EXPECT_TRUE(mentions(force_plates(t), "type 6 is not supported"));
+    }
+    {
+        Trial t = good;
+        t.parameters.erase("FORCE_PLATFORM", "CORNERS");
+        EXPECT_TRUE(mentions(force_plates(t), "CORNERS"));
+    }
+    {
+        Trial t = good;
+        t.parameters.set("FORCE_PLATFORM", with_dims(Parameter::make_floats("CORNERS", std::vector<float>(12, 1.0f)), {3, 4, 1}));
+        EXPECT_TRUE(mentions(force_plates(t), "do not form a plate"));
+    }
+    {
+        Trial t = good;
+        t.parameters.set("FORCE_PLATFORM", Parameter::make_ints("USED", {3}));
+        const ForcePlates fp = force_plates(t);
+        EXPECT_EQ(fp.plates.size(), 1u);
+        EXPECT_TRUE(mentions(fp, "TYPE lists 1 plates"));
+    }
+    {
+        Trial t = good;
+        t.parameters.set("FORCE_PLATFORM", Parameter::make_ints("USED", {30000}));
+        EXPECT_LE(force_plates(t).plates.size(), 1u);
+    }
+    {
+        Trial t = good;
+        t.parameters.erase("FORCE_PLATFORM", "CHANNEL");
+        EXPECT_TRUE(mentions(force_plates(t), "CHANNEL is missing"));
+    }
+    {
+        Trial t = plate_trial(4, repeat(six_channels(kSlanted), 8), kOrigin);  // type 4 without a matrix
+        const ForcePlates fp = force_plates(t);
+        EXPECT_EQ(fp.plates.size(), 1u);
+        EXPECT_TRUE(mentions(fp, "no 6 x 6 FORCE_PLATFORM:CAL_MATRIX"));
+    }
+    Trial none = good;
+    none.parameters.groups.clear();
+    EXPECT_TRUE(force_plates(none).plates.empty());
+}
+
+TEST(ForcePlatesAnalytic, CsvHasOneRowPerAnalogSample) {
+    const ForcePlates fp = force_plates(plate_trial(2, repeat(six_channels(kSlanted), 8), kOrigin));
+    const std::string csv = force_plates_to_csv(fp);
+    EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 9);
+    EXPECT_EQ(csv.rfind("sample,time_s,FP1_Fx,FP1_Fy,FP1_Fz,FP1_Mx", 0), 0u);
+    EXPECT_NE(csv.find("\n7,0.035,30,-20,700,"), std::string::npos) << csv.substr(0, 300);
+}
+
+}  // namespace
+}  // namespace gaitcmp
