@@ -29,8 +29,11 @@ py::object json_text_to_python(const std::string& json_text);
 // A Trial object, or a path (str or os.PathLike) read with read_c3d (without the GIL).
 std::shared_ptr<const Trial> trial_from(const py::object& trial_or_path);
 
+// gaitcmp.forceplates(trial) with the default options (Trial.forceplates).
+py::object forceplates_of(const py::object& trial);
+
 void bind_trial(py::module_& m);
 void bind_analysis(py::module_& m);
-void bind_optional(py::module_& m);
+void bind_model_kinetics_spm(py::module_& m);
 
 }  // namespace gaitcmp::python

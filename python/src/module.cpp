@@ -47,5 +47,5 @@ PYBIND11_MODULE(gaitcmp, m) {
 
     gaitcmp::python::bind_trial(m);
     gaitcmp::python::bind_analysis(m);
-    gaitcmp::python::bind_optional(m);
+    gaitcmp::python::bind_model_kinetics_spm(m);
 }

@@ -225,6 +225,8 @@ void bind_trial_class(py::module_& m) {
         .def_property_readonly("analog_rate", [](const Trial& t) { return t.analog_rate_hz; })
         .def_property_readonly("analog_samples_per_frame", [](const Trial& t) { return t.analog_samples_per_frame; })
         .def_property_readonly("events", [](const Trial& t) { return events_of(t); })
+        .def_property_readonly("forceplates", &forceplates_of,
+                               "The force plates (gaitcmp.forceplates(trial)): computed at each access")
         .def_property_readonly("parameters", [](const TrialPtr& t) { return ParametersView{t}; })
         .def_property_readonly("processor", [](const Trial& t) { return py::str(std::string(to_string(t.processor))); })
         .def_property_readonly("storage", [](const Trial& t) { return py::str(std::string(to_string(t.storage))); })

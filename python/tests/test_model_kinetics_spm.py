@@ -1,0 +1,99 @@
+"""gaitcmp.model, gaitcmp.forceplates (Trial.forceplates) and gaitcmp.spm against the CLI's JSON, and
+spm against spm1d's published results (../shared/data/spm)."""
+import json
+
+import numpy as np
+import pytest
+
+import gaitcmp
+from conftest import cli_json, run_cli
+
+PIG = "c3d/pig/PiG_Motion-FlatFoot-Full.c3d"
+PIG_STATIC = "c3d/pig/PiG_Calibration-FlatFoot-Full.c3d"
+
+
+def series_close(array, listed, tol):
+    """A numpy N x 3 array against the CLI's rounded [[x, y, z] | null, ...]."""
+    assert array.shape == (len(listed), 3)
+    expected = np.array([v if v is not None else [np.nan] * 3 for v in listed], dtype=float)
+    np.testing.assert_array_equal(np.isnan(array).any(axis=1), np.isnan(expected).any(axis=1))
+    np.testing.assert_allclose(array, expected, rtol=0, atol=tol, equal_nan=True)
+
+
+@pytest.mark.parametrize("case,paired", [("t2_SimulatedTwoLocalMax", False), ("paired_PlantarArchAngle", True)])
+def test_spm_equals_cli_and_spm1d(shared, gaitcmp_bin, case, paired):
+    a = np.loadtxt(shared / "spm" / f"{case}_A.csv", delimiter=",", ndmin=2)
+    b = np.loadtxt(shared / "spm" / f"{case}_B.csv", delimiter=",", ndmin=2)
+    doc = gaitcmp.spm(a, b, paired=paired)
+    args = ["--paired"] if paired else []
+    cli = cli_json(gaitcmp_bin, "spm", shared / "spm" / f"{case}_A.csv", shared / "spm" / f"{case}_B.csv", *args,
+                   "--format", "json")
+    assert doc.keys() == cli.keys()
+    np.testing.assert_allclose(doc["t"], cli["t"], rtol=1e-12)
+    assert doc["t_critical"] == pytest.approx(cli["t_critical"], rel=1e-12)
+    # spm1d 0.4's own result (computed before this code existed).
+    ref = json.loads((shared / "spm" / f"{case}.json").read_text())
+    np.testing.assert_allclose(doc["t"], ref["t"], rtol=1e-6, atol=1e-9)
+    assert doc["t_critical"] == pytest.approx(ref["t_critical"], rel=1e-6)
+    assert [(c["sign"], round(c["start"], 3), round(c["end"], 3)) for c in doc["clusters"]] == \
+        [(c["sign"], round(c["start"], 3), round(c["end"], 3)) for c in ref["clusters"]]
+
+
+def test_spm_bad_arguments_are_value_errors():
+    with pytest.raises(ValueError):
+        gaitcmp.spm(np.zeros(10), np.zeros((3, 10)))
+    with pytest.raises(ValueError):
+        gaitcmp.spm(np.random.default_rng(1).normal(size=(3, 10)), np.zeros((3, 10)), alpha=0.7)
+    with pytest.raises(ValueError):  # a C3DError (bad input): one curve cannot give a variance
+        gaitcmp.spm(np.ones((1, 10)), np.ones((3, 10)))
+
+
+@pytest.mark.parametrize("name", [PIG, "c3d/c3d.org/sample15/FP1.C3D"])
+def test_forceplates_equal_cli(shared, gaitcmp_bin, name):
+    path = shared / name
+    cli = cli_json(gaitcmp_bin, "forceplates", path, "--format", "json")
+    t = gaitcmp.read_c3d(path)
+    doc = t.forceplates
+    assert [p["number"] for p in doc["plates"]] == [p["number"] for p in cli["plates"]] and doc["plates"]
+    for got, ref in zip(doc["plates"], cli["plates"]):
+        for k in ("type", "channels", "corners", "centre", "cal_matrix_applied", "baseline_subtracted", "reversed"):
+            assert got[k] == ref[k], k
+        for k in ("force", "moment", "cop", "free_moment"):
+            series_close(got[k], ref[k], 0.5e-4 + 1e-9)  # the CLI rounds to 1e-4
+    off = gaitcmp.forceplates(path, cop_threshold=1e9)
+    assert all(np.isnan(p["cop"]).all() for p in off["plates"])
+
+
+def test_model_equals_cli(shared, gaitcmp_bin):
+    dyn, st = shared / PIG, shared / PIG_STATIC
+    cli = cli_json(gaitcmp_bin, "model", dyn, "--static", st, "--format", "json")
+    doc = gaitcmp.model(str(dyn), static=gaitcmp.read_c3d(st))
+    for k in ("model", "point_rate", "first_frame", "frames", "progression", "subject"):
+        assert doc[k] == cli[k], k
+    assert {k: v for k, v in doc["static"].items() if k != "file"} == \
+        pytest.approx({k: v for k, v in cli["static"].items() if k != "file"})
+    assert list(doc["outputs"]) == list(cli["outputs"])
+    for name, listed in cli["outputs"].items():
+        series_close(doc["outputs"][name], listed, 0.5e-6 + 1e-9)  # the CLI rounds to 1e-6
+    # Plug-in Gait's knee flexion follows Vicon's own output stored in the file (loose: the model
+    # team's tests hold the exact figures).
+    t = gaitcmp.read_c3d(dyn)
+    vicon = t.points[t.marker_index("LKneeAngles")][:, 0]
+    ours = doc["outputs"]["LKneeAngles"][:, 0]
+    both = ~np.isnan(vicon) & ~np.isnan(ours)
+    assert both.sum() > 100 and np.corrcoef(vicon[both], ours[both])[0, 1] > 0.99
+
+
+def test_model_settings_and_errors(shared, tmp_path):
+    dyn = shared / PIG
+    base = gaitcmp.model(dyn)
+    wider = gaitcmp.model(dyn, settings=["LKneeWidth=125"])
+    assert base["subject"]["LKneeWidth"] == {"value": 105.0, "source": "PROCESSING"}  # the file's PROCESSING
+    assert wider["subject"]["LKneeWidth"]["value"] == 125
+    # A wider knee moves the knee joint centre, so the knee angle changes; the right side does not.
+    assert not np.allclose(wider["outputs"]["LKneeAngles"], base["outputs"]["LKneeAngles"], equal_nan=True)
+    np.testing.assert_array_equal(wider["outputs"]["RKneeAngles"], base["outputs"]["RKneeAngles"])
+    with pytest.raises(gaitcmp.C3DError):
+        gaitcmp.model(dyn, settings=["LKneeWidth"])
+    with pytest.raises(gaitcmp.C3DError):
+        gaitcmp.model(dyn, subject=str(tmp_path / "missing.vsk"))
