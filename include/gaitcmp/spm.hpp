@@ -62,8 +62,10 @@ SpmResult spm_ttest_paired(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, c
 Eigen::MatrixXd read_curves_csv(const std::string& path);
 
 // The result as JSON: test ("t2" or "paired"), t, df, fwhm, resels, t_critical, alpha, two_tailed,
-// clusters [{start, end, p, sign}], plus nodes, n {A, B} and p_set.
-nlohmann::json spm_json(const SpmResult& r);
+// clusters [{start, end, p, sign, extent_resels}], plus nodes, n {A, B} and p_set. With
+// cycle_percent, each cluster also has start_pct and end_pct: the nodes as % of the cycle, node i of
+// Q at 100 i / (Q - 1).
+nlohmann::json spm_json(const SpmResult& r, bool cycle_percent = false);
 // A short readable summary (the CLI's default output).
 std::string spm_text(const SpmResult& r);
 

@@ -73,7 +73,7 @@ Eigen::MatrixXd read_curves_csv(const std::string& path) {
     return y;
 }
 
-nlohmann::json spm_json(const SpmResult& r) {
+nlohmann::json spm_json(const SpmResult& r, bool cycle_percent) {
     nlohmann::json j;
     j["test"] = r.test == SpmTest::Paired ? "paired" : "t2";
     j["nodes"] = r.nodes;
@@ -86,8 +86,15 @@ nlohmann::json spm_json(const SpmResult& r) {
     j["alpha"] = r.alpha;
     j["two_tailed"] = r.two_tailed;
     j["clusters"] = nlohmann::json::array();
-    for (const SpmCluster& c : r.clusters)
-        j["clusters"].push_back({{"start", c.start}, {"end", c.end}, {"p", c.p}, {"sign", c.sign}, {"extent_resels", c.extent_resels}});
+    const double pct_per_node = 100.0 / static_cast<double>(r.nodes - 1);
+    for (const SpmCluster& c : r.clusters) {
+        nlohmann::json cj = {{"start", c.start}, {"end", c.end}, {"p", c.p}, {"sign", c.sign}, {"extent_resels", c.extent_resels}};
+        if (cycle_percent) {
+            cj["start_pct"] = c.start * pct_per_node;
+            cj["end_pct"] = c.end * pct_per_node;
+        }
+        j["clusters"].push_back(cj);
+    }
     j["p_set"] = r.p_set;
     return j;
 }

@@ -85,6 +85,11 @@ TEST(Spm, JsonHasTheIssuesFields) {
         EXPECT_TRUE(j.contains(k)) << k;
     EXPECT_EQ(j["test"], "paired");
     EXPECT_EQ(j["clusters"][0]["sign"], 1);
+    EXPECT_FALSE(j["clusters"][0].contains("start_pct"));
+    // 101 nodes: node i is i % of the cycle; spm1d's cluster starts at node 95.566.
+    const nlohmann::json jp = spm_json(spm_ttest_paired(read_curves_csv(c.a.string()), read_curves_csv(c.b.string())), true);
+    EXPECT_NEAR(jp["clusters"][0]["start_pct"].get<double>(), c.ref["clusters"][0]["start"].get<double>(), 1e-6);
+    EXPECT_NEAR(jp["clusters"][0]["end_pct"].get<double>(), 100.0, 1e-12);
 }
 
 TEST(Spm, OneTailedKeepsOnlyPositiveClustersAtTheFullAlpha) {
