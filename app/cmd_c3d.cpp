@@ -10,14 +10,22 @@ void add_inspect(CLI::App& app) {
     struct Opts {
         std::string file;
         bool json = false;
+        bool parameters = false;
     };
     auto o = std::make_shared<Opts>();
     auto* cmd = app.add_subcommand("inspect", "Summarise a C3D file: formats, rates, frames, labels, events");
     cmd->add_option("FILE", o->file, "C3D file")->required();
     cmd->add_flag("--json", o->json, "Print the summary as JSON");
+    cmd->add_flag("--parameters", o->parameters, "Also list every parameter group and parameter (type, dimensions, values)");
     cmd->callback([o] {
         const Trial t = load(o->file);
-        emit("", o->json ? trial_summary_json(t).dump(1) + "\n" : trial_summary_text(t));
+        if (o->json) {
+            nlohmann::json j = trial_summary_json(t);
+            if (o->parameters) j["parameters"] = parameters_json(t.parameters);
+            emit("", j.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+        } else {
+            emit("", trial_summary_text(t) + (o->parameters ? "parameters\n" + parameters_text(t.parameters) : std::string()));
+        }
     });
 }
 

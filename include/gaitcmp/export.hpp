@@ -28,6 +28,10 @@ std::string trial_to_csv(const Trial& trial, const ExportOptions& options = {});
 // The summary of `gaitcmp inspect`.
 nlohmann::json trial_summary_json(const Trial& trial);
 std::string trial_summary_text(const Trial& trial);
+// Every group and parameter with type, dimensions, values and description (`inspect --parameters`,
+// like btkdump or ezc3d's print). Text is repaired to valid UTF-8; long values are cut in the text form.
+nlohmann::json parameters_json(const ParameterTree& tree);
+std::string parameters_text(const ParameterTree& tree);
 
 // Outputs of `gaitcmp angles` (README, "Angles"): CSV frame,time_s,NAME... with empty cells for
 // NaN, and JSON {point_rate, first_frame, frames, markerset, convention, angles, notes, ...}.

@@ -18,6 +18,7 @@
 
 #include "binary.hpp"
 #include "gaitcmp/c3d.hpp"
+#include "gaitcmp/text.hpp"
 
 namespace gaitcmp {
 
@@ -98,6 +99,7 @@ private:
     template <Processor P>
     void decode_analogs(const std::byte* data, std::size_t frame_bytes);
     void read_events();
+    void repair_text();
 
     std::span<const std::byte> b_;
     const std::string& name_;
@@ -144,6 +146,7 @@ Trial Reader::read() {
     read_labels();
     decode_data();
     read_events();
+    repair_text();
     return std::move(t_);
 }
 
@@ -393,8 +396,16 @@ void Reader::resolve_layout() {
     // Frames. C3D guide: the header frame numbers are 16-bit; longer trials store the true range in
     // TRIAL:ACTUAL_START_FIELD / ACTUAL_END_FIELD (two 16-bit words, low word first), or the count in
     // POINT:FRAMES (as a float when it overflows) or POINT:LONG_FRAMES.
+    // C3D frames are numbered from 1. A header (or ACTUAL_START_FIELD) whose first frame is 0 still
+    // describes last - first + 1 stored frames; they are numbered from 1, as BTK and ezc3d do, so
+    // event times (frame 1 at 0 s) keep their meaning.
     t_.first_frame = static_cast<int>(h_.first_frame);
     std::int64_t frames = static_cast<std::int64_t>(h_.last_frame) - static_cast<std::int64_t>(h_.first_frame) + 1;
+    if (h_.first_frame == 0) {
+        warn("the header's first frame is 0; C3D frames are numbered from 1, so the frames are numbered 1.." +
+             std::to_string(frames));
+        t_.first_frame = 1;
+    }
     header_frames_ = frames > 0 ? static_cast<std::size_t>(frames) : 0;
     auto field32 = [&](const char* n) -> std::optional<std::int64_t> {
         const Parameter* p = P.find("TRIAL", n);
@@ -408,10 +419,10 @@ void Reader::resolve_layout() {
     const auto a_start = field32("ACTUAL_START_FIELD");
     const auto a_end = field32("ACTUAL_END_FIELD");
     std::optional<std::int64_t> param_frames;
-    if (a_start && a_end && *a_end >= *a_start && *a_start >= 1) {
+    if (a_start && a_end && *a_end >= *a_start && *a_start >= 0) {
         param_frames = *a_end - *a_start + 1;
-        if (*a_start != t_.first_frame && *a_start <= std::numeric_limits<int>::max())
-            t_.first_frame = static_cast<int>(*a_start);
+        const std::int64_t start = std::max<std::int64_t>(*a_start, 1);  // 0 numbered as 1, as above
+        if (start != t_.first_frame && start <= std::numeric_limits<int>::max()) t_.first_frame = static_cast<int>(start);
     } else if (const Parameter* lf = P.find("POINT", "LONG_FRAMES")) {
         if (auto v = lf->number(); v && *v > 0) param_frames = static_cast<std::int64_t>(*v);
     }
@@ -484,6 +495,30 @@ void Reader::read_labels() {
     t_.analog_descriptions.resize(channels);
     t_.analog_units = P.strings_continued("ANALOG", "UNITS");
     t_.analog_units.resize(channels);
+}
+
+// Every text the trial carries comes from the file: it must be valid UTF-8 before any output sees
+// it. Invalid sequences (overlong forms, surrogates, stray bytes) and control bytes become U+FFFD,
+// with one warning per file. The parameter tree keeps the stored bytes (a rewrite keeps the file's
+// text as it was); outputs that show parameters repair them as they print.
+void Reader::repair_text() {
+    std::size_t repaired = 0;
+    auto fix = [&](std::string& s) {
+        if (is_clean_utf8(s)) return;
+        s = sanitize_utf8(s);
+        ++repaired;
+    };
+    for (auto* list : {&t_.point_labels, &t_.point_descriptions, &t_.analog_labels, &t_.analog_descriptions, &t_.analog_units})
+        for (auto& s : *list) fix(s);
+    fix(t_.point_units);
+    for (auto& e : t_.events) {
+        fix(e.context);
+        fix(e.label);
+        fix(e.description);
+        fix(e.subject);
+    }
+    if (repaired)
+        warn(fmt::format("{} labels, descriptions or units are not valid UTF-8; the invalid bytes are shown as U+FFFD", repaired));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -649,20 +684,26 @@ void Reader::read_events() {
     const double rate = t_.point_rate_hz;
     std::vector<Event> group_events;
     const ParameterTree& P = t_.parameters;
-    if (const ParameterGroup* g = P.group("EVENT")) {
+    // The C3D guide names the group EVENT; some systems (BKIN Technologies) write EVENTS, with the
+    // same parameters. EVENT wins when both exist.
+    const char* gname = P.group("EVENT") ? "EVENT" : "EVENTS";
+    if (const ParameterGroup* g = P.group(gname)) {
         const Parameter* times = g->find("TIMES");
         std::size_t used = 0;
-        if (auto u = P.find("EVENT", "USED")) used = u->unsigned16().value_or(0);
+        const Parameter* used_param = g->find("USED");
+        if (used_param) used = used_param->unsigned16().value_or(0);
         if (times && times->type == ParameterType::Float) {
             const std::size_t available = times->floats.size() / 2;
-            if (used > available) {
-                warn(fmt::format("EVENT:USED is {} but EVENT:TIMES holds {} events; reading {}", used, available, available));
+            if (!used_param) {
+                used = available;  // no USED: every stored time is an event
+            } else if (used > available) {
+                warn(fmt::format("{0}:USED is {1} but {0}:TIMES holds {2} events; reading {2}", gname, used, available));
                 used = available;
             }
-            auto contexts = P.strings("EVENT", "CONTEXTS");
-            auto labels = P.strings("EVENT", "LABELS");
-            auto descriptions = P.strings("EVENT", "DESCRIPTIONS");
-            auto subjects = P.strings("EVENT", "SUBJECTS");
+            auto contexts = P.strings(gname, "CONTEXTS");
+            auto labels = P.strings(gname, "LABELS");
+            auto descriptions = P.strings(gname, "DESCRIPTIONS");
+            auto subjects = P.strings(gname, "SUBJECTS");
             const Parameter* icons = g->find("ICON_IDS");
             for (std::size_t i = 0; i < used; ++i) {
                 Event e;
@@ -680,7 +721,7 @@ void Reader::read_events() {
                 group_events.push_back(std::move(e));
             }
         } else if (used > 0) {
-            warn("EVENT:USED is set but EVENT:TIMES is missing or not float; group events are not read");
+            warn(fmt::format("{0}:USED is set but {0}:TIMES is missing or not float; group events are not read", gname));
         }
     }
 

@@ -213,12 +213,45 @@ ParameterTree build_parameters(const Trial& t, const Encoding& enc, std::size_t 
     return p;
 }
 
+// Readers that count the section's blocks by following the pointers (BTK) stop counting at the last
+// item's zero pointer, so when the last item straddles a block boundary they count one block fewer
+// than the header's and warn. Zero bytes before the last item (the previous pointer skips them, as
+// the C3D guide allows) move it to the start of the last block; a last item longer than a block
+// cannot be helped this way and is left as it is.
+void keep_last_item_in_last_block(std::vector<std::byte>& buf, std::size_t prev_ptr, std::size_t last_start,
+                                  std::size_t last_ptr) {
+    if (!prev_ptr || !last_ptr) return;
+    const auto blocks = [](std::size_t bytes) { return (bytes + kBlock - 1) / kBlock; };
+    if (blocks(last_ptr) == blocks(buf.size())) return;
+    const std::size_t pad = kBlock - last_start % kBlock;
+    if (buf.size() - last_start > kBlock) return;
+    buf.insert(buf.begin() + static_cast<std::ptrdiff_t>(last_start), pad, std::byte{0});
+    Out(buf).put_i16_at(prev_ptr, static_cast<int>(last_start + pad - prev_ptr));
+}
+
+// The order the group's parameters are written in: as stored, except that the last group ends with
+// its smallest parameter, so the section's last item (which must sit in the last block, above) is
+// short. The order of parameters within a group carries no meaning in C3D.
+std::vector<const Parameter*> item_order(const ParameterGroup& g, bool last_group) {
+    std::vector<const Parameter*> order;
+    for (const auto& p : g.parameters) order.push_back(&p);
+    if (!last_group || order.empty()) return order;
+    const auto bytes = [](const Parameter* p) {
+        return p->name.size() + p->description.size() + p->dims.size() + p->element_count() * static_cast<std::size_t>(std::abs(static_cast<int>(p->type)));
+    };
+    const auto smallest = std::min_element(order.begin(), order.end(), [&](auto* a, auto* b) { return bytes(a) < bytes(b); });
+    std::rotate(smallest, smallest + 1, order.end());
+    return order;
+}
+
 void encode_parameters(const Trial& t, const ParameterTree& tree, std::vector<std::byte>& buf) {
     Out out(buf);
     int next_id = 1;
     for (const auto& g : tree.groups) next_id = std::max(next_id, g.id + 1);
-    std::size_t last_ptr = 0;
+    std::size_t last_ptr = 0, prev_ptr = 0, last_start = 0;
     auto item_head = [&](const std::string& name, int id, bool locked) {
+        prev_ptr = last_ptr;
+        last_start = out.size();
         if (name.empty() || name.size() > 127) fail(t, fmt::format("parameter name '{}' is empty or longer than 127", name));
         const int len = static_cast<int>(name.size());
         out.u8(static_cast<unsigned>(locked ? -len : len));
@@ -239,6 +272,7 @@ void encode_parameters(const Trial& t, const ParameterTree& tree, std::vector<st
     };
     std::vector<int> used_ids;
     for (const auto& g : tree.groups) {
+        const bool last_group = &g == &tree.groups.back();
         int id = g.id;
         if (id <= 0 || id > 127 || std::find(used_ids.begin(), used_ids.end(), id) != used_ids.end()) id = next_id++;
         if (id > 127) fail(t, "more than 127 parameter groups");
@@ -246,7 +280,8 @@ void encode_parameters(const Trial& t, const ParameterTree& tree, std::vector<st
         item_head(g.name, -id, g.locked);
         description(g.description);
         finish_item(g.name);
-        for (const auto& p : g.parameters) {
+        for (const Parameter* pp : item_order(g, last_group)) {
+            const Parameter& p = *pp;
             item_head(p.name, id, p.locked);
             out.u8(static_cast<unsigned>(static_cast<int>(p.type)));
             if (p.dims.size() > 7) fail(t, fmt::format("parameter '{}:{}' has more than 7 dimensions", g.name, p.name));
@@ -280,6 +315,7 @@ void encode_parameters(const Trial& t, const ParameterTree& tree, std::vector<st
     if (last_ptr) out.put_i16_at(last_ptr, 0);  // C3D guide: a zero pointer marks the last item
     out.u8(0);
     out.u8(0);
+    keep_last_item_in_last_block(buf, prev_ptr, last_start, last_ptr);
 }
 
 void encode_header(const Trial& t, const Encoding& enc, std::size_t param_blocks, std::byte* h) {

@@ -196,4 +196,73 @@ std::string trial_summary_text(const Trial& t) {
     return s;
 }
 
+namespace {
+
+std::string_view type_name(ParameterType t) {
+    switch (t) {
+        case ParameterType::Char: return "char";
+        case ParameterType::Byte: return "byte";
+        case ParameterType::Int16: return "int16";
+        case ParameterType::Float: return "float";
+    }
+    return "?";
+}
+
+// A parameter's values as the format stores them: strings for Char (one per dims[0]-wide row),
+// numbers otherwise, in C3D order (dims[0] fastest).
+nlohmann::json parameter_values(const Parameter& p) {
+    if (p.type == ParameterType::Char) {
+        if (p.dims.size() <= 1) return sanitize_utf8(p.string());
+        return string_array(p.strings());
+    }
+    nlohmann::json v = nlohmann::json::array();
+    for (double x : p.numbers()) {
+        if (std::isfinite(x))
+            v.push_back(x);
+        else
+            v.push_back(nullptr);
+    }
+    return v;
+}
+
+}  // namespace
+
+nlohmann::json parameters_json(const ParameterTree& tree) {
+    nlohmann::json groups = nlohmann::json::array();
+    for (const auto& g : tree.groups) {
+        nlohmann::json params = nlohmann::json::array();
+        for (const auto& p : g.parameters)
+            params.push_back({{"name", sanitize_utf8(p.name)},
+                              {"type", type_name(p.type)},
+                              {"dims", p.dims},
+                              {"locked", p.locked},
+                              {"description", sanitize_utf8(p.description)},
+                              {"values", parameter_values(p)}});
+        groups.push_back({{"group", sanitize_utf8(g.name)},
+                          {"id", g.id},
+                          {"locked", g.locked},
+                          {"description", sanitize_utf8(g.description)},
+                          {"parameters", std::move(params)}});
+    }
+    return groups;
+}
+
+std::string parameters_text(const ParameterTree& tree) {
+    std::string s;
+    for (const auto& g : tree.groups) {
+        s += fmt::format("{}  (group {}{}){}\n", sanitize_utf8(g.name), g.id, g.locked ? ", locked" : "",
+                         g.description.empty() ? "" : "  " + sanitize_utf8(g.description));
+        for (const auto& p : g.parameters) {
+            const std::string dims = p.dims.empty() ? "scalar" : fmt::format("{}", fmt::join(p.dims, "x"));
+            const nlohmann::json v = parameter_values(p);
+            std::string values = v.is_string() ? v.get<std::string>() : v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+            if (values.size() > 200) values = values.substr(0, 200) + fmt::format("... ({} bytes)", values.size());
+            s += fmt::format("  {}:{}  {} [{}]{}  {}{}\n", sanitize_utf8(g.name), sanitize_utf8(p.name), type_name(p.type), dims,
+                             p.locked ? " locked" : "", sanitize_utf8(values),
+                             p.description.empty() ? "" : "  -- " + sanitize_utf8(p.description));
+        }
+    }
+    return s;
+}
+
 }  // namespace gaitcmp

@@ -1,5 +1,6 @@
-// report.html: one self-contained page. Images are data: URIs, styles and the one script are inline,
-// and a Content-Security-Policy forbids any other source, so the page never touches the network.
+// report.html: one self-contained page. Images are data: URIs and styles are inline; a
+// Content-Security-Policy forbids any other source and every script, so the page never touches the
+// network and runs nothing.
 #include <fmt/format.h>
 
 #include <cmath>
@@ -56,20 +57,6 @@ details{margin:.4em 0}
 
 // Records, in the page itself, how many images decoded and their sizes: a headless browser's
 // --dump-dom then shows whether the images really rendered.
-constexpr std::string_view kScript = R"(
-window.addEventListener('load', function () {
-  var imgs = document.images, ok = 0, sizes = [];
-  for (var i = 0; i < imgs.length; i++) {
-    var im = imgs[i];
-    if (im.complete && im.naturalWidth > 0 && im.naturalHeight > 0) ok++;
-    sizes.push(im.id + '=' + im.naturalWidth + 'x' + im.naturalHeight);
-  }
-  var s = document.getElementById('image-check');
-  s.setAttribute('data-images', String(imgs.length));
-  s.setAttribute('data-decoded', String(ok));
-  s.textContent = 'images decoded: ' + ok + ' of ' + imgs.length + ' (' + sizes.join(' ') + ')';
-});
-)";
 }  // namespace
 
 std::string report_html(const Recording& a, const Recording& b, const Comparison& cmp, const ReportContext& ctx,
@@ -78,7 +65,7 @@ std::string report_html(const Recording& a, const Recording& b, const Comparison
     h.reserve(4096 + figures.size() * 200000);
     h += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
     h += "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; img-src data:; "
-         "style-src 'unsafe-inline'; script-src 'unsafe-inline'\">\n";
+         "style-src 'unsafe-inline'; script-src 'none'\">\n";
     h += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
     h += fmt::format("<title>Gait comparison: {} vs {}</title>\n", esc(a.file), esc(b.file));
     h += "<style>" + std::string(kStyle) + "</style>\n</head>\n<body>\n";
@@ -146,7 +133,6 @@ std::string report_html(const Recording& a, const Recording& b, const Comparison
         h += fmt::format("\"><figcaption>Figure {}. {}{}{} (plots/{}.png, plots/{}.svg)</figcaption></figure>\n", fig++,
                          esc(fg.title), fg.caption.empty() ? "" : ": ", esc(fg.caption), esc(fg.name), esc(fg.name));
     }
-    h += "<p class=\"small\" id=\"image-check\" data-images=\"\" data-decoded=\"\">images not checked (scripts off)</p>\n";
 
     h += "<h2 id=\"tables\">Tables</h2>\n";
     h += cmp.several_cycles ? "<p>Mean curves of the chosen cycles, every row an offset from the foot strike.</p>\n"
@@ -179,7 +165,7 @@ std::string report_html(const Recording& a, const Recording& b, const Comparison
         h += "</ul>\n";
     }
     h += "<h2 id=\"command\">Command line</h2>\n<pre id=\"command-line\">" + esc(ctx.command_line) + "</pre>\n";
-    h += "<script>" + std::string(kScript) + "</script>\n</body>\n</html>\n";
+    h += "</body>\n</html>\n";
     return h;
 }
 

@@ -144,3 +144,97 @@ TEST(Cli, WarningsGoToStderr) {
 
 }  // namespace
 }  // namespace gaitcmp
+
+namespace gaitcmp {
+namespace {
+
+// Labels holding invalid UTF-8 that a naive validator accepts: an overlong NUL (C0 80) and an
+// encoded surrogate (ED A0 80). The file is written with these bytes as they are; every output must
+// carry U+FFFD instead, and the reader warns once for the file.
+TEST(CliUntrustedText, InvalidUtf8LabelsBecomeReplacementCharacters) {
+    Trial t;
+    t.source = "invalid-utf8";
+    t.point_rate_hz = 100;
+    t.frame_count = 1;
+    t.point_labels = {std::string("A\xC0\x80", 3), std::string("B\xED\xA0\x80", 4)};
+    t.allocate_points();
+    Event e;
+    e.context = "Left";
+    e.label = std::string("Foot\xC0\x80Strike", 12);
+    e.time_s = 0.0;
+    e.frame_number = 1;
+    t.events.push_back(e);
+    testing::TempDir dir;
+    const auto path = dir / "bad-utf8.c3d";
+    write_c3d(t, path);
+    const std::string fffd = "\xEF\xBF\xBD";
+
+    const Trial back = read_c3d(path);
+    EXPECT_EQ(back.point_labels[0], "A" + fffd);  // utfcpp: one U+FFFD per invalid sequence
+    EXPECT_EQ(back.point_labels[1], "B" + fffd);
+    std::size_t utf8_warnings = 0;
+    for (const auto& w : back.warnings) utf8_warnings += w.find("not valid UTF-8") != std::string::npos;
+    EXPECT_EQ(utf8_warnings, 1u);
+
+    for (const std::string& args : {"export " + shell_quote(path.string()) + " --format json",
+                                    "inspect " + shell_quote(path.string()) + " --json",
+                                    "inspect " + shell_quote(path.string()) + " --json --parameters"}) {
+        const auto r = run(cli() + " " + args);
+        ASSERT_EQ(r.status, 0) << args << ": " << r.err;
+        const auto j = nlohmann::json::parse(r.out);  // throws if the output is not valid UTF-8 JSON
+        const auto& labels = j["point_labels"];
+        ASSERT_EQ(labels.size(), 2u);
+        EXPECT_EQ(labels[0].get<std::string>(), "A" + fffd) << args;
+        EXPECT_EQ(j["events"][0]["label"].get<std::string>(), "Foot" + fffd + "Strike") << args;
+        EXPECT_NE(r.err.find("gaitcmp: warning: " + path.string() + ": 3 labels, descriptions or units are not valid UTF-8"),
+                  std::string::npos)
+            << r.err;
+    }
+    const auto csv = run(cli() + " export " + shell_quote(path.string()) + " --format csv");
+    ASSERT_EQ(csv.status, 0) << csv.err;
+    EXPECT_NE(csv.out.find("A" + fffd + "_x"), std::string::npos) << csv.out;
+}
+
+TEST(CliInspect, ParametersListsEveryGroupWithTypesDimensionsAndValues) {
+    Trial t;
+    t.source = "params";
+    t.point_rate_hz = 100;
+    t.frame_count = 2;
+    t.point_labels = {"LHEE", "RHEE"};
+    t.allocate_points();
+    t.parameters.set("SUBJECTS", Parameter::make_strings("NAMES", {"Alice"}, "subject names"));
+    t.parameters.set("PROCESSING", Parameter::make_floats("Bodymass", {47.5f}));
+    testing::TempDir dir;
+    const auto path = dir / "params.c3d";
+    write_c3d(t, path);
+
+    const auto r = run(cli() + " inspect " + shell_quote(path.string()) + " --json --parameters");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    const auto find = [&](const std::string& g, const std::string& n) -> nlohmann::json {
+        for (const auto& grp : j["parameters"])
+            if (grp["group"] == g)
+                for (const auto& p : grp["parameters"])
+                    if (p["name"] == n) return p;
+        return nullptr;
+    };
+    const auto labels = find("POINT", "LABELS");
+    ASSERT_FALSE(labels.is_null()) << r.out;
+    EXPECT_EQ(labels["type"], "char");
+    EXPECT_EQ(labels["values"], (nlohmann::json{"LHEE", "RHEE"}));
+    EXPECT_EQ(labels["dims"][1], 2);
+    const auto mass = find("PROCESSING", "Bodymass");
+    ASSERT_FALSE(mass.is_null()) << r.out;
+    EXPECT_EQ(mass["type"], "float");
+    EXPECT_NEAR(mass["values"][0].get<double>(), 47.5, 1e-6);
+    EXPECT_EQ(find("SUBJECTS", "NAMES")["description"], "subject names");
+    EXPECT_EQ(find("POINT", "RATE")["values"][0], 100.0);
+
+    const auto text = run(cli() + " inspect " + shell_quote(path.string()) + " --parameters");
+    ASSERT_EQ(text.status, 0) << text.err;
+    EXPECT_NE(text.out.find("  PROCESSING:Bodymass  float [scalar]  [47.5]"), std::string::npos) << text.out;
+    EXPECT_NE(text.out.find("  POINT:LABELS  char [4x2]  [\"LHEE\",\"RHEE\"]"), std::string::npos) << text.out;
+}
+
+}  // namespace
+}  // namespace gaitcmp

@@ -1,6 +1,7 @@
 // The C3D reader against the shared reference values (agreed by two independent third-party readers)
 // and against files built byte by byte from the C3D user guide.
 #include <gtest/gtest.h>
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -508,6 +509,107 @@ TEST(C3dReader, UnrecoverableFilesGiveErrorsNamingTheFile) {
         EXPECT_NE(std::string(e.what()).find("not a C3D file"), std::string::npos);
     }
     EXPECT_THROW(read_c3d(std::filesystem::path("/nonexistent/x.c3d")), Error);
+}
+
+// BKIN Technologies writes its events in a group named EVENTS (with LABELS, CONTEXTS and TIMES as
+// in EVENT, and no USED). They are read as if the group were EVENT.
+TEST(C3dReaderVendor, EventsInAGroupNamedEvents) {
+    RawC3d r;
+    r.last_frame = 100;
+    r.int_param("POINT", "USED", {0});
+    r.float_param("POINT", "RATE", {100.0f});
+    r.string_param("EVENTS", "LABELS", {"Foot Strike", "Foot Off"});
+    r.string_param("EVENTS", "CONTEXTS", {"Left", "Right"});
+    r.string_param("EVENTS", "DESCRIPTIONS", {"heel down", "toe up"});
+    r.float_param("EVENTS", "TIMES", {0.0f, 0.25f, 0.0f, 0.5f}, {2, 2});
+    r.header_event_key = false;
+    const Trial t = read_c3d(r.bytes(), "bkin");
+    ASSERT_EQ(t.events.size(), 2u);
+    EXPECT_EQ(t.events[0].label, "Foot Strike");
+    EXPECT_EQ(t.events[0].context, "Left");
+    EXPECT_EQ(t.events[0].description, "heel down");
+    EXPECT_NEAR(t.events[0].time_s, 0.25, 1e-6);
+    EXPECT_EQ(t.events[0].frame_number, 26);  // round(0.25 s x 100 Hz) + 1
+    EXPECT_EQ(t.events[1].context, "Right");
+    EXPECT_EQ(t.events[1].frame_number, 51);
+}
+
+// A header whose first frame is 0: the stored frames are last - first + 1 = 5, numbered from 1 (as
+// the other readers report), with a warning. TRIAL:ACTUAL_START_FIELD = 0 is read the same way.
+TEST(C3dReaderVendor, FirstFrameZeroIsNumberedFromOne) {
+    for (const bool actual_field : {false, true}) {
+        RawC3d r;
+        r.points = 1;
+        r.first_frame = 0;
+        r.last_frame = 4;
+        r.int_param("POINT", "USED", {1});
+        r.string_param("POINT", "LABELS", {"M"});
+        if (actual_field) {
+            r.int_param("TRIAL", "ACTUAL_START_FIELD", {0, 0});
+            r.int_param("TRIAL", "ACTUAL_END_FIELD", {4, 0});
+        }
+        for (int f = 0; f < 5; ++f) {
+            r.putf(r.data, static_cast<float>(f));
+            r.putf(r.data, 0.0f);
+            r.putf(r.data, 0.0f);
+            r.putf(r.data, 0.0f);
+        }
+        const Trial t = read_c3d(r.bytes(), "zero");
+        EXPECT_EQ(t.first_frame, 1) << actual_field;
+        EXPECT_EQ(t.frame_count, 5u) << actual_field;
+        EXPECT_EQ(t.last_frame(), 5) << actual_field;
+        EXPECT_EQ(t.marker("M").xyz(0, 4), 4.0f);
+        bool warned = false;
+        for (const auto& w : t.warnings) warned |= w.find("first frame is 0") != std::string::npos;
+        EXPECT_TRUE(warned);
+    }
+}
+
+// BTK counts the parameter blocks by following the item pointers: it adds each item's pointer
+// value, and for the last item (pointer 0) stops at the pointer itself (btkC3DFileIO.cpp). The count
+// must equal the header's (byte 3 of the section), or BTK warns. 200 markers x 100000 frames was the
+// reported case; a range of marker counts moves the last item across block boundaries.
+TEST(C3dWriter, ParameterBlockCountIsTheOneAPointerWalkingReaderFinds) {
+    for (std::size_t markers : {1u, 7u, 50u, 120u, 200u, 255u, 300u}) {
+        Trial t;
+        t.source = "blocks";
+        t.point_rate_hz = 100;
+        t.frame_count = markers == 200 ? 65546 : 3;  // more than 16 bits of frames: the long-trial parameters
+        for (std::size_t m = 0; m < markers; ++m) t.point_labels.push_back(fmt::format("MARKER{}", m));
+        t.allocate_points();
+        // 255 events, as `gaitcmp synth --frames 100000` writes: the EVENT group, written last, then
+        // holds items longer than a block.
+        for (int e = 0; e < 255; ++e) {
+            Event ev;
+            ev.context = "Left";
+            ev.label = "Foot Strike";
+            ev.time_s = 0.01 * e;
+            ev.frame_number = e + 1;
+            t.events.push_back(ev);
+        }
+        const auto bytes = encode_c3d(t);
+        const std::size_t start = (std::to_integer<std::size_t>(bytes[0]) - 1) * 512;
+        const std::size_t stored_blocks = std::to_integer<std::size_t>(bytes[start + 2]);
+        std::size_t pos = 4, counted = 4;
+        for (;;) {
+            const auto nchar = static_cast<std::int8_t>(std::to_integer<int>(bytes[start + pos]));
+            if (nchar == 0) {
+                counted += 1;
+                break;
+            }
+            const std::size_t len = static_cast<std::size_t>(std::abs(nchar));
+            const std::size_t ptr_at = pos + 2 + len;
+            const auto next = static_cast<std::uint16_t>(std::to_integer<unsigned>(bytes[start + ptr_at]) |
+                                                         (std::to_integer<unsigned>(bytes[start + ptr_at + 1]) << 8));
+            counted = ptr_at + next;
+            if (next == 0) break;
+            pos = ptr_at + next;
+        }
+        EXPECT_EQ((counted + 511) / 512, stored_blocks) << markers << " markers";
+        const Trial back = read_c3d(bytes, "blocks");
+        EXPECT_EQ(back.point_labels.size(), markers);
+        EXPECT_TRUE(back.warnings.empty()) << back.warnings.front();
+    }
 }
 
 }  // namespace

@@ -216,7 +216,12 @@ TEST(ReportBrowser, PageRendersAndItsImagesDecodeInChromium) {
     TempDir tmp;
     std::vector<FigureFile> figs = {{"one", "First", "a tiny image", kTinyPng}, {"two", "Second", "", kTinyPng}};
     const fs::path page = tmp / "report.html";
-    std::ofstream(page) << report_html(f.a, f.b, f.cmp, f.ctx, figs);
+    const std::string html = report_html(f.a, f.b, f.cmp, f.ctx, figs);
+    // The page runs nothing: no script element, and a policy that forbids scripts.
+    EXPECT_EQ(html.find("<script"), std::string::npos);
+    EXPECT_NE(html.find("script-src 'none'"), std::string::npos);
+    EXPECT_EQ(html.find("unsafe-inline'; script"), std::string::npos);
+    std::ofstream(page) << html;
     const std::string script = std::string(GAITCMP_SOURCE_DIR) + "/tests/compare/browser_check.sh";
     const auto r = gaitcmp::testing::run(fmt::format("{} {} {} 2", gaitcmp::testing::shell_quote(script),
                                                      gaitcmp::testing::shell_quote(page.string()),
