@@ -21,12 +21,20 @@ struct EventArgs {
 };
 
 void add_event_options(CLI::App* cmd, EventArgs& a) {
-    cmd->add_option("--source", a.source, "Where events come from: auto (file if it has any, else detect), file, kinematic")
-        ->check(CLI::IsMember({"auto", "file", "kinematic"}))
+    cmd->add_option("--source", a.source,
+                    "Where events come from: auto (file if it has any, else detect), file, kinematic, forceplate (clean plate contacts)")
+        ->check(CLI::IsMember({"auto", "file", "kinematic", "forceplate"}))
         ->capture_default_str();
     cmd->add_option("--method", a.method, "Kinematic detector: coordinate (Zeni 2008) or velocity (O'Connor 2007)")
         ->check(CLI::IsMember({"coordinate", "velocity"}))
         ->capture_default_str();
+}
+
+EventOptions event_options(const EventArgs& a);
+
+// --source forceplate: the clean plate contacts (skipped ones are warnings); else gait_events.
+GaitEvents events_of(const Trial& t, const EventArgs& a) {
+    return a.source == "forceplate" ? force_plate_events(t).events : gait_events(t, event_options(a));
 }
 
 EventOptions event_options(const EventArgs& a) {
@@ -93,7 +101,7 @@ void add_events(CLI::App& app) {
     cmd->add_option("-o,--output", o->out, "Output file (default: stdout)");
     cmd->callback([o] {
         const Trial t = load(o->file);
-        const GaitEvents ev = gait_events(t, event_options(o->ev));
+        const GaitEvents ev = events_of(t, o->ev);
         warn(t, ev.warnings);
         if (!o->write_c3d.empty()) {
             Trial copy = t;
@@ -120,7 +128,7 @@ void add_cycles(CLI::App& app) {
     cmd->add_option("-o,--output", o->out, "Output file (default: stdout)");
     cmd->callback([o] {
         const Trial t = load(o->file);
-        const GaitEvents ev = gait_events(t, event_options(o->ev));
+        const GaitEvents ev = events_of(t, o->ev);
         warn(t, ev.warnings);
         const GaitCycles cyc = gait_cycles(t, ev);
         std::vector<Side> sides;

@@ -150,4 +150,40 @@ std::optional<std::size_t> find_role_marker(const Trial& trial, const std::vecto
 // store in Trial::events before write_c3d.
 std::vector<Event> to_c3d_events(const GaitEvents& events, const Trial& trial);
 
+// --- Events from force plates (docs/forceplates.md, "Events from force plates") ---
+struct ForcePlateEventOptions {
+    // Foot strike and foot off where the plate's vertical force crosses this (N), with linear
+    // interpolation between analog samples (sub-frame times).
+    double threshold_n = 20.0;
+    // A contact starts once the force exceeds threshold + hysteresis and ends once it falls below
+    // threshold - hysteresis (plate noise is ~1 N), so noise at the threshold is not a contact.
+    double hysteresis_n = 5.0;
+    // Shorter contacts are not foot contacts (a walking stance lasts 0.4-0.8 s, a sprint's 0.1 s).
+    double min_contact_s = 0.08;
+    // The foot outline checked against the plate's edges: HEE, the toe tip (TOE plus this many
+    // HEE-TOE lengths, as DetectionOptions::off_tip_ahead) and TOE +- half this width.
+    double tip_ahead = 0.37;
+    double foot_width_mm = 90.0;
+    // The COP must lie within this distance of the foot's heel-tip line, else no foot explains it.
+    double cop_foot_distance_mm = 60.0;
+    // The other foot counts as on the plate when a marker of it is over the plate while that
+    // marker moves slower than this (a foot in stance; a swing foot passes at over 1 m/s).
+    double stance_speed_mm_s = 300.0;
+};
+
+struct SkippedContact {
+    int plate = 1;                  // FORCE_PLATFORM position, 1-based
+    int first_frame = 1, last_frame = 1;  // C3D frame numbers of the contact
+    std::string reason;
+};
+
+struct ForcePlateEvents {
+    GaitEvents events;  // source "forceplate"; only clean contacts
+    std::vector<SkippedContact> skipped;
+};
+
+// Foot strikes and foot offs from each clean contact (one foot on one plate, the other foot off
+// it). Throws gaitcmp::Error when the trial has no usable force plate or no foot markers.
+ForcePlateEvents force_plate_events(const Trial& trial, const ForcePlateEventOptions& options = {});
+
 }  // namespace gaitcmp
