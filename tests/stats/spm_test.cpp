@@ -101,8 +101,13 @@ TEST(Spm, OneTailedKeepsOnlyPositiveClustersAtTheFullAlpha) {
     EXPECT_TRUE(ab.clusters.empty());  // spm1d's two clusters are both A < B
     // B > A one-tailed at alpha is the two-tailed threshold's tail at alpha/2 -> a lower threshold.
     EXPECT_LT(ba.t_critical, c.ref["t_critical"].get<double>());
-    EXPECT_EQ(ba.clusters.size(), 2u);
     for (const auto& cl : ba.clusters) EXPECT_EQ(cl.sign, 1);
+    // Each of spm1d's clusters (at the higher threshold) lies inside one of these.
+    for (const auto& ref : c.ref["clusters"]) {
+        const double start = ref["start"].get<double>(), end = ref["end"].get<double>();
+        EXPECT_TRUE(std::any_of(ba.clusters.begin(), ba.clusters.end(), [&](const SpmCluster& cl) { return cl.start < start && cl.end > end; }))
+            << start << "-" << end;
+    }
 }
 
 // rft1d.prob.RFTCalculator('T', (1,8), 101, 15.0).expected.number_of_upcrossings(u): the docstring
