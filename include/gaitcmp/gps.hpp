@@ -7,6 +7,7 @@
 //   important difference for the Gait Profile Score. Gait & Posture 35(4):612-615: 1.6 degrees.
 #include <Eigen/Core>
 #include <array>
+#include <filesystem>
 #include <map>
 #include <nlohmann/json_fwd.hpp>
 #include <string>
@@ -46,6 +47,11 @@ struct NormativeData {
 // sd = upper - mean): it is read that way, with a warning. The shared schwartz2008.json is such a
 // file. Negative SDs without that pattern are an error.
 NormativeData load_normative(const std::string& path, const std::string& speed = "Free");
+
+// The file behind `--normative FILE|NAME`: FILE when it exists, else NAME.json in the first of
+// search_dirs that has it (for example $GAITCMP_SHARED_DATA/normative). Throws
+// gaitcmp::Error(file_or_name, ...) listing where it looked.
+std::filesystem::path resolve_normative(const std::string& file_or_name, const std::vector<std::filesystem::path>& search_dirs);
 
 // "LHipAngles.X" -> "HipAngles.X": normative data are shared by both sides.
 std::string normative_key(const std::string& pig_variable);

@@ -137,6 +137,21 @@ NormativeData load_normative(const std::string& path, const std::string& speed) 
     return d;
 }
 
+std::filesystem::path resolve_normative(const std::string& file_or_name, const std::vector<std::filesystem::path>& search_dirs) {
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(file_or_name, ec)) return file_or_name;
+    std::string looked;
+    const bool plain_name = !file_or_name.empty() && file_or_name.find_first_of("/\\") == std::string::npos;
+    if (plain_name) {
+        for (const auto& dir : search_dirs) {
+            const std::filesystem::path candidate = dir / (file_or_name + ".json");
+            if (std::filesystem::is_regular_file(candidate, ec)) return candidate;
+            looked += (looked.empty() ? "" : ", ") + candidate.string();
+        }
+    }
+    throw Error(file_or_name, looked.empty() ? "no such normative file" : "no such normative file or data set (looked for " + looked + ")");
+}
+
 std::string normative_key(const std::string& pig_variable) {
     const bool sided = pig_variable.size() > 1 && (pig_variable[0] == 'L' || pig_variable[0] == 'R') &&
                        std::isupper(static_cast<unsigned char>(pig_variable[1]));

@@ -168,4 +168,20 @@ TEST(Gps, NegativeSdsThatAreNotBandBoundsAreAnError) {
     EXPECT_THROW(load_normative((dir / "bad.json").string()), Error);
 }
 
+TEST(Gps, NormativeNameIsFoundInTheSearchFoldersAndAFileAsIs) {
+    gaitcmp::testing::TempDir dir;
+    fs::create_directories(dir / "b");
+    const std::string file = write_normative(dir / "b" / "mylab.json");
+    EXPECT_EQ(resolve_normative(file, {}), fs::path(file));
+    EXPECT_EQ(resolve_normative("mylab", {dir / "a", dir / "b"}), dir / "b" / "mylab.json");
+    try {
+        resolve_normative("other", {dir / "a", dir / "b"});
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.file(), "other");
+        EXPECT_NE(e.problem().find((dir / "b" / "other.json").string()), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(resolve_normative((dir / "missing.json").string(), {dir / "b"}), Error);
+}
+
 }  // namespace
