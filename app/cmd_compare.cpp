@@ -51,7 +51,7 @@ std::string cycles_line(const char* role, const Recording& r) {
     for (Side side : {Side::Left, Side::Right}) {
         const auto cs = r.cycles_of(side);
         if (cs.empty()) continue;
-        s += fmt::format("  {} ", side == Side::Left ? "left" : "right");
+        s += fmt::format("  {} ", side_word(side));
         for (std::size_t i = 0; i < cs.size(); ++i)
             s += fmt::format("{}{}-{}", i ? "," : "", cs[i].start_frame, cs[i].end_frame);
     }

@@ -5,9 +5,10 @@ set -euo pipefail
 
 build_pkgs=(cmake g++ make pkg-config libeigen3-dev libcli11-dev nlohmann-json3-dev libfmt-dev
             libtomlplusplus-dev libboost-dev libplplot-dev plplot-driver-cairo libpugixml-dev
-            libutfcpp-dev pybind11-dev python3-pybind11 python3-numpy python3-dev)
-test_pkgs=(libgtest-dev libgmock-dev libbenchmark-dev python3 time python3-pytest python3-dask
-           python3-distributed)
+            libutfcpp-dev)
+# The Python module (built when pybind11 is found) and its tests come with the test packages.
+test_pkgs=(libgtest-dev libgmock-dev libbenchmark-dev python3 time pybind11-dev python3-pybind11 python3-numpy
+           python3-dev python3-pytest python3-dask python3-distributed)
 browser_pkgs=(chromium)
 
 want=()

@@ -158,7 +158,6 @@ struct Comparison {
 
 // The side a joint belongs to from its name: "L..." / "Left..." left, "R..." / "Right..." right;
 // nullopt for joints without a side (they use the left cycles, else the right).
-std::optional<Side> joint_side(std::string_view joint_name);
 // "LKnee" -> "left knee"; other names unchanged.
 std::string joint_display_name(std::string_view joint_name);
 

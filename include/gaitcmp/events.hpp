@@ -7,16 +7,15 @@
 #include <string_view>
 #include <vector>
 
+#include "gaitcmp/side.hpp"
 #include "gaitcmp/trial.hpp"
 
 namespace gaitcmp {
 
-enum class Side { Left, Right };
 enum class GaitEventType { FootStrike, FootOff };
 enum class EventSource { Auto, File, Kinematic };
 enum class DetectionMethod { Coordinate, Velocity };
 
-std::string_view to_string(Side s) noexcept;
 std::string_view to_string(GaitEventType t) noexcept;
 std::string_view to_string(EventSource s) noexcept;      // "auto", "file", "kinematic"
 std::string_view to_string(DetectionMethod m) noexcept;  // "coordinate", "velocity"

@@ -84,25 +84,10 @@ std::vector<CycleRange> Recording::cycles_of(Side side) const {
     return out;
 }
 
-std::optional<Side> joint_side(std::string_view name) {
-    auto starts = [&](std::string_view p) { return name.size() > p.size() && name.substr(0, p.size()) == p; };
-    if (starts("Left")) return Side::Left;
-    if (starts("Right")) return Side::Right;
-    if (name.size() >= 2 && std::isupper(static_cast<unsigned char>(name[1])) == 0 && name[1] != '_') return std::nullopt;
-    if (name.size() >= 2 && (name[0] == 'L' || name[0] == 'l')) return Side::Left;
-    if (name.size() >= 2 && (name[0] == 'R' || name[0] == 'r')) return Side::Right;
-    return std::nullopt;
-}
-
 std::string joint_display_name(std::string_view name) {
-    const auto side = joint_side(name);
+    const auto side = name_side(name);
     if (!side) return std::string(name);
-    std::string_view rest = name;
-    if (rest.substr(0, 4) == "Left") rest.remove_prefix(4);
-    else if (rest.substr(0, 5) == "Right") rest.remove_prefix(5);
-    else rest.remove_prefix(1);
-    if (!rest.empty() && rest[0] == '_') rest.remove_prefix(1);
-    return std::string(*side == Side::Left ? "left " : "right ") + lower_words(rest);
+    return std::string(side_word(*side)) + " " + lower_words(strip_side(name));
 }
 
 std::string make_conclusion(const std::vector<RankEntry>& ranking, const std::vector<JointComparison>& joints) {
@@ -154,7 +139,7 @@ JointComparison compare_joint(const Recording& a, const Recording& b, std::size_
     jc.name = name;
     jc.side = side;
     const auto ca = a.cycles_of(side), cb = b.cycles_of(side);
-    const char* side_name = side == Side::Left ? "left" : "right";
+    const std::string_view side_name = side_word(side);
     if (ca.empty()) throw Error(a.file, fmt::format("no cycle on the {} side to compare", side_name));
     if (cb.empty()) throw Error(b.file, fmt::format("no cycle on the {} side to compare", side_name));
     const double ra = a.angles.rate_hz, rb = b.angles.rate_hz;
@@ -286,7 +271,7 @@ Comparison compare_recordings(const Recording& a, const Recording& b, const Comp
         const std::string& name = a.angles.names[ia];
         const auto ib = static_cast<std::size_t>(
             std::find(b.angles.names.begin(), b.angles.names.end(), name) - b.angles.names.begin());
-        std::optional<Side> side = joint_side(name);
+        std::optional<Side> side = name_side(name);
         if (side && options.only_side && *side != *options.only_side) continue;
         if (!side) side = options.only_side ? *options.only_side
                                             : (!a.cycles_of(Side::Left).empty() ? Side::Left : Side::Right);

@@ -196,10 +196,10 @@ GaitCycles gait_cycles(const Trial& trial, const GaitEvents& events) {
         const auto n_complete = std::count_if(side_cycles.begin(), side_cycles.end(), [](const GaitCycle& c) { return c.complete; });
         if (n_complete == 0)
             out.warnings.push_back(fmt::format("no complete gait cycle on the {} side ({} foot strikes, {} foot offs)",
-                                               side == Side::Left ? "left" : "right", fs.size(), fo.size()));
+                                               side_word(side), fs.size(), fo.size()));
         else if (!heel)
             out.warnings.push_back(fmt::format("no {} heel marker: stride length and speed are unknown",
-                                               side == Side::Left ? "left" : "right"));
+                                               side_word(side)));
         out.cycles.insert(out.cycles.end(), side_cycles.begin(), side_cycles.end());
     }
     return out;
@@ -208,7 +208,7 @@ GaitCycles gait_cycles(const Trial& trial, const GaitEvents& events) {
 std::vector<GaitCycle> select_cycles(const GaitCycles& cycles, Side side, const std::string& which,
                                      const std::string& file_for_messages) {
     const auto all = cycles.complete(side);
-    const char* name = side == Side::Left ? "left" : "right";
+    const std::string_view name = side_word(side);
     if (all.empty()) throw Error(file_for_messages, fmt::format("no complete gait cycle on the {} side", name));
     if (which == "all") return all;
     if (which == "first") return {all.front()};

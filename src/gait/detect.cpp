@@ -67,7 +67,7 @@ EventMarkers find_event_markers(const Trial& trial) {
     auto need = [&](std::size_t& slot, Side side, const std::vector<std::string_view>& bodies, const char* role,
                     const char* example) {
         if (auto i = find_any(trial, side_labels(side, bodies))) slot = *i;
-        else missing.push_back(fmt::format("{} {} ({})", side == Side::Left ? "left" : "right", role, example));
+        else missing.push_back(fmt::format("{} {} ({})", side_word(side), role, example));
     };
     need(m.left_heel, Side::Left, gait_detail::kHeelBodies, "heel", "LHEE");
     need(m.right_heel, Side::Right, gait_detail::kHeelBodies, "heel", "RHEE");

@@ -14,7 +14,6 @@
 
 namespace gaitcmp {
 
-std::string_view to_string(Side s) noexcept { return s == Side::Left ? "Left" : "Right"; }
 std::string_view to_string(GaitEventType t) noexcept {
     return t == GaitEventType::FootStrike ? "Foot Strike" : "Foot Off";
 }

@@ -32,15 +32,8 @@ constexpr Rgb kB{255, 127, 14};       // orange
 constexpr Rgb kDiff{90, 90, 90};
 
 Rgb side_colour(Side s) { return s == Side::Left ? kLeft : kRight; }
-const char* side_word(Side s) { return s == Side::Left ? "left" : "right"; }
-
 // The joint without its side: "LKnee" -> "Knee"; names without a side stay as they are.
-std::string base_name(const std::string& name) {
-    if (!joint_side(name)) return name;
-    if (name.rfind("Left", 0) == 0) return name.substr(4);
-    if (name.rfind("Right", 0) == 0) return name.substr(5);
-    return name.substr(name.size() > 1 && name[1] == '_' ? 2 : 1);
-}
+std::string base_name(const std::string& name) { return std::string(strip_side(name)); }
 
 // A file name from a label of the file: only [A-Za-z0-9_-].
 std::string file_stem(const std::string& s) {
@@ -78,7 +71,7 @@ std::vector<std::string> base_rows(const JointAngles& ja) {
 
 std::optional<std::size_t> find_angle(const JointAngles& ja, const std::string& base, std::optional<Side> side) {
     for (std::size_t i = 0; i < ja.names.size(); ++i)
-        if (base_name(ja.names[i]) == base && joint_side(ja.names[i]) == side) return i;
+        if (base_name(ja.names[i]) == base && name_side(ja.names[i]) == side) return i;
     return std::nullopt;
 }
 
@@ -273,11 +266,11 @@ Figure summary_figure(const Comparison& cmp) {
     for (const char* base : {"Hip", "Knee", "Ankle"}) {
         for (Side side : {Side::Left, Side::Right}) {
             Panel p;
-            p.title = fmt::format("{} {}", side == Side::Left ? "Left" : "Right", base);
+            p.title = fmt::format("{} {}", to_string(side), base);
             p.x_label = "gait cycle [%]";
             p.y_label = "angle [°]";
             for (const auto& jc : cmp.joints) {
-                if (base_name(jc.name) != base || joint_side(jc.name) != side) continue;
+                if (base_name(jc.name) != base || name_side(jc.name) != side) continue;
                 const Rgb c = side_colour(side);
                 const Rgb light{static_cast<unsigned char>((c.r + 255) / 2), static_cast<unsigned char>((c.g + 255) / 2),
                                 static_cast<unsigned char>((c.b + 255) / 2)};

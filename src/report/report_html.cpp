@@ -37,7 +37,6 @@ std::string base64_encode(std::span<const std::uint8_t> bytes) {
 namespace {
 std::string esc(std::string_view s) { return html_escape(sanitize_utf8(s)); }
 std::string f(double v, int d) { return std::isfinite(v) ? fmt::format("{:.{}f}", v, d) : std::string("–"); }
-const char* side_name(Side s) { return s == Side::Left ? "left" : "right"; }
 
 std::string frame_cell(const std::optional<double>& fr) {
     if (!fr) return "mean";
@@ -95,7 +94,7 @@ std::string report_html(const Recording& a, const Recording& b, const Comparison
         for (const auto& c : r->cycles) {
             h += fmt::format("<tr><td class=\"l\">{}</td><td class=\"l\">{}{}</td><td>{}</td><td>{}</td><td>{}</td>"
                              "<td>{}</td></tr>\n",
-                             role, side_name(c.side), r->explicit_range ? " (range)" : "", c.start_frame, c.end_frame,
+                             role, side_word(c.side), r->explicit_range ? " (range)" : "", c.start_frame, c.end_frame,
                              c.frame_count(), f((c.end_frame - c.start_frame) / r->angles.rate_hz, 2));
         }
     }

@@ -16,7 +16,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 json text(std::string_view s) { return json(sanitize_utf8(s)); }
-const char* side_name(Side s) { return s == Side::Left ? "left" : "right"; }
 
 json cycles_json(const Recording& r, Side side) {
     json arr = json::array();
@@ -92,7 +91,7 @@ json summary_json(const Recording& a, const Recording& b, const Comparison& cmp,
     for (const auto& jc : cmp.joints) {
         const auto& m = jc.metrics;
         json o;
-        o["side"] = side_name(jc.side);
+        o["side"] = side_word(jc.side);
         o["samples"] = m.samples;
         o["mean_abs_diff_deg"] = num(m.mean_abs_diff_deg);
         o["max_abs_diff_deg"] = num(m.max_abs_diff_deg);
@@ -199,7 +198,7 @@ std::string tables_csv(const Comparison& cmp) {
     int n = 1;
     for (const auto& jc : cmp.joints) {
         for (const auto& r : jc.table) {
-            out += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", n, csv_text(jc.name), side_name(jc.side), r.offset_frames,
+            out += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", n, csv_text(jc.name), side_word(jc.side), r.offset_frames,
                                csv_number(r.percent), r.frame_a ? csv_number(*r.frame_a) : std::string(),
                                csv_number(r.angle_a_deg), r.frame_b ? csv_number(*r.frame_b) : std::string(),
                                csv_number(r.angle_b_deg), csv_number(r.abs_diff_deg));

@@ -88,7 +88,7 @@ void expect_metric_invariants(const json& m, const std::string& joint) {
     EXPECT_NEAR(m["rom_diff_deg"].get<double>(), ra - rb, 1e-9);
 }
 
-TEST(CompareCli, RealSameSubjectRecordingsGiveCompleteOutputs) {
+TEST(CompareCli, RealRecordingsOfTwoSubjectsGiveCompleteOutputs) {
     GAITCMP_REQUIRE_SHARED(full, kFull);
     GAITCMP_REQUIRE_SHARED(one, kOne);
     TempDir tmp;

@@ -183,11 +183,11 @@ TEST(Cmc, UnrelatedCurvesAreNotANumber) {
 }
 
 TEST(Joints, SideAndDisplayName) {
-    EXPECT_EQ(joint_side("LKnee"), Side::Left);
-    EXPECT_EQ(joint_side("RAnkle"), Side::Right);
-    EXPECT_EQ(joint_side("LeftHip"), Side::Left);
-    EXPECT_EQ(joint_side("Lumbar"), std::nullopt);
-    EXPECT_EQ(joint_side("Trunk"), std::nullopt);
+    EXPECT_EQ(name_side("LKnee"), Side::Left);
+    EXPECT_EQ(name_side("RAnkle"), Side::Right);
+    EXPECT_EQ(name_side("LeftHip"), Side::Left);
+    EXPECT_EQ(name_side("Lumbar"), std::nullopt);
+    EXPECT_EQ(name_side("Trunk"), std::nullopt);
     EXPECT_EQ(joint_display_name("LKnee"), "left knee");
     EXPECT_EQ(joint_display_name("RFootProgress"), "right foot progress");
     EXPECT_EQ(joint_display_name("Trunk"), "Trunk");

@@ -220,7 +220,7 @@ TEST(ReportBrowser, PageRendersAndItsImagesDecodeInChromium) {
     // The page runs nothing: no script element, and a policy that forbids scripts.
     EXPECT_EQ(html.find("<script"), std::string::npos);
     EXPECT_NE(html.find("script-src 'none'"), std::string::npos);
-    EXPECT_EQ(html.find("unsafe-inline'; script"), std::string::npos);
+    EXPECT_EQ(html.find("script-src 'unsafe-inline'"), std::string::npos);
     std::ofstream(page) << html;
     const std::string script = std::string(GAITCMP_SOURCE_DIR) + "/tests/compare/browser_check.sh";
     const auto r = gaitcmp::testing::run(fmt::format("{} {} {} 2", gaitcmp::testing::shell_quote(script),
