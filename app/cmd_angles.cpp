@@ -8,13 +8,14 @@
 #include "gaitcmp/c3d.hpp"
 #include "gaitcmp/export.hpp"
 #include "gaitcmp/markerset.hpp"
+#include "gaitcmp/model.hpp"
 #include "gaitcmp/plot.hpp"
 
 namespace gaitcmp::cli {
 
 void add_angles(CLI::App& app) {
     struct Opts {
-        std::string file, markerset = "paper", convention = "interior", format = "csv", out, plot, write_c3d;
+        std::string file, markerset = "paper", convention = "interior", format = "csv", out, plot, write_c3d, model = "paper";
         int max_gap = 10;
         double lowpass_hz = 0.0;
     };
@@ -32,16 +33,28 @@ void add_angles(CLI::App& app) {
         ->capture_default_str();
     cmd->add_option("--lowpass", o->lowpass_hz, "Zero-lag 4th-order Butterworth low-pass of the markers at HZ (default off)")
         ->check(CLI::PositiveNumber);
+    cmd->add_option("--model", o->model,
+                    "paper (two-vector angles of --markerset), pig (Plug-in Gait from the file's markers and PROCESSING "
+                    "values; see gaitcmp model) or file (model outputs stored in the C3D, e.g. Vicon's)")
+        ->check(CLI::IsMember({"paper", "pig", "file"}))
+        ->capture_default_str();
     cmd->add_option("--plot", o->plot, "Draw the whole-trial curves to OUT.png, OUT.svg or OUT.pdf");
     cmd->add_option("--write-c3d", o->write_c3d, "Write the trial with each angle as a point (x = angle, y = z = 0)");
     cmd->callback([o] {
         const Trial t = load(o->file);
-        const MarkerSet ms = load_markerset(o->markerset);
-        AngleOptions ao;
-        ao.convention = *parse_convention(o->convention);
-        ao.max_gap_frames = o->max_gap;
-        if (o->lowpass_hz > 0) ao.lowpass_hz = o->lowpass_hz;
-        const JointAngles a = compute_joint_angles(t, ms, ao);
+        JointAngles a;
+        if (o->model == "pig") {
+            a = pig_joint_angles(pig_dynamic(t, measurements_from_processing(t)));  // docs/model.md
+        } else if (o->model == "file") {
+            a = stored_joint_angles(t);
+        } else {
+            const MarkerSet ms = load_markerset(o->markerset);
+            AngleOptions ao;
+            ao.convention = *parse_convention(o->convention);
+            ao.max_gap_frames = o->max_gap;
+            if (o->lowpass_hz > 0) ao.lowpass_hz = o->lowpass_hz;
+            a = compute_joint_angles(t, ms, ao);
+        }
         for (const auto& w : a.warnings) fmt::print(stderr, "gaitcmp: warning: {}: {}\n", sanitize_utf8(t.source), sanitize_utf8(w));
         if (!o->plot.empty()) plot_angles(a, o->plot, t.source);
         if (!o->write_c3d.empty()) write_c3d(trial_with_angle_points(t, a), o->write_c3d);

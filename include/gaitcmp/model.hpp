@@ -18,6 +18,7 @@
 #include <string_view>
 #include <vector>
 
+#include "gaitcmp/angles.hpp"
 #include "gaitcmp/trial.hpp"
 
 namespace gaitcmp {
@@ -111,5 +112,15 @@ Trial trial_with_model_outputs(const Trial& trial, const PigResult& result);
 
 // The names of the ten angle outputs, in output order.
 const std::vector<std::string>& pig_angle_names();
+
+// The ten angle outputs as 30 curves in the angles' form (JointAngles, convention Clinical), one per
+// component, named like "LHipAngles.X" with a readable clinical name ("Left hip flexion/extension").
+// `markerset` is "pig".
+JointAngles pig_joint_angles(const PigResult& result);
+// The same 30 curves from the model outputs already stored in a trial (Vicon's LHipAngles, ... or
+// LHipAnglesV, ...; all-zero samples, which Nexus writes where it has no value, count as none);
+// `markerset` is "file". An output the trial lacks is left out with a warning; a trial with none of
+// them is an Error.
+JointAngles stored_joint_angles(const Trial& trial);
 
 }  // namespace gaitcmp

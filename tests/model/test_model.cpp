@@ -382,3 +382,53 @@ TEST(PigCli, JsonContractAndStatusCodes) {
 
 }  // namespace
 }  // namespace gaitcmp
+
+namespace gaitcmp {
+namespace {
+
+// `gaitcmp angles --model pig|file`: 30 curves named LHipAngles.X, ...; pig equals Vicon's stored
+// outputs (file) on Motion3_FF_N18; paper stays the default, unchanged.
+TEST(PigAnglesCommand, ModelPigEqualsModelFileAndPaperIsTheDefault) {
+    GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion3_FF_N18.c3d");
+    const std::string bin = testing::shell_quote(testing::cli_binary());
+    const std::string f = testing::shell_quote(path.string());
+    const auto pig = testing::run(bin + " angles " + f + " --model pig --format json");
+    const auto file = testing::run(bin + " angles " + f + " --model file --format json");
+    ASSERT_EQ(pig.status, 0) << pig.err;
+    ASSERT_EQ(file.status, 0) << file.err;
+    const auto jp = nlohmann::json::parse(pig.out), jf = nlohmann::json::parse(file.out);
+    EXPECT_EQ(jp["markerset"], "pig");
+    EXPECT_EQ(jf["markerset"], "file");
+    ASSERT_EQ(jp["angles"].size(), 30u);
+    ASSERT_EQ(jf["angles"].size(), 30u);
+    EXPECT_EQ(jp["clinical_names"][6], "Left hip flexion/extension");
+    // The file curves are Vicon's stored values, read independently here.
+    const Trial t = read_c3d(path);
+    const MarkerView knee = t.marker("RKneeAnglesV");
+    EXPECT_NEAR(jf["angles"]["RKneeAngles.Y"][100].get<double>(), knee.xyz(1, 100), 1e-4);
+    double worst = 0.0;
+    for (const auto& [name, curve] : jf["angles"].items()) {
+        for (std::size_t i = 0; i < curve.size(); ++i) {
+            if (curve[i].is_null()) continue;
+            ASSERT_FALSE(jp["angles"][name][i].is_null()) << name << " " << i;
+            const double d = std::fmod(std::abs(jp["angles"][name][i].get<double>() - curve[i].get<double>()), 360.0);
+            worst = std::max(worst, std::min(d, 360.0 - d));
+        }
+    }
+    EXPECT_LT(worst, 2e-3);  // the angles JSON prints 6 significant digits (5e-4 on 100-199 deg, each side)
+    // The default is still the paper's two-vector angles, byte for byte (-One has the trunk markers
+    // the paper's hip needs).
+    const std::string one = testing::shell_quote(testing::shared_c3d("pig/PiG_Motion-FlatFoot-One.c3d")->string());
+    const auto plain = testing::run(bin + " angles " + one + " --format json");
+    const auto paper = testing::run(bin + " angles " + one + " --model paper --format json");
+    ASSERT_EQ(plain.status, 0);
+    EXPECT_EQ(plain.out, paper.out);
+    EXPECT_EQ(nlohmann::json::parse(plain.out)["markerset"], "paper");
+    // A file without stored outputs: --model file is an input error naming the file.
+    const auto none = testing::run(bin + " angles " + testing::shell_quote(testing::shared_c3d("others/Gait.c3d")->string()) +
+                                   " --model file");
+    EXPECT_EQ(none.status, 2) << none.out;
+}
+
+}  // namespace
+}  // namespace gaitcmp
