@@ -195,6 +195,8 @@ TEST(PigStaticOffsets, EqualNexusProcessingValues) {
     constexpr double kTolRad = 1e-3 * 3.14159265358979 / 180.0;  // 0.001 deg (target 0.01 deg)
     for (const Case& c : {Case{"pig/PiG_Calibration-FlatFoot-One.c3d", "pig/PiG_Motion-FlatFoot-One.c3d", true, 16},
                           Case{"pig/PiG_Calibration-FlatFoot-Full.c3d", "pig/PiG_Motion-FlatFoot-Full.c3d", true, 16},
+                          // Its offsets are the third PROCESSING set of Motion-FlatFoot-One (and its own first).
+                          Case{"pig/PiG_Calibration-FlatFoot-Hole.c3d", "pig/PiG_Calibration-FlatFoot-Hole.c3d", true, 16},
                           Case{"pig/PiG_Calibration3_FF_N18.c3d", "pig/PiG_Motion3_FF_N18.c3d", true, 14},
                           Case{"pig/PiG_Calibration3_FF.c3d", "pig/PiG_Calibration3_FF.c3d", true, 14},
                           Case{"pig/PiG_Calibration3_noFF.c3d", "pig/PiG_Calibration3_noFF.c3d", false, 14},
