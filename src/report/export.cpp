@@ -4,6 +4,7 @@
 
 #include "gaitcmp/error.hpp"
 #include "gaitcmp/export.hpp"
+#include "gaitcmp/forceplates.hpp"
 
 namespace gaitcmp {
 
@@ -100,6 +101,7 @@ std::string trial_to_json(const Trial& t, const ExportOptions& o) {
         }
         out += "],";
     }
+    out += "\"force_plates\":" + force_plates_to_json(force_plates(t)).dump() + ",";  // docs/forceplates.md
     out += fmt::format("\"analog_rate\":{},\"analog_samples_per_frame\":{},\"analog_labels\":", t.analog_rate_hz,
                        t.analog_samples_per_frame);
     out += string_array(t.analog_labels).dump() + ",\"analog_units\":" + string_array(t.analog_units).dump() + ",\"analogs\":[";
