@@ -76,8 +76,10 @@ void merge_vsk(SubjectMeasurements& m, const std::filesystem::path& vsk) {
     const std::string file = vsk.string();
     if (!r) throw Error(file, fmt::format("not a readable Vicon subject file: {} (at byte {})", r.description(), r.offset));
     std::size_t n = 0;
-    // <KinematicModel><Parameters><Parameter NAME="LeftLegLength" VALUE="940" .../> (Vicon's .vsk).
-    for (const pugi::xpath_node& node : doc.select_nodes("//Parameters/Parameter")) {
+    // <KinematicModel><Parameters><StaticParameter NAME="LeftLegLength" VALUE="940" .../> and
+    // <Parameter NAME= VALUE=> (Vicon's .vsk). An entry with an EXPRESSION and no VALUE (Nexus
+    // computes it, e.g. LeftAsisTrocanterDistance) is left to the model's own fallback.
+    for (const pugi::xpath_node& node : doc.select_nodes("//Parameters/*[@NAME]")) {
         const pugi::xml_node p = node.node();
         const std::string name = p.attribute("NAME").as_string();
         const pugi::xml_attribute value_attr = p.attribute("VALUE");
@@ -87,7 +89,7 @@ void merge_vsk(SubjectMeasurements& m, const std::filesystem::path& vsk) {
         m.set(processing_name(name), *v, "vsk " + file);
         ++n;
     }
-    if (n == 0) throw Error(file, "no <Parameter NAME=... VALUE=...> in <Parameters>: not a Vicon subject file");
+    if (n == 0) throw Error(file, "no <StaticParameter/Parameter NAME=... VALUE=...> in <Parameters>: not a Vicon subject file");
 }
 
 void apply_setting(SubjectMeasurements& m, std::string_view setting) {

@@ -318,9 +318,10 @@ TEST(PigSubject, VskOverridesProcessingAndSetOverridesVsk) {
     std::ofstream(vsk) << R"(<?xml version="1.0" encoding="UTF-8" standalone="no" ?>
 <KinematicModel MODEL="PlugInGait">
   <Parameters>
-    <Parameter NAME="LeftKneeWidth" VALUE="111.5" PRIOR="0"/>
+    <StaticParameter ADVANCED="0" HIDDEN="0" NAME="LeftKneeWidth" PRIOR="120" QUANTITY="length" READONLY="0" REQUIRED="1" VALUE="111.5"/>
+    <StaticParameter ADVANCED="0" EXPRESSION="( 0.1288 * LeftLegLength ) - 48.56" HIDDEN="0" NAME="LeftAsisTrocanterDistance" QUANTITY="length" READONLY="0" REQUIRED="0"/>
     <Parameter NAME="MarkerDiameter" VALUE="16"/>
-    <Parameter NAME="RightAnkleWidth" VALUE="71"/>
+    <Parameter HIDDEN="1" NAME="RightAnkleWidth" PRIOR="100" SD="0" VALUE="71"/>
   </Parameters>
 </KinematicModel>
 )";
@@ -329,6 +330,8 @@ TEST(PigSubject, VskOverridesProcessingAndSetOverridesVsk) {
     merge_vsk(s, vsk);
     EXPECT_DOUBLE_EQ(*s.value("LKneeWidth"), 111.5);
     EXPECT_EQ(s.find("LKneeWidth")->source.rfind("vsk ", 0), 0u);
+    EXPECT_DOUBLE_EQ(*s.value("RAnkleWidth"), 71.0);
+    EXPECT_EQ(s.find("LAsisTrocanterDistance")->source, "PROCESSING");  // an EXPRESSION without VALUE changes nothing
     apply_setting(s, "RightAnkleWidth=72.5");
     EXPECT_DOUBLE_EQ(*s.value("RAnkleWidth"), 72.5);
     EXPECT_EQ(s.find("RAnkleWidth")->source, "--set");
