@@ -3,6 +3,7 @@
 // Views: each array is built on the Trial's buffer with the Python Trial object as its base, so the
 // array keeps the trial alive after `del trial`; the arrays are read-only because the trial's
 // invariants (an invalid sample is NaN, `valid` says which) must hold when it is written back.
+#include <fmt/format.h>
 #include <pybind11/stl.h>
 
 #include <cstring>
@@ -236,8 +237,8 @@ void bind_trial_class(py::module_& m) {
             return i ? py::object(py::int_(*i)) : py::object(py::none());
         }, py::arg("label"), "Index of a marker by label (exact, then case- and blank-insensitive); None when absent")
         .def("__repr__", [](const Trial& t) {
-            return "<gaitcmp.Trial " + sanitize_utf8(t.source) + ": " + std::to_string(t.point_count()) + " markers x " +
-                   std::to_string(t.frame_count) + " frames at " + std::to_string(t.point_rate_hz) + " Hz>";
+            return fmt::format("<gaitcmp.Trial {}: {} markers x {} frames at {} Hz, {} analog channels>", sanitize_utf8(t.source),
+                               t.point_count(), t.frame_count, t.point_rate_hz, t.analog_count());
         })
         // Pickled as the C3D bytes write_c3d would write (for multiprocessing and Dask workers).
         .def(py::pickle(
