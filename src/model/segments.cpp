@@ -4,7 +4,6 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <numbers>
 
 #include "gaitcmp/error.hpp"
 
@@ -133,7 +132,8 @@ ModelParams resolve_params(const SubjectMeasurements& subject, SubjectMeasuremen
         l.hjc_pelvis = davis_hjc((legs[0] + legs[1]) / 2.0, at, iad, radius, static_cast<Side>(s));
         l.knee_delta = required(subject, used, trial, knee[s]) / 2.0 + radius;
         l.ankle_delta = required(subject, used, trial, ankle[s]) / 2.0 + radius;
-        const double tt = optional_value(subject, used, torsion[s], 0.0, "default") * std::numbers::pi / 180.0;
+        // Radians, as Nexus stores every "angle" quantity (StaticPlantFlex, Theta, HeadOffset in a .vsk).
+        const double tt = optional_value(subject, used, torsion[s], 0.0, "default");
         l.torsion_cos = std::cos(tt);
         l.torsion_sin = std::sin(tt);
         if (!need_offsets) continue;
