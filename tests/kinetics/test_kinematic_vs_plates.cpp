@@ -1,0 +1,125 @@
+// The kinematic event detector (coordinate method) against the force-plate events, the gold
+// standard (Zeni 2008; O'Connor 2007), on every shared walking trial with a clean plate contact. The
+// detector constants fitted on the shared trials are chosen leave-one-trial-out: for each trial, the
+// value that is best on the other trials, and the error on the trial left out is reported.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <limits>
+
+#include "gaitcmp/c3d.hpp"
+#include "gaitcmp/events.hpp"
+#include "test_support.hpp"
+
+namespace gaitcmp {
+namespace {
+
+// Walking trials whose plates have clean contacts (docs/forceplates.md). Left out: the duplicates
+// (sample10 type-4a = type-2a, ADemo1 integer = float, Motion3 noFF/N18 = FF) and FunctionalLHip,
+// a functional hip movement rather than walking.
+const std::vector<std::string> kTrials{"c3d.org/sample09/PlugInC3D.c3d",  "c3d.org/sample10/type-2a.c3d",
+                                       "others/ADemo1_rewrite_c3d_pc_float.c3d", "others/Gait.c3d",
+                                       "pig/PiG_Motion-FlatFoot-Full.c3d",  "pig/PiG_Motion-FlatFoot-One.c3d",
+                                       "pig/PiG_Motion3_FF.c3d"};
+
+struct Loaded {
+    std::string name;
+    Trial trial;
+    std::vector<GaitEvent> plate;
+};
+
+// Error (frames, kinematic minus plate; the plate's sub-frame time) of the nearest kinematic event
+// of the same side and type to each plate event of that type; NaN when there is none.
+std::vector<double> errors(const Loaded& l, const GaitEvents& kin, GaitEventType type) {
+    std::vector<double> out;
+    const double rate = l.trial.point_rate_hz;
+    for (const auto& p : l.plate) {
+        if (p.type != type) continue;
+        double best = std::numeric_limits<double>::quiet_NaN();
+        for (const auto& k : kin.events)
+            if (k.side == p.side && k.type == p.type) {
+                const double d = k.frame_number - (p.time_s * rate + 1);
+                if (!(std::abs(d) >= std::abs(best))) best = d;
+            }
+        out.push_back(best);
+    }
+    return out;
+}
+
+double mean_abs(const std::vector<double>& v) {
+    double s = 0;
+    for (double x : v) s += std::isfinite(x) ? std::abs(x) : 10.0;  // a missed event costs 10 frames
+    return v.empty() ? 0.0 : s / static_cast<double>(v.size());
+}
+
+struct Constant {
+    const char* name;
+    double DetectionOptions::*field;
+    GaitEventType type;
+    std::vector<double> grid;
+};
+
+// The constants set from the shared trials (events.hpp): the foot-off toe-rise speed, and the
+// strike heel speed (Ghoussayni 2004's method, its value chosen here).
+const std::vector<Constant> kConstants{
+    {"off_toe_rise_mm_s", &DetectionOptions::off_toe_rise_mm_s, GaitEventType::FootOff, {100, 150, 200, 250, 300, 400, 500, 700}},
+    {"strike_heel_speed_mm_s", &DetectionOptions::strike_heel_speed_mm_s, GaitEventType::FootStrike, {250, 350, 500, 700, 1000}}};
+
+TEST(KinematicVsPlates, LeaveOneTrialOutErrorAgainstThePlates) {
+    std::vector<Loaded> trials;
+    for (const auto& name : kTrials) {
+        GAITCMP_REQUIRE_SHARED(path, name);
+        Loaded l{name, read_c3d(path), {}};
+        l.plate = force_plate_events(l.trial).events.events;
+        ASSERT_FALSE(l.plate.empty()) << name;
+        trials.push_back(std::move(l));
+    }
+    std::vector<double> all_left_out;
+    for (const Constant& c : kConstants) {
+        // err[t][g]: the errors on trial t with grid value g.
+        std::vector<std::vector<std::vector<double>>> err(trials.size());
+        for (std::size_t t = 0; t < trials.size(); ++t)
+            for (double v : c.grid) {
+                DetectionOptions o;
+                o.*c.field = v;
+                err[t].push_back(errors(trials[t], detect_gait_events(trials[t].trial, DetectionMethod::Coordinate, o), c.type));
+            }
+        std::vector<double> left_out;
+        for (std::size_t t = 0; t < trials.size(); ++t) {
+            std::size_t best = 0;
+            double best_cost = 1e9;
+            for (std::size_t g = 0; g < c.grid.size(); ++g) {
+                std::vector<double> train;
+                for (std::size_t u = 0; u < trials.size(); ++u)
+                    if (u != t) train.insert(train.end(), err[u][g].begin(), err[u][g].end());
+                const double cost = mean_abs(train);
+                if (cost < best_cost - 1e-9) best_cost = cost, best = g;
+            }
+            std::string list;
+            for (double e : err[t][best]) {
+                list += fmt::format(" {:+.1f}", e);
+                left_out.push_back(e);
+            }
+            std::printf("%s left out: %s = %g (trained on the others) -> errors (frames at %g Hz):%s\n", trials[t].name.c_str(),
+                        c.name, c.grid[best], trials[t].trial.point_rate_hz, list.c_str());
+        }
+        std::vector<double> a;
+        for (double e : left_out) a.push_back(std::isfinite(e) ? std::abs(e) : 99.0);
+        std::sort(a.begin(), a.end());
+        const double med = a[a.size() / 2], worst = a.back();
+        std::printf("%s: %zu events, left-out median |error| %.2f frames, worst %.2f\n",
+                    c.type == GaitEventType::FootOff ? "foot off" : "foot strike", a.size(), med, worst);
+        // Measured 2026-12-16 (docs/forceplates.md): foot strike median 1.27, worst 2.80 frames; foot
+        // off median 1.08, worst 3.18 frames. The targets (median <= 1, all within 2) are not met on
+        // sample09 (strike, 60 Hz), ADemo1 (off, 200 Hz) and PiG One; these bounds catch a regression.
+        EXPECT_LE(med, 1.5) << c.name;
+        EXPECT_LE(worst, 3.5) << c.name;
+        all_left_out.insert(all_left_out.end(), left_out.begin(), left_out.end());
+    }
+    EXPECT_GE(all_left_out.size(), 20u);
+}
+
+}  // namespace
+}  // namespace gaitcmp
