@@ -4,6 +4,8 @@
 // value that is best on the other trials, and the error on the trial left out is reported.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
@@ -119,6 +121,50 @@ TEST(KinematicVsPlates, LeaveOneTrialOutErrorAgainstThePlates) {
         all_left_out.insert(all_left_out.end(), left_out.begin(), left_out.end());
     }
     EXPECT_GE(all_left_out.size(), 20u);
+}
+
+}  // namespace
+}  // namespace gaitcmp
+
+namespace gaitcmp {
+namespace {
+
+// Every marker turned by r (a lab rotation: another walking direction, or a Y-up lab).
+void rotate_markers(Trial& t, const Eigen::Matrix3d& r) {
+    for (std::size_t i = 0; i + 2 < t.xyz.size(); i += 3) {
+        const Eigen::Vector3d x(t.xyz[i], t.xyz[i + 1], t.xyz[i + 2]);
+        const Eigen::Vector3d y = r * x;
+        for (int a = 0; a < 3; ++a) t.xyz[i + static_cast<std::size_t>(a)] = static_cast<float>(y(a));
+    }
+}
+
+std::string event_list(const GaitEvents& ev) {
+    std::string s;
+    for (const auto& e : ev.events) s += fmt::format("{}{}{} ", to_string(e.side).substr(0, 1), e.type == GaitEventType::FootStrike ? "S" : "O", e.frame_number);
+    return s;
+}
+
+// The detector works in the frame of the walk: the same trial walking along -X, +-Y, or recorded in
+// a Y-up lab gives the same events, frame for frame.
+TEST(KinematicVsPlates, WalkingDirectionAndVerticalAxisDoNotChangeTheEvents) {
+    for (const char* name : {"pig/PiG_Motion-FlatFoot-Full.c3d", "pig/PiG_Motion-FlatFoot-One.c3d", "pig/PiG_Motion3_FF.c3d",
+                             "others/Gait.c3d"}) {
+        GAITCMP_REQUIRE_SHARED(path, name);
+        const Trial t = read_c3d(path);
+        const std::string reference = event_list(detect_gait_events(t, DetectionMethod::Coordinate));
+        ASSERT_FALSE(reference.empty()) << name;
+        std::vector<std::pair<std::string, Eigen::Matrix3d>> turns;
+        for (double deg : {90.0, 180.0, 270.0, 33.0})
+            turns.emplace_back(fmt::format("turned {} deg", deg), Eigen::AngleAxisd(deg * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix());
+        Eigen::Matrix3d y_up;
+        y_up << 1, 0, 0, 0, 0, 1, 0, -1, 0;  // lab z -> y: the vertical is +Y
+        turns.emplace_back("Y-up lab", y_up);
+        for (const auto& [label, r] : turns) {
+            Trial u = t;
+            rotate_markers(u, r);
+            EXPECT_EQ(event_list(detect_gait_events(u, DetectionMethod::Coordinate)), reference) << name << ", " << label;
+        }
+    }
 }
 
 }  // namespace
