@@ -1,7 +1,7 @@
 // `gaitcmp batch DIR|FILES... -o OUT`: events and gait cycles of every C3D file of an archive, on N
 // threads (docs/python.md, "Batch"). Each file is independent: a bad one becomes a row with its error.
 // Rows are in file-path order whatever the number of jobs, so the tables do not depend on it.
-// No plotting here: PLplot is not thread-safe (notes/dependencies.md).
+// No plotting here: PLplot is not thread-safe (separate streams in separate threads crash).
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -49,6 +49,7 @@ struct FileResult {
     std::string trial_row;
     std::vector<std::string> cycle_rows;
     std::string angles_csv;  // written to OUT/angles/<name>.csv when --angles
+    bool ok = false;         // status "ok": at least one complete cycle
 };
 
 const char* const kTrialsHeader =
@@ -165,6 +166,7 @@ FileResult process_file(const InputFile& in, const Analysis& an) {
         status = "no cycles";
         error = message_of(std::current_exception());
     }
+    r.ok = status == "ok";
     std::string angles_cell;
     if (an.markerset) {
         try {
@@ -284,13 +286,22 @@ void run_batch(const BatchOptions& o) {
     std::error_code ec;
     fs::remove_all(staging, ec);
     if (!fs::create_directories(staging, ec) || ec) throw Error(out.string(), "cannot create the output folder: " + ec.message());
+    std::vector<FileResult> results;
     try {
         const unsigned jobs = o.jobs ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
-        write_outputs(out, files, run_jobs(files, an, jobs), staging);
+        results = run_jobs(files, an, jobs);
+        write_outputs(out, files, results, staging);
     } catch (...) {
         fs::remove_all(staging, ec);
         throw;
     }
+    std::size_t ok = 0, cycles = 0;
+    for (const auto& r : results) {
+        ok += r.ok;
+        cycles += r.cycle_rows.size();
+    }
+    fmt::print("{} files: {} with gait cycles ({} cycles), {} without; tables in {}\n", files.size(), ok, cycles,
+               files.size() - ok, sanitize_utf8(o.out));
 }
 
 }  // namespace
