@@ -1,19 +1,34 @@
-// `gaitcmp compare A.c3d B.c3d`: the paper's comparison of two recordings, with its outputs.
+// `gaitcmp compare A.c3d B.c3d`: the paper's comparison of two recordings, and
+// `gaitcmp compare A1.c3d [A2.c3d ...] --vs B1.c3d [B2.c3d ...]`: two sets of trials, with SPM{t}
+// and, against normative data, the GPS.
 #include <fmt/format.h>
 
+#include <cstdlib>
 #include <memory>
 
 #include "cli.hpp"
+#include "cli_options.hpp"
 #include "gaitcmp/compare.hpp"
 #include "gaitcmp/error.hpp"
 #include "gaitcmp/export.hpp"
+#include "gaitcmp/gps.hpp"
 #include "gaitcmp/markerset.hpp"
+#include "gaitcmp/model.hpp"
 #include "gaitcmp/report.hpp"
 
 namespace gaitcmp::cli {
 
 namespace {
 
+struct Opts {
+    std::vector<std::string> files, vs;
+    std::string out, markerset = "paper", convention = "interior", side = "both", cycle = "middle";
+    std::string range_a, range_b, time = "scale", table_frames = "every:30", format = "text", events = "auto";
+    std::string model = "paper", static_a, static_b, normative, normative_speed = "Free";
+    bool no_plots = false, flat_foot = false;
+    int max_gap = 10;
+    double lowpass_hz = 0.0;
+};
 
 // --table-frames every:N | F1,F2,... (offsets in frames from the step start).
 void parse_table_frames(const std::string& spec, CompareOptions& o) {
@@ -46,98 +61,164 @@ void print_recording_warnings(const Recording& r) {
         fmt::print(stderr, "gaitcmp: warning: {}: {}\n", sanitize_utf8(r.file), sanitize_utf8(w));
 }
 
-std::string cycles_line(const char* role, const Recording& r) {
+std::string cycles_line(std::string_view role, const Recording& r) {
     std::string s = fmt::format("{}: {}", role, sanitize_utf8(r.file));
-    for (Side side : {Side::Left, Side::Right}) {
+    for (Side side : kSides) {
         const auto cs = r.cycles_of(side);
         if (cs.empty()) continue;
         s += fmt::format("  {} ", side_word(side));
-        for (std::size_t i = 0; i < cs.size(); ++i)
-            s += fmt::format("{}{}-{}", i ? "," : "", cs[i].start_frame, cs[i].end_frame);
+        for (std::size_t i = 0; i < cs.size(); ++i) s += fmt::format("{}{}-{}", i ? "," : "", cs[i].start_frame, cs[i].end_frame);
     }
     return s + "\n";
+}
+
+AngleModel model_of(const std::string& m) {
+    return m == "pig" ? AngleModel::Pig : m == "file" ? AngleModel::File : AngleModel::Paper;
+}
+
+// The command-line checks CLI11 cannot express: the two forms and what each accepts.
+void check_forms(const Opts& o, const CLI::App& cmd) {
+    const bool sets = !o.vs.empty();
+    if (!sets && o.files.size() != 2)
+        throw CLI::ValidationError("FILES", "give two recordings A B, or sets of trials A1 [A2 ...] --vs B1 [B2 ...]");
+    if (sets && (cmd.count("--cycle") || cmd.count("--range-a")))
+        throw CLI::ValidationError("--vs", "pools every complete cycle of every trial: --cycle and --range do not apply");
+    if (sets && o.time == "scale" && cmd.count("--time"))
+        throw CLI::ValidationError("--vs", "normalises every cycle to 0-100 %: --time scale does not apply");
+    if ((!o.static_a.empty() || !o.static_b.empty() || o.flat_foot) && o.model != "pig")
+        throw CLI::ValidationError("--static-a", "--static-a, --static-b and --flat-foot need --model pig");
+    if (!o.normative.empty() && o.model == "paper")
+        throw CLI::ValidationError("--normative", "normative data are Plug-in Gait curves: use --model pig or --model file");
+}
+
+// The subject of --model pig: the trial's PROCESSING values, with a static trial's offsets.
+std::optional<SubjectMeasurements> static_subject(const std::string& static_file, const Trial& trial, bool flat_foot) {
+    if (static_file.empty()) return std::nullopt;
+    SubjectMeasurements m = measurements_from_processing(trial);
+    PigOptions po;
+    po.flat_foot = flat_foot;
+    const PigStatic st = pig_static(load(static_file), m, po);
+    for (const auto& w : st.warnings) fmt::print(stderr, "gaitcmp: warning: {}: {}\n", sanitize_utf8(static_file), sanitize_utf8(w));
+    apply_static(m, st, static_file);
+    return m;
+}
+
+std::vector<Recording> load_recordings(const std::vector<std::string>& files, const MarkerSet& ms, RecordingOptions ro,
+                                       const std::string& static_file, bool flat_foot) {
+    std::vector<Recording> out;
+    for (const auto& f : files) {
+        const Trial t = load(f);
+        ro.subject = static_subject(static_file, t, flat_foot);
+        out.push_back(prepare_recording(t, ms, ro));
+        print_recording_warnings(out.back());
+    }
+    return out;
+}
+
+// --normative FILE|NAME: the file, or NAME.json in $GAITCMP_SHARED_DATA/normative or ../shared/data/normative.
+std::shared_ptr<const NormativeData> normative_of(const Opts& o) {
+    if (o.normative.empty()) return nullptr;
+    std::vector<std::filesystem::path> dirs;
+    if (const char* env = std::getenv("GAITCMP_SHARED_DATA"); env && *env) dirs.push_back(std::filesystem::path(env) / "normative");
+    dirs.push_back(std::filesystem::path("..") / "shared" / "data" / "normative");
+    auto norm = std::make_shared<NormativeData>(load_normative(resolve_normative(o.normative, dirs).string(), o.normative_speed));
+    for (const auto& w : norm->warnings) fmt::print(stderr, "gaitcmp: warning: {}: {}\n", sanitize_utf8(norm->file), sanitize_utf8(w));
+    return norm;
+}
+
+void register_options(CLI::App* cmd, Opts& o) {
+    cmd->add_option("FILES", o.files, "Two recordings A B (C3D), or the trials of condition A with --vs")->required();
+    cmd->add_option("--vs", o.vs, "The trials of condition B: compare two sets of trials (every cycle pooled, SPM, GPS)");
+    cmd->add_option("-o,--output", o.out, "Write summary.json, differences.csv, tables, plots/ and report.html into DIR");
+    cmd->add_option("--model", o.model, "paper (two-vector angles of --markerset), pig (Plug-in Gait from the markers and "
+                                        "PROCESSING values) or file (the model outputs stored in each C3D)")
+        ->check(CLI::IsMember({"paper", "pig", "file"}))->capture_default_str();
+    cmd->add_option("--static-a", o.static_a, "With --model pig: static trial of A's subject (its offsets replace PROCESSING's)");
+    cmd->add_option("--static-b", o.static_b, "With --model pig: static trial of B's subject");
+    cmd->add_flag("--flat-foot", o.flat_foot, "With --static-a/-b: the flat-foot option of the static calibration");
+    cmd->add_option("--normative", o.normative, "Normative data: a file, or a name (schwartz2008) in the shared data");
+    cmd->add_option("--normative-speed", o.normative_speed, "Speed group of the normative data")
+        ->check(CLI::IsMember({"VerySlow", "Slow", "Free", "Fast", "VeryFast"}))->capture_default_str();
+    cmd->add_option("--markerset", o.markerset, "Marker-set preset or TOML file")->capture_default_str();
+    cmd->add_option("--convention", o.convention, "interior or clinical angles")
+        ->check(CLI::IsMember({"interior", "clinical"}))->capture_default_str();
+    cmd->add_option("--side", o.side, "left, right or both")->check(CLI::IsMember({"left", "right", "both"}))->capture_default_str();
+    cmd->add_option("--cycle", o.cycle, "Cycle of each side: middle, first, last, N (1-based) or all")->capture_default_str();
+    auto* ra = cmd->add_option("--range-a", o.range_a, "Explicit C3D frame range START:END of A (replaces --cycle)");
+    auto* rb = cmd->add_option("--range-b", o.range_b, "Explicit C3D frame range START:END of B");
+    ra->needs(rb);
+    rb->needs(ra);
+    cmd->add_option("--time", o.time, "scale (paper eqs. 4-5) or normalize (0-100 %, 101 points)")
+        ->check(CLI::IsMember({"scale", "normalize"}))->capture_default_str();
+    cmd->add_option("--table-frames", o.table_frames, "Table rows: every:N frames from the step start, or offsets F1,F2,...")
+        ->capture_default_str();
+    cmd->add_option("--format", o.format, "stdout: text or json")->check(CLI::IsMember({"text", "json"}))->capture_default_str();
+    cmd->add_option("--events", o.events, "auto, file or kinematic")->check(CLI::IsMember({"auto", "file", "kinematic"}))
+        ->capture_default_str();
+    add_marker_processing_options(cmd, o.max_gap, o.lowpass_hz);
+    cmd->add_flag("--no-plots", o.no_plots, "Skip the figures (and their images in the report)");
+}
+
+void run_compare(const Opts& o, const std::string& command_line) {
+    const bool sets = !o.vs.empty();
+    CompareOptions co;
+    co.time = sets || o.time == "normalize" ? TimeMode::Normalize : TimeMode::Scale;
+    parse_table_frames(o.table_frames, co);
+    if (o.side != "both") co.only_side = o.side == "left" ? Side::Left : Side::Right;
+    co.normative = normative_of(o);
+
+    RecordingOptions ro;
+    ro.model = model_of(o.model);
+    ro.angles.convention = o.convention == "clinical" ? Convention::Clinical : Convention::Interior;
+    ro.angles.max_gap_frames = o.max_gap;
+    if (o.lowpass_hz > 0) ro.angles.lowpass_hz = o.lowpass_hz;
+    ro.events.source = o.events == "file" ? EventSource::File : o.events == "kinematic" ? EventSource::Kinematic : EventSource::Auto;
+    ro.cycle = sets ? CycleChoice(CycleChoice::Kind::All) : parse_cycle_choice(o.cycle);
+    ro.only_side = co.only_side;
+    RecordingOptions ro_a = ro, ro_b = ro;
+    if (!o.range_a.empty()) {
+        ro_a.range = parse_frame_range(o.range_a, "--range-a");
+        ro_b.range = parse_frame_range(o.range_b, "--range-b");
+    }
+    const MarkerSet ms = load_markerset(o.markerset);
+    const std::vector<std::string> files_a = sets ? o.files : std::vector<std::string>{o.files[0]};
+    const std::vector<std::string> files_b = sets ? o.vs : std::vector<std::string>{o.files[1]};
+    const std::vector<Recording> a = load_recordings(files_a, ms, ro_a, o.static_a, o.flat_foot);
+    const std::vector<Recording> b = load_recordings(files_b, ms, ro_b, o.static_b, o.flat_foot);
+    const Comparison cmp = sets ? compare_conditions(a, b, co) : compare_recordings(a[0], b[0], co);
+    for (const auto& w : cmp.warnings) fmt::print(stderr, "gaitcmp: warning: {}\n", sanitize_utf8(w));
+
+    ReportContext ctx;
+    ctx.command_line = command_line;
+    ctx.markerset = o.model == "paper" ? o.markerset : o.model;
+    ctx.convention = o.model == "paper" ? o.convention : "clinical";
+    ctx.cycle = sets ? "all" : o.range_a.empty() ? o.cycle : "range";
+    ctx.side = o.side;
+    ctx.table_frames = o.table_frames;
+    ctx.model = o.model;
+    const Conditions in(a, b);
+    if (!o.out.empty()) write_compare_outputs(o.out, in, cmp, ctx, !o.no_plots);
+    if (o.format == "json") {
+        emit("", summary_json(in, cmp, ctx).dump(2) + "\n");
+        return;
+    }
+    std::string text;
+    for (const auto& r : a) text += cycles_line("A", r);
+    for (const auto& r : b) text += cycles_line("B", r);
+    text += metrics_text(cmp);
+    if (!o.out.empty()) text += fmt::format("report: {}\n", sanitize_utf8((std::filesystem::path(o.out) / "report.html").string()));
+    emit("", text);
 }
 
 }  // namespace
 
 void add_compare(CLI::App& app, const std::string& command_line) {
-    struct Opts {
-        std::string a, b, out, markerset = "paper", convention = "interior", side = "both", cycle = "middle";
-        std::string range_a, range_b, time = "scale", table_frames = "every:30", format = "text", events = "auto";
-        bool no_plots = false;
-        int max_gap = 10;
-        double lowpass_hz = 0.0;
-    };
     auto o = std::make_shared<Opts>();
-    auto* cmd = app.add_subcommand("compare", "Compare two gait recordings (Skublewska-Paszowska & Smołka 2014)");
-    cmd->add_option("A", o->a, "First recording (C3D)")->required();
-    cmd->add_option("B", o->b, "Second recording (C3D)")->required();
-    cmd->add_option("-o,--output", o->out, "Write summary.json, differences.csv, tables, plots/ and report.html into DIR");
-    cmd->add_option("--markerset", o->markerset, "Marker-set preset or TOML file")->capture_default_str();
-    cmd->add_option("--convention", o->convention, "interior or clinical angles")
-        ->check(CLI::IsMember({"interior", "clinical"}))->capture_default_str();
-    cmd->add_option("--side", o->side, "left, right or both")->check(CLI::IsMember({"left", "right", "both"}))->capture_default_str();
-    cmd->add_option("--cycle", o->cycle, "Cycle of each side: middle, first, last, N (1-based) or all")->capture_default_str();
-    auto* ra = cmd->add_option("--range-a", o->range_a, "Explicit C3D frame range START:END of A (replaces --cycle)");
-    auto* rb = cmd->add_option("--range-b", o->range_b, "Explicit C3D frame range START:END of B");
-    ra->needs(rb);
-    rb->needs(ra);
-    cmd->add_option("--time", o->time, "scale (paper eqs. 4-5) or normalize (0-100 %, 101 points)")
-        ->check(CLI::IsMember({"scale", "normalize"}))->capture_default_str();
-    cmd->add_option("--table-frames", o->table_frames, "Table rows: every:N frames from the step start, or offsets F1,F2,...")
-        ->capture_default_str();
-    cmd->add_option("--format", o->format, "stdout: text or json")->check(CLI::IsMember({"text", "json"}))->capture_default_str();
-    cmd->add_option("--events", o->events, "auto, file or kinematic")->check(CLI::IsMember({"auto", "file", "kinematic"}))
-        ->capture_default_str();
-    cmd->add_option("--max-gap", o->max_gap, "Fill marker gaps up to this many frames")->capture_default_str();
-    cmd->add_option("--lowpass", o->lowpass_hz, "Low-pass the markers at HZ (off by default)");
-    cmd->add_flag("--no-plots", o->no_plots, "Skip the figures (and their images in the report)");
-    cmd->callback([o, command_line] {
-        CompareOptions co;
-        co.time = o->time == "scale" ? TimeMode::Scale : TimeMode::Normalize;
-        parse_table_frames(o->table_frames, co);
-        if (o->side != "both") co.only_side = o->side == "left" ? Side::Left : Side::Right;
-
-        RecordingOptions ro;
-        ro.angles.convention = o->convention == "clinical" ? Convention::Clinical : Convention::Interior;
-        ro.angles.max_gap_frames = o->max_gap;
-        if (o->lowpass_hz > 0) ro.angles.lowpass_hz = o->lowpass_hz;
-        ro.events.source = o->events == "file" ? EventSource::File
-                           : o->events == "kinematic" ? EventSource::Kinematic : EventSource::Auto;
-        ro.cycle = o->cycle;
-        ro.only_side = co.only_side;
-        RecordingOptions ro_a = ro, ro_b = ro;
-        if (!o->range_a.empty()) {
-            ro_a.range = parse_frame_range(o->range_a, "--range-a");
-            ro_b.range = parse_frame_range(o->range_b, "--range-b");
-        }
-
-        const MarkerSet ms = load_markerset(o->markerset);
-        const Trial ta = load(o->a);
-        const Trial tb = load(o->b);
-        const Recording a = prepare_recording(ta, ms, ro_a);
-        const Recording b = prepare_recording(tb, ms, ro_b);
-        print_recording_warnings(a);
-        print_recording_warnings(b);
-        const Comparison cmp = compare_recordings(a, b, co);
-        for (const auto& w : cmp.warnings) fmt::print(stderr, "gaitcmp: warning: {}\n", sanitize_utf8(w));
-
-        ReportContext ctx;
-        ctx.command_line = command_line;
-        ctx.markerset = o->markerset;
-        ctx.convention = o->convention;
-        ctx.cycle = o->range_a.empty() ? o->cycle : "range";
-        ctx.side = o->side;
-        ctx.table_frames = o->table_frames;
-        if (!o->out.empty()) write_compare_outputs(o->out, a, b, cmp, ctx, !o->no_plots);
-
-        if (o->format == "json") {
-            emit("", summary_json(a, b, cmp, ctx).dump(2) + "\n");
-        } else {
-            std::string text = cycles_line("A", a) + cycles_line("B", b) + metrics_text(cmp);
-            if (!o->out.empty()) text += fmt::format("report: {}\n", sanitize_utf8((std::filesystem::path(o->out) / "report.html").string()));
-            emit("", text);
-        }
+    auto* cmd = app.add_subcommand("compare", "Compare two gait recordings (Skublewska-Paszowska & Smołka 2014), or two sets of trials");
+    register_options(cmd, *o);
+    cmd->callback([o, cmd, command_line] {
+        check_forms(*o, *cmd);
+        run_compare(*o, command_line);
     });
 }
 

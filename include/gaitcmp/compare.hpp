@@ -8,6 +8,9 @@
 // The core takes plain inputs (angle curves with their rate and first frame, cycle frame ranges), so
 // it can be tested without files; `prepare_recording` builds those inputs from a Trial.
 #include <cstddef>
+#include <cstdint>
+#include <map>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -16,6 +19,9 @@
 
 #include "gaitcmp/angles.hpp"
 #include "gaitcmp/events.hpp"
+#include "gaitcmp/model.hpp"
+#include "gaitcmp/spm.hpp"
+#include "gaitcmp/gps.hpp"
 
 namespace gaitcmp {
 
@@ -24,6 +30,29 @@ struct Trial;
 
 enum class TimeMode { Scale, Normalize };
 std::string_view to_string(TimeMode m) noexcept;
+
+// The two recordings (or conditions) compared.
+enum class Role : std::uint8_t { A, B };
+// "A" or "B".
+std::string_view to_string(Role r) noexcept;
+
+// ---------------------------------------------------------------------------------------------
+// Statistics over curves, NaN skipped (shared by the comparison and its report)
+
+// Per point of several curves: the mean and the sample SD (n - 1) of the finite values, by
+// Welford's update (numerically stable; Welford 1962, Technometrics 4:419-420). mean is NaN where
+// no value is finite, sd where fewer than 2 are. n: the finite values at each point.
+struct PointwiseStats {
+    std::vector<double> mean, sd;
+    std::vector<std::size_t> n;
+};
+PointwiseStats pointwise_mean_sd(std::span<const std::vector<double>> curves);
+// The smallest and largest finite value; {+inf, -inf} when none is finite.
+std::pair<double, double> finite_min_max(std::span<const double> values);
+
+// A number with `decimals` decimals, or `placeholder` when it is NaN or infinite: the one rule for
+// every table and sentence of the comparison.
+std::string fixed_or(double value, int decimals, std::string_view placeholder);
 
 // ---------------------------------------------------------------------------------------------
 // Alignment maths (paper eqs. 4-5)
@@ -43,7 +72,7 @@ struct AlignedCurves {
     std::vector<double> time_s;   // scale: t_i = i / f of the reference (longer) step; normalize: empty
     std::vector<double> percent;  // position in the cycle, 0-100, for every sample
     std::vector<double> a_deg, b_deg;
-    char reference = 'A';     // the recording whose step is the longer one (its samples are exact)
+    Role reference = Role::A;  // the recording whose step is the longer one (its samples are exact)
     double k = 1.0;           // t_longer / t_shorter (1 with normalize, or with several cycles: see k_a/k_b)
     double reference_rate_hz = 0.0;
 };
@@ -126,13 +155,20 @@ struct TableRow {
 };
 
 struct JointComparison {
-    std::string name;  // as in the marker set, e.g. LKnee
+    std::string name;   // as in the marker set (LKnee) or the model output component (LKneeAngles.X)
+    std::string label;  // readable: "left knee", "Left knee flexion/extension"
     Side side = Side::Left;
     AlignedCurves aligned;  // of the single cycles, or of the per-recording mean curves with --cycle all
-    std::vector<std::vector<double>> cycles_a_norm, cycles_b_norm;  // 101-point cycles (CMC, bands)
+    std::vector<std::vector<double>> cycles_a_norm, cycles_b_norm;  // 101-point cycles (CMC, bands, SPM, GPS)
     std::vector<double> k_a, k_b;  // per cycle: t_reference / t_cycle (scale mode)
     JointMetrics metrics;
     std::vector<TableRow> table;
+    // Sets of trials only (compare_conditions): SPM{t} of the A cycles against the B cycles, or none
+    // with the reason in spm_note (fewer than 2 complete cycles on that side, ...); and the
+    // differences in words, one sentence per cluster.
+    std::shared_ptr<const SpmResult> spm;
+    std::string spm_note;
+    std::vector<std::string> spm_sentences;
 };
 
 struct RankEntry {
@@ -145,6 +181,24 @@ struct CompareOptions {
     int table_every_frames = 30;      // rows every N frames from the step start ...
     std::vector<int> table_offsets;   // ... or at these offsets (frames from the step start)
     std::optional<Side> only_side;    // --side left|right (both when empty)
+    // Normative data (--normative): drawn as bands and, for the Plug-in Gait variables, the GPS.
+    std::shared_ptr<const NormativeData> normative;
+    double spm_alpha = 0.05;
+};
+
+// One condition of a comparison of sets of trials: its files and the cycles pooled per side.
+struct ConditionSummary {
+    Role role = Role::A;
+    std::vector<std::string> files;
+    std::size_t cycles_left = 0, cycles_right = 0;
+};
+
+// The Gait Profile Score of both conditions against the normative data (Baker et al. 2009), and
+// the difference B - A next to the 1.6 deg MCID (Baker et al. 2012).
+struct GpsComparison {
+    GpsResult a, b;
+    double difference_deg = 0.0;  // gps(B) - gps(A)
+    std::string normative_name, normative_file, speed;
 };
 
 struct Comparison {
@@ -154,39 +208,75 @@ struct Comparison {
     std::string conclusion;
     std::vector<std::string> warnings;
     bool several_cycles = false;  // --cycle all (or more than one chosen cycle)
+    bool sets = false;            // compare_conditions: sets of trials per condition
+    std::vector<ConditionSummary> conditions;  // sets only: A then B
+    std::optional<GpsComparison> gps;          // with normative data and the Plug-in Gait variables
+    std::vector<std::string> gps_notes;        // why there is no GPS, when normative data were given
 };
 
-// The side a joint belongs to from its name: "L..." / "Left..." left, "R..." / "Right..." right;
-// nullopt for joints without a side (they use the left cycles, else the right).
-// "LKnee" -> "left knee"; other names unchanged.
+// "LKnee" -> "left knee"; "LKneeAngles.X" -> "Left knee flexion/extension"; other names unchanged.
 std::string joint_display_name(std::string_view joint_name);
 
 // Compares every joint A and B share. Throws gaitcmp::Error when the marker sets differ (different
 // angle names), when a side has no cycle in one recording, or when a cycle lies outside the trial.
 Comparison compare_recordings(const Recording& a, const Recording& b, const CompareOptions& options = {});
 
+// Sets of trials (issue "Sets of trials"): every chosen cycle of every recording of a condition is
+// pooled per side, time-normalised to 101 points; the metrics work on the condition means; each
+// variable gets SPM{t} (two-sample, spm1d's ttest2) of the A cycles against the B cycles; with
+// normative data, the GPS of each condition. options.time is taken as Normalize. Throws
+// gaitcmp::Error like compare_recordings, naming the file.
+Comparison compare_conditions(std::span<const Recording> a, std::span<const Recording> b, const CompareOptions& options = {});
+
 // "The left ankle differs most (mean 6.1°), the right hip least (1.2°)."
 std::string make_conclusion(const std::vector<RankEntry>& ranking, const std::vector<JointComparison>& joints);
+
+// "Left knee flexion/extension: B is 8° more flexed from 62 % to 74 % of the cycle (p = 0.003)":
+// one cluster of an SPM result in words; mean_a/mean_b are the condition means (101 points).
+std::string spm_cluster_sentence(const std::string& name, const std::string& label, const SpmCluster& cluster,
+                                 std::span<const double> mean_a, std::span<const double> mean_b, int nodes);
+
+// The Plug-in Gait variables of one condition as gait_profile_score takes them: "LHipAngles.X" ->
+// cycles x 101 points, from the joints' cycles (cycles with a missing value left out).
+CycleCurves condition_cycle_curves(const Comparison& cmp, Role role);
 
 // ---------------------------------------------------------------------------------------------
 // From a trial to a Recording (reading is the caller's: gaitcmp::read_c3d)
 
+// --cycle middle|first|last|N|all: which complete cycles of each side are compared.
+struct CycleChoice {
+    enum class Kind : std::uint8_t { Middle, First, Last, Number, All };
+    Kind kind = Kind::Middle;
+    int number = 0;  // 1-based, for Kind::Number
+
+    CycleChoice() = default;
+    CycleChoice(Kind k, int n = 0) : kind(k), number(n) {}  // NOLINT: a Kind is a choice
+    // Parses the command-line form (callers that hold the text); throws gaitcmp::Error("--cycle", ...).
+    CycleChoice(const std::string& text);  // NOLINT(google-explicit-constructor)
+};
+CycleChoice parse_cycle_choice(std::string_view text, const std::string& what = "--cycle");
+std::string to_string(const CycleChoice& c);
+
+// Where the curves come from (--model): the marker set's two-vector angles (the paper), the
+// Plug-in Gait model computed from the markers, or the model outputs stored in the file (Vicon's).
+enum class AngleModel : std::uint8_t { Paper, Pig, File };
+std::string_view to_string(AngleModel m) noexcept;
+
 struct RecordingOptions {
-    AngleOptions angles;
+    AngleModel model = AngleModel::Paper;
+    AngleOptions angles;  // model Paper only
+    // model Pig: the subject measurements (for example from a static trial, see pig_static);
+    // empty = the trial's own PROCESSING group.
+    std::optional<SubjectMeasurements> subject;
     EventOptions events;
-    std::string cycle = "middle";     // middle|first|last|N|all, per side
+    CycleChoice cycle;                         // per side
     std::optional<std::pair<int, int>> range;  // explicit C3D frame range, replaces the cycles
     std::optional<Side> only_side;             // cycles of this side only (both when empty)
 };
 
-struct StageTimes {
-    double angles_s = 0.0, events_s = 0.0;
-};
-
-// Joint angles, events and the chosen cycles of each side. Throws gaitcmp::Error naming the file when
-// a side has no complete cycle or the range lies outside the trial.
-Recording prepare_recording(const Trial& trial, const MarkerSet& markerset, const RecordingOptions& options,
-                            StageTimes* times = nullptr);
+// Joint angles (or model outputs), events and the chosen cycles of each side. Throws
+// gaitcmp::Error naming the file when a side has no complete cycle or the range lies outside the trial.
+Recording prepare_recording(const Trial& trial, const MarkerSet& markerset, const RecordingOptions& options);
 
 // Parses "START:END" (C3D frame numbers, START < END). Throws gaitcmp::Error naming `what`.
 std::pair<int, int> parse_frame_range(std::string_view text, const std::string& what);

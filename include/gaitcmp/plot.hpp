@@ -1,11 +1,12 @@
 #pragma once
-// Figures over PLplot (notes/dependencies.md): a grid of panels with line series, shaded bands and
+// Figures over PLplot: a grid of panels with line series, shaded bands and
 // vertical marker lines, rendered to .png (pngcairo), .svg (svgcairo) or .pdf (pdfcairo) chosen by
 // the extension. The file appears complete or not at all. PLplot is not thread-safe: every render
 // holds one process-wide mutex.
 #include <cstddef>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace gaitcmp {
@@ -42,6 +43,8 @@ struct Panel {
     std::vector<LineSeries> lines;  // then the lines
     std::vector<MarkerLine> markers;
     bool legend = true;
+    // Named positions along x (a bar chart's categories): written under the axis instead of numbers.
+    std::vector<std::pair<double, std::string>> x_ticks;
 };
 
 struct Figure {
@@ -54,8 +57,6 @@ struct Figure {
 // Renders to `path` (.png, .svg or .pdf). Throws gaitcmp::Error when the extension is unknown, the
 // PLplot driver is missing, or the file cannot be written.
 void render_figure(const Figure& figure, const std::filesystem::path& path);
-// Text for PLplot: '#' is its escape character, so a literal '#' is doubled.
-std::string plplot_escape(const std::string& text);
 
 struct JointAngles;
 // The whole-trial angle curves as the paper's Fig. 2: one panel per joint (hip, knee, ankle), left

@@ -75,20 +75,20 @@ AlignedCurves align_cycles(std::span<const double> a_deg, double rate_a_hz, std:
     const double tb = duration_s(b_deg.size(), rate_b_hz);
     if (!(ta > 0) || !(tb > 0)) throw Error("compare", "a cycle needs at least two samples and a positive rate");
     AlignedCurves out;
-    out.reference = ta >= tb ? 'A' : 'B';
+    out.reference = ta >= tb ? Role::A : Role::B;
     if (mode == TimeMode::Normalize) {
         out.a_deg = normalize_cycle(a_deg, rate_a_hz);
         out.b_deg = normalize_cycle(b_deg, rate_b_hz);
         out.percent.resize(101);
         for (std::size_t p = 0; p <= 100; ++p) out.percent[p] = static_cast<double>(p);
         out.k = 1.0;
-        out.reference_rate_hz = out.reference == 'A' ? rate_a_hz : rate_b_hz;
+        out.reference_rate_hz = out.reference == Role::A ? rate_a_hz : rate_b_hz;
         return out;
     }
     // Paper eq. 4: t_i = i / f for both steps, so both start at 0. Eq. 5: the shorter step's times are
     // scaled, t' = k t with k = t1 / t2, so its last sample lands on the longer step's last sample; it
     // is then read at the longer step's sample times t_i, i.e. at its own times t_i / k.
-    const bool a_longer = out.reference == 'A';
+    const bool a_longer = out.reference == Role::A;
     const auto longer = a_longer ? a_deg : b_deg;
     const auto shorter = a_longer ? b_deg : a_deg;
     const double rate_l = a_longer ? rate_a_hz : rate_b_hz;

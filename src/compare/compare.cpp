@@ -1,5 +1,6 @@
-// The comparison of two recordings: per joint, alignment of the chosen cycles, metrics, the paper's
-// table rows; then the ranking and the conclusion.
+// The comparison of two recordings (or of two sets of trials): per joint, the chosen cycles of
+// each side, the alignment, the metrics and the paper's table rows; then the ranking and the
+// conclusion.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -10,15 +11,20 @@
 
 #include "gaitcmp/compare.hpp"
 #include "gaitcmp/error.hpp"
+#include "compare_internal.hpp"
 
 namespace gaitcmp {
 
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-double cycle_duration_s(const CycleRange& c, double rate_hz) {
-    return rate_hz > 0 ? (c.end_frame - c.start_frame) / rate_hz : 0.0;
-}
+// One chosen cycle of one joint: the recording, its frame range and its samples.
+struct CycleSamples {
+    const Recording* recording = nullptr;
+    CycleRange range;
+    std::span<const double> samples;
+    double rate_hz = 0.0;
+};
 
 // The samples of one joint over one cycle, checked against the trial's frames.
 std::span<const double> cycle_samples(const Recording& r, std::size_t joint, const CycleRange& c) {
@@ -33,21 +39,20 @@ std::span<const double> cycle_samples(const Recording& r, std::size_t joint, con
     return std::span<const double>(v).subspan(static_cast<std::size_t>(first), static_cast<std::size_t>(last - first + 1));
 }
 
-std::vector<double> mean_curve(const std::vector<std::vector<double>>& curves) {
-    if (curves.empty()) return {};
-    std::vector<double> m(curves.front().size(), kNaN);
-    for (std::size_t t = 0; t < m.size(); ++t) {
-        double s = 0;
-        std::size_t n = 0;
-        for (const auto& c : curves) {
-            if (t < c.size() && std::isfinite(c[t])) {
-                s += c[t];
-                ++n;
-            }
-        }
-        if (n > 0) m[t] = s / static_cast<double>(n);
+// Every chosen cycle of `side` in the recordings, in order; an Error naming the first file when none.
+std::vector<CycleSamples> gather_cycles(std::span<const Recording* const> recordings, const std::string& name, Side side) {
+    std::vector<CycleSamples> out;
+    for (const Recording* r : recordings) {
+        const auto idx = r->angles.find(name);
+        if (!idx) throw Error(r->file, fmt::format("it has no angle {}", name));
+        for (const auto& c : r->cycles_of(side)) out.push_back({r, c, cycle_samples(*r, *idx, c), r->angles.rate_hz});
     }
-    return m;
+    if (out.empty()) throw Error(recordings.front()->file, fmt::format("no cycle on the {} side to compare", side_word(side)));
+    return out;
+}
+
+std::vector<double> mean_curve(const std::vector<std::vector<double>>& curves) {
+    return pointwise_mean_sd(curves).mean;
 }
 
 double interpolate_linear(const std::vector<double>& x, const std::vector<double>& y, double at) {
@@ -74,8 +79,198 @@ std::string lower_words(std::string_view camel) {
     return out;
 }
 
-std::string degrees(double v) { return std::isfinite(v) ? fmt::format("{:.1f}°", v) : std::string("n/a"); }
+std::string degrees(double v) { return std::isfinite(v) ? fixed_or(v, 1, "") + "°" : std::string("n/a"); }
+
+// The reference step: the longest chosen cycle of either recording (A first on a tie).
+struct ReferenceStep {
+    double duration_s = 0.0, rate_hz = 0.0;
+    std::size_t samples = 0;
+    Role role = Role::A;
+};
+
+ReferenceStep reference_step(const std::vector<CycleSamples>& a, const std::vector<CycleSamples>& b) {
+    ReferenceStep ref;
+    ref.rate_hz = a.front().rate_hz;
+    for (const auto* set : {&a, &b}) {
+        for (const auto& c : *set) {
+            const double t = c.rate_hz > 0 ? (c.range.end_frame - c.range.start_frame) / c.rate_hz : 0.0;
+            if (t > ref.duration_s) ref = {t, c.rate_hz, c.samples.size(), set == &a ? Role::A : Role::B};
+        }
+    }
+    return ref;
+}
+
+// Mean curve of several cycles stretched onto the reference cycle's sample times (the paper's
+// scaling, one k per cycle).
+std::vector<double> scaled_mean(const std::vector<CycleSamples>& cycles, const ReferenceStep& ref, std::vector<double>& ks) {
+    std::vector<std::vector<double>> scaled;
+    for (const auto& c : cycles) {
+        const double t = static_cast<double>(c.samples.size() - 1) / c.rate_hz;
+        const double k = scale_factor(ref.duration_s, t);
+        ks.push_back(k);
+        std::vector<double> at(ref.samples);
+        for (std::size_t i = 0; i < ref.samples; ++i) at[i] = static_cast<double>(i) / ref.rate_hz / k;
+        scaled.push_back(resample_curve(c.samples, c.rate_hz, at));
+    }
+    return mean_curve(scaled);
+}
+
+// Several cycles: the mean curves of A and B, on 0-100 % (normalize) or on the reference step's
+// sample times (scale).
+AlignedCurves align_means(JointComparison& jc, const std::vector<CycleSamples>& sa, const std::vector<CycleSamples>& sb,
+                          const ReferenceStep& ref, TimeMode time) {
+    AlignedCurves al;
+    al.reference = ref.role;
+    al.reference_rate_hz = ref.rate_hz;
+    if (time == TimeMode::Normalize) {
+        al.a_deg = mean_curve(jc.cycles_a_norm);
+        al.b_deg = mean_curve(jc.cycles_b_norm);
+        for (int p = 0; p <= 100; ++p) al.percent.push_back(p);
+    } else {
+        al.a_deg = scaled_mean(sa, ref, jc.k_a);
+        al.b_deg = scaled_mean(sb, ref, jc.k_b);
+        for (std::size_t i = 0; i < ref.samples; ++i) {
+            al.time_s.push_back(static_cast<double>(i) / ref.rate_hz);
+            al.percent.push_back(100.0 * static_cast<double>(i) / static_cast<double>(ref.samples - 1));
+        }
+    }
+    al.k = 1.0;
+    return al;
+}
+
+void add_cycle_metrics(JointComparison& jc) {
+    std::vector<std::vector<double>> pooled = jc.cycles_a_norm;
+    pooled.insert(pooled.end(), jc.cycles_b_norm.begin(), jc.cycles_b_norm.end());
+    jc.metrics.cmc = kadaba_cmc(pooled);
+    jc.metrics.cmc_within_a = kadaba_cmc(jc.cycles_a_norm);
+    jc.metrics.cmc_within_b = kadaba_cmc(jc.cycles_b_norm);
+    jc.metrics.mean_sd_a_deg = mean_sd(jc.cycles_a_norm);
+    jc.metrics.mean_sd_b_deg = mean_sd(jc.cycles_b_norm);
+}
+
+// The table offsets (frames from the step start) inside the reference step.
+std::vector<int> table_offsets(const JointComparison& jc, std::size_t n_ref, const CompareOptions& options,
+                               std::vector<std::string>& warnings) {
+    std::vector<int> offsets = options.table_offsets;
+    if (offsets.empty()) {
+        const int every = std::max(1, options.table_every_frames);
+        for (int j = 0; j < static_cast<int>(n_ref); j += every) offsets.push_back(j);
+    }
+    std::vector<int> kept;
+    for (int j : offsets) {
+        if (j < 0 || j >= static_cast<int>(n_ref)) {
+            warnings.push_back(fmt::format("{}: table offset {} is outside the {}-frame step; row left out", jc.name, j, n_ref));
+            continue;
+        }
+        kept.push_back(j);
+    }
+    return kept;
+}
+
+// The paper's Tables 1-3: rows at offsets of the reference step. One cycle each: the angles at
+// the matching instants of both steps (A's and B's frame numbers); several: the mean curves.
+void add_table_rows(JointComparison& jc, const std::vector<CycleSamples>& sa, const std::vector<CycleSamples>& sb,
+                    std::size_t n_ref, bool single, const CompareOptions& options, std::vector<std::string>& warnings) {
+    std::vector<double> at_a, at_b;
+    for (int j : table_offsets(jc, n_ref, options, warnings)) {
+        const double u = n_ref > 1 ? j / static_cast<double>(n_ref - 1) : 0.0;
+        TableRow row;
+        row.offset_frames = j;
+        row.percent = 100.0 * u;
+        if (single) {
+            const double na = static_cast<double>(sa[0].samples.size() - 1), nb = static_cast<double>(sb[0].samples.size() - 1);
+            row.frame_a = sa[0].range.start_frame + u * na;
+            row.frame_b = sb[0].range.start_frame + u * nb;
+            at_a.push_back(u * na / sa[0].rate_hz);
+            at_b.push_back(u * nb / sb[0].rate_hz);
+        } else if (options.time == TimeMode::Scale) {
+            row.angle_a_deg = jc.aligned.a_deg[static_cast<std::size_t>(j)];
+            row.angle_b_deg = jc.aligned.b_deg[static_cast<std::size_t>(j)];
+        } else {
+            row.angle_a_deg = interpolate_linear(jc.aligned.percent, jc.aligned.a_deg, row.percent);
+            row.angle_b_deg = interpolate_linear(jc.aligned.percent, jc.aligned.b_deg, row.percent);
+        }
+        jc.table.push_back(row);
+    }
+    if (single) {
+        const auto va = resample_curve(sa[0].samples, sa[0].rate_hz, at_a);
+        const auto vb = resample_curve(sb[0].samples, sb[0].rate_hz, at_b);
+        for (std::size_t r = 0; r < jc.table.size(); ++r) {
+            jc.table[r].angle_a_deg = va[r];
+            jc.table[r].angle_b_deg = vb[r];
+        }
+    }
+    for (auto& row : jc.table) row.abs_diff_deg = std::abs(row.angle_a_deg - row.angle_b_deg);
+}
+
+// The readable name: the model's clinical name for Plug-in Gait variables, else "left knee".
+std::string joint_label(const Recording& r, const std::string& name) {
+    const bool model = r.angles.markerset == "pig" || r.angles.markerset == "file";
+    const auto idx = r.angles.find(name);
+    if (model && idx && *idx < r.angles.clinical_names.size() && !r.angles.clinical_names[*idx].empty())
+        return r.angles.clinical_names[*idx];
+    return joint_display_name(name);
+}
+
+JointComparison compare_joint(std::span<const Recording* const> a, std::span<const Recording* const> b,
+                              const std::string& name, Side side, const CompareOptions& options,
+                              std::vector<std::string>& warnings) {
+    JointComparison jc;
+    jc.name = name;
+    jc.label = joint_label(*a.front(), name);
+    jc.side = side;
+    const auto sa = gather_cycles(a, name, side), sb = gather_cycles(b, name, side);
+    for (const auto& c : sa) jc.cycles_a_norm.push_back(normalize_cycle(c.samples, c.rate_hz));
+    for (const auto& c : sb) jc.cycles_b_norm.push_back(normalize_cycle(c.samples, c.rate_hz));
+
+    const bool single = sa.size() == 1 && sb.size() == 1;
+    const ReferenceStep ref = reference_step(sa, sb);
+    if (single) {
+        jc.aligned = align_cycles(sa[0].samples, sa[0].rate_hz, sb[0].samples, sb[0].rate_hz, options.time);
+        const double k = options.time == TimeMode::Scale ? jc.aligned.k : 1.0;
+        jc.k_a.push_back(jc.aligned.reference == Role::A ? 1.0 : k);
+        jc.k_b.push_back(jc.aligned.reference == Role::B ? 1.0 : k);
+    } else {
+        jc.aligned = align_means(jc, sa, sb, ref, options.time);
+    }
+    jc.metrics = curve_metrics(jc.aligned.a_deg, jc.aligned.b_deg, jc.aligned.percent);
+    if (!single) add_cycle_metrics(jc);
+    add_table_rows(jc, sa, sb, ref.samples, single, options, warnings);
+    return jc;
+}
+
+std::string joined(const std::set<std::string>& s) {
+    std::string out;
+    for (const auto& x : s) out += (out.empty() ? "" : " ") + x;
+    return out.empty() ? std::string("(none)") : out;
+}
+
+// Every recording must have the angles (and marker set) of the first.
+void check_same_angles(const Recording& first, const Recording& other) {
+    const std::set<std::string> na(first.angles.names.begin(), first.angles.names.end());
+    const std::set<std::string> nb(other.angles.names.begin(), other.angles.names.end());
+    if (na != nb)
+        throw Error(other.file, fmt::format("its angles ({}) do not match those of {} ({}): the marker sets differ",
+                                            joined(nb), first.file, joined(na)));
+    if (!first.angles.markerset.empty() && !other.angles.markerset.empty() && first.angles.markerset != other.angles.markerset)
+        throw Error(other.file, fmt::format("marker set '{}' differs from '{}' used for {}", other.angles.markerset,
+                                            first.angles.markerset, first.file));
+    if (na.empty()) throw Error(first.file, "the marker set defines no angle to compare");
+}
+
+void rank_and_conclude(Comparison& cmp) {
+    for (const auto& j : cmp.joints) cmp.ranking.push_back({j.name, j.metrics.mean_abs_diff_deg});
+    std::stable_sort(cmp.ranking.begin(), cmp.ranking.end(), [](const RankEntry& x, const RankEntry& y) {
+        const bool fx = std::isfinite(x.mean_abs_diff_deg), fy = std::isfinite(y.mean_abs_diff_deg);
+        if (fx != fy) return fx;
+        return fx && x.mean_abs_diff_deg > y.mean_abs_diff_deg;
+    });
+    cmp.conclusion = make_conclusion(cmp.ranking, cmp.joints);
+}
+
 }  // namespace
+
+std::string_view to_string(Role r) noexcept { return r == Role::A ? "A" : "B"; }
 
 std::vector<CycleRange> Recording::cycles_of(Side side) const {
     std::vector<CycleRange> out;
@@ -95,195 +290,58 @@ std::string make_conclusion(const std::vector<RankEntry>& ranking, const std::ve
     for (const auto& r : ranking)
         if (std::isfinite(r.mean_abs_diff_deg)) ranked.push_back(&r);
     if (ranked.empty()) return "No joint could be compared: the chosen cycles have no finite angles.";
-    auto metrics_of = [&](const std::string& name) -> const JointMetrics* {
+    auto joint_of = [&](const std::string& name) -> const JointComparison* {
         for (const auto& j : joints)
-            if (j.name == name) return &j.metrics;
+            if (j.name == name) return &j;
         return nullptr;
     };
+    auto label_of = [&](const std::string& name) {
+        const JointComparison* j = joint_of(name);
+        return j && !j->label.empty() ? j->label : joint_display_name(name);
+    };
     const RankEntry& most = *ranked.front();
-    const JointMetrics* mm = metrics_of(most.joint);
+    const JointComparison* mj = joint_of(most.joint);
     std::string where;
-    if (mm && std::isfinite(mm->max_abs_diff_deg))
-        where = fmt::format(", up to {} at {:.0f}% of the cycle", degrees(mm->max_abs_diff_deg), mm->max_abs_diff_at_pct);
+    if (mj && std::isfinite(mj->metrics.max_abs_diff_deg))
+        where = fmt::format(", up to {} at {:.0f}% of the cycle", degrees(mj->metrics.max_abs_diff_deg),
+                            mj->metrics.max_abs_diff_at_pct);
     if (ranked.size() == 1)
-        return fmt::format("Only the {} was compared: it differs by {} on average{}.", joint_display_name(most.joint),
+        return fmt::format("Only the {} was compared: it differs by {} on average{}.", label_of(most.joint),
                            degrees(most.mean_abs_diff_deg), where);
     const RankEntry& least = *ranked.back();
-    return fmt::format("The {} differs most (mean {}{}), the {} least ({}).", joint_display_name(most.joint),
-                       degrees(most.mean_abs_diff_deg), where, joint_display_name(least.joint),
-                       degrees(least.mean_abs_diff_deg));
+    return fmt::format("The {} differs most (mean {}{}), the {} least ({}).", label_of(most.joint),
+                       degrees(most.mean_abs_diff_deg), where, label_of(least.joint), degrees(least.mean_abs_diff_deg));
 }
 
-namespace {
-
-// Mean curve of several cycles stretched onto the reference cycle's sample times (the paper's
-// scaling, one k per cycle).
-std::vector<double> scaled_mean(const std::vector<std::span<const double>>& cycles, double rate_hz, double t_ref_s,
-                                std::size_t n_ref, double rate_ref_hz, std::vector<double>& ks) {
-    std::vector<std::vector<double>> scaled;
-    for (const auto& c : cycles) {
-        const double t = static_cast<double>(c.size() - 1) / rate_hz;
-        const double k = scale_factor(t_ref_s, t);
-        ks.push_back(k);
-        std::vector<double> at(n_ref);
-        for (std::size_t i = 0; i < n_ref; ++i) at[i] = static_cast<double>(i) / rate_ref_hz / k;
-        scaled.push_back(resample_curve(c, rate_hz, at));
-    }
-    return mean_curve(scaled);
-}
-
-JointComparison compare_joint(const Recording& a, const Recording& b, std::size_t ia, std::size_t ib,
-                              const std::string& name, Side side, const CompareOptions& options,
-                              std::vector<std::string>& warnings) {
-    JointComparison jc;
-    jc.name = name;
-    jc.side = side;
-    const auto ca = a.cycles_of(side), cb = b.cycles_of(side);
-    const std::string_view side_name = side_word(side);
-    if (ca.empty()) throw Error(a.file, fmt::format("no cycle on the {} side to compare", side_name));
-    if (cb.empty()) throw Error(b.file, fmt::format("no cycle on the {} side to compare", side_name));
-    const double ra = a.angles.rate_hz, rb = b.angles.rate_hz;
-    std::vector<std::span<const double>> sa, sb;
-    for (const auto& c : ca) sa.push_back(cycle_samples(a, ia, c));
-    for (const auto& c : cb) sb.push_back(cycle_samples(b, ib, c));
-    for (const auto& s : sa) jc.cycles_a_norm.push_back(normalize_cycle(s, ra));
-    for (const auto& s : sb) jc.cycles_b_norm.push_back(normalize_cycle(s, rb));
-
-    const bool single = sa.size() == 1 && sb.size() == 1;
-    // The reference step: the longest chosen cycle of either recording.
-    double t_ref = 0, rate_ref = ra;
-    std::size_t n_ref = 0;
-    char ref = 'A';
-    for (std::size_t i = 0; i < ca.size(); ++i) {
-        const double t = cycle_duration_s(ca[i], ra);
-        if (t > t_ref) { t_ref = t; n_ref = sa[i].size(); rate_ref = ra; ref = 'A'; }
-    }
-    for (std::size_t i = 0; i < cb.size(); ++i) {
-        const double t = cycle_duration_s(cb[i], rb);
-        if (t > t_ref) { t_ref = t; n_ref = sb[i].size(); rate_ref = rb; ref = 'B'; }
-    }
-
-    if (single) {
-        jc.aligned = align_cycles(sa[0], ra, sb[0], rb, options.time);
-        const double k = options.time == TimeMode::Scale ? jc.aligned.k : 1.0;
-        jc.k_a.push_back(jc.aligned.reference == 'A' ? 1.0 : k);
-        jc.k_b.push_back(jc.aligned.reference == 'B' ? 1.0 : k);
-    } else {
-        AlignedCurves& al = jc.aligned;
-        al.reference = ref;
-        al.reference_rate_hz = rate_ref;
-        if (options.time == TimeMode::Normalize) {
-            al.a_deg = mean_curve(jc.cycles_a_norm);
-            al.b_deg = mean_curve(jc.cycles_b_norm);
-            for (int p = 0; p <= 100; ++p) al.percent.push_back(p);
-        } else {
-            al.a_deg = scaled_mean(sa, ra, t_ref, n_ref, rate_ref, jc.k_a);
-            al.b_deg = scaled_mean(sb, rb, t_ref, n_ref, rate_ref, jc.k_b);
-            for (std::size_t i = 0; i < n_ref; ++i) {
-                al.time_s.push_back(static_cast<double>(i) / rate_ref);
-                al.percent.push_back(100.0 * static_cast<double>(i) / static_cast<double>(n_ref - 1));
-            }
-        }
-        al.k = 1.0;
-    }
-    jc.metrics = curve_metrics(jc.aligned.a_deg, jc.aligned.b_deg, jc.aligned.percent);
-    if (!single) {
-        std::vector<std::vector<double>> pooled = jc.cycles_a_norm;
-        pooled.insert(pooled.end(), jc.cycles_b_norm.begin(), jc.cycles_b_norm.end());
-        jc.metrics.cmc = kadaba_cmc(pooled);
-        jc.metrics.cmc_within_a = kadaba_cmc(jc.cycles_a_norm);
-        jc.metrics.cmc_within_b = kadaba_cmc(jc.cycles_b_norm);
-        jc.metrics.mean_sd_a_deg = mean_sd(jc.cycles_a_norm);
-        jc.metrics.mean_sd_b_deg = mean_sd(jc.cycles_b_norm);
-    }
-
-    // The paper's Tables 1-3: rows at offsets (frames from the step start) of the reference step.
-    std::vector<int> offsets = options.table_offsets;
-    if (offsets.empty()) {
-        const int every = std::max(1, options.table_every_frames);
-        for (int j = 0; j < static_cast<int>(n_ref); j += every) offsets.push_back(j);
-    }
-    std::vector<double> at_a, at_b;
-    std::vector<int> kept;
-    for (int j : offsets) {
-        if (j < 0 || j >= static_cast<int>(n_ref)) {
-            warnings.push_back(fmt::format("{}: table offset {} is outside the {}-frame step; row left out", name, j, n_ref));
-            continue;
-        }
-        kept.push_back(j);
-    }
-    for (int j : kept) {
-        const double u = n_ref > 1 ? j / static_cast<double>(n_ref - 1) : 0.0;
-        TableRow row;
-        row.offset_frames = j;
-        row.percent = 100.0 * u;
-        if (single) {
-            const double na = static_cast<double>(sa[0].size() - 1), nb = static_cast<double>(sb[0].size() - 1);
-            row.frame_a = ca[0].start_frame + u * na;
-            row.frame_b = cb[0].start_frame + u * nb;
-            at_a.push_back(u * na / ra);
-            at_b.push_back(u * nb / rb);
-        } else if (options.time == TimeMode::Scale) {
-            row.angle_a_deg = jc.aligned.a_deg[static_cast<std::size_t>(j)];
-            row.angle_b_deg = jc.aligned.b_deg[static_cast<std::size_t>(j)];
-        } else {
-            row.angle_a_deg = interpolate_linear(jc.aligned.percent, jc.aligned.a_deg, row.percent);
-            row.angle_b_deg = interpolate_linear(jc.aligned.percent, jc.aligned.b_deg, row.percent);
-        }
-        jc.table.push_back(row);
-    }
-    if (single) {
-        const auto va = resample_curve(sa[0], ra, at_a), vb = resample_curve(sb[0], rb, at_b);
-        for (std::size_t r = 0; r < jc.table.size(); ++r) {
-            jc.table[r].angle_a_deg = va[r];
-            jc.table[r].angle_b_deg = vb[r];
-        }
-    }
-    for (auto& row : jc.table) row.abs_diff_deg = std::abs(row.angle_a_deg - row.angle_b_deg);
-    return jc;
-}
-
-}  // namespace
-
-Comparison compare_recordings(const Recording& a, const Recording& b, const CompareOptions& options) {
-    const std::set<std::string> na(a.angles.names.begin(), a.angles.names.end());
-    const std::set<std::string> nb(b.angles.names.begin(), b.angles.names.end());
-    if (na != nb) {
-        auto join = [](const std::set<std::string>& s) {
-            std::string out;
-            for (const auto& x : s) out += (out.empty() ? "" : " ") + x;
-            return out.empty() ? std::string("(none)") : out;
-        };
-        throw Error(b.file, fmt::format("its angles ({}) do not match those of {} ({}): the marker sets differ", join(nb),
-                                        a.file, join(na)));
-    }
-    if (!a.angles.markerset.empty() && !b.angles.markerset.empty() && a.angles.markerset != b.angles.markerset)
-        throw Error(b.file, fmt::format("marker set '{}' differs from '{}' used for {}", b.angles.markerset,
-                                        a.angles.markerset, a.file));
-    if (na.empty()) throw Error(a.file, "the marker set defines no angle to compare");
-
+// Shared by the two forms: one JointComparison per angle of the first A recording.
+Comparison compare_sets(std::span<const Recording* const> a, std::span<const Recording* const> b,
+                        const CompareOptions& options) {
+    for (const Recording* r : b) check_same_angles(*a.front(), *r);
+    for (const Recording* r : a) check_same_angles(*a.front(), *r);
     Comparison cmp;
     cmp.options = options;
-    for (const auto* r : {&a, &b})
-        for (Side s : {Side::Left, Side::Right})
-            if (r->cycles_of(s).size() > 1) cmp.several_cycles = true;
-    for (std::size_t ia = 0; ia < a.angles.names.size(); ++ia) {
-        const std::string& name = a.angles.names[ia];
-        const auto ib = static_cast<std::size_t>(
-            std::find(b.angles.names.begin(), b.angles.names.end(), name) - b.angles.names.begin());
+    for (const auto* set : {&a, &b})
+        for (const Recording* r : *set)
+            for (Side s : kSides)
+                if (r->cycles_of(s).size() > 1) cmp.several_cycles = true;
+    if (a.size() > 1 || b.size() > 1) cmp.several_cycles = true;
+    for (const std::string& name : a.front()->angles.names) {
         std::optional<Side> side = name_side(name);
         if (side && options.only_side && *side != *options.only_side) continue;
-        if (!side) side = options.only_side ? *options.only_side
-                                            : (!a.cycles_of(Side::Left).empty() ? Side::Left : Side::Right);
-        cmp.joints.push_back(compare_joint(a, b, ia, ib, name, *side, options, cmp.warnings));
+        if (!side)
+            side = options.only_side ? *options.only_side
+                                     : (!a.front()->cycles_of(Side::Left).empty() ? Side::Left : Side::Right);
+        cmp.joints.push_back(compare_joint(a, b, name, *side, options, cmp.warnings));
     }
-    for (const auto& j : cmp.joints) cmp.ranking.push_back({j.name, j.metrics.mean_abs_diff_deg});
-    std::stable_sort(cmp.ranking.begin(), cmp.ranking.end(), [](const RankEntry& x, const RankEntry& y) {
-        const bool fx = std::isfinite(x.mean_abs_diff_deg), fy = std::isfinite(y.mean_abs_diff_deg);
-        if (fx != fy) return fx;
-        return fx && x.mean_abs_diff_deg > y.mean_abs_diff_deg;
-    });
-    cmp.conclusion = make_conclusion(cmp.ranking, cmp.joints);
+    rank_and_conclude(cmp);
+    return cmp;
+}
+
+Comparison compare_recordings(const Recording& a, const Recording& b, const CompareOptions& options) {
+    const Recording* pa[] = {&a};
+    const Recording* pb[] = {&b};
+    Comparison cmp = compare_sets(pa, pb, options);
+    if (options.normative) add_gps(cmp);
     return cmp;
 }
 

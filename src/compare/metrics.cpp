@@ -1,4 +1,7 @@
-// Per-joint metrics over two aligned curves, and Kadaba's coefficient of multiple correlation.
+// Per-joint metrics over two aligned curves, Kadaba's coefficient of multiple correlation, and the
+// NaN-skipping statistics over curves that the comparison and its report share.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -11,15 +14,55 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 double range_of(std::span<const double> v) {
+    const auto [lo, hi] = finite_min_max(v);
+    return hi >= lo ? hi - lo : kNaN;
+}
+}  // namespace
+
+// Two passes (the mean, then the squared deviations from it): the numerically stable textbook
+// formula (Chan, Golub & LeVeque 1983, "Algorithms for computing the sample variance", Am Stat
+// 37:242-247), not the one-pass sum of squares minus n mean^2, which cancels catastrophically.
+PointwiseStats pointwise_mean_sd(std::span<const std::vector<double>> curves) {
+    PointwiseStats st;
+    const std::size_t points = curves.empty() ? 0 : curves.front().size();
+    st.mean.assign(points, kNaN);
+    st.sd.assign(points, kNaN);
+    st.n.assign(points, 0);
+    for (std::size_t t = 0; t < points; ++t) {
+        double s = 0;
+        std::size_t n = 0;
+        for (const auto& c : curves) {
+            if (t < c.size() && std::isfinite(c[t])) {
+                s += c[t];
+                ++n;
+            }
+        }
+        st.n[t] = n;
+        if (n == 0) continue;
+        const double mean = s / static_cast<double>(n);
+        st.mean[t] = mean;
+        if (n < 2) continue;
+        double ss = 0;
+        for (const auto& c : curves)
+            if (t < c.size() && std::isfinite(c[t])) ss += (c[t] - mean) * (c[t] - mean);
+        st.sd[t] = std::sqrt(ss / static_cast<double>(n - 1));
+    }
+    return st;
+}
+
+std::pair<double, double> finite_min_max(std::span<const double> values) {
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (double x : v) {
+    for (double x : values) {
         if (!std::isfinite(x)) continue;
         lo = std::min(lo, x);
         hi = std::max(hi, x);
     }
-    return hi >= lo ? hi - lo : kNaN;
+    return {lo, hi};
 }
-}  // namespace
+
+std::string fixed_or(double value, int decimals, std::string_view placeholder) {
+    return std::isfinite(value) ? fmt::format("{:.{}f}", value, decimals) : std::string(placeholder);
+}
 
 double pearson_r(std::span<const double> a, std::span<const double> b) {
     const std::size_t n = std::min(a.size(), b.size());
@@ -126,23 +169,13 @@ double kadaba_cmc(std::span<const std::vector<double>> curves) {
 double mean_sd(std::span<const std::vector<double>> curves) {
     const std::size_t n_curves = curves.size();
     if (n_curves < 2) return kNaN;
-    const std::size_t t_points = curves.front().size();
+    // Only the points where every curve has a value.
+    const PointwiseStats st = pointwise_mean_sd(curves);
     double sum = 0;
     std::size_t used = 0;
-    for (std::size_t t = 0; t < t_points; ++t) {
-        double s = 0, s2 = 0;
-        bool ok = true;
-        for (const auto& c : curves) {
-            if (t >= c.size() || !std::isfinite(c[t])) {
-                ok = false;
-                break;
-            }
-            s += c[t];
-        }
-        if (!ok) continue;
-        const double mean = s / static_cast<double>(n_curves);
-        for (const auto& c : curves) s2 += (c[t] - mean) * (c[t] - mean);
-        sum += std::sqrt(s2 / static_cast<double>(n_curves - 1));
+    for (std::size_t t = 0; t < st.sd.size(); ++t) {
+        if (st.n[t] != n_curves) continue;
+        sum += st.sd[t];
         ++used;
     }
     return used > 0 ? sum / static_cast<double>(used) : kNaN;

@@ -1,7 +1,8 @@
-// From a trial to the comparison's plain inputs: joint angles, events, the chosen cycles.
+// From a trial to the comparison's plain inputs: joint angles (or model outputs), events, the
+// chosen cycles.
 #include <fmt/format.h>
 
-#include <chrono>
+#include <charconv>
 
 #include "gaitcmp/compare.hpp"
 #include "gaitcmp/cycles.hpp"
@@ -11,26 +12,87 @@
 namespace gaitcmp {
 
 namespace {
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+JointAngles recording_angles(const Trial& trial, const MarkerSet& markerset, const RecordingOptions& options) {
+    switch (options.model) {
+        case AngleModel::Pig:
+            // docs/model.md: the subject measurements from the trial's PROCESSING group unless given.
+            return pig_joint_angles(
+                pig_dynamic(trial, options.subject ? *options.subject : measurements_from_processing(trial)));
+        case AngleModel::File: return stored_joint_angles(trial);
+        case AngleModel::Paper: break;
+    }
+    return compute_joint_angles(trial, markerset, options.angles);
+}
+
+// The cycles of each side: the explicit range, or the chosen complete cycles.
+void add_cycles(Recording& r, const Trial& trial, const GaitEvents& events, const RecordingOptions& options,
+                const std::vector<Side>& sides) {
+    if (options.range) {
+        const auto [start, end] = *options.range;
+        if (start < trial.first_frame || end > trial.last_frame())
+            throw Error(trial.source, fmt::format("range {}:{} is not within the trial's frames {}-{}", start, end,
+                                                  trial.first_frame, trial.last_frame()));
+        r.explicit_range = true;
+        for (Side s : sides) r.cycles.push_back({s, start, end});
+        return;
+    }
+    const GaitCycles cycles = gait_cycles(trial, events);
+    for (const auto& w : cycles.warnings) r.warnings.push_back(w);
+    const std::string which = to_string(options.cycle);
+    for (Side s : sides)
+        for (const auto& c : select_cycles(cycles, s, which, trial.source)) r.cycles.push_back({s, c.start_frame, c.end_frame});
 }
 
 }  // namespace
 
-Recording prepare_recording(const Trial& trial, const MarkerSet& markerset, const RecordingOptions& options,
-                            StageTimes* times) {
+std::string_view to_string(AngleModel m) noexcept {
+    switch (m) {
+        case AngleModel::Pig: return "pig";
+        case AngleModel::File: return "file";
+        case AngleModel::Paper: break;
+    }
+    return "paper";
+}
+
+CycleChoice parse_cycle_choice(std::string_view text, const std::string& what) {
+    using K = CycleChoice::Kind;
+    if (text == "middle") return {K::Middle};
+    if (text == "first") return {K::First};
+    if (text == "last") return {K::Last};
+    if (text == "all") return {K::All};
+    int n = 0;
+    const auto* end = text.data() + text.size();
+    const auto [p, ec] = std::from_chars(text.data(), end, n);
+    if (text.empty() || ec != std::errc{} || p != end || n < 1)
+        throw Error(what, fmt::format("'{}' is not middle, first, last, all or a cycle number N >= 1", text));
+    return {K::Number, n};
+}
+
+CycleChoice::CycleChoice(const std::string& text) : CycleChoice(parse_cycle_choice(text)) {}
+
+std::string to_string(const CycleChoice& c) {
+    using K = CycleChoice::Kind;
+    switch (c.kind) {
+        case K::First: return "first";
+        case K::Last: return "last";
+        case K::All: return "all";
+        case K::Number: return std::to_string(c.number);
+        case K::Middle: break;
+    }
+    return "middle";
+}
+
+Recording prepare_recording(const Trial& trial, const MarkerSet& markerset, const RecordingOptions& options) {
     Recording r;
     r.file = trial.source;
-    auto t0 = std::chrono::steady_clock::now();
-    r.angles = compute_joint_angles(trial, markerset, options.angles);
-    if (times) times->angles_s += seconds_since(t0);
+    r.angles = recording_angles(trial, markerset, options);
     for (const auto& w : r.angles.warnings) r.warnings.push_back(w);
 
     std::vector<Side> sides;
     if (!options.only_side || *options.only_side == Side::Left) sides.push_back(Side::Left);
     if (!options.only_side || *options.only_side == Side::Right) sides.push_back(Side::Right);
 
-    t0 = std::chrono::steady_clock::now();
     GaitEvents events;
     try {
         events = gait_events(trial, options.events);
@@ -42,22 +104,7 @@ Recording prepare_recording(const Trial& trial, const MarkerSet& markerset, cons
     r.events = events.events;
     r.events_source = events.source_used;
     for (const auto& w : events.warnings) r.warnings.push_back(w);
-
-    if (options.range) {
-        const auto [start, end] = *options.range;
-        if (start < trial.first_frame || end > trial.last_frame())
-            throw Error(trial.source, fmt::format("range {}:{} is not within the trial's frames {}-{}", start, end,
-                                                  trial.first_frame, trial.last_frame()));
-        r.explicit_range = true;
-        for (Side s : sides) r.cycles.push_back({s, start, end});
-    } else {
-        const GaitCycles cycles = gait_cycles(trial, events);
-        for (const auto& w : cycles.warnings) r.warnings.push_back(w);
-        for (Side s : sides)
-            for (const auto& c : select_cycles(cycles, s, options.cycle, trial.source))
-                r.cycles.push_back({s, c.start_frame, c.end_frame});
-    }
-    if (times) times->events_s += seconds_since(t0);
+    add_cycles(r, trial, events, options, sides);
     return r;
 }
 

@@ -1,4 +1,4 @@
-// Figures over PLplot (gaitcmp/plot.hpp). Gotchas measured in notes/dependencies.md: check the
+// Figures over PLplot (gaitcmp/plot.hpp). Its gotchas, measured on Debian 12's PLplot 5.15: check the
 // driver exists before init (otherwise PLplot prints a device menu, reads stdin and exits), set
 // colour 0 to white before init (the background is black otherwise), '#' is the text escape, and
 // PLplot is not thread-safe (one global mutex).
@@ -19,6 +19,9 @@
 
 namespace gaitcmp {
 
+namespace {
+
+// Text for PLplot: '#' is its escape character, so a literal '#' is doubled.
 std::string plplot_escape(const std::string& text) {
     std::string r;
     for (char c : text) {
@@ -27,8 +30,6 @@ std::string plplot_escape(const std::string& text) {
     }
     return r;
 }
-
-namespace {
 
 std::mutex& plplot_mutex() {
     static std::mutex m;
@@ -66,15 +67,21 @@ void set_colour(plstream& pls, Rgb c, double alpha = 1.0) {
     pls.col0(15);
 }
 
-void draw_panel(plstream& pls, const Panel& p) {
+struct Limits {
     double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
+};
+
+// The data range of the lines and bands, padded, with room for the legend (top) and the marker
+// labels (bottom).
+Limits panel_limits(const Panel& p) {
+    Limits L;
     auto extend = [&](const std::vector<double>& x, const std::vector<double>& y) {
         for_each_run(x, y, [&](std::size_t a, std::size_t b) {
             for (std::size_t i = a; i < b; ++i) {
-                xmin = std::min(xmin, x[i]);
-                xmax = std::max(xmax, x[i]);
-                ymin = std::min(ymin, y[i]);
-                ymax = std::max(ymax, y[i]);
+                L.xmin = std::min(L.xmin, x[i]);
+                L.xmax = std::max(L.xmax, x[i]);
+                L.ymin = std::min(L.ymin, y[i]);
+                L.ymax = std::max(L.ymax, y[i]);
             }
         });
     };
@@ -83,33 +90,40 @@ void draw_panel(plstream& pls, const Panel& p) {
         extend(b.x, b.lo);
         extend(b.x, b.hi);
     }
-    if (!std::isfinite(xmin)) {
-        xmin = 0;
-        xmax = 1;
-        ymin = 0;
-        ymax = 1;
+    if (!std::isfinite(L.xmin)) L = {0, 1, 0, 1};
+    if (L.xmax <= L.xmin) L.xmax = L.xmin + 1;
+    if (L.ymax <= L.ymin) {
+        L.ymin -= 1;
+        L.ymax += 1;
     }
-    if (xmax <= xmin) xmax = xmin + 1;
-    if (ymax <= ymin) {
-        ymin -= 1;
-        ymax += 1;
-    }
-    const double pad = 0.06 * (ymax - ymin);
-    ymin -= pad;
+    const double pad = 0.06 * (L.ymax - L.ymin);
+    L.ymin -= pad;
     const bool marker_labels = std::any_of(p.markers.begin(), p.markers.end(), [](const auto& m) { return !m.label.empty(); });
-    const double span = ymax - ymin;
-    ymax += pad + (p.legend ? 0.12 * span : 0.0);  // room for the legend
-    ymin -= marker_labels ? 0.14 * span : 0.0;     // room for two rows of event labels along the bottom
+    const double span = L.ymax - L.ymin;
+    L.ymax += pad + (p.legend ? 0.12 * span : 0.0);  // room for the legend
+    L.ymin -= marker_labels ? 0.14 * span : 0.0;     // room for two rows of event labels along the bottom
+    return L;
+}
 
+void draw_axes(plstream& pls, const Panel& p, const Limits& L) {
     pls.adv(0);
     pls.vsta();
-    pls.wind(xmin, xmax, ymin, ymax);
+    pls.wind(L.xmin, L.xmax, L.ymin, L.ymax);
     pls.col0(1);
     pls.width(1.0);
     pls.lsty(1);
-    pls.box("bcnst", 0.0, 0, "bcnstv", 0.0, 0);
+    pls.box(p.x_ticks.empty() ? "bcnst" : "bc", 0.0, 0, "bcnstv", 0.0, 0);
     pls.lab(plplot_escape(p.x_label).c_str(), plplot_escape(p.y_label).c_str(), plplot_escape(p.title).c_str());
+    pls.schr(0, 0.6);
+    for (const auto& [x, label] : p.x_ticks) {
+        if (!(x >= L.xmin && x <= L.xmax)) continue;
+        pls.mtex("b", 1.4, (x - L.xmin) / (L.xmax - L.xmin), 0.5, plplot_escape(label).c_str());
+    }
+    pls.schr(0, 0.8);
+}
 
+// Each run of finite points of a band is one polygon: along hi, then back along lo.
+void draw_bands(plstream& pls, const Panel& p) {
     for (const auto& b : p.bands) {
         set_colour(pls, b.colour, b.alpha);
         const std::size_t n = std::min({b.x.size(), b.lo.size(), b.hi.size()});
@@ -127,6 +141,9 @@ void draw_panel(plstream& pls, const Panel& p) {
             pls.fill(static_cast<PLINT>(px.size()), px.data(), py.data());
         }
     }
+}
+
+void draw_lines(plstream& pls, const Panel& p) {
     for (const auto& l : p.lines) {
         set_colour(pls, l.colour);
         pls.width(l.width);
@@ -137,49 +154,61 @@ void draw_panel(plstream& pls, const Panel& p) {
     }
     pls.lsty(1);
     pls.width(1.0);
-    // Event labels go in two rows along the bottom: a label closer to the previous one in its row
-    // than about its own width moves to the other row (a foot strike and the other foot's foot off
-    // are often a tenth of a second apart).
+}
+
+// Event labels go in two rows along the bottom: a label closer to the previous one in its row
+// than about its own width moves to the other row (a foot strike and the other foot's foot off
+// are often a tenth of a second apart).
+void draw_markers(plstream& pls, const Panel& p, const Limits& L) {
     double row_end[2] = {-std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
     for (const auto& m : p.markers) {
-        if (!std::isfinite(m.x) || m.x < xmin || m.x > xmax) continue;
+        if (!std::isfinite(m.x) || m.x < L.xmin || m.x > L.xmax) continue;
         set_colour(pls, m.colour);
         pls.lsty(m.dashed ? 3 : 1);
-        pls.join(m.x, ymin, m.x, ymax);
+        pls.join(m.x, L.ymin, m.x, L.ymax);
         pls.lsty(1);
-        if (!m.label.empty()) {
-            // Horizontal, centred on its line, in the band kept free along the bottom.
-            const double half = 0.008 * (xmax - xmin) * static_cast<double>(m.label.size());
-            const int row = m.x - half > row_end[0] ? 0 : m.x - half > row_end[1] ? 1 : 0;
-            row_end[row] = m.x + half;
-            pls.schr(0, 0.7);
-            pls.ptex(m.x, ymin + (0.025 + 0.055 * row) * (ymax - ymin), 1.0, 0.0, 0.5, plplot_escape(m.label).c_str());
-            pls.schr(0, 0.8);
-        }
-    }
-    // A hand-made legend along the top (pllegend's 30-argument call buys nothing here).
-    if (p.legend) {
-        std::vector<std::pair<Rgb, std::pair<bool, std::string>>> entries;
-        for (const auto& l : p.lines)
-            if (!l.label.empty()) entries.push_back({l.colour, {l.dashed, l.label}});
-        for (const auto& b : p.bands)
-            if (!b.label.empty()) entries.push_back({b.colour, {false, b.label}});
-        const double w = (xmax - xmin) / static_cast<double>(std::max<std::size_t>(entries.size(), 1));
-        const double y = ymax - 0.05 * (ymax - ymin);
-        pls.schr(0, 0.65);
-        for (std::size_t i = 0; i < entries.size(); ++i) {
-            const double x0 = xmin + w * static_cast<double>(i) + 0.02 * (xmax - xmin);
-            set_colour(pls, entries[i].first);
-            pls.width(2.0);
-            pls.lsty(entries[i].second.first ? 2 : 1);
-            pls.join(x0, y, x0 + 0.06 * (xmax - xmin), y);
-            pls.lsty(1);
-            pls.width(1.0);
-            pls.col0(1);
-            pls.ptex(x0 + 0.075 * (xmax - xmin), y, 1.0, 0.0, 0.0, plplot_escape(entries[i].second.second).c_str());
-        }
+        if (m.label.empty()) continue;
+        // Horizontal, centred on its line, in the band kept free along the bottom.
+        const double half = 0.008 * (L.xmax - L.xmin) * static_cast<double>(m.label.size());
+        const int row = m.x - half > row_end[0] ? 0 : m.x - half > row_end[1] ? 1 : 0;
+        row_end[row] = m.x + half;
+        pls.schr(0, 0.7);
+        pls.ptex(m.x, L.ymin + (0.025 + 0.055 * row) * (L.ymax - L.ymin), 1.0, 0.0, 0.5, plplot_escape(m.label).c_str());
         pls.schr(0, 0.8);
     }
+}
+
+// A hand-made legend along the top (pllegend's 30-argument call buys nothing here).
+void draw_legend(plstream& pls, const Panel& p, const Limits& L) {
+    std::vector<std::pair<Rgb, std::pair<bool, std::string>>> entries;
+    for (const auto& l : p.lines)
+        if (!l.label.empty()) entries.push_back({l.colour, {l.dashed, l.label}});
+    for (const auto& b : p.bands)
+        if (!b.label.empty()) entries.push_back({b.colour, {false, b.label}});
+    const double w = (L.xmax - L.xmin) / static_cast<double>(std::max<std::size_t>(entries.size(), 1));
+    const double y = L.ymax - 0.05 * (L.ymax - L.ymin);
+    pls.schr(0, 0.65);
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+        const double x0 = L.xmin + w * static_cast<double>(i) + 0.02 * (L.xmax - L.xmin);
+        set_colour(pls, entries[i].first);
+        pls.width(2.0);
+        pls.lsty(entries[i].second.first ? 2 : 1);
+        pls.join(x0, y, x0 + 0.06 * (L.xmax - L.xmin), y);
+        pls.lsty(1);
+        pls.width(1.0);
+        pls.col0(1);
+        pls.ptex(x0 + 0.075 * (L.xmax - L.xmin), y, 1.0, 0.0, 0.0, plplot_escape(entries[i].second.second).c_str());
+    }
+    pls.schr(0, 0.8);
+}
+
+void draw_panel(plstream& pls, const Panel& p) {
+    const Limits L = panel_limits(p);
+    draw_axes(pls, p, L);
+    draw_bands(pls, p);
+    draw_lines(pls, p);
+    draw_markers(pls, p, L);
+    if (p.legend) draw_legend(pls, p, L);
 }
 
 }  // namespace

@@ -4,13 +4,13 @@
 #include <unistd.h>
 
 #include <atomic>
-#include <chrono>
 #include <fstream>
 #include <set>
 
 #include "gaitcmp/error.hpp"
 #include "gaitcmp/export.hpp"
 #include "gaitcmp/report.hpp"
+#include "report_internal.hpp"
 
 namespace gaitcmp {
 
@@ -32,10 +32,6 @@ bool is_replaceable(const fs::path& dir) {
         if (name == "summary.json") has_summary = true;
     }
     return !ec && (empty || has_summary);
-}
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 void write_plain(const fs::path& p, std::string_view content) {
@@ -104,27 +100,20 @@ void StagedDir::commit() {
     if (!old.empty()) fs::remove_all(old, ec);
 }
 
-void write_compare_outputs(const fs::path& dir, const Recording& a, const Recording& b, const Comparison& cmp,
-                           const ReportContext& ctx, bool plots, ReportTimes* times) {
+void write_compare_outputs(const fs::path& dir, const Conditions& in, const Comparison& cmp, const ReportContext& ctx,
+                           bool plots) {
     StagedDir staged(dir);
     const fs::path& out = staged.path();
-    auto t0 = std::chrono::steady_clock::now();
-    write_plain(out / "summary.json", summary_json(a, b, cmp, ctx).dump(2) + "\n");
+    write_plain(out / "summary.json", summary_json(in, cmp, ctx).dump(2) + "\n");
     write_plain(out / "differences.csv", differences_csv(cmp));
-    write_plain(out / "tables.md", tables_markdown(a, b, cmp));
+    write_plain(out / "tables.md", tables_markdown(in, cmp));
     write_plain(out / "tables.csv", tables_csv(cmp));
-    if (times) times->tables_s += seconds_since(t0);
-
     std::vector<FigureFile> figures;
     if (plots) {
-        t0 = std::chrono::steady_clock::now();
         fs::create_directory(out / "plots");
-        figures = write_figures(out / "plots", a, b, cmp);
-        if (times) times->plots_s += seconds_since(t0);
+        figures = write_figures(out / "plots", in, cmp);
     }
-    t0 = std::chrono::steady_clock::now();
-    write_plain(out / "report.html", report_html(a, b, cmp, ctx, figures));
-    if (times) times->html_s += seconds_since(t0);
+    write_plain(out / "report.html", report_html(in, cmp, ctx, figures));
     staged.commit();
 }
 

@@ -6,7 +6,10 @@
 #include <limits>
 
 #include "gaitcmp/export.hpp"
+#include "gaitcmp/gps.hpp"
 #include "gaitcmp/report.hpp"
+#include "gaitcmp/spm.hpp"
+#include "report_internal.hpp"
 
 namespace gaitcmp {
 
@@ -28,7 +31,7 @@ json cycles_json(const Recording& r, Side side) {
     return arr;
 }
 
-json recording_json(const char* role, const Recording& r) {
+json recording_json(std::string_view role, const Recording& r) {
     json j;
     j["role"] = role;
     j["file"] = text(r.file);
@@ -61,9 +64,7 @@ std::string frame_cell(const std::optional<double>& f) {
     return std::abs(*f - r) < 1e-9 ? fmt::format("{}", static_cast<long>(r)) : fmt::format("{:.2f}", *f);
 }
 
-std::string deg_cell(double v, int decimals = 2) {
-    return std::isfinite(v) ? fmt::format("{:.{}f}", v, decimals) : std::string("-");
-}
+std::string deg_cell(double v, int decimals = 2) { return fixed_or(v, decimals, kTextNone); }
 
 // Markdown table cells: a label from a file must not break the table.
 std::string md_cell(std::string_view s) {
@@ -76,49 +77,94 @@ std::string md_cell(std::string_view s) {
     }
     return out;
 }
+
+json joint_json(const JointComparison& jc, const Comparison& cmp) {
+    const auto& m = jc.metrics;
+    json o;
+    o["label"] = text(jc.label);
+    o["side"] = side_word(jc.side);
+    o["samples"] = m.samples;
+    o["mean_abs_diff_deg"] = num(m.mean_abs_diff_deg);
+    o["max_abs_diff_deg"] = num(m.max_abs_diff_deg);
+    o["max_abs_diff_at_pct"] = num(m.max_abs_diff_at_pct);
+    o["rmsd_deg"] = num(m.rmsd_deg);
+    o["mean_signed_diff_deg"] = num(m.mean_signed_diff_deg);
+    o["pearson_r"] = num(m.pearson_r);
+    o["rom_a_deg"] = num(m.rom_a_deg);
+    o["rom_b_deg"] = num(m.rom_b_deg);
+    o["rom_diff_deg"] = num(m.rom_diff_deg);
+    if (cmp.several_cycles) {
+        o["cmc"] = num(m.cmc);
+        o["cmc_within_a"] = num(m.cmc_within_a);
+        o["cmc_within_b"] = num(m.cmc_within_b);
+        o["mean_sd_a_deg"] = num(m.mean_sd_a_deg);
+        o["mean_sd_b_deg"] = num(m.mean_sd_b_deg);
+        o["cycles_a"] = jc.cycles_a_norm.size();
+        o["cycles_b"] = jc.cycles_b_norm.size();
+    }
+    o["alignment"] = {{"time", std::string(to_string(cmp.options.time))},
+                      {"reference", std::string(to_string(jc.aligned.reference))},
+                      {"k", num(jc.aligned.k)},
+                      {"k_a", numbers(jc.k_a)},
+                      {"k_b", numbers(jc.k_b)},
+                      {"samples", jc.aligned.a_deg.size()}};
+    if (cmp.sets) {
+        o["spm"] = jc.spm ? spm_json(*jc.spm, true) : json(nullptr);
+        if (!jc.spm) o["spm_note"] = text(jc.spm_note);
+        json sentences = json::array();
+        for (const auto& w : jc.spm_sentences) sentences.push_back(text(w));
+        o["spm_sentences"] = sentences;
+    }
+    return o;
+}
+
+json conditions_json(const Comparison& cmp) {
+    json out = json::object();
+    for (const auto& c : cmp.conditions) {
+        json files = json::array();
+        for (const auto& f : c.files) files.push_back(text(f));
+        out[std::string(to_string(c.role))] = {{"files", files},
+                                               {"cycles", {{"left", c.cycles_left}, {"right", c.cycles_right}}}};
+    }
+    return out;
+}
+
+// {"A": gps_json, "B": gps_json, "difference_deg": B - A, "mcid_deg": 1.6, ...} (Baker et al. 2009, 2012).
+json gps_summary_json(const Comparison& cmp) {
+    if (!cmp.gps) return nullptr;
+    const GpsComparison& g = *cmp.gps;
+    json out;
+    out["A"] = gps_json(g.a);
+    out["B"] = gps_json(g.b);
+    out["difference_deg"] = num(g.difference_deg);
+    out["mcid_deg"] = kGpsMcidDeg;
+    out["exceeds_mcid"] = std::abs(g.difference_deg) >= kGpsMcidDeg;
+    out["mcid_reference"] = "Baker et al. 2012, Gait & Posture 35:612-615";
+    out["normative"] = {{"name", text(g.normative_name)}, {"file", text(g.normative_file)}, {"speed", text(g.speed)}};
+    return out;
+}
+
 }  // namespace
 
-json summary_json(const Recording& a, const Recording& b, const Comparison& cmp, const ReportContext& ctx) {
+json summary_json(const Conditions& in, const Comparison& cmp, const ReportContext& ctx) {
     json j;
     j["tool"] = ctx.version;
     j["command_line"] = text(ctx.command_line);
     j["options"] = {{"markerset", text(ctx.markerset)},   {"convention", ctx.convention},
                     {"time", std::string(to_string(cmp.options.time))},
                     {"cycle", text(ctx.cycle)},           {"side", ctx.side},
-                    {"table_frames", text(ctx.table_frames)}};
-    j["recordings"] = json::array({recording_json("A", a), recording_json("B", b)});
+                    {"table_frames", text(ctx.table_frames)}, {"model", text(ctx.model)}};
+    if (cmp.options.normative)
+        j["options"]["normative"] = {{"name", text(cmp.options.normative->name)},
+                                     {"file", text(cmp.options.normative->file)},
+                                     {"speed", text(cmp.options.normative->speed)}};
+    json recordings = json::array();
+    for (const auto& r : in.a) recordings.push_back(recording_json("A", r));
+    for (const auto& r : in.b) recordings.push_back(recording_json("B", r));
+    j["recordings"] = recordings;
+    if (cmp.sets) j["conditions"] = conditions_json(cmp);
     json joints = json::object();
-    for (const auto& jc : cmp.joints) {
-        const auto& m = jc.metrics;
-        json o;
-        o["side"] = side_word(jc.side);
-        o["samples"] = m.samples;
-        o["mean_abs_diff_deg"] = num(m.mean_abs_diff_deg);
-        o["max_abs_diff_deg"] = num(m.max_abs_diff_deg);
-        o["max_abs_diff_at_pct"] = num(m.max_abs_diff_at_pct);
-        o["rmsd_deg"] = num(m.rmsd_deg);
-        o["mean_signed_diff_deg"] = num(m.mean_signed_diff_deg);
-        o["pearson_r"] = num(m.pearson_r);
-        o["rom_a_deg"] = num(m.rom_a_deg);
-        o["rom_b_deg"] = num(m.rom_b_deg);
-        o["rom_diff_deg"] = num(m.rom_diff_deg);
-        if (cmp.several_cycles) {
-            o["cmc"] = num(m.cmc);
-            o["cmc_within_a"] = num(m.cmc_within_a);
-            o["cmc_within_b"] = num(m.cmc_within_b);
-            o["mean_sd_a_deg"] = num(m.mean_sd_a_deg);
-            o["mean_sd_b_deg"] = num(m.mean_sd_b_deg);
-            o["cycles_a"] = jc.cycles_a_norm.size();
-            o["cycles_b"] = jc.cycles_b_norm.size();
-        }
-        o["alignment"] = {{"time", std::string(to_string(cmp.options.time))},
-                          {"reference", std::string(1, jc.aligned.reference)},
-                          {"k", num(jc.aligned.k)},
-                          {"k_a", numbers(jc.k_a)},
-                          {"k_b", numbers(jc.k_b)},
-                          {"samples", jc.aligned.a_deg.size()}};
-        joints[sanitize_utf8(jc.name)] = o;
-    }
+    for (const auto& jc : cmp.joints) joints[sanitize_utf8(jc.name)] = joint_json(jc, cmp);
     j["joints"] = joints;
     json ranking = json::array();
     for (std::size_t i = 0; i < cmp.ranking.size(); ++i) {
@@ -127,6 +173,12 @@ json summary_json(const Recording& a, const Recording& b, const Comparison& cmp,
     }
     j["ranking"] = ranking;
     j["conclusion"] = text(cmp.conclusion);
+    if (cmp.options.normative) {
+        j["gps"] = gps_summary_json(cmp);
+        json notes = json::array();
+        for (const auto& n : cmp.gps_notes) notes.push_back(text(n));
+        j["gps_notes"] = notes;
+    }
     json warnings = json::array();
     for (const auto& w : cmp.warnings) warnings.push_back(text(w));
     j["warnings"] = warnings;
@@ -169,9 +221,14 @@ std::string differences_csv(const Comparison& cmp) {
     return out;
 }
 
-std::string tables_markdown(const Recording& a, const Recording& b, const Comparison& cmp) {
+std::string tables_markdown(const Conditions& in, const Comparison& cmp) {
     std::string out = "# Comparison tables\n\n";
-    out += fmt::format("A: {}  \nB: {}\n\n", md_cell(a.file), md_cell(b.file));
+    auto files = [](std::span<const Recording> rs) {
+        std::string f;
+        for (const auto& r : rs) f += (f.empty() ? "" : ", ") + md_cell(r.file);
+        return f;
+    };
+    out += fmt::format("A: {}  \nB: {}\n\n", files(in.a), files(in.b));
     out += cmp.several_cycles
                ? "Angles are the mean curves of the chosen cycles; rows are offsets from the foot strike in frames of "
                  "the longest cycle.\n\n"
@@ -180,7 +237,7 @@ std::string tables_markdown(const Recording& a, const Recording& b, const Compar
                  "paper's Tables 1-3.\n\n";
     int n = 1;
     for (const auto& jc : cmp.joints) {
-        out += fmt::format("## Table {}. {} ({})\n\n", n++, md_cell(jc.name), md_cell(joint_display_name(jc.name)));
+        out += fmt::format("## Table {}. {} ({})\n\n", n++, md_cell(jc.name), md_cell(jc.label));
         out += "| offset | % cycle | frame A | angle A [°] | frame B | angle B [°] | abs. difference [°] |\n";
         out += "|---:|---:|---:|---:|---:|---:|---:|\n";
         for (const auto& r : jc.table) {
@@ -208,10 +265,41 @@ std::string tables_csv(const Comparison& cmp) {
     return out;
 }
 
+namespace {
+// For sets: the conditions, the SPM clusters in words, the GPS.
+std::string sets_text(const Comparison& cmp) {
+    std::string out;
+    for (const auto& c : cmp.conditions)
+        out += fmt::format("condition {}: {} file{}, {} left and {} right cycles\n", to_string(c.role), c.files.size(),
+                           c.files.size() == 1 ? "" : "s", c.cycles_left, c.cycles_right);
+    if (cmp.sets) {
+        std::size_t clusters = 0, tested = 0;
+        for (const auto& jc : cmp.joints) {
+            if (jc.spm) ++tested;
+            for (const auto& sentence : jc.spm_sentences) {
+                out += "SPM: " + sanitize_utf8(sentence) + "\n";
+                ++clusters;
+            }
+        }
+        if (clusters == 0)
+            out += fmt::format("SPM: no variable differs significantly (alpha {}, {} variables tested)\n",
+                               cmp.options.spm_alpha, tested);
+    }
+    if (cmp.gps) {
+        const auto& g = *cmp.gps;
+        out += fmt::format("GPS: A {} deg, B {} deg, B - A {} deg (MCID {} deg, Baker et al. 2012)\n",
+                           fixed_or(g.a.gps_deg, 2, kTextNone), fixed_or(g.b.gps_deg, 2, kTextNone),
+                           fixed_or(g.difference_deg, 2, kTextNone), kGpsMcidDeg);
+    }
+    for (const auto& n : cmp.gps_notes) out += sanitize_utf8(n) + "\n";
+    return out;
+}
+}  // namespace
+
 std::string metrics_text(const Comparison& cmp) {
     std::size_t w = 5;
     for (const auto& jc : cmp.joints) w = std::max(w, sanitize_utf8(jc.name).size());
-    auto f = [](double v, int d) { return std::isfinite(v) ? fmt::format("{:.{}f}", v, d) : std::string("-"); };
+    auto f = [](double v, int d) { return fixed_or(v, d, kTextNone); };
     std::string out = fmt::format("{:<{}}  {:>7} {:>7} {:>5} {:>7} {:>7} {:>6} {:>7} {:>7}", "joint", w, "mean|d|",
                                   "max|d|", "at%", "RMSD", "offset", "r", "ROM A", "ROM B");
     if (cmp.several_cycles) out += fmt::format(" {:>6} {:>6} {:>6}", "CMC", "CMC A", "CMC B");
@@ -228,7 +316,7 @@ std::string metrics_text(const Comparison& cmp) {
     }
     out += "(degrees; offset = mean(A - B); at% = where max|d| occurs, % of the cycle)\n";
     out += sanitize_utf8(cmp.conclusion) + "\n";
-    return out;
+    return out + sets_text(cmp);
 }
 
 }  // namespace gaitcmp

@@ -40,7 +40,7 @@ TEST(Alignment, ShorterStepIsStretchedByK) {
     std::vector<double> a = {0, 1, 2, 3, 4, 5, 6, 7, 8};
     std::vector<double> b = {10, 13, 16, 19, 22};
     const AlignedCurves al = align_cycles(a, 10.0, b, 10.0, TimeMode::Scale);
-    EXPECT_EQ(al.reference, 'A');
+    EXPECT_EQ(al.reference, Role::A);
     EXPECT_DOUBLE_EQ(al.k, 2.0);
     ASSERT_EQ(al.a_deg.size(), 9u);
     ASSERT_EQ(al.b_deg.size(), 9u);
@@ -59,7 +59,7 @@ TEST(Alignment, LongerStepMayBeB) {
     std::vector<double> a = {1, 2, 3, 4};
     std::vector<double> b = {0, 0, 0, 0, 0, 0, 0};
     const AlignedCurves al = align_cycles(a, 100.0, b, 100.0, TimeMode::Scale);
-    EXPECT_EQ(al.reference, 'B');
+    EXPECT_EQ(al.reference, Role::B);
     EXPECT_DOUBLE_EQ(al.k, 2.0);
     ASSERT_EQ(al.a_deg.size(), 7u);
     const double expected[] = {1, 1.5, 2, 2.5, 3, 3.5, 4};

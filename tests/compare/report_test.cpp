@@ -10,6 +10,7 @@
 
 #include "gaitcmp/error.hpp"
 #include "gaitcmp/report.hpp"
+#include "../../src/report/report_internal.hpp"  // base64_encode, StagedDir: internals under test
 #include "test_support.hpp"
 
 namespace gaitcmp {
