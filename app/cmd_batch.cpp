@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -24,6 +25,7 @@
 #include "gaitcmp/events.hpp"
 #include "gaitcmp/export.hpp"
 #include "gaitcmp/markerset.hpp"
+#include "gaitcmp/model.hpp"
 #include "gaitcmp/text.hpp"
 
 namespace gaitcmp::cli {
@@ -34,7 +36,7 @@ namespace {
 
 struct BatchOptions {
     std::vector<std::string> inputs;
-    std::string out, events = "auto", method = "coordinate", markerset = "paper", convention = "interior";
+    std::string out, events = "auto", method = "coordinate", markerset = "paper", convention = "interior", model = "none";
     unsigned jobs = 0;
     bool angles = false;
 };
@@ -132,7 +134,27 @@ struct Analysis {
     EventOptions events;
     const MarkerSet* markerset = nullptr;  // with --angles
     AngleOptions angles;
+    bool pig = false;  // --model pig: the angles file holds the Plug-in Gait outputs
 };
+
+// The layout of `gaitcmp model --format csv` (app/cmd_model.cpp; test_batch.py checks they are
+// equal): frame,time_s,NAME_X,NAME_Y,NAME_Z,... values rounded to 1e-6, empty where invalid.
+std::string pig_csv(const Trial& t) {
+    const PigResult r = pig_dynamic(t, measurements_from_processing(t));
+    auto rounded = [](double v) { return std::round(v * 1e6) / 1e6; };
+    std::string s = "frame,time_s";
+    for (const auto& o : r.outputs)
+        for (const char* c : {"_X", "_Y", "_Z"}) s += "," + o.name + c;
+    s += "\n";
+    for (std::size_t f = 0; f < r.frames; ++f) {
+        s += fmt::format("{},{}", r.first_frame + static_cast<int>(f),
+                         csv_number(r.point_rate_hz > 0 ? static_cast<double>(f) / r.point_rate_hz : 0.0));
+        for (const auto& o : r.outputs)
+            for (std::size_t k = 0; k < 3; ++k) s += "," + (o.valid[f] ? csv_number(rounded(o.values[f][k])) : std::string());
+        s += "\n";
+    }
+    return s;
+}
 
 // Where a trial's angles go under OUT: its `file` name without a root, "." or ".." (a name given
 // as ../x.c3d or /data/x.c3d stays inside OUT/angles).
@@ -168,9 +190,9 @@ FileResult process_file(const InputFile& in, const Analysis& an) {
     }
     r.ok = status == "ok";
     std::string angles_cell;
-    if (an.markerset) {
+    if (an.markerset || an.pig) {
         try {
-            r.angles_csv = angles_to_csv(compute_joint_angles(*t, *an.markerset, an.angles));
+            r.angles_csv = an.pig ? pig_csv(*t) : angles_to_csv(compute_joint_angles(*t, *an.markerset, an.angles));
             angles_cell = angles_name(in.name);
         } catch (...) {
             angles_cell = "error: " + message_of(std::current_exception());
@@ -277,7 +299,8 @@ void run_batch(const BatchOptions& o) {
     an.events.source = o.events == "file" ? EventSource::File : o.events == "kinematic" ? EventSource::Kinematic : EventSource::Auto;
     an.events.method = o.method == "velocity" ? DetectionMethod::Velocity : DetectionMethod::Coordinate;
     std::unique_ptr<MarkerSet> ms;
-    if (o.angles) {
+    an.pig = o.model == "pig";
+    if (o.angles && !an.pig) {
         ms = std::make_unique<MarkerSet>(load_markerset(o.markerset));
         an.markerset = ms.get();
         an.angles.convention = *parse_convention(o.convention);
@@ -322,6 +345,9 @@ void add_batch(CLI::App& app) {
     cmd->add_option("--markerset", o->markerset, "Marker set of --angles: preset or TOML file")->capture_default_str();
     cmd->add_option("--convention", o->convention, "Convention of --angles: interior or clinical")
         ->check(CLI::IsMember({"interior", "clinical"}))
+        ->capture_default_str();
+    cmd->add_option("--model", o->model, "pig: the angles files hold the Plug-in Gait outputs (gaitcmp model, subject from PROCESSING)")
+        ->check(CLI::IsMember({"none", "pig"}))
         ->capture_default_str();
     cmd->callback([o] { run_batch(*o); });
 }

@@ -116,3 +116,36 @@ def test_output_folder_is_replaced_only_when_it_is_a_batch_output(synth_dir, gai
     assert not [n for n in os.listdir(tmp_path) if ".tmp-" in n]  # no staging folder left behind
     proc = run_cli(gaitcmp_bin, "batch", synth_dir, check=False)  # no -o: a bad command line
     assert proc.returncode == 1
+
+
+def test_progress_bar_only_on_a_terminal(synth_dir, gaitcmp_bin, tmp_path):
+    import pty
+    import subprocess
+    master, slave = pty.openpty()
+    proc = subprocess.run([gaitcmp_bin, "batch", str(synth_dir), "-o", str(tmp_path / "tty"), "--jobs", "2"],
+                          stdout=subprocess.PIPE, stderr=slave, text=True)
+    os.close(slave)
+    seen = b""
+    try:
+        while True:
+            chunk = os.read(master, 4096)
+            if not chunk:
+                break
+            seen += chunk
+    except OSError:  # EIO once the terminal's other end is closed
+        pass
+    os.close(master)
+    assert proc.returncode == 0
+    assert b"\r[" in seen and b"6/6 files" in seen, seen
+    assert proc.stdout.startswith("6 files: 4 with gait cycles")  # the summary is on stdout, the bar is not
+
+
+def test_model_pig_files_equal_the_model_command(shared, gaitcmp_bin, tmp_path):
+    f = shared / "c3d" / MOTION[1]
+    batch(gaitcmp_bin, tmp_path / "out", f, shared / "c3d" / "others" / "Gait.c3d", "--model", "pig", "--jobs", 2)
+    trials = {t["file"]: t for t in table(tmp_path / "out" / "trials.csv")}
+    expected = run_cli(gaitcmp_bin, "model", f, "--format", "csv").stdout
+    assert (tmp_path / "out" / trials[str(f)]["angles"]).read_text() == expected
+    # Gait.c3d (Helen Hayes markers) has no Plug-in Gait subject: its row says why, the batch goes on.
+    gait = trials[str(shared / "c3d" / "others" / "Gait.c3d")]
+    assert gait["status"] == "ok" and gait["angles"].startswith("error: ")
