@@ -368,6 +368,16 @@ TEST(PigCli, JsonContractAndStatusCodes) {
     // The written trial carries the outputs as points.
     const Trial back = read_c3d(out_c3d);
     ASSERT_TRUE(back.find_marker("LKJC"));
+    for (const char* name : {"LKneeAngles", "RAJC"}) {
+        const MarkerView v = back.marker(name);
+        for (std::size_t f : {0u, 100u, 254u}) {
+            ASSERT_TRUE(v.is_valid(f)) << name << " " << f;
+            for (int k = 0; k < 3; ++k)
+                EXPECT_NEAR(v.xyz(k, f), j["outputs"][name][f][k].get<double>(), 1e-3) << name << " " << f;  // float storage
+        }
+    }
+    // Vicon's own LKneeAngles point was replaced, not duplicated.
+    EXPECT_EQ(std::count(back.point_labels.begin(), back.point_labels.end(), "LKneeAngles"), 1);
     // CSV: one row per frame.
     r = testing::run(bin + " model " + testing::shell_quote(path.string()) + " --format csv");
     ASSERT_EQ(r.status, 0) << r.err;
