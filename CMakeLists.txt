@@ -24,7 +24,7 @@ find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(PkgConfig REQUIRED)
-# PLplot's own CMake config is broken on Debian 12 (notes/dependencies.md): use pkg-config.
+# PLplot's own CMake config is broken on Debian 12 (it names a missing libtclmatrix): use pkg-config.
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot-c++ plplot)
 
 add_library(gaitcmp_warnings INTERFACE)

@@ -7,6 +7,7 @@
 #include "cli.hpp"
 #include "gaitcmp/c3d.hpp"
 #include "gaitcmp/export.hpp"
+#include "gaitcmp/version.hpp"
 
 namespace gaitcmp::cli {
 
@@ -52,7 +53,7 @@ std::string shell_command_line(int argc, const char* const* argv) {
 int main(int argc, char** argv) {
     CLI::App app{"gaitcmp: read, analyse and compare C3D gait recordings"};
     app.require_subcommand(1);
-    app.set_version_flag("--version", "gaitcmp 0.1.0");
+    app.set_version_flag("--version", gaitcmp::kVersionString);
     gaitcmp::cli::add_inspect(app);
     gaitcmp::cli::add_export(app);
     gaitcmp::cli::add_compare(app, gaitcmp::cli::shell_command_line(argc, argv));

@@ -1,4 +1,4 @@
-// C3D read throughput (issue 2): MB/s and frames/s for a real Plug-in Gait trial and for a large
+// C3D read throughput: MB/s and frames/s for a real Plug-in Gait trial and for a large
 // generated file (200 markers x 100 000 frames + 16 analog channels x 10 samples per frame), each
 // next to a plain read of the same bytes (the floor). bench/run.sh prints the ratios.
 #include <benchmark/benchmark.h>

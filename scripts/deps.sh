@@ -33,5 +33,5 @@ sudo=""
 echo "deps.sh: installing ${missing[*]}" >&2
 export DEBIAN_FRONTEND=noninteractive
 $sudo apt-get update -qq
-# --no-install-recommends: libplplot-dev otherwise pulls in Qt/wx (notes/dependencies.md).
+# --no-install-recommends: libplplot-dev otherwise pulls in Qt, wx and gfortran (about 110 MiB without them).
 $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null

@@ -46,6 +46,10 @@ function(gaitcmp_layer name)
   set_property(GLOBAL APPEND PROPERTY GAITCMP_LAYER_TARGETS ${target})
 endfunction()
 
+# The version, in one place: the project's (gaitcmp/version.hpp, generated, part of the trial layer).
+configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated-include/gaitcmp/version.hpp @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated-include/gaitcmp/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gaitcmp)
+
 find_package(pugixml REQUIRED)
 find_package(utf8cpp REQUIRED)
 
@@ -57,9 +61,12 @@ gaitcmp_layer(kinematics DEPS trial HEADERS markerset.hpp angles.hpp filters.hpp
 gaitcmp_layer(kinetics DEPS trial HEADERS forceplates.hpp PRIVATE_LIBS fmt::fmt)
 gaitcmp_layer(model DEPS kinematics HEADERS model.hpp PRIVATE_LIBS fmt::fmt pugixml::pugixml)
 gaitcmp_layer(gait DEPS model kinetics kinematics HEADERS events.hpp cycles.hpp PRIVATE_LIBS fmt::fmt Boost::headers)
-gaitcmp_layer(compare DEPS gait HEADERS compare.hpp spm.hpp gps.hpp PRIVATE_LIBS fmt::fmt Boost::headers)
+gaitcmp_layer(compare DEPS gait HEADERS compare.hpp spm.hpp gps.hpp PUBLIC_LIBS nlohmann_json::nlohmann_json
+              PRIVATE_LIBS fmt::fmt Boost::headers)
 gaitcmp_layer(report DEPS compare HEADERS export.hpp plot.hpp report.hpp
               PUBLIC_LIBS nlohmann_json::nlohmann_json PRIVATE_LIBS fmt::fmt PkgConfig::PLPLOT)
+
+target_include_directories(gaitcmp_trial PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated-include>)
 
 # The marker-set presets (markersets/*.toml), compiled into the kinematics layer, regenerated when a
 # preset changes.

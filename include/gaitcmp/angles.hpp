@@ -1,8 +1,6 @@
 #pragma once
 // Joint angles by the paper's two-vector method (Skublewska-Paszowska & Smołka 2014, eq. 1):
 // beta = arccos(v1/|v1| . v2/|v2|), in degrees, with v1 = marker1 -> marker2, v2 = marker3 -> marker4.
-//
-// INTERFACE CONTRACT (shared by the kinematics, gait and compare layers; extend, do not rename).
 #include <cstddef>
 #include <optional>
 #include <string>

@@ -1,7 +1,5 @@
 #pragma once
 // Gait cycles: from one foot strike to the next foot strike of the same foot (the paper's "step").
-//
-// INTERFACE CONTRACT (shared by the gait and compare layers; extend, do not rename).
 #include <optional>
 #include <string>
 #include <vector>

@@ -1,7 +1,5 @@
 #pragma once
 // Gait events (foot strike, foot off) from the file or detected from the markers.
-//
-// INTERFACE CONTRACT (shared by the gait and compare layers; extend, do not rename).
 #include <optional>
 #include <string>
 #include <string_view>
@@ -127,8 +125,8 @@ GaitEvents file_gait_events(const Trial& trial);
 // Kinematic detection, whatever the file holds. Throws gaitcmp::Error naming missing markers.
 GaitEvents detect_gait_events(const Trial& trial, DetectionMethod method, const DetectionOptions& options = {});
 
-// --- Markers used by the detectors (roles matched with the marker-set label rules of
-// gaitcmp/markerset.hpp, find_marker_label; README lists the spellings) ---
+// --- Markers used by the detectors (each role's spellings found with Trial::find_preferred_marker,
+// the one marker-finding rule; docs/events.md lists the spellings) ---
 struct EventMarkers {
     std::vector<std::size_t> pelvis;  // SACR alone, or the PSIS/ASIS markers found (their mean)
     std::vector<std::size_t> asis;    // LASI, RASI when both exist (pelvis orientation)
@@ -141,9 +139,6 @@ EventMarkers find_event_markers(const Trial& trial);
 // sits farthest from the heels, so Z-up and Y-up labs alike. Throws gaitcmp::Error naming missing
 // markers, or when no frame has the pelvis and both heels.
 Eigen::Vector3d vertical_axis(const Trial& trial);
-// Index of the first marker whose label matches one of the spellings, tried in order, by
-// find_marker_label (exact, case-insensitive, subject prefix "Name:" ignored); nullopt when none.
-std::optional<std::size_t> find_role_marker(const Trial& trial, const std::vector<std::string_view>& spellings);
 
 // The events as C3D events (context Left/Right, label Foot Strike/Foot Off, Vicon icon ids), to
 // store in Trial::events before write_c3d.

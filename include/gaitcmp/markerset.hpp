@@ -80,7 +80,5 @@ struct ResolvedPoint {
 // the trial's labels that look close.
 ResolvedPoint resolve_point(const Trial& trial, const PointSpec& point, std::string_view angle_name,
                             std::string_view markerset_name);
-// Finds one label with the marker-set matching rules (exact, loose, subject prefix).
-std::optional<std::size_t> find_marker_label(const Trial& trial, std::string_view label);
 
 }  // namespace gaitcmp

@@ -98,8 +98,16 @@ struct Trial {
         return point_rate_hz > 0 ? (frame_number - 1) / point_rate_hz : 0.0;
     }
 
-    // Exact label match first, then case- and blank-insensitive; nullopt when absent.
+    // The one rule every layer finds a marker by: the label matched exactly first, then ignoring
+    // case and surrounding blanks, then ignoring a subject prefix ("Daphnee:LASI") on either side;
+    // nullopt when absent.
     std::optional<std::size_t> find_marker(std::string_view label) const;
+    // Alternatives in order of preference (spellings of one landmark): the first present that has
+    // at least one valid sample; when none has, the first present; nullopt when none is present.
+    // So a marker that exists but was never seen (a SACR with no valid frame) falls back to the next.
+    std::optional<std::size_t> find_preferred_marker(std::span<const std::string_view> alternatives) const;
+    std::optional<std::size_t> find_preferred_marker(std::span<const std::string> alternatives) const;
+    bool has_valid_sample(std::size_t marker) const;
     std::optional<std::size_t> find_analog(std::string_view label) const;
     MarkerView marker(std::size_t index) const;
     MarkerView marker(std::string_view label) const;  // throws Error when absent
@@ -109,6 +117,10 @@ struct Trial {
     void allocate_points();
     // Appends a marker (all frames invalid) and returns its index. Reallocates the marker storage.
     std::size_t add_marker(std::string label, std::string description = {});
+    // Writes one sample: valid with the given residual (camera mask 0) when every coordinate is
+    // finite, invalid otherwise.
+    void set_point(std::size_t marker, std::size_t frame, float x, float y, float z, float residual = 0.0f);
+    void set_invalid(std::size_t marker, std::size_t frame);
 };
 
 int event_frame_number(double time_s, double rate_hz) noexcept;

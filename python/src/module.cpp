@@ -7,6 +7,7 @@
 #include "common.hpp"
 #include "gaitcmp/error.hpp"
 #include "gaitcmp/export.hpp"
+#include "gaitcmp/version.hpp"
 
 namespace py = pybind11;
 
@@ -35,7 +36,7 @@ void translate(std::exception_ptr p) {
 
 PYBIND11_MODULE(gaitcmp, m) {
     m.doc() = "gaitcmp: read, analyse and compare C3D gait recordings (docs/python.md)";
-    m.attr("__version__") = "0.1.0";
+    m.attr("__version__") = gaitcmp::kVersion;
     c3d_error_type = PyErr_NewExceptionWithDoc(
         "gaitcmp.C3DError",
         "A bad input (unreadable or damaged file, missing markers, no gait cycle, unknown marker set...).\n"

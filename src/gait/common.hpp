@@ -21,9 +21,9 @@ double median(std::vector<double>& v);
 // Sorts by frame, then left before right, then foot strike before foot off.
 void sort_events(std::vector<GaitEvent>& events);
 
-// The labels of one side's landmark, for find_role_marker: each body ("HEE", "HEEL") after the side
+// The labels of one side's landmark, for Trial::find_preferred_marker: each body ("HEE", "HEEL") after the side
 // letter or word, joined directly or by a blank, '_', '-' or '.': "LHEE", "L HEEL", "Left_Heel", ...
-// (find_marker_label already ignores case and subject prefixes).
+// (Trial::find_marker already ignores case and subject prefixes).
 std::vector<std::string> side_labels(Side side, const std::vector<std::string_view>& bodies);
 
 // Spellings of the heel landmark (after the side prefix).

@@ -46,7 +46,7 @@ std::optional<int> first_in(const std::vector<int>& v, int lo, int hi) {
 // The heel marker of a side, for stride length; nullopt when the trial has none.
 std::optional<std::size_t> heel_marker(const Trial& t, Side side) {
     const auto labels = gait_detail::side_labels(side, gait_detail::kHeelBodies);
-    return find_role_marker(t, std::vector<std::string_view>(labels.begin(), labels.end()));
+    return t.find_preferred_marker(labels);
 }
 
 // Below this the floor is taken to stand still: over ground the heel marker of a flat foot drifts

@@ -43,7 +43,7 @@ namespace {
 using gait_detail::side_labels;
 
 std::optional<std::size_t> find_any(const Trial& trial, const std::vector<std::string>& labels) {
-    return find_role_marker(trial, std::vector<std::string_view>(labels.begin(), labels.end()));
+    return trial.find_preferred_marker(labels);
 }
 
 // The forefoot marker: Plug-in Gait's toe marker sits on the second metatarsal head, other sets
@@ -52,14 +52,6 @@ const std::vector<std::string_view> kToe{"TOE", "MET", "MT2", "META", "MH2"};
 const std::vector<std::string_view> kAsis{"ASI", "ASIS"};
 const std::vector<std::string_view> kPsis{"PSI", "PSIS"};
 }  // namespace
-
-std::optional<std::size_t> find_role_marker(const Trial& trial, const std::vector<std::string_view>& spellings) {
-    // The marker-set machinery's matching (exact, then case-insensitive, then without a subject
-    // prefix), so event detection and the angles find the same marker for a label.
-    for (auto s : spellings)
-        if (auto i = find_marker_label(trial, s)) return i;
-    return std::nullopt;
-}
 
 EventMarkers find_event_markers(const Trial& trial) {
     EventMarkers m;
@@ -76,13 +68,20 @@ EventMarkers find_event_markers(const Trial& trial) {
     const auto lasi = find_any(trial, side_labels(Side::Left, kAsis)), rasi = find_any(trial, side_labels(Side::Right, kAsis));
     const auto lpsi = find_any(trial, side_labels(Side::Left, kPsis)), rpsi = find_any(trial, side_labels(Side::Right, kPsis));
     const auto sacr = find_any(trial, {"SACR", "SACRUM", "VSAC", "SACRAL"});
-    if (lasi && rasi) m.asis = {*lasi, *rasi};
-    if (lpsi && rpsi) m.psis = {*lpsi, *rpsi};
-    else if (sacr) m.psis = {*sacr};
+    // A marker that is in the file but never has a valid sample (a SACR that was not tracked) is no
+    // pelvis marker: the roles fall back to the others. (When no pelvis marker has a valid sample at
+    // all, the ones present are kept, and detection reports the missing frames.)
+    const std::array<std::optional<std::size_t>, 5> candidates{lasi, rasi, lpsi, rpsi, sacr};
+    const bool any_seen = std::any_of(candidates.begin(), candidates.end(), [&](auto i) { return i && trial.has_valid_sample(*i); });
+    const auto seen = [&](std::optional<std::size_t> i) { return !any_seen || (i && trial.has_valid_sample(*i)) ? i : std::nullopt; };
+    const auto lasi_s = seen(lasi), rasi_s = seen(rasi), lpsi_s = seen(lpsi), rpsi_s = seen(rpsi), sacr_s = seen(sacr);
+    if (lasi_s && rasi_s) m.asis = {*lasi_s, *rasi_s};
+    if (lpsi_s && rpsi_s) m.psis = {*lpsi_s, *rpsi_s};
+    else if (sacr_s) m.psis = {*sacr_s};
     // Zeni et al. 2008: the pelvis centre is the sacral marker, or the centre of the pelvis markers.
-    if (sacr) m.pelvis = {*sacr};
+    if (sacr_s) m.pelvis = {*sacr_s};
     else {
-        for (auto i : {lasi, rasi, lpsi, rpsi})
+        for (auto i : {lasi_s, rasi_s, lpsi_s, rpsi_s})
             if (i) m.pelvis.push_back(*i);
         if (m.pelvis.size() < 2) m.pelvis.clear();
     }

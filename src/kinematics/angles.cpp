@@ -187,18 +187,7 @@ Trial trial_with_angle_points(const Trial& trial, const JointAngles& a) {
             m = static_cast<std::size_t>(found - t.point_labels.begin());
         else
             m = t.add_marker(a.names[i], fmt::format("{} angle ({}, {}), degrees", a.names[i], a.markerset, to_string(a.convention)));
-        const std::size_t n = t.frame_count;
-        for (std::size_t f = 0; f < n; ++f) {
-            const double v = a.values_deg[i][f];
-            float* xyz = t.xyz.data() + (m * n + f) * 3;
-            const bool ok = std::isfinite(v);
-            xyz[0] = ok ? static_cast<float>(v) : 0.0f;
-            xyz[1] = 0.0f;
-            xyz[2] = 0.0f;
-            t.valid[m * n + f] = ok ? 1 : 0;
-            t.residual[m * n + f] = ok ? 0.0f : -1.0f;
-            t.camera_mask[m * n + f] = 0;
-        }
+        for (std::size_t f = 0; f < t.frame_count; ++f) t.set_point(m, f, static_cast<float>(a.values_deg[i][f]), 0.0f, 0.0f);
     }
     t.parameters.set("POINT", Parameter::make_strings("ANGLES", a.names));
     t.parameters.set("POINT", Parameter::make_strings("ANGLE_UNITS", {"deg"}));

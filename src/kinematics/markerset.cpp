@@ -92,10 +92,6 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
     return prev[b.size()];
 }
 
-std::string_view strip_prefix(std::string_view s) {
-    if (auto c = s.rfind(':'); c != std::string_view::npos) s.remove_prefix(c + 1);
-    return s;
-}
 
 }  // namespace
 
@@ -179,14 +175,6 @@ MarkerSet load_markerset(const std::string& name_or_path) {
     return parse_markerset(ss.str(), name_or_path);
 }
 
-std::optional<std::size_t> find_marker_label(const Trial& trial, std::string_view label) {
-    if (auto i = trial.find_marker(label)) return i;
-    // Subject prefixes ("Daphnee:LASI"): compare without the prefix on either side.
-    for (std::size_t i = 0; i < trial.point_labels.size(); ++i)
-        if (iequals(strip_prefix(trial.point_labels[i]), strip_prefix(label))) return i;
-    return std::nullopt;
-}
-
 ResolvedPoint resolve_point(const Trial& trial, const PointSpec& point, std::string_view angle_name, std::string_view ms_name) {
     ResolvedPoint r;
     if (!point.midpoint.empty()) {
@@ -196,11 +184,10 @@ ResolvedPoint resolve_point(const Trial& trial, const PointSpec& point, std::str
         }
         return r;
     }
-    for (const auto& label : point.alternatives)
-        if (auto i = find_marker_label(trial, label)) {
-            r.markers.push_back(*i);
-            return r;
-        }
+    if (auto i = trial.find_preferred_marker(point.alternatives)) {
+        r.markers.push_back(*i);
+        return r;
+    }
     // Suggestions: labels within edit distance 2 of an alternative, or containing it.
     std::vector<std::pair<std::size_t, std::string>> close;
     for (const auto& have : trial.point_labels) {

@@ -560,8 +560,6 @@ SynthResult synthesize_gait(const SynthOptions& o) {
     for (std::size_t i = base.size(); i < total_markers; ++i) t.point_labels.push_back(fmt::format("EXTRA{:03}", i - base.size() + 1));
     t.point_descriptions.assign(t.point_labels.size(), "");
     t.allocate_points();
-    std::fill(t.valid.begin(), t.valid.end(), std::uint8_t{1});
-    std::fill(t.residual.begin(), t.residual.end(), 0.0f);
 
     std::array<V3, 21> pts{};
     for (std::size_t f = 0; f < n; ++f) {
@@ -605,10 +603,7 @@ SynthResult synthesize_gait(const SynthOptions& o) {
         for (std::size_t m = 0; m < total_markers; ++m) {
             V3 p = m < pts.size() ? pts[m] : P + V3{0, 0, 10.0 * static_cast<double>(m - pts.size() + 1)};
             if (noise_mm > 0) p = p + V3{noise_mm * normal(rng), noise_mm * normal(rng), noise_mm * normal(rng)};
-            float* xyz = t.xyz.data() + (m * n + f) * 3;
-            xyz[0] = static_cast<float>(p.x);
-            xyz[1] = static_cast<float>(p.y);
-            xyz[2] = static_cast<float>(p.z);
+            t.set_point(m, f, static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z));
         }
     }
     // The walk must be physical: no sole below the floor, and each foot's stance and swing whole

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <limits>
 
 #include "gaitcmp/error.hpp"
 
@@ -43,9 +44,67 @@ std::optional<std::size_t> find_label(const std::vector<std::string>& labels, st
         if (loose_equal(labels[i], label)) return i;
     return std::nullopt;
 }
+
+std::string_view without_subject(std::string_view s) {
+    if (auto c = s.rfind(':'); c != std::string_view::npos) s.remove_prefix(c + 1);
+    return s;
+}
 }  // namespace
 
-std::optional<std::size_t> Trial::find_marker(std::string_view label) const { return find_label(point_labels, label); }
+std::optional<std::size_t> Trial::find_marker(std::string_view label) const {
+    if (auto i = find_label(point_labels, label)) return i;
+    for (std::size_t i = 0; i < point_labels.size(); ++i)
+        if (loose_equal(without_subject(point_labels[i]), without_subject(label))) return i;
+    return std::nullopt;
+}
+
+bool Trial::has_valid_sample(std::size_t m) const {
+    const std::size_t n = frame_count;
+    if (m >= point_count()) return false;
+    return std::any_of(valid.data() + m * n, valid.data() + (m + 1) * n, [](std::uint8_t v) { return v != 0; });
+}
+
+namespace {
+template <class Labels>
+std::optional<std::size_t> preferred(const Trial& t, const Labels& alternatives) {
+    std::optional<std::size_t> first_present;
+    for (const auto& a : alternatives) {
+        const auto i = t.find_marker(a);
+        if (!i) continue;
+        if (t.has_valid_sample(*i)) return i;
+        if (!first_present) first_present = i;
+    }
+    return first_present;
+}
+}  // namespace
+
+std::optional<std::size_t> Trial::find_preferred_marker(std::span<const std::string_view> alternatives) const {
+    return preferred(*this, alternatives);
+}
+std::optional<std::size_t> Trial::find_preferred_marker(std::span<const std::string> alternatives) const {
+    return preferred(*this, alternatives);
+}
+
+void Trial::set_point(std::size_t m, std::size_t f, float x, float y, float z, float r) {
+    if (!(std::isfinite(x) && std::isfinite(y) && std::isfinite(z))) return set_invalid(m, f);
+    const std::size_t k = m * frame_count + f;
+    float* p = xyz.data() + 3 * k;
+    p[0] = x;
+    p[1] = y;
+    p[2] = z;
+    valid[k] = 1;
+    residual[k] = r;
+    camera_mask[k] = 0;
+}
+
+void Trial::set_invalid(std::size_t m, std::size_t f) {
+    const std::size_t k = m * frame_count + f;
+    float* p = xyz.data() + 3 * k;
+    p[0] = p[1] = p[2] = std::numeric_limits<float>::quiet_NaN();
+    valid[k] = 0;
+    residual[k] = -1.0f;
+    camera_mask[k] = 0;
+}
 std::optional<std::size_t> Trial::find_analog(std::string_view label) const { return find_label(analog_labels, label); }
 
 MarkerView Trial::marker(std::size_t index) const {

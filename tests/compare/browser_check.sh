@@ -21,7 +21,7 @@ if ! command -v chromium >/dev/null 2>&1; then
 fi
 profile=$(mktemp -d)
 trap 'rm -rf "$profile"' EXIT
-# Flags from notes/dependencies.md: without the background-networking ones Chromium keeps trying
+# Without the background-networking flags Chromium keeps trying
 # to reach hosts that are not there.
 flags=(--headless --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking
        --disable-component-update --disable-sync --disable-extensions --user-data-dir="$profile"

@@ -242,6 +242,20 @@ TEST(Detect, SubjectPrefixAndHelenHayesLabelsAreMapped) {
     expect_truth(detect_gait_events(t, DetectionMethod::Coordinate), truth, 1);
 }
 
+// A SACR marker that exists but has no valid sample (seen in a 120 Hz trial of another lab) must not
+// stop detection: the pelvis falls back to the PSIS/ASIS markers.
+TEST(Detect, SacrumWithoutAnyValidSampleFallsBackToThePelvisMarkers) {
+    Walk w;
+    Truth truth;
+    Trial t = build(w, &truth);
+    const std::size_t sacr = *t.find_marker("SACR");
+    for (std::size_t f = 0; f < t.frame_count; ++f) t.set_invalid(sacr, f);
+    const EventMarkers m = find_event_markers(t);
+    ASSERT_GE(m.pelvis.size(), 2u);
+    for (auto i : m.pelvis) EXPECT_NE(i, sacr);
+    expect_truth(detect_gait_events(t, DetectionMethod::Coordinate), truth, 1);
+}
+
 TEST(Detect, LowercaseSpacedLabelsAreMapped) {
     Trial t;
     t.point_labels = {"sacrum", "l heel", "l met", "r heel", "r toe"};

@@ -10,9 +10,7 @@ int main(int argc, char** argv) {
     t.frame_count = 2;
     t.point_labels = {"LKNE"};
     t.allocate_points();
-    t.valid[1] = 1;
-    t.residual[1] = 0;
-    t.xyz[3] = 42.5f;
+    t.set_point(0, 1, 42.5f, 0.0f, 0.0f);
     gaitcmp::write_c3d(t, argv[1]);
     const auto r = gaitcmp::read_c3d(argv[1]);
     const bool ok = r.frame_count == 2 && !r.marker("LKNE").is_valid(0) && r.marker("LKNE").xyz(0, 1) == 42.5f;

@@ -294,3 +294,36 @@ TEST(Validation, PigSagittalTracksViconSagittalAngles) {
         }
     }
 }
+
+namespace gaitcmp {
+namespace {
+
+// The one marker-finding rule (Trial::find_marker): exact, then case and blanks, then without a
+// subject prefix; and among alternatives, the first that was ever seen.
+TEST(MarkerFinding, OneRuleForLabelsAndAlternatives) {
+    Trial t;
+    t.frame_count = 3;
+    t.point_labels = {"Pat:SACR", " lpsi ", "VSAC", "LASI"};
+    t.allocate_points();
+    t.set_point(2, 1, 1.0f, 2.0f, 3.0f);  // VSAC seen once; Pat:SACR never
+    t.set_point(3, 0, 1.0f, 2.0f, 3.0f);
+    EXPECT_EQ(t.find_marker("LASI"), 3u);
+    EXPECT_EQ(t.find_marker("LPSI"), 1u);
+    EXPECT_EQ(t.find_marker("SACR"), 0u);
+    EXPECT_EQ(t.find_marker("Other:VSAC"), 2u);
+    EXPECT_EQ(t.find_marker("RASI"), std::nullopt);
+    const std::vector<std::string_view> sacrum{"SACR", "VSAC"};
+    EXPECT_EQ(t.find_preferred_marker(sacrum), 2u);  // SACR exists but has no valid sample
+    const std::vector<std::string_view> psis{"LPSI", "RPSI"};
+    EXPECT_EQ(t.find_preferred_marker(psis), 1u);  // none seen: the first present
+    const std::vector<std::string_view> none{"RPSI", "RASI"};
+    EXPECT_EQ(t.find_preferred_marker(none), std::nullopt);
+
+    // A marker-set point takes the same alternative.
+    PointSpec p;
+    p.alternatives = {"SACR", "VSAC"};
+    EXPECT_EQ(resolve_point(t, p, "Trunk", "test").markers, std::vector<std::size_t>{2});
+}
+
+}  // namespace
+}  // namespace gaitcmp
