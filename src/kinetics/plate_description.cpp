@@ -36,7 +36,7 @@ bool all_finite(const std::vector<double>& v, std::size_t first, std::size_t n) 
 // The plate count: USED, bounded by TYPE's size (as BTK's ForcePlatformsExtractor does).
 int plate_count(const Trial& trial, const std::vector<double>& types, std::vector<std::string>& warnings) {
     const auto used = trial.parameters.number("FORCE_PLATFORM", "USED");
-    if (!used || *used <= 0) return 0;
+    if (!used || !std::isfinite(*used) || *used < 1) return 0;
     int n = static_cast<int>(std::min(*used, static_cast<double>(kMaxPlates)));
     if (*used > kMaxPlates) warnings.push_back(fmt::format("FORCE_PLATFORM:USED is {}; only {} plates are read", *used, kMaxPlates));
     if (types.size() < static_cast<std::size_t>(n)) {

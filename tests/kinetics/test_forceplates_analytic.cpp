@@ -6,6 +6,8 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <random>
 
 #include "gaitcmp/forceplates.hpp"
 #include "test_support.hpp"
@@ -271,6 +273,32 @@ TEST(ForcePlatesAnalytic, CsvHasOneRowPerAnalogSample) {
     EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 9);
     EXPECT_EQ(csv.rfind("sample,time_s,FP1_Fx,FP1_Fy,FP1_Fz,FP1_Mx", 0), 0u);
     EXPECT_NE(csv.find("\n7,0.035,30,-20,700,"), std::string::npos) << csv.substr(0, 300);
+}
+
+// Random damage to every FORCE_PLATFORM parameter (fixed seed): a result or warnings, never an
+// exception or a crash (the suite also runs under ASan + UBSan).
+TEST(ForcePlatesAnalytic, DamagedParametersNeverThrow) {
+    const Trial good = plate_trial(4, repeat(six_channels(kSlanted), 8), kOrigin, Eigen::MatrixXd::Identity(6, 6));
+    std::mt19937 rng(12);
+    const float specials[] = {0.0f, -1.0f, 1e30f, -1e30f, std::numeric_limits<float>::quiet_NaN(),
+                              std::numeric_limits<float>::infinity(), 7.0f, 65535.0f};
+    for (int round = 0; round < 400; ++round) {
+        Trial t = good;
+        for (auto& p : t.parameters.group("FORCE_PLATFORM")->parameters) {
+            if (rng() % 3 != 0) continue;
+            if (p.type == ParameterType::Float && !p.floats.empty()) {
+                p.floats[rng() % p.floats.size()] = specials[rng() % 8];
+                if (rng() % 4 == 0) p.floats.resize(rng() % (p.floats.size() + 1));
+            } else if (!p.ints.empty()) {
+                p.ints[rng() % p.ints.size()] = static_cast<std::int32_t>(rng() % 70000) - 35000;
+                if (rng() % 4 == 0) p.ints.resize(rng() % (p.ints.size() + 1));
+            }
+            if (rng() % 5 == 0) p.dims = {static_cast<int>(rng() % 9), static_cast<int>(rng() % 9)};
+        }
+        ForcePlates fp;
+        EXPECT_NO_THROW(fp = force_plates(t)) << "round " << round;
+        EXPECT_NO_THROW(force_plates_to_json(fp).dump());
+    }
 }
 
 }  // namespace
