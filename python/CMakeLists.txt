@@ -3,6 +3,14 @@
 #
 # Not under the sanitizers: an ASan-instrumented module cannot be loaded into a python that was not
 # started with the ASan runtime, so GAITCMP_SANITIZE builds have neither the module nor its tests.
+# The batch command's thread check runs in every build, the sanitizer builds included (it needs no
+# Python): python/batch_check.cmake.
+if(GAITCMP_BUILD_TESTS)
+  add_test(NAME batch_jobs_agree
+           COMMAND ${CMAKE_COMMAND} -DGAITCMP_BIN=$<TARGET_FILE:gaitcmp_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/batch_check
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/batch_check.cmake)
+endif()
+
 if(GAITCMP_SANITIZE)
   message(STATUS "gaitcmp Python module: off (GAITCMP_SANITIZE=${GAITCMP_SANITIZE}; an ASan module cannot load into python)")
   return()
