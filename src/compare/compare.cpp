@@ -295,9 +295,12 @@ std::string make_conclusion(const std::vector<RankEntry>& ranking, const std::ve
             if (j.name == name) return &j;
         return nullptr;
     };
+    // In the middle of the sentence: "the left hip rotation" (labels start with a capital).
     auto label_of = [&](const std::string& name) {
         const JointComparison* j = joint_of(name);
-        return j && !j->label.empty() ? j->label : joint_display_name(name);
+        std::string l = j && !j->label.empty() ? j->label : joint_display_name(name);
+        if (l.rfind("Left ", 0) == 0 || l.rfind("Right ", 0) == 0) l[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(l[0])));
+        return l;
     };
     const RankEntry& most = *ranked.front();
     const JointComparison* mj = joint_of(most.joint);

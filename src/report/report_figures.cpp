@@ -275,15 +275,15 @@ Figure overlay_figure(const JointComparison& jc, const Comparison& cmp) {
     return fig;
 }
 
-// One variable of the summary: the normative band, A and B (mean +- SD bands when several cycles).
-void add_summary_curves(Panel& p, const JointComparison& jc, const Comparison& cmp, bool labels) {
+// One variable of the summary: A and B (mean +- SD bands when several cycles). The legend (first
+// panel only) names the lines in short: "L A" = left, condition A.
+void add_summary_curves(Panel& p, const JointComparison& jc, bool labels) {
     const Rgb c = side_colour(jc.side);
-    const std::string side = labels ? std::string(to_string(jc.side)) + " " : std::string("");
-    add_band(p, jc.cycles_a_norm, 1.0, c, labels ? side + "A ± SD" : "");
-    add_band(p, jc.cycles_b_norm, 1.0, lighter(c), labels ? side + "B ± SD" : "");
-    p.lines.push_back({percent_axis(), pointwise_mean_sd(jc.cycles_a_norm).mean, c, false, 2.0, labels ? side + "A" : ""});
-    p.lines.push_back({percent_axis(), pointwise_mean_sd(jc.cycles_b_norm).mean, c, true, 2.0, labels ? side + "B" : ""});
-    (void)cmp;
+    const std::string side(1, side_letter(jc.side));
+    add_band(p, jc.cycles_a_norm, 1.0, c, "");
+    add_band(p, jc.cycles_b_norm, 1.0, lighter(c), "");
+    p.lines.push_back({percent_axis(), pointwise_mean_sd(jc.cycles_a_norm).mean, c, false, 2.0, labels ? side + " A" : ""});
+    p.lines.push_back({percent_axis(), pointwise_mean_sd(jc.cycles_b_norm).mean, c, true, 2.0, labels ? side + " B" : ""});
 }
 
 // The 3 x 2 panel of the paper's angles: hip / knee / ankle rows, left / right columns, % of the cycle.
@@ -340,9 +340,10 @@ Figure model_summary_figure(const Comparison& cmp) {
             const bool first = p.title.rfind("Pelvis (sagittal", 0) == 0;
             p.legend = first;
             const std::string variable = fmt::format("{}.{}", output, axis);
-            add_normative_band(p, cmp, "L" + variable, 1.0, first);
+            add_normative_band(p, cmp, "L" + variable, 1.0, false);
+            if (first && normative_band(cmp, "L" + variable)) p.bands.front().label = "norm";
             for (const auto& jc : cmp.joints)
-                if (std::string(strip_side(jc.name)) == variable) add_summary_curves(p, jc, cmp, first);
+                if (std::string(strip_side(jc.name)) == variable) add_summary_curves(p, jc, first);
             fig.panels.push_back(std::move(p));
         }
     }
@@ -431,13 +432,13 @@ Figure map_figure(const GpsComparison& g) {
         const bool first = v == 0;
         bar(x + 0.5, gps ? g.a.left_gps_deg : gvs(g.a, "L" + var), kLeft, 0.9, first ? "A left" : "");
         bar(x + 1.5, gps ? g.a.right_gps_deg : gvs(g.a, "R" + var), kRight, 0.9, first ? "A right" : "");
-        bar(x + 2.5, gps ? g.b.left_gps_deg : gvs(g.b, "L" + var), kLeft, 0.4, first ? "B left" : "");
-        bar(x + 3.5, gps ? g.b.right_gps_deg : gvs(g.b, "R" + var), kRight, 0.4, first ? "B right" : "");
+        bar(x + 2.5, gps ? g.b.left_gps_deg : gvs(g.b, "L" + var), lighter(kLeft), 0.9, first ? "B left" : "");
+        bar(x + 3.5, gps ? g.b.right_gps_deg : gvs(g.b, "R" + var), lighter(kRight), 0.9, first ? "B right" : "");
         p.x_ticks.push_back({x + 2.5, gps ? "GPS L/R" : kShort[v]});
     }
     const double x = 5.0 * static_cast<double>(kGpsVariables.size() + 1);
     bar(x + 1.0, g.a.gps_deg, kDiff, 0.9, "GPS A");
-    bar(x + 2.5, g.b.gps_deg, kDiff, 0.4, "GPS B");
+    bar(x + 2.5, g.b.gps_deg, lighter(kDiff), 0.9, "GPS B");
     p.x_ticks.push_back({x + 2.25, "GPS"});
     p.lines.push_back({{0.0, x + 5.0}, {0.0, 0.0}, {0, 0, 0}, false, 1.0, ""});
     fig.panels.push_back(std::move(p));

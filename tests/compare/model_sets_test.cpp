@@ -1,0 +1,364 @@
+// `gaitcmp compare --model pig|file` and sets of trials (`A1 A2 --vs B1`) with SPM and the GPS, on
+// the shared Plug-in Gait trials. Expected values come from the files themselves (Vicon's stored
+// outputs, the EVENT group), from docs/model.md's measured accuracy, and from the library's own
+// SPM/GPS functions called on the same curves (the plumbing is what is under test here).
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <algorithm>
+#include <fstream>
+#include <map>
+#include <tuple>
+#include <sstream>
+
+#include "gaitcmp/c3d.hpp"
+#include "gaitcmp/compare.hpp"
+#include "gaitcmp/error.hpp"
+#include "gaitcmp/gps.hpp"
+#include "gaitcmp/model.hpp"
+#include "test_support.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using gaitcmp::testing::cli_binary;
+using gaitcmp::testing::read_text;
+using gaitcmp::testing::run;
+using gaitcmp::testing::RunResult;
+using gaitcmp::testing::shell_quote;
+using gaitcmp::testing::TempDir;
+using nlohmann::json;
+
+const char* const kFull = "pig/PiG_Motion-FlatFoot-Full.c3d";
+const char* const kOne = "pig/PiG_Motion-FlatFoot-One.c3d";
+const char* const kMotion3 = "pig/PiG_Motion3_FF.c3d";
+const char* const kStatic3 = "pig/PiG_Calibration3_FF.c3d";
+
+std::string lsan_env() {
+    return "LSAN_OPTIONS=" + shell_quote("suppressions=" + std::string(GAITCMP_SOURCE_DIR) + "/tests/compare/lsan.supp:print_suppressions=0") + " ";
+}
+
+RunResult gaitcmp_compare(const std::string& args) {
+    return run(fmt::format("{}{} compare {}", lsan_env(), shell_quote(cli_binary()), args));
+}
+
+std::string q(const fs::path& p) { return shell_quote(p.string()); }
+
+// differences.csv as columns by header name; empty cells are NaN.
+std::map<std::string, std::vector<double>> csv_columns(const std::string& text) {
+    std::istringstream in(text);
+    std::string line;
+    std::vector<std::string> names;
+    std::map<std::string, std::vector<double>> cols;
+    auto split = [](const std::string& l) {
+        std::vector<std::string> cells;
+        std::size_t start = 0;
+        while (true) {
+            const auto comma = l.find(',', start);
+            cells.push_back(l.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+            if (comma == std::string::npos) break;
+            start = comma + 1;
+        }
+        return cells;
+    };
+    std::getline(in, line);
+    names = split(line);
+    while (std::getline(in, line)) {
+        const auto cells = split(line);
+        for (std::size_t i = 0; i < names.size() && i < cells.size(); ++i)
+            cols[names[i]].push_back(cells[i].empty() ? std::nan("") : std::stod(cells[i]));
+    }
+    return cols;
+}
+
+// The output names and the components, as Vicon stores them.
+const std::vector<std::string> kOutputs = {"LPelvisAngles", "RPelvisAngles", "LHipAngles", "RHipAngles",
+                                           "LKneeAngles", "RKneeAngles", "LAnkleAngles", "RAnkleAngles",
+                                           "LFootProgressAngles", "RFootProgressAngles"};
+
+// Complete cycles per side counted from the file's EVENT group: consecutive foot strikes of a side.
+std::map<std::string, int> cycles_from_events(const fs::path& file) {
+    const gaitcmp::Trial t = gaitcmp::read_c3d(file);
+    const auto labels = t.parameters.strings_continued("EVENT", "LABELS");
+    const auto contexts = t.parameters.strings_continued("EVENT", "CONTEXTS");
+    std::map<std::string, int> strikes;
+    for (std::size_t i = 0; i < labels.size() && i < contexts.size(); ++i)
+        if (labels[i] == "Foot Strike") ++strikes[contexts[i] == "Left" ? "left" : "right"];
+    return {{"left", strikes["left"] - 1}, {"right", strikes["right"] - 1}};
+}
+
+TEST(CompareModel, FileGivesTheCurvesViconStoredWithClinicalLabels) {
+    GAITCMP_REQUIRE_SHARED(full, kFull);
+    GAITCMP_REQUIRE_SHARED(m3, kMotion3);
+    TempDir tmp;
+    // Two 104-frame ranges: k = 1, so both recordings' samples are their own, unresampled.
+    const RunResult r = gaitcmp_compare(fmt::format("{} {} --model file --range-a 203:306 --range-b 786:889 --no-plots -o {}",
+                                                    q(full), q(m3), q(tmp / "o")));
+    ASSERT_EQ(r.status, 0) << r.err;
+    const json s = json::parse(read_text(tmp / "o" / "summary.json"));
+    EXPECT_EQ(s["options"]["model"], "file");
+    ASSERT_EQ(s["joints"].size(), 30u);
+    EXPECT_EQ(s["joints"]["LHipAngles.X"]["label"], "Left hip flexion/extension");
+    EXPECT_EQ(s["joints"]["RKneeAngles.X"]["label"], "Right knee flexion/extension");
+    EXPECT_EQ(s["joints"]["LKneeAngles.X"]["side"], "left");
+    const auto cols = csv_columns(read_text(tmp / "o" / "differences.csv"));
+    for (const auto& [path, role, start] : {std::tuple{full, "A", 203}, std::tuple{m3, "B", 786}}) {
+        const gaitcmp::Trial t = gaitcmp::read_c3d(path);
+        for (const auto& output : kOutputs) {
+            auto idx = t.find_marker(output);
+            if (!idx) idx = t.find_marker(output + "V");  // Motion3 stores LPelvisAnglesV, ...
+            ASSERT_TRUE(idx) << output;
+            const gaitcmp::MarkerView v = t.marker(*idx);
+            for (int k = 0; k < 3; ++k) {
+                const std::string col = fmt::format("{}.{}_{}", output, "XYZ"[k], role);
+                ASSERT_TRUE(cols.contains(col)) << col;
+                const auto& got = cols.at(col);
+                ASSERT_EQ(got.size(), 104u);
+                for (std::size_t i = 0; i < got.size(); ++i) {
+                    const auto f = static_cast<std::size_t>(start - t.first_frame) + i;
+                    const bool none = !v.is_valid(f) || (v.xyz(0, static_cast<Eigen::Index>(f)) == 0 &&
+                                                         v.xyz(1, static_cast<Eigen::Index>(f)) == 0 &&
+                                                         v.xyz(2, static_cast<Eigen::Index>(f)) == 0);
+                    if (none) {
+                        EXPECT_TRUE(std::isnan(got[i])) << col << " sample " << i;
+                        continue;
+                    }
+                    EXPECT_NEAR(got[i], v.xyz(k, static_cast<Eigen::Index>(f)), 1e-5) << col << " sample " << i;
+                }
+            }
+        }
+    }
+}
+
+TEST(CompareModel, PigAgreesWithTheStoredOutputsWithinTheModelsAccuracy) {
+    GAITCMP_REQUIRE_SHARED(full, kFull);
+    GAITCMP_REQUIRE_SHARED(m3, kMotion3);
+    GAITCMP_REQUIRE_SHARED(st3, kStatic3);
+    TempDir tmp;
+    // docs/model.md: Motion3_FF's stored angles are those of PiG_Calibration3_FF (flat foot), to
+    // 0.0006 deg; Full with its PROCESSING values and the default 14 mm markers, to 0.62 deg.
+    const std::string ranges = "--range-a 786:889 --range-b 203:306 --no-plots";
+    const RunResult pig = gaitcmp_compare(fmt::format("{} {} --model pig --static-a {} --flat-foot {} -o {}", q(m3), q(full),
+                                                      q(st3), ranges, q(tmp / "pig")));
+    ASSERT_EQ(pig.status, 0) << pig.err;
+    const RunResult file = gaitcmp_compare(fmt::format("{} {} --model file {} -o {}", q(m3), q(full), ranges, q(tmp / "file")));
+    ASSERT_EQ(file.status, 0) << file.err;
+    const auto p = csv_columns(read_text(tmp / "pig" / "differences.csv"));
+    const auto f = csv_columns(read_text(tmp / "file" / "differences.csv"));
+    std::size_t compared = 0;
+    for (const auto& output : kOutputs) {
+        for (char axis : {'X', 'Y', 'Z'}) {
+            for (const auto& [role, tolerance] : {std::pair{"A", 0.001}, std::pair{"B", 0.65}}) {
+                const std::string col = fmt::format("{}.{}_{}", output, axis, role);
+                ASSERT_TRUE(p.contains(col) && f.contains(col)) << col;
+                for (std::size_t i = 0; i < f.at(col).size(); ++i) {
+                    if (std::isnan(f.at(col)[i])) continue;  // Vicon has no value there
+                    ASSERT_FALSE(std::isnan(p.at(col)[i])) << col << " sample " << i;
+                    EXPECT_NEAR(p.at(col)[i], f.at(col)[i], tolerance) << col << " sample " << i;
+                    ++compared;
+                }
+            }
+        }
+    }
+    EXPECT_GT(compared, 30u * 2 * 100);
+}
+
+TEST(CompareSets, PooledCyclesSpmGpsFiguresAndReport) {
+    GAITCMP_REQUIRE_SHARED(full, kFull);
+    GAITCMP_REQUIRE_SHARED(m3, kMotion3);
+    GAITCMP_REQUIRE_SHARED(one, kOne);
+    const fs::path norm_file = *gaitcmp::testing::shared_data() / "normative" / "schwartz2008.json";
+    if (!fs::exists(norm_file)) GTEST_SKIP() << "no " << norm_file;
+    TempDir tmp;
+    const RunResult r = gaitcmp_compare(fmt::format("{} {} --vs {} --model file --normative {} -o {}", q(full), q(m3), q(one),
+                                                    q(norm_file), q(tmp / "o")));
+    ASSERT_EQ(r.status, 0) << r.err;
+    const json s = json::parse(read_text(tmp / "o" / "summary.json"));
+
+    // conditions: the files, and every complete cycle of every trial, counted from the EVENT groups.
+    const auto cf = cycles_from_events(full), c3 = cycles_from_events(m3), c1 = cycles_from_events(one);
+    ASSERT_EQ(s["conditions"]["A"]["files"].size(), 2u);
+    EXPECT_EQ(s["conditions"]["A"]["files"][0], full.string());
+    EXPECT_EQ(s["conditions"]["B"]["files"][0], one.string());
+    for (const char* side : {"left", "right"}) {
+        EXPECT_EQ(s["conditions"]["A"]["cycles"][side], cf.at(side) + c3.at(side)) << side;
+        EXPECT_EQ(s["conditions"]["B"]["cycles"][side], c1.at(side)) << side;
+    }
+    ASSERT_EQ(c1.at("right"), 1) << "the shared -One trial has one right cycle";
+
+    // spm per variable: null with a note where B has one cycle (right), else spm1d's fields.
+    std::size_t with_spm = 0;
+    for (const auto& [name, j] : s["joints"].items()) {
+        SCOPED_TRACE(name);
+        EXPECT_EQ(j["samples"], 101);
+        if (j["side"] == "right") {
+            EXPECT_TRUE(j["spm"].is_null());
+            EXPECT_NE(j["spm_note"].get<std::string>().find("condition B has 1 complete cycle"), std::string::npos) << j["spm_note"];
+            EXPECT_FALSE(fs::exists(tmp / "o" / "plots" / ("spm_" + name + ".png")));
+            continue;
+        }
+        ASSERT_TRUE(j["spm"].is_object());
+        ++with_spm;
+        const auto& spm = j["spm"];
+        EXPECT_EQ(spm["t"].size(), 101u);
+        EXPECT_EQ(spm["n"]["A"], cf.at("left") + c3.at("left"));
+        EXPECT_EQ(spm["n"]["B"], c1.at("left"));
+        EXPECT_GT(spm["t_critical"].get<double>(), 0.0);
+        EXPECT_EQ(j["spm_sentences"].size(), spm["clusters"].size());
+        for (std::size_t c = 0; c < spm["clusters"].size(); ++c) {
+            const auto& cl = spm["clusters"][c];
+            EXPECT_NEAR(cl["start_pct"].get<double>(), cl["start"].get<double>(), 1e-9);  // 101 nodes: node = %
+            const std::string sentence = j["spm_sentences"][c];
+            EXPECT_EQ(sentence.rfind(j["label"].get<std::string>() + ": B is ", 0), 0u) << sentence;
+            EXPECT_NE(sentence.find("% of the cycle (p "), std::string::npos) << sentence;
+        }
+        for (const char* ext : {".png", ".svg"}) EXPECT_TRUE(fs::is_regular_file(tmp / "o" / "plots" / ("spm_" + name + ext)));
+    }
+    EXPECT_EQ(with_spm, 15u);
+
+    // gps: equal to gait_profile_score on the same curves (the stored outputs over the cycles the
+    // summary lists), against the same file.
+    const gaitcmp::NormativeData norm = gaitcmp::load_normative(norm_file.string(), "Free");
+    std::map<std::string, std::vector<std::vector<double>>> rows_a, rows_b;
+    for (const auto& rec : s["recordings"]) {
+        const gaitcmp::Trial t = gaitcmp::read_c3d(rec["file"].get<std::string>());
+        const gaitcmp::JointAngles ja = gaitcmp::stored_joint_angles(t);
+        auto& rows = rec["role"] == "A" ? rows_a : rows_b;
+        for (std::size_t v = 0; v < ja.names.size(); ++v) {
+            const std::string side = gaitcmp::name_side(ja.names[v]) == gaitcmp::Side::Left ? "left" : "right";
+            for (const auto& c : rec["cycles"][side]) {
+                const auto first = static_cast<std::size_t>(c["start_frame"].get<int>() - ja.first_frame);
+                const auto n = static_cast<std::size_t>(c["frames"].get<int>());
+                const auto curve = gaitcmp::normalize_cycle(std::span(ja.values_deg[v]).subspan(first, n), ja.rate_hz);
+                if (std::all_of(curve.begin(), curve.end(), [](double x) { return std::isfinite(x); })) rows[ja.names[v]].push_back(curve);
+            }
+        }
+    }
+    for (const auto& [role, rows] : {std::pair{"A", &rows_a}, std::pair{"B", &rows_b}}) {
+        gaitcmp::CycleCurves curves;
+        for (const auto& [name, cs] : *rows) {
+            Eigen::MatrixXd m(static_cast<Eigen::Index>(cs.size()), 101);
+            for (std::size_t i = 0; i < cs.size(); ++i)
+                for (std::size_t k = 0; k < 101; ++k) m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = cs[i][k];
+            curves[name] = m;
+        }
+        const gaitcmp::GpsResult g = gaitcmp::gait_profile_score(curves, norm);
+        SCOPED_TRACE(role);
+        EXPECT_NEAR(s["gps"][role]["gps_deg"].get<double>(), g.gps_deg, 1e-9);
+        EXPECT_NEAR(s["gps"][role]["left_gps_deg"].get<double>(), g.left_gps_deg, 1e-9);
+        EXPECT_NEAR(s["gps"][role]["right_gps_deg"].get<double>(), g.right_gps_deg, 1e-9);
+        EXPECT_NEAR(s["gps"][role]["gvs_deg"]["LKneeAngles.X"].get<double>(), g.gvs_deg.at("LKneeAngles.X"), 1e-9);
+    }
+    EXPECT_NEAR(s["gps"]["difference_deg"].get<double>(),
+                s["gps"]["B"]["gps_deg"].get<double>() - s["gps"]["A"]["gps_deg"].get<double>(), 1e-12);
+    EXPECT_EQ(s["gps"]["mcid_deg"], 1.6);
+
+    for (const char* f : {"map.png", "map.svg", "summary_panel.png"}) EXPECT_TRUE(fs::is_regular_file(tmp / "o" / "plots" / f)) << f;
+    const std::string html = read_text(tmp / "o" / "report.html");
+    EXPECT_NE(html.find("<h2 id=\"spm\">SPM"), std::string::npos);
+    EXPECT_NE(html.find("<h2 id=\"gps\">GPS"), std::string::npos);
+    EXPECT_NE(html.find("id=\"fig-map\""), std::string::npos);
+    EXPECT_NE(html.find("id=\"fig-spm_LKneeAngles.X\""), std::string::npos);
+    EXPECT_EQ(html.find("<script"), std::string::npos);
+    EXPECT_NE(r.out.find("GPS: A "), std::string::npos) << r.out;
+}
+
+TEST(CompareSets, ConditionWithOneCycleGetsNoSpmButANote) {
+    GAITCMP_REQUIRE_SHARED(full, kFull);
+    GAITCMP_REQUIRE_SHARED(one, kOne);
+    const RunResult r = gaitcmp_compare(fmt::format("{} --vs {} --model file --side right --format json", q(full), q(one)));
+    ASSERT_EQ(r.status, 0) << r.err;
+    const json s = json::parse(r.out);
+    EXPECT_EQ(s["conditions"]["B"]["cycles"]["right"], 1);
+    ASSERT_EQ(s["joints"].size(), 15u);
+    for (const auto& [name, j] : s["joints"].items()) {
+        EXPECT_TRUE(j["spm"].is_null()) << name;
+        EXPECT_EQ(j["spm_note"], "no SPM: condition B has 1 complete cycle on the right side (SPM needs at least 2 per condition)");
+    }
+}
+
+TEST(CompareSets, BadInputsFailCleanly) {
+    GAITCMP_REQUIRE_SHARED(full, kFull);
+    GAITCMP_REQUIRE_SHARED(one, kOne);
+    TempDir tmp;
+    {  // normative file missing: the error names it, status 2
+        const RunResult r = gaitcmp_compare(fmt::format("{} --vs {} --model file --normative {}", q(full), q(one), q(tmp / "nope.json")));
+        EXPECT_EQ(r.status, 2) << r.err;
+        EXPECT_NE(r.err.find("nope.json"), std::string::npos) << r.err;
+    }
+    {  // not a C3D file among the trials: named, status 2
+        std::ofstream(tmp / "bad.c3d") << "not a c3d";
+        const RunResult r = gaitcmp_compare(fmt::format("{} --vs {} {} --model file", q(full), q(one), q(tmp / "bad.c3d")));
+        EXPECT_EQ(r.status, 2) << r.err;
+        EXPECT_NE(r.err.find("bad.c3d"), std::string::npos) << r.err;
+    }
+    {  // a file without model outputs with --model file
+        const RunResult syn = run(fmt::format("{} synth -o {}", shell_quote(cli_binary()), q(tmp / "s.c3d")));
+        ASSERT_EQ(syn.status, 0) << syn.err;
+        const RunResult r = gaitcmp_compare(fmt::format("{} --vs {} --model file", q(full), q(tmp / "s.c3d")));
+        EXPECT_EQ(r.status, 2) << r.err;
+        EXPECT_NE(r.err.find("s.c3d"), std::string::npos) << r.err;
+    }
+    // Bad command lines: status 1.
+    for (const std::string& args : {fmt::format("{} {} {}", q(full), q(one), q(one)),         // three files without --vs
+                                    fmt::format("{} {} --normative schwartz2008", q(full), q(one)),  // paper model
+                                    fmt::format("{} --vs {} --cycle first", q(full), q(one)),
+                                    fmt::format("{} {} --max-gap -1", q(full), q(one)),
+                                    fmt::format("{} {} --lowpass 0", q(full), q(one))}) {
+        const RunResult r = gaitcmp_compare(args);
+        EXPECT_EQ(r.status, 1) << args << "\n" << r.err;
+    }
+}
+
+}  // namespace
+
+namespace gaitcmp {
+namespace {
+
+// The issue's own example, from a cluster 62-74 of 101 nodes where B is 8 deg above A.
+TEST(SpmSentence, SaysWhereAndHowMuchInTheVariablesWords) {
+    const std::vector<double> a(101, 10.0), b(101, 18.0);
+    SpmCluster c;
+    c.start = 62;
+    c.end = 74;
+    c.p = 0.003;
+    c.sign = -1;
+    EXPECT_EQ(spm_cluster_sentence("LKneeAngles.X", "Left knee flexion/extension", c, a, b, 101),
+              "Left knee flexion/extension: B is 8° more flexed from 62 % to 74 % of the cycle (p = 0.003)");
+    c.p = 0.0004;
+    EXPECT_EQ(spm_cluster_sentence("RAnkleAngles.X", "Right ankle dorsi/plantar flexion", c, b, a, 101),
+              "Right ankle dorsi/plantar flexion: B is 8° more plantarflexed from 62 % to 74 % of the cycle (p < 0.001)");
+    EXPECT_EQ(spm_cluster_sentence("LKnee", "left knee", c, a, b, 101),
+              "Left knee: B is 8° higher from 62 % to 74 % of the cycle (p < 0.001)");
+}
+
+// Values near 1e9 with SD sqrt(30): the one-pass sum-of-squares formula loses every digit here.
+TEST(CurveStats, MeanAndSdAreStableAndSkipNaN) {
+    const double big = 1e9, nan = std::nan("");
+    const std::vector<std::vector<double>> curves = {{big + 4, 1, nan}, {big + 7, nan, nan}, {big + 13, 3, nan}, {big + 16, nan, 5}};
+    const PointwiseStats st = pointwise_mean_sd(curves);
+    EXPECT_DOUBLE_EQ(st.mean[0], big + 10);
+    EXPECT_NEAR(st.sd[0], std::sqrt(30.0), 1e-6);
+    EXPECT_DOUBLE_EQ(st.mean[1], 2.0);
+    EXPECT_DOUBLE_EQ(st.sd[1], std::sqrt(2.0));
+    EXPECT_EQ(st.n[1], 2u);
+    EXPECT_DOUBLE_EQ(st.mean[2], 5.0);
+    EXPECT_TRUE(std::isnan(st.sd[2]));
+    const auto [lo, hi] = finite_min_max(std::vector<double>{nan, 3, -2, nan});
+    EXPECT_EQ(lo, -2);
+    EXPECT_EQ(hi, 3);
+    EXPECT_EQ(fixed_or(nan, 2, "-"), "-");
+    EXPECT_EQ(fixed_or(1.005, 1, "-"), "1.0");
+}
+
+TEST(CycleChoice, ParsesAndPrintsEveryForm) {
+    for (const char* s : {"middle", "first", "last", "all", "3"}) EXPECT_EQ(to_string(parse_cycle_choice(s)), s);
+    EXPECT_EQ(parse_cycle_choice("2").kind, CycleChoice::Kind::Number);
+    EXPECT_THROW(parse_cycle_choice("0"), Error);
+    EXPECT_THROW(parse_cycle_choice("mid"), Error);
+}
+
+}  // namespace
+}  // namespace gaitcmp
