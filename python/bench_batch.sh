@@ -26,7 +26,7 @@ echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -
 if [ -d "$shared/c3d" ]; then
   files=$(find "$shared/c3d" -iname '*.c3d' | wc -l)
   for jobs in 1 2; do
-    s=$(now); for _ in 1 2 3 4 5 6 7 8 9 10; do "$bin" batch "$shared/c3d" -o "$out-shared" --jobs $jobs; done; e=$(now)
+    s=$(now); for _ in 1 2 3 4 5 6 7 8 9 10; do "$bin" batch "$shared/c3d" -o "$out-shared" --jobs $jobs >/dev/null; done; e=$(now)
     echo "shared data ($files files) x 10, batch --jobs $jobs: $(rate $((files * 10)) "$s" "$e")"
   done
 fi
@@ -41,12 +41,25 @@ if [ ! -f "$dir/.complete" ]; then
   echo "generated $n trials with gaitcmp synth ($(nproc) at a time): $(rate "$n" "$s" "$e") ($(du -sh "$dir" | cut -f1))"
 fi
 
-# --events auto takes the trials' own events (synth writes them); kinematic detects them from the markers.
+# --events auto takes the trials' own events (synth writes them); kinematic detects them from the
+# markers. Rounds interleave 1 and 2 jobs and the fastest of $rounds is kept: the machine is shared,
+# and another process can only slow a round down. CPU time (user + sys) is printed beside.
+rounds=${ROUNDS:-3}
 for events in auto kinematic; do
-  for jobs in 1 2; do
-    s=$(now); "$bin" batch "$dir" -o "$out-$events-$jobs" --jobs $jobs --events $events; e=$(now)
-    echo "batch --events $events --jobs $jobs, $n synthetic trials: $(rate "$n" "$s" "$e"); $(($(wc -l < "$out-$events-$jobs/cycles.csv") - 1)) cycles"
+  for jobs in 1 2; do best[$jobs]=999999; cpu[$jobs]=0; done
+  for _ in $(seq "$rounds"); do
+    for jobs in 1 2; do
+      t=$( { /usr/bin/time -f "%e %U %S" "$bin" batch "$dir" -o "$out-$events-$jobs" --jobs $jobs --events $events >/dev/null; } 2>&1 | tail -1)
+      read -r wall user sys <<< "$t"
+      if awk -v a="$wall" -v b="${best[$jobs]}" 'BEGIN { exit !(a < b) }'; then
+        best[$jobs]=$wall; cpu[$jobs]=$(awk -v u="$user" -v s="$sys" 'BEGIN { print u + s }')
+      fi
+    done
   done
+  for jobs in 1 2; do
+    echo "batch --events $events --jobs $jobs, $n synthetic trials: $(rate "$n" 0 "${best[$jobs]}") (best of $rounds; CPU ${cpu[$jobs]} s); $(($(wc -l < "$out-$events-$jobs/cycles.csv") - 1)) cycles"
+  done
+  awk -v a="${best[1]}" -v b="${best[2]}" 'BEGIN { printf "  speed-up 1 -> 2 jobs: %.2fx\n", a / b }'
   cmp "$out-$events-1/cycles.csv" "$out-$events-2/cycles.csv" && cmp "$out-$events-1/trials.csv" "$out-$events-2/trials.csv" &&
     echo "  jobs 1 and 2: identical tables"
 done
