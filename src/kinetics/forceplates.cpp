@@ -1,8 +1,8 @@
 // Ground reaction wrench of each force plate (docs/forceplates.md).
 //
-// Per plate: the channels (real units from ANALOG:SCALE/OFFSET, minus the FORCE_PLATFORM:ZERO
-// baseline, times CAL_MATRIX for type 4) give the force and the moment about the sensor origin in the
-// plate frame, by the C3D guide's definition of each type; the moment is moved to the centre of the
+// Per plate: the channels (real units from ANALOG:SCALE/OFFSET, times CAL_MATRIX for type 4, minus
+// their FORCE_PLATFORM:ZERO baseline; the two commute) give the force and the moment about the
+// sensor origin in the plate frame, by the C3D guide's definition of each type; the moment is moved to the centre of the
 // working surface (ORIGIN); the centre of pressure is where the wrench's central axis meets the surface
 // (Shimba T., J Biomech 17(1):53-60, 1984, as BTK's GroundReactionWrenchFilter); everything is then
 // turned into the lab frame with the axes given by CORNERS.
