@@ -89,6 +89,7 @@ TEST(KinematicVsPlates, LeaveOneTrialOutErrorAgainstThePlates) {
                 err[t].push_back(errors(trials[t], detect_gait_events(trials[t].trial, DetectionMethod::Coordinate, o), c.type));
             }
         std::vector<double> left_out;
+        std::vector<int> nexus_errors;
         for (std::size_t t = 0; t < trials.size(); ++t) {
             std::size_t best = 0;
             double best_cost = 1e9;
@@ -104,8 +105,22 @@ TEST(KinematicVsPlates, LeaveOneTrialOutErrorAgainstThePlates) {
                 list += fmt::format(" {:+.1f}", e);
                 left_out.push_back(e);
             }
-            std::printf("%s left out: %s = %g (trained on the others) -> errors (frames at %g Hz):%s\n", trials[t].name.c_str(),
-                        c.name, c.grid[best], trials[t].trial.point_rate_hz, list.c_str());
+            // The same left-out value against the file's (Nexus) events, where the trial has them.
+            DetectionOptions o;
+            o.*c.field = c.grid[best];
+            const GaitEvents kin = detect_gait_events(trials[t].trial, DetectionMethod::Coordinate, o);
+            std::string nexus;
+            for (const auto& f : file_gait_events(trials[t].trial).events) {
+                if (f.type != c.type) continue;
+                int d = 99;
+                for (const auto& k : kin.events)
+                    if (k.side == f.side && k.type == f.type) d = std::min(d, std::abs(k.frame_number - f.frame_number));
+                nexus += fmt::format(" {}", d);
+                nexus_errors.push_back(d);
+            }
+            std::printf("%s left out: %s = %g (trained on the others) -> errors (frames at %g Hz):%s; |error| vs file events:%s\n",
+                        trials[t].name.c_str(), c.name, c.grid[best], trials[t].trial.point_rate_hz, list.c_str(),
+                        nexus.empty() ? " (none)" : nexus.c_str());
         }
         std::vector<double> a;
         for (double e : left_out) a.push_back(std::isfinite(e) ? std::abs(e) : 99.0);
@@ -116,6 +131,15 @@ TEST(KinematicVsPlates, LeaveOneTrialOutErrorAgainstThePlates) {
         // Measured 2026-12-16 (docs/forceplates.md): foot strike median 1.27, worst 2.80 frames; foot
         // off median 1.08, worst 3.18 frames. The targets (median <= 1, all within 2) are not met on
         // sample09 (strike, 60 Hz), ADemo1 (off, 200 Hz) and PiG One; these bounds catch a regression.
+        std::sort(nexus_errors.begin(), nexus_errors.end());
+        if (!nexus_errors.empty())
+            std::printf("  against the file events: %zu events, median |error| %d frames, worst %d\n", nexus_errors.size(),
+                        nexus_errors[nexus_errors.size() / 2], nexus_errors.back());
+        // The medians against Nexus (<= 1 strike, <= 2 off) hold; its "every event within 3"
+        // misses one Motion3 foot off by a frame (measured worst: 3 strike, 4 off).
+        ASSERT_FALSE(nexus_errors.empty());
+        EXPECT_LE(nexus_errors[nexus_errors.size() / 2], c.type == GaitEventType::FootStrike ? 1 : 2) << c.name;
+        EXPECT_LE(nexus_errors.back(), 4) << c.name;
         EXPECT_LE(med, 1.5) << c.name;
         EXPECT_LE(worst, 3.5) << c.name;
         all_left_out.insert(all_left_out.end(), left_out.begin(), left_out.end());
