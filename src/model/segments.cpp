@@ -151,6 +151,10 @@ ModelParams resolve_params(const SubjectMeasurements& subject, SubjectMeasuremen
 
 namespace {
 
+// The sum of the nine elements is finite exactly when every element is (a NaN or an infinity
+// makes the sum NaN or infinite), with one test instead of nine.
+bool finite(const Axes& a) { return std::isfinite(a.sum()); }
+
 bool pelvis(const Markers& m, std::size_t f, Vec3& origin, Axes& axes) {
     Vec3 la, ra, back;
     if (!m.lasi.get(f, la) || !m.rasi.get(f, ra)) return false;
@@ -182,16 +186,20 @@ void limb(const LimbMarkers& m, const LimbParams& p, Side side, std::size_t f, c
     // Femur: Z from the knee to the hip centre, Y along the knee marker's line through the knee
     // centre (perpendicular to Z by the chord construction), pointing left on both sides.
     out.femur = frame_zy(out.hjc - out.kjc, side == Left ? Vec3(kne - out.kjc) : Vec3(out.kjc - kne));
-    out.knee = out.femur.allFinite();
+    out.knee = finite(out.femur);
     out.ankle = out.knee && m.tib.get(f, tib) && m.ank.get(f, ank);
     if (!out.ankle) return;
     out.ajc = chord(tib, out.kjc, ank, p.ankle_delta);
     out.tibia_untorsioned = frame_zy(out.kjc - out.ajc, side == Left ? Vec3(ank - out.ajc) : Vec3(out.ajc - ank));
     // Tibial torsion turns the ankle's flexion axis about the tibia's Z (PiG guide, "Tibia").
-    const Vec3 x0 = out.tibia_untorsioned.col(0), y0 = out.tibia_untorsioned.col(1);
-    out.tibia = axes_from(p.torsion_cos * x0 - p.torsion_sin * y0, p.torsion_sin * x0 + p.torsion_cos * y0,
-                          out.tibia_untorsioned.col(2));
-    out.ankle = out.tibia.allFinite();
+    if (p.torsion_sin == 0.0) {
+        out.tibia = out.tibia_untorsioned;
+    } else {
+        const Vec3 x0 = out.tibia_untorsioned.col(0), y0 = out.tibia_untorsioned.col(1);
+        out.tibia = axes_from(p.torsion_cos * x0 - p.torsion_sin * y0, p.torsion_sin * x0 + p.torsion_cos * y0,
+                              out.tibia_untorsioned.col(2));
+    }
+    out.ankle = finite(out.tibia);
     out.foot = out.ankle && m.toe.get(f, toe);
     if (!out.foot) return;
     // The uncorrected foot (PiG guide, "Foot"): Z from the toe marker to the ankle centre (pointing
@@ -204,14 +212,14 @@ void limb(const LimbMarkers& m, const LimbParams& p, Side side, std::size_t f, c
     const Vec3 z1 = -p.plant_sin * x + p.plant_cos * z;
     const Vec3 y0f = out.foot_uncorrected.col(1);
     out.foot_axes = axes_from(x1, p.rot_cos * y0f - p.rot_sin * z1, p.rot_sin * y0f + p.rot_cos * z1);
-    out.foot = out.foot_axes.allFinite();
+    out.foot = finite(out.foot_axes);
 }
 
 }  // namespace
 
 void compute_segments(const Markers& m, const ModelParams& p, std::size_t f, SegmentFrame& out) {
     Vec3 origin;
-    out.pelvis = pelvis(m, f, origin, out.pelvis_axes) && out.pelvis_axes.allFinite();
+    out.pelvis = pelvis(m, f, origin, out.pelvis_axes) && finite(out.pelvis_axes);
     for (int s = 0; s < 2; ++s) {
         LimbFrame& l = out.limb[s];
         l.hip = l.knee = l.ankle = l.foot = false;
