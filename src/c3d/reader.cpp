@@ -90,8 +90,26 @@ private:
     void warn(std::string w) { t_.warnings.push_back(std::move(w)); }
 
     void parse_parameters();
+    // One item of the parameter section: where it starts, its body and the next item's offset.
+    struct Item {
+        std::size_t start = 0, body = 0, next = 0, end = 0;
+        bool locked = false;
+        std::string name;
+    };
+    enum class ItemResult { Ok, Skipped, Damaged };
     bool parse_item(std::size_t& pos, std::size_t limit, bool& last);
+    bool damaged(const Item& it, const std::string& why, bool& last);
+    ParameterGroup& group_with_id(int id);
+    std::string description_at(std::size_t at, std::size_t item_end) const;
+    ItemResult parse_parameter(const Item& it, int id, std::size_t limit);
+    void decode_values(Parameter& p, const std::byte* d, std::size_t count) const;
+    int s8(std::size_t i) const { return static_cast<std::int8_t>(std::to_integer<int>(b_[i])); }
+    unsigned u8(std::size_t i) const { return std::to_integer<unsigned>(b_[i]); }
     void resolve_layout();
+    void resolve_points();
+    void resolve_analogs();
+    void resolve_data_start();
+    std::int64_t resolve_frames();
     void read_labels();
     void decode_data();
     template <Processor P>
@@ -191,9 +209,8 @@ void Reader::parse_parameters() {
 // when the item is damaged: `pos` is then moved to the next item when its pointer looks usable,
 // or left unchanged to stop.
 bool Reader::parse_item(std::size_t& pos, std::size_t limit, bool& last) {
-    const auto s8 = [&](std::size_t i) { return static_cast<std::int8_t>(std::to_integer<int>(b_[i])); };
-    const auto u8 = [&](std::size_t i) { return std::to_integer<unsigned>(b_[i]); };
-    const std::size_t start = pos;
+    Item it;
+    it.start = pos;
     const int name_len_signed = s8(pos);
     const int id = s8(pos + 1);
     if (name_len_signed == 0 || id == 0) {  // terminator (C3D guide: a zero name length ends the section)
@@ -203,124 +220,137 @@ bool Reader::parse_item(std::size_t& pos, std::size_t limit, bool& last) {
     const std::size_t name_len = static_cast<std::size_t>(std::abs(name_len_signed));
     const std::size_t name_at = pos + 2;
     const std::size_t ptr_at = name_at + name_len;
-    auto damaged = [&](const std::string& why) {
-        warn(fmt::format("parameter section is damaged at byte {}: {}; the parameters before it were kept", start, why));
-        last = true;
-        return false;
-    };
-    if (ptr_at + 2 > limit) return damaged("item runs past the end of the section");
-    std::string name(reinterpret_cast<const char*>(b_.data() + name_at), name_len);
-    if (!std::all_of(name.begin(), name.end(), [](char ch) { return plausible_name_char(static_cast<unsigned char>(ch)); }))
-        return damaged("item name is not text");
+    if (ptr_at + 2 > limit) return damaged(it, "item runs past the end of the section", last);
+    it.name.assign(reinterpret_cast<const char*>(b_.data() + name_at), name_len);
+    if (!std::all_of(it.name.begin(), it.name.end(), [](char ch) { return plausible_name_char(static_cast<unsigned char>(ch)); }))
+        return damaged(it, "item name is not text", last);
     const int next_ptr = codec_.i16(b_.data() + ptr_at);
-    const std::size_t body = ptr_at + 2;
-    std::size_t next = 0;
+    it.body = ptr_at + 2;
     if (next_ptr == 0) {
         last = true;
-    } else if (next_ptr < 0 || ptr_at + static_cast<std::size_t>(next_ptr) <= start) {
-        return damaged(fmt::format("'{}' points backwards to the next item", name));
+    } else if (next_ptr < 0 || ptr_at + static_cast<std::size_t>(next_ptr) <= it.start) {
+        return damaged(it, fmt::format("'{}' points backwards to the next item", it.name), last);
     } else {
-        next = ptr_at + static_cast<std::size_t>(next_ptr);
-        if (next > limit) last = true;  // the next item would lie outside the section
+        it.next = ptr_at + static_cast<std::size_t>(next_ptr);
+        if (it.next > limit) last = true;  // the next item would lie outside the section
     }
-    const std::size_t item_end = (next != 0 && next <= limit) ? next : limit;
-    const bool locked = name_len_signed < 0;
-
-    // Reads an optional description at `at`; a missing one (seen in real files) is left empty.
-    auto description_at = [&](std::size_t at) -> std::string {
-        if (at + 1 > item_end) return {};
-        const std::size_t len = u8(at);
-        if (at + 1 + len > item_end) return {};
-        return std::string(reinterpret_cast<const char*>(b_.data() + at + 1), len);
-    };
+    it.end = (it.next != 0 && it.next <= limit) ? it.next : limit;
+    it.locked = name_len_signed < 0;
 
     if (id < 0) {
-        ParameterGroup* g = nullptr;
-        for (auto& existing : t_.parameters.groups)
-            if (existing.id == -id) g = &existing;
-        if (!g) {
-            t_.parameters.groups.push_back(ParameterGroup{});
-            g = &t_.parameters.groups.back();
-            g->id = -id;
-        }
-        if (!g->name.empty())
-            warn(fmt::format("group number {} is defined twice ('{}' and '{}'); the first name is kept", -id, g->name, name));
+        ParameterGroup& g = group_with_id(-id);
+        if (!g.name.empty())
+            warn(fmt::format("group number {} is defined twice ('{}' and '{}'); the first name is kept", -id, g.name, it.name));
         else
-            g->name = name;
-        g->locked = locked;
-        g->description = description_at(body);
+            g.name = it.name;
+        g.locked = it.locked;
+        g.description = description_at(it.body, it.end);
     } else {
-        if (body + 2 > item_end) return damaged(fmt::format("parameter '{}' is cut short", name));
-        Parameter p;
-        p.name = name;
-        p.locked = locked;
-        const int type = s8(body);
-        if (type != -1 && type != 1 && type != 2 && type != 4) {
-            warn(fmt::format("parameter '{}' at byte {} has unknown type {}; skipped", name, start, type));
-            if (last || next == 0) return false;
-            pos = next;
-            return false;
-        }
-        p.type = static_cast<ParameterType>(type);
-        const std::size_t ndims = u8(body + 1);
-        if (body + 2 + ndims > item_end) return damaged(fmt::format("parameter '{}' is cut short", name));
-        std::uint64_t count = 1;
-        for (std::size_t d = 0; d < ndims; ++d) {
-            p.dims.push_back(static_cast<int>(u8(body + 2 + d)));
-            // Saturate: 255 dimensions of 255 would overflow 64 bits and wrap to a small count.
-            count = std::min<std::uint64_t>(count * u8(body + 2 + d), std::uint64_t{b_.size()} + 1);
-        }
-        const std::size_t elem = static_cast<std::size_t>(std::abs(type));
-        const std::size_t data_at = body + 2 + ndims;
-        const std::uint64_t data_bytes = count * elem;  // at most 255^255 in theory: checked before use
-        if (count > b_.size() || data_at + data_bytes > item_end) {
-            warn(fmt::format("parameter section is damaged at byte {}: parameter '{}' declares {} bytes of data, more "
-                             "than its item holds; skipped",
-                             start, name, data_bytes));
-            if (next != 0 && next < limit) {
-                pos = next;
+        switch (parse_parameter(it, id, limit)) {
+            case ItemResult::Ok: break;
+            case ItemResult::Skipped:
+                if (last || it.next == 0 || it.next >= limit) {
+                    last = true;
+                } else {
+                    pos = it.next;
+                }
                 return false;
-            }
-            last = true;
-            return false;
-        }
-        const std::byte* d = b_.data() + data_at;
-        switch (p.type) {
-            case ParameterType::Char: p.chars.assign(reinterpret_cast<const char*>(d), count); break;
-            case ParameterType::Byte:
-                p.ints.resize(count);
-                for (std::size_t k = 0; k < count; ++k) p.ints[k] = std::to_integer<int>(d[k]);
-                break;
-            case ParameterType::Int16:
-                p.ints.resize(count);
-                for (std::size_t k = 0; k < count; ++k) p.ints[k] = codec_.i16(d + 2 * k);
-                break;
-            case ParameterType::Float:
-                p.floats.resize(count);
-                for (std::size_t k = 0; k < count; ++k) p.floats[k] = codec_.f32(d + 4 * k);
-                break;
-        }
-        p.description = description_at(data_at + data_bytes);
-        ParameterGroup* g = nullptr;
-        for (auto& existing : t_.parameters.groups)
-            if (existing.id == id) g = &existing;
-        if (!g) {  // a parameter may precede its group's definition
-            t_.parameters.groups.push_back(ParameterGroup{});
-            g = &t_.parameters.groups.back();
-            g->id = id;
-        }
-        if (g->find(p.name)) {
-            warn(fmt::format("parameter '{}' appears twice in group {}; the first is kept", p.name, id));
-        } else {
-            g->parameters.push_back(std::move(p));
+            case ItemResult::Damaged: last = true; return false;
         }
     }
-    if (!last) pos = next;
+    if (!last) pos = it.next;
     return true;
 }
 
-// ---------------------------------------------------------------------------------------------
-void Reader::resolve_layout() {
+bool Reader::damaged(const Item& it, const std::string& why, bool& last) {
+    warn(fmt::format("parameter section is damaged at byte {}: {}; the parameters before it were kept", it.start, why));
+    last = true;
+    return false;
+}
+
+// The group numbered `id`, created when a parameter precedes its group's definition.
+ParameterGroup& Reader::group_with_id(int id) {
+    for (auto& existing : t_.parameters.groups)
+        if (existing.id == id) return existing;
+    t_.parameters.groups.push_back(ParameterGroup{});
+    t_.parameters.groups.back().id = id;
+    return t_.parameters.groups.back();
+}
+
+// An optional description at `at`; a missing one (seen in real files) is left empty.
+std::string Reader::description_at(std::size_t at, std::size_t item_end) const {
+    if (at + 1 > item_end) return {};
+    const std::size_t len = u8(at);
+    if (at + 1 + len > item_end) return {};
+    return std::string(reinterpret_cast<const char*>(b_.data() + at + 1), len);
+}
+
+// A parameter's type, dimensions, data and description, checked against its own item.
+Reader::ItemResult Reader::parse_parameter(const Item& it, int id, std::size_t limit) {
+    bool stop = false;
+    if (it.body + 2 > it.end) {
+        damaged(it, fmt::format("parameter '{}' is cut short", it.name), stop);
+        return ItemResult::Damaged;
+    }
+    Parameter p;
+    p.name = it.name;
+    p.locked = it.locked;
+    const int type = s8(it.body);
+    if (type != -1 && type != 1 && type != 2 && type != 4) {
+        warn(fmt::format("parameter '{}' at byte {} has unknown type {}; skipped", it.name, it.start, type));
+        return ItemResult::Skipped;
+    }
+    p.type = static_cast<ParameterType>(type);
+    const std::size_t ndims = u8(it.body + 1);
+    if (it.body + 2 + ndims > it.end) {
+        damaged(it, fmt::format("parameter '{}' is cut short", it.name), stop);
+        return ItemResult::Damaged;
+    }
+    std::uint64_t count = 1;
+    for (std::size_t d = 0; d < ndims; ++d) {
+        p.dims.push_back(static_cast<int>(u8(it.body + 2 + d)));
+        // Saturate: 255 dimensions of 255 would overflow 64 bits and wrap to a small count.
+        count = std::min<std::uint64_t>(count * u8(it.body + 2 + d), std::uint64_t{b_.size()} + 1);
+    }
+    const std::size_t elem = static_cast<std::size_t>(std::abs(type));
+    const std::size_t data_at = it.body + 2 + ndims;
+    const std::uint64_t data_bytes = count * elem;  // at most 255^255 in theory: checked before use
+    if (count > b_.size() || data_at + data_bytes > it.end) {
+        warn(fmt::format("parameter section is damaged at byte {}: parameter '{}' declares {} bytes of data, more "
+                         "than its item holds; skipped",
+                         it.start, it.name, data_bytes));
+        return it.next != 0 && it.next < limit ? ItemResult::Skipped : ItemResult::Damaged;
+    }
+    decode_values(p, b_.data() + data_at, static_cast<std::size_t>(count));
+    p.description = description_at(data_at + data_bytes, it.end);
+    ParameterGroup& g = group_with_id(id);
+    if (g.find(p.name))
+        warn(fmt::format("parameter '{}' appears twice in group {}; the first is kept", p.name, id));
+    else
+        g.parameters.push_back(std::move(p));
+    return ItemResult::Ok;
+}
+
+void Reader::decode_values(Parameter& p, const std::byte* d, std::size_t count) const {
+    switch (p.type) {
+        case ParameterType::Char: p.chars.assign(reinterpret_cast<const char*>(d), count); break;
+        case ParameterType::Byte:
+            p.ints.resize(count);
+            for (std::size_t k = 0; k < count; ++k) p.ints[k] = std::to_integer<int>(d[k]);
+            break;
+        case ParameterType::Int16:
+            p.ints.resize(count);
+            for (std::size_t k = 0; k < count; ++k) p.ints[k] = codec_.i16(d + 2 * k);
+            break;
+        case ParameterType::Float:
+            p.floats.resize(count);
+            for (std::size_t k = 0; k < count; ++k) p.floats[k] = codec_.f32(d + 4 * k);
+            break;
+    }
+}
+
+// Point rate and count, and the storage format from the scale.
+void Reader::resolve_points() {
     const ParameterTree& P = t_.parameters;
 
     // Point count: the header describes the data block's layout.
@@ -354,7 +384,10 @@ void Reader::resolve_layout() {
     }
     t_.point_scale = scale;
     t_.storage = scale < 0 ? Storage::Float : Storage::Integer;
+}
 
+void Reader::resolve_analogs() {
+    const ParameterTree& P = t_.parameters;
     // Analog channels and samples per point frame. The header word holds channels x samples, which
     // overflows 16 bits on large systems, so ANALOG:USED is preferred when present.
     std::size_t spf = h_.analog_per_frame;
@@ -380,7 +413,10 @@ void Reader::resolve_layout() {
     t_.analog_samples_per_frame = channels > 0 ? spf : 0;
     t_.analog_rate_hz = t_.point_rate_hz * static_cast<double>(spf);
     if (auto ar = P.number("ANALOG", "RATE"); ar && std::isfinite(*ar) && *ar > 0) t_.analog_rate_hz = *ar;
+}
 
+void Reader::resolve_data_start() {
+    const ParameterTree& P = t_.parameters;
     // Data start: POINT:DATA_START, falling back to the header (c3d.org sample08).
     std::size_t data_block = h_.data_block;
     if (auto ds = P.find("POINT", "DATA_START")) {
@@ -396,6 +432,11 @@ void Reader::resolve_layout() {
     // Frames. C3D guide: the header frame numbers are 16-bit; longer trials store the true range in
     // TRIAL:ACTUAL_START_FIELD / ACTUAL_END_FIELD (two 16-bit words, low word first), or the count in
     // POINT:FRAMES (as a float when it overflows) or POINT:LONG_FRAMES.
+}
+
+// The frame count the parameters and header claim (before it is checked against the file size).
+std::int64_t Reader::resolve_frames() {
+    const ParameterTree& P = t_.parameters;
     // C3D frames are numbered from 1. A header (or ACTUAL_START_FIELD) whose first frame is 0 still
     // describes last - first + 1 stored frames; they are numbered from 1, as BTK and ezc3d do, so
     // event times (frame 1 at 0 s) keep their meaning.
@@ -445,7 +486,16 @@ void Reader::resolve_layout() {
         warn(fmt::format("the header frame range {}..{} is empty", h_.first_frame, h_.last_frame));
         frames = 0;
     }
+    return frames;
+}
 
+void Reader::resolve_layout() {
+    resolve_points();
+    resolve_analogs();
+    resolve_data_start();
+    std::int64_t frames = resolve_frames();
+    const std::size_t points = h_.point_count;
+    const std::size_t channels = analog_channels_, spf = t_.analog_samples_per_frame;
     const std::size_t word = t_.storage == Storage::Float ? 4 : 2;
     const std::size_t frame_bytes = (points * 4 + channels * spf) * word;
     std::size_t n = static_cast<std::size_t>(frames);
