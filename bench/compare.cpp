@@ -1,17 +1,20 @@
-// `gaitcmp compare` on the two shared same-subject Plug-in Gait trials, whole and stage by stage:
-// read, angles, events (and cycles), alignment (and metrics), tables, plots, HTML. Each stage
-// reports throughput (frames/s of the two trials together, or MB/s for reading).
+// `gaitcmp compare` on the two shared Plug-in Gait trials (two subjects), whole and stage by stage:
+// read, angles, events (and cycles), alignment (and metrics), tables, plots, HTML; and the
+// comparison of sets of trials (--vs, --model file: 30 variables, pooled cycles, SPM{t} of each,
+// GPS). Each stage reports throughput (frames/s of the trials together, or MB/s for reading).
 // Run: build/bench/bench_compare [--benchmark_filter=...]; GAITCMP_SHARED_DATA overrides the data folder.
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <unistd.h>
 
 #include "gaitcmp/c3d.hpp"
 #include "gaitcmp/compare.hpp"
 #include "gaitcmp/cycles.hpp"
+#include "gaitcmp/gps.hpp"
 #include "gaitcmp/markerset.hpp"
 #include "gaitcmp/report.hpp"
 #include "bench_main.hpp"
@@ -164,7 +167,39 @@ void BM_Compare(benchmark::State& state) {
     frames_per_s(state, in->frames);
 }
 
+// compare_conditions on the stored Plug-in Gait outputs: Full + Motion3_FF (4 left, 5 right
+// cycles) against One (2 left, 1 right): 30 variables, 15 of them with SPM{t}, and the GPS.
+void BM_CompareSets(benchmark::State& state) {
+    NEED_INPUTS(state);
+    fs::path root = GAITCMP_SHARED_DATA_DEFAULT;
+    if (const char* env = std::getenv("GAITCMP_SHARED_DATA"); env && *env) root = env;
+    const fs::path m3 = root / "c3d/pig/PiG_Motion3_FF.c3d", norm = root / "normative/schwartz2008.json";
+    if (!fs::exists(m3) || !fs::exists(norm)) {
+        state.SkipWithError("PiG_Motion3_FF.c3d or schwartz2008.json not found");
+        return;
+    }
+    const Trial t3 = read_c3d(m3);
+    RecordingOptions ro;
+    ro.model = AngleModel::File;
+    ro.cycle = CycleChoice(CycleChoice::Kind::All);
+    const std::vector<Recording> a = {prepare_recording(in->ta, in->ms, ro), prepare_recording(t3, in->ms, ro)};
+    const std::vector<Recording> b = {prepare_recording(in->tb, in->ms, ro)};
+    CompareOptions co;
+    co.normative = std::make_shared<NormativeData>(load_normative(norm.string()));
+    std::size_t tested = 0;
+    for (auto _ : state) {
+        const Comparison cmp = compare_conditions(a, b, co);
+        tested = 0;
+        for (const auto& j : cmp.joints) tested += j.spm ? 1 : 0;
+        benchmark::DoNotOptimize(cmp.gps);
+    }
+    state.counters["variables/s"] = benchmark::Counter(30.0, benchmark::Counter::kIsIterationInvariantRate);
+    state.counters["spm_tests"] = static_cast<double>(tested);
+    frames_per_s(state, in->frames + static_cast<double>(t3.frame_count));
+}
+
 BENCHMARK(BM_Read)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CompareSets)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Angles)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EventsAndCycles)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Alignment)->Unit(benchmark::kMillisecond);

@@ -214,7 +214,8 @@ struct Comparison {
     std::vector<std::string> gps_notes;        // why there is no GPS, when normative data were given
 };
 
-// "LKnee" -> "left knee"; "LKneeAngles.X" -> "Left knee flexion/extension"; other names unchanged.
+// "LKnee" -> "left knee"; names without a side unchanged. (The Plug-in Gait variables take their
+// label from the model's clinical names instead: "Left knee flexion/extension".)
 std::string joint_display_name(std::string_view joint_name);
 
 // Compares every joint A and B share. Throws gaitcmp::Error when the marker sets differ (different
