@@ -60,7 +60,6 @@ std::string model_json(const PigResult& r, const std::optional<PigStatic>& st, c
     } else {
         j["static"] = nullptr;
     }
-    j["progression"] = {{"axis", r.progression_axis == 0 ? "X" : "Y"}, {"sign", r.progression_sign}};
     ojson w = ojson::array();
     for (const auto& s : warnings) w.push_back(sanitize_utf8(s));
     j["warnings"] = std::move(w);
