@@ -167,6 +167,12 @@ TEST(PigVicon, Motion3N18MatchesViconWithItsProcessingValues) {
     EXPECT_NE(r.subject.find("LAsisTrocanterDistance")->source.find("computed"), std::string::npos);
     EXPECT_NEAR(*r.subject.value("LAsisTrocanterDistance"), 0.1288 * 920 - 48.56, 1e-9);
     expect_all_angles_match(t, r, kTolDeg);
+    // Joint centres of a +Y walk: Vicon's femur and tibia frame origins and the femur's proximal point.
+    for (const char* s : {"L", "R"}) {
+        EXPECT_LT(point_diff(t, r, std::string(s) + "HJC", std::string(s) + "FEP"), 1e-3) << s;
+        EXPECT_LT(point_diff(t, r, std::string(s) + "KJC", std::string(s) + "FEO"), 1e-3) << s;
+        EXPECT_LT(point_diff(t, r, std::string(s) + "AJC", std::string(s) + "TIO"), 1e-3) << s;
+    }
 }
 
 // A standing trial: the progression direction is the one the pelvis faces; the pelvis angles are
