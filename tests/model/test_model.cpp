@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <stdexcept>
 #include <nlohmann/json.hpp>
 
 #include "gaitcmp/c3d.hpp"
@@ -19,6 +20,14 @@
 
 namespace gaitcmp {
 namespace {
+
+// A shared file the test's GAITCMP_REQUIRE_SHARED probe did not cover: its absence is a failure
+// with the file's name, not a crash.
+std::filesystem::path shared(const std::string& relative) {
+    const auto p = testing::shared_c3d(relative);
+    if (!p) throw std::runtime_error("shared data file missing: " + relative);
+    return *p;
+}
 
 struct Diff {
     double max = 0.0;
@@ -125,13 +134,11 @@ TEST(PigVicon, DefaultMarkerDiameterExplainsTheOneMillimetreHipShift) {
 }
 
 Trial static_then_dynamic(const std::string& motion, const std::string& calibration, bool flat, PigResult& r, PigStatic& st) {
-    const auto m = testing::shared_c3d(motion);
-    const auto c = testing::shared_c3d(calibration);
-    Trial t = read_c3d(*m);
+    Trial t = read_c3d(shared(motion));
     SubjectMeasurements s = measurements_from_processing(t);
     // The static trial recomputes the offsets: the PROCESSING values must not leak into them.
     for (const char* n : {"LStaticPlantFlex", "RStaticPlantFlex", "LStaticRotOff", "RStaticRotOff"}) s.set(n, 99.0, "poison");
-    st = pig_static(read_c3d(*c), s, PigOptions{flat});
+    st = pig_static(read_c3d(shared(calibration)), s, PigOptions{flat});
     apply_static(s, st, calibration);
     r = pig_dynamic(t, s);
     return t;
@@ -207,8 +214,8 @@ TEST(PigStaticOffsets, EqualNexusProcessingValues) {
                           Case{"pig/PiG_Calibration3_FF.c3d", "pig/PiG_Calibration3_FF.c3d", true, 14},
                           Case{"pig/PiG_Calibration3_noFF.c3d", "pig/PiG_Calibration3_noFF.c3d", false, 14},
                           Case{"pig/PiG_Calibration2-NoOption.c3d", "pig/PiG_Calibration2-NoOption.c3d", false, 14}}) {
-        const Trial cal = read_c3d(*testing::shared_c3d(c.calibration));
-        const Trial stored = read_c3d(*testing::shared_c3d(c.stored_in));
+        const Trial cal = read_c3d(shared(c.calibration));
+        const Trial stored = read_c3d(shared(c.stored_in));
         const SubjectMeasurements nexus = measurements_from_processing(stored);
         SubjectMeasurements s = subject_of(cal, c.diameter);
         const PigStatic st = pig_static(cal, s, PigOptions{c.flat});
@@ -223,7 +230,7 @@ TEST(PigStaticOffsets, EqualNexusProcessingValues) {
                     (st.RStaticRotOff - *nexus.value("RStaticRotOff")) * 180 / 3.14159265358979);
     }
     // The flat-foot option matters: without it the -One offsets move by more than 0.1 deg.
-    const Trial cal = read_c3d(*testing::shared_c3d("pig/PiG_Calibration-FlatFoot-One.c3d"));
+    const Trial cal = read_c3d(shared("pig/PiG_Calibration-FlatFoot-One.c3d"));
     const PigStatic no_ff = pig_static(cal, subject_of(cal, 16), PigOptions{false});
     EXPECT_GT(std::abs(no_ff.LStaticPlantFlex - 0.19717158377170563) * 180 / 3.14159265358979, 0.1);
 }
@@ -439,14 +446,14 @@ TEST(PigAnglesCommand, ModelPigEqualsModelFileAndPaperIsTheDefault) {
     EXPECT_LT(worst, 2e-3);  // the angles JSON prints 6 significant digits (5e-4 on 100-199 deg, each side)
     // The default is still the paper's two-vector angles, byte for byte (-One has the trunk markers
     // the paper's hip needs).
-    const std::string one = testing::shell_quote(testing::shared_c3d("pig/PiG_Motion-FlatFoot-One.c3d")->string());
+    const std::string one = testing::shell_quote(shared("pig/PiG_Motion-FlatFoot-One.c3d").string());
     const auto plain = testing::run(bin + " angles " + one + " --format json");
     const auto paper = testing::run(bin + " angles " + one + " --model paper --format json");
     ASSERT_EQ(plain.status, 0);
     EXPECT_EQ(plain.out, paper.out);
     EXPECT_EQ(nlohmann::json::parse(plain.out)["markerset"], "paper");
     // A file without stored outputs: --model file is an input error naming the file.
-    const auto none = testing::run(bin + " angles " + testing::shell_quote(testing::shared_c3d("others/Gait.c3d")->string()) +
+    const auto none = testing::run(bin + " angles " + testing::shell_quote(shared("others/Gait.c3d").string()) +
                                    " --model file");
     EXPECT_EQ(none.status, 2) << none.out;
 }
