@@ -13,6 +13,7 @@
 #include <limits>
 #include <mutex>
 #include <system_error>
+#include <utility>
 
 #include "gaitcmp/angles.hpp"
 #include "gaitcmp/error.hpp"
@@ -49,17 +50,23 @@ bool driver_available(const std::string& dev) {
     return false;
 }
 
-// Runs of finite points, so a NaN breaks a line.
-template <class F>
-void for_each_run(const std::vector<double>& x, const std::vector<double>& y, F&& f) {
-    const std::size_t n = std::min(x.size(), y.size());
+// Runs [a, b) of consecutive indices below n where ok(i): a NaN breaks a line or a band.
+template <class Ok, class F>
+void for_each_run(std::size_t n, Ok&& ok, F&& f) {
     std::size_t i = 0;
     while (i < n) {
-        while (i < n && !(std::isfinite(x[i]) && std::isfinite(y[i]))) ++i;
+        while (i < n && !ok(i)) ++i;
         const std::size_t a = i;
-        while (i < n && std::isfinite(x[i]) && std::isfinite(y[i])) ++i;
+        while (i < n && ok(i)) ++i;
         if (i > a) f(a, i);
     }
+}
+
+// The runs where both x and y are finite.
+template <class F>
+void for_each_run(const std::vector<double>& x, const std::vector<double>& y, F&& f) {
+    for_each_run(std::min(x.size(), y.size()), [&](std::size_t i) { return std::isfinite(x[i]) && std::isfinite(y[i]); },
+                 std::forward<F>(f));
 }
 
 void set_colour(plstream& pls, Rgb c, double alpha = 1.0) {
@@ -127,19 +134,16 @@ void draw_bands(plstream& pls, const Panel& p) {
     for (const auto& b : p.bands) {
         set_colour(pls, b.colour, b.alpha);
         const std::size_t n = std::min({b.x.size(), b.lo.size(), b.hi.size()});
+        auto ok = [&](std::size_t i) { return std::isfinite(b.x[i]) && std::isfinite(b.lo[i]) && std::isfinite(b.hi[i]); };
         std::vector<double> px, py;
-        std::size_t i = 0;
-        while (i < n) {
-            while (i < n && !(std::isfinite(b.x[i]) && std::isfinite(b.lo[i]) && std::isfinite(b.hi[i]))) ++i;
-            const std::size_t a = i;
-            while (i < n && std::isfinite(b.x[i]) && std::isfinite(b.lo[i]) && std::isfinite(b.hi[i])) ++i;
-            if (i - a < 2) continue;
+        for_each_run(n, ok, [&](std::size_t a, std::size_t e) {
+            if (e - a < 2) return;
             px.clear();
             py.clear();
-            for (std::size_t k = a; k < i; ++k) px.push_back(b.x[k]), py.push_back(b.hi[k]);
-            for (std::size_t k = i; k-- > a;) px.push_back(b.x[k]), py.push_back(b.lo[k]);
+            for (std::size_t k = a; k < e; ++k) px.push_back(b.x[k]), py.push_back(b.hi[k]);
+            for (std::size_t k = e; k-- > a;) px.push_back(b.x[k]), py.push_back(b.lo[k]);
             pls.fill(static_cast<PLINT>(px.size()), px.data(), py.data());
-        }
+        });
     }
 }
 

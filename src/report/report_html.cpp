@@ -128,7 +128,8 @@ std::string summary_table_html(const Comparison& cmp) {
          "<th>max |A−B| [°]</th><th>at [% cycle]</th><th>RMSD [°]</th><th>mean A−B [°]</th><th>Pearson r</th>"
          "<th>ROM A [°]</th><th>ROM B [°]</th><th>ROM A−B [°]</th>";
     if (cmp.several_cycles) h += "<th>CMC A,B</th><th>CMC A</th><th>CMC B</th><th>mean SD A [°]</th><th>mean SD B [°]</th>";
-    h += "<th>reference</th><th>k</th></tr>\n";
+    // Sets are time-normalised: no reference step, no k.
+    h += cmp.sets ? "</tr>\n" : "<th>reference</th><th>k</th></tr>\n";
     for (const auto& jc : cmp.joints) {
         const auto& m = jc.metrics;
         h += fmt::format("<tr><td class=\"l\">{}</td><td class=\"l\">{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
@@ -139,7 +140,8 @@ std::string summary_table_html(const Comparison& cmp) {
         if (cmp.several_cycles)
             h += fmt::format("<td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>", f(m.cmc, 3), f(m.cmc_within_a, 3),
                              f(m.cmc_within_b, 3), f(m.mean_sd_a_deg, 2), f(m.mean_sd_b_deg, 2));
-        h += fmt::format("<td>{}</td><td>{}</td></tr>\n", to_string(jc.aligned.reference), f(jc.aligned.k, 4));
+        h += cmp.sets ? std::string("</tr>\n")
+                      : fmt::format("<td>{}</td><td>{}</td></tr>\n", to_string(jc.aligned.reference), f(jc.aligned.k, 4));
     }
     h += "</table>\n<p class=\"small\">Ranking, most to least different:";
     for (std::size_t i = 0; i < cmp.ranking.size(); ++i)
