@@ -29,10 +29,20 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:ha
   LSAN_OPTIONS=suppressions=$(pwd)/tests/compare/lsan.supp:print_suppressions=0 \
   ctest --test-dir build-asan --output-on-failure -j$jobs
 
-if [ -d "$shared/c3d" ] && [ -f "$shared/../tools/conformance.py" ]; then
+tools=$shared/../tools
+if [ -d "$shared/c3d" ] && [ -f "$tools/conformance.py" ]; then
   echo "== C3D conformance against $shared/reference =="
   ./scripts/conformance.sh build/gaitcmp
+  echo "== SPM{t} against spm1d ($shared/spm) =="
+  /usr/bin/python3 "$tools/spmcheck.py" build/gaitcmp "$shared/spm"
+  echo "== Plug-in Gait against Vicon's outputs stored in the shared trials (docs/model.md) =="
+  /usr/bin/python3 "$tools/modelcheck.py" build/gaitcmp "$shared"/c3d/pig/PiG_Motion*.c3d | tail -n 1
+  # Not a gate: BTK 0.4 does not subtract the FORCE_PLATFORM:ZERO baseline, which gaitcmp does (C3D
+  # guide), and three reference files are shown wrong by tests (docs/forceplates.md). The gate is
+  # the test ForcePlates.EqualBtkOnEverySharedFileWithoutTheZeroBaseline, run by ctest above.
+  echo "== force plates against BTK (informational; docs/forceplates.md explains the differences) =="
+  /usr/bin/python3 "$tools/fpcheck.py" build/gaitcmp "$shared/c3d" "$shared/reference/forceplates" | tail -n 1 || true
 else
-  echo "== C3D conformance skipped: no shared data at $shared =="
+  echo "== shared-data checks skipped: no shared data at $shared =="
 fi
 echo "== all tests passed =="

@@ -58,7 +58,7 @@ gaitcmp_layer(trial HEADERS error.hpp parameters.hpp trial.hpp bulk_allocator.hp
 gaitcmp_layer(c3d DEPS trial HEADERS c3d.hpp PRIVATE_LIBS fmt::fmt)
 gaitcmp_layer(kinematics DEPS trial HEADERS markerset.hpp angles.hpp filters.hpp synth.hpp
               PRIVATE_LIBS fmt::fmt tomlplusplus::tomlplusplus Boost::headers)
-gaitcmp_layer(kinetics DEPS trial HEADERS forceplates.hpp PRIVATE_LIBS fmt::fmt)
+gaitcmp_layer(kinetics DEPS trial HEADERS forceplates.hpp PUBLIC_LIBS nlohmann_json::nlohmann_json PRIVATE_LIBS fmt::fmt)
 gaitcmp_layer(model DEPS kinematics HEADERS model.hpp PRIVATE_LIBS fmt::fmt pugixml::pugixml)
 gaitcmp_layer(gait DEPS model kinetics kinematics HEADERS events.hpp cycles.hpp PRIVATE_LIBS fmt::fmt Boost::headers)
 gaitcmp_layer(compare DEPS gait HEADERS compare.hpp spm.hpp gps.hpp PUBLIC_LIBS nlohmann_json::nlohmann_json

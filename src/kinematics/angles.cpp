@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <limits>
 #include <numbers>
 
@@ -40,125 +41,103 @@ struct PointData {
 };
 
 struct OwnedMarker {
-    std::size_t index;
     std::vector<float> xyz;
     std::vector<std::uint8_t> valid;
 };
 
-}  // namespace
+// The four endpoints of every angle, resolved before any work so a missing label fails at once.
+using AngleEndpoints = std::array<ResolvedPoint, 4>;
 
-JointAngles compute_joint_angles(const Trial& trial, const MarkerSet& ms, const AngleOptions& options) {
-    JointAngles out;
-    out.markerset = ms.name;
-    out.convention = options.convention;
-    out.rate_hz = trial.point_rate_hz;
-    out.first_frame = trial.first_frame;
-    out.frame_count = trial.frame_count;
-    const std::size_t n = trial.frame_count;
-
-    // Resolve every endpoint first, so a missing label fails before any work.
-    struct Resolved {
-        std::array<ResolvedPoint, 4> p;
-    };
-    std::vector<Resolved> resolved;
-    std::vector<std::size_t> used;  // marker indices, first-use order
+std::vector<AngleEndpoints> resolve_endpoints(const Trial& trial, const MarkerSet& ms, std::vector<std::size_t>& used) {
+    std::vector<AngleEndpoints> resolved;
     for (const AngleSpec& a : ms.angles) {
-        Resolved r;
+        AngleEndpoints r;
         const PointSpec* specs[4] = {&a.v1.from, &a.v1.to, &a.v2.from, &a.v2.to};
         for (int k = 0; k < 4; ++k) {
-            r.p[k] = resolve_point(trial, *specs[k], a.name, ms.name);
-            for (std::size_t m : r.p[k].markers)
+            r[k] = resolve_point(trial, *specs[k], a.name, ms.name);
+            for (std::size_t m : r[k].markers)
                 if (std::find(used.begin(), used.end(), m) == used.end()) used.push_back(m);
         }
         resolved.push_back(std::move(r));
     }
+    return resolved;
+}
 
-    std::optional<Biquad> lowpass;
-    if (options.lowpass_hz) {
-        try {
-            lowpass = butterworth_lowpass(*options.lowpass_hz, trial.point_rate_hz);
-        } catch (const Error& e) {
-            throw Error(trial.source, e.problem());
-        }
-    }
+// The points the angle loop reads. Markers that need processing (gaps, low-pass) get an owned copy;
+// the others are read in place. Midpoints are the mean of their markers, valid where all are.
+class PointStore {
+public:
+    explicit PointStore(const Trial& trial) : n_(trial.frame_count), data_(trial.point_count()) {}
 
-    // Markers that need processing get an owned copy; the others are read in place.
-    std::vector<OwnedMarker> owned;
-    owned.reserve(used.size());
-    std::vector<PointData> marker_data(trial.point_count());
-    for (std::size_t m : used) {
+    MarkerGapFill add_marker(const Trial& trial, std::size_t m, const AngleOptions& options, const std::optional<Biquad>& lowpass) {
         const MarkerView v = trial.marker(m);
         MarkerGapFill gf;
         gf.label = std::string(v.label);
         const bool has_gap = std::find(v.valid.begin(), v.valid.end(), std::uint8_t{0}) != v.valid.end();
-        if (has_gap || lowpass) {
-            OwnedMarker o{m, std::vector<float>(v.xyz.data(), v.xyz.data() + 3 * n), std::vector<std::uint8_t>(v.valid.begin(), v.valid.end())};
-            if (has_gap) {
-                const GapFill g = fill_gaps(o.xyz, o.valid, options.max_gap_frames);
-                gf.frames_filled = g.frames_filled;
-                gf.gaps_filled = g.gaps_filled;
-                gf.gaps_left = g.gaps_left;
-            }
-            if (lowpass) lowpass_marker(o.xyz, o.valid, *lowpass);
-            owned.push_back(std::move(o));
-            marker_data[m] = {owned.back().xyz.data(), owned.back().valid.data()};
-        } else {
-            marker_data[m] = {v.xyz.data(), v.valid.data()};
+        if (!has_gap && !lowpass) {
+            data_[m] = {v.xyz.data(), v.valid.data()};
+            return gf;
         }
-        out.gap_fill.push_back(std::move(gf));
+        OwnedMarker& o = owned_.emplace_back(
+            OwnedMarker{std::vector<float>(v.xyz.data(), v.xyz.data() + 3 * n_), std::vector<std::uint8_t>(v.valid.begin(), v.valid.end())});
+        if (has_gap) {
+            const GapFill g = fill_gaps(o.xyz, o.valid, options.max_gap_frames);
+            gf.frames_filled = g.frames_filled;
+            gf.gaps_filled = g.gaps_filled;
+            gf.gaps_left = g.gaps_left;
+        }
+        if (lowpass) lowpass_marker(o.xyz, o.valid, *lowpass);
+        data_[m] = {o.xyz.data(), o.valid.data()};
+        return gf;
     }
 
-    // Virtual points (midpoints): the mean of their markers, valid where all of them are.
-    std::vector<OwnedMarker> virtuals;
-    virtuals.reserve(resolved.size() * 4);
-    auto point_data = [&](const ResolvedPoint& rp) -> PointData {
-        if (rp.markers.size() == 1) return marker_data[rp.markers[0]];
-        OwnedMarker o{0, std::vector<float>(3 * n, 0.0f), std::vector<std::uint8_t>(n, 1)};
+    PointData point(const ResolvedPoint& rp) {
+        if (rp.markers.size() == 1) return data_[rp.markers[0]];
+        OwnedMarker& o = owned_.emplace_back(OwnedMarker{std::vector<float>(3 * n_, 0.0f), std::vector<std::uint8_t>(n_, 1)});
         const float w = 1.0f / static_cast<float>(rp.markers.size());
         for (std::size_t m : rp.markers) {
-            const PointData d = marker_data[m];
-            for (std::size_t f = 0; f < n; ++f) {
+            const PointData d = data_[m];
+            for (std::size_t f = 0; f < n_; ++f) {
                 o.valid[f] &= d.valid[f];
                 for (int k = 0; k < 3; ++k) o.xyz[3 * f + k] += w * d.xyz[3 * f + k];
             }
         }
-        virtuals.push_back(std::move(o));
-        return {virtuals.back().xyz.data(), virtuals.back().valid.data()};
-    };
-
-    constexpr double kRadToDeg = 180.0 / std::numbers::pi;
-    for (std::size_t ai = 0; ai < ms.angles.size(); ++ai) {
-        const AngleSpec& spec = ms.angles[ai];
-        const PointData p1 = point_data(resolved[ai].p[0]), p2 = point_data(resolved[ai].p[1]);
-        const PointData p3 = point_data(resolved[ai].p[2]), p4 = point_data(resolved[ai].p[3]);
-        const bool clinical = options.convention == Convention::Clinical;
-        const double offset = clinical ? spec.clinical_offset_deg : 0.0;
-        const double sign = clinical ? spec.clinical_sign : 1.0;
-        std::vector<double> values(n);
-        // The hot loop: 4 points in, one angle out, no allocation; memory-bound (README, "Speed").
-        for (std::size_t f = 0; f < n; ++f) {
-            if (!(p1.valid[f] & p2.valid[f] & p3.valid[f] & p4.valid[f])) {
-                values[f] = kNaN;
-                continue;
-            }
-            const float* a = p1.xyz + 3 * f;
-            const float* b = p2.xyz + 3 * f;
-            const float* c = p3.xyz + 3 * f;
-            const float* d = p4.xyz + 3 * f;
-            const double ux = double(b[0]) - a[0], uy = double(b[1]) - a[1], uz = double(b[2]) - a[2];
-            const double vx = double(d[0]) - c[0], vy = double(d[1]) - c[1], vz = double(d[2]) - c[2];
-            const double dot = ux * vx + uy * vy + uz * vz;
-            const double nn = (ux * ux + uy * uy + uz * uz) * (vx * vx + vy * vy + vz * vz);
-            // A zero-length vector (coincident markers) has no direction: no angle.
-            const double cosine = nn > 0 ? dot / std::sqrt(nn) : kNaN;
-            values[f] = offset + sign * (std::acos(std::clamp(cosine, -1.0, 1.0)) * kRadToDeg);
-        }
-        out.names.push_back(spec.name);
-        out.values_deg.push_back(std::move(values));
-        out.clinical_names.push_back(spec.clinical_name);
+        return {o.xyz.data(), o.valid.data()};
     }
 
-    // Processing stated in every output.
+private:
+    std::size_t n_;
+    std::vector<PointData> data_;
+    std::deque<OwnedMarker> owned_;  // a deque: the addresses handed out stay valid
+};
+
+// The paper's eq. 1 for every frame: 4 points in, one angle out, no allocation; memory-bound
+// (docs/performance.md). offset + sign * beta gives the clinical convention.
+std::vector<double> two_vector_angles(const std::array<PointData, 4>& p, std::size_t n, double offset, double sign) {
+    constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+    std::vector<double> values(n);
+    for (std::size_t f = 0; f < n; ++f) {
+        if (!(p[0].valid[f] & p[1].valid[f] & p[2].valid[f] & p[3].valid[f])) {
+            values[f] = kNaN;
+            continue;
+        }
+        const float* a = p[0].xyz + 3 * f;
+        const float* b = p[1].xyz + 3 * f;
+        const float* c = p[2].xyz + 3 * f;
+        const float* d = p[3].xyz + 3 * f;
+        const double ux = double(b[0]) - a[0], uy = double(b[1]) - a[1], uz = double(b[2]) - a[2];
+        const double vx = double(d[0]) - c[0], vy = double(d[1]) - c[1], vz = double(d[2]) - c[2];
+        const double dot = ux * vx + uy * vy + uz * vz;
+        const double nn = (ux * ux + uy * uy + uz * uz) * (vx * vx + vy * vy + vz * vz);
+        // A zero-length vector (coincident markers) has no direction: no angle.
+        const double cosine = nn > 0 ? dot / std::sqrt(nn) : kNaN;
+        values[f] = offset + sign * (std::acos(std::clamp(cosine, -1.0, 1.0)) * kRadToDeg);
+    }
+    return values;
+}
+
+// The processing, stated in every output.
+void add_processing_notes(JointAngles& out, const AngleOptions& options, bool lowpass) {
     std::vector<std::string> filled;
     std::size_t left = 0;
     for (const auto& g : out.gap_fill) {
@@ -175,6 +154,42 @@ JointAngles compute_joint_angles(const Trial& trial, const MarkerSet& ms, const 
                                               *options.lowpass_hz)
                                 : std::string("low-pass: off (as in the paper)"));
     if (left > 0) out.warnings.push_back(fmt::format("{} marker gaps were too long (or at a trial end) to fill; their frames have no angle", left));
+}
+
+}  // namespace
+
+JointAngles compute_joint_angles(const Trial& trial, const MarkerSet& ms, const AngleOptions& options) {
+    JointAngles out;
+    out.markerset = ms.name;
+    out.convention = options.convention;
+    out.rate_hz = trial.point_rate_hz;
+    out.first_frame = trial.first_frame;
+    out.frame_count = trial.frame_count;
+
+    std::vector<std::size_t> used;  // marker indices, first-use order
+    const std::vector<AngleEndpoints> resolved = resolve_endpoints(trial, ms, used);
+    std::optional<Biquad> lowpass;
+    if (options.lowpass_hz) {
+        try {
+            lowpass = butterworth_lowpass(*options.lowpass_hz, trial.point_rate_hz);
+        } catch (const Error& e) {
+            throw Error(trial.source, e.problem());
+        }
+    }
+    PointStore points(trial);
+    for (std::size_t m : used) out.gap_fill.push_back(points.add_marker(trial, m, options, lowpass));
+
+    const bool clinical = options.convention == Convention::Clinical;
+    for (std::size_t ai = 0; ai < ms.angles.size(); ++ai) {
+        const AngleSpec& spec = ms.angles[ai];
+        const std::array<PointData, 4> p{points.point(resolved[ai][0]), points.point(resolved[ai][1]),
+                                         points.point(resolved[ai][2]), points.point(resolved[ai][3])};
+        out.names.push_back(spec.name);
+        out.values_deg.push_back(two_vector_angles(p, trial.frame_count, clinical ? spec.clinical_offset_deg : 0.0,
+                                                   clinical ? spec.clinical_sign : 1.0));
+        out.clinical_names.push_back(spec.clinical_name);
+    }
+    add_processing_notes(out, options, lowpass.has_value());
     return out;
 }
 
