@@ -261,6 +261,8 @@ TEST(CompareSets, PooledCyclesSpmGpsFiguresAndReport) {
     EXPECT_NE(html.find("<h2 id=\"gps\">GPS"), std::string::npos);
     EXPECT_NE(html.find("id=\"fig-map\""), std::string::npos);
     EXPECT_NE(html.find("id=\"fig-spm_LKneeAngles.X\""), std::string::npos);
+    EXPECT_NE(html.find("Summary: pelvis, hip, knee, ankle and foot progression in three planes"), std::string::npos)
+        << "the Plug-in Gait variables get the clinical 5 x 3 grid";
     EXPECT_EQ(html.find("<script"), std::string::npos);
     EXPECT_NE(r.out.find("GPS: A "), std::string::npos) << r.out;
 }
@@ -300,6 +302,19 @@ TEST(CompareSets, BadInputsFailCleanly) {
         const RunResult r = gaitcmp_compare(fmt::format("{} --vs {} --model file", q(full), q(tmp / "s.c3d")));
         EXPECT_EQ(r.status, 2) << r.err;
         EXPECT_NE(r.err.find("s.c3d"), std::string::npos) << r.err;
+    }
+    {  // a normative file without the knee: the GPS cannot be computed, the error names the file
+        const fs::path norm_file = *gaitcmp::testing::shared_data() / "normative" / "schwartz2008.json";
+        if (fs::exists(norm_file)) {
+            json norm = json::parse(read_text(norm_file));
+            for (auto& [speed, vars] : norm["speeds"].items()) vars.erase("KneeAngles");
+            std::ofstream(tmp / "noknee.json") << norm.dump();
+            const RunResult r = gaitcmp_compare(fmt::format("{} --vs {} --model file --normative {} --no-plots", q(full), q(one),
+                                                            q(tmp / "noknee.json")));
+            EXPECT_EQ(r.status, 2) << r.err;
+            EXPECT_NE(r.err.find("noknee.json"), std::string::npos) << r.err;
+            EXPECT_NE(r.err.find("KneeAngles"), std::string::npos) << r.err;
+        }
     }
     // Bad command lines: status 1.
     for (const std::string& args : {fmt::format("{} {} {}", q(full), q(one), q(one)),         // three files without --vs
