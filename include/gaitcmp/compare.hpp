@@ -222,7 +222,7 @@ std::string joint_display_name(std::string_view joint_name);
 // angle names), when a side has no cycle in one recording, or when a cycle lies outside the trial.
 Comparison compare_recordings(const Recording& a, const Recording& b, const CompareOptions& options = {});
 
-// Sets of trials (issue "Sets of trials"): every chosen cycle of every recording of a condition is
+// Sets of trials: every chosen cycle of every recording of a condition is
 // pooled per side, time-normalised to 101 points; the metrics work on the condition means; each
 // variable gets SPM{t} (two-sample, spm1d's ttest2) of the A cycles against the B cycles; with
 // normative data, the GPS of each condition. options.time is taken as Normalize. Throws

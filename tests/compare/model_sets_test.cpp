@@ -332,7 +332,7 @@ TEST(CompareSets, BadInputsFailCleanly) {
 namespace gaitcmp {
 namespace {
 
-// The issue's own example, from a cluster 62-74 of 101 nodes where B is 8 deg above A.
+// The example of the comparison's documentation (docs/compare.md), from a cluster 62-74 of 101 nodes where B is 8 deg above A.
 TEST(SpmSentence, SaysWhereAndHowMuchInTheVariablesWords) {
     const std::vector<double> a(101, 10.0), b(101, 18.0);
     SpmCluster c;
