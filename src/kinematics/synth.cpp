@@ -494,7 +494,9 @@ std::vector<std::string> synth_base_marker_labels() {
             "RKNE", "RTIB", "RANK", "RHEE", "RTOE", "C7",   "T10",  "CLAV", "STRN", "RBAK"};
 }
 
-SynthResult synthesize_gait(const SynthOptions& o) {
+namespace {
+
+void check_options(const SynthOptions& o, std::size_t base_markers) {
     const std::string src = "synth";
     if (!(o.rate_hz >= 1.0 && o.rate_hz <= 10000.0)) throw Error(src, fmt::format("rate {} Hz out of range [1, 10000]", o.rate_hz));
     if (!(o.speed_m_s >= 0.2 && o.speed_m_s <= 5.0)) throw Error(src, fmt::format("speed {} m/s out of range [0.2, 5]", o.speed_m_s));
@@ -502,45 +504,35 @@ SynthResult synthesize_gait(const SynthOptions& o) {
     if (!(o.variation >= 0.0 && o.variation <= 5.0)) throw Error(src, fmt::format("variation {} out of range [0, 5]", o.variation));
     if (o.frames == 0 && (o.cycles < 1 || o.cycles > 10000)) throw Error(src, fmt::format("cycles {} out of range [1, 10000]", o.cycles));
     if (o.frames > 10'000'000) throw Error(src, "more than 10 000 000 frames");
-    const std::vector<std::string> base = synth_base_marker_labels();
-    if (o.markers != 0 && o.markers < base.size())
-        throw Error(src, fmt::format("--markers {}: the model writes at least {} markers", o.markers, base.size()));
+    if (o.markers != 0 && o.markers < base_markers)
+        throw Error(src, fmt::format("--markers {}: the model writes at least {} markers", o.markers, base_markers));
     if (o.markers > 10000) throw Error(src, "more than 10 000 markers");
+}
 
-    std::mt19937 rng(o.seed);
-    std::normal_distribution<double> normal(0.0, 1.0);
+// The trial-to-trial differences of one walk, drawn in a fixed order from the seed.
+struct Variation {
+    Amplitudes amp;
+    double speed_mm_s = 0.0, noise_mm = 0.0, start_phase = 0.0;
+};
+
+Variation draw_variation(const SynthOptions& o, std::mt19937& rng, std::normal_distribution<double>& normal) {
     const double v = o.variation;
     // Trial-to-trial differences of one healthy subject (Kadaba et al. 1989 report within-subject
     // sagittal repeatability of a few degrees; speed differs by a few percent between trials).
-    Amplitudes amp;
+    Variation w;
     // Each amplitude within two standard deviations of variation 1 (+-12%): beyond, a short hip and
     // knee swing drags the toe (checked below in any case).
     auto amplitude = [&] { return std::clamp(1.0 + 0.06 * v * normal(rng), 0.88, 1.12); };
-    amp.hip = amplitude();
-    amp.knee = amplitude();
-    amp.ankle = amplitude();
-    const double speed_mm_s = 1000.0 * o.speed_m_s * (1.0 + 0.05 * v * normal(rng));
-    const double noise_mm = o.noise_mm >= 0.0 ? o.noise_mm : 0.5 * v;
-    const double start_phase = wrap01(o.start_phase + 0.05 * v * normal(rng));
+    w.amp.hip = amplitude();
+    w.amp.knee = amplitude();
+    w.amp.ankle = amplitude();
+    w.speed_mm_s = 1000.0 * o.speed_m_s * (1.0 + 0.05 * v * normal(rng));
+    w.noise_mm = o.noise_mm >= 0.0 ? o.noise_mm : 0.5 * v;
+    w.start_phase = wrap01(o.start_phase + 0.05 * v * normal(rng));
+    return w;
+}
 
-    const double height_mm = 1000.0 * o.height_m;
-    const Body body(height_mm);
-    const Torso tor = torso(body, height_mm);
-
-    // The pelvis's forward speed ripples by +-6% round its mean (real walking: within about +-10%).
-    const Walker walker(body, amp, 0.06);
-    const double stride_mm = walker.stride_mm();
-    if (!(stride_mm > 100.0)) throw Error(src, "the model produced no forward progression");
-    const double cycle_s = stride_mm / speed_mm_s;
-
-    std::size_t n = o.frames;
-    if (n == 0) n = static_cast<std::size_t>(std::llround(o.cycles * cycle_s * o.rate_hz)) + 1;
-
-    SynthResult res;
-    res.cycle_duration_s = cycle_s;
-    res.stride_length_mm = stride_mm;
-    res.mean_speed_m_s = speed_mm_s / 1000.0;
-    res.noise_mm = noise_mm;
+void size_result(SynthResult& res, std::size_t n) {
     res.angle_names = {"LHip", "LKnee", "LAnkle", "RHip", "RKnee", "RAnkle"};
     res.true_angles_deg.assign(6, std::vector<double>(n));
     res.true_clinical_deg.assign(6, std::vector<double>(n));
@@ -548,102 +540,71 @@ SynthResult synthesize_gait(const SynthOptions& o) {
     res.right_on_ground.assign(n, 0);
     res.left_sole_height_mm.assign(n, 0.0);
     res.right_sole_height_mm.assign(n, 0.0);
+}
 
-    Trial& t = res.trial;
-    t.source = "synth";
-    t.point_rate_hz = o.rate_hz;
-    t.first_frame = 1;
-    t.frame_count = n;
-    t.point_units = "mm";
-    t.point_labels = base;
-    const std::size_t total_markers = std::max(o.markers, base.size());
-    for (std::size_t i = base.size(); i < total_markers; ++i) t.point_labels.push_back(fmt::format("EXTRA{:03}", i - base.size() + 1));
-    t.point_descriptions.assign(t.point_labels.size(), "");
-    t.allocate_points();
+// Ground truth of frame f, in double precision from the exact marker positions (paper preset), and
+// the soles' heights.
+void record_truth(SynthResult& res, std::size_t f, const std::array<V3, 21>& pts, const Leg& l, const Leg& r, double pz,
+                  double contact_tolerance_mm) {
+    const V3 &lasi = pts[0], &rasi = pts[1], &clav = pts[18];
+    res.true_angles_deg[0][f] = angle_deg(clav - lasi, pts[5] - pts[4]);
+    res.true_angles_deg[3][f] = angle_deg(clav - rasi, pts[11] - pts[10]);
+    res.true_angles_deg[1][f] = 180.0 - l.knee_deg;
+    res.true_angles_deg[4][f] = 180.0 - r.knee_deg;
+    res.true_angles_deg[2][f] = 90.0 - l.ankle_deg;
+    res.true_angles_deg[5][f] = 90.0 - r.ankle_deg;
+    res.true_clinical_deg[0][f] = l.hip_deg;
+    res.true_clinical_deg[1][f] = l.knee_deg;
+    res.true_clinical_deg[2][f] = l.ankle_deg;
+    res.true_clinical_deg[3][f] = r.hip_deg;
+    res.true_clinical_deg[4][f] = r.knee_deg;
+    res.true_clinical_deg[5][f] = r.ankle_deg;
+    res.left_sole_height_mm[f] = lowest_sole_z(l) + pz;
+    res.right_sole_height_mm[f] = lowest_sole_z(r) + pz;
+    res.left_on_ground[f] = res.left_sole_height_mm[f] <= contact_tolerance_mm ? 1 : 0;
+    res.right_on_ground[f] = res.right_sole_height_mm[f] <= contact_tolerance_mm ? 1 : 0;
+}
 
-    std::array<V3, 21> pts{};
-    for (std::size_t f = 0; f < n; ++f) {
-        const double time_s = static_cast<double>(f) / o.rate_hz;
-        const double phase_total = start_phase + time_s / cycle_s;
-        const Walker::State w = walker.at(phase_total);
-        const Leg &l = w.left, &r = w.right;
-        const double low_l = lowest_sole_z(l), low_r = lowest_sole_z(r);
-        const double pz = w.pelvis_z;
-        const V3 P{walker.pelvis_x(phase_total), 0.0, pz};
-        pts = {tor.lasi, tor.rasi, tor.lpsi, tor.rpsi, l.thi, l.kne, l.tib, l.ank, l.hee, l.toe, r.thi,
-               r.kne, r.tib, r.ank, r.hee, r.toe, tor.c7,  tor.t10, tor.clav, tor.strn, tor.rbak};
-        for (auto& p : pts) p = p + P;
-        // Options far from normal walking (a tiny subject, extreme variation) can ask a leg to reach
-        // further than it can: say so rather than write NaN markers.
-        const bool finite = std::all_of(pts.begin(), pts.end(), [](const V3& p) { return std::isfinite(p.x) && std::isfinite(p.z); });
-        if (!finite || !std::isfinite(l.ankle_deg) || !std::isfinite(r.ankle_deg))
-            throw Error(src, fmt::format("the walking model has no solution at frame {} (height {} m, speed {} m/s, variation {}, "
-                                         "seed {}): a leg cannot reach the floor; use options closer to normal walking",
-                                         f + 1, o.height_m, o.speed_m_s, o.variation, o.seed));
-
-        // Ground truth, in double precision from the exact marker positions (paper preset).
-        const V3 &lasi = pts[0], &rasi = pts[1], &clav = pts[18];
-        res.true_angles_deg[0][f] = angle_deg(clav - lasi, pts[5] - pts[4]);
-        res.true_angles_deg[3][f] = angle_deg(clav - rasi, pts[11] - pts[10]);
-        res.true_angles_deg[1][f] = 180.0 - l.knee_deg;
-        res.true_angles_deg[4][f] = 180.0 - r.knee_deg;
-        res.true_angles_deg[2][f] = 90.0 - l.ankle_deg;
-        res.true_angles_deg[5][f] = 90.0 - r.ankle_deg;
-        res.true_clinical_deg[0][f] = l.hip_deg;
-        res.true_clinical_deg[1][f] = l.knee_deg;
-        res.true_clinical_deg[2][f] = l.ankle_deg;
-        res.true_clinical_deg[3][f] = r.hip_deg;
-        res.true_clinical_deg[4][f] = r.knee_deg;
-        res.true_clinical_deg[5][f] = r.ankle_deg;
-        res.left_sole_height_mm[f] = low_l + pz;
-        res.right_sole_height_mm[f] = low_r + pz;
-        res.left_on_ground[f] = res.left_sole_height_mm[f] <= o.contact_tolerance_mm ? 1 : 0;
-        res.right_on_ground[f] = res.right_sole_height_mm[f] <= o.contact_tolerance_mm ? 1 : 0;
-
-        for (std::size_t m = 0; m < total_markers; ++m) {
-            V3 p = m < pts.size() ? pts[m] : P + V3{0, 0, 10.0 * static_cast<double>(m - pts.size() + 1)};
-            if (noise_mm > 0) p = p + V3{noise_mm * normal(rng), noise_mm * normal(rng), noise_mm * normal(rng)};
-            t.set_point(m, f, static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z));
-        }
-    }
-    // The walk must be physical: no sole below the floor, and each foot's stance and swing whole
-    // (a toe touching down in mid swing would be a contact the model did not design).
-    auto physical = [&](const std::vector<double>& h, const std::vector<std::uint8_t>& on, const char* side) {
-        const auto low = std::min_element(h.begin(), h.end());
-        if (low != h.end() && *low < -0.01)
-            throw Error(src, fmt::format("with seed {} and variation {} the {} foot passes {:.2f} mm through the floor at frame {}; "
+// The walk must be physical: no sole below the floor, and each foot's stance and swing whole
+// (a toe touching down in mid swing would be a contact the model did not design).
+void check_physical(const SynthOptions& o, double cycle_s, const std::vector<double>& h, const std::vector<std::uint8_t>& on,
+                    const char* side) {
+    const std::string src = "synth";
+    const std::size_t n = on.size();
+    const auto low = std::min_element(h.begin(), h.end());
+    if (low != h.end() && *low < -0.01)
+        throw Error(src, fmt::format("with seed {} and variation {} the {} foot passes {:.2f} mm through the floor at frame {}; "
+                                     "use a smaller --variation or another --seed",
+                                     o.seed, o.variation, side, -*low, low - h.begin() + 1));
+    const auto min_run = static_cast<std::size_t>(0.3 * cycle_s * o.rate_hz);
+    std::size_t begin = 0;
+    for (std::size_t f = 1; f <= n; ++f) {
+        if (f < n && on[f] == on[begin]) continue;
+        if (begin > 0 && f < n && f - begin < min_run)
+            throw Error(src, fmt::format("with seed {} and variation {} the {} foot is {} for only {} frames from frame {}; "
                                          "use a smaller --variation or another --seed",
-                                         o.seed, o.variation, side, -*low, low - h.begin() + 1));
-        const auto min_run = static_cast<std::size_t>(0.3 * cycle_s * o.rate_hz);
-        std::size_t begin = 0;
-        for (std::size_t f = 1; f <= n; ++f) {
-            if (f < n && on[f] == on[begin]) continue;
-            if (begin > 0 && f < n && f - begin < min_run)
-                throw Error(src, fmt::format("with seed {} and variation {} the {} foot is {} for only {} frames from frame {}; "
-                                             "use a smaller --variation or another --seed",
-                                             o.seed, o.variation, side, on[begin] ? "down" : "up", f - begin, begin + 1));
-            begin = f;
-        }
-    };
-    physical(res.left_sole_height_mm, res.left_on_ground, "left");
-    physical(res.right_sole_height_mm, res.right_on_ground, "right");
-    // Contacts: a foot strikes at the first frame on the ground and leaves at the first frame off it.
-    auto contacts = [&](const std::vector<std::uint8_t>& on, const char* side) {
-        for (std::size_t f = 1; f < n; ++f) {
-            if (on[f] == on[f - 1]) continue;
-            SynthContact c;
-            c.side = side;
-            c.label = on[f] ? "Foot Strike" : "Foot Off";
-            c.frame_number = static_cast<int>(f) + 1;
-            c.time_s = static_cast<double>(f) / o.rate_hz;
-            res.true_contacts.push_back(std::move(c));
-        }
-    };
-    contacts(res.left_on_ground, "Left");
-    contacts(res.right_on_ground, "Right");
-    std::stable_sort(res.true_contacts.begin(), res.true_contacts.end(),
-                     [](const SynthContact& a, const SynthContact& b) { return a.frame_number < b.frame_number; });
-    // The C3D EVENT group holds at most 255 events (C3D user guide, parameter dimensions < 256).
+                                         o.seed, o.variation, side, on[begin] ? "down" : "up", f - begin, begin + 1));
+        begin = f;
+    }
+}
+
+// Contacts: a foot strikes at the first frame on the ground and leaves at the first frame off it.
+void add_contacts(SynthResult& res, const std::vector<std::uint8_t>& on, const char* side, double rate_hz) {
+    for (std::size_t f = 1; f < on.size(); ++f) {
+        if (on[f] == on[f - 1]) continue;
+        SynthContact c;
+        c.side = side;
+        c.label = on[f] ? "Foot Strike" : "Foot Off";
+        c.frame_number = static_cast<int>(f) + 1;
+        c.time_s = static_cast<double>(f) / rate_hz;
+        res.true_contacts.push_back(std::move(c));
+    }
+}
+
+// The true contacts as the trial's events. The C3D EVENT group holds at most 255 events (C3D user
+// guide, parameter dimensions < 256).
+void write_events(SynthResult& res) {
+    Trial& t = res.trial;
     const std::size_t written = std::min<std::size_t>(res.true_contacts.size(), 255);
     if (written < res.true_contacts.size())
         t.warnings.push_back(fmt::format("{} contacts; only the first 255 are written as events", res.true_contacts.size()));
@@ -660,6 +621,78 @@ SynthResult synthesize_gait(const SynthOptions& o) {
         e.in_group = true;
         t.events.push_back(std::move(e));
     }
+}
+
+}  // namespace
+
+SynthResult synthesize_gait(const SynthOptions& o) {
+    const std::string src = "synth";
+    const std::vector<std::string> base = synth_base_marker_labels();
+    check_options(o, base.size());
+    std::mt19937 rng(o.seed);
+    std::normal_distribution<double> normal(0.0, 1.0);
+    const Variation var = draw_variation(o, rng, normal);
+
+    const double height_mm = 1000.0 * o.height_m;
+    const Body body(height_mm);
+    const Torso tor = torso(body, height_mm);
+    // The pelvis's forward speed ripples by +-6% round its mean (real walking: within about +-10%).
+    const Walker walker(body, var.amp, 0.06);
+    const double stride_mm = walker.stride_mm();
+    if (!(stride_mm > 100.0)) throw Error(src, "the model produced no forward progression");
+    const double cycle_s = stride_mm / var.speed_mm_s;
+    std::size_t n = o.frames;
+    if (n == 0) n = static_cast<std::size_t>(std::llround(o.cycles * cycle_s * o.rate_hz)) + 1;
+
+    SynthResult res;
+    res.cycle_duration_s = cycle_s;
+    res.stride_length_mm = stride_mm;
+    res.mean_speed_m_s = var.speed_mm_s / 1000.0;
+    res.noise_mm = var.noise_mm;
+    size_result(res, n);
+
+    Trial& t = res.trial;
+    t.source = src;
+    t.point_rate_hz = o.rate_hz;
+    t.first_frame = 1;
+    t.frame_count = n;
+    t.point_units = "mm";
+    t.point_labels = base;
+    const std::size_t total_markers = std::max(o.markers, base.size());
+    for (std::size_t i = base.size(); i < total_markers; ++i) t.point_labels.push_back(fmt::format("EXTRA{:03}", i - base.size() + 1));
+    t.point_descriptions.assign(t.point_labels.size(), "");
+    t.allocate_points();
+
+    std::array<V3, 21> pts{};
+    for (std::size_t f = 0; f < n; ++f) {
+        const double phase_total = var.start_phase + static_cast<double>(f) / o.rate_hz / cycle_s;
+        const Walker::State w = walker.at(phase_total);
+        const Leg &l = w.left, &r = w.right;
+        const V3 P{walker.pelvis_x(phase_total), 0.0, w.pelvis_z};
+        pts = {tor.lasi, tor.rasi, tor.lpsi, tor.rpsi, l.thi, l.kne, l.tib, l.ank, l.hee, l.toe, r.thi,
+               r.kne, r.tib, r.ank, r.hee, r.toe, tor.c7,  tor.t10, tor.clav, tor.strn, tor.rbak};
+        for (auto& p : pts) p = p + P;
+        // Options far from normal walking (a tiny subject, extreme variation) can ask a leg to reach
+        // further than it can: say so rather than write NaN markers.
+        const bool finite = std::all_of(pts.begin(), pts.end(), [](const V3& p) { return std::isfinite(p.x) && std::isfinite(p.z); });
+        if (!finite || !std::isfinite(l.ankle_deg) || !std::isfinite(r.ankle_deg))
+            throw Error(src, fmt::format("the walking model has no solution at frame {} (height {} m, speed {} m/s, variation {}, "
+                                         "seed {}): a leg cannot reach the floor; use options closer to normal walking",
+                                         f + 1, o.height_m, o.speed_m_s, o.variation, o.seed));
+        record_truth(res, f, pts, l, r, w.pelvis_z, o.contact_tolerance_mm);
+        for (std::size_t m = 0; m < total_markers; ++m) {
+            V3 p = m < pts.size() ? pts[m] : P + V3{0, 0, 10.0 * static_cast<double>(m - pts.size() + 1)};
+            if (var.noise_mm > 0) p = p + V3{var.noise_mm * normal(rng), var.noise_mm * normal(rng), var.noise_mm * normal(rng)};
+            t.set_point(m, f, static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z));
+        }
+    }
+    check_physical(o, cycle_s, res.left_sole_height_mm, res.left_on_ground, "left");
+    check_physical(o, cycle_s, res.right_sole_height_mm, res.right_on_ground, "right");
+    add_contacts(res, res.left_on_ground, "Left", o.rate_hz);
+    add_contacts(res, res.right_on_ground, "Right", o.rate_hz);
+    std::stable_sort(res.true_contacts.begin(), res.true_contacts.end(),
+                     [](const SynthContact& a, const SynthContact& b) { return a.frame_number < b.frame_number; });
+    write_events(res);
     return res;
 }
 
