@@ -265,6 +265,16 @@ TEST(CompareSets, PooledCyclesSpmGpsFiguresAndReport) {
         << "the Plug-in Gait variables get the clinical 5 x 3 grid";
     EXPECT_EQ(html.find("<script"), std::string::npos);
     EXPECT_NE(r.out.find("GPS: A "), std::string::npos) << r.out;
+
+    // Every figure is in the page, and decodes in a real browser: summary, 15 SPM, MAP.
+    std::size_t pngs = 0;
+    for (const auto& e : fs::directory_iterator(tmp / "o" / "plots")) pngs += e.path().extension() == ".png";
+    EXPECT_EQ(pngs, 1u + 15u + 1u);
+    const std::string script = std::string(GAITCMP_SOURCE_DIR) + "/tests/compare/browser_check.sh";
+    const auto br = run(fmt::format("{} {} {} {}", shell_quote(script), q(tmp / "o" / "report.html"), q(tmp / "browser"), pngs));
+    if (br.status == 77) GTEST_SKIP() << "chromium not available";
+    EXPECT_EQ(br.status, 0) << br.out << br.err;
+    EXPECT_NE(br.out.find(fmt::format("images decoded: {} of {}", pngs, pngs)), std::string::npos) << br.out;
 }
 
 TEST(CompareSets, ConditionWithOneCycleGetsNoSpmButANote) {
