@@ -5,6 +5,7 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <mutex>
 #include <optional>
 
 #include "common.hpp"
@@ -85,7 +86,7 @@ json events_document(const Trial& t, const GaitEvents& ev) {
 json cycle_json(const GaitCycle& c, int number) {
     return {{"side", to_string(c.side)},
             {"number", number ? json(number) : json(nullptr)},
-            {"status", c.status},
+            {"status", to_string(c.status)},
             {"complete", c.complete},
             {"start_frame", c.start_frame},
             {"end_frame", c.end_frame},
@@ -188,7 +189,12 @@ struct CompareArgs {
     py::object table_frames;
     int max_gap = 10;
     std::optional<double> lowpass;
+    std::optional<std::string> output;  // write the compare outputs into this folder
+    bool plots = false;
 };
+
+// PLplot is not thread-safe (notes/dependencies.md): figures are drawn by one thread at a time.
+std::mutex plot_mutex;
 
 // table_frames: an int N (a row every N frames, the CLI's every:N) or a list of offsets.
 std::string table_frames_of(const py::object& spec, CompareOptions& co) {
@@ -238,7 +244,13 @@ py::object compare_fn(const py::object& a_in, const py::object& b_in, const Comp
         const MarkerSet ms = load_markerset(args.markerset);
         const Recording a = prepare_recording(*ta, ms, ro_a);
         const Recording b = prepare_recording(*tb, ms, ro_b);
-        doc = summary_json(a, b, compare_recordings(a, b, co), ctx);
+        const Comparison cmp = compare_recordings(a, b, co);
+        doc = summary_json(a, b, cmp, ctx);
+        if (args.output) {
+            std::unique_lock<std::mutex> lock(plot_mutex, std::defer_lock);
+            if (args.plots) lock.lock();
+            write_compare_outputs(*args.output, a, b, cmp, ctx, args.plots);
+        }
     }
     return to_python(doc);
 }
@@ -263,13 +275,17 @@ void bind_analysis(py::module_& m) {
     m.def("compare", [](const py::object& a, const py::object& b, const std::string& markerset, const std::string& convention,
                         const std::string& side, const std::string& cycle, std::optional<std::string> range_a,
                         std::optional<std::string> range_b, const std::string& time, const py::object& table_frames,
-                        const std::string& events, int max_gap, std::optional<double> lowpass) {
-        return compare_fn(a, b, CompareArgs{markerset, convention, side, cycle, time, events, range_a, range_b, table_frames, max_gap, lowpass});
+                        const std::string& events, int max_gap, std::optional<double> lowpass, const py::object& output, bool plots) {
+        std::optional<std::string> out;
+        if (!output.is_none()) out = py::module_::import("os").attr("fspath")(output).cast<std::string>();
+        return compare_fn(a, b, CompareArgs{markerset, convention, side, cycle, time, events, range_a, range_b, table_frames,
+                                            max_gap, lowpass, out, plots});
     }, py::arg("a"), py::arg("b"), py::kw_only(), py::arg("markerset") = "paper", py::arg("convention") = "interior",
           py::arg("side") = "both", py::arg("cycle") = "middle", py::arg("range_a") = py::none(), py::arg("range_b") = py::none(),
           py::arg("time") = "scale", py::arg("table_frames") = 30, py::arg("events") = "auto", py::arg("max_gap") = 10,
-          py::arg("lowpass") = py::none(),
-          "The comparison of two recordings: the summary.json document of `gaitcmp compare`");
+          py::arg("lowpass") = py::none(), py::arg("output") = py::none(), py::arg("plots") = false,
+          "The comparison of two recordings: the summary.json document of `gaitcmp compare`. output=DIR also writes\n"
+          "the outputs of `gaitcmp compare -o DIR` (summary.json, differences.csv, tables, report.html; figures with plots=True).");
 }
 
 }  // namespace gaitcmp::python

@@ -100,3 +100,18 @@ def test_trial_and_path_give_the_same_documents(shared):
     t = gaitcmp.read_c3d(path)
     assert gaitcmp.cycles(t) == gaitcmp.cycles(path)
     assert gaitcmp.events(t) == gaitcmp.events(str(path))
+
+
+def test_compare_output_folder_equals_cli(shared, gaitcmp_bin, tmp_path):
+    a = shared / "c3d/pig/PiG_Motion-FlatFoot-Full.c3d"
+    b = shared / "c3d/pig/PiG_Motion-FlatFoot-One.c3d"
+    run_cli(gaitcmp_bin, "compare", a, b, "--markerset", "pig-sagittal", "-o", tmp_path / "cli", "--no-plots")
+    doc = gaitcmp.compare(a, b, markerset="pig-sagittal", output=tmp_path / "py")
+    import json
+    assert json.loads((tmp_path / "py" / "summary.json").read_text()) == json.loads(json.dumps(doc))
+    for name in ("differences.csv", "tables.csv", "tables.md"):
+        assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
+    assert not (tmp_path / "py" / "plots").exists() and (tmp_path / "py" / "report.html").exists()
+    gaitcmp.compare(a, b, markerset="pig-sagittal", output=tmp_path / "figs", plots=True)
+    pngs = list((tmp_path / "figs" / "plots").glob("*.png"))
+    assert pngs and all(p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for p in pngs)
