@@ -112,6 +112,87 @@ void add_events(CLI::App& app) {
     });
 }
 
+namespace {
+
+struct CycleRow {
+    GaitCycle c;
+    int number = 0;  // 1-based among the side's complete cycles; 0 for fragments
+};
+
+// The rows of `cycles --cycle WHICH` for the sides asked. A side without a complete cycle is a
+// warning (it must not hide the other side); a bad WHICH is an error.
+std::vector<CycleRow> chosen_rows(const GaitCycles& cyc, const std::vector<Side>& sides, const std::string& which,
+                                  const std::string& file, std::vector<std::string>& missing_sides) {
+    std::vector<CycleRow> rows;
+    for (Side s : sides) {
+        const auto complete = cyc.complete(s);
+        if (complete.empty()) {
+            missing_sides.push_back(fmt::format("no complete gait cycle on the {} side", side_word(s)));
+            continue;
+        }
+        const std::vector<GaitCycle> chosen = select_cycles(cyc, s, which, file);
+        auto number_of = [&](const GaitCycle& c) {
+            for (std::size_t k = 0; k < complete.size(); ++k)
+                if (complete[k].start_frame == c.start_frame) return static_cast<int>(k + 1);
+            return 0;
+        };
+        if (which == "all") {
+            for (const auto& c : cyc.cycles)
+                if (c.side == s) rows.push_back({c, c.complete ? number_of(c) : 0});
+        } else {
+            for (const auto& c : chosen) rows.push_back({c, number_of(c)});
+        }
+    }
+    return rows;
+}
+
+std::string cycles_json(const Trial& t, const GaitEvents& ev, const GaitCycles& cyc, const std::vector<CycleRow>& rows,
+                        const std::vector<std::string>& missing_sides) {
+    nlohmann::json j;
+    j["file"] = sanitize_utf8(t.source);
+    j["events_source"] = ev.source_used;
+    j["floor_speed_m_s"] = cyc.floor_speed_m_s;
+    j["cycles"] = nlohmann::json::array();
+    for (const auto& r : rows) {
+        const auto& c = r.c;
+        j["cycles"].push_back({{"side", to_string(c.side)},
+                               {"number", r.number ? nlohmann::json(r.number) : nlohmann::json(nullptr)},
+                               {"status", to_string(c.status)},
+                               {"complete", c.complete},
+                               {"start_frame", c.start_frame},
+                               {"end_frame", c.end_frame},
+                               {"duration_s", c.duration_s},
+                               {"foot_off_frame", c.foot_off_frame ? nlohmann::json(*c.foot_off_frame) : nlohmann::json(nullptr)},
+                               {"stance_pct", number_or_null(c.stance_pct)},
+                               {"cadence_steps_per_min", number_or_null(c.cadence_steps_per_min)},
+                               {"stride_length_mm", number_or_null(c.stride_length_mm)},
+                               {"speed_m_s", number_or_null(c.speed_m_s)},
+                               {"double_support_pct", number_or_null(c.double_support_pct)}});
+    }
+    j["warnings"] = cyc.warnings;
+    for (const auto& f : missing_sides) j["warnings"].push_back(f);
+    return j.dump(1) + "\n";
+}
+
+std::string cycles_text(const GaitEvents& ev, const GaitCycles& cyc, const std::vector<CycleRow>& rows) {
+    std::string text;
+    if (cyc.floor_speed_m_s > 0)
+        text = fmt::format("floor   moving at {:.2f} m/s (treadmill): strides and speeds are over the belt\n", cyc.floor_speed_m_s);
+    text += fmt::format("events  {}\n{:<6} {:>3} {:<12} {:>6} {:>6} {:>7} {:>6} {:>7} {:>8} {:>7} {:>6} {:>6}\n", ev.source_used,
+                        "side", "#", "status", "start", "end", "dur_s", "off", "stance%", "steps/min", "stride", "m/s", "ds%");
+    for (const auto& r : rows) {
+        const auto& c = r.c;
+        text += fmt::format("{:<6} {:>3} {:<12} {:>6} {:>6} {:>7.3f} {:>6} {:>7} {:>8} {:>7} {:>6} {:>6}\n", to_string(c.side),
+                            r.number ? std::to_string(r.number) : "-", to_string(c.status), c.start_frame, c.end_frame,
+                            c.duration_s, c.foot_off_frame ? std::to_string(*c.foot_off_frame) : "-", num(c.stance_pct, 1),
+                            num(c.cadence_steps_per_min, 1), num(c.stride_length_mm, 0), num(c.speed_m_s, 2),
+                            num(c.double_support_pct, 1));
+    }
+    return text;
+}
+
+}  // namespace
+
 void add_cycles(CLI::App& app) {
     struct Opts {
         std::string file, which = "all", side = "both", out;
@@ -134,86 +215,16 @@ void add_cycles(CLI::App& app) {
         std::vector<Side> sides;
         if (o->side != "right") sides.push_back(Side::Left);
         if (o->side != "left") sides.push_back(Side::Right);
-
-        struct Row {
-            GaitCycle c;
-            int number = 0;  // 1-based among the side's complete cycles; 0 for fragments
-        };
-        std::vector<Row> rows;
-        std::vector<std::string> failures;
-        for (Side s : sides) {
-            std::vector<GaitCycle> chosen;
-            try {
-                chosen = select_cycles(cyc, s, o->which, t.source);
-            } catch (const Error& e) {
-                // One side without a complete cycle must not hide the other side.
-                failures.push_back(e.problem());
-                continue;
-            }
-            const auto complete = cyc.complete(s);
-            auto number_of = [&](const GaitCycle& c) {
-                for (std::size_t k = 0; k < complete.size(); ++k)
-                    if (complete[k].start_frame == c.start_frame) return static_cast<int>(k + 1);
-                return 0;
-            };
-            if (o->which == "all") {
-                for (const auto& c : cyc.cycles)
-                    if (c.side == s) rows.push_back({c, c.complete ? number_of(c) : 0});
-            } else {
-                for (const auto& c : chosen) rows.push_back({c, number_of(c)});
-            }
-        }
+        std::vector<std::string> missing_sides;
+        const std::vector<CycleRow> rows = chosen_rows(cyc, sides, o->which, t.source, missing_sides);
         for (const auto& w : cyc.warnings) fmt::print(stderr, "gaitcmp: warning: {}: {}\n", sanitize_utf8(t.source), w);
         if (rows.empty()) {
             std::string all;
-            for (const auto& f : failures) all += (all.empty() ? "" : "; ") + f;
+            for (const auto& f : missing_sides) all += (all.empty() ? "" : "; ") + f;
             throw Error(t.source, all);
         }
-        for (const auto& f : failures)
-            if (f.find("no complete gait cycle") == std::string::npos)
-                throw Error(t.source, f);  // a bad --cycle value, not a missing side
-        std::string text;
-        if (o->json) {
-            nlohmann::json j;
-            j["file"] = sanitize_utf8(t.source);
-            j["events_source"] = ev.source_used;
-            j["floor_speed_m_s"] = cyc.floor_speed_m_s;
-            j["cycles"] = nlohmann::json::array();
-            for (const auto& r : rows) {
-                const auto& c = r.c;
-                j["cycles"].push_back({{"side", to_string(c.side)},
-                                       {"number", r.number ? nlohmann::json(r.number) : nlohmann::json(nullptr)},
-                                       {"status", c.status},
-                                       {"complete", c.complete},
-                                       {"start_frame", c.start_frame},
-                                       {"end_frame", c.end_frame},
-                                       {"duration_s", c.duration_s},
-                                       {"foot_off_frame", c.foot_off_frame ? nlohmann::json(*c.foot_off_frame) : nlohmann::json(nullptr)},
-                                       {"stance_pct", number_or_null(c.stance_pct)},
-                                       {"cadence_steps_per_min", number_or_null(c.cadence_steps_per_min)},
-                                       {"stride_length_mm", number_or_null(c.stride_length_mm)},
-                                       {"speed_m_s", number_or_null(c.speed_m_s)},
-                                       {"double_support_pct", number_or_null(c.double_support_pct)}});
-            }
-            j["warnings"] = cyc.warnings;
-            for (const auto& f : failures) j["warnings"].push_back(f);
-            text = j.dump(1) + "\n";
-        } else {
-            if (cyc.floor_speed_m_s > 0)
-                text = fmt::format("floor   moving at {:.2f} m/s (treadmill): strides and speeds are over the belt\n", cyc.floor_speed_m_s);
-            text += fmt::format("events  {}\n{:<6} {:>3} {:<12} {:>6} {:>6} {:>7} {:>6} {:>7} {:>8} {:>7} {:>6} {:>6}\n",
-                               ev.source_used, "side", "#", "status", "start", "end", "dur_s", "off", "stance%",
-                               "steps/min", "stride", "m/s", "ds%");
-            for (const auto& r : rows) {
-                const auto& c = r.c;
-                text += fmt::format("{:<6} {:>3} {:<12} {:>6} {:>6} {:>7.3f} {:>6} {:>7} {:>8} {:>7} {:>6} {:>6}\n",
-                                    to_string(c.side), r.number ? std::to_string(r.number) : "-", c.status, c.start_frame,
-                                    c.end_frame, c.duration_s, c.foot_off_frame ? std::to_string(*c.foot_off_frame) : "-",
-                                    num(c.stance_pct, 1), num(c.cadence_steps_per_min, 1), num(c.stride_length_mm, 0),
-                                    num(c.speed_m_s, 2), num(c.double_support_pct, 1));
-            }
-        }
-        for (const auto& f : failures) fmt::print(stderr, "gaitcmp: warning: {}: {}\n", sanitize_utf8(t.source), f);
+        const std::string text = o->json ? cycles_json(t, ev, cyc, rows, missing_sides) : cycles_text(ev, cyc, rows);
+        for (const auto& f : missing_sides) fmt::print(stderr, "gaitcmp: warning: {}: {}\n", sanitize_utf8(t.source), f);
         emit(o->out, text);
     });
 }

@@ -1,13 +1,21 @@
 #pragma once
 // Gait cycles: from one foot strike to the next foot strike of the same foot (the paper's "step").
+#include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "gaitcmp/events.hpp"
 #include "gaitcmp/trial.hpp"
 
 namespace gaitcmp {
+
+// Initiation: before the side's first foot strike; termination: after its last; irregular: a
+// duration far from the side's median.
+enum class CycleStatus : std::uint8_t { Complete, Initiation, Termination, NoFootOff, Irregular };
+// "complete", "initiation", "termination", "no foot off", "irregular" (as JSON and the text show them).
+std::string_view to_string(CycleStatus s) noexcept;
 
 struct GaitCycle {
     Side side = Side::Left;
@@ -23,9 +31,7 @@ struct GaitCycle {
     double speed_m_s = 0.0;         // NaN with stride_length_mm
     double double_support_pct = 0.0;  // NaN when the other foot's events in the cycle are missing
     bool complete = true;  // false for gait initiation / termination fragments (not counted as cycles)
-    // "complete", "initiation" (before the side's first foot strike), "termination" (after its last
-    // foot strike), "no foot off" or "irregular" (duration far from the side's median).
-    std::string status = "complete";
+    CycleStatus status = CycleStatus::Complete;
 };
 
 struct GaitCycles {

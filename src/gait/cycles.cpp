@@ -16,6 +16,17 @@
 
 namespace gaitcmp {
 
+std::string_view to_string(CycleStatus s) noexcept {
+    switch (s) {
+        case CycleStatus::Complete: return "complete";
+        case CycleStatus::Initiation: return "initiation";
+        case CycleStatus::Termination: return "termination";
+        case CycleStatus::NoFootOff: return "no foot off";
+        case CycleStatus::Irregular: return "irregular";
+    }
+    return "?";
+}
+
 std::vector<GaitCycle> GaitCycles::complete(Side side) const {
     std::vector<GaitCycle> out;
     for (const auto& c : cycles)
@@ -123,7 +134,7 @@ GaitCycles gait_cycles(const Trial& trial, const GaitEvents& events) {
             c.foot_off_frame = first_in(fo, c.start_frame, c.end_frame);
             c.stance_pct = c.cadence_steps_per_min = c.stride_length_mm = c.speed_m_s = c.double_support_pct = kNaN;
             c.complete = false;
-            c.status = "initiation";
+            c.status = CycleStatus::Initiation;
             side_cycles.push_back(c);
         }
         for (std::size_t k = 0; k + 1 < fs.size(); ++k) {
@@ -164,7 +175,7 @@ GaitCycles gait_cycles(const Trial& trial, const GaitEvents& events) {
                 fo.begin(), fo.end(), [&](int f) { return f > c.start_frame && f < c.end_frame; }));
             if (offs != 1) {
                 c.complete = false;
-                c.status = offs == 0 ? "no foot off" : "irregular";
+                c.status = offs == 0 ? CycleStatus::NoFootOff : CycleStatus::Irregular;
             }
             side_cycles.push_back(c);
         }
@@ -177,7 +188,7 @@ GaitCycles gait_cycles(const Trial& trial, const GaitEvents& events) {
             for (auto& c : side_cycles)
                 if (c.complete && std::isfinite(med) && (c.duration_s > 1.5 * med || c.duration_s < med / 1.5)) {
                     c.complete = false;
-                    c.status = "irregular";
+                    c.status = CycleStatus::Irregular;
                 }
         }
         // Gait termination: what follows the last foot strike.
@@ -190,7 +201,7 @@ GaitCycles gait_cycles(const Trial& trial, const GaitEvents& events) {
             c.foot_off_frame = first_in(fo, c.start_frame, c.end_frame + 1);
             c.stance_pct = c.cadence_steps_per_min = c.stride_length_mm = c.speed_m_s = c.double_support_pct = kNaN;
             c.complete = false;
-            c.status = "termination";
+            c.status = CycleStatus::Termination;
             side_cycles.push_back(c);
         }
         const auto n_complete = std::count_if(side_cycles.begin(), side_cycles.end(), [](const GaitCycle& c) { return c.complete; });
