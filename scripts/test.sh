@@ -35,8 +35,11 @@ if [ -d "$shared/c3d" ] && [ -f "$tools/conformance.py" ]; then
   ./scripts/conformance.sh build/gaitcmp
   echo "== SPM{t} against spm1d ($shared/spm) =="
   /usr/bin/python3 "$tools/spmcheck.py" build/gaitcmp "$shared/spm"
-  echo "== Plug-in Gait against Vicon's outputs stored in the shared trials (docs/model.md) =="
-  /usr/bin/python3 "$tools/modelcheck.py" build/gaitcmp "$shared"/c3d/pig/PiG_Motion*.c3d | tail -n 1
+  # Not a gate either: the FlatFoot trials were processed with 16 mm markers, which the files do not
+  # record (gaitcmp warns and keeps Plug-in Gait's 14 mm default), and modelcheck.py does not find the
+  # Motion3 outputs (named LHipAnglesV). The gate is the Pig.* tests, with each trial's options.
+  echo "== Plug-in Gait against Vicon's outputs (informational; docs/model.md has the per-trial table) =="
+  /usr/bin/python3 "$tools/modelcheck.py" build/gaitcmp "$shared"/c3d/pig/PiG_Motion*.c3d | tail -n 1 || true
   # Not a gate: BTK 0.4 does not subtract the FORCE_PLATFORM:ZERO baseline, which gaitcmp does (C3D
   # guide), and three reference files are shown wrong by tests (docs/forceplates.md). The gate is
   # the test ForcePlates.EqualBtkOnEverySharedFileWithoutTheZeroBaseline, run by ctest above.
