@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -36,7 +35,7 @@ namespace {
 
 struct BatchOptions {
     std::vector<std::string> inputs;
-    std::string out, events = "auto", method = "coordinate", markerset = "paper", convention = "interior", model = "none";
+    std::string out, events = "auto", method = "coordinate", markerset = "paper", convention = "interior", model = "paper";
     unsigned jobs = 0;
     bool angles = false;
 };
@@ -103,18 +102,15 @@ std::string cycle_row(const std::string& file_cell, const GaitCycle& c, std::siz
 // error as that command when neither side has one.
 std::vector<GaitCycle> complete_cycles(const Trial& t, const GaitCycles& cyc, std::size_t& left, std::size_t& right) {
     std::vector<GaitCycle> all;
-    std::string failures;
+    std::string missing;
     for (Side s : {Side::Left, Side::Right}) {
-        try {
-            select_cycles(cyc, s, "all", t.source);
-        } catch (const Error& e) {
-            failures += (failures.empty() ? "" : "; ") + e.problem();
-        }
         const auto c = cyc.complete(s);
+        if (c.empty())
+            missing += fmt::format("{}no complete gait cycle on the {} side", missing.empty() ? "" : "; ", s == Side::Left ? "left" : "right");
         (s == Side::Left ? left : right) = c.size();
         all.insert(all.end(), c.begin(), c.end());
     }
-    if (all.empty()) throw Error(t.source, failures);
+    if (all.empty()) throw Error(t.source, missing);
     return all;
 }
 
@@ -134,26 +130,16 @@ struct Analysis {
     EventOptions events;
     const MarkerSet* markerset = nullptr;  // with --angles
     AngleOptions angles;
-    bool pig = false;  // --model pig: the angles file holds the Plug-in Gait outputs
+    std::string model = "paper";  // --model paper|pig|file, as `gaitcmp angles --model`
 };
 
-// The layout of `gaitcmp model --format csv` (app/cmd_model.cpp; test_batch.py checks they are
-// equal): frame,time_s,NAME_X,NAME_Y,NAME_Z,... values rounded to 1e-6, empty where invalid.
-std::string pig_csv(const Trial& t) {
-    const PigResult r = pig_dynamic(t, measurements_from_processing(t));
-    auto rounded = [](double v) { return std::round(v * 1e6) / 1e6; };
-    std::string s = "frame,time_s";
-    for (const auto& o : r.outputs)
-        for (const char* c : {"_X", "_Y", "_Z"}) s += "," + o.name + c;
-    s += "\n";
-    for (std::size_t f = 0; f < r.frames; ++f) {
-        s += fmt::format("{},{}", r.first_frame + static_cast<int>(f),
-                         csv_number(r.point_rate_hz > 0 ? static_cast<double>(f) / r.point_rate_hz : 0.0));
-        for (const auto& o : r.outputs)
-            for (std::size_t k = 0; k < 3; ++k) s += "," + (o.valid[f] ? csv_number(rounded(o.values[f][k])) : std::string());
-        s += "\n";
-    }
-    return s;
+// The angles of `gaitcmp angles FILE --model MODEL` (app/cmd_angles.cpp): the marker set's two-vector
+// angles, Plug-in Gait computed from the file's markers and PROCESSING values, or the model outputs
+// stored in the file.
+JointAngles trial_angles(const Trial& t, const Analysis& an) {
+    if (an.model == "pig") return pig_joint_angles(pig_dynamic(t, measurements_from_processing(t)));
+    if (an.model == "file") return stored_joint_angles(t);
+    return compute_joint_angles(t, *an.markerset, an.angles);
 }
 
 // Where a trial's angles go under OUT: its `file` name without a root, "." or ".." (a name given
@@ -190,9 +176,9 @@ FileResult process_file(const InputFile& in, const Analysis& an) {
     }
     r.ok = status == "ok";
     std::string angles_cell;
-    if (an.markerset || an.pig) {
+    if (an.markerset) {
         try {
-            r.angles_csv = an.pig ? pig_csv(*t) : angles_to_csv(compute_joint_angles(*t, *an.markerset, an.angles));
+            r.angles_csv = angles_to_csv(trial_angles(*t, an));
             angles_cell = angles_name(in.name);
         } catch (...) {
             angles_cell = "error: " + message_of(std::current_exception());
@@ -299,8 +285,8 @@ void run_batch(const BatchOptions& o) {
     an.events.source = o.events == "file" ? EventSource::File : o.events == "kinematic" ? EventSource::Kinematic : EventSource::Auto;
     an.events.method = o.method == "velocity" ? DetectionMethod::Velocity : DetectionMethod::Coordinate;
     std::unique_ptr<MarkerSet> ms;
-    an.pig = o.model == "pig";
-    if (o.angles && !an.pig) {
+    an.model = o.model;
+    if (o.angles || o.model != "paper") {  // --model pig|file implies --angles
         ms = std::make_unique<MarkerSet>(load_markerset(o.markerset));
         an.markerset = ms.get();
         an.angles.convention = *parse_convention(o.convention);
@@ -346,8 +332,8 @@ void add_batch(CLI::App& app) {
     cmd->add_option("--convention", o->convention, "Convention of --angles: interior or clinical")
         ->check(CLI::IsMember({"interior", "clinical"}))
         ->capture_default_str();
-    cmd->add_option("--model", o->model, "pig: the angles files hold the Plug-in Gait outputs (gaitcmp model, subject from PROCESSING)")
-        ->check(CLI::IsMember({"none", "pig"}))
+    cmd->add_option("--model", o->model, "Angles of --angles, as gaitcmp angles --model: paper (the marker set's), pig (Plug-in Gait) or file")
+        ->check(CLI::IsMember({"paper", "pig", "file"}))
         ->capture_default_str();
     cmd->callback([o] { run_batch(*o); });
 }

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <mutex>
 #include <optional>
+#include <type_traits>
 
 #include "common.hpp"
 #include "gaitcmp/angles.hpp"
@@ -16,6 +17,7 @@
 #include "gaitcmp/events.hpp"
 #include "gaitcmp/export.hpp"
 #include "gaitcmp/markerset.hpp"
+#include "gaitcmp/model.hpp"
 #include "gaitcmp/report.hpp"
 
 namespace gaitcmp::python {
@@ -23,6 +25,16 @@ namespace gaitcmp::python {
 namespace {
 
 using nlohmann::json;
+
+// An enum's name (to_string), or a string as it is: the library is turning some string fields into
+// enums, and the documents show the same text either way.
+template <class T>
+std::string name_of(const T& v) {
+    if constexpr (std::is_convertible_v<T, std::string>)
+        return v;
+    else
+        return std::string(to_string(v));
+}
 
 json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
@@ -78,7 +90,7 @@ json events_document(const Trial& t, const GaitEvents& ev) {
                                {"event", to_string(e.type)},
                                {"frame", e.frame_number},
                                {"time_s", e.time_s},
-                               {"source", e.source}});
+                               {"source", to_string(e.source)}});
     j["warnings"] = ev.warnings;
     return j;
 }
@@ -99,22 +111,20 @@ json cycle_json(const GaitCycle& c, int number) {
             {"double_support_pct", number_or_null(c.double_support_pct)}};
 }
 
-// `gaitcmp cycles --json`: the cycles of the chosen sides (every cycle with "all", else the chosen
-// complete ones), numbered 1.. among the side's complete cycles. A side without a complete cycle is
-// a warning while another side has one, as in the CLI.
+// `gaitcmp cycles --json` (app/cmd_events.cpp): the cycles of the chosen sides (every cycle with
+// "all", else the chosen complete ones), numbered 1.. among the side's complete cycles. A side
+// without a complete cycle is a warning while another side has rows, as in the CLI.
 json cycles_document(const Trial& t, const GaitEvents& ev, const GaitCycles& cyc, const std::string& which,
                      const std::vector<Side>& sides) {
     json rows = json::array();
-    std::vector<std::string> failures;
+    std::vector<std::string> missing_sides;
     for (Side s : sides) {
-        std::vector<GaitCycle> chosen;
-        try {
-            chosen = select_cycles(cyc, s, which, t.source);
-        } catch (const Error& e) {
-            failures.push_back(e.problem());
+        const auto complete = cyc.complete(s);
+        if (complete.empty()) {
+            missing_sides.push_back(std::string("no complete gait cycle on the ") + (s == Side::Left ? "left" : "right") + " side");
             continue;
         }
-        const auto complete = cyc.complete(s);
+        const std::vector<GaitCycle> chosen = select_cycles(cyc, s, which, t.source);
         auto number_of = [&](const GaitCycle& c) {
             for (std::size_t k = 0; k < complete.size(); ++k)
                 if (complete[k].start_frame == c.start_frame) return static_cast<int>(k + 1);
@@ -129,30 +139,38 @@ json cycles_document(const Trial& t, const GaitEvents& ev, const GaitCycles& cyc
     }
     if (rows.empty()) {
         std::string all;
-        for (const auto& f : failures) all += (all.empty() ? "" : "; ") + f;
+        for (const auto& f : missing_sides) all += (all.empty() ? "" : "; ") + f;
         throw Error(t.source, all);
     }
-    for (const auto& f : failures)
-        if (f.find("no complete gait cycle") == std::string::npos) throw Error(t.source, f);
     json j;
     j["file"] = sanitize_utf8(t.source);
     j["events_source"] = ev.source_used;
     j["floor_speed_m_s"] = cyc.floor_speed_m_s;
     j["cycles"] = std::move(rows);
     j["warnings"] = cyc.warnings;
-    for (const auto& f : failures) j["warnings"].push_back(f);
+    for (const auto& f : missing_sides) j["warnings"].push_back(f);
     return j;
 }
 
+// `gaitcmp angles --model`: paper (the marker set's two-vector angles), pig (Plug-in Gait from the
+// markers and the PROCESSING values) or file (the model outputs stored in the trial).
 py::object angles_fn(const py::object& trial_or_path, const std::string& markerset, const std::string& convention,
-                     int max_gap, std::optional<double> lowpass) {
+                     int max_gap, std::optional<double> lowpass, const std::string& model) {
     const AngleOptions ao = angle_options(convention, max_gap, lowpass);
+    one_of<int>("model", model, {{"paper", 0}, {"pig", 1}, {"file", 2}});
     const auto t = trial_from(trial_or_path);
     std::string doc;
     {
         py::gil_scoped_release nogil;
-        const MarkerSet ms = load_markerset(markerset);
-        doc = angles_to_json(compute_joint_angles(*t, ms, ao));
+        JointAngles a;
+        if (model == "pig") {
+            a = pig_joint_angles(pig_dynamic(*t, measurements_from_processing(*t)));
+        } else if (model == "file") {
+            a = stored_joint_angles(*t);
+        } else {
+            a = compute_joint_angles(*t, load_markerset(markerset), ao);
+        }
+        doc = angles_to_json(a);
     }
     return json_text_to_python(doc);
 }
@@ -265,8 +283,9 @@ void bind_analysis(py::module_& m) {
     m.def("csv_number", [](double v) { return csv_number(v); }, py::arg("value"),
           "A CSV number cell as gaitcmp writes it (9 significant digits; empty for NaN or infinity)");
     m.def("angles", &angles_fn, py::arg("trial_or_path"), py::arg("markerset") = "paper", py::arg("convention") = "interior",
-          py::arg("max_gap") = 10, py::arg("lowpass") = py::none(),
-          "Joint angles: the document of `gaitcmp angles --format json` (angles: {NAME: [deg or None]}, ...)");
+          py::arg("max_gap") = 10, py::arg("lowpass") = py::none(), py::arg("model") = "paper",
+          "Joint angles: the document of `gaitcmp angles --format json` (angles: {NAME: [deg or None]}, ...);\n"
+          "model paper (the marker set's), pig (Plug-in Gait) or file (the model outputs stored in the trial)");
     m.def("events", &events_fn, py::arg("trial_or_path"), py::arg("source") = "auto", py::arg("method") = "coordinate",
           "Foot strikes and foot offs: the document of `gaitcmp events --json`");
     m.def("cycles", &cycles_fn, py::arg("trial_or_path"), py::arg("source") = "auto", py::arg("method") = "coordinate",

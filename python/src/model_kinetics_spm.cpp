@@ -88,7 +88,6 @@ py::dict model_dict(const PigResult& r) {
     d["frames"] = r.frames;
     d["outputs"] = std::move(outputs);
     d["subject"] = std::move(subject);
-    d["progression"] = py::dict(py::arg("axis") = r.progression_axis == 0 ? "X" : "Y", py::arg("sign") = r.progression_sign);
     return d;
 }
 

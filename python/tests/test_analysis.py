@@ -41,6 +41,15 @@ def test_angles_equal_cli(shared, gaitcmp_bin, name, markerset, convention):
     same(gaitcmp.angles(str(path), markerset=markerset, convention=convention), json.loads(proc.stdout))
 
 
+@pytest.mark.parametrize("name", GAIT_FILES[:3])
+@pytest.mark.parametrize("model", ["pig", "file"])
+def test_model_angles_equal_cli(shared, gaitcmp_bin, name, model):
+    path = shared / name
+    import json
+    same(gaitcmp.angles(path, model=model), json.loads(run_cli(gaitcmp_bin, "angles", path, "--model", model,
+                                                               "--format", "json").stdout))
+
+
 @pytest.mark.parametrize("name", GAIT_FILES)
 @pytest.mark.parametrize("source", ["auto", "kinematic"])
 def test_events_equal_cli(shared, gaitcmp_bin, name, source):

@@ -140,11 +140,12 @@ def test_progress_bar_only_on_a_terminal(synth_dir, gaitcmp_bin, tmp_path):
     assert proc.stdout.startswith("6 files: 4 with gait cycles")  # the summary is on stdout, the bar is not
 
 
-def test_model_pig_files_equal_the_model_command(shared, gaitcmp_bin, tmp_path):
+@pytest.mark.parametrize("model", ["pig", "file"])
+def test_model_angles_files_equal_the_angles_command(shared, gaitcmp_bin, tmp_path, model):
     f = shared / "c3d" / MOTION[1]
-    batch(gaitcmp_bin, tmp_path / "out", f, shared / "c3d" / "others" / "Gait.c3d", "--model", "pig", "--jobs", 2)
+    batch(gaitcmp_bin, tmp_path / "out", f, shared / "c3d" / "others" / "Gait.c3d", "--model", model, "--jobs", 2)
     trials = {t["file"]: t for t in table(tmp_path / "out" / "trials.csv")}
-    expected = run_cli(gaitcmp_bin, "model", f, "--format", "csv").stdout
+    expected = run_cli(gaitcmp_bin, "angles", f, "--model", model).stdout
     assert (tmp_path / "out" / trials[str(f)]["angles"]).read_text() == expected
     # Gait.c3d (Helen Hayes markers) has no Plug-in Gait subject: its row says why, the batch goes on.
     gait = trials[str(shared / "c3d" / "others" / "Gait.c3d")]

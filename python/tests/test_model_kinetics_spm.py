@@ -68,7 +68,8 @@ def test_model_equals_cli(shared, gaitcmp_bin):
     dyn, st = shared / PIG, shared / PIG_STATIC
     cli = cli_json(gaitcmp_bin, "model", dyn, "--static", st, "--format", "json")
     doc = gaitcmp.model(str(dyn), static=gaitcmp.read_c3d(st))
-    for k in ("model", "point_rate", "first_frame", "frames", "progression", "subject"):
+    assert doc.keys() == cli.keys()
+    for k in ("model", "point_rate", "first_frame", "frames", "subject"):
         assert doc[k] == cli[k], k
     assert {k: v for k, v in doc["static"].items() if k != "file"} == \
         pytest.approx({k: v for k, v in cli["static"].items() if k != "file"})
