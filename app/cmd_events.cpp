@@ -60,7 +60,7 @@ std::string events_csv(const GaitEvents& ev) {
     std::string s = "side,event,frame,time_s,source\n";
     for (const auto& e : ev.events)
         s += fmt::format("{},{},{},{},{}\n", to_string(e.side), to_string(e.type), e.frame_number, csv_number(e.time_s),
-                         csv_text(e.source));
+                         csv_text(to_string(e.source)));
     return s;
 }
 
@@ -77,7 +77,7 @@ std::string events_json(const Trial& t, const GaitEvents& ev) {
                                {"event", to_string(e.type)},
                                {"frame", e.frame_number},
                                {"time_s", e.time_s},
-                               {"source", e.source}});
+                               {"source", to_string(e.source)}});
     j["warnings"] = ev.warnings;
     return j.dump(1) + "\n";
 }

@@ -1,5 +1,6 @@
 #pragma once
 // Gait events (foot strike, foot off) from the file or detected from the markers.
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -18,12 +19,17 @@ std::string_view to_string(GaitEventType t) noexcept;
 std::string_view to_string(EventSource s) noexcept;      // "auto", "file", "kinematic"
 std::string_view to_string(DetectionMethod m) noexcept;  // "coordinate", "velocity"
 
+// Where one event came from.
+enum class EventOrigin : std::uint8_t { File, KinematicCoordinate, KinematicVelocity, ForcePlate };
+// "file", "kinematic:coordinate", "kinematic:velocity", "forceplate" (as JSON and CSV show them).
+std::string_view to_string(EventOrigin o) noexcept;
+
 struct GaitEvent {
     Side side = Side::Left;
     GaitEventType type = GaitEventType::FootStrike;
     int frame_number = 1;  // C3D frame number
     double time_s = 0.0;   // seconds from the file's time zero (frame 1 = 0 s)
-    std::string source;    // "file" or "kinematic:coordinate" / "kinematic:velocity"
+    EventOrigin source = EventOrigin::File;
 };
 
 // Tuning of the kinematic detectors (README, "Gait events"). The defaults are the documented ones.

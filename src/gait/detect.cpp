@@ -495,7 +495,7 @@ std::vector<std::size_t> event_peaks(const Trial& t, const std::vector<double>& 
 }
 
 void add_events(std::vector<GaitEvent>& out, const Trial& t, const std::vector<std::size_t>& indices, Side side,
-                GaitEventType type, const std::string& source) {
+                GaitEventType type, EventOrigin source) {
     for (std::size_t i : indices) {
         const int frame = t.first_frame + static_cast<int>(i);
         out.push_back({side, type, frame, t.file_time_s(frame), source});
@@ -552,7 +552,7 @@ GaitEvents detect_gait_events(const Trial& trial, DetectionMethod method, const 
     }
 
     const auto min_len = static_cast<std::size_t>(std::max(3.0, std::round(o.min_segment_s * trial.point_rate_hz)));
-    const std::string src = out.source_used;
+    const EventOrigin src = method == DetectionMethod::Coordinate ? EventOrigin::KinematicCoordinate : EventOrigin::KinematicVelocity;
     for (Side side : {Side::Left, Side::Right}) {
         const Track& heel = side == Side::Left ? lheel : rheel;
         const Track& toe = side == Side::Left ? ltoe : rtoe;

@@ -25,6 +25,16 @@ std::string_view to_string(EventSource s) noexcept {
     }
     return "auto";
 }
+std::string_view to_string(EventOrigin o) noexcept {
+    switch (o) {
+        case EventOrigin::File: return "file";
+        case EventOrigin::KinematicCoordinate: return "kinematic:coordinate";
+        case EventOrigin::KinematicVelocity: return "kinematic:velocity";
+        case EventOrigin::ForcePlate: return "forceplate";
+    }
+    return "?";
+}
+
 std::string_view to_string(DetectionMethod m) noexcept {
     return m == DetectionMethod::Coordinate ? "coordinate" : "velocity";
 }
@@ -129,7 +139,7 @@ GaitEvents file_gait_events(const Trial& trial) {
         }
         // Header and EVENT-group copies of one event are merged by the reader; drop any leftover twin.
         if (!seen.insert({static_cast<int>(kind->side), static_cast<int>(kind->type), e.frame_number}).second) continue;
-        out.events.push_back({kind->side, kind->type, e.frame_number, trial.file_time_s(e.frame_number), "file"});
+        out.events.push_back({kind->side, kind->type, e.frame_number, trial.file_time_s(e.frame_number), EventOrigin::File});
     }
     gait_detail::sort_events(out.events);
     if (!unrecognised.empty() && !out.events.empty()) {

@@ -199,7 +199,7 @@ GaitEvent make_event(const Trial& t, Side side, GaitEventType type, double sampl
     const double frames = sample / static_cast<double>(t.analog_samples_per_frame);
     e.time_s = (t.first_frame - 1 + frames) / t.point_rate_hz;
     e.frame_number = event_frame_number(e.time_s, t.point_rate_hz);
-    e.source = "forceplate";
+    e.source = EventOrigin::ForcePlate;
     return e;
 }
 

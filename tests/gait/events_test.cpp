@@ -81,7 +81,7 @@ TEST(FileEvents, SourceFileWithoutEventsIsAnError) {
 
 GaitEvents events_of(std::initializer_list<std::tuple<Side, GaitEventType, int>> list) {
     GaitEvents ev;
-    for (const auto& [s, ty, f] : list) ev.events.push_back({s, ty, f, (f - 1) / 100.0, "file"});
+    for (const auto& [s, ty, f] : list) ev.events.push_back({s, ty, f, (f - 1) / 100.0, EventOrigin::File});
     return ev;
 }
 

@@ -104,7 +104,7 @@ TEST(ForcePlateEvents, CleanContactGivesSubFrameCrossingsOfTheThreshold) {
     EXPECT_NEAR(off.time_s, file_time(80 - 20.0 / 70), 1e-6);
     EXPECT_EQ(strike.frame_number, 21);
     EXPECT_EQ(off.frame_number, 81);
-    EXPECT_EQ(strike.source, "forceplate");
+    EXPECT_EQ(strike.source, EventOrigin::ForcePlate);
 }
 
 TEST(ForcePlateEvents, OtherFootStandingOnThePlateIsNotClean) {
