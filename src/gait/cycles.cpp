@@ -107,6 +107,82 @@ Eigen::Vector3d floor_velocity(const Trial& t, const GaitEvents& events, double 
     }
     return out;
 }
+// The events of one side and of the other, as frame numbers.
+struct SideEvents {
+    std::vector<int> fs, fo, other_fs, other_fo;
+};
+
+// A fragment (initiation or termination) from `start` to `end`: no spatiotemporal parameters.
+GaitCycle fragment(Side side, int start, int end, std::optional<int> foot_off, CycleStatus status, double rate) {
+    GaitCycle c;
+    c.side = side;
+    c.start_frame = start;
+    c.end_frame = end;
+    c.duration_s = (end - start) / rate;
+    c.foot_off_frame = foot_off;
+    c.stance_pct = c.cadence_steps_per_min = c.stride_length_mm = c.speed_m_s = c.double_support_pct = kNaN;
+    c.complete = false;
+    c.status = status;
+    return c;
+}
+
+// Stride length: the straight-line distance between the heel marker at the two foot strikes, over
+// the floor (on a treadmill the belt carried the first footprint back meanwhile).
+double stride_length_mm(const Trial& trial, std::optional<std::size_t> heel, const GaitCycle& c, const Eigen::Vector3d& floor_v,
+                        double scale) {
+    if (!heel) return kNaN;
+    const MarkerView v = trial.marker(*heel);
+    const auto a = static_cast<std::size_t>(c.start_frame - trial.first_frame);
+    const auto b = static_cast<std::size_t>(c.end_frame - trial.first_frame);
+    if (!(a < trial.frame_count && b < trial.frame_count && v.is_valid(a) && v.is_valid(b))) return kNaN;
+    return scale * (v.xyz.col(static_cast<Eigen::Index>(b)).cast<double>() - v.xyz.col(static_cast<Eigen::Index>(a)).cast<double>() -
+                    floor_v * c.duration_s)
+                       .norm();
+}
+
+// One cycle from the strike fs[k] to fs[k + 1], with its spatiotemporal parameters.
+GaitCycle stride(const Trial& trial, Side side, const SideEvents& ev, std::size_t k, std::optional<std::size_t> heel,
+                 const Eigen::Vector3d& floor_v, double rate, double scale) {
+    GaitCycle c;
+    c.side = side;
+    c.start_frame = ev.fs[k];
+    c.end_frame = ev.fs[k + 1];
+    c.duration_s = (c.end_frame - c.start_frame) / rate;
+    c.foot_off_frame = first_in(ev.fo, c.start_frame, c.end_frame);
+    // Two strides per minute of cadence are counted as steps: each stride has two steps.
+    c.cadence_steps_per_min = 120.0 / c.duration_s;
+    c.stance_pct = c.foot_off_frame ? 100.0 * (*c.foot_off_frame - c.start_frame) / (c.end_frame - c.start_frame) : kNaN;
+    c.stride_length_mm = stride_length_mm(trial, heel, c, floor_v, scale);
+    c.speed_m_s = c.stride_length_mm / 1000.0 / c.duration_s;
+    // Double support: from this foot's strike to the other foot's off (loading response), plus
+    // from the other foot's strike to this foot's off (pre-swing); Perry 1992.
+    c.double_support_pct = kNaN;
+    if (c.foot_off_frame) {
+        const auto o_off = first_in(ev.other_fo, c.start_frame, *c.foot_off_frame);
+        const auto o_strike = first_in(ev.other_fs, o_off.value_or(c.start_frame), *c.foot_off_frame + 1);
+        if (o_off && o_strike)
+            c.double_support_pct = 100.0 * ((*o_off - c.start_frame) + (*c.foot_off_frame - *o_strike)) / (c.end_frame - c.start_frame);
+    }
+    const auto offs = std::count_if(ev.fo.begin(), ev.fo.end(), [&](int f) { return f > c.start_frame && f < c.end_frame; });
+    if (offs != 1) {
+        c.complete = false;
+        c.status = offs == 0 ? CycleStatus::NoFootOff : CycleStatus::Irregular;
+    }
+    return c;
+}
+
+// A stride far longer or shorter than the side's median hides a missed or spurious strike.
+void mark_irregular(std::vector<GaitCycle>& side_cycles) {
+    std::vector<double> d;
+    for (const auto& c : side_cycles)
+        if (c.complete) d.push_back(c.duration_s);
+    const double med = gait_detail::median(d);
+    for (auto& c : side_cycles)
+        if (c.complete && std::isfinite(med) && (c.duration_s > 1.5 * med || c.duration_s < med / 1.5)) {
+            c.complete = false;
+            c.status = CycleStatus::Irregular;
+        }
+}
 }  // namespace
 
 GaitCycles gait_cycles(const Trial& trial, const GaitEvents& events) {
@@ -115,102 +191,28 @@ GaitCycles gait_cycles(const Trial& trial, const GaitEvents& events) {
     const double scale = gait_detail::mm_per_unit(trial.point_units);
     const Eigen::Vector3d floor_v = floor_velocity(trial, events, rate, scale, out.warnings);
     out.floor_speed_m_s = scale * floor_v.norm() / 1000.0;
-    for (Side side : {Side::Left, Side::Right}) {
+    for (Side side : kSides) {
         const Side other = side == Side::Left ? Side::Right : Side::Left;
-        const auto fs = frames_of(events, side, GaitEventType::FootStrike);
-        const auto fo = frames_of(events, side, GaitEventType::FootOff);
-        const auto ofs = frames_of(events, other, GaitEventType::FootStrike);
-        const auto ofo = frames_of(events, other, GaitEventType::FootOff);
+        const SideEvents ev{frames_of(events, side, GaitEventType::FootStrike), frames_of(events, side, GaitEventType::FootOff),
+                            frames_of(events, other, GaitEventType::FootStrike), frames_of(events, other, GaitEventType::FootOff)};
         const auto heel = heel_marker(trial, side);
         std::vector<GaitCycle> side_cycles;
-
         // Gait initiation: what the trial holds of this foot before its first foot strike.
-        if (!fs.empty() && fs.front() > trial.first_frame) {
-            GaitCycle c;
-            c.side = side;
-            c.start_frame = trial.first_frame;
-            c.end_frame = fs.front();
-            c.duration_s = (c.end_frame - c.start_frame) / rate;
-            c.foot_off_frame = first_in(fo, c.start_frame, c.end_frame);
-            c.stance_pct = c.cadence_steps_per_min = c.stride_length_mm = c.speed_m_s = c.double_support_pct = kNaN;
-            c.complete = false;
-            c.status = CycleStatus::Initiation;
-            side_cycles.push_back(c);
-        }
-        for (std::size_t k = 0; k + 1 < fs.size(); ++k) {
-            GaitCycle c;
-            c.side = side;
-            c.start_frame = fs[k];
-            c.end_frame = fs[k + 1];
-            c.duration_s = (c.end_frame - c.start_frame) / rate;
-            c.foot_off_frame = first_in(fo, c.start_frame, c.end_frame);
-            // Two strides per minute of cadence are counted as steps: each stride has two steps.
-            c.cadence_steps_per_min = 120.0 / c.duration_s;
-            if (c.foot_off_frame) c.stance_pct = 100.0 * (*c.foot_off_frame - c.start_frame) / (c.end_frame - c.start_frame);
-            else c.stance_pct = kNaN;
-            // Stride length: the straight-line distance between the heel marker at the two foot strikes,
-            // over the floor (on a treadmill the belt carried the first footprint back meanwhile).
-            c.stride_length_mm = kNaN;
-            if (heel) {
-                const MarkerView v = trial.marker(*heel);
-                const auto a = static_cast<std::size_t>(c.start_frame - trial.first_frame);
-                const auto b = static_cast<std::size_t>(c.end_frame - trial.first_frame);
-                if (a < trial.frame_count && b < trial.frame_count && v.is_valid(a) && v.is_valid(b))
-                    c.stride_length_mm = scale * (v.xyz.col(static_cast<Eigen::Index>(b)).cast<double>() -
-                                                  v.xyz.col(static_cast<Eigen::Index>(a)).cast<double>() -
-                                                  floor_v * c.duration_s).norm();
-            }
-            c.speed_m_s = c.stride_length_mm / 1000.0 / c.duration_s;
-            // Double support: from this foot's strike to the other foot's off (loading response), plus
-            // from the other foot's strike to this foot's off (pre-swing); Perry 1992.
-            c.double_support_pct = kNaN;
-            if (c.foot_off_frame) {
-                const auto o_off = first_in(ofo, c.start_frame, *c.foot_off_frame);
-                const auto o_strike = first_in(ofs, o_off.value_or(c.start_frame), *c.foot_off_frame + 1);
-                if (o_off && o_strike)
-                    c.double_support_pct = 100.0 * ((*o_off - c.start_frame) + (*c.foot_off_frame - *o_strike)) /
-                                           (c.end_frame - c.start_frame);
-            }
-            const std::size_t offs = static_cast<std::size_t>(std::count_if(
-                fo.begin(), fo.end(), [&](int f) { return f > c.start_frame && f < c.end_frame; }));
-            if (offs != 1) {
-                c.complete = false;
-                c.status = offs == 0 ? CycleStatus::NoFootOff : CycleStatus::Irregular;
-            }
-            side_cycles.push_back(c);
-        }
-        // A stride far longer or shorter than the side's median hides a missed or spurious strike.
-        {
-            std::vector<double> d;
-            for (const auto& c : side_cycles)
-                if (c.complete) d.push_back(c.duration_s);
-            const double med = gait_detail::median(d);
-            for (auto& c : side_cycles)
-                if (c.complete && std::isfinite(med) && (c.duration_s > 1.5 * med || c.duration_s < med / 1.5)) {
-                    c.complete = false;
-                    c.status = CycleStatus::Irregular;
-                }
-        }
+        if (!ev.fs.empty() && ev.fs.front() > trial.first_frame)
+            side_cycles.push_back(fragment(side, trial.first_frame, ev.fs.front(), first_in(ev.fo, trial.first_frame, ev.fs.front()),
+                                           CycleStatus::Initiation, rate));
+        for (std::size_t k = 0; k + 1 < ev.fs.size(); ++k) side_cycles.push_back(stride(trial, side, ev, k, heel, floor_v, rate, scale));
+        mark_irregular(side_cycles);
         // Gait termination: what follows the last foot strike.
-        if (!fs.empty() && fs.back() < trial.last_frame()) {
-            GaitCycle c;
-            c.side = side;
-            c.start_frame = fs.back();
-            c.end_frame = trial.last_frame();
-            c.duration_s = (c.end_frame - c.start_frame) / rate;
-            c.foot_off_frame = first_in(fo, c.start_frame, c.end_frame + 1);
-            c.stance_pct = c.cadence_steps_per_min = c.stride_length_mm = c.speed_m_s = c.double_support_pct = kNaN;
-            c.complete = false;
-            c.status = CycleStatus::Termination;
-            side_cycles.push_back(c);
-        }
+        if (!ev.fs.empty() && ev.fs.back() < trial.last_frame())
+            side_cycles.push_back(fragment(side, ev.fs.back(), trial.last_frame(), first_in(ev.fo, ev.fs.back(), trial.last_frame() + 1),
+                                           CycleStatus::Termination, rate));
         const auto n_complete = std::count_if(side_cycles.begin(), side_cycles.end(), [](const GaitCycle& c) { return c.complete; });
         if (n_complete == 0)
-            out.warnings.push_back(fmt::format("no complete gait cycle on the {} side ({} foot strikes, {} foot offs)",
-                                               side_word(side), fs.size(), fo.size()));
+            out.warnings.push_back(fmt::format("no complete gait cycle on the {} side ({} foot strikes, {} foot offs)", side_word(side),
+                                               ev.fs.size(), ev.fo.size()));
         else if (!heel)
-            out.warnings.push_back(fmt::format("no {} heel marker: stride length and speed are unknown",
-                                               side_word(side)));
+            out.warnings.push_back(fmt::format("no {} heel marker: stride length and speed are unknown", side_word(side)));
         out.cycles.insert(out.cycles.end(), side_cycles.begin(), side_cycles.end());
     }
     return out;
