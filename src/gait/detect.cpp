@@ -501,13 +501,55 @@ void add_events(std::vector<GaitEvent>& out, const Trial& t, const std::vector<s
         out.push_back({side, type, frame, t.file_time_s(frame), source});
     }
 }
+// Gap report: frames where any marker the method uses is missing, and frames without a direction.
+void report_gaps(const Trial& trial, const EventMarkers& m, DetectionMethod method, const Frames& fr, std::vector<std::string>& warnings) {
+    const std::size_t n = trial.frame_count;
+    std::vector<std::pair<std::string, std::size_t>> per_marker;
+    std::vector<std::uint8_t> gap(n, 0);
+    auto count = [&](std::size_t idx) {
+        const MarkerView v = trial.marker(idx);
+        std::size_t c = 0;
+        for (std::size_t f = 0; f < n; ++f)
+            if (!v.is_valid(f)) {
+                ++c;
+                gap[f] = 1;
+            }
+        if (c) per_marker.emplace_back(std::string(v.label), c);
+    };
+    for (auto i : {m.left_heel, m.left_toe, m.right_heel, m.right_toe}) count(i);
+    if (method == DetectionMethod::Coordinate)
+        for (auto i : m.pelvis) count(i);
+    const auto frames = static_cast<std::size_t>(std::count(gap.begin(), gap.end(), 1));
+    if (frames) {
+        std::string list;
+        for (const auto& [l, c] : per_marker) list += fmt::format("{}{} {}", list.empty() ? "" : ", ", l, c);
+        warnings.push_back(fmt::format(
+            "{} of {} frames have marker gaps ({}); events are not searched in those frames", frames, n, list));
+    }
+    std::size_t no_dir = 0;
+    for (std::size_t f = 0; f < n; ++f)
+        if (!fr.ok[f] && !gap[f]) ++no_dir;
+    if (method == DetectionMethod::Coordinate && no_dir)
+        warnings.push_back(fmt::format(
+            "{} frames have no direction of progression (the pelvis stands still and no ASIS markers orient it); "
+            "they are skipped",
+            no_dir));
+}
+
+// The median interval of a side's strikes (the stride duration, 0.5-2 s; 1 s with fewer than two).
+double median_stride_s(std::vector<std::size_t> strikes, double rate_hz) {
+    if (strikes.size() < 2) return 1.0;
+    std::sort(strikes.begin(), strikes.end());
+    std::vector<double> intervals;
+    for (std::size_t i = 1; i < strikes.size(); ++i) intervals.push_back(static_cast<double>(strikes[i] - strikes[i - 1]) / rate_hz);
+    return std::clamp(gait_detail::median(intervals), 0.5, 2.0);
+}
 }  // namespace
 
 GaitEvents detect_gait_events(const Trial& trial, DetectionMethod method, const DetectionOptions& o) {
     if (!(trial.point_rate_hz > 0)) throw Error(trial.source, "kinematic event detection needs a point rate");
     const EventMarkers m = find_event_markers(trial);
     const double scale = gait_detail::mm_per_unit(trial.point_units);
-    const std::size_t n = trial.frame_count;
     GaitEvents out;
     out.source_used = fmt::format("kinematic:{}", to_string(method));
 
@@ -517,39 +559,7 @@ GaitEvents detect_gait_events(const Trial& trial, DetectionMethod method, const 
     const Vec3 up = find_up(pelvis, lheel, rheel, trial.source);
     const Frames fr = progression(trial, m, pelvis, up, scale);
 
-    // Gap report: frames where any marker the method uses is missing.
-    {
-        std::vector<std::pair<std::string, std::size_t>> per_marker;
-        std::vector<std::uint8_t> gap(n, 0);
-        auto count = [&](std::size_t idx) {
-            const MarkerView v = trial.marker(idx);
-            std::size_t c = 0;
-            for (std::size_t f = 0; f < n; ++f)
-                if (!v.is_valid(f)) {
-                    ++c;
-                    gap[f] = 1;
-                }
-            if (c) per_marker.emplace_back(std::string(v.label), c);
-        };
-        for (auto i : {m.left_heel, m.left_toe, m.right_heel, m.right_toe}) count(i);
-        if (method == DetectionMethod::Coordinate)
-            for (auto i : m.pelvis) count(i);
-        const auto frames = static_cast<std::size_t>(std::count(gap.begin(), gap.end(), 1));
-        if (frames) {
-            std::string list;
-            for (const auto& [l, c] : per_marker) list += fmt::format("{}{} {}", list.empty() ? "" : ", ", l, c);
-            out.warnings.push_back(fmt::format(
-                "{} of {} frames have marker gaps ({}); events are not searched in those frames", frames, n, list));
-        }
-        std::size_t no_dir = 0;
-        for (std::size_t f = 0; f < n; ++f)
-            if (!fr.ok[f] && !gap[f]) ++no_dir;
-        if (method == DetectionMethod::Coordinate && no_dir)
-            out.warnings.push_back(fmt::format(
-                "{} frames have no direction of progression (the pelvis stands still and no ASIS markers orient it); "
-                "they are skipped",
-                no_dir));
-    }
+    report_gaps(trial, m, method, fr, out.warnings);
 
     const auto min_len = static_cast<std::size_t>(std::max(3.0, std::round(o.min_segment_s * trial.point_rate_hz)));
     const EventOrigin src = method == DetectionMethod::Coordinate ? EventOrigin::KinematicCoordinate : EventOrigin::KinematicVelocity;
@@ -578,15 +588,7 @@ GaitEvents detect_gait_events(const Trial& trial, DetectionMethod method, const 
             // The window is for a 1 s stride and scales with this side's stride duration (the median
             // interval of its strikes, 0.5-2 s): everything in a slower stride, Zeni's lag included,
             // takes longer.
-            double stride_s = 1.0;
-            if (strikes.size() >= 2) {
-                std::vector<std::size_t> sorted = strikes;
-                std::sort(sorted.begin(), sorted.end());
-                std::vector<double> intervals;
-                for (std::size_t i = 1; i < sorted.size(); ++i)
-                    intervals.push_back(static_cast<double>(sorted[i] - sorted[i - 1]) / trial.point_rate_hz);
-                stride_s = std::clamp(gait_detail::median(intervals), 0.5, 2.0);
-            }
+            const double stride_s = median_stride_s(strikes, trial.point_rate_hz);
             const OffRefinement r{static_cast<std::size_t>(std::round(o.off_refine_window_s * stride_s * trial.point_rate_hz)),
                                   static_cast<std::size_t>(std::round(0.3 * trial.point_rate_hz)), o.off_toe_rise_mm_s,
                                   o.off_clearance_mm};
