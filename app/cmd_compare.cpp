@@ -27,7 +27,7 @@ struct Opts {
     std::string model = "paper", static_a, static_b, normative, normative_speed = "Free";
     bool no_plots = false, flat_foot = false;
     int max_gap = 10;
-    double lowpass_hz = 0.0;
+    double lowpass_hz = 0.0, alpha = 0.05;
 };
 
 // --table-frames every:N | F1,F2,... (offsets in frames from the step start).
@@ -139,6 +139,8 @@ void register_options(CLI::App* cmd, Opts& o) {
     cmd->add_option("--normative", o.normative, "Normative data: a file, or a name (schwartz2008) in the shared data");
     cmd->add_option("--normative-speed", o.normative_speed, "Speed group of the normative data")
         ->check(CLI::IsMember({"VerySlow", "Slow", "Free", "Fast", "VeryFast"}))->capture_default_str();
+    cmd->add_option("--alpha", o.alpha, "With --vs: the family-wise error rate of each variable's SPM{t} (0 < alpha < 0.5)")
+        ->check(CLI::Range(1e-9, 0.5 - 1e-9))->capture_default_str();
     cmd->add_option("--markerset", o.markerset, "Marker-set preset or TOML file")->capture_default_str();
     cmd->add_option("--convention", o.convention, "interior or clinical angles")
         ->check(CLI::IsMember({"interior", "clinical"}))->capture_default_str();
@@ -166,6 +168,7 @@ void run_compare(const Opts& o, const std::string& command_line) {
     parse_table_frames(o.table_frames, co);
     if (o.side != "both") co.only_side = o.side == "left" ? Side::Left : Side::Right;
     co.normative = normative_of(o);
+    co.spm_alpha = o.alpha;
 
     RecordingOptions ro;
     ro.model = model_of(o.model);

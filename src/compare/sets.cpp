@@ -106,8 +106,11 @@ std::string spm_cluster_sentence(const std::string& name, const std::string& lab
     std::string text = label.empty() ? name : label;
     if (!text.empty()) text[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(text[0])));
     const std::string p = cluster.p < 0.001 ? std::string("p < 0.001") : fmt::format("p = {:.3f}", cluster.p);
-    return fmt::format("{}: B is {}° {} from {:.0f} % to {:.0f} % of the cycle ({})", text,
-                       fixed_or(amount, amount >= 0.95 ? 0 : 1, "?"), diff >= 0 ? more : less, from, to, p);
+    // Whole percents, unless the cluster is narrower than that.
+    const int decimals = std::lround(from) == std::lround(to) ? 1 : 0;
+    return fmt::format("{}: B is {}° {} from {:.{}f} % to {:.{}f} % of the cycle ({})", text,
+                       fixed_or(amount, amount >= 0.95 ? 0 : 1, "?"), diff >= 0 ? more : less, from, decimals, to,
+                       decimals, p);
 }
 
 CycleCurves condition_cycle_curves(const Comparison& cmp, Role role) {

@@ -393,7 +393,7 @@ Figure spm_figure(const JointComparison& jc, const Comparison& cmp) {
         b.hi = {tmax, tmax};
         b.colour = {255, 165, 0};
         b.alpha = 0.25;
-        b.label = bottom.bands.empty() ? "cluster (p < alpha)" : "";
+        b.label = bottom.bands.empty() ? "supra-threshold cluster" : "";
         bottom.bands.push_back(std::move(b));
     }
     bottom.lines.push_back({x, t, {0, 0, 0}, false, 2.0, "t"});
