@@ -97,8 +97,9 @@ def main():
         over_real = (max(py[0], pyv[0]) / cpp[0] - 1) * 100
         over_cpu = (max(py[1], pyv[1]) / cpp[1] - 1) * 100
         worst = max(worst, over_cpu)
+        ratio = max(py[1], pyv[1]) / cpp[1]
         print(f"{name:<18} {mb:>7.2f} {cpp[0]:>6.3f} /{cpp[1]:>6.3f} {py[0]:>6.3f} /{py[1]:>6.3f} "
-              f"{pyv[0]:>6.3f} /{pyv[1]:>6.3f} {over_real:>6.1f}% / {over_cpu:>5.1f}%")
+              f"{pyv[0]:>6.3f} /{pyv[1]:>6.3f} {over_real:>6.1f}% / {over_cpu:>5.1f}%  (CPU ratio {ratio:.3f})")
     print(f"worst CPU-time overhead of Python over C++: {worst:.1f}% (target <= 10%): {'met' if worst <= 10 else 'NOT met'}")
     return 0
 
