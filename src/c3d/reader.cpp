@@ -117,6 +117,8 @@ private:
     template <Processor P>
     void decode_analogs(const std::byte* data, std::size_t frame_bytes);
     void read_events();
+    std::vector<Event> read_group_events();
+    std::vector<Event> read_header_events();
     void repair_text();
 
     std::span<const std::byte> b_;
@@ -730,8 +732,8 @@ std::string trim(std::string s) {
     return s;
 }
 
-void Reader::read_events() {
-    const double rate = t_.point_rate_hz;
+// The events of the EVENT group (C3D guide, "The EVENT group").
+std::vector<Event> Reader::read_group_events() {
     std::vector<Event> group_events;
     const ParameterTree& P = t_.parameters;
     // The C3D guide names the group EVENT; some systems (BKIN Technologies) write EVENTS, with the
@@ -775,6 +777,11 @@ void Reader::read_events() {
         }
     }
 
+    return group_events;
+}
+
+// The header's event table: up to 18 times with 4-character labels and display flags.
+std::vector<Event> Reader::read_header_events() {
     std::vector<Event> header_events;
     const std::byte* hb = b_.data();
     const std::uint16_t key = codec_.u16(hb + 298);
@@ -795,6 +802,13 @@ void Reader::read_events() {
         }
     }
 
+    return header_events;
+}
+
+void Reader::read_events() {
+    const double rate = t_.point_rate_hz;
+    std::vector<Event> group_events = read_group_events();
+    std::vector<Event> header_events = read_header_events();
     // Merge: a header event is the same as a group event when both fall on the same frame and the
     // 4-character header label is the start of the group label (header labels are truncated).
     for (Event& he : header_events) {
