@@ -278,7 +278,9 @@ void write_outputs(const fs::path& out, const std::vector<InputFile>& files, con
 }
 
 void run_batch(const BatchOptions& o) {
-    const fs::path out = fs::absolute(fs::path(o.out)).lexically_normal();
+    fs::path out = fs::absolute(fs::path(o.out)).lexically_normal();
+    if (out.filename().empty()) out = out.parent_path();  // "OUT/" names the folder OUT
+    if (out.filename().empty() || out == out.root_path()) throw Error(o.out, "is not a folder that can be written as a whole");
     check_replaceable(out);
     const auto files = collect_inputs(o.inputs);
     Analysis an;

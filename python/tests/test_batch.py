@@ -150,3 +150,9 @@ def test_model_angles_files_equal_the_angles_command(shared, gaitcmp_bin, tmp_pa
     # Gait.c3d (Helen Hayes markers) has no Plug-in Gait subject: its row says why, the batch goes on.
     gait = trials[str(shared / "c3d" / "others" / "Gait.c3d")]
     assert gait["status"] == "ok" and gait["angles"].startswith("error: ")
+
+
+def test_output_folder_with_a_trailing_slash(synth_dir, gaitcmp_bin, tmp_path):
+    batch(gaitcmp_bin, str(tmp_path / "out") + "/", synth_dir / "walk1.c3d")
+    assert sorted(os.listdir(tmp_path / "out")) == ["cycles.csv", "trials.csv"]
+    assert sorted(os.listdir(tmp_path)) == ["out"]
