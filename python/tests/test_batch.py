@@ -70,12 +70,13 @@ def test_bad_files_are_rows_and_names_are_escaped(synth_dir, gaitcmp_bin, tmp_pa
     assert len(cycles) == sum(int(t["cycles_left"]) + int(t["cycles_right"]) for t in trials.values() if t["status"] == "ok")
 
 
-def test_cycles_equal_the_cycles_command(shared, gaitcmp_bin, tmp_path):
+@pytest.mark.parametrize("events", ["auto", "kinematic"])
+def test_cycles_equal_the_cycles_command(shared, gaitcmp_bin, tmp_path, events):
     files = [shared / "c3d" / m for m in MOTION]
-    batch(gaitcmp_bin, tmp_path / "out", *files)
+    batch(gaitcmp_bin, tmp_path / "out", *files, "--events", events)
     rows = table(tmp_path / "out" / "cycles.csv")
     for f in files:
-        ref = [c for c in cli_json(gaitcmp_bin, "cycles", f, "--json")["cycles"] if c["complete"]]
+        ref = [c for c in cli_json(gaitcmp_bin, "cycles", f, "--source", events, "--json")["cycles"] if c["complete"]]
         got = [r for r in rows if r["file"] == str(f)]
         assert len(got) == len(ref) > 0, f
         for r, c in zip(got, ref):
