@@ -357,6 +357,11 @@ TEST(SpmSentence, SaysWhereAndHowMuchInTheVariablesWords) {
               "Right ankle dorsi/plantar flexion: B is 8° more plantarflexed from 62 % to 74 % of the cycle (p < 0.001)");
     EXPECT_EQ(spm_cluster_sentence("LKnee", "left knee", c, a, b, 101),
               "Left knee: B is 8° higher from 62 % to 74 % of the cycle (p < 0.001)");
+    // Narrower than 1 %: tenths, so the two ends differ; the difference at the middle node.
+    c.start = 7.6;
+    c.end = 8.4;
+    EXPECT_EQ(spm_cluster_sentence("LHipAngles.Y", "Left hip ab/adduction", c, b, a, 101),
+              "Left hip ab/adduction: B is 8° more abducted from 7.6 % to 8.4 % of the cycle (p < 0.001)");
 }
 
 // Values near 1e9 with SD sqrt(30): the one-pass sum-of-squares formula loses every digit here.
