@@ -90,13 +90,15 @@ void add_events(CLI::App& app) {
         std::string file, write_c3d, out;
         EventArgs ev;
         bool json = false, csv = false;
+        std::string format;
     };
     auto o = std::make_shared<Opts>();
     auto* cmd = app.add_subcommand("events", "List gait events (foot strike, foot off) from the file or detected from the markers");
     cmd->add_option("FILE", o->file, "C3D file")->required();
     add_event_options(cmd, o->ev);
-    auto* j = cmd->add_flag("--json", o->json, "Print JSON");
-    cmd->add_flag("--csv", o->csv, "Print CSV")->excludes(j);
+    auto* f = cmd->add_option("--format", o->format, "text, json or csv (as the other commands)")->check(CLI::IsMember({"text", "json", "csv"}));
+    auto* j = cmd->add_flag("--json", o->json, "Print JSON (--format json)")->excludes(f);
+    cmd->add_flag("--csv", o->csv, "Print CSV (--format csv)")->excludes(j)->excludes(f);
     cmd->add_option("--write-c3d", o->write_c3d, "Also write a copy of FILE with these events in its EVENT group");
     cmd->add_option("-o,--output", o->out, "Output file (default: stdout)");
     cmd->callback([o] {
@@ -108,7 +110,8 @@ void add_events(CLI::App& app) {
             copy.events = to_c3d_events(ev, t);
             write_c3d(copy, o->write_c3d);
         }
-        emit(o->out, o->json ? events_json(t, ev) : o->csv ? events_csv(ev) : events_text(ev));
+        const bool json = o->json || o->format == "json", csv = o->csv || o->format == "csv";
+        emit(o->out, json ? events_json(t, ev) : csv ? events_csv(ev) : events_text(ev));
     });
 }
 
@@ -198,6 +201,7 @@ void add_cycles(CLI::App& app) {
         std::string file, which = "all", side = "both", out;
         EventArgs ev;
         bool json = false;
+        std::string format;
     };
     auto o = std::make_shared<Opts>();
     auto* cmd = app.add_subcommand("cycles", "List gait cycles per side with their spatio-temporal parameters");
@@ -205,7 +209,8 @@ void add_cycles(CLI::App& app) {
     add_event_options(cmd, o->ev);
     cmd->add_option("--cycle", o->which, "first, middle, last, N (1-based among complete cycles) or all")->capture_default_str();
     cmd->add_option("--side", o->side, "left, right or both")->check(CLI::IsMember({"left", "right", "both"}))->capture_default_str();
-    cmd->add_flag("--json", o->json, "Print JSON");
+    auto* format = cmd->add_option("--format", o->format, "text or json (as the other commands)")->check(CLI::IsMember({"text", "json"}));
+    cmd->add_flag("--json", o->json, "Print JSON (--format json)")->excludes(format);
     cmd->add_option("-o,--output", o->out, "Output file (default: stdout)");
     cmd->callback([o] {
         const Trial t = load(o->file);
@@ -223,7 +228,7 @@ void add_cycles(CLI::App& app) {
             for (const auto& f : missing_sides) all += (all.empty() ? "" : "; ") + f;
             throw Error(t.source, all);
         }
-        const std::string text = o->json ? cycles_json(t, ev, cyc, rows, missing_sides) : cycles_text(ev, cyc, rows);
+        const std::string text = o->json || o->format == "json" ? cycles_json(t, ev, cyc, rows, missing_sides) : cycles_text(ev, cyc, rows);
         for (const auto& f : missing_sides) fmt::print(stderr, "gaitcmp: warning: {}: {}\n", sanitize_utf8(t.source), f);
         emit(o->out, text);
     });

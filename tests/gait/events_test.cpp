@@ -234,6 +234,9 @@ TEST(EventsCli, CyclesOnATreadmillReportTheBeltAndStridesOverIt) {
     EXPECT_NE(text.out.find(fmt::format("floor   moving at {:.2f} m/s (treadmill)", r.mean_speed_m_s)), std::string::npos) << text.out;
     const auto json = run(cmd + " --json --cycle all");
     ASSERT_EQ(json.status, 0) << json.err;
+    // --format json, as the other commands spell it, is the same document.
+    EXPECT_EQ(run(cmd + " --format json --cycle all").out, json.out);
+    EXPECT_EQ(run(cmd + " --format json --json").status, 1);
     const auto j = nlohmann::json::parse(json.out);
     EXPECT_NEAR(j["floor_speed_m_s"].get<double>(), r.mean_speed_m_s, 1e-3);
     int complete = 0;
