@@ -1,6 +1,8 @@
 // Option blocks shared by several commands (cli_options.hpp).
 #include "cli_options.hpp"
 
+#include <string>
+
 namespace gaitcmp::cli {
 
 void add_marker_processing_options(CLI::App* cmd, int& max_gap_frames, double& lowpass_hz) {
@@ -8,7 +10,17 @@ void add_marker_processing_options(CLI::App* cmd, int& max_gap_frames, double& l
         ->check(CLI::Range(0, 100000))
         ->capture_default_str();
     cmd->add_option("--lowpass", lowpass_hz, "Zero-lag 4th-order Butterworth low-pass of the markers at HZ (default off)")
-        ->check(CLI::PositiveNumber);
+        ->check(CLI::Validator(
+            [](std::string& v) {
+                double hz = 0.0;
+                try {
+                    hz = std::stod(v);
+                } catch (const std::exception&) {
+                    return std::string("must be a frequency in Hz");
+                }
+                return hz > 0 && hz < 1e6 ? std::string() : std::string("must be a frequency above 0 Hz");
+            },
+            "HZ > 0"));
 }
 
 }  // namespace gaitcmp::cli

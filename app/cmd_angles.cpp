@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "cli.hpp"
+#include "cli_options.hpp"
 #include "gaitcmp/angles.hpp"
 #include "gaitcmp/c3d.hpp"
 #include "gaitcmp/export.hpp"
@@ -28,11 +29,7 @@ void add_angles(CLI::App& app) {
         ->capture_default_str();
     cmd->add_option("--format", o->format, "csv or json")->check(CLI::IsMember({"csv", "json"}))->capture_default_str();
     cmd->add_option("-o,--output", o->out, "Output file (default: stdout)");
-    cmd->add_option("--max-gap", o->max_gap, "Fill marker gaps of at most this many frames by cubic spline (0: off)")
-        ->check(CLI::Range(0, 100000))
-        ->capture_default_str();
-    cmd->add_option("--lowpass", o->lowpass_hz, "Zero-lag 4th-order Butterworth low-pass of the markers at HZ (default off)")
-        ->check(CLI::PositiveNumber);
+    add_marker_processing_options(cmd, o->max_gap, o->lowpass_hz);
     cmd->add_option("--model", o->model,
                     "paper (two-vector angles of --markerset), pig (Plug-in Gait from the file's markers and PROCESSING "
                     "values; see gaitcmp model) or file (model outputs stored in the C3D, e.g. Vicon's)")
