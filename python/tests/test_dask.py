@@ -40,6 +40,7 @@ def test_dask_equals_batch_with_files_and_kinematic_events(shared, gaitcmp_bin, 
     same_tables(tmp_path / "batch", tmp_path / "dask")
 
 
+@pytest.mark.filterwarnings("ignore::DeprecationWarning")  # tornado 6.2 in Debian's distributed 2022.12
 def test_dask_distributed_client_runs_the_same_script(shared, gaitcmp_bin, dask_batch, tmp_path):
     distributed = pytest.importorskip("distributed")
     folder = shared / "c3d" / "pig"
