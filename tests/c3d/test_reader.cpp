@@ -70,16 +70,12 @@ TEST_P(ReaderReference, MatchesReference) {
         }
         EXPECT_EQ(stored, want);
     }
-    std::map<std::string, int> label_count;
-    for (const auto& l : t.point_labels) ++label_count[l];
+    // Samples are taken by point index (a repeated label, as in c3d.org sample06, names several
+    // markers, each with its own trajectory).
     for (const auto& s : ref.value("point_samples", nlohmann::json::array())) {
-        std::size_t index = s["index"].get<std::size_t>();
+        const std::size_t index = s["index"].get<std::size_t>();
         const auto f = s["frame_index"].get<std::size_t>();
         const std::string label = s["label"].get<std::string>();
-        // Reference defect (c3d.org sample06): for a repeated label the reference generator looked
-        // the marker up by label, so its samples are those of the FIRST marker with that label.
-        // We check that marker here, and check below that the later ones keep their own data.
-        if (label_count[label] > 1) index = *t.find_marker(label);
         ASSERT_LT(index, t.point_count());
         ASSERT_LT(f, t.frame_count);
         const MarkerView m = t.marker(index);
