@@ -64,24 +64,6 @@ std::string events_csv(const GaitEvents& ev) {
     return s;
 }
 
-nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-
-std::string events_json(const Trial& t, const GaitEvents& ev) {
-    nlohmann::json j;
-    j["file"] = sanitize_utf8(t.source);
-    j["point_rate_hz"] = t.point_rate_hz;
-    j["source"] = ev.source_used;
-    j["events"] = nlohmann::json::array();
-    for (const auto& e : ev.events)
-        j["events"].push_back({{"side", to_string(e.side)},
-                               {"event", to_string(e.type)},
-                               {"frame", e.frame_number},
-                               {"time_s", e.time_s},
-                               {"source", to_string(e.source)}});
-    j["warnings"] = ev.warnings;
-    return j.dump(1) + "\n";
-}
-
 std::string num(double v, int decimals) { return std::isfinite(v) ? fmt::format("{:.{}f}", v, decimals) : "-"; }
 }  // namespace
 
@@ -111,80 +93,20 @@ void add_events(CLI::App& app) {
             write_c3d(copy, o->write_c3d);
         }
         const bool json = o->json || o->format == "json", csv = o->csv || o->format == "csv";
-        emit(o->out, json ? events_json(t, ev) : csv ? events_csv(ev) : events_text(ev));
+        emit(o->out, json ? events_json(t, ev).dump(1) + "\n" : csv ? events_csv(ev) : events_text(ev));
     });
 }
 
 namespace {
 
-struct CycleRow {
-    GaitCycle c;
-    int number = 0;  // 1-based among the side's complete cycles; 0 for fragments
-};
-
-// The rows of `cycles --cycle WHICH` for the sides asked. A side without a complete cycle is a
-// warning (it must not hide the other side); a bad WHICH is an error.
-std::vector<CycleRow> chosen_rows(const GaitCycles& cyc, const std::vector<Side>& sides, const std::string& which,
-                                  const std::string& file, std::vector<std::string>& missing_sides) {
-    std::vector<CycleRow> rows;
-    for (Side s : sides) {
-        const auto complete = cyc.complete(s);
-        if (complete.empty()) {
-            missing_sides.push_back(fmt::format("no complete gait cycle on the {} side", side_word(s)));
-            continue;
-        }
-        const std::vector<GaitCycle> chosen = select_cycles(cyc, s, which, file);
-        auto number_of = [&](const GaitCycle& c) {
-            for (std::size_t k = 0; k < complete.size(); ++k)
-                if (complete[k].start_frame == c.start_frame) return static_cast<int>(k + 1);
-            return 0;
-        };
-        if (which == "all") {
-            for (const auto& c : cyc.cycles)
-                if (c.side == s) rows.push_back({c, c.complete ? number_of(c) : 0});
-        } else {
-            for (const auto& c : chosen) rows.push_back({c, number_of(c)});
-        }
-    }
-    return rows;
-}
-
-std::string cycles_json(const Trial& t, const GaitEvents& ev, const GaitCycles& cyc, const std::vector<CycleRow>& rows,
-                        const std::vector<std::string>& missing_sides) {
-    nlohmann::json j;
-    j["file"] = sanitize_utf8(t.source);
-    j["events_source"] = ev.source_used;
-    j["floor_speed_m_s"] = cyc.floor_speed_m_s;
-    j["cycles"] = nlohmann::json::array();
-    for (const auto& r : rows) {
-        const auto& c = r.c;
-        j["cycles"].push_back({{"side", to_string(c.side)},
-                               {"number", r.number ? nlohmann::json(r.number) : nlohmann::json(nullptr)},
-                               {"status", to_string(c.status)},
-                               {"complete", c.complete},
-                               {"start_frame", c.start_frame},
-                               {"end_frame", c.end_frame},
-                               {"duration_s", c.duration_s},
-                               {"foot_off_frame", c.foot_off_frame ? nlohmann::json(*c.foot_off_frame) : nlohmann::json(nullptr)},
-                               {"stance_pct", number_or_null(c.stance_pct)},
-                               {"cadence_steps_per_min", number_or_null(c.cadence_steps_per_min)},
-                               {"stride_length_mm", number_or_null(c.stride_length_mm)},
-                               {"speed_m_s", number_or_null(c.speed_m_s)},
-                               {"double_support_pct", number_or_null(c.double_support_pct)}});
-    }
-    j["warnings"] = cyc.warnings;
-    for (const auto& f : missing_sides) j["warnings"].push_back(f);
-    return j.dump(1) + "\n";
-}
-
-std::string cycles_text(const GaitEvents& ev, const GaitCycles& cyc, const std::vector<CycleRow>& rows) {
+std::string cycles_text(const GaitEvents& ev, const GaitCycles& cyc, const CycleRows& rows) {
     std::string text;
     if (cyc.floor_speed_m_s > 0)
         text = fmt::format("floor   moving at {:.2f} m/s (treadmill): strides and speeds are over the belt\n", cyc.floor_speed_m_s);
     text += fmt::format("events  {}\n{:<6} {:>3} {:<12} {:>6} {:>6} {:>7} {:>6} {:>7} {:>8} {:>7} {:>6} {:>6}\n", ev.source_used,
                         "side", "#", "status", "start", "end", "dur_s", "off", "stance%", "steps/min", "stride", "m/s", "ds%");
-    for (const auto& r : rows) {
-        const auto& c = r.c;
+    for (const auto& r : rows.rows) {
+        const auto& c = r.cycle;
         text += fmt::format("{:<6} {:>3} {:<12} {:>6} {:>6} {:>7.3f} {:>6} {:>7} {:>8} {:>7} {:>6} {:>6}\n", to_string(c.side),
                             r.number ? std::to_string(r.number) : "-", to_string(c.status), c.start_frame, c.end_frame,
                             c.duration_s, c.foot_off_frame ? std::to_string(*c.foot_off_frame) : "-", num(c.stance_pct, 1),
@@ -220,16 +142,11 @@ void add_cycles(CLI::App& app) {
         std::vector<Side> sides;
         if (o->side != "right") sides.push_back(Side::Left);
         if (o->side != "left") sides.push_back(Side::Right);
-        std::vector<std::string> missing_sides;
-        const std::vector<CycleRow> rows = chosen_rows(cyc, sides, o->which, t.source, missing_sides);
         for (const auto& w : cyc.warnings) fmt::print(stderr, "gaitcmp: warning: {}: {}\n", sanitize_utf8(t.source), w);
-        if (rows.empty()) {
-            std::string all;
-            for (const auto& f : missing_sides) all += (all.empty() ? "" : "; ") + f;
-            throw Error(t.source, all);
-        }
-        const std::string text = o->json || o->format == "json" ? cycles_json(t, ev, cyc, rows, missing_sides) : cycles_text(ev, cyc, rows);
-        for (const auto& f : missing_sides) fmt::print(stderr, "gaitcmp: warning: {}: {}\n", sanitize_utf8(t.source), f);
+        const CycleRows rows = cycle_rows(cyc, sides, o->which, t.source);
+        const std::string text =
+            o->json || o->format == "json" ? cycles_json(t, ev, cyc, rows).dump(1) + "\n" : cycles_text(ev, cyc, rows);
+        for (const auto& f : rows.missing_sides) fmt::print(stderr, "gaitcmp: warning: {}: {}\n", sanitize_utf8(t.source), f);
         emit(o->out, text);
     });
 }

@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "gaitcmp/angles.hpp"
+#include "gaitcmp/cycles.hpp"
+#include "gaitcmp/events.hpp"
 #include "gaitcmp/text.hpp"
 #include "gaitcmp/trial.hpp"
 
@@ -37,5 +39,25 @@ std::string parameters_text(const ParameterTree& tree);
 // NaN, and JSON {point_rate, first_frame, frames, markerset, convention, angles, notes, ...}.
 std::string angles_to_csv(const JointAngles& angles);
 std::string angles_to_json(const JointAngles& angles);
+
+// `gaitcmp events --format json`: file, point_rate_hz, source, events [{side, event, frame, time_s,
+// source}], warnings.
+nlohmann::json events_json(const Trial& trial, const GaitEvents& events);
+
+// The cycles `gaitcmp cycles --cycle WHICH` lists for the sides asked: every cycle of the side with
+// "all", else the chosen complete ones; each numbered 1.. among the side's complete cycles (0 for
+// fragments). A side without a complete cycle is a note in missing_sides while another side has rows;
+// with no row at all, gaitcmp::Error naming the file. A bad WHICH is an Error too.
+struct CycleRow {
+    GaitCycle cycle;
+    int number = 0;
+};
+struct CycleRows {
+    std::vector<CycleRow> rows;
+    std::vector<std::string> missing_sides;
+};
+CycleRows cycle_rows(const GaitCycles& cycles, const std::vector<Side>& sides, const std::string& which, const std::string& file);
+// `gaitcmp cycles --format json`: file, events_source, floor_speed_m_s, cycles [...], warnings.
+nlohmann::json cycles_json(const Trial& trial, const GaitEvents& events, const GaitCycles& cycles, const CycleRows& rows);
 
 }  // namespace gaitcmp

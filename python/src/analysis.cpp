@@ -36,7 +36,6 @@ std::string name_of(const T& v) {
         return std::string(to_string(v));
 }
 
-json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 template <class T>
 T one_of(const std::string& what, const std::string& value, std::initializer_list<std::pair<const char*, T>> choices) {
@@ -78,78 +77,13 @@ std::vector<Side> sides_of(const std::string& side) {
     return sides;
 }
 
-// `gaitcmp events --json`.
-json events_document(const Trial& t, const GaitEvents& ev) {
-    json j;
-    j["file"] = sanitize_utf8(t.source);
-    j["point_rate_hz"] = t.point_rate_hz;
-    j["source"] = ev.source_used;
-    j["events"] = json::array();
-    for (const auto& e : ev.events)
-        j["events"].push_back({{"side", to_string(e.side)},
-                               {"event", to_string(e.type)},
-                               {"frame", e.frame_number},
-                               {"time_s", e.time_s},
-                               {"source", to_string(e.source)}});
-    j["warnings"] = ev.warnings;
-    return j;
-}
+// `gaitcmp events --format json`.
+json events_document(const Trial& t, const GaitEvents& ev) { return events_json(t, ev); }
 
-json cycle_json(const GaitCycle& c, int number) {
-    return {{"side", to_string(c.side)},
-            {"number", number ? json(number) : json(nullptr)},
-            {"status", to_string(c.status)},
-            {"complete", c.complete},
-            {"start_frame", c.start_frame},
-            {"end_frame", c.end_frame},
-            {"duration_s", c.duration_s},
-            {"foot_off_frame", c.foot_off_frame ? json(*c.foot_off_frame) : json(nullptr)},
-            {"stance_pct", number_or_null(c.stance_pct)},
-            {"cadence_steps_per_min", number_or_null(c.cadence_steps_per_min)},
-            {"stride_length_mm", number_or_null(c.stride_length_mm)},
-            {"speed_m_s", number_or_null(c.speed_m_s)},
-            {"double_support_pct", number_or_null(c.double_support_pct)}};
-}
-
-// `gaitcmp cycles --json` (app/cmd_events.cpp): the cycles of the chosen sides (every cycle with
-// "all", else the chosen complete ones), numbered 1.. among the side's complete cycles. A side
-// without a complete cycle is a warning while another side has rows, as in the CLI.
+// `gaitcmp cycles --format json`, from the same library functions as the CLI.
 json cycles_document(const Trial& t, const GaitEvents& ev, const GaitCycles& cyc, const std::string& which,
                      const std::vector<Side>& sides) {
-    json rows = json::array();
-    std::vector<std::string> missing_sides;
-    for (Side s : sides) {
-        const auto complete = cyc.complete(s);
-        if (complete.empty()) {
-            missing_sides.push_back(std::string("no complete gait cycle on the ") + (s == Side::Left ? "left" : "right") + " side");
-            continue;
-        }
-        const std::vector<GaitCycle> chosen = select_cycles(cyc, s, which, t.source);
-        auto number_of = [&](const GaitCycle& c) {
-            for (std::size_t k = 0; k < complete.size(); ++k)
-                if (complete[k].start_frame == c.start_frame) return static_cast<int>(k + 1);
-            return 0;
-        };
-        if (which == "all") {
-            for (const auto& c : cyc.cycles)
-                if (c.side == s) rows.push_back(cycle_json(c, c.complete ? number_of(c) : 0));
-        } else {
-            for (const auto& c : chosen) rows.push_back(cycle_json(c, number_of(c)));
-        }
-    }
-    if (rows.empty()) {
-        std::string all;
-        for (const auto& f : missing_sides) all += (all.empty() ? "" : "; ") + f;
-        throw Error(t.source, all);
-    }
-    json j;
-    j["file"] = sanitize_utf8(t.source);
-    j["events_source"] = ev.source_used;
-    j["floor_speed_m_s"] = cyc.floor_speed_m_s;
-    j["cycles"] = std::move(rows);
-    j["warnings"] = cyc.warnings;
-    for (const auto& f : missing_sides) j["warnings"].push_back(f);
-    return j;
+    return cycles_json(t, ev, cyc, cycle_rows(cyc, sides, which, t.source));
 }
 
 // `gaitcmp angles --model`: paper (the marker set's two-vector angles), pig (Plug-in Gait from the
