@@ -8,7 +8,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/deps.sh build
-BUILD_DIR=build-demo ./scripts/build.sh -DGAITCMP_BUILD_TESTS=OFF -DGAITCMP_BUILD_BENCH=OFF -DGAITCMP_PYTHON=OFF \
+BUILD_DIR=build-demo ./scripts/build.sh -DGAITCMP_QUICK_BUILD=ON -DGAITCMP_BUILD_TESTS=OFF -DGAITCMP_BUILD_BENCH=OFF -DGAITCMP_PYTHON=OFF \
   --target gaitcmp_cli
 bin=build-demo/gaitcmp
 out=demo-out
