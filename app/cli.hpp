@@ -4,11 +4,16 @@
 #include <CLI/CLI.hpp>
 
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "gaitcmp/trial.hpp"
 
 namespace gaitcmp::cli {
 
+// Prints "gaitcmp: warning: FILE: MESSAGE" on stderr (both as valid UTF-8).
+void warn(std::string_view file, std::string_view message);
+void warn(std::string_view file, const std::vector<std::string>& messages);
 // Prints the trial's warnings on stderr, one line each, naming the file.
 void print_warnings(const Trial& trial);
 // Writes text to OUT (atomically) or stdout when OUT is empty or "-".

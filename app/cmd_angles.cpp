@@ -52,7 +52,7 @@ void add_angles(CLI::App& app) {
             if (o->lowpass_hz > 0) ao.lowpass_hz = o->lowpass_hz;
             a = compute_joint_angles(t, ms, ao);
         }
-        for (const auto& w : a.warnings) fmt::print(stderr, "gaitcmp: warning: {}: {}\n", sanitize_utf8(t.source), sanitize_utf8(w));
+        warn(t.source, a.warnings);
         if (!o->plot.empty()) plot_angles(a, o->plot, t.source);
         if (!o->write_c3d.empty()) write_c3d(trial_with_angle_points(t, a), o->write_c3d);
         emit(o->out, o->format == "json" ? angles_to_json(a) : angles_to_csv(a));

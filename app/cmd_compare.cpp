@@ -58,7 +58,7 @@ void parse_table_frames(const std::string& spec, CompareOptions& o) {
 
 void print_recording_warnings(const Recording& r) {
     for (const auto& w : r.warnings)
-        fmt::print(stderr, "gaitcmp: warning: {}: {}\n", sanitize_utf8(r.file), sanitize_utf8(w));
+        warn(r.file, w);
 }
 
 std::string cycles_line(std::string_view role, const Recording& r) {
@@ -98,7 +98,7 @@ std::optional<SubjectMeasurements> static_subject(const std::string& static_file
     PigOptions po;
     po.flat_foot = flat_foot;
     const PigStatic st = pig_static(load(static_file), m, po);
-    for (const auto& w : st.warnings) fmt::print(stderr, "gaitcmp: warning: {}: {}\n", sanitize_utf8(static_file), sanitize_utf8(w));
+    warn(static_file, st.warnings);
     apply_static(m, st, static_file);
     return m;
 }
@@ -122,7 +122,7 @@ std::shared_ptr<const NormativeData> normative_of(const Opts& o) {
     if (const char* env = std::getenv("GAITCMP_SHARED_DATA"); env && *env) dirs.push_back(std::filesystem::path(env) / "normative");
     dirs.push_back(std::filesystem::path("..") / "shared" / "data" / "normative");
     auto norm = std::make_shared<NormativeData>(load_normative(resolve_normative(o.normative, dirs).string(), o.normative_speed));
-    for (const auto& w : norm->warnings) fmt::print(stderr, "gaitcmp: warning: {}: {}\n", sanitize_utf8(norm->file), sanitize_utf8(w));
+    warn(norm->file, norm->warnings);
     return norm;
 }
 

@@ -44,10 +44,6 @@ EventOptions event_options(const EventArgs& a) {
     return o;
 }
 
-void warn(const Trial& t, const std::vector<std::string>& warnings) {
-    for (const auto& w : warnings) fmt::print(stderr, "gaitcmp: warning: {}: {}\n", sanitize_utf8(t.source), w);
-}
-
 std::string events_text(const GaitEvents& ev) {
     std::string s = fmt::format("source  {}\nevents  {}\n{:<6} {:<12} {:>7} {:>9}\n", ev.source_used, ev.events.size(),
                                 "side", "event", "frame", "time_s");
@@ -86,7 +82,7 @@ void add_events(CLI::App& app) {
     cmd->callback([o] {
         const Trial t = load(o->file);
         const GaitEvents ev = events_of(t, o->ev);
-        warn(t, ev.warnings);
+        warn(t.source, ev.warnings);
         if (!o->write_c3d.empty()) {
             Trial copy = t;
             copy.events = to_c3d_events(ev, t);
@@ -137,16 +133,16 @@ void add_cycles(CLI::App& app) {
     cmd->callback([o] {
         const Trial t = load(o->file);
         const GaitEvents ev = events_of(t, o->ev);
-        warn(t, ev.warnings);
+        warn(t.source, ev.warnings);
         const GaitCycles cyc = gait_cycles(t, ev);
         std::vector<Side> sides;
         if (o->side != "right") sides.push_back(Side::Left);
         if (o->side != "left") sides.push_back(Side::Right);
-        for (const auto& w : cyc.warnings) fmt::print(stderr, "gaitcmp: warning: {}: {}\n", sanitize_utf8(t.source), w);
+        warn(t.source, cyc.warnings);
         const CycleRows rows = cycle_rows(cyc, sides, o->which, t.source);
         const std::string text =
             o->json || o->format == "json" ? cycles_json(t, ev, cyc, rows).dump(1) + "\n" : cycles_text(ev, cyc, rows);
-        for (const auto& f : rows.missing_sides) fmt::print(stderr, "gaitcmp: warning: {}: {}\n", sanitize_utf8(t.source), f);
+        warn(t.source, rows.missing_sides);
         emit(o->out, text);
     });
 }

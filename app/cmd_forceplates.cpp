@@ -34,7 +34,7 @@ void add_forceplates(CLI::App& app) {
         options.subtract_zero_baseline = !o->no_zero;
         const ForcePlates plates = force_plates(t, options);
         for (const auto& w : plates.warnings)
-            fmt::print(stderr, "gaitcmp: warning: {}: {}\n", sanitize_utf8(t.source), sanitize_utf8(w));
+            warn(t.source, w);
         if (plates.plates.empty()) throw Error(t.source, "no usable force plate (FORCE_PLATFORM group absent, empty or unusable)");
         emit(o->out, o->format == "json" ? force_plates_to_json(plates).dump() + "\n" : force_plates_to_csv(plates));
     });

@@ -11,9 +11,15 @@
 
 namespace gaitcmp::cli {
 
-void print_warnings(const Trial& trial) {
-    for (const auto& w : trial.warnings) fmt::print(stderr, "gaitcmp: warning: {}: {}\n", sanitize_utf8(trial.source), sanitize_utf8(w));
+void warn(std::string_view file, std::string_view message) {
+    fmt::print(stderr, "gaitcmp: warning: {}: {}\n", sanitize_utf8(file), sanitize_utf8(message));
 }
+
+void warn(std::string_view file, const std::vector<std::string>& messages) {
+    for (const auto& m : messages) warn(file, m);
+}
+
+void print_warnings(const Trial& trial) { warn(trial.source, trial.warnings); }
 
 void emit(const std::string& out_path, const std::string& text) {
     if (out_path.empty() || out_path == "-") {

@@ -75,7 +75,7 @@ void read_whole(benchmark::State& state, const std::filesystem::path& p, bool co
     for (auto _ : state) {
         if (cold) {
             state.PauseTiming();
-            gaitcmp::detail::bulk_release_cache();
+            gaitcmp::release_sample_memory();
             state.ResumeTiming();
         }
         gaitcmp::Trial t = gaitcmp::read_c3d(p);

@@ -252,9 +252,8 @@ struct CycleChoice {
 
     CycleChoice() = default;
     CycleChoice(Kind k, int n = 0) : kind(k), number(n) {}  // NOLINT: a Kind is a choice
-    // Parses the command-line form (callers that hold the text); throws gaitcmp::Error("--cycle", ...).
-    CycleChoice(const std::string& text);  // NOLINT(google-explicit-constructor)
 };
+// Parses the command-line form; throws gaitcmp::Error(what, ...) naming the forms allowed.
 CycleChoice parse_cycle_choice(std::string_view text, const std::string& what = "--cycle");
 std::string to_string(const CycleChoice& c);
 

@@ -12,6 +12,7 @@
 #include "gaitcmp/angles.hpp"
 #include "gaitcmp/cycles.hpp"
 #include "gaitcmp/events.hpp"
+#include "gaitcmp/model.hpp"
 #include "gaitcmp/text.hpp"
 #include "gaitcmp/trial.hpp"
 
@@ -59,5 +60,14 @@ struct CycleRows {
 CycleRows cycle_rows(const GaitCycles& cycles, const std::vector<Side>& sides, const std::string& which, const std::string& file);
 // `gaitcmp cycles --format json`: file, events_source, floor_speed_m_s, cycles [...], warnings.
 nlohmann::json cycles_json(const Trial& trial, const GaitEvents& events, const GaitCycles& cycles, const CycleRows& rows);
+
+// `gaitcmp model --format json` (docs/model.md): model, point_rate, first_frame, frames, outputs
+// {name: [[x, y, z] or null per frame], rounded to 1e-6}, subject {name: {value, source}}, static
+// (the calibration's offsets, or null), warnings. Without outputs, "outputs" is an empty object (the
+// Python module fills it with arrays).
+nlohmann::ordered_json model_json(const PigRun& run, bool with_outputs = true);
+// `gaitcmp model --format csv`: frame, time_s, then NAME_X, NAME_Y, NAME_Z per output; empty where
+// an output has no value.
+std::string model_csv(const PigResult& result);
 
 }  // namespace gaitcmp

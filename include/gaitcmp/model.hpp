@@ -106,6 +106,28 @@ PigResult pig_dynamic(const Trial& trial, const SubjectMeasurements& subject);
 // The same into `out`, reusing its storage (for repeated runs on trials of similar length).
 void pig_dynamic(const Trial& trial, const SubjectMeasurements& subject, PigResult& out);
 
+// What a whole model run takes besides the dynamic trial (`gaitcmp model`, `gaitcmp.model`).
+struct PigInputs {
+    const Trial* static_trial = nullptr;  // the static calibration, when there is one
+    std::optional<std::filesystem::path> vsk;
+    std::vector<std::string> settings;  // "NAME=VALUE", applied last: they override every other source
+    PigOptions options;
+};
+
+struct PigRun {
+    PigResult result;
+    std::optional<PigStatic> calibration;  // with inputs.static_trial
+    std::string static_source;             // its Trial::source
+    // Every warning, in order: the dynamic trial's from reading it, the static trial's and the
+    // calibration's (each prefixed "STATIC: "), then the model's.
+    std::vector<std::string> warnings;
+};
+
+// The measurements in order of precedence: the dynamic trial's PROCESSING group, then the .vsk, then
+// the settings; with a static trial, its offsets, and the settings once more so they still win; then
+// the dynamic model. Throws Error as the steps do.
+PigRun run_pig(const Trial& dynamic, const PigInputs& inputs);
+
 // The trial with every valid output added as a point (angles as x/y/z in degrees), named as Vicon
 // names them; an output whose name the trial already has replaces that point's samples.
 Trial trial_with_model_outputs(const Trial& trial, const PigResult& result);

@@ -11,6 +11,9 @@ namespace gaitcmp {
 
 enum class ParameterType : std::int8_t { Char = -1, Byte = 1, Int16 = 2, Float = 4 };
 
+// "char", "byte", "int16" or "float" (the names of btkdump and ezc3d).
+std::string_view to_string(ParameterType t) noexcept;
+
 struct Parameter {
     std::string name;
     std::string description;

@@ -17,8 +17,8 @@
 #include <string_view>
 #include <vector>
 
-#include "gaitcmp/bulk_allocator.hpp"
 #include "gaitcmp/parameters.hpp"
+#include "gaitcmp/sample_array.hpp"
 
 namespace gaitcmp {
 
@@ -69,10 +69,10 @@ struct Trial {
     std::string point_units;
 
     // Marker-major: xyz[(m * frame_count + f) * 3 + axis]; valid/residual/camera_mask[m * frame_count + f].
-    bulk_vector<float> xyz;
-    bulk_vector<std::uint8_t> valid;
-    bulk_vector<float> residual;
-    bulk_vector<std::uint8_t> camera_mask;
+    SampleArray<float> xyz;
+    SampleArray<std::uint8_t> valid;
+    SampleArray<float> residual;
+    SampleArray<std::uint8_t> camera_mask;
 
     double analog_rate_hz = 0.0;
     std::size_t analog_samples_per_frame = 0;  // analog samples per channel per point frame
@@ -80,7 +80,7 @@ struct Trial {
     std::vector<std::string> analog_descriptions;
     std::vector<std::string> analog_units;
     // Channel-major real values: analog[c * analog_sample_count() + s].
-    bulk_vector<float> analog;
+    SampleArray<float> analog;
 
     std::vector<Event> events;
     ParameterTree parameters;

@@ -176,7 +176,7 @@ py::object compare_fn(const py::object& a_in, const py::object& b_in, const Comp
     RecordingOptions ro;
     ro.angles = angle_options(args.convention, args.max_gap, args.lowpass);
     ro.events = event_options(args.events, "coordinate");
-    ro.cycle = args.cycle;
+    ro.cycle = parse_cycle_choice(args.cycle);
     ro.only_side = co.only_side;
     ctx.command_line = "gaitcmp.compare (Python)";
     ctx.markerset = args.markerset;

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "common.hpp"
+#include "gaitcmp/export.hpp"
 #include "gaitcmp/forceplates.hpp"
 #include "gaitcmp/model.hpp"
 #include "gaitcmp/spm.hpp"
@@ -49,27 +50,8 @@ py::object forceplates_fn(const py::object& trial_or_path, double cop_threshold,
     return d;
 }
 
-SubjectMeasurements subject_of(const Trial& t, const std::optional<std::string>& vsk, const std::vector<std::string>& settings) {
-    SubjectMeasurements subject = measurements_from_processing(t);
-    if (vsk) merge_vsk(subject, *vsk);
-    for (const auto& s : settings) apply_setting(subject, s);
-    return subject;
-}
-
-py::dict static_dict(const PigStatic& st, const std::string& file) {
-    py::dict s;
-    s["file"] = text(file);
-    s["flat_foot"] = st.flat_foot;
-    s["frames_used"] = st.frames_used;
-    s["LStaticPlantFlex"] = st.LStaticPlantFlex;
-    s["LStaticRotOff"] = st.LStaticRotOff;
-    s["RStaticPlantFlex"] = st.RStaticPlantFlex;
-    s["RStaticRotOff"] = st.RStaticRotOff;
-    s["InterAsisDistance"] = st.InterAsisDistance ? py::object(py::float_(*st.InterAsisDistance)) : py::object(py::none());
-    return s;
-}
-
-py::dict model_dict(const PigResult& r) {
+// The model outputs as numpy arrays (frames x 3, NaN where an output has no value), unrounded.
+py::dict output_arrays(const PigResult& r) {
     py::dict outputs;
     for (const auto& o : r.outputs) {
         py::array_t<double> a({static_cast<py::ssize_t>(r.frames), py::ssize_t{3}});
@@ -79,46 +61,29 @@ py::dict model_dict(const PigResult& r) {
                 v(static_cast<py::ssize_t>(f), k) = o.valid[f] ? o.values[f][static_cast<std::size_t>(k)] : std::nan("");
         outputs[text(o.name)] = std::move(a);
     }
-    py::dict subject;
-    for (const auto& m : r.subject.all()) subject[text(m.name)] = py::dict(py::arg("value") = m.value, py::arg("source") = text(m.source));
-    py::dict d;
-    d["model"] = "pig";
-    d["point_rate"] = r.point_rate_hz;
-    d["first_frame"] = r.first_frame;
-    d["frames"] = r.frames;
-    d["outputs"] = std::move(outputs);
-    d["subject"] = std::move(subject);
-    return d;
+    return outputs;
 }
 
-// The steps of `gaitcmp model` (app/cmd_model.cpp): PROCESSING values, then the .vsk, then the
-// settings; a static trial's offsets, with the settings applied again so they still win.
+// The steps of `gaitcmp model` (run_pig), and its document (model_json) with arrays for outputs.
 py::object model_fn(const py::object& dynamic, const py::object& static_trial, std::optional<std::string> vsk,
                     const std::vector<std::string>& settings, bool flat_foot) {
     const auto t = trial_from(dynamic);
     std::shared_ptr<const Trial> s;
     if (!static_trial.is_none()) s = trial_from(static_trial);
-    std::optional<PigStatic> st;
-    std::vector<std::string> warnings = t->warnings;
-    PigResult r;
+    PigInputs in;
+    in.static_trial = s.get();
+    if (vsk) in.vsk = *vsk;
+    in.settings = settings;
+    in.options.flat_foot = flat_foot;
+    PigRun run;
+    std::string doc;
     {
         py::gil_scoped_release nogil;
-        SubjectMeasurements subject = subject_of(*t, vsk, settings);
-        if (s) {
-            for (const auto& w : s->warnings) warnings.push_back(s->source + ": " + w);
-            st = pig_static(*s, subject, PigOptions{flat_foot});
-            apply_static(subject, *st, s->source);
-            for (const auto& setting : settings) apply_setting(subject, setting);
-            for (const auto& w : st->warnings) warnings.push_back(s->source + ": " + w);
-        }
-        r = pig_dynamic(*t, subject);
+        run = run_pig(*t, in);
+        doc = model_json(run, false).dump();
     }
-    for (const auto& w : r.warnings) warnings.push_back(w);
-    py::dict d = model_dict(r);
-    d["static"] = st ? py::object(static_dict(*st, s->source)) : py::object(py::none());
-    py::list w;
-    for (const auto& x : warnings) w.append(text(x));
-    d["warnings"] = std::move(w);
+    py::dict d = json_text_to_python(doc);
+    d["outputs"] = output_arrays(run.result);
     return d;
 }
 

@@ -59,16 +59,6 @@ py::list events_of(const Trial& t) {
     return out;
 }
 
-std::string_view type_name(ParameterType t) {
-    switch (t) {
-        case ParameterType::Char: return "char";
-        case ParameterType::Byte: return "byte";
-        case ParameterType::Int16: return "int16";
-        case ParameterType::Float: return "float";
-    }
-    return "?";
-}
-
 // A parameter's value, typed: Char -> str (one string) or list of str; numbers -> int / float for a
 // scalar (no dimensions), else a numpy array whose shape is the C3D dimensions reversed (C3D's first
 // dimension varies fastest, numpy's last).
@@ -97,7 +87,7 @@ py::dict parameter_details(const Parameter& p) {
     py::dict d;
     d["name"] = text(p.name);
     d["description"] = text(p.description);
-    d["type"] = py::str(std::string(type_name(p.type)));
+    d["type"] = py::str(std::string(to_string(p.type)));
     d["dims"] = py::cast(p.dims);
     d["locked"] = p.locked;
     d["value"] = parameter_value(p);

@@ -704,15 +704,15 @@ void Reader::decode_data() {
         t_.analog.assign(analog_channels_ * t_.analog_sample_count(), 0.0f);
         return;
     }
-    // The decoders below write every element, so the storage is not zeroed first (bulk_vector's
-    // resize(n) leaves elements uninitialised): one pass over the decoded memory instead of two.
+    // The decoders below write every element, so the storage is not zeroed first: one pass over the
+    // decoded memory instead of two.
     const std::size_t samples = t_.point_count() * t_.frame_count;
-    t_.xyz.resize(samples * 3);
-    t_.valid.resize(samples);
-    t_.residual.resize(samples);
-    t_.camera_mask.resize(samples);
+    t_.xyz.resize_for_overwrite(samples * 3);
+    t_.valid.resize_for_overwrite(samples);
+    t_.residual.resize_for_overwrite(samples);
+    t_.camera_mask.resize_for_overwrite(samples);
     t_.point_label_stored.resize(t_.point_count(), 1);
-    t_.analog.resize(analog_channels_ * t_.analog_sample_count());
+    t_.analog.resize_for_overwrite(analog_channels_ * t_.analog_sample_count());
     const std::byte* data = b_.data() + data_offset_;
     switch (t_.processor) {
         case Processor::Intel: decode_points<Processor::Intel>(data, frame_bytes); decode_analogs<Processor::Intel>(data, frame_bytes); break;
@@ -849,14 +849,12 @@ Trial read_c3d(const std::filesystem::path& path) {
     if (S_ISDIR(st.st_mode)) throw Error(name, "is a directory, not a C3D file");
     const auto size = static_cast<std::size_t>(st.st_size);
     if (S_ISREG(st.st_mode) && size > 0) {
-        // One read() into one uninitialised buffer (huge pages when large: see bulk_allocator.hpp).
-        // Measured faster here than mmap, whose 4 KiB page-cache mappings each cost a fault.
-        struct Buffer {
-            void* p;
-            std::size_t n;
-            ~Buffer() { detail::bulk_deallocate(p, n); }
-        } buf{detail::bulk_allocate(size), size};
-        auto* dst = static_cast<std::byte*>(buf.p);
+        // One read() into one uninitialised buffer, from the allocator of the trial's own arrays
+        // (huge pages when large). Measured faster here than mmap, whose 4 KiB page-cache mappings
+        // each cost a fault.
+        SampleArray<std::uint8_t> buf;
+        buf.resize_for_overwrite(size);
+        auto* dst = reinterpret_cast<std::byte*>(buf.data());
         std::size_t got = 0;
         while (got < size) {
             const ssize_t n = ::read(fd, dst + got, size - got);

@@ -69,8 +69,6 @@ CycleChoice parse_cycle_choice(std::string_view text, const std::string& what) {
     return {K::Number, n};
 }
 
-CycleChoice::CycleChoice(const std::string& text) : CycleChoice(parse_cycle_choice(text)) {}
-
 std::string to_string(const CycleChoice& c) {
     using K = CycleChoice::Kind;
     switch (c.kind) {

@@ -14,18 +14,6 @@ void lowpass_zero_lag(std::span<double> x, double cutoff_hz, double rate_hz) {
     filtfilt(butterworth_lowpass(adjusted_hz, rate_hz), x);
 }
 
-std::vector<std::pair<std::size_t, std::size_t>> valid_runs(std::span<const std::uint8_t> valid) {
-    std::vector<std::pair<std::size_t, std::size_t>> runs;
-    std::size_t i = 0;
-    while (i < valid.size()) {
-        while (i < valid.size() && !valid[i]) ++i;
-        const std::size_t b = i;
-        while (i < valid.size() && valid[i]) ++i;
-        if (i > b) runs.emplace_back(b, i);
-    }
-    return runs;
-}
-
 std::vector<Peak> find_peaks(std::span<const double> x, std::span<const std::uint8_t> valid, double min_prominence,
                              std::size_t min_distance, double min_edge_drop, std::span<const std::uint8_t> eligible) {
     std::vector<Peak> peaks;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "gaitcmp/error.hpp"
+#include "gaitcmp/runs.hpp"
 
 namespace gaitcmp {
 
@@ -65,15 +66,7 @@ GapFill fill_gaps(std::span<float> xyz, std::span<std::uint8_t> valid, int max_g
     GapFill r;
     const std::size_t n = valid.size();
     constexpr std::size_t kContext = 8;
-    std::size_t f = 0;
-    while (f < n) {
-        if (valid[f]) {
-            ++f;
-            continue;
-        }
-        const std::size_t g0 = f;
-        while (f < n && !valid[f]) ++f;
-        const std::size_t g1 = f;  // [g0, g1) invalid
+    for (const auto& [g0, g1] : gap_runs(valid)) {  // [g0, g1) invalid
         const std::size_t len = g1 - g0;
         if (g0 == 0 || g1 == n || max_gap_frames <= 0 || len > static_cast<std::size_t>(max_gap_frames)) {
             ++r.gaps_left;
@@ -110,17 +103,9 @@ GapFill fill_gaps(std::span<float> xyz, std::span<std::uint8_t> valid, int max_g
 }
 
 void lowpass_marker(std::span<float> xyz, std::span<const std::uint8_t> valid, const Biquad& q) {
-    const std::size_t n = valid.size();
     std::vector<double> buf;
-    std::size_t f = 0;
-    while (f < n) {
-        if (!valid[f]) {
-            ++f;
-            continue;
-        }
-        const std::size_t r0 = f;
-        while (f < n && valid[f]) ++f;
-        const std::size_t len = f - r0;
+    for (const auto& [r0, r1] : valid_runs(valid)) {
+        const std::size_t len = r1 - r0;
         if (len < 4) continue;
         buf.resize(len);
         for (int axis = 0; axis < 3; ++axis) {

@@ -101,4 +101,23 @@ void apply_setting(SubjectMeasurements& m, std::string_view setting) {
     m.set(processing_name(setting.substr(0, eq)), *v, "--set");
 }
 
+PigRun run_pig(const Trial& dynamic, const PigInputs& inputs) {
+    PigRun run;
+    run.warnings = dynamic.warnings;
+    SubjectMeasurements subject = measurements_from_processing(dynamic);
+    if (inputs.vsk) merge_vsk(subject, *inputs.vsk);
+    for (const auto& s : inputs.settings) apply_setting(subject, s);
+    if (const Trial* st = inputs.static_trial) {
+        run.static_source = st->source;
+        for (const auto& w : st->warnings) run.warnings.push_back(st->source + ": " + w);
+        run.calibration = pig_static(*st, subject, inputs.options);
+        apply_static(subject, *run.calibration, st->source);
+        for (const auto& s : inputs.settings) apply_setting(subject, s);
+        for (const auto& w : run.calibration->warnings) run.warnings.push_back(st->source + ": " + w);
+    }
+    run.result = pig_dynamic(dynamic, subject);
+    run.warnings.insert(run.warnings.end(), run.result.warnings.begin(), run.result.warnings.end());
+    return run;
+}
+
 }  // namespace gaitcmp

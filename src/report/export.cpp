@@ -200,16 +200,6 @@ std::string trial_summary_text(const Trial& t) {
 
 namespace {
 
-std::string_view type_name(ParameterType t) {
-    switch (t) {
-        case ParameterType::Char: return "char";
-        case ParameterType::Byte: return "byte";
-        case ParameterType::Int16: return "int16";
-        case ParameterType::Float: return "float";
-    }
-    return "?";
-}
-
 // A parameter's values as the format stores them: strings for Char (one per dims[0]-wide row),
 // numbers otherwise, in C3D order (dims[0] fastest).
 nlohmann::json parameter_values(const Parameter& p) {
@@ -235,7 +225,7 @@ nlohmann::json parameters_json(const ParameterTree& tree) {
         nlohmann::json params = nlohmann::json::array();
         for (const auto& p : g.parameters)
             params.push_back({{"name", sanitize_utf8(p.name)},
-                              {"type", type_name(p.type)},
+                              {"type", to_string(p.type)},
                               {"dims", p.dims},
                               {"locked", p.locked},
                               {"description", sanitize_utf8(p.description)},
@@ -259,7 +249,7 @@ std::string parameters_text(const ParameterTree& tree) {
             const nlohmann::json v = parameter_values(p);
             std::string values = v.is_string() ? v.get<std::string>() : v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
             if (values.size() > 200) values = values.substr(0, 200) + fmt::format("... ({} bytes)", values.size());
-            s += fmt::format("  {}:{}  {} [{}]{}  {}{}\n", sanitize_utf8(g.name), sanitize_utf8(p.name), type_name(p.type), dims,
+            s += fmt::format("  {}:{}  {} [{}]{}  {}{}\n", sanitize_utf8(g.name), sanitize_utf8(p.name), to_string(p.type), dims,
                              p.locked ? " locked" : "", sanitize_utf8(values),
                              p.description.empty() ? "" : "  -- " + sanitize_utf8(p.description));
         }

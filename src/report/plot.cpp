@@ -17,6 +17,7 @@
 
 #include "gaitcmp/angles.hpp"
 #include "gaitcmp/error.hpp"
+#include "gaitcmp/runs.hpp"
 
 namespace gaitcmp {
 
@@ -50,23 +51,11 @@ bool driver_available(const std::string& dev) {
     return false;
 }
 
-// Runs [a, b) of consecutive indices below n where ok(i): a NaN breaks a line or a band.
-template <class Ok, class F>
-void for_each_run(std::size_t n, Ok&& ok, F&& f) {
-    std::size_t i = 0;
-    while (i < n) {
-        while (i < n && !ok(i)) ++i;
-        const std::size_t a = i;
-        while (i < n && ok(i)) ++i;
-        if (i > a) f(a, i);
-    }
-}
-
-// The runs where both x and y are finite.
+// The runs [a, b) where both x and y are finite: a NaN breaks a line or a band.
 template <class F>
 void for_each_run(const std::vector<double>& x, const std::vector<double>& y, F&& f) {
-    for_each_run(std::min(x.size(), y.size()), [&](std::size_t i) { return std::isfinite(x[i]) && std::isfinite(y[i]); },
-                 std::forward<F>(f));
+    const auto finite = [&](std::size_t i) { return std::isfinite(x[i]) && std::isfinite(y[i]); };
+    for (const auto& [a, b] : runs_where(std::min(x.size(), y.size()), finite)) f(a, b);
 }
 
 void set_colour(plstream& pls, Rgb c, double alpha = 1.0) {
@@ -136,14 +125,14 @@ void draw_bands(plstream& pls, const Panel& p) {
         const std::size_t n = std::min({b.x.size(), b.lo.size(), b.hi.size()});
         auto ok = [&](std::size_t i) { return std::isfinite(b.x[i]) && std::isfinite(b.lo[i]) && std::isfinite(b.hi[i]); };
         std::vector<double> px, py;
-        for_each_run(n, ok, [&](std::size_t a, std::size_t e) {
-            if (e - a < 2) return;
+        for (const auto& [a, e] : runs_where(n, ok)) {
+            if (e - a < 2) continue;
             px.clear();
             py.clear();
             for (std::size_t k = a; k < e; ++k) px.push_back(b.x[k]), py.push_back(b.hi[k]);
             for (std::size_t k = e; k-- > a;) px.push_back(b.x[k]), py.push_back(b.lo[k]);
             pls.fill(static_cast<PLINT>(px.size()), px.data(), py.data());
-        });
+        }
     }
 }
 

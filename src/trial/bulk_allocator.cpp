@@ -1,12 +1,15 @@
-#include "gaitcmp/bulk_allocator.hpp"
+#include "bulk_allocator.hpp"
 
 #include <sys/mman.h>
 
 #include <algorithm>
 #include <bit>
 #include <mutex>
+#include <new>
+#include <utility>
+#include <vector>
 
-namespace gaitcmp::detail {
+namespace gaitcmp::bulk {
 
 namespace {
 
@@ -52,7 +55,7 @@ void* map_block(std::size_t cls) {
 
 }  // namespace
 
-void* bulk_allocate(std::size_t bytes) {
+void* allocate(std::size_t bytes) {
     if (bytes < kSmall) return ::operator new(bytes);
     const std::size_t cls = size_class(bytes);
     {
@@ -69,7 +72,7 @@ void* bulk_allocate(std::size_t bytes) {
     return map_block(cls);
 }
 
-void bulk_deallocate(void* p, std::size_t bytes) noexcept {
+void deallocate(void* p, std::size_t bytes) noexcept {
     if (!p) return;
     if (bytes < kSmall) {
         ::operator delete(p);
@@ -88,7 +91,7 @@ void bulk_deallocate(void* p, std::size_t bytes) noexcept {
     ::munmap(p, cls);
 }
 
-void bulk_release_cache() noexcept {
+void release_cache() noexcept {
     Cache& c = cache();
     std::lock_guard lock(c.mutex);
     for (const auto& [p, cls] : c.blocks) ::munmap(p, cls);
@@ -96,4 +99,4 @@ void bulk_release_cache() noexcept {
     c.bytes = 0;
 }
 
-}  // namespace gaitcmp::detail
+}  // namespace gaitcmp::bulk

@@ -14,6 +14,16 @@ bool iequals(std::string_view a, std::string_view b) noexcept {
            });
 }
 
+std::string_view to_string(ParameterType t) noexcept {
+    switch (t) {
+        case ParameterType::Char: return "char";
+        case ParameterType::Byte: return "byte";
+        case ParameterType::Int16: return "int16";
+        case ParameterType::Float: return "float";
+    }
+    return "unknown";
+}
+
 namespace {
 std::string rstrip(std::string_view s) {
     std::size_t n = s.size();

@@ -104,7 +104,7 @@ TEST(C3dWriter, KeepsOtherParameters) {
     EXPECT_EQ(r.parameters.strings("SUBJECTS", "NAMES"), std::vector<std::string>{"Daphnee"});
     EXPECT_FLOAT_EQ(static_cast<float>(*r.parameters.number("PROCESSING", "Bodymass")), 71.5f);
     EXPECT_EQ(r.frame_count, 3u);
-    EXPECT_EQ(r.valid, bulk_vector<std::uint8_t>(3, 0));  // all invalid, as written
+    EXPECT_EQ(r.valid, SampleArray<std::uint8_t>(3, 0));  // all invalid, as written
 }
 
 // More than 65535 frames and more than 255 labels: TRIAL fields, float POINT:FRAMES, LABELS2.
