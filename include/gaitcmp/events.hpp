@@ -66,6 +66,19 @@ struct DetectionOptions {
     // over the heel's lowest 10% of frames: 0 over ground, the belt's on a treadmill. The strike
     // never moves past the heel's lowest point.
     double strike_heel_speed_mm_s = 500.0;
+    // The strike itself: the peak of the heel's upward vertical acceleration, where the floor stops
+    // its descent (Hreljac & Marshall 2000, J Biomech 33:783: heel strike at the zero of the heel's
+    // vertical jerk; 4.7 ms mean absolute error against force plates at 60 Hz). The heel height is
+    // low-passed at this cutoff (zero lag, as cutoff_hz) before it is differentiated. 0 selects the
+    // contact-band rule above instead (strike_contact_mm_s, strike_heel_speed_mm_s).
+    double strike_accel_cutoff_hz = 10.0;
+    // The peak is searched from Zeni's frame to the heel's lowest point (strike_refine_window_s,
+    // strike_refine_hysteresis_mm), and no further than the first frame where the heel has stopped
+    // descending: it falls slower than this (low-passed as above, backward difference), the heel
+    // velocity threshold of Ghoussayni et al. 2004 (Gait & Posture 20:266: 50 mm/s). A heel that lands
+    // softly stops on the floor first and only then sinks a few millimetres into the heel pad as the
+    // body's weight comes onto it; the acceleration peak at the end of that sinking is not the contact.
+    double strike_stop_mm_s = 50.0;
     // A strike whose Zeni maximum lies before the first frame of a valid stretch (the recording began
     // mid-approach) is taken only when the heel is seen descending from that frame by more than the
     // hysteresis to a lowest point within this height of the side's stance level (5th percentile of

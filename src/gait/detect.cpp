@@ -232,6 +232,8 @@ struct SideSignals {
     std::vector<std::uint8_t> ok;
     std::vector<double> heel_height;  // coordinate method: heel height, for the strike refinement
     std::vector<double> heel_speed;   // coordinate method: heel speed along the progression, mm/s
+    std::vector<double> heel_accel;   // coordinate method: heel vertical acceleration (low-passed), mm/s^2
+    std::vector<double> heel_fall;    // coordinate method: heel descent speed (low-passed, backward difference), mm/s
     std::vector<double> toe_height;   // coordinate method: toe-tip height, for the foot-off refinement
     std::vector<double> toe_rise;     // coordinate method: toe-tip vertical speed (backward difference), mm/s
     std::vector<std::uint8_t> strike_eligible;  // velocity method: foot centre low enough for a strike
@@ -248,10 +250,28 @@ void drop_short_runs(std::vector<std::uint8_t>& ok, std::size_t min_len) {
         if (e - b < min_len) std::fill(ok.begin() + static_cast<std::ptrdiff_t>(b), ok.begin() + static_cast<std::ptrdiff_t>(e), 0);
 }
 
+// The heel's vertical acceleration (mm/s^2, central second difference) and descent speed (mm/s,
+// backward difference, positive downwards) from its height low-passed at cutoff_hz (zero lag), inside
+// each valid stretch. Where a difference has no samples (a stretch's ends) the acceleration is
+// -infinity and the descent speed +infinity, as everywhere when cutoff_hz is 0 (then neither is used).
+void heel_vertical_motion(SideSignals& s, double cutoff_hz, double rate_hz) {
+    const std::size_t n = s.heel_height.size();
+    s.heel_accel.assign(n, -std::numeric_limits<double>::infinity());
+    s.heel_fall.assign(n, std::numeric_limits<double>::infinity());
+    if (!(cutoff_hz > 0)) return;
+    std::vector<double> z = s.heel_height;
+    filter_runs(z, s.ok, cutoff_hz, rate_hz);
+    for (const auto& [b, e] : gait_detail::valid_runs(s.ok))
+        for (std::size_t f = b + 1; f < e; ++f) {
+            s.heel_fall[f] = (z[f - 1] - z[f]) * rate_hz;
+            if (f + 1 < e) s.heel_accel[f] = (z[f + 1] - 2.0 * z[f] + z[f - 1]) * rate_hz * rate_hz;
+        }
+}
+
 SideSignals coordinate_signals(const Track& heel, const Track& toe, const Track& pelvis, const Frames& fr,
                                const DetectionOptions& o, double rate_hz, std::size_t min_len) {
     const std::size_t n = heel.p.size();
-    SideSignals s{std::vector<double>(n, 0.0), std::vector<double>(n, 0.0), std::vector<std::uint8_t>(n, 0), {}, {}, {}, {}, {}};
+    SideSignals s{std::vector<double>(n, 0.0), std::vector<double>(n, 0.0), std::vector<std::uint8_t>(n, 0), {}, {}, {}, {}, {}, {}, {}};
     for (std::size_t f = 0; f < n; ++f) {
         s.ok[f] = heel.ok[f] && toe.ok[f] && pelvis.ok[f] && fr.ok[f];
         if (!s.ok[f]) continue;
@@ -268,6 +288,7 @@ SideSignals coordinate_signals(const Track& heel, const Track& toe, const Track&
     s.heel_height.assign(n, 0.0);
     for (std::size_t f = 0; f < n; ++f)
         if (s.ok[f]) s.heel_height[f] = heel.p[f].dot(fr.up);
+    heel_vertical_motion(s, o.strike_accel_cutoff_hz, rate_hz);
     // Backward differences (the heel's motion over the frame that ends at f), unfiltered for the same
     // reason; infinite at a stretch's first frame, where there is no previous sample.
     // The speed is relative to the floor the foot stands on: on a treadmill the belt carries the
@@ -330,6 +351,8 @@ SideSignals coordinate_signals(const Track& heel, const Track& toe, const Track&
 struct StrikeRefinement {
     std::size_t window = 0;  // frames searched after Zeni's frame
     double hysteresis_mm = 0, contact_mm = 0, heel_speed_mm_s = 0;
+    bool by_acceleration = false;  // the heel's acceleration peak (else the contact band)
+    double stop_mm_s = 0;          // the heel has stopped descending: it falls slower than this
 };
 
 // The heel's lowest point after frame p: follow the heel down until it has risen `hysteresis_mm`
@@ -345,12 +368,28 @@ std::size_t lowest_heel(std::size_t p, const SideSignals& s, const StrikeRefinem
     return best;
 }
 
+// Hreljac & Marshall 2000: the strike at the peak of the heel's upward acceleration, searched from
+// Zeni's frame p to the heel's lowest point `best`, ending early at the first frame where the heel
+// has stopped descending (Ghoussayni et al. 2004). (A parabola through the peak and its neighbours
+// puts the instant within half a frame of the peak, so rounding it to the nearest frame gives the
+// peak's frame.) p itself when no frame has an acceleration.
+std::size_t strike_by_acceleration(std::size_t p, std::size_t best, const SideSignals& s, const StrikeRefinement& r) {
+    std::size_t peak = p;
+    double top = -std::numeric_limits<double>::infinity();
+    for (std::size_t f = p; f <= best; ++f) {
+        if (s.heel_accel[f] > top) top = s.heel_accel[f], peak = f;
+        if (s.heel_fall[f] < r.stop_mm_s) break;
+    }
+    return peak;
+}
+
 // From Zeni's frame p to the heel's lowest point, the strike is the first frame where the heel has
 // reached the floor (within `contact_mm` of that lowest height; what follows is the heel pad being
 // compressed) and has stopped moving forward (speed below `heel_speed_mm_s`). p itself when the heel
 // only rises.
 std::size_t refine_strike(std::size_t p, const SideSignals& s, const StrikeRefinement& r) {
     const std::size_t best = lowest_heel(p, s, r);
+    if (r.by_acceleration) return strike_by_acceleration(p, best, s, r);
     std::size_t first = best;
     while (first > p && s.heel_height[first - 1] <= s.heel_height[best] + r.contact_mm) --first;
     while (first < best && s.heel_speed[first] > r.heel_speed_mm_s) ++first;
@@ -439,7 +478,7 @@ SideSignals velocity_signals(const Track& heel, const Track& toe, const Vec3& up
                              double rate_hz, std::size_t min_len) {
     const std::size_t n = heel.p.size();
     std::vector<double> z(n, 0.0);
-    SideSignals s{std::vector<double>(n, 0.0), std::vector<double>(n, 0.0), std::vector<std::uint8_t>(n, 0), {}, {}, {}, {}, {}};
+    SideSignals s{std::vector<double>(n, 0.0), std::vector<double>(n, 0.0), std::vector<std::uint8_t>(n, 0), {}, {}, {}, {}, {}, {}, {}};
     for (std::size_t f = 0; f < n; ++f) {
         s.ok[f] = heel.ok[f] && toe.ok[f];
         // O'Connor et al. 2007: the foot centre is the midpoint of the heel and toe markers.
@@ -576,11 +615,15 @@ GaitEvents detect_gait_events(const Trial& trial, DetectionMethod method, const 
         if (coordinate && o.strike_refine_window_s > 0) {
             const StrikeRefinement r{static_cast<std::size_t>(std::round(o.strike_refine_window_s * trial.point_rate_hz)),
                                      o.strike_refine_hysteresis_mm, o.strike_contact_mm_s / trial.point_rate_hz,
-                                     o.strike_heel_speed_mm_s};
+                                     o.strike_heel_speed_mm_s, o.strike_accel_cutoff_hz > 0, o.strike_stop_mm_s};
             const auto edge = boundary_strikes(s, strikes, r, event_prominence(s.strike, s.ok, abs_min, o),
                                                min_distance_frames(trial, o), o.strike_edge_level_mm);
-            strikes.insert(strikes.end(), edge.begin(), edge.end());
             for (auto& p : strikes) p = refine_strike(p, s, r);
+            // A strike at a stretch's first frame: the zero-lag filter has no samples before it, so the
+            // heel's acceleration there is the filter's start-up, not the landing; the contact band is used.
+            StrikeRefinement band = r;
+            band.by_acceleration = false;
+            for (auto p : edge) strikes.push_back(refine_strike(p, s, band));
         }
         add_events(out.events, trial, strikes, side, GaitEventType::FootStrike, src);
         auto offs = event_peaks(trial, s.off, s.ok, abs_min, edge_drop, o);

@@ -61,13 +61,18 @@ struct Constant {
     double DetectionOptions::*field;
     GaitEventType type;
     std::vector<double> grid;
+    // The measured left-out level (docs/forceplates.md), asserted so that a regression fails: median
+    // and worst |error| against the plates, worst |error| against the file's events.
+    double max_median, max_worst;
+    int max_nexus_worst;
 };
 
 // The constants set from the shared trials (events.hpp): the foot-off toe-rise speed, and the
-// strike heel speed (Ghoussayni 2004's method, its value chosen here).
+// cutoff of the heel height whose acceleration peak is the strike (Hreljac & Marshall 2000's
+// method; the cutoff is not theirs).
 const std::vector<Constant> kConstants{
-    {"off_toe_rise_mm_s", &DetectionOptions::off_toe_rise_mm_s, GaitEventType::FootOff, {100, 150, 200, 250, 300, 400, 500, 700}},
-    {"strike_heel_speed_mm_s", &DetectionOptions::strike_heel_speed_mm_s, GaitEventType::FootStrike, {250, 350, 500, 700, 1000}}};
+    {"off_toe_rise_mm_s", &DetectionOptions::off_toe_rise_mm_s, GaitEventType::FootOff, {100, 150, 200, 250, 300, 400, 500, 700}, 1.5, 3.5, 4},
+    {"strike_accel_cutoff_hz", &DetectionOptions::strike_accel_cutoff_hz, GaitEventType::FootStrike, {6, 8, 10, 12, 15, 20}, 0.8, 1.3, 3}};
 
 TEST(KinematicVsPlates, LeaveOneTrialOutErrorAgainstThePlates) {
     std::vector<Loaded> trials;
@@ -125,23 +130,20 @@ TEST(KinematicVsPlates, LeaveOneTrialOutErrorAgainstThePlates) {
         std::vector<double> a;
         for (double e : left_out) a.push_back(std::isfinite(e) ? std::abs(e) : 99.0);
         std::sort(a.begin(), a.end());
-        const double med = a[a.size() / 2], worst = a.back();
+        const std::size_t m = a.size() / 2;
+        const double med = a.size() % 2 ? a[m] : 0.5 * (a[m - 1] + a[m]), worst = a.back();
         std::printf("%s: %zu events, left-out median |error| %.2f frames, worst %.2f\n",
                     c.type == GaitEventType::FootOff ? "foot off" : "foot strike", a.size(), med, worst);
-        // Measured 2026-12-16 (docs/forceplates.md): foot strike median 1.27, worst 2.80 frames; foot
-        // off median 1.08, worst 3.18 frames. The targets (median <= 1, all within 2) are not met on
-        // sample09 (strike, 60 Hz), ADemo1 (off, 200 Hz) and PiG One; these bounds catch a regression.
         std::sort(nexus_errors.begin(), nexus_errors.end());
         if (!nexus_errors.empty())
             std::printf("  against the file events: %zu events, median |error| %d frames, worst %d\n", nexus_errors.size(),
                         nexus_errors[nexus_errors.size() / 2], nexus_errors.back());
-        // The medians against Nexus (<= 1 strike, <= 2 off) hold; its "every event within 3"
-        // misses one Motion3 foot off by a frame (measured worst: 3 strike, 4 off).
+        // The targets against the file's events: median <= 1 (strike) and <= 2 (off).
         ASSERT_FALSE(nexus_errors.empty());
         EXPECT_LE(nexus_errors[nexus_errors.size() / 2], c.type == GaitEventType::FootStrike ? 1 : 2) << c.name;
-        EXPECT_LE(nexus_errors.back(), 4) << c.name;
-        EXPECT_LE(med, 1.5) << c.name;
-        EXPECT_LE(worst, 3.5) << c.name;
+        EXPECT_LE(nexus_errors.back(), c.max_nexus_worst) << c.name;
+        EXPECT_LE(med, c.max_median) << c.name;
+        EXPECT_LE(worst, c.max_worst) << c.name;
         all_left_out.insert(all_left_out.end(), left_out.begin(), left_out.end());
     }
     EXPECT_GE(all_left_out.size(), 20u);
