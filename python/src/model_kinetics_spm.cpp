@@ -99,7 +99,7 @@ Eigen::MatrixXd curves(const py::array_t<double, py::array::c_style | py::array:
 py::object spm_fn(const py::array_t<double, py::array::c_style | py::array::forcecast>& a_in,
                   const py::array_t<double, py::array::c_style | py::array::forcecast>& b_in, bool paired, double alpha,
                   bool two_tailed, bool equal_variance) {
-    if (!(alpha > 0 && alpha < 0.5)) throw py::value_error("alpha must be in (0, 0.5)");
+    // The library checks alpha and the curves (gaitcmp.C3DError, a ValueError) as it does for the CLI.
     const Eigen::MatrixXd a = curves(a_in, "A"), b = curves(b_in, "B");
     SpmOptions o;
     o.alpha = alpha;

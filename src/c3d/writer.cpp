@@ -129,8 +129,8 @@ Encoding choose_encoding(const Trial& t, const WriteOptions& o) {
     return e;
 }
 
-ParameterTree build_parameters(const Trial& t, const Encoding& enc, std::size_t data_block) {
-    ParameterTree p = t.parameters;
+// POINT: counts, scale, rate, frames (and TRIAL's 32-bit frame range when it overflows 16 bits), labels.
+void set_point_parameters(ParameterTree& p, const Trial& t, const Encoding& enc, std::size_t data_block) {
     const std::size_t frames = t.frame_count;
     const std::int64_t last = static_cast<std::int64_t>(t.first_frame) + static_cast<std::int64_t>(frames) - 1;
 
@@ -162,7 +162,10 @@ ParameterTree build_parameters(const Trial& t, const Encoding& enc, std::size_t 
     set_strings(p, "POINT", "LABELS", t.point_labels);
     set_strings(p, "POINT", "DESCRIPTIONS", descriptions);
     p.set("POINT", Parameter::make_strings("UNITS", {t.point_units.empty() ? std::string("mm") : t.point_units}));
+}
 
+// ANALOG: counts, rate, labels, and the scales the integer encoding chose (1 for float storage).
+void set_analog_parameters(ParameterTree& p, const Trial& t, const Encoding& enc) {
     const std::size_t channels = t.analog_count();
     set_scalar_int(p, "ANALOG", "USED", static_cast<int>(channels));
     set_scalar_float(p, "ANALOG", "RATE", static_cast<float>(t.analog_rate_hz));
@@ -177,8 +180,10 @@ ParameterTree build_parameters(const Trial& t, const Encoding& enc, std::size_t 
     set_strings(p, "ANALOG", "UNITS", aunits);
     set_floats(p, "ANALOG", "SCALE", scales);
     set_ints(p, "ANALOG", "OFFSET", std::vector<std::int32_t>(channels, 0));
+}
 
-    // EVENT group (the form Vicon Nexus and Mokka read): TIMES is [minutes, seconds] per event.
+// EVENT group (the form Vicon Nexus and Mokka read): TIMES is [minutes, seconds] per event.
+void set_event_parameters(ParameterTree& p, const Trial& t) {
     const std::size_t ne = t.events.size();
     if (ne > kMaxDim) fail(t, fmt::format("{} events; the EVENT group holds at most 255", ne));
     if (ne > 0 || p.group("EVENT")) {
@@ -210,6 +215,13 @@ ParameterTree build_parameters(const Trial& t, const Encoding& enc, std::size_t 
         fp.dims = {static_cast<int>(ne)};
         p.set("EVENT", std::move(fp));
     }
+}
+
+ParameterTree build_parameters(const Trial& t, const Encoding& enc, std::size_t data_block) {
+    ParameterTree p = t.parameters;
+    set_point_parameters(p, t, enc, data_block);
+    set_analog_parameters(p, t, enc);
+    set_event_parameters(p, t);
     return p;
 }
 

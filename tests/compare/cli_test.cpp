@@ -17,45 +17,16 @@
 namespace {
 
 namespace fs = std::filesystem;
-using gaitcmp::testing::cli_binary;
-using gaitcmp::testing::read_text;
-using gaitcmp::testing::run;
-using gaitcmp::testing::RunResult;
-using gaitcmp::testing::shell_quote;
-using gaitcmp::testing::TempDir;
+using namespace gaitcmp::testing;  // the test helpers (tests/support)
 using nlohmann::json;
 
 const char* const kFull = "pig/PiG_Motion-FlatFoot-Full.c3d";
 const char* const kOne = "pig/PiG_Motion-FlatFoot-One.c3d";
 const std::vector<std::string> kJoints = {"LHip", "LKnee", "LAnkle", "RHip", "RKnee", "RAnkle"};
 
-// Under ASan, PLplot's drivers (cairo, fontconfig) keep caches for the process's lifetime: the
-// suppressions name those libraries only.
-std::string lsan_env() {
-    return "LSAN_OPTIONS=" + shell_quote("suppressions=" + std::string(GAITCMP_SOURCE_DIR) + "/tests/compare/lsan.supp:print_suppressions=0") + " ";
-}
-
 RunResult compare(const fs::path& a, const fs::path& b, const std::string& args) {
-    return run(fmt::format("{}{} compare {} {} {}", lsan_env(), shell_quote(cli_binary()), shell_quote(a.string()),
+    return run(fmt::format("{}{} compare {} {} {}", cli_env(), shell_quote(cli_binary()), shell_quote(a.string()),
                            shell_quote(b.string()), args));
-}
-
-std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
-    std::vector<std::vector<std::string>> rows;
-    std::istringstream in(text);
-    std::string line;
-    while (std::getline(in, line)) {
-        std::vector<std::string> cells;
-        std::size_t start = 0;
-        while (true) {
-            const auto comma = line.find(',', start);
-            cells.push_back(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
-            if (comma == std::string::npos) break;
-            start = comma + 1;
-        }
-        rows.push_back(cells);
-    }
-    return rows;
 }
 
 // Nothing but `keep` in `parent`: no staging folder left behind.

@@ -23,12 +23,7 @@
 namespace {
 
 namespace fs = std::filesystem;
-using gaitcmp::testing::cli_binary;
-using gaitcmp::testing::read_text;
-using gaitcmp::testing::run;
-using gaitcmp::testing::RunResult;
-using gaitcmp::testing::shell_quote;
-using gaitcmp::testing::TempDir;
+using namespace gaitcmp::testing;  // the test helpers (tests/support)
 using nlohmann::json;
 
 const char* const kFull = "pig/PiG_Motion-FlatFoot-Full.c3d";
@@ -36,42 +31,11 @@ const char* const kOne = "pig/PiG_Motion-FlatFoot-One.c3d";
 const char* const kMotion3 = "pig/PiG_Motion3_FF.c3d";
 const char* const kStatic3 = "pig/PiG_Calibration3_FF.c3d";
 
-std::string lsan_env() {
-    return "LSAN_OPTIONS=" + shell_quote("suppressions=" + std::string(GAITCMP_SOURCE_DIR) + "/tests/compare/lsan.supp:print_suppressions=0") + " ";
-}
-
 RunResult gaitcmp_compare(const std::string& args) {
-    return run(fmt::format("{}{} compare {}", lsan_env(), shell_quote(cli_binary()), args));
+    return run(fmt::format("{}{} compare {}", cli_env(), shell_quote(cli_binary()), args));
 }
 
 std::string q(const fs::path& p) { return shell_quote(p.string()); }
-
-// differences.csv as columns by header name; empty cells are NaN.
-std::map<std::string, std::vector<double>> csv_columns(const std::string& text) {
-    std::istringstream in(text);
-    std::string line;
-    std::vector<std::string> names;
-    std::map<std::string, std::vector<double>> cols;
-    auto split = [](const std::string& l) {
-        std::vector<std::string> cells;
-        std::size_t start = 0;
-        while (true) {
-            const auto comma = l.find(',', start);
-            cells.push_back(l.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
-            if (comma == std::string::npos) break;
-            start = comma + 1;
-        }
-        return cells;
-    };
-    std::getline(in, line);
-    names = split(line);
-    while (std::getline(in, line)) {
-        const auto cells = split(line);
-        for (std::size_t i = 0; i < names.size() && i < cells.size(); ++i)
-            cols[names[i]].push_back(cells[i].empty() ? std::nan("") : std::stod(cells[i]));
-    }
-    return cols;
-}
 
 // The output names and the components, as Vicon stores them.
 const std::vector<std::string> kOutputs = {"LPelvisAngles", "RPelvisAngles", "LHipAngles", "RHipAngles",

@@ -52,6 +52,39 @@ std::string read_text(const std::filesystem::path& p) {
     return ss.str();
 }
 
+std::string cli_env() {
+    return "LSAN_OPTIONS=" + shell_quote("suppressions=" + std::string(GAITCMP_SOURCE_DIR) + "/tests/compare/lsan.supp:print_suppressions=0") + " ";
+}
+
+std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
+    std::vector<std::vector<std::string>> rows;
+    std::istringstream in(text);
+    std::string line;
+    while (std::getline(in, line)) {
+        std::vector<std::string> cells;
+        std::size_t start = 0;
+        while (true) {
+            const auto comma = line.find(',', start);
+            cells.push_back(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+            if (comma == std::string::npos) break;
+            start = comma + 1;
+        }
+        rows.push_back(std::move(cells));
+    }
+    return rows;
+}
+
+std::map<std::string, std::vector<double>> csv_columns(const std::string& text) {
+    const auto rows = csv_rows(text);
+    std::map<std::string, std::vector<double>> cols;
+    if (rows.empty()) return cols;
+    const auto& names = rows.front();
+    for (std::size_t r = 1; r < rows.size(); ++r)
+        for (std::size_t i = 0; i < names.size() && i < rows[r].size(); ++i)
+            cols[names[i]].push_back(rows[r][i].empty() ? std::nan("") : std::stod(rows[r][i]));
+    return cols;
+}
+
 TempDir::TempDir() {
     std::random_device rd;
     path_ = std::filesystem::temp_directory_path() / fmt::format("gaitcmp-test-{:08x}{:08x}", rd(), rd());

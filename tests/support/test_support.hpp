@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "gaitcmp/trial.hpp"
 
@@ -43,6 +45,16 @@ private:
 };
 
 std::string read_text(const std::filesystem::path& p);
+
+// The prefix of a command line that runs the CLI with the suppressions for the caches PLplot's
+// drivers (cairo, fontconfig) keep for the process's lifetime (tests/compare/lsan.supp), which
+// LeakSanitizer would otherwise report; ends with a blank.
+std::string cli_env();
+
+// A CSV text's cells, row by row (no quoting: the CLI's numeric tables).
+std::vector<std::vector<std::string>> csv_rows(const std::string& text);
+// Its columns of numbers by header name; empty cells are NaN.
+std::map<std::string, std::vector<double>> csv_columns(const std::string& text);
 
 // Puts a trial walking along +X on a treadmill: every marker is carried back along X at belt_mm_s
 // (the belt; from frame 0), then the lab is turned about Z so the walk heads heading_deg from +X.
