@@ -1,0 +1,141 @@
+// The trial layer's own containers and helpers: SampleArray, index runs, parameter type names, and
+// the marker builder and finder of Trial.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "gaitcmp/parameters.hpp"
+#include "gaitcmp/runs.hpp"
+#include "gaitcmp/sample_array.hpp"
+#include "gaitcmp/trial.hpp"
+
+namespace gaitcmp {
+namespace {
+
+std::vector<float> values(const SampleArray<float>& a) { return {a.begin(), a.end()}; }
+
+TEST(SampleArray, ResizeKeepsThePrefixAndFillsTheRest) {
+    SampleArray<float> a(3, 1.5f);
+    EXPECT_EQ(values(a), (std::vector<float>{1.5f, 1.5f, 1.5f}));
+    a[1] = 2.0f;
+    a.resize(5, -1.0f);
+    EXPECT_EQ(values(a), (std::vector<float>{1.5f, 2.0f, 1.5f, -1.0f, -1.0f}));
+    a.resize(2);
+    EXPECT_EQ(values(a), (std::vector<float>{1.5f, 2.0f}));
+    a.resize(0);
+    EXPECT_TRUE(a.empty());
+    EXPECT_EQ(a.data(), nullptr);
+}
+
+TEST(SampleArray, LargeArraysFromTheBulkAllocatorHoldTheirValues) {
+    // 4 MiB: mapped in huge pages, and reused from the cache once freed.
+    const std::size_t n = std::size_t{1} << 20;
+    for (int round = 0; round < 3; ++round) {
+        SampleArray<float> a;
+        a.resize_for_overwrite(n);
+        for (std::size_t i = 0; i < n; ++i) a[i] = static_cast<float>(i % 1000);
+        a.resize(n + 10, 7.0f);
+        ASSERT_EQ(a.size(), n + 10);
+        EXPECT_EQ(a[n - 1], static_cast<float>((n - 1) % 1000));
+        EXPECT_EQ(a[n + 9], 7.0f);
+    }
+    release_sample_memory();
+}
+
+TEST(SampleArray, CopyMoveAndEquality) {
+    SampleArray<std::uint8_t> a(4, 1);
+    a[2] = 0;
+    const SampleArray<std::uint8_t> b = a;
+    EXPECT_EQ(a, b);
+    EXPECT_NE(b.data(), a.data());
+    SampleArray<std::uint8_t> c = std::move(a);
+    EXPECT_EQ(c, b);
+    EXPECT_TRUE(a.empty());  // NOLINT(bugprone-use-after-move): a moved-from array is empty
+    c[0] = 9;
+    EXPECT_FALSE(c == b);
+    c = b;
+    EXPECT_EQ(c, b);
+    EXPECT_FALSE(SampleArray<std::uint8_t>(3, 1) == b);  // sizes differ
+}
+
+TEST(Runs, ValidRunsAndGapsPartitionTheSamples) {
+    const std::vector<std::uint8_t> valid = {0, 1, 1, 0, 0, 1, 0, 1, 1, 1};
+    const auto runs = valid_runs(valid);
+    ASSERT_EQ(runs.size(), 3u);
+    EXPECT_EQ(runs[0].begin, 1u);
+    EXPECT_EQ(runs[0].end, 3u);
+    EXPECT_EQ(runs[1].begin, 5u);
+    EXPECT_EQ(runs[1].size(), 1u);
+    EXPECT_EQ(runs[2].begin, 7u);
+    EXPECT_EQ(runs[2].end, 10u);
+    const auto gaps = gap_runs(valid);
+    ASSERT_EQ(gaps.size(), 3u);
+    EXPECT_EQ(gaps[0].begin, 0u);
+    EXPECT_EQ(gaps[0].end, 1u);
+    EXPECT_EQ(gaps[1].begin, 3u);
+    EXPECT_EQ(gaps[1].end, 5u);
+    EXPECT_EQ(gaps[2].begin, 6u);
+    EXPECT_EQ(gaps[2].end, 7u);
+    EXPECT_TRUE(valid_runs(std::vector<std::uint8_t>{}).empty());
+    EXPECT_TRUE(gap_runs(std::vector<std::uint8_t>{1, 1}).empty());
+}
+
+TEST(Runs, RunsWhereTakesAnyPredicate) {
+    const std::vector<int> x = {5, 6, -1, 7, -2, -3, 8};
+    const auto runs = runs_where(x.size(), [&](std::size_t i) { return x[i] > 0; });
+    ASSERT_EQ(runs.size(), 3u);
+    EXPECT_EQ(runs[0].size(), 2u);
+    EXPECT_EQ(runs[1].begin, 3u);
+    EXPECT_EQ(runs[2].begin, 6u);
+    EXPECT_EQ(runs[2].end, 7u);
+}
+
+TEST(Parameters, TypeNamesAreTheDumpTools) {
+    EXPECT_EQ(to_string(ParameterType::Char), "char");
+    EXPECT_EQ(to_string(ParameterType::Byte), "byte");
+    EXPECT_EQ(to_string(ParameterType::Int16), "int16");
+    EXPECT_EQ(to_string(ParameterType::Float), "float");
+}
+
+TEST(Trial, SetPointWritesOneSampleAndAddMarkerKeepsTheOthers) {
+    Trial t;
+    t.point_rate_hz = 100;
+    t.frame_count = 3;
+    t.point_labels = {"A"};
+    t.allocate_points();
+    t.set_point(0, 1, 1.0f, 2.0f, 3.0f, 0.5f);
+    const std::size_t b = t.add_marker("B");
+    t.set_point(b, 2, 4.0f, 5.0f, 6.0f);
+    t.set_point(b, 0, 1.0f, NAN, 0.0f);  // not finite: invalid
+    const MarkerView a = t.marker("A");
+    EXPECT_FALSE(a.is_valid(0));
+    EXPECT_TRUE(a.is_valid(1));
+    EXPECT_EQ(a.xyz(2, 1), 3.0f);
+    EXPECT_EQ(a.residual[1], 0.5f);
+    const MarkerView bv = t.marker("B");
+    EXPECT_FALSE(bv.is_valid(0));
+    EXPECT_TRUE(bv.is_valid(2));
+    EXPECT_EQ(bv.xyz(0, 2), 4.0f);
+    EXPECT_EQ(bv.residual[0], -1.0f);
+    EXPECT_EQ(t.xyz.size(), 2u * 3u * 3u);
+}
+
+TEST(Trial, PreferredMarkerFallsBackFromOneNeverSeen) {
+    Trial t;
+    t.point_rate_hz = 100;
+    t.frame_count = 2;
+    t.point_labels = {"Sub:SACR", "LPSI"};
+    t.allocate_points();
+    t.set_point(1, 0, 0, 0, 0);
+    const std::vector<std::string_view> sacrum = {"SACR", "LPSI"};
+    EXPECT_EQ(t.find_marker("sacr"), 0u);  // case and subject prefix ignored
+    EXPECT_EQ(t.find_preferred_marker(sacrum), 1u);  // SACR exists but has no valid sample
+    t.set_point(0, 1, 0, 0, 0);
+    EXPECT_EQ(t.find_preferred_marker(sacrum), 0u);
+}
+
+}  // namespace
+}  // namespace gaitcmp
