@@ -72,6 +72,9 @@ std::vector<InputFile> collect_inputs(const std::vector<std::string>& args) {
     const bool relative = args.size() == 1 && fs::is_directory(args.front());
     for (const auto& arg : args) {
         std::error_code ec;
+        // A path that does not exist is a mistake on the command line, not a damaged trial of the
+        // archive: it stops the batch rather than becoming an "unreadable" row.
+        if (!fs::exists(arg, ec)) throw Error(arg, "no such file or folder");
         if (!fs::is_directory(arg, ec)) {
             files.push_back({fs::path(arg), arg});
             continue;

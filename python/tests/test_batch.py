@@ -157,3 +157,10 @@ def test_output_folder_with_a_trailing_slash(synth_dir, gaitcmp_bin, tmp_path):
     batch(gaitcmp_bin, str(tmp_path / "out") + "/", synth_dir / "walk1.c3d")
     assert sorted(os.listdir(tmp_path / "out")) == ["cycles.csv", "trials.csv"]
     assert sorted(os.listdir(tmp_path)) == ["out"]
+
+
+def test_a_path_that_does_not_exist_stops_the_batch(synth_dir, gaitcmp_bin, tmp_path):
+    missing = tmp_path / "no-such-archive"
+    proc = batch(gaitcmp_bin, tmp_path / "out", synth_dir / "walk1.c3d", missing, check=False)
+    assert proc.returncode == 2 and proc.stderr == f"gaitcmp: error: {missing}: no such file or folder\n"
+    assert not (tmp_path / "out").exists()
