@@ -1,4 +1,4 @@
-// `gaitcmp events` and `gaitcmp cycles` (README, "Gait events" and "Gait cycles").
+// `gaitcmp events` and `gaitcmp cycles` (docs/events.md).
 #include <fmt/format.h>
 
 #include <cmath>

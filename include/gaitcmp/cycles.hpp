@@ -37,8 +37,9 @@ struct GaitCycle {
 struct GaitCycles {
     std::vector<GaitCycle> cycles;  // complete and incomplete, sorted by side then start
     std::vector<std::string> warnings;
-    // The speed of the floor under the feet: 0 over ground, the belt's on a treadmill (README, "Gait
-    // cycles": from the heel of the flat foot; below 0.1 m/s the floor is taken to stand still).
+    // The speed of the floor under the feet: 0 over ground, the belt's on a treadmill
+    // (docs/events.md, "Gait cycles": from the heel of the flat foot; below 0.1 m/s the floor is
+    // taken to stand still).
     double floor_speed_m_s = 0.0;
     // Complete cycles of one side, in time order.
     std::vector<GaitCycle> complete(Side side) const;

@@ -23,7 +23,7 @@ struct ExportOptions {
     bool analogs_in_csv = false;       // JSON always carries the analogs
 };
 
-// The JSON document of `gaitcmp export --format json` (README, "export"), streamed as text (a
+// The JSON document of `gaitcmp export --format json` (docs/c3d.md, "export"), streamed as text (a
 // document object per sample would cost more than the reading itself).
 std::string trial_to_json(const Trial& trial, const ExportOptions& options = {});
 // One row per frame: frame,time_s,LABEL_x,LABEL_y,LABEL_z,... with empty cells for invalid samples.
@@ -36,7 +36,7 @@ std::string trial_summary_text(const Trial& trial);
 nlohmann::json parameters_json(const ParameterTree& tree);
 std::string parameters_text(const ParameterTree& tree);
 
-// Outputs of `gaitcmp angles` (README, "Angles"): CSV frame,time_s,NAME... with empty cells for
+// Outputs of `gaitcmp angles` (docs/angles.md, "Angles"): CSV frame,time_s,NAME... with empty cells for
 // NaN, and JSON {point_rate, first_frame, frames, markerset, convention, angles, notes, ...}.
 std::string angles_to_csv(const JointAngles& angles);
 std::string angles_to_json(const JointAngles& angles);

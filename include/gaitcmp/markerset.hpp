@@ -1,5 +1,5 @@
 #pragma once
-// Marker sets: which markers form the two vectors of each joint angle (README, "Marker sets").
+// Marker sets: which markers form the two vectors of each joint angle (docs/angles.md, "Marker sets").
 // A marker set is a TOML document:
 //
 //   name = "my-lab"

@@ -19,7 +19,7 @@
 //    by 18 mm, landing at 100 mm per cycle; in double support the trailing foot keeps its toe
 //    tip on the floor (the peel sets its ball, the reach its pitch); the stride is the one that
 //    extends the trailing hip to -10 deg at contralateral contact, and the cycle lasts
-//    stride / speed (README, "Synthetic gait");
+//    stride / speed (docs/angles.md, "Synthetic gait");
 //  - a foot is "on the ground" while its lowest sole point is within contact_tolerance_mm of the
 //    floor; Foot Strike / Foot Off events are written at the first frame on / off the ground.
 //    These are the model's physical contacts, never the output of an event detector.

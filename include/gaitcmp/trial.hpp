@@ -1,7 +1,7 @@
 #pragma once
 // A motion-capture trial: marker trajectories, analog channels, events and the parameter tree.
 //
-// Conventions (README, "Conventions"):
+// Conventions (docs/c3d.md, "Conventions"):
 //  - frame_index is the 0-based position in the trial; frame_number = first_frame + frame_index is the
 //    C3D frame number.
 //  - Event times are seconds from the file's time zero, where C3D frame 1 is at 0 s, so an event at

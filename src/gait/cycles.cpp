@@ -1,4 +1,4 @@
-// Gait cycles from gait events, and the spatio-temporal parameters of each (README, "Gait cycles").
+// Gait cycles from gait events, and the spatio-temporal parameters of each (docs/events.md, "Gait cycles").
 #include "gaitcmp/cycles.hpp"
 
 #include <fmt/format.h>

@@ -66,7 +66,7 @@ void sort_events(std::vector<GaitEvent>& ev) {
 namespace {
 using gait_detail::squash;
 
-// Spellings of the event types after squash() (README, "label spellings"). "Initial contact" is the
+// Spellings of the event types after squash() (docs/events.md, "label spellings"). "Initial contact" is the
 // clinical name of foot strike (Perry, "Gait Analysis", 1992); "IC" appears in c3d.org sample18.
 struct TypeSpelling {
     std::string_view text;

@@ -107,7 +107,7 @@ TEST_P(ReaderReference, MatchesReference) {
         });
         EXPECT_TRUE(found) << "event " << e["context"] << " " << e["label"] << " at " << e["time"];
     }
-    // Event frames follow frame = round(time * rate) + 1 (README, "Conventions").
+    // Event frames follow frame = round(time * rate) + 1 (docs/c3d.md, "Conventions").
     for (const Event& e : t.events) { EXPECT_EQ(e.frame_number, static_cast<int>(std::lround(e.time_s * t.point_rate_hz)) + 1); }
 }
 

@@ -1,4 +1,4 @@
-// The synthetic walk's physics, against the values it was designed to (README, "Synthetic gait";
+// The synthetic walk's physics, against the values it was designed to (docs/angles.md, "Synthetic gait";
 // gaitcmp/synth.hpp): the published features of normal gait (Perry & Burnfield 2010, ch. 4-6) and
 // the ground contacts read back from the model's own sole heights.
 #include <gtest/gtest.h>
