@@ -99,6 +99,13 @@ struct DetectionOptions {
     // ... and stands at least this far above its lowest point of the preceding 0.3 s (its stance
     // level), so noise on a tip at rest is not a lift.
     double off_clearance_mm = 3.0;
+    // The foot off is the first frame at which the tip is lifted (a threshold crossing, as Ghoussayni
+    // et al. 2004). With this set, it is moved back to the lift-off instant extrapolated from that
+    // frame and the next (a point at rest that starts to move rises as the square of the time, so
+    // sqrt(height) is linear in time): exact for a rigid foot, as the synthetic walks' (gaitcmp
+    // synth), but on real feet the toes stay on the floor while the rigid tip already rises, and
+    // the extrapolated foot off comes 1-2 frames before the force plates' (docs/forceplates.md).
+    bool off_extrapolate_lift = false;
     // Where the toe tip is: this many HEE-TOE distances ahead of TOE along the foot. Plug-in Gait
     // puts TOE over the second metatarsal head, about 73% of the foot's length from the back of the
     // heel where HEE is, so the tip is (1 - 0.73) / 0.73 = 0.37 HEE-TOE distances further on.

@@ -400,6 +400,7 @@ struct OffRefinement {
     std::size_t window = 0;    // frames searched before and after Zeni's frame
     std::size_t lookback = 0;  // frames before a candidate over which the tip's stance level is taken
     double rise_mm_s = 0, clearance_mm = 0;
+    bool extrapolate = false;  // back to the lift-off instant (else the first lifted frame)
 };
 
 // The tip's stance level before frame f: the lowest of its valid samples in the `lookback` frames
@@ -435,7 +436,7 @@ std::size_t refine_off(std::size_t p, const SideSignals& s, const OffRefinement&
         if (g > p + r.window || g >= n || !s.ok[g]) return p;
         f = g;
     }
-    if (f + 1 >= n || !s.ok[f + 1]) return f;
+    if (!r.extrapolate || f + 1 >= n || !s.ok[f + 1]) return f;
     const double level = tip_level(f, s, r);
     const double a = s.toe_height[f] - level, b = s.toe_height[f + 1] - level;
     if (!(a > 0.0) || !(b > a)) return f;
@@ -634,7 +635,7 @@ GaitEvents detect_gait_events(const Trial& trial, DetectionMethod method, const 
             const double stride_s = median_stride_s(strikes, trial.point_rate_hz);
             const OffRefinement r{static_cast<std::size_t>(std::round(o.off_refine_window_s * stride_s * trial.point_rate_hz)),
                                   static_cast<std::size_t>(std::round(0.3 * trial.point_rate_hz)), o.off_toe_rise_mm_s,
-                                  o.off_clearance_mm};
+                                  o.off_clearance_mm, o.off_extrapolate_lift};
             for (auto& p : offs) p = refine_off(p, s, r);
         }
         add_events(out.events, trial, offs, side, GaitEventType::FootOff, src);

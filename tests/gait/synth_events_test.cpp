@@ -32,7 +32,7 @@ int nearest_error(const GaitEvents& det, const EventKind& kind, int true_frame) 
 
 // Per true contact of `type` (away from the trial's ends, where an extremum has no data on one
 // side): detected frame - true frame of the nearest detected event of the same side and type.
-std::vector<int> errors(const Walk& w, GaitEventType type, int& checked) {
+std::vector<int> errors(const Walk& w, GaitEventType type, const DetectionOptions& detection, int& checked) {
     SynthOptions o;
     o.seed = w.seed;
     o.cycles = 6;
@@ -44,6 +44,7 @@ std::vector<int> errors(const Walk& w, GaitEventType type, int& checked) {
     EventOptions eo;
     eo.source = EventSource::Kinematic;
     eo.method = DetectionMethod::Coordinate;
+    eo.detection = detection;
     const GaitEvents det = gait_events(s.trial, eo);
     const int first = s.trial.first_frame, last = s.trial.last_frame();
     std::vector<int> out;
@@ -74,17 +75,24 @@ const Walk kWalks[] = {{1, 0.0, 1.0, 1.75, 0.0},  {1, 0.0, 1.3, 1.75, 0.0},  {1,
                        {9, 1.0, 1.53, 1.75, 0.0}, {2, 1.0, 1.3, 1.75, -1.0}, {3, 1.0, 1.1, 1.70, -1.0},
                        {4, 1.0, 1.5, 1.80, -1.0}};
 
-// Every contact of `type` within one frame of the generator's at 100 Hz without noise; with noise
-// within two, and at least 90% within one. The errors are printed per walk.
-void expect_contacts_match(GaitEventType type) {
+// The errors allowed: [lo, hi] frames without noise, [lo, noisy_hi] with noise, and at least 90% of
+// them within one frame when `mostly_within_one`.
+struct Bounds {
+    int lo, hi, noisy_hi;
+    bool mostly_within_one;
+};
+
+// Every contact of `type` within the bounds of the generator's at 100 Hz. The errors are printed per walk.
+void expect_contacts_match(GaitEventType type, const DetectionOptions& detection, const Bounds& bounds) {
     int within_one = 0, total = 0;
     std::string table = "\n" + std::string(to_string(type)) + ", detected - true frame (coordinate method, 100 Hz):\n";
     for (const Walk& w : kWalks) {
         const bool noise_free = w.noise_mm == 0.0;
         int checked = 0;
         table += describe(w) + ":";
-        for (int e : errors(w, type, checked)) {
-            EXPECT_LE(std::abs(e), noise_free ? 1 : 2) << describe(w) << ": " << to_string(type) << " error " << e;
+        for (int e : errors(w, type, detection, checked)) {
+            EXPECT_GE(e, bounds.lo) << describe(w) << ": " << to_string(type) << " error " << e;
+            EXPECT_LE(e, noise_free ? bounds.hi : bounds.noisy_hi) << describe(w) << ": " << to_string(type) << " error " << e;
             table += " " + std::to_string(e);
             within_one += std::abs(e) <= 1 ? 1 : 0;
             ++total;
@@ -93,21 +101,37 @@ void expect_contacts_match(GaitEventType type) {
         EXPECT_GE(checked, 8) << describe(w);
     }
     std::cout << table << std::flush;
-    EXPECT_GE(10 * within_one, 9 * total) << within_one << " of " << total << " within one frame";
+    if (bounds.mostly_within_one) {
+        EXPECT_GE(10 * within_one, 9 * total) << within_one << " of " << total << " within one frame";
+    }
 }
 
 // Foot strikes: the heel refinement (DetectionOptions::strike_*) against the heel sole reaching the
-// floor.
-TEST(SynthEvents, DetectedFootStrikesMatchTheGeneratorsContacts) { expect_contacts_match(GaitEventType::FootStrike); }
+// floor: within one frame without noise, two with 0.5 mm noise, 90% within one.
+TEST(SynthEvents, DetectedFootStrikesMatchTheGeneratorsContacts) {
+    expect_contacts_match(GaitEventType::FootStrike, {}, {-1, 1, 2, true});
+}
 
-// Foot offs: the toe-tip lift refinement (DetectionOptions::off_*) against the toe tip leaving the
-// floor after the toes peel off (README, "Gait events: accuracy", has a wider set).
-TEST(SynthEvents, DetectedFootOffsMatchTheGeneratorsContacts) { expect_contacts_match(GaitEventType::FootOff); }
+// Foot offs, as detected by default: the first frame at which the toe tip is seen lifted, so never
+// before the generator's lift-off and at most two frames after it (three with noise).
+TEST(SynthEvents, DetectedFootOffsFollowTheGeneratorsLiftOff) {
+    expect_contacts_match(GaitEventType::FootOff, {}, {0, 2, 3, false});
+}
+
+// Foot offs with the lift extrapolated back to its instant (DetectionOptions::off_extrapolate_lift),
+// exact for the generator's rigid foot: within one frame without noise, two with noise, 90% within one
+// (README, "Gait events: accuracy", has a wider set).
+TEST(SynthEvents, ExtrapolatedFootOffsMatchTheGeneratorsContacts) {
+    DetectionOptions o;
+    o.off_extrapolate_lift = true;
+    expect_contacts_match(GaitEventType::FootOff, o, {-1, 1, 2, true});
+}
 
 // The same walks on a treadmill: the markers are carried back at the walk's mean speed (the belt)
 // and turned to a heading of 135 deg, so there is no net progression (the detector falls back to
 // the pelvis's own axis) and the stance foot moves with the belt. Every contact within one frame,
-// as over ground.
+// as over ground (the foot offs extrapolated to the lift-off instant, exact for the generator's
+// rigid foot).
 TEST(SynthEvents, TreadmillWalksMatchTheGeneratorsContacts) {
     for (unsigned seed : {1u, 2u, 3u})
         for (double speed : {1.0, 1.3, 1.6}) {
@@ -123,6 +147,7 @@ TEST(SynthEvents, TreadmillWalksMatchTheGeneratorsContacts) {
             gaitcmp::testing::to_treadmill(t, 1000.0 * r.mean_speed_m_s, 135.0);
             EventOptions eo;
             eo.source = EventSource::Kinematic;
+            eo.detection.off_extrapolate_lift = true;
             const GaitEvents det = gait_events(t, eo);
             int checked = 0;
             for (const auto& truth : r.true_contacts) {
