@@ -50,13 +50,15 @@ struct DetectionOptions {
     double min_segment_s = 0.15;
     // Coordinate method: the heel is most anterior a little before it lands (it is still moving
     // forward relative to the pelvis until its speed falls to the walking speed), so the foot strike
-    // is moved to the first minimum of the heel height within this window after Zeni's peak: the
-    // moment the heel stops descending (0 disables the refinement).
+    // is searched between Zeni's peak and the heel's first lowest point within this window after it
+    // (0 disables the refinement; see strike_accel_cutoff_hz for the frame taken).
     double strike_refine_window_s = 0.2;
     // The heel has stopped descending once it is this far above its lowest point (above marker noise).
     double strike_refine_hysteresis_mm = 3.0;
-    // The strike is the first frame within a height band of the heel's lowest point (the heel pad
-    // compresses by a millimetre or more after contact). The band is this speed times one frame
+    // The contact-band rule (with strike_accel_cutoff_hz = 0, and for a strike at a stretch's first
+    // frame, where the low-pass filter has no samples before it): the strike is the first frame
+    // within a height band of the heel's lowest point (the heel pad compresses by a millimetre or more
+    // after contact). The band is this speed times one frame
     // interval (1 mm at 100 Hz, 1.7 mm at 60 Hz): the heel's last approach to the floor, so the frame
     // found does not depend on where the samples fall at lower rates.
     double strike_contact_mm_s = 100.0;
