@@ -32,7 +32,7 @@ struct GaitEvent {
     EventOrigin source = EventOrigin::File;
 };
 
-// Tuning of the kinematic detectors (README, "Gait events"). The defaults are the documented ones.
+// Tuning of the kinematic detectors (docs/events.md, "Detection from the markers"). The defaults are the documented ones.
 struct DetectionOptions {
     // Zero-lag low-pass (2nd-order Butterworth run forwards and backwards) applied to the event
     // signals. O'Connor et al. 2007 filter at 7 Hz.
@@ -90,13 +90,13 @@ struct DetectionOptions {
     // roughly when the foot leaves the floor (it must first reach the pelvis's speed), so the foot
     // off is moved to the lift of the foot's toe tip (placed from HEE and TOE, see below): from Zeni's
     // frame, within this window, the first frame of the tip's lift, extrapolated back to the lift-off
-    // instant (README, "Gait events"; 0 disables the refinement). Zeni's frame is kept when the tip
+    // instant (docs/events.md, "Detection from the markers"; 0 disables the refinement). Zeni's frame is kept when the tip
     // does not lift within the window. The window is for a 1 s stride: it scales with the side's
     // stride duration (median interval of its detected strikes, taken within 0.5-2 s).
     double off_refine_window_s = 0.03;
     // The tip has lifted when it rises faster than this (backward difference, unfiltered; a
     // foot-marker velocity threshold in the manner of Ghoussayni et al. 2004, Gait & Posture
-    // 20:266), set from the shared Vicon trials (README, "Gait events: accuracy") ...
+    // 20:266), set from the shared Vicon trials (docs/events.md, "Accuracy") ...
     double off_toe_rise_mm_s = 300.0;
     // ... and stands at least this far above its lowest point of the preceding 0.3 s (its stance
     // level), so noise on a tip at rest is not a lift.
@@ -138,7 +138,7 @@ struct GaitEvents {
 
 GaitEvents gait_events(const Trial& trial, const EventOptions& options = {});
 
-// --- Label recognition (README, "Gait events: label spellings") ---
+// --- Label recognition (docs/events.md, "label spellings") ---
 struct EventKind {
     Side side = Side::Left;
     GaitEventType type = GaitEventType::FootStrike;

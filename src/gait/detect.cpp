@@ -1,5 +1,5 @@
 // Kinematic gait-event detection: the coordinate method of Zeni et al. 2008 and the foot-velocity
-// method of O'Connor et al. 2007 (README, "Gait events").
+// method of O'Connor et al. 2007 (docs/events.md, "Detection from the markers").
 #include <fmt/format.h>
 
 #include <Eigen/Core>
@@ -15,6 +15,7 @@
 #include "gaitcmp/error.hpp"
 #include "gaitcmp/events.hpp"
 #include "gaitcmp/markerset.hpp"
+#include "gaitcmp/runs.hpp"
 #include "signal.hpp"
 
 namespace gaitcmp {
@@ -157,7 +158,7 @@ Track pelvis_track(const Trial& t, const EventMarkers& m, double scale) {
 
 Vec3 horizontal(const Vec3& v, const Vec3& up) { return v - v.dot(up) * up; }
 
-// The direction of progression in each frame (README, "progression direction"):
+// The direction of progression in each frame (docs/events.md, "Progression direction"):
 //  - when the pelvis travels (overground), the direction of its horizontal displacement over one
 //    second centred on the frame: any heading, either sign, following turns;
 //  - when it does not (treadmill, turning on the spot), the anterior axis of the pelvis: ASIS
@@ -240,13 +241,13 @@ struct SideSignals {
 };
 
 void filter_runs(std::vector<double>& x, const std::vector<std::uint8_t>& ok, double cutoff_hz, double rate_hz) {
-    for (const auto& [b, e] : gait_detail::valid_runs(ok))
+    for (const auto& [b, e] : valid_runs(ok))
         gait_detail::lowpass_zero_lag(std::span<double>(x.data() + b, e - b), cutoff_hz, rate_hz);
 }
 
 // Drops runs shorter than min_len frames from the validity mask.
 void drop_short_runs(std::vector<std::uint8_t>& ok, std::size_t min_len) {
-    for (const auto& [b, e] : gait_detail::valid_runs(ok))
+    for (const auto& [b, e] : valid_runs(ok))
         if (e - b < min_len) std::fill(ok.begin() + static_cast<std::ptrdiff_t>(b), ok.begin() + static_cast<std::ptrdiff_t>(e), 0);
 }
 
@@ -261,7 +262,7 @@ void heel_vertical_motion(SideSignals& s, double cutoff_hz, double rate_hz) {
     if (!(cutoff_hz > 0)) return;
     std::vector<double> z = s.heel_height;
     filter_runs(z, s.ok, cutoff_hz, rate_hz);
-    for (const auto& [b, e] : gait_detail::valid_runs(s.ok))
+    for (const auto& [b, e] : valid_runs(s.ok))
         for (std::size_t f = b + 1; f < e; ++f) {
             s.heel_fall[f] = (z[f - 1] - z[f]) * rate_hz;
             if (f + 1 < e) s.heel_accel[f] = (z[f + 1] - 2.0 * z[f] + z[f - 1]) * rate_hz * rate_hz;
@@ -461,7 +462,7 @@ std::vector<std::size_t> boundary_strikes(const SideSignals& s, const std::vecto
     std::sort(heights.begin(), heights.end());
     const double stance_level = heights[static_cast<std::size_t>(0.05 * static_cast<double>(heights.size() - 1))];
     std::vector<std::size_t> out;
-    for (const auto& [b, e] : gait_detail::valid_runs(s.ok)) {
+    for (const auto& [b, e] : valid_runs(s.ok)) {
         if (e - b < 3 || !(s.strike[b] > s.strike[b + 1])) continue;
         double low = s.strike[b];
         for (std::size_t f = b + 1; f < e && s.strike[f] < s.strike[b]; ++f) low = std::min(low, s.strike[f]);
@@ -502,7 +503,7 @@ SideSignals velocity_signals(const Track& heel, const Track& toe, const Vec3& up
             s.strike_eligible[f] = s.ok[f] && z[f] <= lo + o.strike_height_fraction * (hi - lo) ? 1 : 0;
     }
     // Central differences inside each run (one-sided at the run's ends).
-    for (const auto& [b, e] : gait_detail::valid_runs(s.ok)) {
+    for (const auto& [b, e] : valid_runs(s.ok)) {
         for (std::size_t f = b; f < e; ++f) {
             const std::size_t lo = f > b ? f - 1 : f, hi = f + 1 < e ? f + 1 : f;
             const double v = hi > lo ? (z[hi] - z[lo]) * rate_hz / static_cast<double>(hi - lo) : 0.0;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "gaitcmp/filters.hpp"
+#include "gaitcmp/runs.hpp"
 
 namespace gaitcmp::gait_detail {
 

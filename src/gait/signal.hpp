@@ -5,8 +5,6 @@
 #include <span>
 #include <vector>
 
-#include "gaitcmp/runs.hpp"
-
 namespace gaitcmp::gait_detail {
 
 // Zero-lag low-pass: the kinematics layer's 2nd-order Butterworth run forwards then backwards
@@ -21,9 +19,6 @@ struct Peak {
     double value = 0.0;
     double prominence = 0.0;
 };
-
-// Contiguous runs of valid samples (gaitcmp/runs.hpp).
-using gaitcmp::valid_runs;
 
 // Local maxima of x inside the valid runs, never at a run's first or last sample (a maximum there is
 // an edge of the data, not a turning point of the movement). Prominence as in topography (and SciPy's

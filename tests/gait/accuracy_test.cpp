@@ -1,5 +1,5 @@
 // Kinematic event detection against the events Vicon Nexus users placed in the shared walking
-// trials (README, "Gait events: accuracy"). The reference is the file's own EVENT group.
+// trials (docs/events.md, "Accuracy"). The reference is the file's own EVENT group.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -52,8 +52,8 @@ std::string describe(const GaitEvent& e) { return fmt::format("{} {} {}", to_str
 // the tolerance. Extra: a detected event not matched, inside the span the file's events cover; both
 // the span of all of them and the span of that side's are reported. The rule asserted is per side:
 // Nexus users mark each side from its own first foot strike, so the foot off of the other foot in the
-// double support after the trial's first strike is a real event the file leaves out (README, "Gait
-// events: accuracy").
+// double support after the trial's first strike is a real event the file leaves out
+// (docs/events.md, "Accuracy").
 Comparison compare(const GaitEvents& file, const GaitEvents& detected) {
     Comparison c;
     std::vector<bool> used(detected.events.size(), false);

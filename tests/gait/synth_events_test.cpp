@@ -120,7 +120,7 @@ TEST(SynthEvents, DetectedFootOffsFollowTheGeneratorsLiftOff) {
 
 // Foot offs with the lift extrapolated back to its instant (DetectionOptions::off_extrapolate_lift),
 // exact for the generator's rigid foot: within one frame without noise, two with noise, 90% within one
-// (README, "Gait events: accuracy", has a wider set).
+// (docs/events.md, "Accuracy", has a wider set).
 TEST(SynthEvents, ExtrapolatedFootOffsMatchTheGeneratorsContacts) {
     DetectionOptions o;
     o.off_extrapolate_lift = true;
