@@ -34,6 +34,9 @@ file(GLOB GAITCMP_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/s
 pybind11_add_module(gaitcmp_python MODULE ${GAITCMP_PYTHON_SOURCES})
 set_target_properties(gaitcmp_python PROPERTIES OUTPUT_NAME gaitcmp LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
 target_link_libraries(gaitcmp_python PRIVATE gaitcmp::gaitcmp fmt::fmt nlohmann_json::nlohmann_json gaitcmp_warnings)
+# pybind11 links the module with -flto; GCC then runs the link-time code generation serially, with a
+# warning, unless it may use the make jobserver or the cores (-flto=auto).
+target_link_options(gaitcmp_python PRIVATE $<$<CXX_COMPILER_ID:GNU>:-flto=auto>)
 
 # Installed into Debian's site directory under the prefix (lib/python3/dist-packages): with
 # --prefix /usr that is where /usr/bin/python3 looks; with another prefix, add it to PYTHONPATH.

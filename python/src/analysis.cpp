@@ -42,7 +42,8 @@ T one_of(const std::string& what, const std::string& value, std::initializer_lis
     std::string names;
     for (const auto& [name, v] : choices) {
         if (value == name) return v;
-        names += (names.empty() ? "" : ", ") + std::string(name);
+        if (!names.empty()) names += ", ";
+        names += name;
     }
     throw py::value_error(what + " must be one of " + names + ", not '" + value + "'");
 }
