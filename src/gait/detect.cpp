@@ -269,6 +269,50 @@ void heel_vertical_motion(SideSignals& s, double cutoff_hz, double rate_hz) {
         }
 }
 
+// The TOE marker's height above the sole below it: its stance height (2nd percentile of its height
+// over the trial) above the lab origin, which labs put on the floor. A height from 0 to 150 mm is
+// taken as it is: small ones are real (ADemo1's HEE and TOE stand 0-5 mm above its force plates'
+// surface, z = 0 in FORCE_PLATFORM:CORNERS); a negative one puts the marker below the floor, and
+// one above 150 mm is no foot marker in stance, so the origin is not on the floor and
+// `off_marker_height_mm` is used instead.
+double toe_marker_height(const Track& toe, const Frames& fr, const SideSignals& s, const DetectionOptions& o) {
+    std::vector<double> stance;
+    for (std::size_t f = 0; f < s.ok.size(); ++f)
+        if (s.ok[f]) stance.push_back(toe.p[f].dot(fr.up));
+    if (stance.empty()) return o.off_marker_height_mm;
+    std::nth_element(stance.begin(), stance.begin() + static_cast<std::ptrdiff_t>(stance.size() / 50), stance.end());
+    const double h = stance[stance.size() / 50];
+    return h >= 0.0 && h <= 150.0 ? h : o.off_marker_height_mm;
+}
+
+// The toe tip, unfiltered like the heel (its lift-off is a change of slope a low-pass filter would
+// smear). It is where the foot last touches the floor, but no marker is there: it is placed on the
+// foot's sagittal axis from HEE to TOE (one rigid segment; Plug-in Gait puts both markers at the
+// same height above the sole), `off_tip_ahead` HEE-TOE distances ahead of TOE, and the TOE
+// marker's height above the sole below it (toe_marker_height). The TOE marker itself rises while
+// the foot rolls over its toes (it sits ~7 cm behind the tip), so its own lift says little about
+// the tip's.
+void toe_tip_signals(SideSignals& s, const Track& heel, const Track& toe, const Frames& fr, const DetectionOptions& o,
+                     double rate_hz) {
+    const std::size_t n = s.ok.size();
+    s.toe_height.assign(n, 0.0);
+    s.toe_rise.assign(n, -std::numeric_limits<double>::infinity());
+    const double marker_height = toe_marker_height(toe, fr, s, o);
+    for (std::size_t f = 0; f < n; ++f) {
+        if (!s.ok[f]) continue;
+        const Vec3 d = toe.p[f] - heel.p[f];
+        const double along = d.dot(fr.forward[f]), up = d.dot(fr.up), len = std::hypot(along, up);
+        if (!(len > 0.0)) {
+            s.ok[f] = 0;
+            continue;
+        }
+        // Axis e1 = (along, up) / len; the sole's normal e2 = (-up, along) / len.
+        s.toe_height[f] = toe.p[f].dot(fr.up) + o.off_tip_ahead * up - marker_height * along / len;
+    }
+    for (std::size_t f = 1; f < n; ++f)
+        if (s.ok[f] && s.ok[f - 1]) s.toe_rise[f] = (s.toe_height[f] - s.toe_height[f - 1]) * rate_hz;
+}
+
 SideSignals coordinate_signals(const Track& heel, const Track& toe, const Track& pelvis, const Frames& fr,
                                const DetectionOptions& o, double rate_hz, std::size_t min_len) {
     const std::size_t n = heel.p.size();
@@ -313,39 +357,7 @@ SideSignals coordinate_signals(const Track& heel, const Track& toe, const Track&
     s.heel_speed.assign(n, std::numeric_limits<double>::infinity());
     for (std::size_t f = 1; f < n; ++f)
         if (s.ok[f] && s.ok[f - 1]) s.heel_speed[f] = std::abs(velocity[f] - floor_speed);
-    // The toe tip, unfiltered like the heel (its lift-off is a change of slope a low-pass filter would
-    // smear). It is where the foot last touches the floor, but no marker is there: it is placed on the
-    // foot's sagittal axis from HEE to TOE (one rigid segment; Plug-in Gait puts both markers at the
-    // same height above the sole), `off_tip_ahead` HEE-TOE distances ahead of TOE, and the TOE
-    // marker's height above the sole below it. That height is the marker's stance height (2nd
-    // percentile of its height over the trial: labs put the origin on the floor), or
-    // `off_marker_height_mm` when that is implausible (below 5 mm or above 150 mm: an origin off the
-    // floor). The TOE marker itself rises while the foot rolls over its toes (it sits ~7 cm behind the
-    // tip), so its own lift says little about the tip's.
-    s.toe_height.assign(n, 0.0);
-    s.toe_rise.assign(n, -std::numeric_limits<double>::infinity());
-    std::vector<double> stance;
-    for (std::size_t f = 0; f < n; ++f)
-        if (s.ok[f]) stance.push_back(toe.p[f].dot(fr.up));
-    double marker_height = o.off_marker_height_mm;
-    if (!stance.empty()) {
-        std::nth_element(stance.begin(), stance.begin() + static_cast<std::ptrdiff_t>(stance.size() / 50), stance.end());
-        const double h = stance[stance.size() / 50];
-        if (h >= 5.0 && h <= 150.0) marker_height = h;
-    }
-    for (std::size_t f = 0; f < n; ++f) {
-        if (!s.ok[f]) continue;
-        const Vec3 d = toe.p[f] - heel.p[f];
-        const double along = d.dot(fr.forward[f]), up = d.dot(fr.up), len = std::hypot(along, up);
-        if (!(len > 0.0)) {
-            s.ok[f] = 0;
-            continue;
-        }
-        // Axis e1 = (along, up) / len; the sole's normal e2 = (-up, along) / len.
-        s.toe_height[f] = toe.p[f].dot(fr.up) + o.off_tip_ahead * up - marker_height * along / len;
-    }
-    for (std::size_t f = 1; f < n; ++f)
-        if (s.ok[f] && s.ok[f - 1]) s.toe_rise[f] = (s.toe_height[f] - s.toe_height[f - 1]) * rate_hz;
+    toe_tip_signals(s, heel, toe, fr, o, rate_hz);
     return s;
 }
 

@@ -71,7 +71,7 @@ struct Constant {
 // cutoff of the heel height whose acceleration peak is the strike (Hreljac & Marshall 2000's
 // method; the cutoff is not theirs).
 const std::vector<Constant> kConstants{
-    {"off_toe_rise_mm_s", &DetectionOptions::off_toe_rise_mm_s, GaitEventType::FootOff, {100, 150, 200, 250, 300, 400, 500, 700}, 0.6, 3.2, 2},
+    {"off_toe_rise_mm_s", &DetectionOptions::off_toe_rise_mm_s, GaitEventType::FootOff, {100, 150, 200, 250, 300, 400, 500, 700}, 0.8, 2.8, 3},
     {"strike_accel_cutoff_hz", &DetectionOptions::strike_accel_cutoff_hz, GaitEventType::FootStrike, {6, 8, 10, 12, 15, 20}, 0.8, 1.3, 3}};
 
 TEST(KinematicVsPlates, LeaveOneTrialOutErrorAgainstThePlates) {
