@@ -8,7 +8,6 @@
 #include "gaitcmp/c3d.hpp"
 #include "gaitcmp/export.hpp"
 #include "gaitcmp/model.hpp"
-#include "gaitcmp/text.hpp"
 
 namespace gaitcmp::cli {
 
