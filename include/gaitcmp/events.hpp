@@ -80,6 +80,8 @@ struct DetectionOptions {
     // velocity threshold of Ghoussayni et al. 2004 (Gait & Posture 20:266: 50 mm/s). A heel that lands
     // softly stops on the floor first and only then sinks a few millimetres into the heel pad as the
     // body's weight comes onto it; the acceleration peak at the end of that sinking is not the contact.
+    // A heel not yet seen descending since Zeni's frame has stopped only when it also moves forward
+    // slower than strike_heel_speed_mm_s: one that skims the floor late in swing has not landed.
     double strike_stop_mm_s = 50.0;
     // A strike whose Zeni maximum lies before the first frame of a valid stretch (the recording began
     // mid-approach) is taken only when the heel is seen descending from that frame by more than the

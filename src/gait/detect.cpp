@@ -383,15 +383,20 @@ std::size_t lowest_heel(std::size_t p, const SideSignals& s, const StrikeRefinem
 
 // Hreljac & Marshall 2000: the strike at the peak of the heel's upward acceleration, searched from
 // Zeni's frame p to the heel's lowest point `best`, ending early at the first frame where the heel
-// has stopped descending (Ghoussayni et al. 2004). (A parabola through the peak and its neighbours
-// puts the instant within half a frame of the peak, so rounding it to the nearest frame gives the
-// peak's frame.) p itself when no frame has an acceleration.
+// has stopped (Ghoussayni et al. 2004): it falls slower than `stop_mm_s` after falling faster since
+// p, or, not yet seen falling, it falls slower and also moves forward slower than
+// `heel_speed_mm_s`. A heel that skims the floor late in swing (ADemo1's, 4 mm above its landing
+// height for 50 ms at 1-3 m/s) has not stopped: the strike is the landing that follows. (A parabola
+// through the peak and its neighbours puts the instant within half a frame of the peak, so rounding
+// it to the nearest frame gives the peak's frame.) p itself when no frame has an acceleration.
 std::size_t strike_by_acceleration(std::size_t p, std::size_t best, const SideSignals& s, const StrikeRefinement& r) {
     std::size_t peak = p;
     double top = -std::numeric_limits<double>::infinity();
+    bool descending = false;
     for (std::size_t f = p; f <= best; ++f) {
         if (s.heel_accel[f] > top) top = s.heel_accel[f], peak = f;
-        if (s.heel_fall[f] < r.stop_mm_s) break;
+        if (s.heel_fall[f] >= r.stop_mm_s) descending = true;
+        else if (descending || s.heel_speed[f] < r.heel_speed_mm_s) break;
     }
     return peak;
 }

@@ -7,9 +7,11 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
+#include <map>
 
 #include "gaitcmp/c3d.hpp"
 #include "gaitcmp/events.hpp"
@@ -72,7 +74,7 @@ struct Constant {
 // method; the cutoff is not theirs).
 const std::vector<Constant> kConstants{
     {"off_toe_rise_mm_s", &DetectionOptions::off_toe_rise_mm_s, GaitEventType::FootOff, {100, 150, 200, 250, 300, 400, 500, 700}, 0.8, 2.8, 3},
-    {"strike_accel_cutoff_hz", &DetectionOptions::strike_accel_cutoff_hz, GaitEventType::FootStrike, {6, 8, 10, 12, 15, 20}, 0.8, 1.3, 3}};
+    {"strike_accel_cutoff_hz", &DetectionOptions::strike_accel_cutoff_hz, GaitEventType::FootStrike, {6, 8, 10, 12, 15, 20}, 0.5, 1.8, 3}};
 
 TEST(KinematicVsPlates, LeaveOneTrialOutErrorAgainstThePlates) {
     std::vector<Loaded> trials;
@@ -191,6 +193,86 @@ TEST(KinematicVsPlates, WalkingDirectionAndVerticalAxisDoNotChangeTheEvents) {
             EXPECT_EQ(event_list(detect_gait_events(u, DetectionMethod::Coordinate)), reference) << name << ", " << label;
         }
     }
+}
+
+}  // namespace
+}  // namespace gaitcmp
+
+namespace gaitcmp {
+namespace {
+
+// Every k-th frame of the markers from `offset`: the same walk recorded at rate / k. Analogs are
+// left out (the plate events come from the full-rate trial).
+Trial decimate(const Trial& t, std::size_t k, std::size_t offset) {
+    Trial d;
+    d.source = fmt::format("{} (every {}th frame from {})", t.source, k, offset);
+    d.point_rate_hz = t.point_rate_hz / static_cast<double>(k);
+    d.frame_count = (t.frame_count - offset + k - 1) / k;
+    d.point_labels = t.point_labels;
+    d.point_descriptions = t.point_descriptions;
+    d.point_units = t.point_units;
+    d.allocate_points();
+    for (std::size_t m = 0; m < t.point_count(); ++m) {
+        const MarkerView v = t.marker(m);
+        for (std::size_t j = 0; j < d.frame_count; ++j) {
+            const std::size_t f = offset + j * k;
+            if (v.is_valid(f)) d.set_point(m, j, v.xyz(0, f), v.xyz(1, f), v.xyz(2, f), v.residual[f]);
+        }
+    }
+    return d;
+}
+
+// Other marker rates, not tuned to: the 100 and 200 Hz plate trials with every 2nd (and for
+// ADemo1 every 4th) frame, each phase of the subsampling, against the plates' sub-frame events of
+// the full-rate trial (in frames of the new rate). Detector defaults throughout. These are the
+// trials the defaults were set on, so this measures how the detector holds at another rate, not
+// its accuracy on unseen walks (docs/forceplates.md, "Other marker rates").
+TEST(KinematicVsPlates, OtherMarkerRates) {
+    struct Case {
+        const char* name;
+        std::vector<std::size_t> steps;
+    };
+    const std::vector<Case> cases{{"others/ADemo1_rewrite_c3d_pc_float.c3d", {2, 3, 4}},
+                                  {"others/Gait.c3d", {2}},
+                                  {"pig/PiG_Motion-FlatFoot-Full.c3d", {2}},
+                                  {"pig/PiG_Motion-FlatFoot-One.c3d", {2}},
+                                  {"pig/PiG_Motion3_FF.c3d", {2}}};
+    std::map<double, std::array<std::vector<double>, 2>> by_rate;  // rate -> |errors| (strike, off)
+    for (const Case& c : cases) {
+        GAITCMP_REQUIRE_SHARED(path, c.name);
+        const Trial full = read_c3d(path);
+        const auto plate = force_plate_events(full).events.events;
+        ASSERT_FALSE(plate.empty()) << c.name;
+        for (std::size_t k : c.steps)
+            for (std::size_t offset = 0; offset < k; ++offset) {
+                const Trial d = decimate(full, k, offset);
+                const GaitEvents kin = detect_gait_events(d, DetectionMethod::Coordinate);
+                std::string list;
+                for (const auto& p : plate) {
+                    // The plate's sub-frame frame number in the subsampled numbering (frame 1 = full frame first_frame + offset).
+                    const double at = (p.time_s * full.point_rate_hz + 1 - full.first_frame - static_cast<double>(offset)) /
+                                          static_cast<double>(k) + 1;
+                    double best = std::numeric_limits<double>::quiet_NaN();
+                    for (const auto& e : kin.events)
+                        if (e.side == p.side && e.type == p.type && !(std::abs(e.frame_number - at) >= std::abs(best)))
+                            best = e.frame_number - at;
+                    list += fmt::format(" {}{} {:+.1f}", to_string(p.side).substr(0, 1), p.type == GaitEventType::FootStrike ? "FS" : "FO", best);
+                    by_rate[d.point_rate_hz][p.type == GaitEventType::FootStrike ? 0 : 1].push_back(std::isfinite(best) ? std::abs(best) : 99.0);
+                }
+                std::printf("%s at %g Hz (phase %zu):%s\n", c.name, d.point_rate_hz, offset, list.c_str());
+            }
+    }
+    for (auto& [rate, err] : by_rate)
+        for (int type = 0; type < 2; ++type) {
+            auto& a = err[static_cast<std::size_t>(type)];
+            std::sort(a.begin(), a.end());
+            const std::size_t m = a.size() / 2;
+            const double med = a.size() % 2 ? a[m] : 0.5 * (a[m - 1] + a[m]);
+            std::printf("%g Hz, %s: %zu events, median |error| %.2f frames, worst %.2f\n", rate, type ? "foot off" : "foot strike",
+                        a.size(), med, a.back());
+            EXPECT_LE(med, 1.0) << rate << " Hz";
+            EXPECT_LE(a.back(), 2.0) << rate << " Hz";
+        }
 }
 
 }  // namespace
