@@ -58,6 +58,19 @@ double mean_abs(const std::vector<double>& v) {
     return v.empty() ? 0.0 : s / static_cast<double>(v.size());
 }
 
+// The median and the largest |error| (a missed event, NaN, counts as 99 frames).
+struct Spread {
+    double median, worst;
+};
+Spread spread(const std::vector<double>& errors) {
+    std::vector<double> a;
+    for (double e : errors) a.push_back(std::isfinite(e) ? std::abs(e) : 99.0);
+    if (a.empty()) return {0.0, 0.0};
+    std::sort(a.begin(), a.end());
+    const std::size_t m = a.size() / 2;
+    return {a.size() % 2 ? a[m] : 0.5 * (a[m - 1] + a[m]), a.back()};
+}
+
 struct Constant {
     const char* name;
     double DetectionOptions::*field;
@@ -129,13 +142,9 @@ TEST(KinematicVsPlates, LeaveOneTrialOutErrorAgainstThePlates) {
                         trials[t].name.c_str(), c.name, c.grid[best], trials[t].trial.point_rate_hz, list.c_str(),
                         nexus.empty() ? " (none)" : nexus.c_str());
         }
-        std::vector<double> a;
-        for (double e : left_out) a.push_back(std::isfinite(e) ? std::abs(e) : 99.0);
-        std::sort(a.begin(), a.end());
-        const std::size_t m = a.size() / 2;
-        const double med = a.size() % 2 ? a[m] : 0.5 * (a[m - 1] + a[m]), worst = a.back();
+        const auto [med, worst] = spread(left_out);
         std::printf("%s: %zu events, left-out median |error| %.2f frames, worst %.2f\n",
-                    c.type == GaitEventType::FootOff ? "foot off" : "foot strike", a.size(), med, worst);
+                    c.type == GaitEventType::FootOff ? "foot off" : "foot strike", left_out.size(), med, worst);
         std::sort(nexus_errors.begin(), nexus_errors.end());
         if (!nexus_errors.empty())
             std::printf("  against the file events: %zu events, median |error| %d frames, worst %d\n", nexus_errors.size(),
@@ -237,7 +246,7 @@ TEST(KinematicVsPlates, OtherMarkerRates) {
                                   {"pig/PiG_Motion-FlatFoot-Full.c3d", {2}},
                                   {"pig/PiG_Motion-FlatFoot-One.c3d", {2}},
                                   {"pig/PiG_Motion3_FF.c3d", {2}}};
-    std::map<double, std::array<std::vector<double>, 2>> by_rate;  // rate -> |errors| (strike, off)
+    std::map<double, std::array<std::vector<double>, 2>> by_rate;  // rate -> errors (strike, off)
     for (const Case& c : cases) {
         GAITCMP_REQUIRE_SHARED(path, c.name);
         const Trial full = read_c3d(path);
@@ -245,33 +254,29 @@ TEST(KinematicVsPlates, OtherMarkerRates) {
         ASSERT_FALSE(plate.empty()) << c.name;
         for (std::size_t k : c.steps)
             for (std::size_t offset = 0; offset < k; ++offset) {
-                const Trial d = decimate(full, k, offset);
-                const GaitEvents kin = detect_gait_events(d, DetectionMethod::Coordinate);
+                // The subsampled trial's frame 1 is the full trial's frame first_frame + offset: the
+                // plate's times are moved to that origin.
+                Loaded l{c.name, decimate(full, k, offset), plate};
+                for (auto& e : l.plate) e.time_s -= (full.first_frame - 1 + static_cast<double>(offset)) / full.point_rate_hz;
+                const GaitEvents kin = detect_gait_events(l.trial, DetectionMethod::Coordinate);
                 std::string list;
-                for (const auto& p : plate) {
-                    // The plate's sub-frame frame number in the subsampled numbering (frame 1 = full frame first_frame + offset).
-                    const double at = (p.time_s * full.point_rate_hz + 1 - full.first_frame - static_cast<double>(offset)) /
-                                          static_cast<double>(k) + 1;
-                    double best = std::numeric_limits<double>::quiet_NaN();
-                    for (const auto& e : kin.events)
-                        if (e.side == p.side && e.type == p.type && !(std::abs(e.frame_number - at) >= std::abs(best)))
-                            best = e.frame_number - at;
-                    list += fmt::format(" {}{} {:+.1f}", to_string(p.side).substr(0, 1), p.type == GaitEventType::FootStrike ? "FS" : "FO", best);
-                    by_rate[d.point_rate_hz][p.type == GaitEventType::FootStrike ? 0 : 1].push_back(std::isfinite(best) ? std::abs(best) : 99.0);
+                for (GaitEventType type : {GaitEventType::FootStrike, GaitEventType::FootOff}) {
+                    const auto e = errors(l, kin, type);
+                    for (double x : e) list += fmt::format(" {} {:+.1f}", type == GaitEventType::FootStrike ? "FS" : "FO", x);
+                    auto& into = by_rate[l.trial.point_rate_hz][type == GaitEventType::FootStrike ? 0 : 1];
+                    into.insert(into.end(), e.begin(), e.end());
                 }
-                std::printf("%s at %g Hz (phase %zu):%s\n", c.name, d.point_rate_hz, offset, list.c_str());
+                std::printf("%s at %g Hz (phase %zu):%s\n", c.name, l.trial.point_rate_hz, offset, list.c_str());
             }
     }
-    for (auto& [rate, err] : by_rate)
+    for (const auto& [rate, err] : by_rate)
         for (int type = 0; type < 2; ++type) {
-            auto& a = err[static_cast<std::size_t>(type)];
-            std::sort(a.begin(), a.end());
-            const std::size_t m = a.size() / 2;
-            const double med = a.size() % 2 ? a[m] : 0.5 * (a[m - 1] + a[m]);
+            const auto& e = err[static_cast<std::size_t>(type)];
+            const Spread a = spread(e);
             std::printf("%g Hz, %s: %zu events, median |error| %.2f frames, worst %.2f\n", rate, type ? "foot off" : "foot strike",
-                        a.size(), med, a.back());
-            EXPECT_LE(med, 1.0) << rate << " Hz";
-            EXPECT_LE(a.back(), 2.0) << rate << " Hz";
+                        e.size(), a.median, a.worst);
+            EXPECT_LE(a.median, 1.0) << rate << " Hz";
+            EXPECT_LE(a.worst, 2.0) << rate << " Hz";
         }
 }
 
