@@ -1,7 +1,8 @@
 // The kinematic event detector (coordinate method) against the force-plate events, the gold
 // standard (Zeni 2008; O'Connor 2007), on every shared walking trial with a clean plate contact. The
 // detector constants fitted on the shared trials are chosen leave-one-trial-out: for each trial, the
-// value that is best on the other trials, and the error on the trial left out is reported.
+// value chosen on the other trials (one-standard-error rule, see choose()), and the error on the
+// trial left out is reported.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -52,10 +53,41 @@ std::vector<double> errors(const Loaded& l, const GaitEvents& kin, GaitEventType
     return out;
 }
 
-double mean_abs(const std::vector<double>& v) {
-    double s = 0;
-    for (double x : v) s += std::isfinite(x) ? std::abs(x) : 10.0;  // a missed event costs 10 frames
-    return v.empty() ? 0.0 : s / static_cast<double>(v.size());
+// The mean |error| of a fold's training events and its standard error (a missed event, NaN, costs
+// 10 frames).
+struct Cost {
+    double mean, standard_error;
+};
+Cost training_cost(const std::vector<double>& v) {
+    std::vector<double> a;
+    for (double x : v) a.push_back(std::isfinite(x) ? std::abs(x) : 10.0);
+    if (a.size() < 2) return {a.empty() ? 0.0 : a[0], 0.0};
+    double mean = 0, ss = 0;
+    for (double x : a) mean += x;
+    mean /= static_cast<double>(a.size());
+    for (double x : a) ss += (x - mean) * (x - mean);
+    return {mean, std::sqrt(ss / static_cast<double>(a.size() - 1) / static_cast<double>(a.size()))};
+}
+
+// The fold's choice, by the one-standard-error rule (Hastie, Tibshirani & Friedman, The Elements of
+// Statistical Learning, 2nd ed., section 7.10): the grid values whose training mean is within one
+// standard error of the best are not told apart by the training trials, and of those the one
+// nearest the detector's default (on a log scale) is taken; the default is the prior, the data
+// move away from it only when they show a real gain.
+std::size_t lowest_mean(const std::vector<Cost>& costs) {
+    std::size_t best = 0;
+    for (std::size_t g = 1; g < costs.size(); ++g)
+        if (costs[g].mean < costs[best].mean - 1e-9) best = g;
+    return best;
+}
+std::size_t choose(const std::vector<Cost>& costs, const std::vector<double>& grid, double fallback) {
+    const std::size_t best = lowest_mean(costs);
+    std::size_t pick = best;
+    for (std::size_t g = 0; g < costs.size(); ++g)
+        if (costs[g].mean <= costs[best].mean + costs[best].standard_error &&
+            std::abs(std::log(grid[g] / fallback)) < std::abs(std::log(grid[pick] / fallback)))
+            pick = g;
+    return pick;
 }
 
 // The median and the largest |error| (a missed event, NaN, counts as 99 frames).
@@ -86,7 +118,7 @@ struct Constant {
 // cutoff of the heel height whose acceleration peak is the strike (Hreljac & Marshall 2000's
 // method; the cutoff is not theirs).
 const std::vector<Constant> kConstants{
-    {"off_toe_rise_mm_s", &DetectionOptions::off_toe_rise_mm_s, GaitEventType::FootOff, {100, 150, 200, 250, 300, 400, 500, 700}, 0.8, 2.8, 3},
+    {"off_toe_rise_mm_s", &DetectionOptions::off_toe_rise_mm_s, GaitEventType::FootOff, {100, 150, 200, 250, 300, 400, 500, 700}, 0.55, 2.8, 3},
     {"strike_accel_cutoff_hz", &DetectionOptions::strike_accel_cutoff_hz, GaitEventType::FootStrike, {6, 8, 10, 12, 15, 20}, 0.5, 1.8, 3}};
 
 TEST(KinematicVsPlates, LeaveOneTrialOutErrorAgainstThePlates) {
@@ -111,15 +143,14 @@ TEST(KinematicVsPlates, LeaveOneTrialOutErrorAgainstThePlates) {
         std::vector<double> left_out;
         std::vector<int> nexus_errors;
         for (std::size_t t = 0; t < trials.size(); ++t) {
-            std::size_t best = 0;
-            double best_cost = 1e9;
+            std::vector<Cost> costs;
             for (std::size_t g = 0; g < c.grid.size(); ++g) {
                 std::vector<double> train;
                 for (std::size_t u = 0; u < trials.size(); ++u)
                     if (u != t) train.insert(train.end(), err[u][g].begin(), err[u][g].end());
-                const double cost = mean_abs(train);
-                if (cost < best_cost - 1e-9) best_cost = cost, best = g;
+                costs.push_back(training_cost(train));
             }
+            const std::size_t best = choose(costs, c.grid, DetectionOptions{}.*c.field);
             std::string list;
             for (double e : err[t][best]) {
                 list += fmt::format(" {:+.1f}", e);
@@ -138,8 +169,9 @@ TEST(KinematicVsPlates, LeaveOneTrialOutErrorAgainstThePlates) {
                 nexus += fmt::format(" {}", d);
                 nexus_errors.push_back(d);
             }
-            std::printf("%s left out: %s = %g (trained on the others) -> errors (frames at %g Hz):%s; |error| vs file events:%s\n",
-                        trials[t].name.c_str(), c.name, c.grid[best], trials[t].trial.point_rate_hz, list.c_str(),
+            std::printf("%s left out: %s = %g (trained on the others; lowest mean there: %g) -> errors (frames at %g Hz):%s; "
+                        "|error| vs file events:%s\n",
+                        trials[t].name.c_str(), c.name, c.grid[best], c.grid[lowest_mean(costs)], trials[t].trial.point_rate_hz, list.c_str(),
                         nexus.empty() ? " (none)" : nexus.c_str());
         }
         const auto [med, worst] = spread(left_out);
