@@ -14,6 +14,7 @@
 #include "common.hpp"
 #include "gaitcmp/error.hpp"
 #include "gaitcmp/events.hpp"
+#include "gaitcmp/forceplates.hpp"
 #include "gaitcmp/markerset.hpp"
 #include "gaitcmp/runs.hpp"
 #include "signal.hpp"
@@ -130,6 +131,7 @@ struct Frames {
     Vec3 up = Vec3::UnitZ();
     std::vector<Vec3> forward;  // unit, horizontal; valid where ok
     std::vector<std::uint8_t> ok;
+    double floor_mm = 0.0;  // the floor's height along `up` (floor_height)
 };
 
 // The vertical axis: the lab axis along which the pelvis sits far (about a leg length) from the
@@ -148,6 +150,23 @@ Vec3 find_up(const Track& pelvis, const Track& lheel, const Track& rheel, const 
     Vec3 up = Vec3::Zero();
     up[k] = sum[k] > 0 ? 1.0 : -1.0;
     return up;
+}
+
+// The floor's height along `up`, in mm: the force plates' working surface when the trial has plates
+// lying level (every corner within kLevelMm of their median height; labs set plates flush with the
+// walkway, and an instrumented treadmill's plates are its belt), else the lab origin, which labs put
+// on the floor. The plates make the foot off independent of where the lab put its origin.
+double floor_height(const Trial& t, const Vec3& up, double scale) {
+    constexpr double kLevelMm = 10.0;
+    std::vector<double> z;
+    for (const ForcePlate& p : force_plates(t).plates)
+        for (const auto& c : p.corners) z.push_back(c.dot(up) * scale);
+    if (z.empty()) return 0.0;
+    std::vector<double> sorted = z;
+    const double level = gait_detail::median(sorted);
+    for (double h : z)
+        if (!(std::abs(h - level) <= kLevelMm)) return 0.0;
+    return level;
 }
 
 Track pelvis_track(const Trial& t, const EventMarkers& m, double scale) {
@@ -270,15 +289,15 @@ void heel_vertical_motion(SideSignals& s, double cutoff_hz, double rate_hz) {
 }
 
 // The TOE marker's height above the sole below it: its stance height (2nd percentile of its height
-// over the trial) above the lab origin, which labs put on the floor. A height from 0 to 150 mm is
-// taken as it is: small ones are real (ADemo1's HEE and TOE stand 0-5 mm above its force plates'
-// surface, z = 0 in FORCE_PLATFORM:CORNERS); a negative one puts the marker below the floor, and
-// one above 150 mm is no foot marker in stance, so the origin is not on the floor and
+// over the trial) above the floor (floor_height). A height from 0 to 150 mm is taken as it is:
+// small ones are real (ADemo1's HEE and TOE stand 0-5 mm above its force plates' surface); a
+// negative one puts the marker below the floor, and one above 150 mm is no foot marker in stance,
+// so that floor (the lab origin, without plates) is not the one walked on, and
 // `off_marker_height_mm` is used instead.
 double toe_marker_height(const Track& toe, const Frames& fr, const SideSignals& s, const DetectionOptions& o) {
     std::vector<double> stance;
     for (std::size_t f = 0; f < s.ok.size(); ++f)
-        if (s.ok[f]) stance.push_back(toe.p[f].dot(fr.up));
+        if (s.ok[f]) stance.push_back(toe.p[f].dot(fr.up) - fr.floor_mm);
     if (stance.empty()) return o.off_marker_height_mm;
     std::nth_element(stance.begin(), stance.begin() + static_cast<std::ptrdiff_t>(stance.size() / 50), stance.end());
     const double h = stance[stance.size() / 50];
@@ -615,7 +634,8 @@ GaitEvents detect_gait_events(const Trial& trial, DetectionMethod method, const 
     const Track lheel = track_of(trial, m.left_heel, scale), ltoe = track_of(trial, m.left_toe, scale);
     const Track rheel = track_of(trial, m.right_heel, scale), rtoe = track_of(trial, m.right_toe, scale);
     const Vec3 up = find_up(pelvis, lheel, rheel, trial.source);
-    const Frames fr = progression(trial, m, pelvis, up, scale);
+    Frames fr = progression(trial, m, pelvis, up, scale);
+    fr.floor_mm = floor_height(trial, up, scale);
 
     report_gaps(trial, m, method, fr, out.warnings);
 

@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 #include <limits>
 #include <map>
+#include <stdexcept>
 
 #include "gaitcmp/c3d.hpp"
 #include "gaitcmp/events.hpp"
@@ -69,23 +70,25 @@ Cost training_cost(const std::vector<double>& v) {
     return {mean, std::sqrt(ss / static_cast<double>(a.size() - 1) / static_cast<double>(a.size()))};
 }
 
-// The fold's choice, by the one-standard-error rule (Hastie, Tibshirani & Friedman, The Elements of
-// Statistical Learning, 2nd ed., section 7.10): the grid values whose training mean is within one
-// standard error of the best are not told apart by the training trials, and of those the one
-// nearest the detector's default (on a log scale) is taken; the default is the prior, the data
-// move away from it only when they show a real gain.
+// The grid value with the lowest training mean.
 std::size_t lowest_mean(const std::vector<Cost>& costs) {
     std::size_t best = 0;
     for (std::size_t g = 1; g < costs.size(); ++g)
         if (costs[g].mean < costs[best].mean - 1e-9) best = g;
     return best;
 }
-std::size_t choose(const std::vector<Cost>& costs, const std::vector<double>& grid, double fallback) {
+
+// The fold's choice, by the one-standard-error rule (Hastie, Tibshirani & Friedman, The Elements of
+// Statistical Learning, 2nd ed., section 7.10): the grid values whose training mean is within one
+// standard error of the best are not told apart by the training trials, and of those the one
+// nearest the detector's default (on a log scale) is taken; the default is the prior, the data
+// move away from it only when they show a real gain.
+std::size_t choose(const std::vector<Cost>& costs, const std::vector<double>& grid, double default_value) {
     const std::size_t best = lowest_mean(costs);
     std::size_t pick = best;
     for (std::size_t g = 0; g < costs.size(); ++g)
         if (costs[g].mean <= costs[best].mean + costs[best].standard_error &&
-            std::abs(std::log(grid[g] / fallback)) < std::abs(std::log(grid[pick] / fallback)))
+            std::abs(std::log(grid[g] / default_value)) < std::abs(std::log(grid[pick] / default_value)))
             pick = g;
     return pick;
 }
@@ -233,6 +236,43 @@ TEST(KinematicVsPlates, WalkingDirectionAndVerticalAxisDoNotChangeTheEvents) {
             rotate_markers(u, r);
             EXPECT_EQ(event_list(detect_gait_events(u, DetectionMethod::Coordinate)), reference) << name << ", " << label;
         }
+    }
+}
+
+}  // namespace
+}  // namespace gaitcmp
+
+namespace gaitcmp {
+namespace {
+
+// The whole lab raised by dz (mm) along +Z: every marker, and the plates' corners when `plates`.
+Trial raised(Trial t, double dz, bool plates) {
+    for (std::size_t i = 2; i < t.xyz.size(); i += 3) t.xyz[i] += static_cast<float>(dz);
+    if (!plates) return t;
+    ParameterGroup* g = t.parameters.group("FORCE_PLATFORM");
+    Parameter* corners = g ? g->find("CORNERS") : nullptr;
+    if (corners == nullptr || corners->floats.empty()) throw std::runtime_error(t.source + ": no float CORNERS");
+    for (std::size_t i = 2; i < corners->floats.size(); i += 3) corners->floats[i] += static_cast<float>(dz);
+    return t;
+}
+
+// A lab whose origin is not on the floor (a raised walkway, an instrumented treadmill's belt above
+// the origin): the floor is taken from the plates' surface, so raising the lab, plates included,
+// changes no event. Raising only the markers (the floor then stays at the old plates, far from the
+// feet) must change the foot offs, else this test could not fail (docs/forceplates.md).
+TEST(KinematicVsPlates, TheFloorComesFromThePlatesWhereverTheOriginIs) {
+    for (const char* name : {"pig/PiG_Motion-FlatFoot-Full.c3d", "pig/PiG_Motion3_FF.c3d", "others/Gait.c3d",
+                             "others/ADemo1_rewrite_c3d_pc_float.c3d"}) {
+        GAITCMP_REQUIRE_SHARED(path, name);
+        const Trial t = read_c3d(path);
+        ASSERT_EQ(t.point_units, "mm") << name;
+        const std::string reference = event_list(detect_gait_events(t, DetectionMethod::Coordinate));
+        ASSERT_FALSE(reference.empty()) << name;
+        for (double dz : {-25.0, 60.0, 120.0})
+            EXPECT_EQ(event_list(detect_gait_events(raised(t, dz, true), DetectionMethod::Coordinate)), reference)
+                << name << ", lab raised by " << dz << " mm";
+        EXPECT_NE(event_list(detect_gait_events(raised(t, 60.0, false), DetectionMethod::Coordinate)), reference)
+            << name << ": markers raised above the plates by 60 mm";
     }
 }
 
