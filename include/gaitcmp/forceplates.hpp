@@ -67,6 +67,10 @@ struct ForcePlates {
 // FORCE_PLATFORM group gives no plates. Never throws for bad parameters.
 ForcePlates force_plates(const Trial& trial, const ForcePlateOptions& options = {});
 
+// The corners (lab frame, POINT units, as stored) of every plate force_plates would use, without
+// computing a wrench: for what needs only where the plates are, such as the floor under the feet.
+std::vector<std::array<Eigen::Vector3d, 4>> force_plate_corners(const Trial& trial);
+
 // {"analog_rate", "length_unit", "plates": [{"number", "type", "corners", "force", "moment", "cop",
 // "free_moment"}], "warnings"}: per-sample arrays of [x, y, z], null for NaN (cop, free_moment).
 // This is the value `export --format json` carries under "force_plates".

@@ -159,8 +159,8 @@ Vec3 find_up(const Track& pelvis, const Track& lheel, const Track& rheel, const 
 double floor_height(const Trial& t, const Vec3& up, double scale) {
     constexpr double kLevelMm = 10.0;
     std::vector<double> z;
-    for (const ForcePlate& p : force_plates(t).plates)
-        for (const auto& c : p.corners) z.push_back(c.dot(up) * scale);
+    for (const auto& corners : force_plate_corners(t))
+        for (const auto& c : corners) z.push_back(c.dot(up) * scale);
     if (z.empty()) return 0.0;
     std::vector<double> sorted = z;
     const double level = gait_detail::median(sorted);

@@ -271,4 +271,11 @@ ForcePlates force_plates(const Trial& trial, const ForcePlateOptions& options) {
     return out;
 }
 
+std::vector<std::array<Eigen::Vector3d, 4>> force_plate_corners(const Trial& trial) {
+    std::vector<std::string> warnings;  // force_plates reports them
+    std::vector<std::array<Eigen::Vector3d, 4>> out;
+    for (const auto& d : kinetics::read_plate_descriptions(trial, warnings)) out.push_back(d.corners);
+    return out;
+}
+
 }  // namespace gaitcmp

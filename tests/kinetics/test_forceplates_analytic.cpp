@@ -267,6 +267,23 @@ TEST(ForcePlatesAnalytic, BadDescriptionsSkipThePlateWithAReason) {
     EXPECT_TRUE(force_plates(none).plates.empty());
 }
 
+// force_plate_corners: where the plates are, without their wrenches: the stored corners of the
+// plates force_plates uses, none for a plate it skips.
+TEST(ForcePlatesAnalytic, CornersAreThoseOfTheUsablePlates) {
+    Trial t = plate_trial(2, repeat(six_channels(kSlanted), 8), kOrigin);
+    const auto c = force_plate_corners(t);
+    ASSERT_EQ(c.size(), 1u);
+    const std::vector<float> stored = corners();
+    for (std::size_t k = 0; k < 4; ++k)
+        for (int a = 0; a < 3; ++a) EXPECT_EQ(c[0][k](a), stored[3 * k + static_cast<std::size_t>(a)]) << "corner " << k + 1;
+    EXPECT_DOUBLE_EQ(c[0][2].x(), 550.0);  // (300, 200, 0) + (-1, 1, -1) * (-250, -200, 0)
+    EXPECT_DOUBLE_EQ(c[0][2].y(), 0.0);
+    t.parameters.set("FORCE_PLATFORM", Parameter::make_ints("TYPE", {6}));
+    EXPECT_TRUE(force_plate_corners(t).empty());
+    t.parameters.groups.clear();
+    EXPECT_TRUE(force_plate_corners(t).empty());
+}
+
 TEST(ForcePlatesAnalytic, CsvHasOneRowPerAnalogSample) {
     const ForcePlates fp = force_plates(plate_trial(2, repeat(six_channels(kSlanted), 8), kOrigin));
     const std::string csv = force_plates_to_csv(fp);
