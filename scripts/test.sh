@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # README command 2: installs what is missing, builds, and runs the whole test suite through ctest,
-# then again under AddressSanitizer + UndefinedBehaviorSanitizer, then the C3D conformance check
-# against ../shared/data when it is present.
+# then again under AddressSanitizer + UndefinedBehaviorSanitizer, then `gaitcmp batch` under
+# ThreadSanitizer, then the C3D conformance check against ../shared/data when it is present.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/deps.sh test browser
@@ -28,6 +28,9 @@ BUILD_DIR=build-asan ./scripts/build.sh -DGAITCMP_WERROR=ON -DCMAKE_BUILD_TYPE=R
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   LSAN_OPTIONS=suppressions=$(pwd)/tests/compare/lsan.supp:print_suppressions=0 \
   ctest --test-dir build-asan --output-on-failure -j$jobs
+
+echo "== ThreadSanitizer: gaitcmp batch on 8 threads =="
+./scripts/tsan_batch.sh build/gaitcmp "$shared/c3d"
 
 tools=$shared/../tools
 if [ -d "$shared/c3d" ] && [ -f "$tools/conformance.py" ]; then
