@@ -161,13 +161,21 @@ struct EventMarkers {
     std::vector<std::size_t> pelvis;  // SACR alone, or the PSIS/ASIS markers found (their mean)
     std::vector<std::size_t> asis;    // LASI, RASI when both exist (pelvis orientation)
     std::vector<std::size_t> psis;    // LPSI, RPSI (or the sacrum) when present
-    std::size_t left_heel = 0, left_toe = 0, right_heel = 0, right_toe = 0;
+    // Each side's heel and toe. A side is left out (both empty) when one of them is not in the file,
+    // or has no valid sample while the other side's both have some (a marker lost before the trial);
+    // `warnings` then says which and that the side's events are not detected.
+    std::optional<std::size_t> left_heel, left_toe, right_heel, right_toe;
+    std::vector<std::string> warnings;
+    bool has(Side side) const { return side == Side::Left ? left_heel.has_value() : right_heel.has_value(); }
+    std::size_t heel(Side side) const { return *(side == Side::Left ? left_heel : right_heel); }
+    std::size_t toe(Side side) const { return *(side == Side::Left ? left_toe : right_toe); }
 };
-// Throws gaitcmp::Error naming every role that has no marker.
+// Throws gaitcmp::Error naming every role that has no marker, when the pelvis is missing or neither
+// side has both its heel and toe.
 EventMarkers find_event_markers(const Trial& trial);
 // The lab's vertical axis (a unit lab axis, its sign pointing up): the one along which the pelvis
 // sits farthest from the heels, so Z-up and Y-up labs alike. Throws gaitcmp::Error naming missing
-// markers, or when no frame has the pelvis and both heels.
+// markers, or when no frame has the pelvis and a heel.
 Eigen::Vector3d vertical_axis(const Trial& trial);
 
 // The events as C3D events (context Left/Right, label Foot Strike/Foot Off, Vicon icon ids), to

@@ -53,20 +53,48 @@ std::optional<std::size_t> find_any(const Trial& trial, const std::vector<std::s
 const std::vector<std::string_view> kToe{"TOE", "MET", "MT2", "META", "MH2"};
 const std::vector<std::string_view> kAsis{"ASI", "ASIS"};
 const std::vector<std::string_view> kPsis{"PSI", "PSIS"};
+
+// Each side's heel and toe into m; the roles not in the file are added to `missing`.
+void find_foot_markers(const Trial& trial, EventMarkers& m, std::vector<std::string>& missing) {
+    auto find = [&](std::optional<std::size_t>& slot, Side side, const std::vector<std::string_view>& bodies,
+                    const char* role, const char* example) {
+        slot = find_any(trial, side_labels(side, bodies));
+        if (!slot) missing.push_back(fmt::format("{} {} ({})", side_word(side), role, example));
+    };
+    find(m.left_heel, Side::Left, gait_detail::kHeelBodies, "heel", "LHEE");
+    find(m.right_heel, Side::Right, gait_detail::kHeelBodies, "heel", "RHEE");
+    find(m.left_toe, Side::Left, kToe, "toe", "LTOE");
+    find(m.right_toe, Side::Right, kToe, "toe", "RTOE");
+}
+
+// A side is used when both its markers are in the file and, if the other side's both have a valid
+// sample, its own both have one too (a heel marker lost before the trial leaves that side out, not
+// the trial). Sides left out are emptied, with a warning.
+void drop_incomplete_sides(const Trial& trial, EventMarkers& m) {
+    const auto seen = [&](const std::optional<std::size_t>& i) { return i && trial.has_valid_sample(*i); };
+    const bool left_seen = seen(m.left_heel) && seen(m.left_toe), right_seen = seen(m.right_heel) && seen(m.right_toe);
+    for (Side side : {Side::Left, Side::Right}) {
+        auto& heel = side == Side::Left ? m.left_heel : m.right_heel;
+        auto& toe = side == Side::Left ? m.left_toe : m.right_toe;
+        const bool other_seen = side == Side::Left ? right_seen : left_seen;
+        std::string why;
+        if (!heel || !toe)
+            why = fmt::format("no {} {} marker ({}{})", side_word(side), heel ? "toe" : "heel", side == Side::Left ? 'L' : 'R',
+                              heel ? "TOE" : "HEE");
+        else if (other_seen && !(seen(heel) && seen(toe)))
+            why = fmt::format("{} has no valid sample", trial.point_labels[seen(heel) ? *toe : *heel]);
+        if (why.empty()) continue;
+        heel.reset();
+        toe.reset();
+        m.warnings.push_back(fmt::format("{}: the {} foot's events are not detected", why, side_word(side)));
+    }
+}
 }  // namespace
 
 EventMarkers find_event_markers(const Trial& trial) {
     EventMarkers m;
     std::vector<std::string> missing;
-    auto need = [&](std::size_t& slot, Side side, const std::vector<std::string_view>& bodies, const char* role,
-                    const char* example) {
-        if (auto i = find_any(trial, side_labels(side, bodies))) slot = *i;
-        else missing.push_back(fmt::format("{} {} ({})", side_word(side), role, example));
-    };
-    need(m.left_heel, Side::Left, gait_detail::kHeelBodies, "heel", "LHEE");
-    need(m.right_heel, Side::Right, gait_detail::kHeelBodies, "heel", "RHEE");
-    need(m.left_toe, Side::Left, kToe, "toe", "LTOE");
-    need(m.right_toe, Side::Right, kToe, "toe", "RTOE");
+    find_foot_markers(trial, m, missing);
     const auto lasi = find_any(trial, side_labels(Side::Left, kAsis)), rasi = find_any(trial, side_labels(Side::Right, kAsis));
     const auto lpsi = find_any(trial, side_labels(Side::Left, kPsis)), rpsi = find_any(trial, side_labels(Side::Right, kPsis));
     const auto sacr = find_any(trial, {"SACR", "SACRUM", "VSAC", "SACRAL"});
@@ -88,11 +116,13 @@ EventMarkers find_event_markers(const Trial& trial) {
         if (m.pelvis.size() < 2) m.pelvis.clear();
     }
     if (m.pelvis.empty()) missing.push_back("pelvis (SACR, or at least two of LASI RASI LPSI RPSI)");
-    if (!missing.empty()) {
+    const bool a_side = (m.left_heel && m.left_toe) || (m.right_heel && m.right_toe);
+    if (m.pelvis.empty() || !a_side) {
         std::string list;
         for (const auto& s : missing) list += (list.empty() ? "" : ", ") + s;
         throw Error(trial.source, "kinematic event detection needs heel, toe and pelvis markers; missing: " + list);
     }
+    drop_incomplete_sides(trial, m);
     return m;
 }
 
@@ -135,21 +165,31 @@ struct Frames {
 };
 
 // The vertical axis: the lab axis along which the pelvis sits far (about a leg length) from the
-// heels; the other two axes span the floor. This holds for Z-up and Y-up labs alike.
-Vec3 find_up(const Track& pelvis, const Track& lheel, const Track& rheel, const std::string& file) {
+// heels; the other two axes span the floor. This holds for Z-up and Y-up labs alike. `heels` are the
+// sides' heel tracks that are used (one or two).
+Vec3 find_up(const Track& pelvis, const std::vector<Track>& heels, const std::string& file) {
     Vec3 sum = Vec3::Zero();
     std::size_t count = 0;
-    for (std::size_t f = 0; f < pelvis.p.size(); ++f)
-        if (pelvis.ok[f] && lheel.ok[f] && rheel.ok[f]) {
-            sum += pelvis.p[f] - 0.5 * (lheel.p[f] + rheel.p[f]);
-            ++count;
-        }
-    if (count == 0) throw Error(file, "no frame has the pelvis and both heel markers at once");
+    for (const Track& heel : heels)
+        for (std::size_t f = 0; f < pelvis.p.size(); ++f)
+            if (pelvis.ok[f] && heel.ok[f]) {
+                sum += pelvis.p[f] - heel.p[f];
+                ++count;
+            }
+    if (count == 0) throw Error(file, "no frame has the pelvis and a heel marker at once");
     Eigen::Index k = 0;
     sum.cwiseAbs().maxCoeff(&k);
     Vec3 up = Vec3::Zero();
     up[k] = sum[k] > 0 ? 1.0 : -1.0;
     return up;
+}
+
+// The heel tracks of the sides that are used.
+std::vector<Track> heel_tracks(const Trial& t, const EventMarkers& m, double scale) {
+    std::vector<Track> out;
+    for (Side side : {Side::Left, Side::Right})
+        if (m.has(side)) out.push_back(track_of(t, m.heel(side), scale));
+    return out;
 }
 
 // The floor's height along `up`, in mm: the force plates' working surface when the trial has plates
@@ -593,7 +633,11 @@ void report_gaps(const Trial& trial, const EventMarkers& m, DetectionMethod meth
             }
         if (c) per_marker.emplace_back(std::string(v.label), c);
     };
-    for (auto i : {m.left_heel, m.left_toe, m.right_heel, m.right_toe}) count(i);
+    for (Side side : {Side::Left, Side::Right})
+        if (m.has(side)) {
+            count(m.heel(side));
+            count(m.toe(side));
+        }
     if (method == DetectionMethod::Coordinate)
         for (auto i : m.pelvis) count(i);
     const auto frames = static_cast<std::size_t>(std::count(gap.begin(), gap.end(), 1));
@@ -630,10 +674,10 @@ GaitEvents detect_gait_events(const Trial& trial, DetectionMethod method, const 
     GaitEvents out;
     out.source_used = fmt::format("kinematic:{}", to_string(method));
 
+    out.warnings = m.warnings;
+
     const Track pelvis = pelvis_track(trial, m, scale);
-    const Track lheel = track_of(trial, m.left_heel, scale), ltoe = track_of(trial, m.left_toe, scale);
-    const Track rheel = track_of(trial, m.right_heel, scale), rtoe = track_of(trial, m.right_toe, scale);
-    const Vec3 up = find_up(pelvis, lheel, rheel, trial.source);
+    const Vec3 up = find_up(pelvis, heel_tracks(trial, m, scale), trial.source);
     Frames fr = progression(trial, m, pelvis, up, scale);
     fr.floor_mm = floor_height(trial, up, scale);
 
@@ -642,8 +686,8 @@ GaitEvents detect_gait_events(const Trial& trial, DetectionMethod method, const 
     const auto min_len = static_cast<std::size_t>(std::max(3.0, std::round(o.min_segment_s * trial.point_rate_hz)));
     const EventOrigin src = method == DetectionMethod::Coordinate ? EventOrigin::KinematicCoordinate : EventOrigin::KinematicVelocity;
     for (Side side : {Side::Left, Side::Right}) {
-        const Track& heel = side == Side::Left ? lheel : rheel;
-        const Track& toe = side == Side::Left ? ltoe : rtoe;
+        if (!m.has(side)) continue;
+        const Track heel = track_of(trial, m.heel(side), scale), toe = track_of(trial, m.toe(side), scale);
         const SideSignals s = method == DetectionMethod::Coordinate
                                   ? coordinate_signals(heel, toe, pelvis, fr, o, trial.point_rate_hz, min_len)
                                   : velocity_signals(heel, toe, up, o, trial.point_rate_hz, min_len);
@@ -685,8 +729,7 @@ GaitEvents detect_gait_events(const Trial& trial, DetectionMethod method, const 
 Eigen::Vector3d vertical_axis(const Trial& trial) {
     const EventMarkers m = find_event_markers(trial);
     const double scale = gait_detail::mm_per_unit(trial.point_units);
-    return find_up(pelvis_track(trial, m, scale), track_of(trial, m.left_heel, scale), track_of(trial, m.right_heel, scale),
-                   trial.source);
+    return find_up(pelvis_track(trial, m, scale), heel_tracks(trial, m, scale), trial.source);
 }
 
 }  // namespace gaitcmp

@@ -4,10 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <map>
 
 #include "gaitcmp/c3d.hpp"
+#include "gaitcmp/cycles.hpp"
 #include "gaitcmp/events.hpp"
 #include "test_support.hpp"
 
@@ -22,7 +24,7 @@ const std::vector<std::string> kWalkingTrials = {
     "pig/PiG_Motion3_FF_N18.c3d",       "pig/PiG_Motion3_noFF.c3d",        "c3d.org/sample09/PlugInC3D.c3d",
 };
 // c3d.org/sample04/sub_labels.c3d has events and Matt:LHEE/RHEE/SACR labels, but no frame in which the
-// pelvis and both heels are valid together, so nothing can be detected there.
+// pelvis and a heel are valid together, so nothing can be detected there.
 
 constexpr int kToleranceFrames = 3;
 
@@ -170,6 +172,43 @@ TEST(EventAccuracy, CoordinateMethodMatchesViconEventsOnEverySharedWalkingTrial)
 
 TEST(EventAccuracy, VelocityMethodErrorTable) {
     check_method(DetectionMethod::Velocity, {.every_event_found = false, .no_extra_events = false, .medians = false});
+}
+
+// A marker lost before the trial (FlatFoot Full's LHEE never valid): the left foot is left out with a
+// warning, and the right foot's events and cycles are those of the whole trial, but for double
+// support, which needs the left foot's events (NaN).
+TEST(EventAccuracy, ALostHeelMarkerLeavesOutOnlyItsSide) {
+    GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-Full.c3d");
+    const Trial full = read_c3d(path);
+    Trial t = full;
+    const std::size_t heel = *t.find_marker("LHEE");
+    for (std::size_t f = 0; f < t.frame_count; ++f) t.set_invalid(heel, f);
+    const GaitEvents both = detect_gait_events(full, DetectionMethod::Coordinate);
+    const GaitEvents right = detect_gait_events(t, DetectionMethod::Coordinate);
+    std::vector<GaitEvent> expected;
+    for (const auto& e : both.events)
+        if (e.side == Side::Right) expected.push_back(e);
+    ASSERT_GE(expected.size(), 4u);
+    ASSERT_EQ(right.events.size(), expected.size());
+    for (std::size_t i = 0; i < expected.size(); ++i) {
+        EXPECT_EQ(right.events[i].side, Side::Right);
+        EXPECT_EQ(right.events[i].type, expected[i].type);
+        EXPECT_EQ(right.events[i].frame_number, expected[i].frame_number);
+    }
+    ASSERT_FALSE(right.warnings.empty());
+    EXPECT_NE(right.warnings[0].find("LHEE has no valid sample: the left foot's events are not detected"), std::string::npos)
+        << right.warnings[0];
+    const auto a = gait_cycles(full, both).complete(Side::Right), b = gait_cycles(t, right).complete(Side::Right);
+    ASSERT_FALSE(a.empty());
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        EXPECT_EQ(b[i].start_frame, a[i].start_frame);
+        EXPECT_EQ(b[i].end_frame, a[i].end_frame);
+        EXPECT_DOUBLE_EQ(b[i].stance_pct, a[i].stance_pct);
+        EXPECT_DOUBLE_EQ(b[i].stride_length_mm, a[i].stride_length_mm);
+        EXPECT_TRUE(std::isfinite(a[i].double_support_pct));
+        EXPECT_TRUE(std::isnan(b[i].double_support_pct));
+    }
 }
 
 }  // namespace

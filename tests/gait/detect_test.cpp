@@ -2,6 +2,7 @@
 // construction: any heading, a turn, a treadmill, a Y-up lab, noise, gaps, missing markers.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -238,7 +239,7 @@ TEST(Detect, SubjectPrefixAndHelenHayesLabelsAreMapped) {
     const Trial t = build(w, &truth);
     const EventMarkers m = find_event_markers(t);
     EXPECT_EQ(t.point_labels[m.pelvis.at(0)], "Pat:VSAC");
-    EXPECT_EQ(t.point_labels[m.left_heel], "Pat:LHEE");
+    EXPECT_EQ(t.point_labels[m.left_heel.value()], "Pat:LHEE");
     expect_truth(detect_gait_events(t, DetectionMethod::Coordinate), truth, 1);
 }
 
@@ -254,6 +255,56 @@ TEST(Detect, SacrumWithoutAnyValidSampleFallsBackToThePelvisMarkers) {
     ASSERT_GE(m.pelvis.size(), 2u);
     for (auto i : m.pelvis) EXPECT_NE(i, sacr);
     expect_truth(detect_gait_events(t, DetectionMethod::Coordinate), truth, 1);
+}
+
+// A side whose heel or toe marker is missing from the file, or never has a valid sample (lost
+// before the trial), is left out with a warning that names it; the other side's events are those of
+// the whole trial.
+TEST(Detect, ASideWithoutItsMarkersIsLeftOutAndTheOtherSideDetected) {
+    Walk w;
+    Truth truth;
+    const Trial full = build(w, &truth);
+    const GaitEvents both = detect_gait_events(full, DetectionMethod::Coordinate);
+    ASSERT_FALSE(frames(both, Side::Right, GaitEventType::FootStrike).empty());
+    auto contains = [](const std::vector<std::string>& warnings, const std::string& text) {
+        return std::any_of(warnings.begin(), warnings.end(), [&](const std::string& line) { return line.find(text) != std::string::npos; });
+    };
+    {
+        Trial t = full;
+        t.point_labels[*t.find_marker("LTOE")] = "LKNEE";  // the left toe marker is not in the file
+        const GaitEvents ev = detect_gait_events(t, DetectionMethod::Coordinate);
+        EXPECT_TRUE(frames(ev, Side::Left, GaitEventType::FootStrike).empty());
+        EXPECT_TRUE(frames(ev, Side::Left, GaitEventType::FootOff).empty());
+        for (auto type : {GaitEventType::FootStrike, GaitEventType::FootOff})
+            EXPECT_EQ(frames(ev, Side::Right, type), frames(both, Side::Right, type));
+        EXPECT_TRUE(contains(ev.warnings, "no left toe marker (LTOE): the left foot's events are not detected"));
+    }
+    {
+        Trial t = full;
+        const std::size_t heel = *t.find_marker("RHEE");
+        for (std::size_t f = 0; f < t.frame_count; ++f) t.set_invalid(heel, f);  // lost before the trial
+        const GaitEvents ev = detect_gait_events(t, DetectionMethod::Coordinate);
+        EXPECT_TRUE(frames(ev, Side::Right, GaitEventType::FootStrike).empty());
+        for (auto type : {GaitEventType::FootStrike, GaitEventType::FootOff})
+            EXPECT_EQ(frames(ev, Side::Left, type), frames(both, Side::Left, type));
+        EXPECT_TRUE(contains(ev.warnings, "RHEE has no valid sample: the right foot's events are not detected"));
+        EXPECT_FALSE(contains(ev.warnings, "marker gaps"));  // the left side's markers have none
+        expect_truth(ev, Truth{truth.left_strike, truth.left_off, {}, {}}, 1);
+        EXPECT_EQ(vertical_axis(t), Eigen::Vector3d::UnitZ());
+    }
+    {
+        Trial t = full;
+        t.point_labels[*t.find_marker("LHEE")] = "X1";
+        t.point_labels[*t.find_marker("RTOE")] = "X2";
+        try {
+            detect_gait_events(t, DetectionMethod::Coordinate);
+            FAIL() << "no side has both markers, yet no error";
+        } catch (const Error& e) {
+            const std::string what = e.what();
+            EXPECT_NE(what.find("left heel (LHEE)"), std::string::npos) << what;
+            EXPECT_NE(what.find("right toe (RTOE)"), std::string::npos) << what;
+        }
+    }
 }
 
 TEST(Detect, LowercaseSpacedLabelsAreMapped) {
