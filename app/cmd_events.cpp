@@ -142,7 +142,6 @@ void add_cycles(CLI::App& app) {
         const CycleRows rows = cycle_rows(cyc, sides, o->which, t.source);
         const std::string text =
             o->json || o->format == "json" ? cycles_json(t, ev, cyc, rows).dump(1) + "\n" : cycles_text(ev, cyc, rows);
-        warn(t.source, rows.missing_sides);
         emit(o->out, text);
     });
 }

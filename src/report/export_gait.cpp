@@ -80,8 +80,10 @@ nlohmann::json cycles_json(const Trial& t, const GaitEvents& ev, const GaitCycle
     j["floor_speed_m_s"] = cyc.floor_speed_m_s;
     j["cycles"] = nlohmann::json::array();
     for (const auto& r : rows.rows) j["cycles"].push_back(cycle_json(r));
-    j["warnings"] = cyc.warnings;
-    for (const auto& f : rows.missing_sides) j["warnings"].push_back(f);
+    // The events' warnings (gaps, a foot left out), then the cycles' (which also name each side without
+    // a complete cycle, rows.missing_sides).
+    j["warnings"] = ev.warnings;
+    for (const auto& w : cyc.warnings) j["warnings"].push_back(w);
     return j;
 }
 
