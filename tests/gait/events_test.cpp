@@ -218,6 +218,35 @@ TEST(EventsCli, CyclesReportsTheOtherSideWhenOneHasNoCompleteCycle) {
     EXPECT_NE(r.out.find(" 255 "), std::string::npos) << r.out;  // the middle right stride 255 -> 358
 }
 
+// A heel marker lost before the trial: `cycles` (detecting the events) reports the right side, says
+// once why the left is missing, on stderr and in the JSON's warnings, and exits 0.
+TEST(EventsCli, CyclesWithALostHeelMarkerReportTheOtherFootAndSayWhy) {
+    GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-Full.c3d");
+    gaitcmp::testing::TempDir dir;
+    Trial t = read_c3d(path);
+    const std::size_t heel = *t.find_marker("LHEE");
+    for (std::size_t f = 0; f < t.frame_count; ++f) t.set_invalid(heel, f);
+    t.events.clear();
+    const auto file = dir / "no_left_heel.c3d";
+    write_c3d(t, file);
+    const std::string cmd = shell_quote(gaitcmp::testing::cli_binary()) + " cycles " + shell_quote(file.string()) + " --cycle all";
+    const auto text = run(cmd);
+    ASSERT_EQ(text.status, 0) << text.err;
+    const std::string why = "LHEE has no valid sample: the left foot's events are not detected";
+    EXPECT_NE(text.err.find(why), std::string::npos) << text.err;
+    const std::string none = "no complete gait cycle on the left side";
+    const auto first = text.err.find(none);
+    EXPECT_NE(first, std::string::npos) << text.err;
+    EXPECT_EQ(text.err.find(none, first + 1), std::string::npos) << "warned twice:\n" << text.err;
+    EXPECT_NE(text.out.find(" 255 "), std::string::npos) << text.out;  // the right stride 255 -> 355
+    const auto json = run(cmd + " --json");
+    ASSERT_EQ(json.status, 0) << json.err;
+    const auto j = nlohmann::json::parse(json.out);
+    ASSERT_GE(j["warnings"].size(), 2u);
+    EXPECT_EQ(j["warnings"][0], why);
+    for (const auto& c : j["cycles"]) EXPECT_EQ(c["side"], "Right");
+}
+
 // The cycles command on a treadmill walk: the floor's speed is reported (text and JSON) and the
 // strides are over the belt.
 TEST(EventsCli, CyclesOnATreadmillReportTheBeltAndStridesOverIt) {
