@@ -78,9 +78,10 @@ void drop_incomplete_sides(const Trial& trial, EventMarkers& m) {
         auto& toe = side == Side::Left ? m.left_toe : m.right_toe;
         const bool other_seen = side == Side::Left ? right_seen : left_seen;
         std::string why;
-        if (!heel || !toe)
-            why = fmt::format("no {} {} marker ({}{})", side_word(side), heel ? "toe" : "heel", side == Side::Left ? 'L' : 'R',
-                              heel ? "TOE" : "HEE");
+        const char letter = side == Side::Left ? 'L' : 'R';
+        if (!heel && !toe) why = fmt::format("no {} heel or toe marker ({}HEE, {}TOE)", side_word(side), letter, letter);
+        else if (!heel || !toe)
+            why = fmt::format("no {} {} marker ({}{})", side_word(side), heel ? "toe" : "heel", letter, heel ? "TOE" : "HEE");
         else if (other_seen && !(seen(heel) && seen(toe)))
             why = fmt::format("{} has no valid sample", trial.point_labels[seen(heel) ? *toe : *heel]);
         if (why.empty()) continue;

@@ -278,6 +278,9 @@ TEST(Detect, ASideWithoutItsMarkersIsLeftOutAndTheOtherSideDetected) {
         for (auto type : {GaitEventType::FootStrike, GaitEventType::FootOff})
             EXPECT_EQ(frames(ev, Side::Right, type), frames(both, Side::Right, type));
         EXPECT_TRUE(contains(ev.warnings, "no left toe marker (LTOE): the left foot's events are not detected"));
+        t.point_labels[*t.find_marker("LHEE")] = "LKNEE2";
+        EXPECT_TRUE(contains(detect_gait_events(t, DetectionMethod::Coordinate).warnings,
+                             "no left heel or toe marker (LHEE, LTOE): the left foot's events are not detected"));
     }
     {
         Trial t = full;
