@@ -210,9 +210,11 @@ void rotate_markers(Trial& t, const Eigen::Matrix3d& r) {
     }
 }
 
-std::string event_list(const GaitEvents& ev) {
+// The events the detector finds with its defaults, as one line ("LS151 RO162 ...") to compare.
+std::string detected(const Trial& t) {
     std::string s;
-    for (const auto& e : ev.events) s += fmt::format("{}{}{} ", to_string(e.side).substr(0, 1), e.type == GaitEventType::FootStrike ? "S" : "O", e.frame_number);
+    for (const auto& e : detect_gait_events(t, DetectionMethod::Coordinate).events)
+        s += fmt::format("{}{}{} ", to_string(e.side).substr(0, 1), e.type == GaitEventType::FootStrike ? "S" : "O", e.frame_number);
     return s;
 }
 
@@ -223,7 +225,7 @@ TEST(KinematicVsPlates, WalkingDirectionAndVerticalAxisDoNotChangeTheEvents) {
                              "others/Gait.c3d"}) {
         GAITCMP_REQUIRE_SHARED(path, name);
         const Trial t = read_c3d(path);
-        const std::string reference = event_list(detect_gait_events(t, DetectionMethod::Coordinate));
+        const std::string reference = detected(t);
         ASSERT_FALSE(reference.empty()) << name;
         std::vector<std::pair<std::string, Eigen::Matrix3d>> turns;
         for (double deg : {90.0, 180.0, 270.0, 33.0})
@@ -234,16 +236,10 @@ TEST(KinematicVsPlates, WalkingDirectionAndVerticalAxisDoNotChangeTheEvents) {
         for (const auto& [label, r] : turns) {
             Trial u = t;
             rotate_markers(u, r);
-            EXPECT_EQ(event_list(detect_gait_events(u, DetectionMethod::Coordinate)), reference) << name << ", " << label;
+            EXPECT_EQ(detected(u), reference) << name << ", " << label;
         }
     }
 }
-
-}  // namespace
-}  // namespace gaitcmp
-
-namespace gaitcmp {
-namespace {
 
 // The whole lab raised by dz (mm) along +Z: every marker, and the plates' corners when `plates`.
 Trial raised(Trial t, double dz, bool plates) {
@@ -266,13 +262,11 @@ TEST(KinematicVsPlates, TheFloorComesFromThePlatesWhereverTheOriginIs) {
         GAITCMP_REQUIRE_SHARED(path, name);
         const Trial t = read_c3d(path);
         ASSERT_EQ(t.point_units, "mm") << name;
-        const std::string reference = event_list(detect_gait_events(t, DetectionMethod::Coordinate));
+        const std::string reference = detected(t);
         ASSERT_FALSE(reference.empty()) << name;
         for (double dz : {-25.0, 60.0, 120.0})
-            EXPECT_EQ(event_list(detect_gait_events(raised(t, dz, true), DetectionMethod::Coordinate)), reference)
-                << name << ", lab raised by " << dz << " mm";
-        EXPECT_NE(event_list(detect_gait_events(raised(t, 60.0, false), DetectionMethod::Coordinate)), reference)
-            << name << ": markers raised above the plates by 60 mm";
+            EXPECT_EQ(detected(raised(t, dz, true)), reference) << name << ", lab raised by " << dz << " mm";
+        EXPECT_NE(detected(raised(t, 60.0, false)), reference) << name << ": markers raised above the plates by 60 mm";
     }
 }
 
