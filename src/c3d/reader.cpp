@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
 #include <memory>
 
 #include <cerrno>
@@ -90,6 +91,7 @@ private:
     void warn(std::string w) { t_.warnings.push_back(std::move(w)); }
 
     void parse_parameters();
+    void warn_repeated();
     // One item of the parameter section: where it starts, its body and the next item's offset.
     struct Item {
         std::size_t start = 0, body = 0, next = 0, end = 0;
@@ -127,6 +129,7 @@ private:
     AnyCodec codec_;
     Header h_;
     std::size_t param_offset_ = 0;
+    std::map<int, std::vector<std::string>> repeated_;  // group id -> names of its repeated parameters
     std::size_t data_offset_ = 0;
     std::size_t header_frames_ = 0;
     std::size_t analog_channels_ = 0;
@@ -194,6 +197,7 @@ void Reader::parse_parameters() {
         }
         if (last) break;
     }
+    warn_repeated();
     // Group ids: parameters refer to their group by number. Drop parameters whose group never
     // appeared (possible in damaged files), with a warning.
     for (auto it = t_.parameters.groups.begin(); it != t_.parameters.groups.end();) {
@@ -204,6 +208,28 @@ void Reader::parse_parameters() {
         } else {
             ++it;
         }
+    }
+}
+
+// One warning per group whose parameters appear more than once (Nexus writes PROCESSING's subject
+// measurements up to three times): how many, the first names with their counts, and that the first of
+// each is kept.
+void Reader::warn_repeated() {
+    for (const auto& [id, names] : repeated_) {
+        std::vector<std::pair<std::string, int>> counts;  // in the order of their first repeat
+        for (const auto& n : names) {
+            auto it = std::find_if(counts.begin(), counts.end(), [&](const auto& c) { return c.first == n; });
+            if (it == counts.end()) counts.emplace_back(n, 2);
+            else ++it->second;
+        }
+        constexpr std::size_t kShown = 6;
+        std::string list;
+        for (std::size_t i = 0; i < counts.size() && i < kShown; ++i)
+            list += fmt::format("{}'{}' {} times", i ? ", " : "", counts[i].first, counts[i].second);
+        if (counts.size() > kShown) list += fmt::format(" and {} more", counts.size() - kShown);
+        const ParameterGroup& g = group_with_id(id);
+        const std::string group = g.name.empty() ? fmt::format("group {}", id) : fmt::format("group {} ({})", g.name, id);
+        warn(fmt::format("{}: {} parameter(s) appear more than once ({}); the first of each is kept", group, counts.size(), list));
     }
 }
 
@@ -327,7 +353,7 @@ Reader::ItemResult Reader::parse_parameter(const Item& it, int id, std::size_t l
     p.description = description_at(data_at + data_bytes, it.end);
     ParameterGroup& g = group_with_id(id);
     if (g.find(p.name))
-        warn(fmt::format("parameter '{}' appears twice in group {}; the first is kept", p.name, id));
+        repeated_[id].push_back(p.name);  // warned once per group, after the section (warn_repeated)
     else
         g.parameters.push_back(std::move(p));
     return ItemResult::Ok;

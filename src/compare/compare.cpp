@@ -258,6 +258,28 @@ void check_same_angles(const Recording& first, const Recording& other) {
     if (na.empty()) throw Error(first.file, "the marker set defines no angle to compare");
 }
 
+bool has_cycles(std::span<const Recording* const> recordings, Side side) {
+    return std::any_of(recordings.begin(), recordings.end(), [&](const Recording* r) { return !r->cycles_of(side).empty(); });
+}
+
+// One warning per side whose joints are not compared, naming the recording (or condition) without
+// a cycle of that side.
+void warn_left_out(std::span<const Recording* const> a, std::span<const Recording* const> b,
+                   const std::vector<std::string> (&left_out)[2], std::vector<std::string>& warnings) {
+    const bool sets = a.size() > 1 || b.size() > 1;
+    for (Side s : kSides) {
+        const auto& names = left_out[s == Side::Left ? 0 : 1];
+        if (names.empty()) continue;
+        std::string without;
+        for (const auto& [role, set] : {std::pair{"A", a}, std::pair{"B", b}})
+            if (!has_cycles(set, s)) without += (without.empty() ? "" : " and ") + (sets ? std::string("condition ") + role : set.front()->file);
+        std::string list;
+        for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+        warnings.push_back(fmt::format("the {} side is not compared ({}): {} {} no complete gait cycle on that side", side_word(s),
+                                       list, without, without.find(" and ") == std::string::npos ? "has" : "have"));
+    }
+}
+
 void rank_and_conclude(Comparison& cmp) {
     for (const auto& j : cmp.joints) cmp.ranking.push_back({j.name, j.metrics.mean_abs_diff_deg});
     std::stable_sort(cmp.ranking.begin(), cmp.ranking.end(), [](const RankEntry& x, const RankEntry& y) {
@@ -328,14 +350,22 @@ Comparison compare_sets(std::span<const Recording* const> a, std::span<const Rec
             for (Side s : kSides)
                 if (r->cycles_of(s).size() > 1) cmp.several_cycles = true;
     if (a.size() > 1 || b.size() > 1) cmp.several_cycles = true;
+    std::vector<std::string> left_out[2];
     for (const std::string& name : a.front()->angles.names) {
         std::optional<Side> side = name_side(name);
         if (side && options.only_side && *side != *options.only_side) continue;
         if (!side)
             side = options.only_side ? *options.only_side
                                      : (!a.front()->cycles_of(Side::Left).empty() ? Side::Left : Side::Right);
+        if (!options.only_side && !(has_cycles(a, *side) && has_cycles(b, *side))) {
+            left_out[*side == Side::Left ? 0 : 1].push_back(name);
+            continue;
+        }
         cmp.joints.push_back(compare_joint(a, b, name, *side, options, cmp.warnings));
     }
+    warn_left_out(a, b, left_out, cmp.warnings);
+    if (cmp.joints.empty())
+        throw Error(a.front()->file, fmt::format("no side has a complete gait cycle in both {}", a.size() + b.size() > 2 ? "conditions" : "recordings"));
     rank_and_conclude(cmp);
     return cmp;
 }

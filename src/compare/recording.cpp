@@ -40,8 +40,15 @@ void add_cycles(Recording& r, const Trial& trial, const GaitEvents& events, cons
     const GaitCycles cycles = gait_cycles(trial, events);
     for (const auto& w : cycles.warnings) r.warnings.push_back(w);
     const std::string which = to_string(options.cycle);
-    for (Side s : sides)
+    for (Side s : sides) {
+        // Both sides asked for, and this one has no complete cycle (a foot whose markers were lost,
+        // a trial with one stride): the other side is still compared. gait_cycles has warned, and
+        // the comparison names the joints it leaves out (compare_sets).
+        if (sides.size() > 1 && cycles.complete(s).empty()) continue;
         for (const auto& c : select_cycles(cycles, s, which, trial.source)) r.cycles.push_back({s, c.start_frame, c.end_frame});
+    }
+    if (r.cycles.empty())
+        throw Error(trial.source, fmt::format("no complete gait cycle on either side ({} events)", events.events.size()));
 }
 
 }  // namespace

@@ -539,7 +539,8 @@ std::vector<std::size_t> boundary_strikes(const SideSignals& s, const std::vecto
     std::sort(heights.begin(), heights.end());
     const double stance_level = heights[static_cast<std::size_t>(0.05 * static_cast<double>(heights.size() - 1))];
     std::vector<std::size_t> out;
-    for (const auto& [b, e] : valid_runs(s.ok)) {
+    for (const auto& run : valid_runs(s.ok)) {
+        const std::size_t b = run.begin, e = run.end;  // not a structured binding: clang < 16 cannot capture one
         if (e - b < 3 || !(s.strike[b] > s.strike[b + 1])) continue;
         double low = s.strike[b];
         for (std::size_t f = b + 1; f < e && s.strike[f] < s.strike[b]; ++f) low = std::min(low, s.strike[f]);

@@ -231,6 +231,29 @@ TEST(C3dReader, DataStartFallsBackToHeader) {
     EXPECT_EQ(t2.marker("A").xyz(0, 0), 1.0f);
 }
 
+// A parameter repeated in its group (Nexus writes PROCESSING's measurements up to three times): the
+// first value is kept, and one warning per group counts the repeats instead of one per copy.
+TEST(C3dReader, RepeatedParametersKeepTheFirstWithOneWarningPerGroup) {
+    RawC3d r;
+    r.points = 1;
+    r.int_param("POINT", "USED", {1});
+    r.string_param("POINT", "LABELS", {"A"});
+    for (float v : {70.0f, 80.0f, 90.0f}) r.float_param("PROCESSING", "Bodymass", {v});
+    for (float v : {1800.0f, 1700.0f}) r.float_param("PROCESSING", "Height", {v});
+    r.float_param("PROCESSING", "LLegLength", {900.0f});
+    for (float v : {1.0f, 2.0f, 3.0f, 0.0f}) r.putf(r.data, v);
+    const Trial t = read_c3d(r.bytes(), "raw");
+    EXPECT_DOUBLE_EQ(*t.parameters.find("PROCESSING", "Bodymass")->number(), 70.0);
+    EXPECT_DOUBLE_EQ(*t.parameters.find("PROCESSING", "Height")->number(), 1800.0);
+    EXPECT_DOUBLE_EQ(*t.parameters.find("PROCESSING", "LLegLength")->number(), 900.0);
+    std::vector<std::string> about;
+    for (const auto& w : t.warnings)
+        if (w.find("more than once") != std::string::npos) about.push_back(w);
+    ASSERT_EQ(about.size(), 1u) << ::testing::PrintToString(t.warnings);
+    EXPECT_EQ(about[0], "group PROCESSING (2): 2 parameter(s) appear more than once ('Bodymass' 3 times, 'Height' 2 times); "
+                        "the first of each is kept");
+}
+
 // C3D guide, "The 3D point residual word": high byte = cameras, low byte = residual / |scale|,
 // negative word = invalid.
 TEST(C3dReader, ResidualWordDecodesCamerasResidualAndInvalid) {

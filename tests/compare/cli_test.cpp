@@ -354,6 +354,57 @@ TEST(CompareCli, NoCompleteCycleFailsCleanly) {
     EXPECT_NE(r.err.find("cycle"), std::string::npos) << r.err;
 }
 
+// `trial` without its events and with `marker` never valid, written to `path`: a foot whose
+// marker was lost before the recording.
+fs::path without_marker(const fs::path& from, const std::string& marker, const fs::path& path) {
+    gaitcmp::Trial t = gaitcmp::read_c3d(from);
+    t.events.clear();
+    if (!marker.empty())
+        for (std::size_t f = 0; f < t.frame_count; ++f) t.set_invalid(*t.find_marker(marker), f);
+    gaitcmp::write_c3d(t, path);
+    return path;
+}
+
+// A heel marker lost on one foot: that foot has no events, so its side is left out with a warning
+// naming the joints and the file, and the other side is compared exactly as without the loss (its
+// events do not depend on the other foot's markers). Lost on both recordings' opposite feet: no side
+// is left to compare, a clean failure.
+TEST(CompareCli, AFootWithLostMarkersLeavesOutOnlyItsSide) {
+    GAITCMP_REQUIRE_SHARED(full, kFull);
+    GAITCMP_REQUIRE_SHARED(one, kOne);
+    TempDir tmp;
+    const fs::path intact = without_marker(full, "", tmp / "intact.c3d");
+    const fs::path no_left = without_marker(full, "LHEE", tmp / "no_left_heel.c3d");
+    const RunResult r = compare(no_left, one, "-o " + shell_quote((tmp / "out").string()));
+    ASSERT_EQ(r.status, 0) << r.err;
+    const std::string why = "the left side is not compared (LHip, LKnee, LAnkle): " + no_left.string() +
+                            " has no complete gait cycle on that side";
+    EXPECT_NE(r.err.find(why), std::string::npos) << r.err;
+    const json s = json::parse(read_text(tmp / "out" / "summary.json"));
+    EXPECT_NE(std::find(s["warnings"].begin(), s["warnings"].end(), why), s["warnings"].end()) << s["warnings"].dump();
+    std::set<std::string> joints;
+    for (const auto& [name, _] : s["joints"].items()) joints.insert(name);
+    EXPECT_EQ(joints, (std::set<std::string>{"RHip", "RKnee", "RAnkle"}));
+    EXPECT_EQ(s["ranking"].size(), 3u);
+
+    const RunResult ref = compare(intact, one, "--side right -o " + shell_quote((tmp / "ref").string()));
+    ASSERT_EQ(ref.status, 0) << ref.err;
+    const json sr = json::parse(read_text(tmp / "ref" / "summary.json"));
+    EXPECT_EQ(s["recordings"][0]["cycles"]["right"], sr["recordings"][0]["cycles"]["right"]);
+    EXPECT_TRUE(s["recordings"][0]["cycles"]["left"].empty());
+    for (const std::string name : {"RHip", "RKnee", "RAnkle"}) {
+        SCOPED_TRACE(name);
+        for (const char* metric : {"mean_abs_diff_deg", "max_abs_diff_deg", "rmsd_deg", "pearson_r"})
+            EXPECT_DOUBLE_EQ(s["joints"][name][metric].get<double>(), sr["joints"][name][metric].get<double>()) << metric;
+    }
+    EXPECT_EQ(s["conclusion"], sr["conclusion"]);
+
+    const fs::path no_right = without_marker(one, "RHEE", tmp / "no_right_heel.c3d");
+    fs::create_directories(tmp / "w");
+    const RunResult none = compare(no_left, no_right, "-o " + shell_quote((tmp / "w" / "out").string()));
+    expect_clean_failure(none, tmp / "w", "no side has a complete gait cycle in both recordings");
+}
+
 TEST(CompareCli, UnwritableOutputFolderFailsCleanly) {
     TempDir tmp;
     const std::string bin = shell_quote(cli_binary());
