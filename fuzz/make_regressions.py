@@ -58,6 +58,20 @@ h[12:16] = b"\x00\x00\x01\x00"
 cases["dec-zero-scale"] = h + p + bytearray(512)
 # Analog channels x samples per frame that overflow the header word, with no ANALOG group.
 cases["analog-overflow"] = header(points=0, analog=65535, spf=65535) + params(item("POINT", -1, b"\x00")) + bytearray(4096)
+# Found by review (2026-12-18): no samples-per-frame in the header, so ANALOG:RATE / POINT:RATE is
+# taken; a ratio of 1e28 (or 2^62 x 100 / 100) made the frame size wrap in 64 bits and the analog
+# buffer empty, and decoding wrote past it (a crash).
+for tag, rate in (("analog-rate-ratio-huge", 1e30), ("analog-rate-ratio-wraps", float(2 ** 62) * 100)):
+    cases[tag] = header(points=1, last=4) + params(item("ANALOG", -1, b"\x00"), param("USED", 1, 2, [], struct.pack("<h", 38)),
+                                                   param("RATE", 1, 4, [], struct.pack("<f", rate))) + bytearray(512)
+# TRIAL:ACTUAL_START_FIELD near 2^31 and ACTUAL_END_FIELD past it: first_frame + frames - 1
+# overflowed int.
+start = 2 ** 31 - 10
+end = start + 254
+cases["first-frame-overflow"] = header(points=1, last=255) + params(
+    item("TRIAL", -1, b"\x00"),
+    param("ACTUAL_START_FIELD", 1, 2, [2], struct.pack("<HH", start & 0xFFFF, start >> 16)),
+    param("ACTUAL_END_FIELD", 1, 2, [2], struct.pack("<HH", end & 0xFFFF, end >> 16))) + bytearray(512 * 8)
 
 for name, data in cases.items():
     with open(os.path.join(out, name + ".bin"), "wb") as f:

@@ -425,8 +425,14 @@ void Reader::resolve_analogs() {
     if (analog_used) {
         if (auto u = analog_used->unsigned16()) {
             if (*u > 0 && spf == 0) {
-                if (auto ar = P.number("ANALOG", "RATE"); ar && t_.point_rate_hz > 0 && *ar > 0)
-                    spf = static_cast<std::size_t>(std::lround(*ar / t_.point_rate_hz));
+                if (auto ar = P.number("ANALOG", "RATE"); ar && t_.point_rate_hz > 0 && *ar > 0) {
+                    // The header word it replaces is 16-bit: a larger ratio (or an infinite one) is
+                    // no samples-per-frame count, and would overflow the frame size below.
+                    const double ratio = std::round(*ar / t_.point_rate_hz);
+                    if (ratio >= 1.0 && ratio <= 65535.0) spf = static_cast<std::size_t>(ratio);
+                    else warn(fmt::format("ANALOG:RATE {} / POINT:RATE {} is not a samples-per-frame count (1 to 65535); "
+                                          "the analog data are not read", *ar, t_.point_rate_hz));
+                }
                 if (spf == 0 && h_.analog_total % *u == 0) spf = h_.analog_total / *u;
             }
             if (spf > 0 && *u != channels) {
@@ -527,7 +533,9 @@ void Reader::resolve_layout() {
     const std::size_t word = t_.storage == Storage::Float ? 4 : 2;
     const std::size_t frame_bytes = (points * 4 + channels * spf) * word;
     std::size_t n = static_cast<std::size_t>(frames);
-    if (data_offset_ > b_.size()) fail("the data section starts past the end of the file", 16);
+    if (data_offset_ > b_.size())
+        fail(fmt::format("the data section starts at block {} (byte {}), past the end of the file ({} bytes)",
+                         data_offset_ / kBlock + 1, data_offset_, b_.size()));
     if (frame_bytes == 0 && n > header_frames_) {
         // No data to bound the count by: do not let a parameter claim billions of empty frames.
         warn(fmt::format("the file has no point or analog data; its frame count is taken from the header ({})", header_frames_));
@@ -540,6 +548,13 @@ void Reader::resolve_layout() {
             n = available;
         }
     }
+    if (static_cast<std::int64_t>(t_.first_frame) + static_cast<std::int64_t>(n) - 1 > std::numeric_limits<int>::max()) {
+        warn(fmt::format("first frame {} with {} frames passes the largest frame number {}; the frames are numbered from 1",
+                         t_.first_frame, n, std::numeric_limits<int>::max()));
+        t_.first_frame = 1;
+    }
+    if (n > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+        fail(fmt::format("{} frames are more than a trial can number ({})", n, std::numeric_limits<int>::max()));
     t_.frame_count = n;
     // Labels must be known before allocating; read_labels fills them.
     t_.point_labels.resize(points);

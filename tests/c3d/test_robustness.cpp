@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <limits>
 #include <random>
 
 #include "gaitcmp/c3d.hpp"
@@ -28,6 +29,10 @@ void read_checked(std::span<const std::byte> bytes, const char* what) {
         ASSERT_EQ(t.valid.size(), t.point_count() * t.frame_count);
         ASSERT_EQ(t.analog.size(), t.analog_count() * t.analog_sample_count());
         for (const Event& e : t.events) { ASSERT_TRUE(std::isfinite(e.time_s)); }
+        // Frame numbers stay within int: first_frame + frame_count - 1 does not overflow.
+        ASSERT_GE(t.first_frame, 0);
+        ASSERT_LE(static_cast<long long>(t.first_frame) + static_cast<long long>(t.frame_count) - 1,
+                  static_cast<long long>(std::numeric_limits<int>::max()));
     } catch (const Error& e) {
         ASSERT_NE(std::string(e.what()).find(what), std::string::npos);
     }
