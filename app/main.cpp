@@ -1,6 +1,8 @@
 #include <fmt/format.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <new>
 
@@ -23,8 +25,9 @@ void print_warnings(const Trial& trial) { warn(trial.source, trial.warnings); }
 
 void emit(const std::string& out_path, const std::string& text) {
     if (out_path.empty() || out_path == "-") {
-        std::fwrite(text.data(), 1, text.size(), stdout);
-        std::fflush(stdout);
+        // A full disk or a closed pipe: an error, not a silent truncation.
+        if (std::fwrite(text.data(), 1, text.size(), stdout) != text.size() || std::fflush(stdout) != 0)
+            throw Error("standard output", std::string("cannot write: ") + std::strerror(errno));
     } else {
         write_file_atomic(out_path, text);
     }
@@ -94,6 +97,11 @@ int main(int argc, char** argv) {
         return 2;
     } catch (const std::exception& e) {
         fmt::print(stderr, "gaitcmp: error: {}\n", gaitcmp::sanitize_utf8(e.what()));
+        return 2;
+    }
+    // What the commands printed without emit (tables, lists): a failed write shows here.
+    if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+        fmt::print(stderr, "gaitcmp: error: standard output: cannot write: {}\n", std::strerror(errno));
         return 2;
     }
     return 0;

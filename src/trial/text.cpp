@@ -1,7 +1,10 @@
 #include <fmt/format.h>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <iterator>
 #include <random>
 
@@ -80,18 +83,47 @@ std::string sanitize_utf8(std::string_view s) {
 
 std::string json_string(std::string_view s) { return nlohmann::json(sanitize_utf8(s)).dump(); }
 
-void write_file_atomic(const std::filesystem::path& path, std::string_view content) {
-    std::random_device rd;
-    const auto tmp = path.parent_path() / fmt::format(".{}.tmp{:08x}", path.filename().string(), rd());
-    std::FILE* f = std::fopen(tmp.string().c_str(), "wb");
-    if (!f) throw Error(path.string(), "cannot create file for writing");
+namespace {
+
+std::string os_reason() { return std::strerror(errno); }
+
+// Writes all of `content` to the open stream and closes it; false on any failure.
+bool write_and_close(std::FILE* f, std::string_view content) {
     bool ok = std::fwrite(content.data(), 1, content.size(), f) == content.size();
     ok = std::fclose(f) == 0 && ok;
+    return ok;
+}
+
+}  // namespace
+
+void write_file_atomic(const std::filesystem::path& path, std::string_view content) {
+    namespace fs = std::filesystem;
     std::error_code ec;
-    if (ok) std::filesystem::rename(tmp, path, ec);
+    const fs::file_status st = fs::status(path, ec);  // follows a symbolic link
+    if (fs::is_directory(st)) throw Error(path.string(), "is a directory, not a file to write");
+    if (fs::exists(st) && !fs::is_regular_file(st)) {
+        // A FIFO, a device (/dev/null, /dev/stdout) or a socket: written in place. Renaming a
+        // temporary file over it would replace the node itself, and its reader would get nothing.
+        std::FILE* f = std::fopen(path.string().c_str(), "wb");
+        if (!f) throw Error(path.string(), "cannot open for writing: " + os_reason());
+        if (!write_and_close(f, content)) throw Error(path.string(), "cannot write: " + os_reason());
+        return;
+    }
+    // A regular file (or none yet): written beside it and renamed over it, so it is complete or
+    // untouched. A symbolic link keeps pointing where it did: its target is the file replaced.
+    const fs::path target = fs::is_symlink(fs::symlink_status(path, ec)) ? fs::weakly_canonical(path, ec) : path;
+    const fs::path& where = ec ? path : target;
+    std::random_device rd;
+    const auto tmp = where.parent_path() / fmt::format(".{}.tmp{:08x}", where.filename().string(), rd());
+    std::FILE* f = std::fopen(tmp.string().c_str(), "wb");
+    if (!f) throw Error(path.string(), "cannot create file for writing: " + os_reason());
+    bool ok = write_and_close(f, content);
+    const std::string reason = ok ? std::string() : os_reason();
+    if (ok) fs::rename(tmp, where, ec);
     if (!ok || ec) {
-        std::filesystem::remove(tmp, ec);
-        throw Error(path.string(), "cannot write file");
+        std::error_code ignored;
+        fs::remove(tmp, ignored);
+        throw Error(path.string(), "cannot write file: " + (ok ? ec.message() : reason));
     }
 }
 

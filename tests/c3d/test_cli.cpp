@@ -2,6 +2,11 @@
 // labels, atomic outputs.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <sys/stat.h>
+
+#include <fstream>
+#include <iterator>
+#include <thread>
 
 #include "gaitcmp/c3d.hpp"
 #include "gaitcmp/export.hpp"
@@ -121,6 +126,52 @@ TEST(Cli, FailedExportLeavesNoOutputFile) {
     EXPECT_EQ(r.status, 2);
     EXPECT_FALSE(std::filesystem::exists(out));
     EXPECT_EQ(run(cli() + " export " + shell_quote((dir / "x.c3d").string()) + " -o /nonexistent-dir/out.json").status, 2);
+}
+
+// -o onto what is not a regular file: a FIFO (or a device) is written in place, never replaced by a
+// file; a symbolic link keeps pointing at its target, which gets the output; a folder is an error.
+TEST(Cli, OutputGoesIntoFifosAndThroughSymlinks) {
+    testing::TempDir dir;
+    const auto in = dir / "in.c3d";
+    write_c3d(hostile_trial(), in);
+    const auto fifo = dir / "fifo";
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    std::string got;
+    std::thread reader([&] {
+        std::ifstream f(fifo, std::ios::binary);
+        got.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+    });
+    const auto r = run(cli() + " export " + shell_quote(in.string()) + " --format csv -o " + shell_quote(fifo.string()));
+    reader.join();
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_TRUE(std::filesystem::is_fifo(fifo));
+    EXPECT_EQ(got.rfind("frame,time_s,", 0), 0u) << got;
+
+    const auto target = dir / "target.csv", link = dir / "link.csv";
+    write_file_atomic(target, "old\n");
+    std::filesystem::create_symlink(target.filename(), link);
+    ASSERT_EQ(run(cli() + " export " + shell_quote(in.string()) + " --format csv -o " + shell_quote(link.string())).status, 0);
+    EXPECT_TRUE(std::filesystem::is_symlink(link));
+    EXPECT_EQ(testing::read_text(target).rfind("frame,time_s,", 0), 0u);
+
+    const auto folder = run(cli() + " export " + shell_quote(in.string()) + " -o " + shell_quote(dir.path().string()));
+    EXPECT_EQ(folder.status, 2);
+    EXPECT_NE(folder.err.find("is a directory"), std::string::npos) << folder.err;
+}
+
+// Standard output that cannot be written (a full disk): an error and status 2, not a silent
+// truncation with status 0.
+TEST(Cli, AFailedWriteToStandardOutputIsAnError) {
+    if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full on this system";
+    testing::TempDir dir;
+    const auto in = dir / "in.c3d";
+    write_c3d(hostile_trial(), in);
+    for (const char* command : {" export ", " inspect "}) {
+        SCOPED_TRACE(command);
+        const auto r = run("(" + cli() + command + shell_quote(in.string()) + " > /dev/full)");  // run() redirects the subshell
+        EXPECT_EQ(r.status, 2);
+        EXPECT_NE(r.err.find("gaitcmp: error: standard output: cannot write"), std::string::npos) << r.err;
+    }
 }
 
 TEST(Cli, InspectSummarisesFormatsFramesAndEvents) {
