@@ -1,9 +1,46 @@
 // Option blocks shared by several commands (cli_options.hpp).
 #include "cli_options.hpp"
 
+#include <fmt/format.h>
+
 #include <string>
+#include <utility>
+
+#include "gaitcmp/compare.hpp"
+#include "gaitcmp/error.hpp"
 
 namespace gaitcmp::cli {
+
+CLI::Validator at_least(double min) {
+    return CLI::Validator(
+        [min](std::string& v) {
+            try {
+                std::size_t used = 0;
+                const double x = std::stod(v, &used);
+                if (used == v.size() && x >= min) return std::string();
+            } catch (const std::exception&) {
+            }
+            return fmt::format("'{}' is not a number of at least {:g}", v, min);
+        },
+        fmt::format("NUMBER >= {:g}", min));
+}
+
+CLI::Validator parsed_by(std::function<void(const std::string&)> parse, std::string description) {
+    return CLI::Validator(
+        [parse = std::move(parse)](std::string& v) {
+            try {
+                parse(v);
+                return std::string();
+            } catch (const Error& e) {
+                return e.problem();
+            }
+        },
+        std::move(description));
+}
+
+CLI::Validator cycle_choice() {
+    return parsed_by([](const std::string& v) { parse_cycle_choice(v); }, "middle|first|last|N|all");
+}
 
 void add_marker_processing_options(CLI::App* cmd, int& max_gap_frames, double& lowpass_hz) {
     cmd->add_option("--max-gap", max_gap_frames, "Fill marker gaps of at most this many frames by cubic spline (0: off)")

@@ -2,10 +2,23 @@
 // Option blocks shared by several commands, so their checks cannot drift apart.
 #include <CLI/CLI.hpp>
 
+#include <functional>
+#include <string>
+
 namespace gaitcmp::cli {
 
 // --max-gap N (0..100000 frames; 0: off) and --lowpass HZ (> 0; off by default): the marker
 // processing of the paper's angles (`angles`, `compare`).
 void add_marker_processing_options(CLI::App* cmd, int& max_gap_frames, double& lowpass_hz);
+
+// A number at least `min` (CLI11's NonNegativeNumber prints the largest double in its message).
+CLI::Validator at_least(double min);
+
+// A value checked by a parser that throws gaitcmp::Error, while the command line is parsed: a bad
+// value is then a command-line error (status 1, "see --help"), not one of the input file.
+CLI::Validator parsed_by(std::function<void(const std::string&)> parse, std::string description);
+
+// --cycle: middle, first, last, all or N >= 1 (parse_cycle_choice).
+CLI::Validator cycle_choice();
 
 }  // namespace gaitcmp::cli

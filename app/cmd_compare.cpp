@@ -145,14 +145,24 @@ void register_options(CLI::App* cmd, Opts& o) {
     cmd->add_option("--convention", o.convention, "interior or clinical angles")
         ->check(CLI::IsMember({"interior", "clinical"}))->capture_default_str();
     cmd->add_option("--side", o.side, "left, right or both")->check(CLI::IsMember({"left", "right", "both"}))->capture_default_str();
-    cmd->add_option("--cycle", o.cycle, "Cycle of each side: middle, first, last, N (1-based) or all")->capture_default_str();
-    auto* ra = cmd->add_option("--range-a", o.range_a, "Explicit C3D frame range START:END of A (replaces --cycle)");
-    auto* rb = cmd->add_option("--range-b", o.range_b, "Explicit C3D frame range START:END of B");
+    cmd->add_option("--cycle", o.cycle, "Cycle of each side: middle, first, last, N (1-based) or all")
+        ->check(cycle_choice())->capture_default_str();
+    auto range = [](const char* what) {
+        return parsed_by([what](const std::string& v) { parse_frame_range(v, what); }, "START:END");
+    };
+    auto* ra = cmd->add_option("--range-a", o.range_a, "Explicit C3D frame range START:END of A (replaces --cycle)")
+                   ->check(range("--range-a"));
+    auto* rb = cmd->add_option("--range-b", o.range_b, "Explicit C3D frame range START:END of B")->check(range("--range-b"));
     ra->needs(rb);
     rb->needs(ra);
     cmd->add_option("--time", o.time, "scale (paper eqs. 4-5) or normalize (0-100 %, 101 points)")
         ->check(CLI::IsMember({"scale", "normalize"}))->capture_default_str();
     cmd->add_option("--table-frames", o.table_frames, "Table rows: every:N frames from the step start, or offsets F1,F2,...")
+        ->check(parsed_by([](const std::string& v) {
+                    CompareOptions scratch;
+                    parse_table_frames(v, scratch);
+                },
+                "every:N|F1,F2,..."))
         ->capture_default_str();
     cmd->add_option("--format", o.format, "stdout: text or json")->check(CLI::IsMember({"text", "json"}))->capture_default_str();
     cmd->add_option("--events", o.events, "auto, file or kinematic")->check(CLI::IsMember({"auto", "file", "kinematic"}))

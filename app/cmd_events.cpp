@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli.hpp"
+#include "cli_options.hpp"
 #include "gaitcmp/c3d.hpp"
 #include "gaitcmp/cycles.hpp"
 #include "gaitcmp/error.hpp"
@@ -125,7 +126,8 @@ void add_cycles(CLI::App& app) {
     auto* cmd = app.add_subcommand("cycles", "List gait cycles per side with their spatio-temporal parameters");
     cmd->add_option("FILE", o->file, "C3D file")->required();
     add_event_options(cmd, o->ev);
-    cmd->add_option("--cycle", o->which, "first, middle, last, N (1-based among complete cycles) or all")->capture_default_str();
+    cmd->add_option("--cycle", o->which, "first, middle, last, N (1-based among complete cycles) or all")
+        ->check(cycle_choice())->capture_default_str();
     cmd->add_option("--side", o->side, "left, right or both")->check(CLI::IsMember({"left", "right", "both"}))->capture_default_str();
     auto* format = cmd->add_option("--format", o->format, "text or json (as the other commands)")->check(CLI::IsMember({"text", "json"}));
     cmd->add_flag("--json", o->json, "Print JSON (--format json)")->excludes(format);

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "cli.hpp"
+#include "cli_options.hpp"
 #include "gaitcmp/error.hpp"
 #include "gaitcmp/forceplates.hpp"
 #include "gaitcmp/text.hpp"
@@ -23,7 +24,7 @@ void add_forceplates(CLI::App& app) {
     cmd->add_option("FILE", o->file, "C3D file")->required();
     cmd->add_option("--format", o->format, "json or csv")->check(CLI::IsMember({"json", "csv"}))->capture_default_str();
     cmd->add_option("--cop-threshold", o->cop_min_force_n, "No centre of pressure below this normal force (N)")
-        ->check(CLI::NonNegativeNumber)
+        ->check(at_least(0.0))
         ->capture_default_str();
     cmd->add_flag("--no-zero", o->no_zero, "Do not subtract the FORCE_PLATFORM:ZERO baseline");
     cmd->add_option("-o,--output", o->out, "Output file (default: stdout)");

@@ -4,6 +4,8 @@
 #include <memory>
 
 #include "cli.hpp"
+#include "cli_options.hpp"
+#include "gaitcmp/error.hpp"
 #include "gaitcmp/c3d.hpp"
 #include "gaitcmp/synth.hpp"
 
@@ -26,12 +28,19 @@ void add_synth(CLI::App& app) {
     cmd->add_option("--variation", o->s.variation,
                     "Trial-to-trial variation: 0 = nominal model, 1 = typical (speed, amplitudes, 0.5 mm noise)")
         ->capture_default_str();
-    cmd->add_option("--frames", o->s.frames, "Exactly this many frames (overrides --cycles)");
+    cmd->add_option("--frames", o->s.frames, "Exactly this many frames (overrides --cycles)")->check(at_least(1.0));
     cmd->add_option("--markers", o->s.markers, "Total marker count; extra markers EXTRA001... are added");
     cmd->add_option("--start-phase", o->s.start_phase, "Left gait phase of frame 1 (0 = left foot strike)")->capture_default_str();
     cmd->add_flag("--integer", o->integer, "Store as Intel integer instead of float");
     cmd->callback([o] {
-        const SynthResult r = synthesize_gait(o->s);
+        // Every input of the generator is an option: a value it refuses (a rate of 0, a seed whose
+        // foot passes through the floor) is a command-line error, status 1.
+        SynthResult r;
+        try {
+            r = synthesize_gait(o->s);
+        } catch (const Error& e) {
+            throw CLI::ValidationError(e.problem());
+        }
         WriteOptions wo;
         wo.storage = o->integer ? Storage::Integer : Storage::Float;
         write_c3d(r.trial, o->out, wo);

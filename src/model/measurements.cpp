@@ -116,6 +116,14 @@ PigRun run_pig(const Trial& dynamic, const PigInputs& inputs) {
         for (const auto& w : run.calibration->warnings) run.warnings.push_back(st->source + ": " + w);
     }
     run.result = pig_dynamic(dynamic, subject);
+    // A setting the model never read (a misspelt name, or a measurement of the upper body) changes
+    // nothing: said, so that `--set MarkerDiamter=16` is not taken for a result.
+    for (const auto& s : inputs.settings) {
+        const std::string name = processing_name(s.substr(0, s.find('=')));
+        if (!run.result.subject.find(name))
+            run.result.warnings.push_back(
+                fmt::format("--set {}: the lower-body model uses no measurement named {}; it changes nothing", s, name));
+    }
     run.warnings.insert(run.warnings.end(), run.result.warnings.begin(), run.result.warnings.end());
     return run;
 }

@@ -40,6 +40,17 @@ double optional_value(const SubjectMeasurements& subject, SubjectMeasurements& u
     return fallback;
 }
 
+// A length the geometry cannot take: a leg length or joint width that is not positive, a marker
+// diameter below zero. An Error naming the value and where it came from (a typo in a .vsk or --set
+// would otherwise give angles without meaning).
+double length(const SubjectMeasurements& used, const std::string& trial, const char* name, bool zero_allowed) {
+    const Measurement* m = used.find(name);
+    const double v = m ? m->value : 0.0;
+    if (v > 0.0 || (zero_allowed && v == 0.0)) return v;
+    throw Error(trial, fmt::format("subject measurement {} is {:g} mm (from {}): it must be {} zero", name, v,
+                                   m ? m->source : "nowhere", zero_allowed ? "at least" : "more than"));
+}
+
 // The hip joint centre in the pelvis frame: Davis et al. (1991) with the constants of the Plug-in
 // Gait guide: C = 0.115 leg length - 15.3 (mean of both legs), theta = 0.5 rad, beta = 0.314 rad,
 // the ASIS-trochanter distance plus the marker radius along the pelvis's sagittal plane.
@@ -108,8 +119,13 @@ ModelParams resolve_params(const SubjectMeasurements& subject, SubjectMeasuremen
     static const char* const plant[] = {"LStaticPlantFlex", "RStaticPlantFlex"};
     static const char* const rot[] = {"LStaticRotOff", "RStaticRotOff"};
     // PiG's default marker diameter is 14 mm; the radius is added to every joint offset.
-    const double radius = optional_value(subject, used, "MarkerDiameter", 14.0, "default") / 2.0;
-    const double legs[2] = {required(subject, used, trial, leg[0]), required(subject, used, trial, leg[1])};
+    optional_value(subject, used, "MarkerDiameter", 14.0, "default");
+    const double radius = length(used, trial, "MarkerDiameter", true) / 2.0;
+    for (const char* name : {leg[0], leg[1], knee[0], knee[1], ankle[0], ankle[1]}) {
+        required(subject, used, trial, name);
+        length(used, trial, name, false);
+    }
+    const double legs[2] = {*used.value(leg[0]), *used.value(leg[1])};
     double iad = subject.value("InterAsisDistance").value_or(0.0);
     if (iad > 0) {
         used.set("InterAsisDistance", iad, subject.find("InterAsisDistance")->source);
@@ -130,8 +146,8 @@ ModelParams resolve_params(const SubjectMeasurements& subject, SubjectMeasuremen
             used.set(asis_troc[s], at, "computed (0.1288 leg length - 48.56, Davis 1991)");
         }
         l.hjc_pelvis = davis_hjc((legs[0] + legs[1]) / 2.0, at, iad, radius, static_cast<Side>(s));
-        l.knee_delta = required(subject, used, trial, knee[s]) / 2.0 + radius;
-        l.ankle_delta = required(subject, used, trial, ankle[s]) / 2.0 + radius;
+        l.knee_delta = *used.value(knee[s]) / 2.0 + radius;
+        l.ankle_delta = *used.value(ankle[s]) / 2.0 + radius;
         // Radians, as Nexus stores every "angle" quantity (StaticPlantFlex, Theta, HeadOffset in a .vsk).
         const double tt = optional_value(subject, used, torsion[s], 0.0, "default");
         l.torsion_cos = std::cos(tt);

@@ -55,6 +55,29 @@ TEST(Cli, BadCommandLineExitsOneWithOneLineNamingTheCommand) {
     EXPECT_TRUE(r.out.empty()) << r.out;
 }
 
+// Option values out of their domain are command-line errors (status 1, the command named, "see
+// --help"), checked before any file is read or written; not errors blamed on the input file (2).
+TEST(Cli, BadOptionValuesExitOneBeforeAnyFileIsTouched) {
+    testing::TempDir dir;
+    const auto in = dir / "in.c3d";
+    write_c3d(hostile_trial(), in);
+    const std::string f = shell_quote(in.string()), out = shell_quote((dir / "out.c3d").string());
+    for (const std::string& args :
+         {"cycles " + f + " --cycle 0", "cycles " + f + " --cycle foo", "compare " + f + " " + f + " --cycle -1",
+          "compare " + f + " " + f + " --table-frames every:0", "compare " + f + " " + f + " --table-frames 3,x",
+          "compare " + f + " " + f + " --range-a 5 --range-b 1:3", "forceplates " + f + " --cop-threshold -1",
+          "synth -o " + out + " --rate 0", "synth -o " + out + " --frames 0", "synth -o " + out + " --markers 3",
+          "synth -o " + out + " --frames 4000000000"}) {
+        SCOPED_TRACE(args);
+        const auto r = run(cli() + " " + args);
+        EXPECT_EQ(r.status, 1) << r.err;
+        const std::string command = args.substr(0, args.find(' '));
+        EXPECT_EQ(r.err.rfind("gaitcmp: error: gaitcmp " + command + ": ", 0), 0u) << r.err;
+        EXPECT_NE(r.err.find("(see gaitcmp " + command + " --help)"), std::string::npos) << r.err;
+        EXPECT_FALSE(std::filesystem::exists(dir / "out.c3d"));
+    }
+}
+
 TEST(Cli, BadInputExitsTwoWithOneLineNamingTheFile) {
     testing::TempDir dir;
     const auto empty = dir / "empty.c3d";

@@ -323,6 +323,47 @@ TEST(PigErrors, MissingMeasurementIsNamed) {
     }
 }
 
+// Lengths the geometry cannot take are refused with the value and its source; zero is a marker
+// diameter (a point marker), never a joint width.
+TEST(PigErrors, ImpossibleLengthsAreRefusedWithTheirSource) {
+    GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-One.c3d");
+    const Trial t = read_c3d(path);
+    for (const auto& [setting, message] :
+         {std::pair{"MarkerDiameter=-100", "MarkerDiameter is -100 mm (from --set): it must be at least zero"},
+          std::pair{"LeftKneeWidth=0", "LKneeWidth is 0 mm (from --set): it must be more than zero"},
+          std::pair{"RLegLength=-900", "RLegLength is -900 mm (from --set): it must be more than zero"}}) {
+        SCOPED_TRACE(setting);
+        SubjectMeasurements s = measurements_from_processing(t);
+        apply_setting(s, setting);
+        try {
+            pig_dynamic(t, s);
+            ADD_FAILURE() << "no error";
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+        }
+    }
+    SubjectMeasurements s = measurements_from_processing(t);
+    apply_setting(s, "MarkerDiameter=0");
+    EXPECT_NO_THROW(pig_dynamic(t, s));
+}
+
+// A setting the model never reads (misspelt, or an upper-body measurement) is named in a warning;
+// one it reads is not.
+TEST(PigSubject, ASettingTheModelDoesNotUseIsWarnedAbout) {
+    GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-One.c3d");
+    const Trial t = read_c3d(path);
+    PigInputs in;
+    in.settings = {"MarkerDiamter=16", "LeftKneeWidth=105"};
+    const PigRun run = run_pig(t, in);
+    auto warned = [&](const std::string& text) {
+        return std::any_of(run.result.warnings.begin(), run.result.warnings.end(),
+                           [&](const std::string& w) { return w.find(text) != std::string::npos; });
+    };
+    EXPECT_TRUE(warned("--set MarkerDiamter=16: the lower-body model uses no measurement named MarkerDiamter"));
+    EXPECT_FALSE(warned("LeftKneeWidth"));
+    EXPECT_DOUBLE_EQ(*run.result.subject.value("LKneeWidth"), 105.0);
+}
+
 TEST(PigSubject, VskOverridesProcessingAndSetOverridesVsk) {
     GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-One.c3d");
     const Trial t = read_c3d(path);
