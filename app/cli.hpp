@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "gaitcmp/trial.hpp"
+#include "outputs.hpp"
 
 namespace gaitcmp::cli {
 
@@ -18,6 +19,9 @@ void warn(std::string_view file, const std::vector<std::string>& messages);
 void print_warnings(const Trial& trial);
 // Writes text to OUT (atomically) or stdout when OUT is empty or "-".
 void emit(const std::string& out_path, const std::string& text);
+// The same as the last output of a command that also wrote `files`: OUT is staged with them, and
+// all are committed together before anything goes to stdout.
+void emit_with(OutputFiles& files, const std::string& out_path, const std::string& text);
 // Reads a C3D file and prints its warnings.
 Trial load(const std::string& path);
 // The command line as the process received it, each argument shell-quoted when it needs to be, so

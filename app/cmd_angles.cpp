@@ -53,9 +53,10 @@ void add_angles(CLI::App& app) {
             a = compute_joint_angles(t, ms, ao);
         }
         warn(t.source, a.warnings);
-        if (!o->plot.empty()) plot_angles(a, o->plot, t.source);
-        if (!o->write_c3d.empty()) write_c3d(trial_with_angle_points(t, a), o->write_c3d);
-        emit(o->out, o->format == "json" ? angles_to_json(a) : angles_to_csv(a));
+        OutputFiles files;
+        if (!o->plot.empty()) files.write(o->plot, [&](const auto& where) { plot_angles(a, where, t.source); });
+        if (!o->write_c3d.empty()) files.write(o->write_c3d, [&](const auto& where) { write_c3d(trial_with_angle_points(t, a), where); });
+        emit_with(files, o->out, o->format == "json" ? angles_to_json(a) : angles_to_csv(a));
     });
 }
 

@@ -84,13 +84,14 @@ void add_events(CLI::App& app) {
         const Trial t = load(o->file);
         const GaitEvents ev = events_of(t, o->ev);
         warn(t.source, ev.warnings);
+        OutputFiles files;
         if (!o->write_c3d.empty()) {
             Trial copy = t;
             copy.events = to_c3d_events(ev, t);
-            write_c3d(copy, o->write_c3d);
+            files.write(o->write_c3d, [&](const auto& where) { write_c3d(copy, where); });
         }
         const bool json = o->json || o->format == "json", csv = o->csv || o->format == "csv";
-        emit(o->out, json ? events_json(t, ev).dump(1) + "\n" : csv ? events_csv(ev) : events_text(ev));
+        emit_with(files, o->out, json ? events_json(t, ev).dump(1) + "\n" : csv ? events_csv(ev) : events_text(ev));
     });
 }
 

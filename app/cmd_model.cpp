@@ -57,8 +57,9 @@ void add_model(CLI::App& app) {
         const PigRun run = run_pig(t, in);
         if (run.calibration) warn(s->source, run.calibration->warnings);
         warn(t.source, run.result.warnings);
-        if (!o->write_c3d.empty()) write_c3d(trial_with_model_outputs(t, run.result), o->write_c3d);
-        emit(o->out, o->format == "json" ? model_json(run).dump() + "\n" : model_csv(run.result));
+        OutputFiles files;
+        if (!o->write_c3d.empty()) files.write(o->write_c3d, [&](const auto& where) { write_c3d(trial_with_model_outputs(t, run.result), where); });
+        emit_with(files, o->out, o->format == "json" ? model_json(run).dump() + "\n" : model_csv(run.result));
     });
 }
 

@@ -33,6 +33,13 @@ void emit(const std::string& out_path, const std::string& text) {
     }
 }
 
+void emit_with(OutputFiles& files, const std::string& out_path, const std::string& text) {
+    const bool to_stdout = out_path.empty() || out_path == "-";
+    if (!to_stdout) files.write(out_path, [&](const auto& where) { write_file_atomic(where, text); });
+    files.commit();
+    if (to_stdout) emit(out_path, text);
+}
+
 Trial load(const std::string& path) {
     Trial t = read_c3d(path);
     print_warnings(t);

@@ -43,6 +43,32 @@ TEST(AnglesCli, PlotWritesDecodablePngAndSvg) {
     EXPECT_FALSE(std::filesystem::exists(dir / "x.bmp"));
 }
 
+// A command with several outputs that fails on its last one leaves none of them (and no temporary
+// file): the figure and the C3D written before are not left behind.
+TEST(AnglesCli, AFailedOutputLeavesNoneOfTheCommandsOutputs) {
+    testing::TempDir dir;
+    const std::string bin = shell_quote(testing::cli_binary());
+    const auto c3d = (dir / "walk.c3d").string();
+    ASSERT_EQ(run(bin + " synth --cycles 3 -o " + shell_quote(c3d)).status, 0);
+    const std::string outputs = " --plot " + shell_quote((dir / "p.svg").string()) + " --write-c3d " +
+                                shell_quote((dir / "w.c3d").string());
+    for (const std::string& command : {" angles " + shell_quote(c3d) + outputs, " events " + shell_quote(c3d) + " --write-c3d " +
+                                                                                   shell_quote((dir / "w.c3d").string())}) {
+        SCOPED_TRACE(command);
+        const auto bad = dir / "no-such-folder" / "out.txt";
+        const auto r = run(bin + command + " -o " + shell_quote(bad.string()));
+        EXPECT_EQ(r.status, 2);
+        EXPECT_NE(r.err.find(bad.string() + ": cannot create file for writing: No such file or directory"), std::string::npos)
+            << r.err;
+        for (const auto& e : std::filesystem::directory_iterator(dir.path()))
+            EXPECT_EQ(e.path().filename(), "walk.c3d") << "left behind: " << e.path();
+    }
+    // The same outputs into a folder that exists: all written.
+    const auto r = run(bin + " angles " + shell_quote(c3d) + outputs + " -o " + shell_quote((dir / "a.csv").string()));
+    ASSERT_EQ(r.status, 0) << r.err;
+    for (const char* f : {"p.svg", "w.c3d", "a.csv"}) EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+}
+
 TEST(AnglesCli, WriteC3dStoresEachAngleAsAPointLikePlugInGait) {
     testing::TempDir dir;
     const std::string bin = shell_quote(testing::cli_binary());

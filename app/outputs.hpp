@@ -1,0 +1,42 @@
+#pragma once
+// The output files of one command, complete together or not at all (README: "written completely or
+// not at all"): each is written to a temporary file beside it, and all are renamed onto their names
+// only once every one is written. A command that fails half-way leaves none of them.
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "gaitcmp/error.hpp"
+
+namespace gaitcmp::cli {
+
+class OutputFiles {
+public:
+    OutputFiles() = default;
+    OutputFiles(const OutputFiles&) = delete;
+    OutputFiles& operator=(const OutputFiles&) = delete;
+    ~OutputFiles();  // removes what was staged and not committed
+
+    // Writes the output named `path` with `writer(where)`: `where` is a temporary file in its
+    // folder, with its extension (the figure writer goes by the extension). A path that exists and
+    // is not a regular file (a FIFO, /dev/null) is written in place, there being nothing to rename.
+    // A writer's Error is rethrown naming `path`, not the temporary file.
+    template <typename Writer>
+    void write(const std::string& path, Writer&& writer) {
+        const std::filesystem::path where = stage(path);
+        try {
+            writer(where);
+        } catch (const Error& e) {
+            throw Error(path, e.problem());
+        }
+    }
+    // Renames every staged file onto its name.
+    void commit();
+
+private:
+    std::filesystem::path stage(const std::string& path);
+    std::vector<std::pair<std::filesystem::path, std::filesystem::path>> staged_;  // temporary, final
+};
+
+}  // namespace gaitcmp::cli
