@@ -596,9 +596,14 @@ void Reader::read_labels() {
 // text as it was); outputs that show parameters repair them as they print.
 void Reader::repair_text() {
     std::size_t repaired = 0;
+    // These are one-line names: a line break or tab inside one (which sanitize_utf8 keeps, for
+    // multi-line text) would split a row of the text tables, so it is replaced too.
     auto fix = [&](std::string& s) {
-        if (is_clean_utf8(s)) return;
+        const bool breaks = s.find_first_of("\n\t") != std::string::npos;
+        if (!breaks && is_clean_utf8(s)) return;
         s = sanitize_utf8(s);
+        for (std::size_t at = s.find_first_of("\n\t"); at != std::string::npos; at = s.find_first_of("\n\t", at))
+            s.replace(at, 1, "\xEF\xBF\xBD");  // U+FFFD
         ++repaired;
     };
     for (auto* list : {&t_.point_labels, &t_.point_descriptions, &t_.analog_labels, &t_.analog_descriptions, &t_.analog_units})
@@ -611,7 +616,8 @@ void Reader::repair_text() {
         fix(e.subject);
     }
     if (repaired)
-        warn(fmt::format("{} labels, descriptions or units are not valid UTF-8; the invalid bytes are shown as U+FFFD", repaired));
+        warn(fmt::format("{} labels, descriptions or units are not valid UTF-8 or hold control characters; those bytes are "
+                         "shown as U+FFFD", repaired));
 }
 
 // ---------------------------------------------------------------------------------------------

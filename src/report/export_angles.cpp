@@ -33,7 +33,7 @@ std::string angles_to_json(const JointAngles& a) {
         for (std::size_t f = 0; f < a.frame_count; ++f) {
             if (f) s += ',';
             const double v = a.values_deg[i][f];
-            s += std::isfinite(v) ? fmt::format("{:.6g}", v) : std::string("null");
+            s += std::isfinite(v) ? csv_number(v) : std::string("null");  // 9 significant digits, as the CSV
         }
         s += "]";
     }

@@ -269,6 +269,30 @@ TEST(CliUntrustedText, InvalidUtf8LabelsBecomeReplacementCharacters) {
     EXPECT_NE(csv.out.find("A" + fffd + "_x"), std::string::npos) << csv.out;
 }
 
+// A line break or tab inside a label (garbage in a fixed-width name) would split the rows of the text
+// outputs: it becomes U+FFFD like an invalid byte, with the same one warning.
+TEST(CliUntrustedText, LineBreaksInLabelsBecomeReplacementCharacters) {
+    Trial t;
+    t.source = "line-breaks";
+    t.point_rate_hz = 100;
+    t.frame_count = 1;
+    t.point_labels = {"NL\nEND", "TAB\tEND", "PLAIN"};
+    t.allocate_points();
+    testing::TempDir dir;
+    const auto path = dir / "breaks.c3d";
+    write_c3d(t, path);
+    const std::string fffd = "\xEF\xBF\xBD";
+    const Trial back = read_c3d(path);
+    EXPECT_EQ(back.point_labels[0], "NL" + fffd + "END");
+    EXPECT_EQ(back.point_labels[1], "TAB" + fffd + "END");
+    EXPECT_EQ(back.point_labels[2], "PLAIN");
+    const auto r = run(cli() + " inspect " + shell_quote(path.string()));
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.out.find("point labels      NL" + fffd + "END TAB" + fffd + "END PLAIN\n"), std::string::npos) << r.out;
+    EXPECT_NE(r.err.find("2 labels, descriptions or units are not valid UTF-8 or hold control characters"), std::string::npos)
+        << r.err;
+}
+
 TEST(CliInspect, ParametersListsEveryGroupWithTypesDimensionsAndValues) {
     Trial t;
     t.source = "params";
