@@ -2,7 +2,9 @@
 // Text that leaves the program: escaping for CSV, HTML and JSON, UTF-8 repair, and whole-or-nothing
 // file writes. Labels and descriptions come from untrusted files, so every layer that writes text
 // uses these (they live in the lowest layer for that reason).
+#include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <string_view>
 
@@ -23,7 +25,12 @@ bool is_clean_utf8(std::string_view s);
 // U+FFFD, so any output format can carry it.
 std::string sanitize_utf8(std::string_view s);
 
-// Writes `content` to `path` completely or not at all (temporary file, then rename).
+// Writes `content` to `path` completely or not at all (temporary file, then rename). A path that
+// exists and is not a regular file (a FIFO, a device such as /dev/null) is written into in place;
+// through a symbolic link, its target is replaced. Throws Error naming `path` and the system's reason.
 void write_file_atomic(const std::filesystem::path& path, std::string_view content);
+// The same with the content written by `write` into the open file (false when a write failed), for
+// outputs written in pieces.
+void write_file_atomic(const std::filesystem::path& path, const std::function<bool(std::FILE*)>& write);
 
 }  // namespace gaitcmp

@@ -8,10 +8,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <random>
 
 #include "binary.hpp"
 #include "gaitcmp/c3d.hpp"
+#include "gaitcmp/text.hpp"
 
 namespace gaitcmp {
 
@@ -473,34 +473,25 @@ std::vector<std::byte> encode_c3d(const Trial& trial, const WriteOptions& option
 
 void write_c3d(const Trial& trial, const std::filesystem::path& path, const WriteOptions& options) {
     Prepared pr = prepare(trial, options);
-    const std::string name = path.string();
-    // Written under a temporary name in the same directory, then renamed: a reader never sees a
-    // half-written file.
-    std::random_device rd;
-    const std::filesystem::path tmp = path.parent_path() / fmt::format(".{}.tmp{:08x}", path.filename().string(), rd());
-    std::FILE* f = std::fopen(tmp.string().c_str(), "wb");
-    if (!f) throw Error(name, "cannot create file for writing");
-    bool ok = std::fwrite(pr.head.data(), 1, pr.head.size(), f) == pr.head.size();
-    std::vector<std::byte> chunk;
-    const std::size_t step = 4096;
-    std::size_t written = pr.head.size();
-    for (std::size_t f0 = 0; ok && f0 < trial.frame_count; f0 += step) {
-        chunk.clear();
-        encode_frames(trial, pr.enc, f0, std::min(trial.frame_count, f0 + step), chunk);
-        ok = std::fwrite(chunk.data(), 1, chunk.size(), f) == chunk.size();
-        written += chunk.size();
-    }
-    if (ok && written % kBlock) {
-        chunk.assign(kBlock - written % kBlock, std::byte{0});
-        ok = std::fwrite(chunk.data(), 1, chunk.size(), f) == chunk.size();
-    }
-    ok = (std::fclose(f) == 0) && ok;
-    std::error_code ec;
-    if (ok) std::filesystem::rename(tmp, path, ec);
-    if (!ok || ec) {
-        std::filesystem::remove(tmp, ec);
-        throw Error(name, "cannot write file (disk full or not writable?)");
-    }
+    // Complete or not at all (a temporary file renamed; a FIFO or device written in place), the
+    // frames encoded in chunks so a long trial is never held twice in memory.
+    write_file_atomic(path, [&](std::FILE* f) {
+        bool ok = std::fwrite(pr.head.data(), 1, pr.head.size(), f) == pr.head.size();
+        std::vector<std::byte> chunk;
+        const std::size_t step = 4096;
+        std::size_t written = pr.head.size();
+        for (std::size_t f0 = 0; ok && f0 < trial.frame_count; f0 += step) {
+            chunk.clear();
+            encode_frames(trial, pr.enc, f0, std::min(trial.frame_count, f0 + step), chunk);
+            ok = std::fwrite(chunk.data(), 1, chunk.size(), f) == chunk.size();
+            written += chunk.size();
+        }
+        if (ok && written % kBlock) {
+            chunk.assign(kBlock - written % kBlock, std::byte{0});
+            ok = std::fwrite(chunk.data(), 1, chunk.size(), f) == chunk.size();
+        }
+        return ok;
+    });
 }
 
 }  // namespace gaitcmp

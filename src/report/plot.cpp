@@ -8,8 +8,12 @@
 #include <plplot/plstream.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <mutex>
 #include <system_error>
@@ -18,6 +22,7 @@
 #include "gaitcmp/angles.hpp"
 #include "gaitcmp/error.hpp"
 #include "gaitcmp/runs.hpp"
+#include "gaitcmp/text.hpp"
 
 namespace gaitcmp {
 
@@ -218,7 +223,16 @@ void render_figure(const Figure& fig, const std::filesystem::path& path) {
     std::lock_guard<std::mutex> lock(plplot_mutex());
     if (!driver_available(dev))
         throw Error(path.string(), fmt::format("PLplot driver '{}' is not installed (Debian package plplot-driver-cairo)", dev));
-    const std::filesystem::path tmp = path.string() + ".tmp-plot" + ext;
+    namespace fs = std::filesystem;
+    const fs::path tmp = path.parent_path() / ("." + path.stem().string() + ".tmp-plot" + ext);
+    // PLplot ends the whole process when it cannot open its output: the file is created here
+    // first, so a folder that does not exist or cannot be written is an Error instead.
+    if (fs::is_directory(path)) throw Error(path.string(), "is a directory, not a file to write");
+    if (std::FILE* probe = std::fopen(tmp.string().c_str(), "wb")) {
+        std::fclose(probe);
+    } else {
+        throw Error(path.string(), std::string("cannot create file for writing: ") + std::strerror(errno));
+    }
     {
         plstream pls;
         pls.sdev(dev.c_str());
@@ -246,13 +260,22 @@ void render_figure(const Figure& fig, const std::filesystem::path& path) {
         }
     }  // the destructor ends the stream and closes the file
     std::error_code ec;
-    if (!std::filesystem::exists(tmp, ec) || std::filesystem::file_size(tmp, ec) == 0) {
-        std::filesystem::remove(tmp, ec);
+    if (!fs::exists(tmp, ec) || fs::file_size(tmp, ec) == 0) {
+        fs::remove(tmp, ec);
         throw Error(path.string(), "PLplot wrote no figure");
     }
-    std::filesystem::rename(tmp, path, ec);
+    const fs::file_status st = fs::status(path, ec);
+    if (fs::exists(st) && !fs::is_regular_file(st)) {
+        // A FIFO or a device: its content is copied into it (a rename would replace the node).
+        std::ifstream in(tmp, std::ios::binary);
+        const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        fs::remove(tmp, ec);
+        write_file_atomic(path, bytes);
+        return;
+    }
+    fs::rename(tmp, path, ec);
     if (ec) {
-        std::filesystem::remove(tmp, ec);
+        fs::remove(tmp, ec);
         throw Error(path.string(), "cannot write the figure: " + ec.message());
     }
 }

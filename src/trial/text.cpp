@@ -87,9 +87,9 @@ namespace {
 
 std::string os_reason() { return std::strerror(errno); }
 
-// Writes all of `content` to the open stream and closes it; false on any failure.
-bool write_and_close(std::FILE* f, std::string_view content) {
-    bool ok = std::fwrite(content.data(), 1, content.size(), f) == content.size();
+// Runs `write` on the open stream and closes it; false on any failure.
+bool write_and_close(std::FILE* f, const std::function<bool(std::FILE*)>& write) {
+    bool ok = write(f);
     ok = std::fclose(f) == 0 && ok;
     return ok;
 }
@@ -97,6 +97,10 @@ bool write_and_close(std::FILE* f, std::string_view content) {
 }  // namespace
 
 void write_file_atomic(const std::filesystem::path& path, std::string_view content) {
+    write_file_atomic(path, [&](std::FILE* f) { return std::fwrite(content.data(), 1, content.size(), f) == content.size(); });
+}
+
+void write_file_atomic(const std::filesystem::path& path, const std::function<bool(std::FILE*)>& write) {
     namespace fs = std::filesystem;
     std::error_code ec;
     const fs::file_status st = fs::status(path, ec);  // follows a symbolic link
@@ -106,7 +110,7 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view conte
         // temporary file over it would replace the node itself, and its reader would get nothing.
         std::FILE* f = std::fopen(path.string().c_str(), "wb");
         if (!f) throw Error(path.string(), "cannot open for writing: " + os_reason());
-        if (!write_and_close(f, content)) throw Error(path.string(), "cannot write: " + os_reason());
+        if (!write_and_close(f, write)) throw Error(path.string(), "cannot write: " + os_reason());
         return;
     }
     // A regular file (or none yet): written beside it and renamed over it, so it is complete or
@@ -117,7 +121,7 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view conte
     const auto tmp = where.parent_path() / fmt::format(".{}.tmp{:08x}", where.filename().string(), rd());
     std::FILE* f = std::fopen(tmp.string().c_str(), "wb");
     if (!f) throw Error(path.string(), "cannot create file for writing: " + os_reason());
-    bool ok = write_and_close(f, content);
+    bool ok = write_and_close(f, write);
     const std::string reason = ok ? std::string() : os_reason();
     if (ok) fs::rename(tmp, where, ec);
     if (!ok || ec) {

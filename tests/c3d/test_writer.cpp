@@ -1,8 +1,13 @@
 // write_c3d: reading a written file gives back the same trial, for every shared file, in float and
 // integer storage.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <thread>
 
 #include "gaitcmp/c3d.hpp"
 #include "test_support.hpp"
@@ -140,6 +145,35 @@ TEST(C3dWriter, UnwritableDestinationThrowsAndLeavesNothing) {
     t.point_labels = {"A"};  // storage not allocated: inconsistent trial
     EXPECT_THROW(write_c3d(t, dir / "x.c3d"), Error);
     EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
+}
+
+// A FIFO (or device) is written into, with the same bytes as a file, and stays a FIFO: a temporary
+// file renamed over it would replace the node and leave its reader with nothing.
+TEST(C3dWriter, AFifoIsWrittenIntoInPlace) {
+    Trial t;
+    t.point_rate_hz = 100;
+    t.frame_count = 3;
+    t.point_labels = {"A", "B"};
+    t.allocate_points();
+    for (std::size_t k = 0; k < 6; ++k) t.set_point(k / 3, k % 3, static_cast<float>(k), 2.0f, 3.0f, 0.5f);
+    testing::TempDir dir;
+    const auto fifo = dir / "out.c3d";
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    std::string got;
+    std::thread reader([&] {
+        std::ifstream in(fifo, std::ios::binary);
+        got.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    });
+    write_c3d(t, fifo);
+    reader.join();
+    EXPECT_TRUE(std::filesystem::is_fifo(fifo));
+    const std::vector<std::byte> expected = encode_c3d(t);
+    ASSERT_EQ(got.size(), expected.size());
+    EXPECT_EQ(std::memcmp(got.data(), expected.data(), got.size()), 0);
+    if (std::filesystem::exists("/dev/full")) {  // a device: written into, and its error reported
+        EXPECT_THROW(write_c3d(t, "/dev/full"), Error);
+        EXPECT_TRUE(std::filesystem::is_character_file("/dev/full"));
+    }
 }
 
 }  // namespace

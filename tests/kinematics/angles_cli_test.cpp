@@ -2,8 +2,12 @@
 // angle points written to C3D hold the same values as the JSON output.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <sys/stat.h>
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
+#include <thread>
 
 #include "gaitcmp/c3d.hpp"
 #include "test_support.hpp"
@@ -37,6 +41,25 @@ TEST(AnglesCli, PlotWritesDecodablePngAndSvg) {
     const std::string s = testing::read_text(svg);
     EXPECT_NE(s.find("<svg"), std::string::npos);
     EXPECT_NE(s.find("</svg>"), std::string::npos);
+    // A figure into a FIFO is written into it (a rename would replace the node); into a folder that
+    // does not exist, a one-line error (PLplot, left to open it, ends the process with status 1).
+    const auto fifo = dir / "fifo.svg";
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    std::string piped;
+    std::thread reader([&] {
+        std::ifstream in(fifo, std::ios::binary);
+        piped.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    });
+    r = run(bin + " angles " + shell_quote(c3d) + " --plot " + shell_quote(fifo.string()) + " -o " + shell_quote((dir / "c.csv").string()));
+    reader.join();
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_TRUE(std::filesystem::is_fifo(fifo));
+    EXPECT_NE(piped.find("</svg>"), std::string::npos);
+    const auto nowhere = dir / "no-such-folder" / "p.png";
+    r = run(bin + " angles " + shell_quote(c3d) + " --plot " + shell_quote(nowhere.string()) + " -o " + shell_quote((dir / "d.csv").string()));
+    EXPECT_EQ(r.status, 2);
+    EXPECT_EQ(r.err, "gaitcmp: error: " + nowhere.string() + ": cannot create file for writing: No such file or directory\n");
+    EXPECT_FALSE(std::filesystem::exists(dir / "d.csv"));
     // An unknown figure type is refused before anything is written.
     r = run(bin + " angles " + shell_quote(c3d) + " --plot " + shell_quote((dir / "x.bmp").string()));
     EXPECT_NE(r.status, 0);
