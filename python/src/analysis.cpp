@@ -5,6 +5,7 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <limits>
 #include <mutex>
 #include <optional>
 #include <type_traits>
@@ -93,6 +94,7 @@ py::object angles_fn(const py::object& trial_or_path, const std::string& markers
                      int max_gap, std::optional<double> lowpass, const std::string& model) {
     const AngleOptions ao = angle_options(convention, max_gap, lowpass);
     one_of<int>("model", model, {{"paper", 0}, {"pig", 1}, {"file", 2}});
+    without_nul(markerset, "markerset");
     const auto t = trial_from(trial_or_path);
     std::string doc;
     {
@@ -150,15 +152,27 @@ struct CompareArgs {
 std::mutex plot_mutex;
 
 // table_frames: an int N (a row every N frames, the CLI's every:N) or a list of offsets.
+// A table offset or step from Python: an int that fits a C++ int, else TypeError or ValueError.
+int table_int(const py::handle& v) {
+    if (!py::isinstance<py::int_>(v) || py::isinstance<py::bool_>(v))
+        throw py::type_error("table_frames must be an int or a list of ints");
+    const py::object x = py::reinterpret_borrow<py::object>(v);
+    if (x > py::int_(std::numeric_limits<int>::max()) || x < py::int_(std::numeric_limits<int>::min()))
+        throw py::value_error("table_frames value " + py::str(x).cast<std::string>() + " is out of range");
+    return x.cast<int>();
+}
+
 std::string table_frames_of(const py::object& spec, CompareOptions& co) {
     if (py::isinstance<py::int_>(spec)) {
-        co.table_every_frames = spec.cast<int>();
+        co.table_every_frames = table_int(spec);
         if (co.table_every_frames < 1) throw py::value_error("table_frames must be >= 1");
         return "every:" + std::to_string(co.table_every_frames);
     }
+    if (!py::isinstance<py::sequence>(spec) || py::isinstance<py::str>(spec))
+        throw py::type_error("table_frames must be an int or a list of ints");
     std::string text;
     for (const auto& item : spec) {
-        const int offset = item.cast<int>();
+        const int offset = table_int(item);
         if (offset < 0) throw py::value_error("table_frames offsets must be >= 0");
         co.table_offsets.push_back(offset);
         text += (text.empty() ? "" : ",") + std::to_string(offset);
@@ -184,6 +198,7 @@ py::object compare_fn(const py::object& a_in, const py::object& b_in, const Comp
     ctx.convention = args.convention;
     ctx.cycle = args.range_a ? "range" : args.cycle;
     ctx.side = args.side;
+    without_nul(args.markerset, "markerset");
     const auto ta = trial_from(a_in);
     const auto tb = trial_from(b_in);
     json doc;
@@ -231,7 +246,7 @@ void bind_analysis(py::module_& m) {
                         std::optional<std::string> range_b, const std::string& time, const py::object& table_frames,
                         const std::string& events, int max_gap, std::optional<double> lowpass, const py::object& output, bool plots) {
         std::optional<std::string> out;
-        if (!output.is_none()) out = py::module_::import("os").attr("fspath")(output).cast<std::string>();
+        if (!output.is_none()) out = path_text(output);
         return compare_fn(a, b, CompareArgs{markerset, convention, side, cycle, time, events, range_a, range_b, table_frames,
                                             max_gap, lowpass, out, plots});
     }, py::arg("a"), py::arg("b"), py::kw_only(), py::arg("markerset") = "paper", py::arg("convention") = "interior",

@@ -28,6 +28,14 @@ py::object json_text_to_python(const std::string& json_text);
 
 // A Trial object, or a path (str or os.PathLike) read with read_c3d (without the GIL).
 std::shared_ptr<const Trial> trial_from(const py::object& trial_or_path);
+// The trial a gaitcmp.Trial object holds. TypeError for one made by Trial.__new__ without a trial
+// in it (reading it would read uninitialised memory), or for an object that is no Trial.
+std::shared_ptr<Trial> held_trial(const py::handle& self);
+// A file-system path from str or os.PathLike; ValueError when it holds a NUL character (the C
+// library would cut it there and open another file), TypeError for anything else.
+std::string path_text(const py::handle& path);
+// `text` itself, or ValueError naming `what` when it holds a NUL character (a file name given as str).
+const std::string& without_nul(const std::string& text, const char* what);
 
 // gaitcmp.forceplates(trial) with the default options (Trial.forceplates).
 py::object forceplates_of(const py::object& trial);

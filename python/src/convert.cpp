@@ -44,12 +44,34 @@ py::object json_text_to_python(const std::string& json_text) {
     return py::module_::import("json").attr("loads")(py::str(json_text));
 }
 
+std::shared_ptr<Trial> held_trial(const py::handle& self) {
+    if (!py::isinstance<Trial>(self)) throw py::type_error("expected a gaitcmp.Trial");
+    auto* inst = reinterpret_cast<py::detail::instance*>(self.ptr());
+    const auto vh = inst->get_value_and_holder(py::detail::get_type_info(typeid(Trial)));
+    if (!vh.holder_constructed())
+        throw py::type_error("this gaitcmp.Trial holds no trial (made with Trial.__new__?): read one with gaitcmp.read_c3d");
+    return vh.holder<std::shared_ptr<Trial>>();
+}
+
+std::string path_text(const py::handle& path) {
+    if (!py::isinstance<py::str>(path) && !py::hasattr(path, "__fspath__"))
+        throw py::type_error("expected a path (str or os.PathLike)");
+    py::object p = py::module_::import("os").attr("fspath")(path);
+    if (!py::isinstance<py::str>(p)) p = py::module_::import("os").attr("fsdecode")(p);  // bytes paths
+    const std::string text = p.cast<std::string>();
+    return without_nul(text, "the path");
+}
+
+const std::string& without_nul(const std::string& text, const char* what) {
+    if (text.find('\0') != std::string::npos) throw py::value_error(std::string("embedded null byte in ") + what);
+    return text;
+}
+
 std::shared_ptr<const Trial> trial_from(const py::object& trial_or_path) {
-    if (py::isinstance<Trial>(trial_or_path)) return trial_or_path.cast<std::shared_ptr<Trial>>();
-    py::object os = py::module_::import("os");
+    if (py::isinstance<Trial>(trial_or_path)) return held_trial(trial_or_path);
     if (!py::isinstance<py::str>(trial_or_path) && !py::hasattr(trial_or_path, "__fspath__"))
         throw py::type_error("expected a gaitcmp.Trial or a path (str or os.PathLike)");
-    const std::string path = os.attr("fspath")(trial_or_path).cast<std::string>();
+    const std::string path = path_text(trial_or_path);
     py::gil_scoped_release nogil;
     return std::make_shared<const Trial>(read_c3d(std::filesystem::path(path)));
 }

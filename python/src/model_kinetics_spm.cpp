@@ -72,7 +72,7 @@ py::object model_fn(const py::object& dynamic, const py::object& static_trial, s
     if (!static_trial.is_none()) s = trial_from(static_trial);
     PigInputs in;
     in.static_trial = s.get();
-    if (vsk) in.vsk = *vsk;
+    if (vsk) in.vsk = without_nul(*vsk, "subject");
     in.settings = settings;
     in.options.flat_foot = flat_foot;
     PigRun run;

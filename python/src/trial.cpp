@@ -177,25 +177,31 @@ Storage parse_storage(const std::string& s) {
     throw py::value_error("storage must be 'float' or 'integer', not '" + s + "'");
 }
 
+// A read-only accessor of a Trial object's trial, for trials that hold one (held_trial).
+template <typename F>
+auto of_trial(F f) {
+    return [f](const py::object& self) { return f(*held_trial(self)); };
+}
+
 void bind_trial_arrays(py::class_<Trial, TrialPtr>& c) {
     c.def_property_readonly("points", [](const py::object& self) {
-         const Trial& t = self.cast<const Trial&>();
+         const Trial& t = *held_trial(self);
          return read_only_view(t.xyz.data(), {ssize(t.point_count()), ssize(t.frame_count), 3}, self);
      }, "float32 markers x frames x 3 (the file's POINT:UNITS), NaN where invalid; a read-only view of the trial")
         .def_property_readonly("valid", [](const py::object& self) {
-            const Trial& t = self.cast<const Trial&>();
+            const Trial& t = *held_trial(self);
             return read_only_view(reinterpret_cast<const bool*>(t.valid.data()), {ssize(t.point_count()), ssize(t.frame_count)}, self);
         }, "bool markers x frames: the sample is valid (a view)")
         .def_property_readonly("residuals", [](const py::object& self) {
-            const Trial& t = self.cast<const Trial&>();
+            const Trial& t = *held_trial(self);
             return read_only_view(t.residual.data(), {ssize(t.point_count()), ssize(t.frame_count)}, self);
         }, "float32 markers x frames: C3D residual, -1 where invalid (a view)")
         .def_property_readonly("camera_masks", [](const py::object& self) {
-            const Trial& t = self.cast<const Trial&>();
+            const Trial& t = *held_trial(self);
             return read_only_view(t.camera_mask.data(), {ssize(t.point_count()), ssize(t.frame_count)}, self);
         }, "uint8 markers x frames: bit i = camera i+1 contributed (a view)")
         .def_property_readonly("analogs", [](const py::object& self) {
-            const Trial& t = self.cast<const Trial&>();
+            const Trial& t = *held_trial(self);
             return read_only_view(t.analog.data(), {ssize(t.analog_count()), ssize(t.analog_sample_count())}, self);
         }, "float32 channels x samples, real values (a view)");
 }
@@ -203,42 +209,43 @@ void bind_trial_arrays(py::class_<Trial, TrialPtr>& c) {
 void bind_trial_class(py::module_& m) {
     py::class_<Trial, TrialPtr> c(m, "Trial", "A C3D trial (gaitcmp::Trial); read it with gaitcmp.read_c3d");
     bind_trial_arrays(c);
-    c.def_property_readonly("source", [](const Trial& t) { return text(t.source); })
-        .def_property_readonly("point_labels", [](const Trial& t) { return texts(t.point_labels); })
-        .def_property_readonly("point_descriptions", [](const Trial& t) { return texts(t.point_descriptions); })
-        .def_property_readonly("point_units", [](const Trial& t) { return text(t.point_units); })
-        .def_property_readonly("point_rate", [](const Trial& t) { return t.point_rate_hz; })
-        .def_property_readonly("first_frame", [](const Trial& t) { return t.first_frame; })
-        .def_property_readonly("last_frame", [](const Trial& t) { return t.last_frame(); })
-        .def_property_readonly("frames", [](const Trial& t) { return t.frame_count; })
-        .def_property_readonly("analog_labels", [](const Trial& t) { return texts(t.analog_labels); })
-        .def_property_readonly("analog_units", [](const Trial& t) { return texts(t.analog_units); })
-        .def_property_readonly("analog_rate", [](const Trial& t) { return t.analog_rate_hz; })
-        .def_property_readonly("analog_samples_per_frame", [](const Trial& t) { return t.analog_samples_per_frame; })
-        .def_property_readonly("events", [](const Trial& t) { return events_of(t); })
+    c.def_property_readonly("source", of_trial([](const Trial& t) { return text(t.source); }))
+        .def_property_readonly("point_labels", of_trial([](const Trial& t) { return texts(t.point_labels); }))
+        .def_property_readonly("point_descriptions", of_trial([](const Trial& t) { return texts(t.point_descriptions); }))
+        .def_property_readonly("point_units", of_trial([](const Trial& t) { return text(t.point_units); }))
+        .def_property_readonly("point_rate", of_trial([](const Trial& t) { return t.point_rate_hz; }))
+        .def_property_readonly("first_frame", of_trial([](const Trial& t) { return t.first_frame; }))
+        .def_property_readonly("last_frame", of_trial([](const Trial& t) { return t.last_frame(); }))
+        .def_property_readonly("frames", of_trial([](const Trial& t) { return t.frame_count; }))
+        .def_property_readonly("analog_labels", of_trial([](const Trial& t) { return texts(t.analog_labels); }))
+        .def_property_readonly("analog_units", of_trial([](const Trial& t) { return texts(t.analog_units); }))
+        .def_property_readonly("analog_rate", of_trial([](const Trial& t) { return t.analog_rate_hz; }))
+        .def_property_readonly("analog_samples_per_frame", of_trial([](const Trial& t) { return t.analog_samples_per_frame; }))
+        .def_property_readonly("events", of_trial([](const Trial& t) { return events_of(t); }))
         .def_property_readonly("forceplates", &forceplates_of,
                                "The force plates (gaitcmp.forceplates(trial)): computed at each access")
-        .def_property_readonly("parameters", [](const TrialPtr& t) { return ParametersView{t}; })
-        .def_property_readonly("processor", [](const Trial& t) { return py::str(std::string(to_string(t.processor))); })
-        .def_property_readonly("storage", [](const Trial& t) { return py::str(std::string(to_string(t.storage))); })
-        .def_property_readonly("warnings", [](const Trial& t) { return texts(t.warnings); })
-        .def("marker_index", [](const Trial& t, const std::string& label) -> py::object {
-            const auto i = t.find_marker(label);
+        .def_property_readonly("parameters", [](const py::object& self) { return ParametersView{held_trial(self)}; })
+        .def_property_readonly("processor", of_trial([](const Trial& t) { return py::str(std::string(to_string(t.processor))); }))
+        .def_property_readonly("storage", of_trial([](const Trial& t) { return py::str(std::string(to_string(t.storage))); }))
+        .def_property_readonly("warnings", of_trial([](const Trial& t) { return texts(t.warnings); }))
+        .def("marker_index", [](const py::object& self, const std::string& label) -> py::object {
+            const auto i = held_trial(self)->find_marker(label);
             return i ? py::object(py::int_(*i)) : py::object(py::none());
         }, py::arg("label"), "Index of a marker by label (exact, then case- and blank-insensitive); None when absent")
-        .def("__repr__", [](const Trial& t) {
+        .def("__repr__", of_trial([](const Trial& t) {
             return fmt::format("<gaitcmp.Trial {}: {} markers x {} frames at {} Hz, {} analog channels>", sanitize_utf8(t.source),
                                t.point_count(), t.frame_count, t.point_rate_hz, t.analog_count());
-        })
+        }))
         // Pickled as the C3D bytes write_c3d would write (for multiprocessing and Dask workers).
         .def(py::pickle(
-            [](const Trial& t) {
+            [](const py::object& self) {
+                const TrialPtr t = held_trial(self);
                 std::vector<std::byte> bytes;
                 {
                     py::gil_scoped_release nogil;
-                    bytes = encode_c3d(t);
+                    bytes = encode_c3d(*t);
                 }
-                return py::make_tuple(py::bytes(reinterpret_cast<const char*>(bytes.data()), bytes.size()), text(t.source));
+                return py::make_tuple(py::bytes(reinterpret_cast<const char*>(bytes.data()), bytes.size()), text(t->source));
             },
             [](const py::tuple& state) {
                 const std::string bytes = state[0].cast<std::string>();
@@ -256,11 +263,12 @@ void bind_trial(py::module_& m) {
     m.def("read_c3d", [](const py::object& path) {
         return std::const_pointer_cast<Trial>(trial_from(path));
     }, py::arg("path"), "Reads a C3D file (str or os.PathLike). Raises C3DError for a bad file.");
-    m.def("write_c3d", [](const Trial& t, const py::object& path, const std::string& storage) {
-        const std::string p = py::module_::import("os").attr("fspath")(path).cast<std::string>();
+    m.def("write_c3d", [](const py::object& trial, const py::object& path, const std::string& storage) {
+        const TrialPtr t = held_trial(trial);
+        const std::string p = path_text(path);
         const WriteOptions o{parse_storage(storage)};
         py::gil_scoped_release nogil;
-        write_c3d(t, std::filesystem::path(p), o);
+        write_c3d(*t, std::filesystem::path(p), o);
     }, py::arg("trial"), py::arg("path"), py::arg("storage") = "float",
           "Writes an Intel C3D file, completely or not at all; storage 'float' or 'integer'.");
     m.def("synth", [](int cycles, double rate, double speed, double height, unsigned seed, double variation,

@@ -133,6 +133,40 @@ def test_bad_arguments_raise_value_or_type_errors(tmp_path):
         gaitcmp.synth(rate=-5)
 
 
+def test_a_trial_made_without_read_c3d_raises_instead_of_reading_memory():
+    # Trial.__new__ bypasses every constructor: the object holds no trial, and each access must say
+    # so (it read uninitialised memory, or crashed).
+    empty = gaitcmp.Trial.__new__(gaitcmp.Trial)
+    for access in (lambda: empty.points, lambda: empty.frames, lambda: repr(empty), lambda: empty.marker_index("x"),
+                   lambda: empty.parameters, lambda: gaitcmp.events(empty), lambda: pickle.dumps(empty),
+                   lambda: gaitcmp.write_c3d(empty, "/nonexistent/x.c3d")):
+        with pytest.raises(TypeError, match="holds no trial"):
+            access()
+
+
+def test_paths_with_a_nul_byte_are_refused(tmp_path):
+    # The C library would cut the path at the NUL and open, or write, another file.
+    t = gaitcmp.synth(cycles=2)
+    gaitcmp.write_c3d(t, tmp_path / "a.c3d")
+    with pytest.raises(ValueError, match="null byte"):
+        gaitcmp.read_c3d(str(tmp_path / "a.c3d") + "\0junk")
+    with pytest.raises(ValueError, match="null byte"):
+        gaitcmp.write_c3d(t, str(tmp_path / "b") + "\0junk")
+    assert not (tmp_path / "b").exists()
+    with pytest.raises(ValueError, match="null byte"):
+        gaitcmp.angles(t, markerset="paper\0x")
+
+
+def test_table_frames_of_the_wrong_type_or_size_are_type_and_value_errors():
+    t = gaitcmp.synth(cycles=3)
+    for bad in (["a"], "30", 1.5):
+        with pytest.raises(TypeError, match="table_frames"):
+            gaitcmp.compare(t, t, table_frames=bad)
+    for bad in ([10 ** 12], 2 ** 70, 0, [-1]):
+        with pytest.raises(ValueError, match="table_frames"):
+            gaitcmp.compare(t, t, table_frames=bad)
+
+
 @pytest.mark.parametrize("storage", ["float", "integer"])
 def test_write_c3d_round_trip(tmp_path, storage):
     t = gaitcmp.synth(cycles=3, variation=1.0, seed=4)
