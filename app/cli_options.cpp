@@ -25,6 +25,20 @@ CLI::Validator at_least(double min) {
         fmt::format("NUMBER >= {:g}", min));
 }
 
+CLI::Validator alpha_rate() {
+    return CLI::Validator(
+        [](std::string& v) {
+            try {
+                std::size_t used = 0;
+                const double x = std::stod(v, &used);
+                if (used == v.size() && x > 0.0 && x < 0.5) return std::string();
+            } catch (const std::exception&) {
+            }
+            return fmt::format("'{}' is not an error rate above 0 and below 0.5", v);
+        },
+        "0 < ALPHA < 0.5");
+}
+
 CLI::Validator parsed_by(std::function<void(const std::string&)> parse, std::string description) {
     return CLI::Validator(
         [parse = std::move(parse)](std::string& v) {

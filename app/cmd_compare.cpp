@@ -140,7 +140,7 @@ void register_options(CLI::App* cmd, Opts& o) {
     cmd->add_option("--normative-speed", o.normative_speed, "Speed group of the normative data")
         ->check(CLI::IsMember({"VerySlow", "Slow", "Free", "Fast", "VeryFast"}))->capture_default_str();
     cmd->add_option("--alpha", o.alpha, "With --vs: the family-wise error rate of each variable's SPM{t} (0 < alpha < 0.5)")
-        ->check(CLI::Range(1e-9, 0.5 - 1e-9))->capture_default_str();
+        ->check(alpha_rate())->capture_default_str();
     cmd->add_option("--markerset", o.markerset, "Marker-set preset or TOML file")->capture_default_str();
     cmd->add_option("--convention", o.convention, "interior or clinical angles")
         ->check(CLI::IsMember({"interior", "clinical"}))->capture_default_str();

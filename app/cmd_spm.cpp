@@ -4,6 +4,7 @@
 #include <string>
 
 #include "cli.hpp"
+#include "cli_options.hpp"
 #include "gaitcmp/spm.hpp"
 
 namespace gaitcmp::cli {
@@ -19,7 +20,7 @@ void add_spm(CLI::App& app) {
     cmd->add_option("A", o->a, "CSV file: one curve per row, comma-separated, no header")->required();
     cmd->add_option("B", o->b, "CSV file of the other set (the same number of nodes per curve)")->required();
     cmd->add_flag("--paired", o->paired, "Paired t test (row i of A with row i of B); default: two-sample t test");
-    cmd->add_option("--alpha", o->alpha, "Family-wise type I error rate")->check(CLI::Range(1e-9, 0.499999))->capture_default_str();
+    cmd->add_option("--alpha", o->alpha, "Family-wise type I error rate")->check(alpha_rate())->capture_default_str();
     cmd->add_flag("--one-tailed", o->one_tailed, "One-tailed test of A > B (default: two-tailed)");
     cmd->add_flag("--equal-variance", o->equal_variance, "Two-sample test assuming equal variances (df = J - 2)");
     cmd->add_option("--format", o->format, "Output: text or json")->check(CLI::IsMember({"text", "json"}))->capture_default_str();

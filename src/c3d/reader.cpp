@@ -923,6 +923,9 @@ Trial read_c3d(const std::filesystem::path& path) {
         }
         if (n == 0) break;
         bytes.insert(bytes.end(), chunk, chunk + n);
+        // A stream without an end (/dev/zero, a device) would be read until memory runs out: once
+        // its second byte shows it is no C3D file, the parser says so.
+        if (bytes.size() >= 2 && bytes[1] != std::byte{0x50}) break;
     }
     return read_c3d(std::span<const std::byte>(bytes), name);
 }

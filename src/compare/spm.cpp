@@ -168,8 +168,12 @@ void inference(SpmResult& r) {
     }
 }
 
-void smoothness(SpmResult& r, const Eigen::MatrixXd& residuals, const std::string& name) {
-    if (!(residuals.array().abs().maxCoeff() > 0)) throw Error(name, "the curves do not vary: SPM{t} is undefined");
+// Residuals no larger than the rounding of the data they come from (1000 machine epsilons of the
+// largest value: B = A + 1 computed in floating point leaves differences of about one epsilon) are
+// no variation: t would be a ratio of rounding errors.
+void smoothness(SpmResult& r, const Eigen::MatrixXd& residuals, double data_scale, const std::string& name) {
+    const double rounding = 1e3 * std::numeric_limits<double>::epsilon() * data_scale;
+    if (!(residuals.array().abs().maxCoeff() > rounding)) throw Error(name, "the curves do not vary: SPM{t} is undefined");
     r.fwhm = spm::estimate_fwhm(residuals);
     r.resels = static_cast<double>(r.nodes - 1) / r.fwhm;  // rft1d.geom.resel_counts, node-based
 }
@@ -219,7 +223,7 @@ SpmResult spm_ttest2(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, const S
     r.df = options.equal_variance ? ja + jb - 2.0 : reml_df_two_groups(res_a, res_b);
     Eigen::MatrixXd residuals(a.rows() + b.rows(), a.cols());
     residuals << res_a, res_b;
-    smoothness(r, residuals, options.name_a + " and " + options.name_b);
+    smoothness(r, residuals, std::max(a.cwiseAbs().maxCoeff(), b.cwiseAbs().maxCoeff()), options.name_a + " and " + options.name_b);
     inference(r);
     return r;
 }
@@ -246,7 +250,7 @@ SpmResult spm_ttest_paired(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, c
     const Eigen::ArrayXd sigma2 = residuals.array().square().colwise().sum().transpose() / (j - 1.0);
     r.t = (mean_d.array() / ((sigma2 / j).sqrt() + kEps)).matrix();
     r.df = j - 1.0;
-    smoothness(r, residuals, options.name_a + " minus " + options.name_b);
+    smoothness(r, residuals, std::max(a.cwiseAbs().maxCoeff(), b.cwiseAbs().maxCoeff()), options.name_a + " minus " + options.name_b);
     inference(r);
     return r;
 }

@@ -18,6 +18,8 @@
 // - Pataky TC (2016). rft1d: Smooth one-dimensional random field upcrossing probabilities. Journal of
 //   Statistical Software 71(7):1-22 (the 1-D case, the Bonferroni bound for rough fields).
 // The special functions are Boost.Math's (Student's t, gamma, Poisson).
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <boost/math/distributions/poisson.hpp>
 #include <boost/math/distributions/students_t.hpp>
@@ -28,6 +30,7 @@
 #include <limits>
 #include <numbers>
 
+#include "gaitcmp/error.hpp"
 #include "gaitcmp/spm.hpp"
 
 namespace gaitcmp::spm {
@@ -95,6 +98,11 @@ double rft_isf(double alpha, double df, double resels, int nodes) {
         lo = hi;
         hi *= 2.0;
     }
+    // With few degrees of freedom the t field's tail is heavy, and a tiny alpha puts the threshold
+    // beyond any t value a real test reaches: said, rather than left to the root finder.
+    if (f(hi) > 0)
+        throw Error("spm", fmt::format("alpha is too small for {:g} degrees of freedom: the critical t of p = {:g} passes {:g}",
+                                       df, alpha, hi));
     std::uintmax_t iterations = 200;
     const auto [a, b] = boost::math::tools::toms748_solve(f, lo, hi, boost::math::tools::eps_tolerance<double>(50), iterations);
     return 0.5 * (a + b);

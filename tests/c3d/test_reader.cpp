@@ -517,6 +517,18 @@ TEST(C3dReader, TruncatedDataKeepsCompleteFrames) {
         }
 }
 
+// A stream that never ends (a device) is refused as soon as its header shows it is no C3D file,
+// instead of being read until memory runs out.
+TEST(C3dReader, AnEndlessStreamThatIsNoC3dIsRefusedAtItsHeader) {
+    if (!std::filesystem::exists("/dev/zero")) GTEST_SKIP() << "no /dev/zero on this system";
+    try {
+        read_c3d(std::filesystem::path("/dev/zero"));
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("/dev/zero: not a C3D file: header byte 2 is 0x00"), std::string::npos) << e.what();
+    }
+}
+
 TEST(C3dReader, UnrecoverableFilesGiveErrorsNamingTheFile) {
     EXPECT_THROW(read_c3d(std::span<const std::byte>(), "empty.c3d"), Error);
     std::vector<std::byte> junk(1024, std::byte{0x41});

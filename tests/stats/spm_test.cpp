@@ -201,4 +201,33 @@ TEST(Spm, LibraryRejectsNonFiniteValuesNamingTheSet) {
     }
 }
 
+// Paired differences that are constant but for floating-point rounding (B = A + 1 computed in
+// double) do not vary: the same error as exactly constant ones, not a t of 4.5e15 from rounding.
+// A tiny alpha whose threshold no t field reaches is an error that says so.
+TEST(Spm, RoundingIsNoVariationAndATinyAlphaIsRefusedClearly) {
+    Eigen::MatrixXd a(4, 30);
+    for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 30; ++j) a(i, j) = std::sin(0.37 * j + 1.3 * i) * 3.0 + 0.1 * i;
+    const Eigen::MatrixXd b = (a.array() + 1.0).matrix();
+    ASSERT_GT(((a - b).array() + 1.0).abs().maxCoeff(), 0.0) << "the example needs rounding in A - B";
+    SpmOptions o;
+    try {
+        spm_ttest_paired(a, b, o);
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        EXPECT_NE(e.problem().find("the curves do not vary"), std::string::npos) << e.what();
+    }
+    Eigen::MatrixXd c = a;
+    c(1, 7) += 1e-6;  // a real, if small, variation is tested
+    EXPECT_NO_THROW(spm_ttest_paired(c, b, o));
+    o.alpha = 1e-60;
+    try {
+        spm_ttest2(a, (b.array() * 0.9).matrix(), o);
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        EXPECT_NE(e.problem().find("alpha is too small for "), std::string::npos) << e.what();
+        EXPECT_NE(e.problem().find(" degrees of freedom: the critical t of p = 5e-61 passes "), std::string::npos) << e.what();
+    }
+}
+
 }  // namespace
