@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <optional>
 #include <string>
 #include <utility>
 
@@ -11,16 +12,24 @@
 
 namespace gaitcmp::cli {
 
+namespace {
+// The whole of `v` as a number, or none.
+std::optional<double> full_number(const std::string& v) {
+    try {
+        std::size_t used = 0;
+        const double x = std::stod(v, &used);
+        if (used == v.size()) return x;
+    } catch (const std::exception&) {
+    }
+    return std::nullopt;
+}
+}  // namespace
+
 CLI::Validator at_least(double min) {
     return CLI::Validator(
         [min](std::string& v) {
-            try {
-                std::size_t used = 0;
-                const double x = std::stod(v, &used);
-                if (used == v.size() && x >= min) return std::string();
-            } catch (const std::exception&) {
-            }
-            return fmt::format("'{}' is not a number of at least {:g}", v, min);
+            const auto x = full_number(v);
+            return x && *x >= min ? std::string() : fmt::format("'{}' is not a number of at least {:g}", v, min);
         },
         fmt::format("NUMBER >= {:g}", min));
 }
@@ -28,13 +37,8 @@ CLI::Validator at_least(double min) {
 CLI::Validator alpha_rate() {
     return CLI::Validator(
         [](std::string& v) {
-            try {
-                std::size_t used = 0;
-                const double x = std::stod(v, &used);
-                if (used == v.size() && x > 0.0 && x < 0.5) return std::string();
-            } catch (const std::exception&) {
-            }
-            return fmt::format("'{}' is not an error rate above 0 and below 0.5", v);
+            const auto x = full_number(v);
+            return x && *x > 0.0 && *x < 0.5 ? std::string() : fmt::format("'{}' is not an error rate above 0 and below 0.5", v);
         },
         "0 < ALPHA < 0.5");
 }

@@ -25,7 +25,8 @@ void print_warnings(const Trial& trial) { warn(trial.source, trial.warnings); }
 
 void emit(const std::string& out_path, const std::string& text) {
     if (out_path.empty() || out_path == "-") {
-        // A full disk or a closed pipe: an error, not a silent truncation.
+        // A full disk (or a closed pipe, when SIGPIPE is ignored): an error, not a silent truncation.
+        errno = 0;
         if (std::fwrite(text.data(), 1, text.size(), stdout) != text.size() || std::fflush(stdout) != 0)
             throw Error("standard output", std::string("cannot write: ") + std::strerror(errno));
     } else {
@@ -106,9 +107,11 @@ int main(int argc, char** argv) {
         fmt::print(stderr, "gaitcmp: error: {}\n", gaitcmp::sanitize_utf8(e.what()));
         return 2;
     }
-    // What the commands printed without emit (tables, lists): a failed write shows here.
+    // What the commands printed without emit (tables, lists): a failed write shows here (errno, if
+    // the failure was earlier, may no longer say why).
+    errno = 0;
     if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
-        fmt::print(stderr, "gaitcmp: error: standard output: cannot write: {}\n", std::strerror(errno));
+        fmt::print(stderr, "gaitcmp: error: standard output: cannot write{}\n", errno ? std::string(": ") + std::strerror(errno) : "");
         return 2;
     }
     return 0;

@@ -7,6 +7,7 @@
 #include <system_error>
 
 #include "gaitcmp/error.hpp"
+#include "gaitcmp/text.hpp"
 
 namespace gaitcmp::cli {
 
@@ -18,15 +19,14 @@ OutputFiles::~OutputFiles() {
 }
 
 fs::path OutputFiles::stage(const std::string& path) {
-    const fs::path final_path(path);
-    std::error_code ec;
-    const fs::file_status st = fs::status(final_path, ec);
-    if (fs::is_directory(st)) throw Error(path, "is a directory, not a file to write");
-    if (fs::exists(st) && !fs::is_regular_file(st)) return final_path;
+    // The same rule as every single write (resolve_output): a FIFO, device or open descriptor is
+    // written in place; a symbolic link's target is the file replaced.
+    const OutputTarget target = resolve_output(path);
+    if (target.in_place) return path;
     std::random_device rd;
-    const fs::path tmp = final_path.parent_path() / fmt::format(".{}.part{:08x}{}", final_path.stem().string(), rd(),
-                                                                 final_path.extension().string());
-    staged_.emplace_back(tmp, final_path);
+    const fs::path tmp = target.file.parent_path() /
+                         fmt::format(".{}.part{:08x}{}", target.file.stem().string(), rd(), target.file.extension().string());
+    staged_.emplace_back(tmp, target.file);
     return tmp;
 }
 

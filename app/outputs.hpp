@@ -1,7 +1,10 @@
 #pragma once
 // The output files of one command, complete together or not at all (README: "written completely or
 // not at all"): each is written to a temporary file beside it, and all are renamed onto their names
-// only once every one is written. A command that fails half-way leaves none of them.
+// only once every one is written. A command that fails half-way leaves none of them. Two limits:
+// an output written in place (a FIFO, a device, /dev/stdout) is written when it is staged, before
+// the others; and the renames are one after another, so a rename failing (a disk error between
+// them) can leave the outputs renamed before it.
 #include <filesystem>
 #include <string>
 #include <utility>

@@ -12,7 +12,8 @@ target_link_libraries(fuzz_read_c3d PRIVATE Eigen3::Eigen fmt::fmt)
 
 # libFuzzer target over the reader and every layer up to gait events and the model, for parameters
 # and markers from an untrusted file. The layer libraries are the project's own targets, instrumented
-# here for coverage and the sanitizers.
+# here for coverage and the sanitizers. So only the fuzz targets can link in build-fuzz (the CLI and
+# the tests would lack the sanitizer runtime): scripts/fuzz.sh builds just the one it runs.
 foreach(layer trial c3d kinematics kinetics model gait)
   target_compile_options(gaitcmp_${layer} PRIVATE -fsanitize=fuzzer-no-link,address,undefined -g -O1)
 endforeach()

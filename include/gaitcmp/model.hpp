@@ -66,6 +66,7 @@ struct PigStatic {
     std::optional<double> InterAsisDistance;  // measured when the subject's value is absent or 0
     std::size_t frames_used = 0;              // frames with every marker the offsets need
     bool flat_foot = false;
+    SubjectMeasurements subject;              // every value the calibration used, with its source
     std::vector<std::string> warnings;
 };
 

@@ -25,9 +25,22 @@ bool is_clean_utf8(std::string_view s);
 // U+FFFD, so any output format can carry it.
 std::string sanitize_utf8(std::string_view s);
 
-// Writes `content` to `path` completely or not at all (temporary file, then rename). A path that
-// exists and is not a regular file (a FIFO, a device such as /dev/null) is written into in place;
-// through a symbolic link, its target is replaced. Throws Error naming `path` and the system's reason.
+// Where an output named `path` goes: the one rule every writer follows.
+struct OutputTarget {
+    // Written into where it is, never renamed over: a FIFO, a device (/dev/null), or an open
+    // descriptor (/dev/stdout, /dev/fd/N, /proc/self/fd/N), which may be a shell's `>> log`.
+    bool in_place = false;
+    // Otherwise the regular file to replace: `path` itself, or the end of its chain of symbolic
+    // links (so a link keeps pointing where it did; a dangling one gets its target created).
+    std::filesystem::path file;
+};
+// Throws Error naming `path` when it is a directory.
+OutputTarget resolve_output(const std::filesystem::path& path);
+
+// Writes `content` to `path` completely or not at all (a temporary file beside the target, then
+// renamed onto it), following resolve_output; in-place targets are appended to (opened "ab", so a
+// shell's `>> log` behind /dev/stdout is not truncated). Throws Error naming `path` and the
+// system's reason.
 void write_file_atomic(const std::filesystem::path& path, std::string_view content);
 // The same with the content written by `write` into the open file (false when a write failed), for
 // outputs written in pieces.

@@ -152,30 +152,33 @@ struct CompareArgs {
 std::mutex plot_mutex;
 
 // table_frames: an int N (a row every N frames, the CLI's every:N) or a list of offsets.
-// A table offset or step from Python: an int that fits a C++ int, else TypeError or ValueError.
-int table_int(const py::handle& v) {
-    if (!py::isinstance<py::int_>(v) || py::isinstance<py::bool_>(v))
-        throw py::type_error("table_frames must be an int or a list of ints");
-    const py::object x = py::reinterpret_borrow<py::object>(v);
+// A table offset or step from Python: an integer (int, numpy integer: anything with __index__, but
+// not bool) that fits a C++ int, else TypeError or ValueError.
+std::optional<int> table_int(const py::handle& v) {
+    if (py::isinstance<py::bool_>(v) || !py::hasattr(v, "__index__")) return std::nullopt;
+    const py::object x = py::module_::import("operator").attr("index")(v);
     if (x > py::int_(std::numeric_limits<int>::max()) || x < py::int_(std::numeric_limits<int>::min()))
         throw py::value_error("table_frames value " + py::str(x).cast<std::string>() + " is out of range");
     return x.cast<int>();
 }
 
+// compare's table_frames: an int N (every N frames) or a list (or array) of frame offsets.
 std::string table_frames_of(const py::object& spec, CompareOptions& co) {
-    if (py::isinstance<py::int_>(spec)) {
-        co.table_every_frames = table_int(spec);
+    if (py::isinstance<py::str>(spec) || py::isinstance<py::bytes>(spec)) throw py::type_error("table_frames must be an int or a list of ints");
+    if (!py::hasattr(spec, "__iter__")) {  // a scalar (a numpy array has __index__ too, but iterates)
+        const auto every = table_int(spec);
+        if (!every) throw py::type_error("table_frames must be an int or a list of ints");
+        co.table_every_frames = *every;
         if (co.table_every_frames < 1) throw py::value_error("table_frames must be >= 1");
         return "every:" + std::to_string(co.table_every_frames);
     }
-    if (!py::isinstance<py::sequence>(spec) || py::isinstance<py::str>(spec))
-        throw py::type_error("table_frames must be an int or a list of ints");
     std::string text;
     for (const auto& item : spec) {
-        const int offset = table_int(item);
-        if (offset < 0) throw py::value_error("table_frames offsets must be >= 0");
-        co.table_offsets.push_back(offset);
-        text += (text.empty() ? "" : ",") + std::to_string(offset);
+        const auto offset = table_int(item);
+        if (!offset) throw py::type_error("table_frames must be an int or a list of ints");
+        if (*offset < 0) throw py::value_error("table_frames offsets must be >= 0");
+        co.table_offsets.push_back(*offset);
+        text += (text.empty() ? "" : ",") + std::to_string(*offset);
     }
     if (co.table_offsets.empty()) throw py::value_error("table_frames must be an int or a non-empty list of offsets");
     return text;

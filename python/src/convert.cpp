@@ -54,12 +54,12 @@ std::shared_ptr<Trial> held_trial(const py::handle& self) {
 }
 
 std::string path_text(const py::handle& path) {
-    if (!py::isinstance<py::str>(path) && !py::hasattr(path, "__fspath__"))
-        throw py::type_error("expected a path (str or os.PathLike)");
-    py::object p = py::module_::import("os").attr("fspath")(path);
-    if (!py::isinstance<py::str>(p)) p = py::module_::import("os").attr("fsdecode")(p);  // bytes paths
-    const std::string text = p.cast<std::string>();
-    return without_nul(text, "the path");
+    if (!py::isinstance<py::str>(path) && !py::isinstance<py::bytes>(path) && !py::hasattr(path, "__fspath__"))
+        throw py::type_error("expected a path (str, bytes or os.PathLike)");
+    // The file system's own bytes (os.fsencode): a name that is not UTF-8 still opens its file.
+    const py::object os = py::module_::import("os");
+    const std::string bytes = os.attr("fsencode")(os.attr("fspath")(path)).cast<std::string>();
+    return without_nul(bytes, "the path");
 }
 
 const std::string& without_nul(const std::string& text, const char* what) {
@@ -69,8 +69,8 @@ const std::string& without_nul(const std::string& text, const char* what) {
 
 std::shared_ptr<const Trial> trial_from(const py::object& trial_or_path) {
     if (py::isinstance<Trial>(trial_or_path)) return held_trial(trial_or_path);
-    if (!py::isinstance<py::str>(trial_or_path) && !py::hasattr(trial_or_path, "__fspath__"))
-        throw py::type_error("expected a gaitcmp.Trial or a path (str or os.PathLike)");
+    if (!py::isinstance<py::str>(trial_or_path) && !py::isinstance<py::bytes>(trial_or_path) && !py::hasattr(trial_or_path, "__fspath__"))
+        throw py::type_error("expected a gaitcmp.Trial or a path (str, bytes or os.PathLike)");
     const std::string path = path_text(trial_or_path);
     py::gil_scoped_release nogil;
     return std::make_shared<const Trial>(read_c3d(std::filesystem::path(path)));

@@ -155,6 +155,8 @@ def test_paths_with_a_nul_byte_are_refused(tmp_path):
     assert not (tmp_path / "b").exists()
     with pytest.raises(ValueError, match="null byte"):
         gaitcmp.angles(t, markerset="paper\0x")
+    # bytes paths, as os.fspath allows, still work
+    assert gaitcmp.read_c3d(bytes(tmp_path / "a.c3d")).frames == t.frames
 
 
 def test_table_frames_of_the_wrong_type_or_size_are_type_and_value_errors():
@@ -165,6 +167,11 @@ def test_table_frames_of_the_wrong_type_or_size_are_type_and_value_errors():
     for bad in ([10 ** 12], 2 ** 70, 0, [-1]):
         with pytest.raises(ValueError, match="table_frames"):
             gaitcmp.compare(t, t, table_frames=bad)
+    # numpy integers and arrays are integers too, and give the same tables as Python ints.
+    expected = gaitcmp.compare(t, t, table_frames=[0, 10, 20])
+    for good in (np.arange(0, 30, 10), [np.int64(0), np.int32(10), 20]):
+        assert gaitcmp.compare(t, t, table_frames=good)["options"]["table_frames"] == expected["options"]["table_frames"]
+    assert gaitcmp.compare(t, t, table_frames=np.int64(30))["options"]["table_frames"] == "every:30"
 
 
 @pytest.mark.parametrize("storage", ["float", "integer"])

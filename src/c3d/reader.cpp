@@ -218,7 +218,8 @@ void Reader::warn_repeated() {
     for (const auto& [id, names] : repeated_) {
         std::vector<std::pair<std::string, int>> counts;  // in the order of their first repeat
         for (const auto& n : names) {
-            auto it = std::find_if(counts.begin(), counts.end(), [&](const auto& c) { return c.first == n; });
+            // Case-insensitive, as the lookup that found the repeat (ParameterGroup::find).
+            auto it = std::find_if(counts.begin(), counts.end(), [&](const auto& c) { return iequals(c.first, n); });
             if (it == counts.end()) counts.emplace_back(n, 2);
             else ++it->second;
         }
@@ -425,15 +426,20 @@ void Reader::resolve_analogs() {
     if (analog_used) {
         if (auto u = analog_used->unsigned16()) {
             if (*u > 0 && spf == 0) {
+                bool rate_refused = false;
                 if (auto ar = P.number("ANALOG", "RATE"); ar && t_.point_rate_hz > 0 && *ar > 0) {
                     // The header word it replaces is 16-bit: a larger ratio (or an infinite one) is
                     // no samples-per-frame count, and would overflow the frame size below.
                     const double ratio = std::round(*ar / t_.point_rate_hz);
-                    if (ratio >= 1.0 && ratio <= 65535.0) spf = static_cast<std::size_t>(ratio);
-                    else warn(fmt::format("ANALOG:RATE {} / POINT:RATE {} is not a samples-per-frame count (1 to 65535); "
-                                          "the analog data are not read", *ar, t_.point_rate_hz));
+                    if (ratio >= 1.0 && ratio <= 65535.0) {
+                        spf = static_cast<std::size_t>(ratio);
+                    } else {
+                        rate_refused = true;
+                        warn(fmt::format("ANALOG:RATE {} / POINT:RATE {} is not a samples-per-frame count (1 to 65535); "
+                                         "the analog data are not read", *ar, t_.point_rate_hz));
+                    }
                 }
-                if (spf == 0 && h_.analog_total % *u == 0) spf = h_.analog_total / *u;
+                if (spf == 0 && !rate_refused && h_.analog_total % *u == 0) spf = h_.analog_total / *u;
             }
             if (spf > 0 && *u != channels) {
                 if (h_.analog_total != (*u * spf) % 65536)

@@ -262,6 +262,12 @@ bool has_cycles(std::span<const Recording* const> recordings, Side side) {
     return std::any_of(recordings.begin(), recordings.end(), [&](const Recording* r) { return !r->cycles_of(side).empty(); });
 }
 
+// The cycles an angle without a side (a trunk angle of a user marker set) is cut into: the left
+// side's when both recordings (or conditions) have left cycles, else the right's.
+Side side_both_have(std::span<const Recording* const> a, std::span<const Recording* const> b) {
+    return has_cycles(a, Side::Left) && has_cycles(b, Side::Left) ? Side::Left : Side::Right;
+}
+
 // One warning per side whose joints are not compared, naming the recording (or condition) without
 // a cycle of that side.
 void warn_left_out(std::span<const Recording* const> a, std::span<const Recording* const> b,
@@ -354,9 +360,7 @@ Comparison compare_sets(std::span<const Recording* const> a, std::span<const Rec
     for (const std::string& name : a.front()->angles.names) {
         std::optional<Side> side = name_side(name);
         if (side && options.only_side && *side != *options.only_side) continue;
-        if (!side)
-            side = options.only_side ? *options.only_side
-                                     : (!a.front()->cycles_of(Side::Left).empty() ? Side::Left : Side::Right);
+        if (!side) side = options.only_side ? *options.only_side : side_both_have(a, b);
         if (!options.only_side && !(has_cycles(a, *side) && has_cycles(b, *side))) {
             left_out[*side == Side::Left ? 0 : 1].push_back(name);
             continue;

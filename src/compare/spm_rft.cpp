@@ -94,12 +94,13 @@ double rft_isf(double alpha, double df, double resels, int nodes) {
     // guess; a bracketing root finder reaches the same root to full double precision.
     const auto f = [&](double u) { return rft_sf(u, df, resels, nodes) - alpha; };
     double lo = 0.0, hi = 1.0;
-    while (f(hi) > 0 && hi < 1e6) {
+    // With one or two degrees of freedom the t tail is heavy: p = 1e-5 at df = 1 needs t near 3e6.
+    while (f(hi) > 0 && hi < 1e300) {
         lo = hi;
         hi *= 2.0;
     }
-    // With few degrees of freedom the t field's tail is heavy, and a tiny alpha puts the threshold
-    // beyond any t value a real test reaches: said, rather than left to the root finder.
+    // Past 1e300 (an alpha below what a double's t field can reach): said, rather than left to the
+    // root finder.
     if (f(hi) > 0)
         throw Error("spm", fmt::format("alpha is too small for {:g} degrees of freedom: the critical t of p = {:g} passes {:g}",
                                        df, alpha, hi));

@@ -225,6 +225,14 @@ PigStatic pig_static(const Trial& trial, const SubjectMeasurements& subject, con
     SubjectMeasurements used;
     const ModelParams p = resolve_params(subject, used, trial.source, false, iad);
     static const char* const sole[] = {"LSoleDelta", "RSoleDelta"};
+    double sole_mm[2] = {0, 0};
+    if (options.flat_foot)
+        for (int side = 0; side < 2; ++side) {
+            const Measurement* d = subject.find(sole[side]);
+            sole_mm[side] = d ? d->value : 0.0;
+            used.set(sole[side], sole_mm[side], d ? d->source : "default");
+        }
+    out.subject = used;
     double sum_plant[2] = {0, 0}, sum_rot[2] = {0, 0};
     std::size_t count[2] = {0, 0};
     SegmentFrame s;
@@ -237,7 +245,7 @@ PigStatic pig_static(const Trial& trial, const SubjectMeasurements& subject, con
             // The anatomical foot: Z from the toe marker to the heel marker; with the flat-foot
             // option the heel is taken at the toe's height plus the sole delta, so the foot's long
             // axis is parallel to the floor (PiG guide, "Static offsets").
-            if (options.flat_foot) hee.z() = toe.z() + subject.value(sole[side]).value_or(0.0);
+            if (options.flat_foot) hee.z() = toe.z() + sole_mm[side];
             const Vec3 z = (hee - toe).normalized();
             const Vec3 x = l.tibia.col(1).cross(z).normalized();
             const Axes anatomical = axes_from(x, z.cross(x), z);

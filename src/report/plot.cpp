@@ -16,6 +16,7 @@
 #include <iterator>
 #include <limits>
 #include <mutex>
+#include <random>
 #include <system_error>
 #include <utility>
 
@@ -224,15 +225,24 @@ void render_figure(const Figure& fig, const std::filesystem::path& path) {
     if (!driver_available(dev))
         throw Error(path.string(), fmt::format("PLplot driver '{}' is not installed (Debian package plplot-driver-cairo)", dev));
     namespace fs = std::filesystem;
-    const fs::path tmp = path.parent_path() / ("." + path.stem().string() + ".tmp-plot" + ext);
-    // PLplot ends the whole process when it cannot open its output: the file is created here
-    // first, so a folder that does not exist or cannot be written is an Error instead.
-    if (fs::is_directory(path)) throw Error(path.string(), "is a directory, not a file to write");
+    resolve_output(path);  // a folder given as the figure: an Error before any drawing
+    // PLplot draws into a file of its own, in the system's temporary folder (the figure's own folder
+    // may be /dev, or not exist), and ends the whole process when it cannot open it: the file is
+    // created here first. The figure is then written from it as every output is (write_file_atomic).
+    std::random_device rd;
+    const fs::path tmp = fs::temp_directory_path() / fmt::format("gaitcmp-plot-{:08x}{}", rd(), ext);
     if (std::FILE* probe = std::fopen(tmp.string().c_str(), "wb")) {
         std::fclose(probe);
     } else {
-        throw Error(path.string(), std::string("cannot create file for writing: ") + std::strerror(errno));
+        throw Error(path.string(), fmt::format("cannot create the figure's temporary file {}: {}", tmp.string(), std::strerror(errno)));
     }
+    struct Remove {
+        const fs::path& p;
+        ~Remove() {
+            std::error_code ignored;
+            fs::remove(p, ignored);
+        }
+    } remove_tmp{tmp};
     {
         plstream pls;
         pls.sdev(dev.c_str());
@@ -259,25 +269,10 @@ void render_figure(const Figure& fig, const std::filesystem::path& path) {
             }
         }
     }  // the destructor ends the stream and closes the file
-    std::error_code ec;
-    if (!fs::exists(tmp, ec) || fs::file_size(tmp, ec) == 0) {
-        fs::remove(tmp, ec);
-        throw Error(path.string(), "PLplot wrote no figure");
-    }
-    const fs::file_status st = fs::status(path, ec);
-    if (fs::exists(st) && !fs::is_regular_file(st)) {
-        // A FIFO or a device: its content is copied into it (a rename would replace the node).
-        std::ifstream in(tmp, std::ios::binary);
-        const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-        fs::remove(tmp, ec);
-        write_file_atomic(path, bytes);
-        return;
-    }
-    fs::rename(tmp, path, ec);
-    if (ec) {
-        fs::remove(tmp, ec);
-        throw Error(path.string(), "cannot write the figure: " + ec.message());
-    }
+    std::ifstream in(tmp, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (bytes.empty()) throw Error(path.string(), "PLplot wrote no figure");
+    write_file_atomic(path, bytes);
 }
 
 void plot_angles(const JointAngles& a, const std::filesystem::path& path, const std::string& title) {

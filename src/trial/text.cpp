@@ -85,7 +85,9 @@ std::string json_string(std::string_view s) { return nlohmann::json(sanitize_utf
 
 namespace {
 
-std::string os_reason() { return std::strerror(errno); }
+// The system's reason for the last failure; errno is cleared before each write, so a failure that
+// set none (a short write without an error) is not given a stale reason.
+std::string os_reason() { return errno ? std::strerror(errno) : std::string("write failed"); }
 
 // Runs `write` on the open stream and closes it; false on any failure.
 bool write_and_close(std::FILE* f, const std::function<bool(std::FILE*)>& write) {
@@ -100,30 +102,49 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view conte
     write_file_atomic(path, [&](std::FILE* f) { return std::fwrite(content.data(), 1, content.size(), f) == content.size(); });
 }
 
+OutputTarget resolve_output(const std::filesystem::path& path) {
+    namespace fs = std::filesystem;
+    // Follow the links one at a time: /dev/stdout -> /proc/self/fd/1 -> the file a shell redirected
+    // to must stop at the descriptor, or the output would replace that file. 40 hops, as the
+    // kernel's limit on nested links.
+    fs::path p = path;
+    for (int hop = 0; hop < 40; ++hop) {
+        const std::string s = p.lexically_normal().string();
+        if (s.starts_with("/proc/") || s.starts_with("/dev/fd/") || s == "/dev/stdout" || s == "/dev/stderr") return {true, path};
+        std::error_code ec;
+        if (!fs::is_symlink(fs::symlink_status(p, ec))) break;
+        const fs::path next = fs::read_symlink(p, ec);
+        if (ec) break;
+        p = next.is_absolute() ? next : p.parent_path() / next;
+    }
+    std::error_code ec;
+    const fs::file_status st = fs::status(p, ec);
+    if (fs::is_directory(st)) throw Error(path.string(), "is a directory, not a file to write");
+    if (fs::exists(st) && !fs::is_regular_file(st)) return {true, path};
+    return {false, p};
+}
+
 void write_file_atomic(const std::filesystem::path& path, const std::function<bool(std::FILE*)>& write) {
     namespace fs = std::filesystem;
-    std::error_code ec;
-    const fs::file_status st = fs::status(path, ec);  // follows a symbolic link
-    if (fs::is_directory(st)) throw Error(path.string(), "is a directory, not a file to write");
-    if (fs::exists(st) && !fs::is_regular_file(st)) {
-        // A FIFO, a device (/dev/null, /dev/stdout) or a socket: written in place. Renaming a
-        // temporary file over it would replace the node itself, and its reader would get nothing.
-        std::FILE* f = std::fopen(path.string().c_str(), "wb");
+    const OutputTarget target = resolve_output(path);
+    if (target.in_place) {
+        // A FIFO, a device or an open descriptor: renaming a temporary file over it would replace
+        // the node (or the file behind the descriptor), and its reader would get nothing.
+        std::FILE* f = std::fopen(path.string().c_str(), "ab");
         if (!f) throw Error(path.string(), "cannot open for writing: " + os_reason());
+        errno = 0;
         if (!write_and_close(f, write)) throw Error(path.string(), "cannot write: " + os_reason());
         return;
     }
-    // A regular file (or none yet): written beside it and renamed over it, so it is complete or
-    // untouched. A symbolic link keeps pointing where it did: its target is the file replaced.
-    const fs::path target = fs::is_symlink(fs::symlink_status(path, ec)) ? fs::weakly_canonical(path, ec) : path;
-    const fs::path& where = ec ? path : target;
     std::random_device rd;
-    const auto tmp = where.parent_path() / fmt::format(".{}.tmp{:08x}", where.filename().string(), rd());
+    const auto tmp = target.file.parent_path() / fmt::format(".{}.tmp{:08x}", target.file.filename().string(), rd());
     std::FILE* f = std::fopen(tmp.string().c_str(), "wb");
     if (!f) throw Error(path.string(), "cannot create file for writing: " + os_reason());
-    bool ok = write_and_close(f, write);
+    errno = 0;
+    const bool ok = write_and_close(f, write);
     const std::string reason = ok ? std::string() : os_reason();
-    if (ok) fs::rename(tmp, where, ec);
+    std::error_code ec;
+    if (ok) fs::rename(tmp, target.file, ec);
     if (!ok || ec) {
         std::error_code ignored;
         fs::remove(tmp, ignored);

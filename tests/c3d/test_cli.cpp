@@ -2,11 +2,7 @@
 // labels, atomic outputs.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
-#include <sys/stat.h>
 
-#include <fstream>
-#include <iterator>
-#include <thread>
 
 #include "gaitcmp/c3d.hpp"
 #include "gaitcmp/export.hpp"
@@ -152,30 +148,49 @@ TEST(Cli, FailedExportLeavesNoOutputFile) {
 }
 
 // -o onto what is not a regular file: a FIFO (or a device) is written in place, never replaced by a
-// file; a symbolic link keeps pointing at its target, which gets the output; a folder is an error.
+// file. A symbolic link keeps pointing at its target, which gets the output (for a single output and
+// for a command's staged ones), and a dangling one gets its target created. /dev/stdout behind a
+// shell's `>>` is appended to, not replaced. A folder is an error.
 TEST(Cli, OutputGoesIntoFifosAndThroughSymlinks) {
     testing::TempDir dir;
     const auto in = dir / "in.c3d";
     write_c3d(hostile_trial(), in);
+    const std::string export_csv = cli() + " export " + shell_quote(in.string()) + " --format csv -o ";
     const auto fifo = dir / "fifo";
-    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
-    std::string got;
-    std::thread reader([&] {
-        std::ifstream f(fifo, std::ios::binary);
-        got.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
-    });
-    const auto r = run(cli() + " export " + shell_quote(in.string()) + " --format csv -o " + shell_quote(fifo.string()));
-    reader.join();
+    testing::FifoReader reader(fifo);
+    const auto r = run(export_csv + shell_quote(fifo.string()));
+    const std::string got = reader.finish();
     EXPECT_EQ(r.status, 0) << r.err;
     EXPECT_TRUE(std::filesystem::is_fifo(fifo));
     EXPECT_EQ(got.rfind("frame,time_s,", 0), 0u) << got;
 
-    const auto target = dir / "target.csv", link = dir / "link.csv";
-    write_file_atomic(target, "old\n");
-    std::filesystem::create_symlink(target.filename(), link);
-    ASSERT_EQ(run(cli() + " export " + shell_quote(in.string()) + " --format csv -o " + shell_quote(link.string())).status, 0);
-    EXPECT_TRUE(std::filesystem::is_symlink(link));
-    EXPECT_EQ(testing::read_text(target).rfind("frame,time_s,", 0), 0u);
+    // export writes its one output directly; angles stages its outputs (app/outputs.hpp).
+    const auto walk = dir / "walk.c3d";
+    ASSERT_EQ(run(cli() + " synth --cycles 2 -o " + shell_quote(walk.string())).status, 0);
+    for (const std::string& command : {" export " + shell_quote(in.string()) + " --format csv", " angles " + shell_quote(walk.string())}) {
+        SCOPED_TRACE(command);
+        const auto target = dir / "target.csv", link = dir / "link.csv";
+        std::filesystem::remove(link);
+        write_file_atomic(target, "old\n");
+        std::filesystem::create_symlink(target.filename(), link);
+        const auto via_link = run(cli() + command + " -o " + shell_quote(link.string()));
+        EXPECT_EQ(via_link.status, 0) << via_link.err;
+        EXPECT_TRUE(std::filesystem::is_symlink(link));
+        EXPECT_EQ(testing::read_text(target).rfind("frame,time_s,", 0), 0u);
+    }
+    const auto dangling = dir / "dangling.csv";
+    std::filesystem::create_symlink("created.csv", dangling);
+    ASSERT_EQ(run(export_csv + shell_quote(dangling.string())).status, 0);
+    EXPECT_TRUE(std::filesystem::is_symlink(dangling));
+    EXPECT_EQ(testing::read_text(dir / "created.csv").rfind("frame,time_s,", 0), 0u);
+
+    if (std::filesystem::exists("/dev/stdout")) {
+        const auto log = dir / "log.txt";
+        write_file_atomic(log, "kept\n");
+        const auto appended = run("(" + export_csv + "/dev/stdout >> " + shell_quote(log.string()) + ")");
+        EXPECT_EQ(appended.status, 0) << appended.err;
+        EXPECT_EQ(testing::read_text(log).rfind("kept\nframe,time_s,", 0), 0u) << testing::read_text(log);
+    }
 
     const auto folder = run(cli() + " export " + shell_quote(in.string()) + " -o " + shell_quote(dir.path().string()));
     EXPECT_EQ(folder.status, 2);

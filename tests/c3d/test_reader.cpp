@@ -518,15 +518,13 @@ TEST(C3dReader, TruncatedDataKeepsCompleteFrames) {
 }
 
 // A stream that never ends (a device) is refused as soon as its header shows it is no C3D file,
-// instead of being read until memory runs out.
+// instead of being read until memory runs out. Run as a command under `timeout`, so a regression
+// fails the test instead of exhausting the machine.
 TEST(C3dReader, AnEndlessStreamThatIsNoC3dIsRefusedAtItsHeader) {
     if (!std::filesystem::exists("/dev/zero")) GTEST_SKIP() << "no /dev/zero on this system";
-    try {
-        read_c3d(std::filesystem::path("/dev/zero"));
-        FAIL() << "no error";
-    } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("/dev/zero: not a C3D file: header byte 2 is 0x00"), std::string::npos) << e.what();
-    }
+    const auto r = testing::run("timeout 20 " + testing::shell_quote(testing::cli_binary()) + " inspect /dev/zero");
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_EQ(r.err, "gaitcmp: error: /dev/zero: not a C3D file: header byte 2 is 0x00, not the C3D key 0x50 (at byte 1)\n");
 }
 
 TEST(C3dReader, UnrecoverableFilesGiveErrorsNamingTheFile) {

@@ -1,13 +1,9 @@
 // write_c3d: reading a written file gives back the same trial, for every shared file, in float and
 // integer storage.
 #include <gtest/gtest.h>
-#include <sys/stat.h>
 
 #include <cmath>
 #include <cstring>
-#include <fstream>
-#include <iterator>
-#include <thread>
 
 #include "gaitcmp/c3d.hpp"
 #include "test_support.hpp"
@@ -158,14 +154,9 @@ TEST(C3dWriter, AFifoIsWrittenIntoInPlace) {
     for (std::size_t k = 0; k < 6; ++k) t.set_point(k / 3, k % 3, static_cast<float>(k), 2.0f, 3.0f, 0.5f);
     testing::TempDir dir;
     const auto fifo = dir / "out.c3d";
-    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
-    std::string got;
-    std::thread reader([&] {
-        std::ifstream in(fifo, std::ios::binary);
-        got.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    });
+    testing::FifoReader reader(fifo);
     write_c3d(t, fifo);
-    reader.join();
+    const std::string got = reader.finish();
     EXPECT_TRUE(std::filesystem::is_fifo(fifo));
     const std::vector<std::byte> expected = encode_c3d(t);
     ASSERT_EQ(got.size(), expected.size());

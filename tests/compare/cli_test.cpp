@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "gaitcmp/c3d.hpp"
+#include "gaitcmp/markerset.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -398,6 +399,21 @@ TEST(CompareCli, AFootWithLostMarkersLeavesOutOnlyItsSide) {
             EXPECT_DOUBLE_EQ(s["joints"][name][metric].get<double>(), sr["joints"][name][metric].get<double>()) << metric;
     }
     EXPECT_EQ(s["conclusion"], sr["conclusion"]);
+
+    // An angle without a side (a user marker set's trunk angle) is cut into the side both recordings
+    // have (the right here), whichever recording comes first; not left out with the left side.
+    const fs::path toml = tmp / "trunk.toml";
+    std::ofstream(toml) << std::string(gaitcmp::markerset_preset_text("paper")) + "\n[[angle]]\nname = \"Trunk\"\n"
+                                                                                  "v1 = [\"LASI\", \"CLAV\"]\nv2 = [\"RASI\", \"CLAV\"]\n";
+    for (const auto& [first, second] : {std::pair{intact, no_left}, std::pair{no_left, intact}}) {
+        const fs::path out = tmp / ("trunk_" + first.stem().string());
+        const RunResult t = compare(first, second, "--markerset " + shell_quote(toml.string()) + " -o " + shell_quote(out.string()));
+        ASSERT_EQ(t.status, 0) << t.err;
+        const json st = json::parse(read_text(out / "summary.json"));
+        ASSERT_TRUE(st["joints"].contains("Trunk")) << st["warnings"].dump();
+        EXPECT_EQ(st["joints"]["Trunk"]["side"], "right");
+        EXPECT_EQ(t.err.find("LAnkle, Trunk"), std::string::npos) << t.err;
+    }
 
     const fs::path no_right = without_marker(one, "RHEE", tmp / "no_right_heel.c3d");
     fs::create_directories(tmp / "w");

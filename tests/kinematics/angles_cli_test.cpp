@@ -2,12 +2,8 @@
 // angle points written to C3D hold the same values as the JSON output.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
-#include <sys/stat.h>
 
 #include <cmath>
-#include <fstream>
-#include <iterator>
-#include <thread>
 
 #include "gaitcmp/c3d.hpp"
 #include "test_support.hpp"
@@ -44,14 +40,9 @@ TEST(AnglesCli, PlotWritesDecodablePngAndSvg) {
     // A figure into a FIFO is written into it (a rename would replace the node); into a folder that
     // does not exist, a one-line error (PLplot, left to open it, ends the process with status 1).
     const auto fifo = dir / "fifo.svg";
-    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
-    std::string piped;
-    std::thread reader([&] {
-        std::ifstream in(fifo, std::ios::binary);
-        piped.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    });
+    testing::FifoReader reader(fifo);
     r = run(bin + " angles " + shell_quote(c3d) + " --plot " + shell_quote(fifo.string()) + " -o " + shell_quote((dir / "c.csv").string()));
-    reader.join();
+    const std::string piped = reader.finish();
     EXPECT_EQ(r.status, 0) << r.err;
     EXPECT_TRUE(std::filesystem::is_fifo(fifo));
     EXPECT_NE(piped.find("</svg>"), std::string::npos);

@@ -362,6 +362,18 @@ TEST(PigSubject, ASettingTheModelDoesNotUseIsWarnedAbout) {
     EXPECT_TRUE(warned("--set MarkerDiamter=16: the lower-body model uses no measurement named MarkerDiamter"));
     EXPECT_FALSE(warned("LeftKneeWidth"));
     EXPECT_DOUBLE_EQ(*run.result.subject.value("LKneeWidth"), 105.0);
+
+    // The sole delta is read by the flat-foot static calibration only: used there, not warned about.
+    GAITCMP_REQUIRE_SHARED(static_path, "pig/PiG_Calibration-FlatFoot-One.c3d");
+    const Trial st = read_c3d(static_path);
+    PigInputs with_static;
+    with_static.static_trial = &st;
+    with_static.options.flat_foot = true;
+    with_static.settings = {"LSoleDelta=30"};
+    const PigRun calibrated = run_pig(t, with_static);
+    for (const auto& w : calibrated.result.warnings) EXPECT_EQ(w.find("LSoleDelta"), std::string::npos) << w;
+    ASSERT_TRUE(calibrated.calibration);
+    EXPECT_DOUBLE_EQ(*calibrated.calibration->subject.value("LSoleDelta"), 30.0);
 }
 
 TEST(PigSubject, VskOverridesProcessingAndSetOverridesVsk) {

@@ -203,8 +203,9 @@ TEST(Spm, LibraryRejectsNonFiniteValuesNamingTheSet) {
 
 // Paired differences that are constant but for floating-point rounding (B = A + 1 computed in
 // double) do not vary: the same error as exactly constant ones, not a t of 4.5e15 from rounding.
-// A tiny alpha whose threshold no t field reaches is an error that says so.
-TEST(Spm, RoundingIsNoVariationAndATinyAlphaIsRefusedClearly) {
+// A tiny alpha still has a threshold, however heavy the t tail (few degrees of freedom): it grows as
+// alpha falls, with no error from the root finder's bracket.
+TEST(Spm, RoundingIsNoVariationAndATinyAlphaStillHasAThreshold) {
     Eigen::MatrixXd a(4, 30);
     for (int i = 0; i < 4; ++i)
         for (int j = 0; j < 30; ++j) a(i, j) = std::sin(0.37 * j + 1.3 * i) * 3.0 + 0.1 * i;
@@ -220,13 +221,14 @@ TEST(Spm, RoundingIsNoVariationAndATinyAlphaIsRefusedClearly) {
     Eigen::MatrixXd c = a;
     c(1, 7) += 1e-6;  // a real, if small, variation is tested
     EXPECT_NO_THROW(spm_ttest_paired(c, b, o));
-    o.alpha = 1e-60;
-    try {
-        spm_ttest2(a, (b.array() * 0.9).matrix(), o);
-        FAIL() << "no error";
-    } catch (const Error& e) {
-        EXPECT_NE(e.problem().find("alpha is too small for "), std::string::npos) << e.what();
-        EXPECT_NE(e.problem().find(" degrees of freedom: the critical t of p = 5e-61 passes "), std::string::npos) << e.what();
+    double previous = 0.0;
+    for (const double alpha : {0.05, 1e-5, 1e-30, 1e-60, 1e-300}) {
+        SCOPED_TRACE(alpha);
+        o.alpha = alpha;
+        const SpmResult r = spm_ttest_paired(c, (b.array() * 0.9).matrix(), o);
+        EXPECT_TRUE(std::isfinite(r.t_critical));
+        EXPECT_GT(r.t_critical, previous);
+        previous = r.t_critical;
     }
 }
 

@@ -2,13 +2,21 @@
 
 #include <fmt/format.h>
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <numbers>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 #include <sys/wait.h>
 
 namespace gaitcmp::testing {
@@ -117,6 +125,38 @@ void to_treadmill(Trial& t, double belt_mm_s, double heading_deg) {
             p[0] = static_cast<float>(c * x - sn * y);
             p[1] = static_cast<float>(sn * x + c * y);
         }
+}
+
+FifoReader::FifoReader(const std::filesystem::path& path) {
+    if (::mkfifo(path.c_str(), 0600) != 0) throw std::runtime_error("mkfifo " + path.string() + ": " + std::strerror(errno));
+    fd_ = ::open(path.c_str(), O_RDONLY | O_NONBLOCK);
+    if (fd_ < 0) throw std::runtime_error("open " + path.string() + ": " + std::strerror(errno));
+    thread_ = std::thread([this] {
+        char buf[65536];
+        int idle_after_done = 0;
+        for (;;) {
+            const ssize_t n = ::read(fd_, buf, sizeof buf);
+            if (n > 0) {
+                data_.append(buf, static_cast<std::size_t>(n));
+                continue;
+            }
+            // 0: no writer has it open (yet, or any more); -1 EAGAIN: a writer, no data yet. After
+            // finish(), stop at the first 0, or after 5 s of a writer that never closes.
+            if (done_ && (n == 0 || ++idle_after_done > 5000)) break;
+            std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        }
+    });
+}
+
+FifoReader::~FifoReader() {
+    if (thread_.joinable()) finish();
+    if (fd_ >= 0) ::close(fd_);
+}
+
+std::string FifoReader::finish() {
+    done_ = true;
+    if (thread_.joinable()) thread_.join();
+    return data_;
 }
 
 }  // namespace gaitcmp::testing

@@ -2,10 +2,12 @@
 // Helpers shared by the tests: where the shared data is, running the CLI, temporary folders.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <filesystem>
 #include <map>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "gaitcmp/trial.hpp"
@@ -59,6 +61,26 @@ std::map<std::string, std::vector<double>> csv_columns(const std::string& text);
 // Puts a trial walking along +X on a treadmill: every marker is carried back along X at belt_mm_s
 // (the belt; from frame 0), then the lab is turned about Z so the walk heads heading_deg from +X.
 void to_treadmill(Trial& t, double belt_mm_s, double heading_deg);
+
+// A FIFO at `path`, read while something writes into it, without ever blocking: its read end is
+// opened non-blocking before the writer starts, and read until finish() is called and the writer
+// has closed it. A writer that never opens the FIFO (or replaced it with a file) leaves it empty
+// rather than hanging the test.
+class FifoReader {
+public:
+    explicit FifoReader(const std::filesystem::path& path);
+    FifoReader(const FifoReader&) = delete;
+    FifoReader& operator=(const FifoReader&) = delete;
+    ~FifoReader();
+    // Call when the writer is done: everything it wrote.
+    std::string finish();
+
+private:
+    int fd_ = -1;
+    std::atomic<bool> done_{false};
+    std::string data_;
+    std::thread thread_;
+};
 
 }  // namespace gaitcmp::testing
 
