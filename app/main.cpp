@@ -28,7 +28,7 @@ void emit(const std::string& out_path, const std::string& text) {
         // A full disk (or a closed pipe, when SIGPIPE is ignored): an error, not a silent truncation.
         errno = 0;
         if (std::fwrite(text.data(), 1, text.size(), stdout) != text.size() || std::fflush(stdout) != 0)
-            throw Error("standard output", std::string("cannot write: ") + std::strerror(errno));
+            throw Error("standard output", std::string("cannot write") + (errno ? std::string(": ") + std::strerror(errno) : ""));
     } else {
         write_file_atomic(out_path, text);
     }
