@@ -83,6 +83,11 @@ public:
     Reader(std::span<const std::byte> bytes, const std::string& name) : b_(bytes), name_(name) {}
 
     Trial read();
+    // For a stream, whose size is not known: the bytes the file needs (through its last frame), as
+    // far as `b_` (a prefix of the stream) tells. nullopt: the prefix does not hold the header and
+    // the parameter section yet. SIZE_MAX: the size cannot be known before the end (the header's
+    // data block does not follow the parameters).
+    std::optional<std::size_t> needed_bytes();
 
 private:
     [[noreturn]] void fail(const std::string& what, std::optional<std::uint64_t> at = std::nullopt) const {
@@ -134,9 +139,14 @@ private:
     std::size_t header_frames_ = 0;
     std::size_t analog_channels_ = 0;
     std::size_t stored_label_count_ = 0;
+    bool have_param_header_ = false;
+    bool probe_ = false;              // needed_bytes(): b_ is a prefix, its size bounds nothing
+    std::size_t needed_ = 0;          // needed_bytes()' answer, set by resolve_layout
+    std::size_t size_bound() const { return probe_ ? std::numeric_limits<std::size_t>::max() : b_.size(); }
+    void read_header();
 };
 
-Trial Reader::read() {
+void Reader::read_header() {
     if (b_.empty()) fail("file is empty (0 bytes); a C3D file starts with a 512-byte header");
     if (b_.size() < kBlock)
         fail(fmt::format("file is too short to be C3D ({} bytes; the header alone is 512)", b_.size()));
@@ -146,25 +156,46 @@ Trial Reader::read() {
     t_.source = name_;
     const std::size_t pblock = std::to_integer<std::size_t>(b_[0]);
     param_offset_ = pblock >= 1 ? (pblock - 1) * kBlock : 0;
-    bool have_param_header = pblock >= 2 && param_offset_ + 4 <= b_.size();
-    if (!have_param_header) {
+    have_param_header_ = pblock >= 2 && param_offset_ + 4 <= b_.size();
+    if (!have_param_header_ && !probe_) {
         warn(fmt::format("header points to parameter block {}, which is not in the file; no parameters read", pblock));
     }
 
     // C3D guide: the processor type is byte 4 of the parameter section, 83 + {1 Intel, 2 DEC, 3 MIPS}.
-    int proc = have_param_header ? std::to_integer<int>(b_[param_offset_ + 3]) : 0;
+    int proc = have_param_header_ ? std::to_integer<int>(b_[param_offset_ + 3]) : 0;
     if (proc >= 84 && proc <= 86) {
         t_.processor = static_cast<Processor>(proc);
     } else {
         t_.processor = guess_processor(b_.data());
-        if (have_param_header)
+        if (have_param_header_)
             warn(fmt::format("parameter section gives an unknown processor type {}; the header reads as {}", proc,
                              to_string(t_.processor)));
     }
     codec_ = AnyCodec{t_.processor};
     h_ = parse_header(b_.data(), codec_);
+}
 
-    if (have_param_header) parse_parameters();
+std::optional<std::size_t> Reader::needed_bytes() {
+    probe_ = true;
+    if (b_.size() < kBlock) return std::nullopt;
+    read_header();
+    const std::size_t pblock = std::to_integer<std::size_t>(b_[0]);
+    if (pblock >= 2 && !have_param_header_) return std::nullopt;
+    if (have_param_header_) {
+        // parse_parameters() reads up to the header's data block; without one after the
+        // parameters, up to the file's end, which a stream does not show before it comes.
+        const std::size_t data_offset = h_.data_block >= 1 ? (h_.data_block - 1) * kBlock : 0;
+        if (data_offset <= param_offset_) return std::numeric_limits<std::size_t>::max();
+        if (b_.size() < data_offset) return std::nullopt;
+        parse_parameters();
+    }
+    resolve_layout();
+    return needed_;
+}
+
+Trial Reader::read() {
+    read_header();
+    if (have_param_header_) parse_parameters();
     resolve_layout();
     read_labels();
     decode_data();
@@ -460,7 +491,7 @@ void Reader::resolve_data_start() {
     // Data start: POINT:DATA_START, falling back to the header (c3d.org sample08).
     std::size_t data_block = h_.data_block;
     if (auto ds = P.find("POINT", "DATA_START")) {
-        if (auto v = ds->unsigned16(); v && *v >= 2 && (*v - 1) * kBlock <= b_.size()) {
+        if (auto v = ds->unsigned16(); v && *v >= 2 && (*v - 1) * kBlock <= size_bound()) {
             if (*v != data_block && data_block >= 2)
                 warn(fmt::format("POINT:DATA_START is block {} but the header says {}; POINT:DATA_START is used", *v, data_block));
             data_block = *v;
@@ -539,6 +570,12 @@ void Reader::resolve_layout() {
     const std::size_t word = t_.storage == Storage::Float ? 4 : 2;
     const std::size_t frame_bytes = (points * 4 + channels * spf) * word;
     std::size_t n = static_cast<std::size_t>(frames);
+    if (probe_) {
+        if (frame_bytes == 0) n = std::min(n, header_frames_);
+        const std::size_t most = std::numeric_limits<std::size_t>::max();
+        needed_ = frame_bytes > 0 && n > (most - data_offset_) / frame_bytes ? most : data_offset_ + n * frame_bytes;
+        return;
+    }
     if (data_offset_ > b_.size())
         fail(fmt::format("the data section starts at block {} (byte {}), past the end of the file ({} bytes)",
                          data_offset_ / kBlock + 1, data_offset_, b_.size()));
@@ -889,6 +926,48 @@ void Reader::read_events() {
 
 Trial read_c3d(std::span<const std::byte> bytes, const std::string& name) { return Reader(bytes, name).read(); }
 
+namespace {
+
+// A stream (a pipe, a device) has no size to check the file's sizes against: it is read up to the
+// end of the file's last frame, as its header and parameters give it (the reader reads nothing
+// after that), so a stream that does not end (a device) is not read without end. A file that claims
+// more than the machine's memory is refused before it is read.
+std::vector<std::byte> read_stream(int fd, const std::string& name) {
+    constexpr std::size_t unknown = std::numeric_limits<std::size_t>::max();
+    std::vector<std::byte> bytes;
+    std::size_t needed = unknown;
+    std::vector<std::byte> chunk(65536);
+    while (bytes.size() < needed) {
+        const std::size_t want = std::min(chunk.size(), needed - bytes.size());
+        const ssize_t n = ::read(fd, chunk.data(), want);
+        if (n < 0) {
+            if (errno == EINTR) continue;
+            throw Error(name, std::string("cannot read file: ") + std::strerror(errno));
+        }
+        if (n == 0) break;
+        bytes.insert(bytes.end(), chunk.begin(), chunk.begin() + n);
+        // Not C3D (/dev/zero): the parser says so.
+        if (bytes.size() >= 2 && bytes[1] != std::byte{0x50}) break;
+        if (needed != unknown) continue;
+        try {
+            needed = Reader(std::span<const std::byte>(bytes), name).needed_bytes().value_or(unknown);
+        } catch (const Error&) {
+            break;  // the header or the parameters are wrong: the parser says how, from what came
+        }
+        if (needed == unknown) continue;
+        if (needed < bytes.size()) bytes.resize(needed);
+        const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGESIZE);
+        const double memory = pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 0.0;
+        if (memory > 0.0 && static_cast<double>(needed) > memory)
+            throw Error(name, fmt::format("the file's header and parameters describe {:.1f} GiB of data, more than this "
+                                          "machine's memory ({:.1f} GiB); a stream's size cannot be checked before it is read",
+                                          static_cast<double>(needed) / 1073741824.0, memory / 1073741824.0));
+    }
+    return bytes;
+}
+
+}  // namespace
+
 Trial read_c3d(const std::filesystem::path& path) {
     const std::string name = path.string();
     const int fd = ::open(name.c_str(), O_RDONLY | O_CLOEXEC);
@@ -918,21 +997,8 @@ Trial read_c3d(const std::filesystem::path& path) {
         }
         return read_c3d(std::span<const std::byte>(dst, got), name);
     }
-    // Not mappable (a pipe, a special file): read it whole.
-    std::vector<std::byte> bytes;
-    std::byte chunk[65536];
-    for (;;) {
-        const ssize_t n = ::read(fd, chunk, sizeof chunk);
-        if (n < 0) {
-            if (errno == EINTR) continue;
-            throw Error(name, std::string("cannot read file: ") + std::strerror(errno));
-        }
-        if (n == 0) break;
-        bytes.insert(bytes.end(), chunk, chunk + n);
-        // A stream without an end (/dev/zero, a device) would be read until memory runs out: once
-        // its second byte shows it is no C3D file, the parser says so.
-        if (bytes.size() >= 2 && bytes[1] != std::byte{0x50}) break;
-    }
+    // Not mappable (a pipe, a special file).
+    const std::vector<std::byte> bytes = read_stream(fd, name);
     return read_c3d(std::span<const std::byte>(bytes), name);
 }
 

@@ -527,6 +527,68 @@ TEST(C3dReader, AnEndlessStreamThatIsNoC3dIsRefusedAtItsHeader) {
     EXPECT_EQ(r.err, "gaitcmp: error: /dev/zero: not a C3D file: header byte 2 is 0x00, not the C3D key 0x50 (at byte 1)\n");
 }
 
+namespace {
+
+// A C3D file of `frames` frames of `points` markers, written into `dir` (for the stream tests).
+std::filesystem::path write_raw(const testing::TempDir& dir, int points, int frames, int claimed_frames) {
+    RawC3d r;
+    r.points = points;
+    r.last_frame = std::min(claimed_frames, 65535);
+    r.int_param("POINT", "USED", {points});
+    std::vector<std::string> labels;
+    for (int m = 0; m < points; ++m) labels.push_back(fmt::format("M{}", m + 1));
+    r.string_param("POINT", "LABELS", labels);
+    r.int_param("TRIAL", "ACTUAL_START_FIELD", {1, 0});
+    r.int_param("TRIAL", "ACTUAL_END_FIELD", {claimed_frames & 0xFFFF, claimed_frames >> 16});
+    for (int f = 0; f < frames; ++f)
+        for (int m = 0; m < points; ++m)
+            for (float x : {static_cast<float>(f), static_cast<float>(m), 1.0f, 0.0f}) r.putf(r.data, x);
+    const std::vector<std::byte> bytes = r.bytes();
+    const std::filesystem::path path = dir / "raw.c3d";
+    std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()),
+                                                static_cast<std::streamsize>(bytes.size()));
+    return path;
+}
+
+// `gaitcmp ARGS /dev/stdin` fed the file and then endless zeros, under `timeout`.
+testing::RunResult run_on_endless_stream(const std::filesystem::path& file, const std::string& args) {
+    return testing::run("(cat " + testing::shell_quote(file.string()) + "; cat /dev/zero) | timeout 20 " +
+                        testing::shell_quote(testing::cli_binary()) + " " + args + " /dev/stdin");
+}
+
+}  // namespace
+
+// A stream (a pipe) has no size to check the file's against: it is read up to the end of the
+// last frame its header and parameters give, and what follows (here endless zeros) is not read.
+TEST(C3dReader, AStreamIsReadUpToItsLastFrameAndNoFurther) {
+    if (!std::filesystem::exists("/dev/zero")) GTEST_SKIP() << "no /dev/zero on this system";
+    testing::TempDir dir;
+    const auto file = write_raw(dir, 3, 70, 70);
+    const auto streamed = run_on_endless_stream(file, "export --format json");
+    ASSERT_EQ(streamed.status, 0) << streamed.err;
+    const auto direct = testing::run(testing::shell_quote(testing::cli_binary()) + " export --format json " +
+                                     testing::shell_quote(file.string()));
+    ASSERT_EQ(direct.status, 0) << direct.err;
+    EXPECT_EQ(streamed.out, direct.out);
+    const auto doc = nlohmann::json::parse(streamed.out);
+    EXPECT_EQ(doc["frames"], 70);
+}
+
+// A stream whose file claims more data than the machine has memory (2^31 - 1 frames of 1000
+// markers, 32 TiB) is refused before it is read, instead of being read until memory runs out.
+TEST(C3dReader, AStreamClaimingMoreThanTheMachinesMemoryIsRefused) {
+    if (!std::filesystem::exists("/dev/zero")) GTEST_SKIP() << "no /dev/zero on this system";
+    testing::TempDir dir;
+    const auto file = write_raw(dir, 1000, 0, std::numeric_limits<int>::max());
+    const auto r = run_on_endless_stream(file, "inspect");
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_NE(r.err.find("gaitcmp: error: /dev/stdin: the file's header and parameters describe 32000.0 GiB of data, "
+                         "more than this machine's memory"),
+              std::string::npos)
+        << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
 TEST(C3dReader, UnrecoverableFilesGiveErrorsNamingTheFile) {
     EXPECT_THROW(read_c3d(std::span<const std::byte>(), "empty.c3d"), Error);
     std::vector<std::byte> junk(1024, std::byte{0x41});
