@@ -85,10 +85,12 @@ struct PigResult {
     std::size_t frames = 0;
     std::vector<ModelOutput> outputs;  // angles first (Pelvis, Hip, Knee, Ankle, FootProgress; L then R), then joint centres
     SubjectMeasurements subject;       // every value the model used, with its source
-    // The walking direction the pelvis and foot progression angles are measured in: lab axis 0 (X) or
-    // 1 (Y), and its sign.
+    // The walking direction the pelvis and foot progression angles are measured in: lab axis 0 (X),
+    // 1 (Y) or 2 (Z), and its sign; and the lab's vertical (2, +1 in a Z-up lab such as Vicon's).
     int progression_axis = 0;
     int progression_sign = 1;
+    int vertical_axis = 2;
+    int vertical_sign = 1;
     std::vector<std::string> warnings;
 
     const ModelOutput* find(std::string_view name) const;

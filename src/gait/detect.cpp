@@ -15,6 +15,7 @@
 #include "gaitcmp/error.hpp"
 #include "gaitcmp/events.hpp"
 #include "gaitcmp/forceplates.hpp"
+#include "gaitcmp/lab_axes.hpp"
 #include "gaitcmp/markerset.hpp"
 #include "gaitcmp/runs.hpp"
 #include "signal.hpp"
@@ -178,11 +179,7 @@ Vec3 find_up(const Track& pelvis, const std::vector<Track>& heels, const std::st
                 ++count;
             }
     if (count == 0) throw Error(file, "no frame has the pelvis and a heel marker at once");
-    Eigen::Index k = 0;
-    sum.cwiseAbs().maxCoeff(&k);
-    Vec3 up = Vec3::Zero();
-    up[k] = sum[k] > 0 ? 1.0 : -1.0;
-    return up;
+    return nearest_lab_axis(sum).unit();
 }
 
 // The heel tracks of the sides that are used.

@@ -4,8 +4,10 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "gaitcmp/error.hpp"
+#include "gaitcmp/lab_axes.hpp"
 #include "gaitcmp/model.hpp"
 #include "segments.hpp"
 
@@ -56,11 +58,32 @@ std::array<double, 3> convert(const Euler& e, const Convention& c, Side side) {
 enum : std::size_t { kPelvisOut = 0, kHipOut = 2, kKneeOut = 4, kAnkleOut = 6, kFootOut = 8, kHjcOut = 10, kKjcOut = 12, kAjcOut = 14, kOutputs = 16 };
 const char* const kPointNames[] = {"LHJC", "RHJC", "LKJC", "RKJC", "LAJC", "RAJC"};
 
-// The walking direction: the lab's horizontal axis (X or Y, Z up) along which the mid-ASIS point
-// moved most between the first and last frames where it is visible, with that sign. A trial where it
-// moves less than 200 mm (standing) takes the direction the pelvis faces (its mean X axis) instead.
-// Nexus, like this, snaps the direction to a lab axis (PiG guide, "Progression frame").
+// The lab's vertical: the lab axis, with its sign, nearest the mean direction from the ankle markers'
+// midpoint to the ASIS midpoint (the pelvis stands above the feet, in walking and standing). Vicon
+// labs are Z up, and so is every Nexus output; other systems record Y up. Without a frame that has
+// all four markers, +Z.
+LabAxis lab_vertical(const Markers& m, std::size_t frames) {
+    Vec3 sum = Vec3::Zero(), la, ra, lk, rk;
+    for (std::size_t f = 0; f < frames; ++f)
+        if (m.lasi.get(f, la) && m.rasi.get(f, ra) && m.limb[Left].ank.get(f, lk) && m.limb[Right].ank.get(f, rk))
+            sum += 0.5 * (la + ra - lk - rk);
+    return nearest_lab_axis(sum);
+}
+
+// Walking more than this far from the lab axis taken as the progression puts that angle into the
+// pelvis and foot progression angles: more than the pelvis's own rotation in walking (about +-5
+// degrees, Perry & Burnfield 2010), so it is said.
+constexpr double kOffAxisWarnDeg = 10.0;
+
+// The walking direction: the lab's horizontal axis (X or Y in a Z-up lab) along which the mid-ASIS
+// point moved most between the first and last frames where it is visible, with that sign. A trial
+// where it moves less than 200 mm (standing) takes the direction the pelvis faces (its mean X axis)
+// instead. Nexus, like this, snaps the direction to a lab axis (PiG guide, "Progression frame").
 void progression(const Markers& m, std::size_t frames, PigResult& r) {
+    const LabAxis vertical = lab_vertical(m, frames);
+    r.vertical_axis = vertical.axis;
+    r.vertical_sign = vertical.sign;
+    const Vec3 up = vertical.unit();
     std::optional<Vec3> first, last;
     Vec3 facing = Vec3::Zero(), la, ra;
     for (std::size_t f = 0; f < frames; ++f) {
@@ -68,22 +91,27 @@ void progression(const Markers& m, std::size_t frames, PigResult& r) {
         const Vec3 mid = 0.5 * (la + ra);
         if (!first) first = mid;
         last = mid;
-        facing += (la - ra).cross(Vec3::UnitZ());  // (right-to-left) x up = anterior
+        facing += (la - ra).cross(up);  // (right-to-left) x up = anterior
     }
     Vec3 dir = first ? Vec3(*last - *first) : Vec3::UnitX();
-    dir.z() = 0;
+    dir -= dir.dot(up) * up;
     if (dir.norm() < 200.0) {
-        dir = facing;
+        dir = facing - facing.dot(up) * up;
         r.warnings.push_back("the pelvis moves less than 200 mm: the progression direction is the one it faces");
     }
-    r.progression_axis = std::abs(dir.y()) > std::abs(dir.x()) ? 1 : 0;
-    r.progression_sign = dir[r.progression_axis] < 0 ? -1 : 1;
+    const LabAxis forward = nearest_horizontal_axis(dir, vertical);
+    r.progression_axis = forward.axis;
+    r.progression_sign = forward.sign;
+    const double along = dir.dot(forward.unit());
+    const double off_deg = std::atan2((dir - along * forward.unit()).norm(), along) * kDeg;
+    if (off_deg > kOffAxisWarnDeg)
+        r.warnings.push_back(fmt::format("the pelvis travels {:.1f} deg from the lab's {}{} axis, which is the progression "
+                                         "direction (as in Nexus): the pelvis and foot progression angles include those {:.1f} deg",
+                                         off_deg, r.progression_sign < 0 ? '-' : '+', "XYZ"[r.progression_axis], off_deg));
 }
 
 Axes lab_axes(const PigResult& r) {
-    Vec3 x = Vec3::Zero();
-    x[r.progression_axis] = r.progression_sign;
-    const Vec3 z = Vec3::UnitZ();
+    const Vec3 x = LabAxis{r.progression_axis, r.progression_sign}.unit(), z = LabAxis{r.vertical_axis, r.vertical_sign}.unit();
     return axes_from(x, z.cross(x), z);
 }
 
@@ -233,6 +261,7 @@ PigStatic pig_static(const Trial& trial, const SubjectMeasurements& subject, con
             used.set(sole[side], sole_mm[side], d ? d->source : "default");
         }
     out.subject = used;
+    const Vec3 up = lab_vertical(m, n).unit();
     double sum_plant[2] = {0, 0}, sum_rot[2] = {0, 0};
     std::size_t count[2] = {0, 0};
     SegmentFrame s;
@@ -245,7 +274,7 @@ PigStatic pig_static(const Trial& trial, const SubjectMeasurements& subject, con
             // The anatomical foot: Z from the toe marker to the heel marker; with the flat-foot
             // option the heel is taken at the toe's height plus the sole delta, so the foot's long
             // axis is parallel to the floor (PiG guide, "Static offsets").
-            if (options.flat_foot) hee.z() = toe.z() + sole_mm[side];
+            if (options.flat_foot) hee += (toe.dot(up) + sole_mm[side] - hee.dot(up)) * up;
             const Vec3 z = (hee - toe).normalized();
             const Vec3 x = l.tibia.col(1).cross(z).normalized();
             const Axes anatomical = axes_from(x, z.cross(x), z);

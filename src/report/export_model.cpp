@@ -52,6 +52,8 @@ ojson model_json(const PigRun& run, bool with_outputs) {
     j["point_rate"] = r.point_rate_hz;
     j["first_frame"] = r.first_frame;
     j["frames"] = r.frames;
+    auto axis = [](int a, int sign) { return fmt::format("{}{}", sign < 0 ? '-' : '+', "XYZ"[a]); };
+    j["lab"] = {{"vertical", axis(r.vertical_axis, r.vertical_sign)}, {"progression", axis(r.progression_axis, r.progression_sign)}};
     j["outputs"] = with_outputs ? outputs_json(r) : ojson::object();
     ojson subject = ojson::object();
     for (const auto& m : r.subject.all()) subject[sanitize_utf8(m.name)] = {{"value", m.value}, {"source", sanitize_utf8(m.source)}};

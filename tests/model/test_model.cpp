@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <stdexcept>
@@ -275,6 +276,91 @@ TEST(PigAnalytic, EveryWalkingDirectionGivesTheSameAngles) {
     }
 }
 
+// Every marker mapped by a proper rotation that permutes the lab axes: new (X, Y, Z) = old
+// (axes[0], axes[1], axes[2]), each with its sign.
+void permute_lab_axes(Trial& t, const std::array<int, 3>& axes, const std::array<float, 3>& signs) {
+    for (std::size_t i = 0; i + 2 < t.xyz.size(); i += 3) {
+        const float old[3] = {t.xyz[i], t.xyz[i + 1], t.xyz[i + 2]};
+        for (std::size_t k = 0; k < 3; ++k) t.xyz[i + k] = signs[k] * old[axes[k]];
+    }
+}
+
+// A Y-up lab (other systems than Vicon's record so): the vertical is found from the markers, so
+// the -One trial turned to Y up, walking along +X or along +Z, gives Vicon's angles, pelvis and foot
+// progression included (before, the Z-up frame made these 40-175 deg wrong with no warning). The
+// flat-foot static calibration, which levels the foot with the floor, also gives Nexus's offsets.
+TEST(PigAnalytic, AYUpLabGivesTheSameAngles) {
+    GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-One.c3d");
+    const Trial original = read_c3d(path);
+    const Trial calibration = read_c3d(shared("pig/PiG_Calibration-FlatFoot-One.c3d"));
+    const PigStatic upright = pig_static(calibration, subject_of(calibration, 16), PigOptions{true});
+    testing::TempDir dir;
+    struct Case {
+        std::array<int, 3> axes;
+        std::array<float, 3> signs;
+        int progression_axis;
+    };
+    // (x, z, -y): walking +X, Y up.  (y, z, x): walking +Z, Y up (a cyclic permutation).
+    for (const Case& c : {Case{{0, 2, 1}, {1, 1, -1}, 0}, Case{{1, 2, 0}, {1, 1, 1}, 2}}) {
+        SCOPED_TRACE(c.progression_axis);
+        Trial t = original;
+        permute_lab_axes(t, c.axes, c.signs);
+        write_c3d(t, dir / "yup.c3d");
+        const Trial back = read_c3d(dir / "yup.c3d");
+        const PigResult r = pig_dynamic(back, subject_of(back, 16.0));
+        EXPECT_EQ(r.vertical_axis, 1);
+        EXPECT_EQ(r.vertical_sign, 1);
+        EXPECT_EQ(r.progression_axis, c.progression_axis);
+        EXPECT_EQ(r.progression_sign, 1);
+        for (const auto& name : pig_angle_names()) {
+            const Diff d = angle_diff(original, r, name);
+            EXPECT_EQ(d.compared, d.reference) << name;
+            EXPECT_LE(d.max, kTolDeg) << name;
+        }
+        Trial cal = calibration;
+        permute_lab_axes(cal, c.axes, c.signs);
+        const PigStatic st = pig_static(cal, subject_of(cal, 16), PigOptions{true});
+        EXPECT_NEAR(st.LStaticPlantFlex, upright.LStaticPlantFlex, 1e-9);
+        EXPECT_NEAR(st.RStaticPlantFlex, upright.RStaticPlantFlex, 1e-9);
+        EXPECT_NEAR(st.LStaticRotOff, upright.LStaticRotOff, 1e-9);
+        EXPECT_NEAR(st.RStaticRotOff, upright.RStaticRotOff, 1e-9);
+    }
+    const SubjectMeasurements nexus = measurements_from_processing(original);
+    EXPECT_NEAR(upright.LStaticPlantFlex, *nexus.value("LStaticPlantFlex"), 1e-3 * 3.14159265358979 / 180.0);
+}
+
+// Walking 30 deg off the lab's X axis: like Nexus, the progression frame is still that axis, so the
+// pelvis's rotation gains those 30 deg; the model says so. The shared trials (within 10 deg) do not warn.
+TEST(PigAnalytic, WalkingFarFromALabAxisIsWarnedAbout) {
+    GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-One.c3d");
+    const Trial original = read_c3d(path);
+    auto off_axis_warning = [](const PigResult& r) {
+        for (const auto& w : r.warnings)
+            if (w.find("from the lab's") != std::string::npos) return w;
+        return std::string();
+    };
+    const PigResult straight = pig_dynamic(original, subject_of(original, 16.0));
+    EXPECT_EQ(off_axis_warning(straight), "");
+    Trial t = original;
+    rotate_about_vertical(t, 30.0);
+    const PigResult r = pig_dynamic(t, subject_of(t, 16.0));
+    const std::string w = off_axis_warning(r);
+    EXPECT_NE(w.find("the pelvis travels 3"), std::string::npos) << w;
+    EXPECT_NE(w.find("+X axis"), std::string::npos) << w;
+    // The pelvis's rotation is the straight walk's plus 30 deg (left: its sign is reversed).
+    const ModelOutput* a = straight.find("RPelvisAngles");
+    const ModelOutput* b = r.find("RPelvisAngles");
+    double sum = 0.0;
+    std::size_t n = 0;
+    for (std::size_t f = 0; f < original.frame_count; ++f)
+        if (a->valid[f] && b->valid[f]) {
+            sum += b->values[f][2] - a->values[f][2];
+            ++n;
+        }
+    ASSERT_GT(n, 100u);
+    EXPECT_NEAR(std::abs(sum / static_cast<double>(n)), 30.0, 0.5);
+}
+
 TEST(PigAnalytic, MissingMarkerFramesGiveNoValueOnlyWhereNeeded) {
     GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-One.c3d");
     Trial t = read_c3d(path);
@@ -426,6 +512,7 @@ TEST(PigCli, JsonContractAndStatusCodes) {
     EXPECT_EQ(j["frames"], 255);
     ASSERT_EQ(j["outputs"]["LKneeAngles"].size(), 255u);
     EXPECT_TRUE(j["outputs"].contains("RAJC"));
+    EXPECT_EQ(j["lab"], nlohmann::json({{"vertical", "+Z"}, {"progression", "+X"}}));
     EXPECT_EQ(j["subject"]["MarkerDiameter"]["source"], "--set");
     EXPECT_EQ(j["subject"]["LKneeWidth"]["source"], "PROCESSING");
     EXPECT_NEAR(j["static"]["LStaticPlantFlex"].get<double>(), 0.19717158377170563, 2e-5);
