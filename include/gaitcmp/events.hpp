@@ -88,6 +88,10 @@ struct DetectionOptions {
     // hysteresis to a lowest point within this height of the side's stance level (5th percentile of
     // the heel height), the contact evidence the missing peak cannot give.
     double strike_edge_level_mm = 15.0;
+    // A foot that lands toes first (toe walking, equinus): the strike is the first frame, before the
+    // heel's landing, at which the toe tip (below) stands within off_clearance_mm of its stance level.
+    // false: the heel's landing only.
+    bool strike_toe_first = true;
     // Coordinate method, foot off: the toe marker is most posterior relative to the pelvis only
     // roughly when the foot leaves the floor (it must first reach the pelvis's speed), so the foot
     // off is moved to the lift of the foot's toe tip (placed from HEE and TOE, see below): from Zeni's

@@ -423,6 +423,7 @@ struct StrikeRefinement {
     double hysteresis_mm = 0, contact_mm = 0, heel_speed_mm_s = 0;
     bool by_acceleration = false;  // the heel's acceleration peak (else the contact band)
     double stop_mm_s = 0;          // the heel has stopped descending: it falls slower than this
+    double tip_contact_mm = 0;     // a toe tip this close to its stance level is on the floor (0: not looked for)
 };
 
 // The heel's lowest point after frame p: follow the heel down until it has risen `hysteresis_mm`
@@ -462,13 +463,29 @@ std::size_t strike_by_acceleration(std::size_t p, std::size_t best, const SideSi
 // reached the floor (within `contact_mm` of that lowest height; what follows is the heel pad being
 // compressed) and has stopped moving forward (speed below `heel_speed_mm_s`). p itself when the heel
 // only rises.
+// A foot can land toes first (a forefoot initial contact: toe walking, equinus; Perry & Burnfield
+// 2010): its toe tip is on the floor before the heel comes down, often 70-140 ms before. The
+// contact is then the first frame from Zeni's frame p to the heel's landing `heel` at which the tip
+// stands within `tip_contact_mm` of its stance level (its lowest height from p over the window: the
+// foot off's clearance, the same "on the floor"). `heel` when the tip is not down before it, as in
+// a heel strike, where the tip lands at foot flat, after the heel.
+std::size_t toe_first_contact(std::size_t p, std::size_t heel, const SideSignals& s, const StrikeRefinement& r) {
+    if (!(r.tip_contact_mm > 0.0)) return heel;
+    const std::size_t n = s.ok.size();
+    double level = std::numeric_limits<double>::infinity();
+    for (std::size_t f = p; f <= p + r.window && f < n && s.ok[f]; ++f) level = std::min(level, s.toe_height[f]);
+    for (std::size_t f = p; f < heel && s.ok[f]; ++f)
+        if (s.toe_height[f] <= level + r.tip_contact_mm) return f;
+    return heel;
+}
+
 std::size_t refine_strike(std::size_t p, const SideSignals& s, const StrikeRefinement& r) {
     const std::size_t best = lowest_heel(p, s, r);
-    if (r.by_acceleration) return strike_by_acceleration(p, best, s, r);
+    if (r.by_acceleration) return toe_first_contact(p, strike_by_acceleration(p, best, s, r), s, r);
     std::size_t first = best;
     while (first > p && s.heel_height[first - 1] <= s.heel_height[best] + r.contact_mm) --first;
     while (first < best && s.heel_speed[first] > r.heel_speed_mm_s) ++first;
-    return first;
+    return toe_first_contact(p, first, s, r);
 }
 
 struct OffRefinement {
@@ -697,7 +714,8 @@ GaitEvents detect_gait_events(const Trial& trial, DetectionMethod method, const 
         if (coordinate && o.strike_refine_window_s > 0) {
             const StrikeRefinement r{static_cast<std::size_t>(std::round(o.strike_refine_window_s * trial.point_rate_hz)),
                                      o.strike_refine_hysteresis_mm, o.strike_contact_mm_s / trial.point_rate_hz,
-                                     o.strike_heel_speed_mm_s, o.strike_accel_cutoff_hz > 0, o.strike_stop_mm_s};
+                                     o.strike_heel_speed_mm_s, o.strike_accel_cutoff_hz > 0, o.strike_stop_mm_s,
+                                     o.strike_toe_first ? o.off_clearance_mm : 0.0};
             const auto edge = boundary_strikes(s, strikes, r, event_prominence(s.strike, s.ok, abs_min, o),
                                                min_distance_frames(trial, o), o.strike_edge_level_mm);
             for (auto& p : strikes) p = refine_strike(p, s, r);

@@ -211,4 +211,58 @@ TEST(EventAccuracy, ALostHeelMarkerLeavesOutOnlyItsSide) {
     }
 }
 
+// A foot that lands toes first (toe walking, equinus). No shared trial has one, so the PiG trials
+// are played backwards: their foot offs, where the toes are the last part of the foot on the floor,
+// become contacts where the toes are the first, with the file's (Nexus's) foot off as the truth
+// (frame F becomes first + last - F + 1, the first frame on the floor). Backwards, the toes come down
+// as slowly as they rose, which is harder than a real landing's impact. With the heel alone the
+// strikes came 7-14 frames late (the heel comes down after the toes); from the toe tip, 3-6.
+TEST(EventAccuracy, AFootLandingToesFirstStrikesWhenItsToesLand) {
+    GAITCMP_REQUIRE_SHARED(probe, "pig/PiG_Motion-FlatFoot-One.c3d");
+    std::vector<int> toe_first, heel_only;
+    for (const char* name : {"pig/PiG_Motion-FlatFoot-Full.c3d", "pig/PiG_Motion-FlatFoot-One.c3d", "pig/PiG_Motion3_FF_N18.c3d"}) {
+        const auto path = gaitcmp::testing::shared_c3d(name);
+        if (!path) {
+            ADD_FAILURE() << "shared data file missing: " << name;
+            continue;
+        }
+        const Trial t = read_c3d(*path);
+        Trial back = t;
+        const std::size_t n = t.frame_count;
+        for (std::size_t m = 0; m < t.point_count(); ++m)
+            for (std::size_t f = 0; f < n; ++f) {
+                const std::size_t a = m * n + f, b = m * n + (n - 1 - f);
+                for (int k = 0; k < 3; ++k) back.xyz[3 * a + static_cast<std::size_t>(k)] = t.xyz[3 * b + static_cast<std::size_t>(k)];
+                back.valid[a] = t.valid[b];
+                back.residual[a] = t.residual[b];
+            }
+        const GaitEvents file = file_gait_events(t);
+        DetectionOptions heel;
+        heel.strike_toe_first = false;
+        const GaitEvents with_toes = detect_gait_events(back, DetectionMethod::Coordinate);
+        const GaitEvents without = detect_gait_events(back, DetectionMethod::Coordinate, heel);
+        auto nearest = [](const GaitEvents& ev, Side side, int truth) {
+            int best = 1 << 20;
+            for (const auto& e : ev.events)
+                if (e.side == side && e.type == GaitEventType::FootStrike && std::abs(e.frame_number - truth) < std::abs(best))
+                    best = e.frame_number - truth;
+            return best;
+        };
+        for (const auto& e : file.events) {
+            if (e.type != GaitEventType::FootOff) continue;
+            const int truth = t.first_frame + t.last_frame() - e.frame_number + 1;
+            toe_first.push_back(nearest(with_toes, e.side, truth));
+            heel_only.push_back(nearest(without, e.side, truth));
+            std::printf("  %-34s %-5s toes first at %d: %+d frames (heel only %+d)\n", name, std::string(to_string(e.side)).c_str(),
+                        truth, toe_first.back(), heel_only.back());
+        }
+    }
+    ASSERT_EQ(toe_first.size(), 14u);  // the three files hold 14 foot offs
+    for (std::size_t i = 0; i < toe_first.size(); ++i) {
+        EXPECT_GE(toe_first[i], 0) << i;
+        EXPECT_LE(toe_first[i], 6) << i;
+        EXPECT_GE(heel_only[i], 7) << i << ": the heel alone is late by 7 or more";
+    }
+}
+
 }  // namespace
