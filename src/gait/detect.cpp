@@ -681,6 +681,38 @@ double median_stride_s(std::vector<std::size_t> strikes, double rate_hz) {
     for (std::size_t i = 1; i < strikes.size(); ++i) intervals.push_back(static_cast<double>(strikes[i] - strikes[i - 1]) / rate_hz);
     return std::clamp(gait_detail::median(intervals), 0.5, 2.0);
 }
+// What a side's detection found: whether it was run, its strikes (frame indices) and the frames
+// where its signals are valid.
+struct SideSteps {
+    bool detected = false;
+    std::vector<std::size_t> strikes;
+    std::vector<std::uint8_t> ok;
+};
+
+// Walking moves both feet in turn: between two strikes of one foot the other foot steps once
+// (Perry & Burnfield 2010: the opposite initial contact at 50 % of the cycle). A foot that strikes
+// while the other, seen the whole time, never moves enough to make one strike is not walking: a hip
+// or range-of-motion trial that moves one leg, or a foot swung while standing (the shared
+// FunctionalLHip.c3d moves its left leg; its right foot stands still). Its events would be cycles
+// of nothing, so they are left out, with a warning that says why.
+void drop_one_footed_steps(const Trial& trial, const std::array<SideSteps, 2>& steps, GaitEvents& out) {
+    for (int side = 0; side < 2; ++side) {
+        const SideSteps& a = steps[static_cast<std::size_t>(side)];
+        const SideSteps& b = steps[static_cast<std::size_t>(1 - side)];
+        if (!a.detected || !b.detected || a.strikes.size() < 2 || !b.strikes.empty()) continue;
+        const auto [lo, hi] = std::minmax_element(a.strikes.begin(), a.strikes.end());
+        std::size_t seen = 0;
+        for (std::size_t f = *lo; f <= *hi; ++f) seen += b.ok[f] != 0;
+        if (seen < *hi - *lo + 1) continue;  // the other foot unseen somewhere: its steps may be there
+        const Side dropped = side == 0 ? Side::Left : Side::Right;
+        std::erase_if(out.events, [&](const GaitEvent& e) { return e.side == dropped; });
+        out.warnings.push_back(fmt::format(
+            "the {} foot strikes {} times (frames {}-{}) while the {} foot, seen throughout, never steps: this is not "
+            "walking (one leg moving, as in a hip or range-of-motion trial), so no events are detected",
+            side_word(dropped), a.strikes.size(), trial.first_frame + static_cast<int>(*lo), trial.first_frame + static_cast<int>(*hi),
+            side_word(side == 0 ? Side::Right : Side::Left)));
+    }
+}
 }  // namespace
 
 GaitEvents detect_gait_events(const Trial& trial, DetectionMethod method, const DetectionOptions& o) {
@@ -701,6 +733,7 @@ GaitEvents detect_gait_events(const Trial& trial, DetectionMethod method, const 
 
     const auto min_len = static_cast<std::size_t>(std::max(3.0, std::round(o.min_segment_s * trial.point_rate_hz)));
     const EventOrigin src = method == DetectionMethod::Coordinate ? EventOrigin::KinematicCoordinate : EventOrigin::KinematicVelocity;
+    std::array<SideSteps, 2> steps;
     for (Side side : {Side::Left, Side::Right}) {
         if (!m.has(side)) continue;
         const Track heel = track_of(trial, m.heel(side), scale), toe = track_of(trial, m.toe(side), scale);
@@ -726,6 +759,7 @@ GaitEvents detect_gait_events(const Trial& trial, DetectionMethod method, const 
             for (auto p : edge) strikes.push_back(refine_strike(p, s, band));
         }
         add_events(out.events, trial, strikes, side, GaitEventType::FootStrike, src);
+        steps[side == Side::Left ? 0 : 1] = SideSteps{true, strikes, s.ok};
         auto offs = event_peaks(trial, s.off, s.ok, abs_min, edge_drop, o);
         if (coordinate && o.off_refine_window_s > 0) {
             // The window is for a 1 s stride and scales with this side's stride duration (the median
@@ -739,6 +773,7 @@ GaitEvents detect_gait_events(const Trial& trial, DetectionMethod method, const 
         }
         add_events(out.events, trial, offs, side, GaitEventType::FootOff, src);
     }
+    drop_one_footed_steps(trial, steps, out);
     gait_detail::sort_events(out.events);
     return out;
 }

@@ -265,4 +265,21 @@ TEST(EventAccuracy, AFootLandingToesFirstStrikesWhenItsToesLand) {
     }
 }
 
+// A trial that moves one leg is not walking: FunctionalLHip.c3d (a hip calibration movement) swings
+// its left leg back and forth, which makes Zeni's signal peak 7 times, while its right foot, seen
+// in every frame, stands still. Its "cycles" (1.1-1.5 s, "1.2-1.7 m/s" over an imagined treadmill)
+// were counted by `batch`; now no event is detected, and the warning says why. The walking trials
+// keep every event (the tests above), as does a foot whose markers are lost (ALostHeelMarker...).
+TEST(EventAccuracy, ATrialMovingOneLegIsNotWalking) {
+    GAITCMP_REQUIRE_SHARED(path, "others/FunctionalLHip.c3d");
+    const Trial t = read_c3d(path);
+    const GaitEvents ev = detect_gait_events(t, DetectionMethod::Coordinate);
+    EXPECT_TRUE(ev.events.empty()) << ev.events.size() << " events";
+    const bool said = std::any_of(ev.warnings.begin(), ev.warnings.end(), [](const std::string& w) {
+        return w.find("the left foot strikes 7 times") != std::string::npos && w.find("the right foot, seen throughout, never steps") != std::string::npos;
+    });
+    EXPECT_TRUE(said);
+    EXPECT_TRUE(gait_cycles(t, ev).complete(Side::Left).empty());
+}
+
 }  // namespace
