@@ -353,4 +353,105 @@ TEST(Detect, MissingMarkersAreNamed) {
     }
 }
 
+// A walk on the toes, built from a rigid foot whose events are known exactly: the toe tip lands
+// (falling at 0.6 m/s) with the foot 15 deg toe down, the foot turns down about the tip until its
+// heel lands 12 % of the stride later, stays flat to heel off (30 %), turns about the tip again and
+// leaves at toe off (60 %). The markers stand `marker_mm` above the sole, and the tip lies 0.37
+// HEE-TOE distances ahead of TOE: the detector's own model of the tip, so what is checked is the
+// rule, not the model. Frame numbers of the tip's landing and lift-off are the truth.
+struct ToeWalk {
+    double rate_hz = 100.0, stride_s = 1.1, speed_mm_s = 1000.0;
+    std::size_t frames = 600;
+    double land_deg = -15.0;  // foot pitch at the tip's landing (toe up > 0)
+};
+
+Trial build_toe_walk(const ToeWalk& w, Truth& truth) {
+    constexpr double kFootMm = 180.0, kMarkerMm = 30.0, kAhead = 0.37, kLiftMm = 80.0;
+    constexpr double kHeelDown = 0.12, kHeelOff = 0.30, kToeOff = 0.60, kOffDeg = -50.0;
+    const double stride_mm = w.speed_mm_s * w.stride_s;
+    Trial t;
+    t.source = "toe walk";
+    t.point_rate_hz = w.rate_hz;
+    t.first_frame = 1;
+    t.frame_count = w.frames;
+    t.point_units = "mm";
+    t.point_labels = {"SACR", "LASI", "RASI", "LPSI", "RPSI", "LHEE", "LTOE", "RHEE", "RTOE"};
+    t.point_descriptions.assign(t.point_labels.size(), "");
+    t.allocate_points();
+    auto put = [&](std::size_t m, std::size_t f, double x, double y, double z) {
+        float* p = t.xyz.data() + (m * w.frames + f) * 3;
+        p[0] = static_cast<float>(x);
+        p[1] = static_cast<float>(y);
+        p[2] = static_cast<float>(z);
+        t.valid[m * w.frames + f] = 1;
+    };
+    auto smooth = [](double u) { return u * u * (3.0 - 2.0 * u); };
+    const double strike0_s = 0.4;
+    truth = {};
+    for (std::size_t f = 0; f < w.frames; ++f) {
+        const double ts = static_cast<double>(f) / w.rate_hz, px = w.speed_mm_s * ts;
+        put(0, f, px - 80, 0, 950);
+        put(1, f, px + 60, 120, 980);
+        put(2, f, px + 60, -120, 980);
+        put(3, f, px - 90, 50, 990);
+        put(4, f, px - 90, -50, 990);
+        for (int side = 0; side < 2; ++side) {
+            const double strike_s = strike0_s + side * 0.5 * w.stride_s;
+            const double cycles = (ts - strike_s) / w.stride_s, k = std::floor(cycles), ph = cycles - k;
+            // The tip of this stance, 0.45 strides ahead of the pelvis centre at its landing.
+            const double x0 = w.speed_mm_s * strike_s + 0.45 * stride_mm + k * stride_mm;
+            double tip_x = x0, tip_z = 0.0, pitch_deg = 0.0;
+            if (ph < kHeelDown) pitch_deg = w.land_deg * (1.0 - smooth(ph / kHeelDown));
+            else if (ph < kHeelOff) pitch_deg = 0.0;
+            else if (ph < kToeOff) pitch_deg = kOffDeg * smooth((ph - kHeelOff) / (kToeOff - kHeelOff));
+            else {
+                const double u = (ph - kToeOff) / (1.0 - kToeOff);
+                tip_x = x0 + stride_mm * smooth(u);
+                tip_z = kLiftMm * std::sin(kPi * u);  // lands falling at pi * 80 mm / 0.44 s
+                pitch_deg = kOffDeg + (w.land_deg - kOffDeg) * smooth(u);
+            }
+            const double a = pitch_deg * kPi / 180.0, ax = std::cos(a), az = std::sin(a);
+            const double toe_x = tip_x - kAhead * kFootMm * ax - kMarkerMm * az, toe_z = tip_z - kAhead * kFootMm * az + kMarkerMm * ax;
+            const double lat = side == 0 ? 90.0 : -90.0;
+            put(5 + 2 * static_cast<std::size_t>(side), f, toe_x - kFootMm * ax, lat, toe_z - kFootMm * az);
+            put(6 + 2 * static_cast<std::size_t>(side), f, toe_x, lat, toe_z);
+        }
+    }
+    for (int side = 0; side < 2; ++side)
+        for (int k = -2; k < 10; ++k) {
+            const double s = (strike0_s + side * 0.5 * w.stride_s + k * w.stride_s) * w.rate_hz;
+            const double o = s + kToeOff * w.stride_s * w.rate_hz;
+            auto inside = [&](double x) { return x >= 5.0 && x <= static_cast<double>(w.frames) - 6.0; };
+            if (inside(s)) (side ? truth.right_strike : truth.left_strike).push_back(static_cast<int>(std::ceil(s - 1e-9)) + 1);
+            if (inside(o)) (side ? truth.right_off : truth.left_off).push_back(static_cast<int>(std::ceil(o - 1e-9)) + 1);
+        }
+    return t;
+}
+
+TEST(Detect, AFootLandingToesFirstStrikesWhenTheTipLands) {
+    ToeWalk w;
+    Truth truth;
+    const Trial t = build_toe_walk(w, truth);
+    ASSERT_GE(truth.left_strike.size(), 3u);
+    const GaitEvents ev = detect_gait_events(t, DetectionMethod::Coordinate);
+    expect_match(frames(ev, Side::Left, GaitEventType::FootStrike), truth.left_strike, 1, "left strike");
+    expect_match(frames(ev, Side::Right, GaitEventType::FootStrike), truth.right_strike, 1, "right strike");
+    expect_match(frames(ev, Side::Left, GaitEventType::FootOff), truth.left_off, 2, "left off");
+    expect_match(frames(ev, Side::Right, GaitEventType::FootOff), truth.right_off, 2, "right off");
+    // From the heel alone, the strikes come when the heel lands, 12 % of the stride (13 frames) later.
+    DetectionOptions heel;
+    heel.strike_toe_first = false;
+    const auto late = frames(detect_gait_events(t, DetectionMethod::Coordinate, heel), Side::Left, GaitEventType::FootStrike);
+    ASSERT_EQ(late.size(), truth.left_strike.size());
+    for (std::size_t i = 0; i < late.size(); ++i)
+        if (truth.left_strike[i] + 20 < static_cast<int>(t.frame_count)) {
+            EXPECT_GE(late[i] - truth.left_strike[i], 8) << i;
+        }
+    // A foot landing flat (pitch 0 at the tip's landing: heel and tip together) strikes there too.
+    w.land_deg = 0.0;
+    const Trial flat = build_toe_walk(w, truth);
+    expect_match(frames(detect_gait_events(flat, DetectionMethod::Coordinate), Side::Left, GaitEventType::FootStrike),
+                 truth.left_strike, 1, "flat left strike");
+}
+
 }  // namespace
