@@ -36,21 +36,29 @@ struct Truth {
 
 double phase_of(double t, double event_t, double stride) { return 2 * kPi * (t - event_t) / stride; }
 
+// An empty trial of `frames` frames at `rate_hz` with these marker labels (mm, first frame 1).
+Trial blank_trial(const std::string& source, double rate_hz, std::size_t frames, const std::vector<std::string>& labels) {
+    Trial t;
+    t.source = source;
+    t.point_rate_hz = rate_hz;
+    t.first_frame = 1;
+    t.frame_count = frames;
+    t.point_units = "mm";
+    t.point_labels = labels;
+    t.point_descriptions.assign(labels.size(), "");
+    t.allocate_points();
+    return t;
+}
+
 // Heel along the progression, relative to the pelvis: most anterior (cos = 1) at the foot strike.
 // Toe: most posterior at the foot off. Heel height: lowest at the foot strike.
 Trial build(const Walk& w, Truth* truth) {
-    Trial t;
-    t.source = "constructed";
-    t.point_rate_hz = w.rate_hz;
-    t.first_frame = 1;
-    t.frame_count = w.frames;
-    t.point_units = "mm";
     const std::vector<std::string> names = w.helen_hayes
         ? std::vector<std::string>{"VSAC", "LASI", "RASI", "LHEE", "LTOE", "RHEE", "RTOE"}
         : std::vector<std::string>{"SACR", "LASI", "RASI", "LPSI", "RPSI", "LHEE", "LTOE", "RHEE", "RTOE"};
-    for (const auto& n : names) t.point_labels.push_back(w.prefix + n);
-    t.point_descriptions.assign(names.size(), "");
-    t.allocate_points();
+    std::vector<std::string> labels;
+    for (const auto& n : names) labels.push_back(w.prefix + n);
+    Trial t = blank_trial("constructed", w.rate_hz, w.frames, labels);
     std::mt19937 rng(7);
     std::normal_distribution<double> noise(0.0, w.noise_mm);
     const double strike0_s = w.first_strike_index / w.rate_hz;
@@ -369,15 +377,7 @@ Trial build_toe_walk(const ToeWalk& w, Truth& truth) {
     constexpr double kFootMm = 180.0, kMarkerMm = 30.0, kAhead = 0.37, kLiftMm = 80.0;
     constexpr double kHeelDown = 0.12, kHeelOff = 0.30, kToeOff = 0.60, kOffDeg = -50.0;
     const double stride_mm = w.speed_mm_s * w.stride_s;
-    Trial t;
-    t.source = "toe walk";
-    t.point_rate_hz = w.rate_hz;
-    t.first_frame = 1;
-    t.frame_count = w.frames;
-    t.point_units = "mm";
-    t.point_labels = {"SACR", "LASI", "RASI", "LPSI", "RPSI", "LHEE", "LTOE", "RHEE", "RTOE"};
-    t.point_descriptions.assign(t.point_labels.size(), "");
-    t.allocate_points();
+    Trial t = blank_trial("toe walk", w.rate_hz, w.frames, {"SACR", "LASI", "RASI", "LPSI", "RPSI", "LHEE", "LTOE", "RHEE", "RTOE"});
     auto put = [&](std::size_t m, std::size_t f, double x, double y, double z) {
         float* p = t.xyz.data() + (m * w.frames + f) * 3;
         p[0] = static_cast<float>(x);
