@@ -93,6 +93,8 @@ struct Trial {
     double duration_s() const noexcept {
         return point_rate_hz > 0 ? static_cast<double>(frame_count) / point_rate_hz : 0.0;
     }
+    // Millimetres per point unit (POINT:UNITS): 1000 for "m", 10 for "cm", 1 for "mm" or none.
+    double mm_per_point_unit() const noexcept;
     // Seconds from time zero (frame 1 = 0 s) of a C3D frame number.
     double file_time_s(int frame_number) const noexcept {
         return point_rate_hz > 0 ? (frame_number - 1) / point_rate_hz : 0.0;

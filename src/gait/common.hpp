@@ -11,9 +11,6 @@ namespace gaitcmp::gait_detail {
 // Lower case, letters and digits only: "Foot Strike", "foot_strike" and "FOOT-STRIKE" compare equal.
 std::string squash(std::string_view s);
 
-// Millimetres per unit of the POINT:UNITS text ("mm", "m", "cm"; unstated: mm).
-double mm_per_unit(std::string_view units);
-
 // The median (mean of the middle two for an even count); NaN when empty. Sorts v in place (a by-value
 // copy trips GCC 12's -Wfree-nonheap-object false positive).
 double median(std::vector<double>& v);

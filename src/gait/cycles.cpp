@@ -188,7 +188,7 @@ void mark_irregular(std::vector<GaitCycle>& side_cycles) {
 GaitCycles gait_cycles(const Trial& trial, const GaitEvents& events) {
     GaitCycles out;
     const double rate = trial.point_rate_hz > 0 ? trial.point_rate_hz : 100.0;
-    const double scale = gait_detail::mm_per_unit(trial.point_units);
+    const double scale = trial.mm_per_point_unit();
     const Eigen::Vector3d floor_v = floor_velocity(trial, events, rate, scale, out.warnings);
     out.floor_speed_m_s = scale * floor_v.norm() / 1000.0;
     for (Side side : kSides) {

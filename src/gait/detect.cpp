@@ -34,12 +34,6 @@ std::vector<std::string> side_labels(Side side, const std::vector<std::string_vi
     return out;
 }
 
-double mm_per_unit(std::string_view units) {
-    const std::string u = squash(units);
-    if (u == "m" || u == "mete" || u == "meter" || u == "meters" || u == "metre" || u == "metres") return 1000.0;
-    if (u == "cm") return 10.0;
-    return 1.0;  // "mm", or unstated: every gait system we know writes millimetres
-}
 }  // namespace gait_detail
 
 namespace {
@@ -718,7 +712,7 @@ void drop_one_footed_steps(const Trial& trial, const std::array<SideSteps, 2>& s
 GaitEvents detect_gait_events(const Trial& trial, DetectionMethod method, const DetectionOptions& o) {
     if (!(trial.point_rate_hz > 0)) throw Error(trial.source, "kinematic event detection needs a point rate");
     const EventMarkers m = find_event_markers(trial);
-    const double scale = gait_detail::mm_per_unit(trial.point_units);
+    const double scale = trial.mm_per_point_unit();
     GaitEvents out;
     out.source_used = fmt::format("kinematic:{}", to_string(method));
 
@@ -780,7 +774,7 @@ GaitEvents detect_gait_events(const Trial& trial, DetectionMethod method, const 
 
 Eigen::Vector3d vertical_axis(const Trial& trial) {
     const EventMarkers m = find_event_markers(trial);
-    const double scale = gait_detail::mm_per_unit(trial.point_units);
+    const double scale = trial.mm_per_point_unit();
     return find_up(pelvis_track(trial, m, scale), heel_tracks(trial, m, scale), trial.source);
 }
 

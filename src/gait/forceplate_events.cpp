@@ -173,7 +173,7 @@ struct Verdict {
 
 Verdict judge(const Trial& t, const ForcePlate& p, const std::array<Foot, 2>& feet, const ContactFrames& cf,
               const ForcePlateEventOptions& o) {
-    const PlateFrame pf = plate_frame(p, gait_detail::mm_per_unit(t.point_units));
+    const PlateFrame pf = plate_frame(p, t.mm_per_point_unit());
     std::array<std::optional<double>, 2> d{cop_distance(t, p, feet[0], cf, pf, o), cop_distance(t, p, feet[1], cf, pf, o)};
     if (!d[0] && !d[1]) return {std::nullopt, "no foot marker visible while the plate is loaded"};
     const std::size_t k = !d[1] || (d[0] && *d[0] <= *d[1]) ? 0 : 1;

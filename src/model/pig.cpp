@@ -120,23 +120,27 @@ void put(ModelOutput& o, std::size_t f, const std::array<double, 3>& v) {
     o.valid[f] = 1;
 }
 
-void put_point(ModelOutput& o, std::size_t f, const Vec3& v) { put(o, f, {v.x(), v.y(), v.z()}); }
+// A joint centre, in the trial's point units (it is written back beside the markers).
+void put_point(ModelOutput& o, std::size_t f, const Vec3& mm, double mm_per_unit) {
+    const Vec3 v = mm / mm_per_unit;
+    put(o, f, {v.x(), v.y(), v.z()});
+}
 
-void store_frame(const SegmentFrame& s, const Axes& lab, std::size_t f, std::vector<ModelOutput>& out) {
+void store_frame(const SegmentFrame& s, const Axes& lab, std::size_t f, double mm_per_unit, std::vector<ModelOutput>& out) {
     const Euler pelvis = s.pelvis ? yxz(lab, s.pelvis_axes) : Euler{};
     for (int side = 0; side < 2; ++side) {
         const Side sd = static_cast<Side>(side);
         const LimbFrame& l = s.limb[side];
         if (s.pelvis) put(out[kPelvisOut + side], f, convert(pelvis, kPelvis, sd));
-        if (l.hip) put_point(out[kHjcOut + side], f, l.hjc);
+        if (l.hip) put_point(out[kHjcOut + side], f, l.hjc, mm_per_unit);
         if (l.knee) {
             put(out[kHipOut + side], f, convert(yxz(s.pelvis_axes, l.femur), kHip, sd));
-            put_point(out[kKjcOut + side], f, l.kjc);
+            put_point(out[kKjcOut + side], f, l.kjc, mm_per_unit);
         }
         if (l.ankle) {
             // The knee uses the tibia without torsion (PiG guide, "Tibia").
             put(out[kKneeOut + side], f, convert(yxz(l.femur, l.tibia_untorsioned), kKnee, sd));
-            put_point(out[kAjcOut + side], f, l.ajc);
+            put_point(out[kAjcOut + side], f, l.ajc, mm_per_unit);
         }
         if (l.foot) {
             put(out[kAnkleOut + side], f, convert(yxz(l.tibia, l.foot_axes), kAnkle, sd));
@@ -170,8 +174,8 @@ struct ViconHipCheck {
         const auto l = t.find_marker("LFEP"), r = t.find_marker("RFEP");
         if (!l || !r) return;
         active = true;
-        fep[0] = {t.xyz.data() + *l * t.frame_count * 3, t.valid.data() + *l * t.frame_count};
-        fep[1] = {t.xyz.data() + *r * t.frame_count * 3, t.valid.data() + *r * t.frame_count};
+        fep[0] = marker_input(t, *l);
+        fep[1] = marker_input(t, *r);
     }
     void add(const SegmentFrame& s, std::size_t f) {
         if (!s.pelvis) return;
@@ -236,7 +240,7 @@ void pig_dynamic(const Trial& trial, const SubjectMeasurements& subject, PigResu
     SegmentFrame s;
     for (std::size_t f = 0; f < n; ++f) {
         compute_segments(m, p, f, s);
-        store_frame(s, lab, f, r.outputs);
+        store_frame(s, lab, f, trial.mm_per_point_unit(), r.outputs);
         if (check.active) check.add(s, f);
     }
     if (auto w = check.warning(*r.subject.value("MarkerDiameter"))) r.warnings.push_back(*w);

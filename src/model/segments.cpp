@@ -11,14 +11,11 @@ namespace gaitcmp::pig {
 
 namespace {
 
-MarkerInput input(const Trial& t, std::size_t index) {
-    return {t.xyz.data() + index * t.frame_count * 3, t.valid.data() + index * t.frame_count};
-}
 
 MarkerInput require(const Trial& t, const char* label, const char* needed_for) {
     const auto i = t.find_marker(label);
     if (!i) throw Error(t.source, fmt::format("marker {} is not in the file (Plug-in Gait needs it for the {})", label, needed_for));
-    return input(t, *i);
+    return marker_input(t, *i);
 }
 
 double required(const SubjectMeasurements& subject, SubjectMeasurements& used, const std::string& trial, const char* name) {
@@ -65,18 +62,22 @@ Vec3 davis_hjc(double mean_leg_mm, double asis_trochanter_mm, double inter_asis_
 
 }  // namespace
 
+MarkerInput marker_input(const Trial& t, std::size_t index) {
+    return {t.xyz.data() + index * t.frame_count * 3, t.valid.data() + index * t.frame_count, t.mm_per_point_unit()};
+}
+
 Markers find_markers(const Trial& t, bool with_heels) {
     Markers m;
     m.lasi = require(t, "LASI", "pelvis");
     m.rasi = require(t, "RASI", "pelvis");
     const auto lpsi = t.find_marker("LPSI"), rpsi = t.find_marker("RPSI"), sacr = t.find_marker("SACR");
     if (lpsi && rpsi) {
-        m.lpsi = input(t, *lpsi);
-        m.rpsi = input(t, *rpsi);
+        m.lpsi = marker_input(t, *lpsi);
+        m.rpsi = marker_input(t, *rpsi);
     } else if (sacr) {
         // PiG guide: SACR may replace the two posterior markers.
         m.use_sacrum = true;
-        m.sacr = input(t, *sacr);
+        m.sacr = marker_input(t, *sacr);
     } else {
         require(t, lpsi ? "RPSI" : "LPSI", "pelvis (or SACR instead of LPSI and RPSI)");
     }

@@ -12,16 +12,22 @@ namespace gaitcmp::pig {
 
 enum Side : int { Left = 0, Right = 1 };
 
+// One marker's samples, read in millimetres whatever the file's point units (the subject's
+// measurements are in mm).
 struct MarkerInput {
     const float* xyz = nullptr;
     const std::uint8_t* valid = nullptr;
+    double mm_per_unit = 1.0;
     bool get(std::size_t f, Vec3& out) const {
         if (!valid[f]) return false;
         const float* p = xyz + f * 3;
-        out = Vec3(p[0], p[1], p[2]);
+        out = mm_per_unit * Vec3(p[0], p[1], p[2]);
         return true;
     }
 };
+
+// The samples of marker `index` of `t`.
+MarkerInput marker_input(const Trial& t, std::size_t index);
 
 struct LimbMarkers {
     MarkerInput thi, kne, tib, ank, toe, hee;

@@ -9,6 +9,17 @@
 
 namespace gaitcmp {
 
+// POINT:UNITS is free text: "mm" is what gait systems write; metres come from some exporters
+// ("m", "meters", or "mete" cut to four characters). Unstated units are taken as millimetres.
+double Trial::mm_per_point_unit() const noexcept {
+    std::string u;
+    for (char c : point_units)
+        if (std::isalnum(static_cast<unsigned char>(c))) u.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
+    if (u == "m" || u == "mete" || u == "meter" || u == "meters" || u == "metre" || u == "metres") return 1000.0;
+    if (u == "cm") return 10.0;
+    return 1.0;
+}
+
 std::string_view to_string(Processor p) noexcept {
     switch (p) {
         case Processor::Intel: return "Intel";

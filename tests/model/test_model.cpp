@@ -329,6 +329,31 @@ TEST(PigAnalytic, AYUpLabGivesTheSameAngles) {
     EXPECT_NEAR(upright.LStaticPlantFlex, *nexus.value("LStaticPlantFlex"), 1e-3 * 3.14159265358979 / 180.0);
 }
 
+// A file in metres (POINT:UNITS "m"; some exporters write them): the markers are read in mm, as the
+// subject's measurements are, so the angles are Vicon's; the joint centres come out in the file's
+// units, beside its markers. Before, the metre coordinates were taken as mm: angles without meaning.
+TEST(PigAnalytic, AFileInMetresGivesTheSameAngles) {
+    GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-One.c3d");
+    const Trial original = read_c3d(path);
+    Trial t = original;
+    for (std::size_t i = 0; i < t.xyz.size(); ++i) t.xyz[i] = static_cast<float>(t.xyz[i] / 1000.0);
+    t.point_units = "m";
+    const PigResult mm = pig_dynamic(original, subject_of(original, 16.0));
+    const PigResult m = pig_dynamic(t, subject_of(t, 16.0));
+    for (const auto& name : pig_angle_names()) {
+        const Diff d = angle_diff(original, m, name);
+        EXPECT_EQ(d.compared, d.reference) << name;
+        EXPECT_LE(d.max, kTolDeg) << name;
+    }
+    const ModelOutput* a = mm.find("LKJC");
+    const ModelOutput* b = m.find("LKJC");
+    for (std::size_t f = 0; f < original.frame_count; ++f)
+        if (a->valid[f]) {
+            ASSERT_TRUE(b->valid[f]);
+            for (int k = 0; k < 3; ++k) EXPECT_NEAR(b->values[f][k], a->values[f][k] / 1000.0, 1e-6) << f;
+        }
+}
+
 // Walking 30 deg off the lab's X axis: like Nexus, the progression frame is still that axis, so the
 // pelvis's rotation gains those 30 deg; the model says so. The shared trials (within 10 deg) do not warn.
 TEST(PigAnalytic, WalkingFarFromALabAxisIsWarnedAbout) {
