@@ -42,8 +42,16 @@ Eigen::MatrixXd channel_data(const Trial& trial, const PlateDescription& d) {
     return c;
 }
 
-// Subtracts each (calibrated) channel's mean over the ZERO frames. The frames must be unloaded: a
-// baseline whose vertical force is a load (above kReversedLoadN) is not subtracted, with a warning.
+// Below this, a vertical force is no one's weight: 10 kg, lighter than anyone who walks in a gait lab.
+constexpr double kLightestWalkerN = 98.0;
+// How much nearer zero than the ZERO frames an empty plate may read (noise and drift; plate noise is ~1 N).
+constexpr double kEmptyLevelN = 10.0;
+
+// Subtracts each (calibrated) channel's mean over the ZERO frames. The frames must be unloaded. A
+// baseline whose vertical force is below kReversedLoadN is; one up to kLightestWalkerN is too when
+// the plate never reads nearer zero elsewhere in the trial (that level is the empty plate's offset:
+// sample18's plates read 57 and 69 N whenever no one is on them). Otherwise someone stood on the
+// plate in those frames: no baseline is subtracted, with a warning.
 void subtract_baseline(Eigen::MatrixXd& c, const std::optional<ZeroRange>& zero, ForcePlate& plate,
                        std::vector<std::string>& warnings) {
     if (!zero || zero->end_sample <= zero->first_sample || zero->end_sample > static_cast<std::size_t>(c.cols())) return;
@@ -51,12 +59,20 @@ void subtract_baseline(Eigen::MatrixXd& c, const std::optional<ZeroRange>& zero,
     const auto n = static_cast<Eigen::Index>(zero->end_sample - zero->first_sample);
     const Eigen::VectorXd baseline = c.middleCols(first, n).rowwise().mean();
     if (!baseline.allFinite()) return;
+    auto vertical = [&](Eigen::Index col) { return plate.type == 3 ? c.col(col).segment(4, 4).sum() : c(2, col); };
     const double fz = plate.type == 3 ? baseline.segment(4, 4).sum() : baseline(2);
     if (std::abs(fz) > kReversedLoadN) {
-        warnings.push_back(fmt::format("force plate {}: the FORCE_PLATFORM:ZERO frames carry a load ({:.0f} N vertical); "
-                                       "no baseline is subtracted",
-                                       plate.number, fz));
-        return;
+        double nearest_zero = std::abs(fz);
+        for (Eigen::Index col = 0; col < c.cols(); ++col) nearest_zero = std::min(nearest_zero, std::abs(vertical(col)));
+        if (std::abs(fz) >= kLightestWalkerN || nearest_zero < std::abs(fz) - kEmptyLevelN) {
+            warnings.push_back(fmt::format("force plate {}: the FORCE_PLATFORM:ZERO frames carry a load ({:.0f} N vertical); "
+                                           "no baseline is subtracted",
+                                           plate.number, std::abs(fz)));
+            return;
+        }
+        warnings.push_back(fmt::format("force plate {}: the FORCE_PLATFORM:ZERO frames read {:.0f} N vertical, as the plate "
+                                       "does whenever it is empty: an offset, subtracted",
+                                       plate.number, std::abs(fz)));
     }
     c.colwise() -= baseline;
     plate.baseline_subtracted = true;
