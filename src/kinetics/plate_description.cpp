@@ -82,6 +82,12 @@ void read_origin(const Trial& trial, int plate, PlateDescription& d, std::vector
     const std::size_t first = static_cast<std::size_t>(plate) * 3;
     if (o.size() >= first + 3 && all_finite(o, first, 3)) {
         d.origin = Eigen::Vector3d(o[first], o[first + 1], o[first + 2]);
+        // A Kistler plate's sensors sit off its centre (ORIGIN a, b; C3D guide, type 3): with both
+        // zero its moments vanish and its COP stays at the centre, whatever the load (sample15).
+        if (d.type == 3 && d.origin.x() == 0.0 && d.origin.y() == 0.0)
+            warnings.push_back(fmt::format("force plate {}: type 3 with FORCE_PLATFORM:ORIGIN a = b = 0 (the sensor offsets): its "
+                                           "moments are zero and its centre of pressure stays at the plate's centre",
+                                           d.number));
     } else {
         warnings.push_back(fmt::format("force plate {}: FORCE_PLATFORM:ORIGIN is missing or not finite; (0, 0, 0) is used", d.number));
     }

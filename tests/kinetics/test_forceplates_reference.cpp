@@ -139,6 +139,12 @@ TEST(ForcePlates, Sample15ChannelsAreTheForceOnThePlateAndAreReversed) {
     ASSERT_EQ(fp.plates.size(), 1u);
     EXPECT_TRUE(fp.plates[0].reversed);
     EXPECT_NEAR(fp.plates[0].force.row(2).maxCoeff(), -btk_min, 1.0);
+    // Its ORIGIN is (0, 0, 0): a Kistler plate without its sensor offsets has no moment, and its COP
+    // sits at the centre under every load (as BTK's does). Said, not guessed at.
+    EXPECT_TRUE(std::any_of(fp.warnings.begin(), fp.warnings.end(), [](const std::string& w) {
+        return w.find("type 3 with FORCE_PLATFORM:ORIGIN a = b = 0") != std::string::npos;
+    }));
+    EXPECT_EQ(fp.plates[0].moment.cwiseAbs().maxCoeff(), 0.0);
 }
 
 // shd01: ANALOG:SCALE of each plate channel is 0.0305 x its CAL_MATRIX diagonal (N.mm for N.m), so
