@@ -111,6 +111,9 @@ std::vector<Recording> load_recordings(const std::vector<std::string>& files, co
         ro.subject = static_subject(static_file, t, flat_foot);
         out.push_back(prepare_recording(t, ms, ro));
         print_recording_warnings(out.back());
+        // The reading warnings (printed by load) belong in summary.json and the report too.
+        auto& w = out.back().warnings;
+        w.insert(w.begin(), t.warnings.begin(), t.warnings.end());
     }
     return out;
 }

@@ -336,6 +336,14 @@ std::string make_conclusion(const std::vector<RankEntry>& ranking, const std::ve
     if (mj && std::isfinite(mj->metrics.max_abs_diff_deg))
         where = fmt::format(", up to {} at {:.0f}% of the cycle", degrees(mj->metrics.max_abs_diff_deg),
                             mj->metrics.max_abs_diff_at_pct);
+    // Below the tables' resolution (0.1 deg) "differs most" would name a joint that does not differ.
+    constexpr double kShownDeg = 0.05;
+    double largest = 0.0;
+    for (const auto& j : joints)
+        if (std::isfinite(j.metrics.max_abs_diff_deg)) largest = std::max(largest, j.metrics.max_abs_diff_deg);
+    if (largest < kShownDeg)
+        return largest == 0.0 ? std::string("The recordings give the same angles: no joint differs.")
+                              : fmt::format("No joint differs by {}° or more (the largest difference is {:.2g}°).", kShownDeg, largest);
     if (ranked.size() == 1)
         return fmt::format("Only the {} was compared: it differs by {} on average{}.", label_of(most.joint),
                            degrees(most.mean_abs_diff_deg), where);

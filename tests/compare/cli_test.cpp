@@ -73,6 +73,11 @@ TEST(CompareCli, RealRecordingsOfTwoSubjectsGiveCompleteOutputs) {
 
     const json s = json::parse(read_text(out / "summary.json"));
     ASSERT_EQ(s["recordings"].size(), 2u);
+    // -One's reading warning (its PROCESSING group repeats) is in the summary, not on stderr alone.
+    ASSERT_FALSE(s["recordings"][1]["warnings"].empty());
+    EXPECT_NE(s["recordings"][1]["warnings"][0].get<std::string>().find("appear more than once"), std::string::npos);
+    EXPECT_NE(r.err.find("appear more than once"), std::string::npos);
+    EXPECT_EQ(r.err.find("appear more than once"), r.err.rfind("appear more than once")) << "printed once";
     EXPECT_EQ(s["options"]["markerset"], "paper");
     EXPECT_EQ(s["options"]["time"], "scale");
     for (const auto& rec : s["recordings"]) {
