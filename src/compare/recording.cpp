@@ -7,6 +7,8 @@
 #include "gaitcmp/compare.hpp"
 #include "gaitcmp/cycles.hpp"
 #include "gaitcmp/error.hpp"
+#include "gaitcmp/markerset.hpp"
+#include "gaitcmp/side.hpp"
 #include "gaitcmp/trial.hpp"
 
 namespace gaitcmp {
@@ -22,7 +24,15 @@ JointAngles recording_angles(const Trial& trial, const MarkerSet& markerset, con
         case AngleModel::File: return stored_joint_angles(trial);
         case AngleModel::Paper: break;
     }
-    return compute_joint_angles(trial, markerset, options.angles);
+    if (!options.only_side) return compute_joint_angles(trial, markerset, options.angles);
+    // --side: the other side's angles are not compared, so their markers are not needed (a trial
+    // with one foot's markers lost, or never placed, compares on the other).
+    MarkerSet one_side = markerset;
+    std::erase_if(one_side.angles, [&](const AngleSpec& a) {
+        const auto side = name_side(a.name);
+        return side && *side != *options.only_side;
+    });
+    return compute_joint_angles(trial, one_side, options.angles);
 }
 
 // The cycles of each side: the explicit range, or the chosen complete cycles.

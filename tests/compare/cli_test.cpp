@@ -426,6 +426,34 @@ TEST(CompareCli, AFootWithLostMarkersLeavesOutOnlyItsSide) {
     expect_clean_failure(none, tmp / "w", "no side has a complete gait cycle in both recordings");
 }
 
+// A recording without one leg's markers at all (never placed: the labels are not in the file) is
+// compared on the other with --side: the left angles are not computed, so their markers are not
+// asked for. The right side's numbers equal the intact file's --side right comparison.
+TEST(CompareCli, SideRightNeedsOnlyTheRightLegsMarkers) {
+    GAITCMP_REQUIRE_SHARED(full, kFull);
+    GAITCMP_REQUIRE_SHARED(one, kOne);
+    TempDir tmp;
+    gaitcmp::Trial t = gaitcmp::read_c3d(full);
+    t.events.clear();
+    for (auto& label : t.point_labels)
+        if (label == "LKNE" || label == "LANK" || label == "LTOE") label = "X" + label;
+    const fs::path no_left = tmp / "no_left_leg.c3d";
+    gaitcmp::write_c3d(t, no_left);
+    const fs::path intact = without_marker(full, "", tmp / "intact.c3d");
+    const RunResult both = compare(no_left, one, "-o " + shell_quote((tmp / "both").string()));
+    EXPECT_EQ(both.status, 2);
+    EXPECT_NE(both.err.find("needs marker LKNE"), std::string::npos) << both.err;
+    const RunResult r = compare(no_left, one, "--side right -o " + shell_quote((tmp / "out").string()));
+    ASSERT_EQ(r.status, 0) << r.err;
+    const RunResult ref = compare(intact, one, "--side right -o " + shell_quote((tmp / "ref").string()));
+    ASSERT_EQ(ref.status, 0) << ref.err;
+    const json s = json::parse(read_text(tmp / "out" / "summary.json"));
+    const json sr = json::parse(read_text(tmp / "ref" / "summary.json"));
+    for (const std::string name : {"RHip", "RKnee", "RAnkle"})
+        EXPECT_DOUBLE_EQ(s["joints"][name]["mean_abs_diff_deg"].get<double>(), sr["joints"][name]["mean_abs_diff_deg"].get<double>()) << name;
+    EXPECT_EQ(s["conclusion"], sr["conclusion"]);
+}
+
 TEST(CompareCli, UnwritableOutputFolderFailsCleanly) {
     TempDir tmp;
     const std::string bin = shell_quote(cli_binary());
