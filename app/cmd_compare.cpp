@@ -8,6 +8,7 @@
 
 #include "cli.hpp"
 #include "cli_options.hpp"
+#include "gaitcmp/c3d.hpp"
 #include "gaitcmp/compare.hpp"
 #include "gaitcmp/error.hpp"
 #include "gaitcmp/export.hpp"
@@ -107,13 +108,11 @@ std::vector<Recording> load_recordings(const std::vector<std::string>& files, co
                                        const std::string& static_file, bool flat_foot) {
     std::vector<Recording> out;
     for (const auto& f : files) {
-        const Trial t = load(f);
+        // The recording's warnings begin with the file's reading warnings: printed here, once.
+        const Trial t = read_c3d(f);
         ro.subject = static_subject(static_file, t, flat_foot);
         out.push_back(prepare_recording(t, ms, ro));
         print_recording_warnings(out.back());
-        // The reading warnings (printed by load) belong in summary.json and the report too.
-        auto& w = out.back().warnings;
-        w.insert(w.begin(), t.warnings.begin(), t.warnings.end());
     }
     return out;
 }

@@ -274,8 +274,9 @@ struct RecordingOptions {
     std::optional<Side> only_side;             // cycles of this side only (both when empty)
 };
 
-// Joint angles (or model outputs), events and the chosen cycles of each side. Throws
-// gaitcmp::Error naming the file when a side has no complete cycle or the range lies outside the trial.
+// Joint angles (or model outputs), events and the chosen cycles of each side; its warnings start with
+// the trial's reading warnings. Throws gaitcmp::Error naming the file when a side has no complete
+// cycle or the range lies outside the trial.
 Recording prepare_recording(const Trial& trial, const MarkerSet& markerset, const RecordingOptions& options);
 
 // Parses "START:END" (C3D frame numbers, START < END). Throws gaitcmp::Error naming `what`.

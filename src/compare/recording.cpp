@@ -101,6 +101,7 @@ std::string to_string(const CycleChoice& c) {
 Recording prepare_recording(const Trial& trial, const MarkerSet& markerset, const RecordingOptions& options) {
     Recording r;
     r.file = trial.source;
+    r.warnings = trial.warnings;  // the file's reading warnings first
     r.angles = recording_angles(trial, markerset, options);
     for (const auto& w : r.angles.warnings) r.warnings.push_back(w);
 

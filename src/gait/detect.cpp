@@ -1,6 +1,7 @@
 // Kinematic gait-event detection: the coordinate method of Zeni et al. 2008 and the foot-velocity
 // method of O'Connor et al. 2007 (docs/events.md, "Detection from the markers").
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -675,6 +676,19 @@ double median_stride_s(std::vector<std::size_t> strikes, double rate_hz) {
     for (std::size_t i = 1; i < strikes.size(); ++i) intervals.push_back(static_cast<double>(strikes[i] - strikes[i - 1]) / rate_hz);
     return std::clamp(gait_detail::median(intervals), 0.5, 2.0);
 }
+// No foot with both markers seen: names the markers that are never seen (c3d.org sample04's
+// Matt:LHEE and Matt:RHEE), rather than "no frame has the pelvis and a heel marker at once".
+void require_a_tracked_foot(const Trial& trial, const EventMarkers& m) {
+    const auto tracked = [&](const std::optional<std::size_t>& i) { return i && trial.has_valid_sample(*i); };
+    if ((tracked(m.left_heel) && tracked(m.left_toe)) || (tracked(m.right_heel) && tracked(m.right_toe))) return;
+    std::vector<std::string> never;
+    for (const auto& i : {m.left_heel, m.left_toe, m.right_heel, m.right_toe})
+        if (i && !tracked(i)) never.push_back(trial.point_labels[*i]);
+    if (!never.empty())
+        throw Error(trial.source, fmt::format("kinematic event detection needs a foot's heel and toe markers, and {} {} no valid sample",
+                                              fmt::join(never, ", "), never.size() == 1 ? "has" : "have"));
+}
+
 // What a side's detection found: whether it was run, its strikes (frame indices) and the frames
 // where its signals are valid.
 struct SideSteps {
@@ -712,6 +726,7 @@ void drop_one_footed_steps(const Trial& trial, const std::array<SideSteps, 2>& s
 GaitEvents detect_gait_events(const Trial& trial, DetectionMethod method, const DetectionOptions& o) {
     if (!(trial.point_rate_hz > 0)) throw Error(trial.source, "kinematic event detection needs a point rate");
     const EventMarkers m = find_event_markers(trial);
+    require_a_tracked_foot(trial, m);
     const double scale = trial.mm_per_point_unit();
     GaitEvents out;
     out.source_used = fmt::format("kinematic:{}", to_string(method));

@@ -10,6 +10,7 @@
 
 #include "gaitcmp/c3d.hpp"
 #include "gaitcmp/cycles.hpp"
+#include "gaitcmp/error.hpp"
 #include "gaitcmp/events.hpp"
 #include "test_support.hpp"
 
@@ -280,6 +281,18 @@ TEST(EventAccuracy, ATrialMovingOneLegIsNotWalking) {
     });
     EXPECT_TRUE(said);
     EXPECT_TRUE(gait_cycles(t, ev).complete(Side::Left).empty());
+}
+
+// c3d.org sample04 has Matt:LHEE and Matt:RHEE, but neither has a valid sample: the error names
+// them, instead of "no frame has the pelvis and a heel marker at once".
+TEST(EventAccuracy, HeelsThatAreNeverSeenAreNamed) {
+    GAITCMP_REQUIRE_SHARED(path, "c3d.org/sample04/sub_labels.c3d");
+    try {
+        detect_gait_events(read_c3d(path), DetectionMethod::Coordinate);
+        FAIL() << "detected events without heels";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.problem(), "kinematic event detection needs a foot's heel and toe markers, and Matt:LHEE, Matt:RHEE have no valid sample");
+    }
 }
 
 }  // namespace
