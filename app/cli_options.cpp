@@ -9,6 +9,7 @@
 
 #include "gaitcmp/compare.hpp"
 #include "gaitcmp/error.hpp"
+#include "gaitcmp/model.hpp"
 
 namespace gaitcmp::cli {
 
@@ -58,6 +59,15 @@ CLI::Validator parsed_by(std::function<void(const std::string&)> parse, std::str
 
 CLI::Validator cycle_choice() {
     return parsed_by([](const std::string& v) { parse_cycle_choice(v); }, "middle|first|last|N|all");
+}
+
+CLI::Validator subject_setting() {
+    return parsed_by(
+        [](const std::string& v) {
+            SubjectMeasurements m;
+            apply_setting(m, v);
+        },
+        "NAME=VALUE");
 }
 
 void add_marker_processing_options(CLI::App* cmd, int& max_gap_frames, double& lowpass_hz) {

@@ -24,4 +24,7 @@ CLI::Validator alpha_rate();
 // --cycle: middle, first, last, all or N >= 1 (parse_cycle_choice).
 CLI::Validator cycle_choice();
 
+// --set NAME=VALUE: a subject measurement (apply_setting), for `model` and `compare --model pig`.
+CLI::Validator subject_setting();
+
 }  // namespace gaitcmp::cli

@@ -26,6 +26,7 @@ struct Opts {
     std::string out, markerset = "paper", convention = "interior", side = "both", cycle = "middle";
     std::string range_a, range_b, time = "scale", table_frames = "every:30", format = "text", events = "auto";
     std::string model = "paper", static_a, static_b, normative, normative_speed = "Free";
+    std::vector<std::string> settings;  // --set NAME=VALUE, every recording's subject
     bool no_plots = false, flat_foot = false;
     int max_gap = 10;
     double lowpass_hz = 0.0, alpha = 0.05;
@@ -88,29 +89,35 @@ void check_forms(const Opts& o, const CLI::App& cmd) {
         throw CLI::ValidationError("--vs", "normalises every cycle to 0-100 %: --time scale does not apply");
     if ((!o.static_a.empty() || !o.static_b.empty() || o.flat_foot) && o.model != "pig")
         throw CLI::ValidationError("--static-a", "--static-a, --static-b and --flat-foot need --model pig");
+    if (!o.settings.empty() && o.model != "pig") throw CLI::ValidationError("--set", "subject measurements need --model pig");
     if (!o.normative.empty() && o.model == "paper")
         throw CLI::ValidationError("--normative", "normative data are Plug-in Gait curves: use --model pig or --model file");
 }
 
-// The subject of --model pig: the trial's PROCESSING values, with a static trial's offsets.
-std::optional<SubjectMeasurements> static_subject(const std::string& static_file, const Trial& trial, bool flat_foot) {
-    if (static_file.empty()) return std::nullopt;
-    SubjectMeasurements m = measurements_from_processing(trial);
-    PigOptions po;
-    po.flat_foot = flat_foot;
-    const PigStatic st = pig_static(load(static_file), m, po);
-    warn(static_file, st.warnings);
-    apply_static(m, st, static_file);
+// The subject of --model pig (pig_measurements): the trial's PROCESSING values, a static trial's
+// offsets, and the --set values over both; nullopt when there is neither (PROCESSING alone). The
+// static trial's warnings are printed.
+std::optional<SubjectMeasurements> pig_subject(const Opts& o, const std::string& static_file, const Trial& trial) {
+    if (static_file.empty() && o.settings.empty()) return std::nullopt;
+    std::optional<Trial> st;
+    if (!static_file.empty()) st = read_c3d(static_file);
+    PigInputs in;
+    in.static_trial = st ? &*st : nullptr;
+    in.settings = o.settings;
+    in.options.flat_foot = o.flat_foot;
+    PigRun run;
+    SubjectMeasurements m = pig_measurements(trial, in, &run);
+    for (const auto& w : run.warnings) fmt::print(stderr, "gaitcmp: warning: {}\n", sanitize_utf8(w));
     return m;
 }
 
 std::vector<Recording> load_recordings(const std::vector<std::string>& files, const MarkerSet& ms, RecordingOptions ro,
-                                       const std::string& static_file, bool flat_foot) {
+                                       const Opts& o, const std::string& static_file) {
     std::vector<Recording> out;
     for (const auto& f : files) {
         // The recording's warnings begin with the file's reading warnings: printed here, once.
         const Trial t = read_c3d(f);
-        ro.subject = static_subject(static_file, t, flat_foot);
+        ro.subject = pig_subject(o, static_file, t);
         out.push_back(prepare_recording(t, ms, ro));
         print_recording_warnings(out.back());
     }
@@ -138,6 +145,9 @@ void register_options(CLI::App* cmd, Opts& o) {
     cmd->add_option("--static-a", o.static_a, "With --model pig: static trial of A's subject (its offsets replace PROCESSING's)");
     cmd->add_option("--static-b", o.static_b, "With --model pig: static trial of B's subject");
     cmd->add_flag("--flat-foot", o.flat_foot, "With --static-a/-b: the flat-foot option of the static calibration");
+    cmd->add_option("--set", o.settings, "With --model pig: NAME=VALUE subject measurement for every recording, e.g. "
+                                         "MarkerDiameter=16 (repeatable; overrides PROCESSING and the static trial)")
+        ->check(subject_setting());
     cmd->add_option("--normative", o.normative, "Normative data: a file, or a name (schwartz2008) in the shared data");
     cmd->add_option("--normative-speed", o.normative_speed, "Speed group of the normative data")
         ->check(CLI::IsMember({"VerySlow", "Slow", "Free", "Fast", "VeryFast"}))->capture_default_str();
@@ -198,8 +208,8 @@ void run_compare(const Opts& o, const std::string& command_line) {
     const MarkerSet ms = load_markerset(o.markerset);
     const std::vector<std::string> files_a = sets ? o.files : std::vector<std::string>{o.files[0]};
     const std::vector<std::string> files_b = sets ? o.vs : std::vector<std::string>{o.files[1]};
-    const std::vector<Recording> a = load_recordings(files_a, ms, ro_a, o.static_a, o.flat_foot);
-    const std::vector<Recording> b = load_recordings(files_b, ms, ro_b, o.static_b, o.flat_foot);
+    const std::vector<Recording> a = load_recordings(files_a, ms, ro_a, o, o.static_a);
+    const std::vector<Recording> b = load_recordings(files_b, ms, ro_b, o, o.static_b);
     const Comparison cmp = sets ? compare_conditions(a, b, co) : compare_recordings(a[0], b[0], co);
     for (const auto& w : cmp.warnings) fmt::print(stderr, "gaitcmp: warning: {}\n", sanitize_utf8(w));
 

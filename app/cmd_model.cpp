@@ -5,28 +5,12 @@
 #include <memory>
 
 #include "cli.hpp"
+#include "cli_options.hpp"
 #include "gaitcmp/c3d.hpp"
 #include "gaitcmp/export.hpp"
 #include "gaitcmp/model.hpp"
 
 namespace gaitcmp::cli {
-
-namespace {
-
-std::string check_setting(const std::string& s) {
-    const auto eq = s.find('=');
-    if (eq == std::string::npos || eq == 0) return fmt::format("'{}' is not NAME=VALUE", s);
-    try {
-        std::size_t used = 0;
-        const double v = std::stod(s.substr(eq + 1), &used);
-        if (used != s.size() - eq - 1 || !std::isfinite(v)) throw std::invalid_argument("");
-    } catch (const std::exception&) {
-        return fmt::format("'{}': the value is not a number", s);
-    }
-    return {};
-}
-
-}  // namespace
 
 void add_model(CLI::App& app) {
     struct Opts {
@@ -40,7 +24,7 @@ void add_model(CLI::App& app) {
     cmd->add_option("--static", o->static_file, "Static calibration trial: computes the foot offsets (and inter-ASIS distance)");
     cmd->add_option("--subject", o->subject, "Vicon subject file (.vsk): overrides the trial's PROCESSING values");
     cmd->add_option("--set", o->settings, "NAME=VALUE subject measurement, e.g. MarkerDiameter=16 (repeatable; overrides all)")
-        ->check(CLI::Validator(check_setting, "NAME=VALUE"));
+        ->check(subject_setting());
     cmd->add_flag("--flat-foot", o->flat_foot, "Static calibration with the flat-foot option");
     cmd->add_option("--format", o->format, "json or csv")->check(CLI::IsMember({"json", "csv"}))->capture_default_str();
     cmd->add_option("-o,--output", o->out, "Output file (default: stdout)");

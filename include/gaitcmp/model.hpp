@@ -127,8 +127,11 @@ struct PigRun {
 };
 
 // The measurements in order of precedence: the dynamic trial's PROCESSING group, then the .vsk, then
-// the settings; with a static trial, its offsets, and the settings once more so they still win; then
-// the dynamic model. Throws Error as the steps do.
+// the settings; with a static trial, its offsets, and the settings once more so they still win.
+// With `run`, the calibration, its source and the static trial's warnings go there. Throws Error as
+// the steps do.
+SubjectMeasurements pig_measurements(const Trial& dynamic, const PigInputs& inputs, PigRun* run = nullptr);
+// pig_measurements, then the dynamic model.
 PigRun run_pig(const Trial& dynamic, const PigInputs& inputs);
 
 // The trial with every valid output added as a point (angles as x/y/z in degrees), named as Vicon

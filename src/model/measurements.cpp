@@ -101,20 +101,28 @@ void apply_setting(SubjectMeasurements& m, std::string_view setting) {
     m.set(processing_name(setting.substr(0, eq)), *v, "--set");
 }
 
-PigRun run_pig(const Trial& dynamic, const PigInputs& inputs) {
-    PigRun run;
-    run.warnings = dynamic.warnings;
+SubjectMeasurements pig_measurements(const Trial& dynamic, const PigInputs& inputs, PigRun* run) {
     SubjectMeasurements subject = measurements_from_processing(dynamic);
     if (inputs.vsk) merge_vsk(subject, *inputs.vsk);
     for (const auto& s : inputs.settings) apply_setting(subject, s);
     if (const Trial* st = inputs.static_trial) {
-        run.static_source = st->source;
-        for (const auto& w : st->warnings) run.warnings.push_back(st->source + ": " + w);
-        run.calibration = pig_static(*st, subject, inputs.options);
-        apply_static(subject, *run.calibration, st->source);
+        PigStatic calibration = pig_static(*st, subject, inputs.options);
+        apply_static(subject, calibration, st->source);
         for (const auto& s : inputs.settings) apply_setting(subject, s);
-        for (const auto& w : run.calibration->warnings) run.warnings.push_back(st->source + ": " + w);
+        if (run) {
+            run->static_source = st->source;
+            for (const auto& w : st->warnings) run->warnings.push_back(st->source + ": " + w);
+            for (const auto& w : calibration.warnings) run->warnings.push_back(st->source + ": " + w);
+            run->calibration = std::move(calibration);
+        }
     }
+    return subject;
+}
+
+PigRun run_pig(const Trial& dynamic, const PigInputs& inputs) {
+    PigRun run;
+    run.warnings = dynamic.warnings;
+    const SubjectMeasurements subject = pig_measurements(dynamic, inputs, &run);
     run.result = pig_dynamic(dynamic, subject);
     // A setting the model never read (a misspelt name, or a measurement of the upper body) changes
     // nothing: said, so that `--set MarkerDiamter=16` is not taken for a result.

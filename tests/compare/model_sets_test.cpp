@@ -129,6 +129,42 @@ TEST(CompareModel, PigAgreesWithTheStoredOutputsWithinTheModelsAccuracy) {
     EXPECT_GT(compared, 30u * 2 * 100);
 }
 
+// --set gives every recording's subject a measurement, as `model --set` does: the -Full and -One
+// subjects were processed with 16 mm markers (docs/model.md), and with --set MarkerDiameter=16 the
+// comparison of their Plug-in Gait angles equals that of Vicon's stored ones to 0.001 deg (without
+// it, 0.62 deg), and the model's advice to give it is gone.
+TEST(CompareModel, SetGivesEveryRecordingsSubjectAMeasurement) {
+    GAITCMP_REQUIRE_SHARED(full, kFull);
+    GAITCMP_REQUIRE_SHARED(one, kOne);
+    TempDir tmp;
+    const std::string ranges = "--range-a 203:306 --range-b 344:473 --no-plots";
+    const RunResult pig =
+        gaitcmp_compare(fmt::format("{} {} --model pig --set MarkerDiameter=16 {} -o {}", q(full), q(one), ranges, q(tmp / "pig")));
+    ASSERT_EQ(pig.status, 0) << pig.err;
+    EXPECT_EQ(pig.err.find("give --set MarkerDiameter=16"), std::string::npos) << pig.err;
+    const RunResult file = gaitcmp_compare(fmt::format("{} {} --model file {} -o {}", q(full), q(one), ranges, q(tmp / "file")));
+    ASSERT_EQ(file.status, 0) << file.err;
+    const auto p = csv_columns(read_text(tmp / "pig" / "differences.csv"));
+    const auto f = csv_columns(read_text(tmp / "file" / "differences.csv"));
+    std::size_t compared = 0;
+    for (const auto& output : kOutputs)
+        for (char axis : {'X', 'Y', 'Z'})
+            for (const char* role : {"A", "B"}) {
+                const std::string col = fmt::format("{}.{}_{}", output, axis, role);
+                ASSERT_TRUE(p.contains(col) && f.contains(col)) << col;
+                for (std::size_t i = 0; i < f.at(col).size(); ++i) {
+                    if (std::isnan(f.at(col)[i])) continue;
+                    EXPECT_NEAR(p.at(col)[i], f.at(col)[i], 0.001) << col << " sample " << i;
+                    ++compared;
+                }
+            }
+    EXPECT_GT(compared, 30u * 2 * 100);
+    // Without --model pig it means nothing: a command-line error.
+    const RunResult paper = gaitcmp_compare(fmt::format("{} {} --set MarkerDiameter=16 --no-plots", q(full), q(one)));
+    EXPECT_EQ(paper.status, 1);
+    EXPECT_NE(paper.err.find("--set: subject measurements need --model pig"), std::string::npos) << paper.err;
+}
+
 TEST(CompareSets, PooledCyclesSpmGpsFiguresAndReport) {
     GAITCMP_REQUIRE_SHARED(full, kFull);
     GAITCMP_REQUIRE_SHARED(m3, kMotion3);
