@@ -54,7 +54,8 @@ struct FileResult {
 };
 
 const char* const kTrialsHeader =
-    "file,status,error,point_rate_hz,frames,markers,analog_channels,events_source,cycles_left,cycles_right,read_warnings,angles\n";
+    "file,status,error,point_rate_hz,frames,markers,analog_channels,events_source,cycles_left,cycles_right,read_warnings,angles,"
+    "warnings\n";
 const char* const kCyclesHeader =
     "file,side,cycle,start_frame,end_frame,foot_off_frame,duration_s,stance_pct,cadence_steps_per_min,stride_length_mm,"
     "speed_m_s,double_support_pct\n";
@@ -161,10 +162,10 @@ FileResult process_file(const InputFile& in, const Analysis& an) {
     try {
         t = std::make_unique<Trial>(read_c3d(in.path));
     } catch (...) {
-        r.trial_row = fmt::format("{},unreadable,{},,,,,,,,,\n", file_cell, csv_text(message_of(std::current_exception())));
+        r.trial_row = fmt::format("{},unreadable,{},,,,,,,,,,\n", file_cell, csv_text(message_of(std::current_exception())));
         return r;
     }
-    std::string status = "ok", error, source;
+    std::string status = "ok", error, source, warnings;
     std::size_t left = 0, right = 0;
     try {
         const GaitEvents ev = gait_events(*t, an.events);
@@ -173,6 +174,10 @@ FileResult process_file(const InputFile& in, const Analysis& an) {
         const auto cycles = complete_cycles(*t, cyc, left, right);
         std::size_t k_left = 0, k_right = 0;
         for (const auto& c : cycles) r.cycle_rows.push_back(cycle_row(file_cell, c, c.side == Side::Left ? ++k_left : ++k_right));
+        // What `gaitcmp cycles` warns about (a foot left out, gaps, a treadmill guess), " | " between.
+        std::vector<std::string> all = ev.warnings;
+        all.insert(all.end(), cyc.warnings.begin(), cyc.warnings.end());
+        for (const auto& w : all) warnings += (warnings.empty() ? "" : " | ") + sanitize_utf8(w);
     } catch (...) {
         status = "no cycles";
         error = message_of(std::current_exception());
@@ -187,9 +192,9 @@ FileResult process_file(const InputFile& in, const Analysis& an) {
             angles_cell = "error: " + message_of(std::current_exception());
         }
     }
-    r.trial_row = fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", file_cell, status, csv_text(error), csv_number(t->point_rate_hz),
-                              t->frame_count, t->point_count(), t->analog_count(), csv_text(source), left, right,
-                              t->warnings.size(), csv_text(sanitize_utf8(angles_cell)));
+    r.trial_row = fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", file_cell, status, csv_text(error),
+                              csv_number(t->point_rate_hz), t->frame_count, t->point_count(), t->analog_count(), csv_text(source),
+                              left, right, t->warnings.size(), csv_text(sanitize_utf8(angles_cell)), csv_text(warnings));
     return r;
 }
 

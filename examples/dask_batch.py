@@ -25,7 +25,7 @@ import dask.bag as db
 import gaitcmp
 
 TRIALS_HEADER = ("file,status,error,point_rate_hz,frames,markers,analog_channels,events_source,"
-                 "cycles_left,cycles_right,read_warnings,angles\n")
+                 "cycles_left,cycles_right,read_warnings,angles,warnings\n")
 CYCLES_HEADER = ("file,side,cycle,start_frame,end_frame,foot_off_frame,duration_s,stance_pct,"
                  "cadence_steps_per_min,stride_length_mm,speed_m_s,double_support_pct\n")
 NUMBER_FIELDS = ("duration_s", "stance_pct", "cadence_steps_per_min", "stride_length_mm", "speed_m_s",
@@ -63,8 +63,8 @@ def process(item, source="auto", method="coordinate"):
     try:
         trial = gaitcmp.read_c3d(path)
     except Exception as e:  # noqa: BLE001 - a bad file is a row, as in gaitcmp batch
-        return {"trial": f"{cell},unreadable,{gaitcmp.csv_text(str(e))},,,,,,,,,\n", "cycles": []}
-    status, error, rows, counts = "ok", "", [], {"Left": 0, "Right": 0}
+        return {"trial": f"{cell},unreadable,{gaitcmp.csv_text(str(e))},,,,,,,,,,\n", "cycles": []}
+    status, error, rows, counts, warnings = "ok", "", [], {"Left": 0, "Right": 0}, ""
     try:
         doc = gaitcmp.cycles(trial, source=source, method=method)
         events_source = doc["events_source"]
@@ -75,6 +75,7 @@ def process(item, source="auto", method="coordinate"):
             off = "" if c["foot_off_frame"] is None else str(c["foot_off_frame"])
             rows.append(",".join([cell, c["side"], str(c["number"]), str(c["start_frame"]), str(c["end_frame"]), off]
                                  + [number(c[k]) for k in NUMBER_FIELDS]) + "\n")
+        warnings = " | ".join(doc["warnings"])  # the events' then the cycles', as gaitcmp batch
     except Exception as e:  # noqa: BLE001
         status, error = "no cycles", str(e)
         try:  # where the events came from, when the failure was in the cycles
@@ -83,7 +84,8 @@ def process(item, source="auto", method="coordinate"):
             events_source = ""
     row = ",".join([cell, status, gaitcmp.csv_text(error), number(trial.point_rate), str(trial.frames),
                     str(len(trial.point_labels)), str(len(trial.analog_labels)), gaitcmp.csv_text(events_source),
-                    str(counts["Left"]), str(counts["Right"]), str(len(trial.warnings)), ""]) + "\n"
+                    str(counts["Left"]), str(counts["Right"]), str(len(trial.warnings)), "",
+                    gaitcmp.csv_text(warnings)]) + "\n"
     return {"trial": row, "cycles": rows}
 
 
