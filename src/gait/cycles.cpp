@@ -171,6 +171,26 @@ GaitCycle stride(const Trial& trial, Side side, const SideEvents& ev, std::size_
     return c;
 }
 
+// Walking alternates the feet: the other foot strikes once inside each stride, near its middle
+// (Perry & Burnfield 2010: opposite initial contact at 50 %). Where the other foot's events cover
+// the stride (one at or before its start, one at or after its end) and none of its strikes falls
+// strictly inside, the stride is no walking stride: left and right strikes on the same frames (a
+// time-normalised file such as Analysis.c3d), or a foot marked twice. Irregular, with a warning.
+// The other side's events not covering the stride (a side marked from later on) is not judged.
+void mark_unalternated(GaitCycle& c, const SideEvents& ev, std::vector<std::string>& warnings) {
+    if (!c.complete || ev.other_fs.empty()) return;
+    std::vector<int> other = ev.other_fs;
+    other.insert(other.end(), ev.other_fo.begin(), ev.other_fo.end());
+    const auto [lo, hi] = std::minmax_element(other.begin(), other.end());
+    if (*lo > c.start_frame || *hi < c.end_frame) return;
+    if (std::any_of(ev.other_fs.begin(), ev.other_fs.end(), [&](int f) { return f > c.start_frame && f < c.end_frame; })) return;
+    c.complete = false;
+    c.status = CycleStatus::Irregular;
+    warnings.push_back(fmt::format("{} stride {}-{}: the other foot does not strike within it, though its events span it; "
+                                   "not counted (walking alternates the feet)",
+                                   side_word(c.side), c.start_frame, c.end_frame));
+}
+
 // A stride far longer or shorter than the side's median hides a missed or spurious strike.
 void mark_irregular(std::vector<GaitCycle>& side_cycles) {
     std::vector<double> d;
@@ -201,7 +221,10 @@ GaitCycles gait_cycles(const Trial& trial, const GaitEvents& events) {
         if (!ev.fs.empty() && ev.fs.front() > trial.first_frame)
             side_cycles.push_back(fragment(side, trial.first_frame, ev.fs.front(), first_in(ev.fo, trial.first_frame, ev.fs.front()),
                                            CycleStatus::Initiation, rate));
-        for (std::size_t k = 0; k + 1 < ev.fs.size(); ++k) side_cycles.push_back(stride(trial, side, ev, k, heel, floor_v, rate, scale));
+        for (std::size_t k = 0; k + 1 < ev.fs.size(); ++k) {
+            side_cycles.push_back(stride(trial, side, ev, k, heel, floor_v, rate, scale));
+            mark_unalternated(side_cycles.back(), ev, out.warnings);
+        }
         mark_irregular(side_cycles);
         // Gait termination: what follows the last foot strike.
         if (!ev.fs.empty() && ev.fs.back() < trial.last_frame())

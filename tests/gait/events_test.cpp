@@ -117,6 +117,33 @@ TEST(Cycles, StanceDoubleSupportAndCadenceFollowFromTheEvents) {
     ASSERT_EQ(c.complete(Side::Right).size(), 1u);
 }
 
+// Walking alternates the feet: a stride inside which the other foot, whose events span it, never
+// strikes is not counted (Analysis.c3d, time-normalised, has left and right strikes on frames 1
+// and 101). A side marked only from later on is not held against the stride.
+TEST(Cycles, AStrideTheOtherFootDoesNotStrikeInIsNotCounted) {
+    using enum GaitEventType;
+    Trial t;
+    t.point_rate_hz = 100;
+    t.first_frame = 1;
+    t.frame_count = 400;
+    const GaitEvents same = events_of({{Side::Left, FootStrike, 1}, {Side::Right, FootStrike, 1}, {Side::Left, FootOff, 60},
+                                       {Side::Right, FootOff, 60}, {Side::Left, FootStrike, 101}, {Side::Right, FootStrike, 101}});
+    const GaitCycles c = gait_cycles(t, same);
+    EXPECT_TRUE(c.complete(Side::Left).empty());
+    EXPECT_TRUE(c.complete(Side::Right).empty());
+    ASSERT_FALSE(c.warnings.empty());
+    EXPECT_EQ(c.warnings[0], "left stride 1-101: the other foot does not strike within it, though its events span it; not counted "
+                             "(walking alternates the feet)");
+    // The right foot strikes at 51: both alternate, the left stride counts.
+    const GaitEvents alternating = events_of({{Side::Left, FootStrike, 1}, {Side::Right, FootOff, 10}, {Side::Right, FootStrike, 51},
+                                              {Side::Left, FootOff, 60}, {Side::Left, FootStrike, 101}, {Side::Right, FootOff, 110}});
+    EXPECT_EQ(gait_cycles(t, alternating).complete(Side::Left).size(), 1u);
+    // Right events only after the stride: not judged.
+    const GaitEvents later = events_of({{Side::Left, FootStrike, 1}, {Side::Left, FootOff, 60}, {Side::Left, FootStrike, 101},
+                                        {Side::Right, FootStrike, 150}, {Side::Right, FootOff, 210}});
+    EXPECT_EQ(gait_cycles(t, later).complete(Side::Left).size(), 1u);
+}
+
 TEST(Cycles, SelectionAndTheSideWithoutACycleIsNamed) {
     using enum GaitEventType;
     Trial t;
