@@ -25,5 +25,7 @@ std::vector<std::string> side_labels(Side side, const std::vector<std::string_vi
 
 // Spellings of the heel landmark (after the side prefix).
 inline const std::vector<std::string_view> kHeelBodies{"HEE", "HEEL", "HEL"};
+// Spellings of the toe (forefoot) landmark: Plug-in Gait's TOE over the second metatarsal head.
+inline const std::vector<std::string_view> kToeBodies{"TOE", "MET", "MT2", "META", "MH2"};
 
 }  // namespace gaitcmp::gait_detail

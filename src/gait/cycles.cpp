@@ -60,6 +60,31 @@ std::optional<std::size_t> heel_marker(const Trial& t, Side side) {
     return t.find_preferred_marker(labels);
 }
 
+// The foot's length as its markers give it: the median heel-toe marker distance over the frames
+// with both (file units); NaN without them.
+double foot_length(const Trial& t, Side side, std::optional<std::size_t> heel) {
+    const auto toe = t.find_preferred_marker(gait_detail::side_labels(side, gait_detail::kToeBodies));
+    if (!heel || !toe) return kNaN;
+    const MarkerView h = t.marker(*heel), o = t.marker(*toe);
+    std::vector<double> d;
+    for (std::size_t f = 0; f < t.frame_count; ++f)
+        if (h.is_valid(f) && o.is_valid(f))
+            d.push_back((h.xyz.col(static_cast<Eigen::Index>(f)) - o.xyz.col(static_cast<Eigen::Index>(f))).cast<double>().norm());
+    return gait_detail::median(d);
+}
+
+// A foot that moves less than its own length between two strikes has not stepped: a stride is
+// two steps, and even a shuffling one moves the foot well past its footprint. Such a "stride"
+// (sample21 steps down from a box and squats: 88 mm) is irregular, with a warning.
+void mark_no_step(GaitCycle& c, double foot_mm, std::vector<std::string>& warnings) {
+    if (!c.complete || !std::isfinite(foot_mm) || !(c.stride_length_mm < foot_mm)) return;
+    c.complete = false;
+    c.status = CycleStatus::Irregular;
+    warnings.push_back(fmt::format("{} stride {}-{}: the foot moves {:.0f} mm, less than its own length ({:.0f} mm heel to toe "
+                                   "marker); not counted (no step)",
+                                   side_word(c.side), c.start_frame, c.end_frame, c.stride_length_mm, foot_mm));
+}
+
 // Below this the floor is taken to stand still: over ground the heel marker of a flat foot drifts
 // horizontally by a few cm/s (0.03-0.04 m/s on the Vicon trials: soft tissue, marker wobble);
 // treadmill belts run at 0.2 m/s and more.
@@ -221,9 +246,11 @@ GaitCycles gait_cycles(const Trial& trial, const GaitEvents& events) {
         if (!ev.fs.empty() && ev.fs.front() > trial.first_frame)
             side_cycles.push_back(fragment(side, trial.first_frame, ev.fs.front(), first_in(ev.fo, trial.first_frame, ev.fs.front()),
                                            CycleStatus::Initiation, rate));
+        const double foot_mm = scale * foot_length(trial, side, heel);
         for (std::size_t k = 0; k + 1 < ev.fs.size(); ++k) {
             side_cycles.push_back(stride(trial, side, ev, k, heel, floor_v, rate, scale));
             mark_unalternated(side_cycles.back(), ev, out.warnings);
+            mark_no_step(side_cycles.back(), foot_mm, out.warnings);
         }
         mark_irregular(side_cycles);
         // Gait termination: what follows the last foot strike.

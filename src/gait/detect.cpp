@@ -46,7 +46,6 @@ std::optional<std::size_t> find_any(const Trial& trial, const std::vector<std::s
 
 // The forefoot marker: Plug-in Gait's toe marker sits on the second metatarsal head, other sets
 // call it a metatarsal marker ("r met" in the c3d.org-style lowercase sets).
-const std::vector<std::string_view> kToe{"TOE", "MET", "MT2", "META", "MH2"};
 const std::vector<std::string_view> kAsis{"ASI", "ASIS"};
 const std::vector<std::string_view> kPsis{"PSI", "PSIS"};
 
@@ -59,8 +58,8 @@ void find_foot_markers(const Trial& trial, EventMarkers& m, std::vector<std::str
     };
     find(m.left_heel, Side::Left, gait_detail::kHeelBodies, "heel", "LHEE");
     find(m.right_heel, Side::Right, gait_detail::kHeelBodies, "heel", "RHEE");
-    find(m.left_toe, Side::Left, kToe, "toe", "LTOE");
-    find(m.right_toe, Side::Right, kToe, "toe", "RTOE");
+    find(m.left_toe, Side::Left, gait_detail::kToeBodies, "toe", "LTOE");
+    find(m.right_toe, Side::Right, gait_detail::kToeBodies, "toe", "RTOE");
 }
 
 // A side is used when both its markers are in the file and, if the other side's both have a valid

@@ -31,12 +31,11 @@ struct Foot {
 };
 
 std::optional<Foot> find_foot(const Trial& trial, Side side) {
-    static const std::vector<std::string_view> kToeBodies{"TOE", "MET", "MT2", "META", "MH2"};
     auto find = [&](const std::vector<std::string_view>& bodies) {
         const std::vector<std::string> labels = side_labels(side, bodies);
         return trial.find_preferred_marker(labels);
     };
-    const auto heel = find(gait_detail::kHeelBodies), toe = find(kToeBodies);
+    const auto heel = find(gait_detail::kHeelBodies), toe = find(gait_detail::kToeBodies);
     if (!heel || !toe) return std::nullopt;
     return Foot{side, *heel, *toe};
 }

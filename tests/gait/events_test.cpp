@@ -144,6 +144,22 @@ TEST(Cycles, AStrideTheOtherFootDoesNotStrikeInIsNotCounted) {
     EXPECT_EQ(gait_cycles(t, later).complete(Side::Left).size(), 1u);
 }
 
+// A foot that moves less than its own length between two strikes has not stepped: c3d.org
+// sample21 steps down from a box and squats, and its second right "stride" moves the heel 88 mm
+// (its heel-toe markers are 228 mm apart). The first, 1.17 m, still counts.
+TEST(Cycles, AStrideShorterThanTheFootIsNoStep) {
+    GAITCMP_REQUIRE_SHARED(path, "c3d.org/sample21/sample21.c3d");
+    const Trial t = read_c3d(path);
+    const GaitCycles c = gait_cycles(t, gait_events(t));
+    const auto right = c.complete(Side::Right);
+    ASSERT_EQ(right.size(), 1u);
+    EXPECT_EQ(right[0].start_frame, 91);
+    EXPECT_GT(right[0].stride_length_mm, 1000.0);
+    EXPECT_TRUE(std::any_of(c.warnings.begin(), c.warnings.end(), [](const std::string& w) {
+        return w.find("right stride 362-564: the foot moves 88 mm, less than its own length (228 mm") != std::string::npos;
+    }));
+}
+
 TEST(Cycles, SelectionAndTheSideWithoutACycleIsNamed) {
     using enum GaitEventType;
     Trial t;
