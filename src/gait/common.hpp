@@ -25,7 +25,8 @@ std::vector<std::string> side_labels(Side side, const std::vector<std::string_vi
 
 // Spellings of the heel landmark (after the side prefix).
 inline const std::vector<std::string_view> kHeelBodies{"HEE", "HEEL", "HEL"};
-// Spellings of the toe (forefoot) landmark: Plug-in Gait's TOE over the second metatarsal head.
+// Spellings of the forefoot landmark: Plug-in Gait's toe marker sits on the second metatarsal head,
+// other sets call it a metatarsal marker ("r met" in the c3d.org-style lowercase sets).
 inline const std::vector<std::string_view> kToeBodies{"TOE", "MET", "MT2", "META", "MH2"};
 
 }  // namespace gaitcmp::gait_detail

@@ -44,8 +44,6 @@ std::optional<std::size_t> find_any(const Trial& trial, const std::vector<std::s
     return trial.find_preferred_marker(labels);
 }
 
-// The forefoot marker: Plug-in Gait's toe marker sits on the second metatarsal head, other sets
-// call it a metatarsal marker ("r met" in the c3d.org-style lowercase sets).
 const std::vector<std::string_view> kAsis{"ASI", "ASIS"};
 const std::vector<std::string_view> kPsis{"PSI", "PSIS"};
 
@@ -453,10 +451,6 @@ std::size_t strike_by_acceleration(std::size_t p, std::size_t best, const SideSi
     return peak;
 }
 
-// From Zeni's frame p to the heel's lowest point, the strike is the first frame where the heel has
-// reached the floor (within `contact_mm` of that lowest height; what follows is the heel pad being
-// compressed) and has stopped moving forward (speed below `heel_speed_mm_s`). p itself when the heel
-// only rises.
 // A foot can land toes first (a forefoot initial contact: toe walking, equinus; Perry & Burnfield
 // 2010): its toe tip is on the floor before the heel comes down, often 70-140 ms before. The
 // contact is then the first frame from Zeni's frame p to the heel's landing `heel` at which the tip
@@ -473,6 +467,11 @@ std::size_t toe_first_contact(std::size_t p, std::size_t heel, const SideSignals
     return heel;
 }
 
+// From Zeni's frame p to the heel's lowest point, the strike is the first frame where the heel has
+// reached the floor (within `contact_mm` of that lowest height; what follows is the heel pad being
+// compressed) and has stopped moving forward (speed below `heel_speed_mm_s`). p itself when the heel
+// only rises (with `by_acceleration`, strike_by_acceleration's frame instead). Either way, a toe tip
+// down before the heel makes the strike earlier (toe_first_contact).
 std::size_t refine_strike(std::size_t p, const SideSignals& s, const StrikeRefinement& r) {
     const std::size_t best = lowest_heel(p, s, r);
     if (r.by_acceleration) return toe_first_contact(p, strike_by_acceleration(p, best, s, r), s, r);
@@ -675,6 +674,7 @@ double median_stride_s(std::vector<std::size_t> strikes, double rate_hz) {
     for (std::size_t i = 1; i < strikes.size(); ++i) intervals.push_back(static_cast<double>(strikes[i] - strikes[i - 1]) / rate_hz);
     return std::clamp(gait_detail::median(intervals), 0.5, 2.0);
 }
+
 // No foot with both markers seen: names the markers that are never seen (c3d.org sample04's
 // Matt:LHEE and Matt:RHEE), rather than "no frame has the pelvis and a heel marker at once".
 void require_a_tracked_foot(const Trial& trial, const EventMarkers& m) {

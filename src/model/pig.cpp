@@ -95,7 +95,8 @@ void progression(const Markers& m, std::size_t frames, PigResult& r) {
     }
     Vec3 dir = first ? Vec3(*last - *first) : Vec3::UnitX();
     dir -= dir.dot(up) * up;
-    if (dir.norm() < 200.0) {
+    const bool standing = dir.norm() < 200.0;
+    if (standing) {
         dir = facing - facing.dot(up) * up;
         r.warnings.push_back("the pelvis moves less than 200 mm: the progression direction is the one it faces");
     }
@@ -105,9 +106,10 @@ void progression(const Markers& m, std::size_t frames, PigResult& r) {
     const double along = dir.dot(forward.unit());
     const double off_deg = std::atan2((dir - along * forward.unit()).norm(), along) * kDeg;
     if (off_deg > kOffAxisWarnDeg)
-        r.warnings.push_back(fmt::format("the pelvis travels {:.1f} deg from the lab's {}{} axis, which is the progression "
+        r.warnings.push_back(fmt::format("the pelvis {} {:.1f} deg from the lab's {}{} axis, which is the progression "
                                          "direction (as in Nexus): the pelvis and foot progression angles include those {:.1f} deg",
-                                         off_deg, r.progression_sign < 0 ? '-' : '+', "XYZ"[r.progression_axis], off_deg));
+                                         standing ? "faces" : "travels", off_deg, r.progression_sign < 0 ? '-' : '+',
+                                         "XYZ"[r.progression_axis], off_deg));
 }
 
 Axes lab_axes(const PigResult& r) {
