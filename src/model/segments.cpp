@@ -71,7 +71,11 @@ Markers find_markers(const Trial& t, bool with_heels) {
     m.lasi = require(t, "LASI", "pelvis");
     m.rasi = require(t, "RASI", "pelvis");
     const auto lpsi = t.find_marker("LPSI"), rpsi = t.find_marker("RPSI"), sacr = t.find_marker("SACR");
-    if (lpsi && rpsi) {
+    // The posterior markers by role: LPSI and RPSI, or SACR in their place (PiG guide); a pair in
+    // the file that is never tracked gives way to a tracked SACR, as the event detector does.
+    const bool psis_seen = lpsi && rpsi && t.has_valid_sample(*lpsi) && t.has_valid_sample(*rpsi);
+    const bool use_psis = lpsi && rpsi && (psis_seen || !sacr || !t.has_valid_sample(*sacr));
+    if (use_psis) {
         m.lpsi = marker_input(t, *lpsi);
         m.rpsi = marker_input(t, *rpsi);
     } else if (sacr) {

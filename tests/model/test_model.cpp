@@ -404,6 +404,42 @@ TEST(PigAnalytic, MissingMarkerFramesGiveNoValueOnlyWhereNeeded) {
     }
 }
 
+// Markers chosen by role fall back when the preferred one is never tracked (issue 12): a trial whose
+// LPSI has no valid sample but whose SACR is tracked uses SACR, as a trial with SACR alone does.
+TEST(PigAnalytic, AnUntrackedPsisGivesWayToATrackedSacrum) {
+    GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-One.c3d");
+    Trial t = read_c3d(path);
+    const std::size_t l = *t.find_marker("LPSI"), r = *t.find_marker("RPSI"), s = *t.find_marker("T10");
+    for (std::size_t f = 0; f < t.frame_count; ++f) {
+        const MarkerView a = t.marker(l), b = t.marker(r);
+        if (!a.is_valid(f) || !b.is_valid(f)) {
+            t.set_invalid(s, f);
+            continue;
+        }
+        const Eigen::Vector3f mid = 0.5f * (a.xyz.col(static_cast<Eigen::Index>(f)) + b.xyz.col(static_cast<Eigen::Index>(f)));
+        t.set_point(s, f, mid.x(), mid.y(), mid.z(), 0.0f);
+    }
+    t.point_labels[s] = "SACR";
+    Trial sacrum_only = t;
+    sacrum_only.point_labels[l] = "XLPSI";
+    sacrum_only.point_labels[r] = "XRPSI";
+    const PigResult expected = pig_dynamic(sacrum_only, subject_of(sacrum_only, 16.0));
+    for (std::size_t f = 0; f < t.frame_count; ++f) t.set_invalid(l, f);
+    const PigResult got = pig_dynamic(t, subject_of(t, 16.0));
+    std::size_t compared = 0;
+    for (const char* name : {"LPelvisAngles", "RHipAngles", "LHJC"}) {
+        const ModelOutput* a = expected.find(name);
+        const ModelOutput* b = got.find(name);
+        for (std::size_t f = 0; f < t.frame_count; ++f) {
+            ASSERT_EQ(a->valid[f], b->valid[f]) << name << " " << f;
+            if (!a->valid[f]) continue;
+            ++compared;
+            for (int k = 0; k < 3; ++k) EXPECT_EQ(a->values[f][k], b->values[f][k]) << name;
+        }
+    }
+    EXPECT_GT(compared, 600u);
+}
+
 TEST(PigErrors, MarkerAbsentFromTheFileIsNamed) {
     GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-One.c3d");
     Trial t = read_c3d(path);
