@@ -167,20 +167,29 @@ FileResult process_file(const InputFile& in, const Analysis& an) {
     }
     std::string status = "ok", error, source, warnings;
     std::size_t left = 0, right = 0;
+    // What `gaitcmp cycles` warns about (a foot left out, gaps, a treadmill guess, not walking), " | "
+    // between: the events' and the cycles' on an `ok` row, the events' when the cycles failed.
+    auto join = [](const std::vector<std::string>& ws) {
+        std::string out;
+        for (const auto& w : ws) out += (out.empty() ? "" : " | ") + sanitize_utf8(w);
+        return out;
+    };
+    std::vector<std::string> event_warnings;
     try {
         const GaitEvents ev = gait_events(*t, an.events);
         source = ev.source_used;
+        event_warnings = ev.warnings;
         const GaitCycles cyc = gait_cycles(*t, ev);
         const auto cycles = complete_cycles(*t, cyc, left, right);
         std::size_t k_left = 0, k_right = 0;
         for (const auto& c : cycles) r.cycle_rows.push_back(cycle_row(file_cell, c, c.side == Side::Left ? ++k_left : ++k_right));
-        // What `gaitcmp cycles` warns about (a foot left out, gaps, a treadmill guess), " | " between.
         std::vector<std::string> all = ev.warnings;
         all.insert(all.end(), cyc.warnings.begin(), cyc.warnings.end());
-        for (const auto& w : all) warnings += (warnings.empty() ? "" : " | ") + sanitize_utf8(w);
+        warnings = join(all);
     } catch (...) {
         status = "no cycles";
         error = message_of(std::current_exception());
+        warnings = join(event_warnings);
     }
     r.ok = status == "ok";
     std::string angles_cell;

@@ -117,8 +117,13 @@ std::vector<Recording> load_recordings(const std::vector<std::string>& files, co
     for (const auto& f : files) {
         // The recording's warnings begin with the file's reading warnings: printed here, once.
         const Trial t = read_c3d(f);
-        ro.subject = pig_subject(o, static_file, t);
-        out.push_back(prepare_recording(t, ms, ro));
+        try {
+            ro.subject = pig_subject(o, static_file, t);
+            out.push_back(prepare_recording(t, ms, ro));
+        } catch (const Error&) {
+            warn(t.source, t.warnings);  // why the file may be short of what was asked (a truncated trial)
+            throw;
+        }
         print_recording_warnings(out.back());
     }
     return out;

@@ -78,8 +78,9 @@ def process(item, source="auto", method="coordinate"):
         warnings = " | ".join(doc["warnings"])  # the events' then the cycles', as gaitcmp batch
     except Exception as e:  # noqa: BLE001
         status, error = "no cycles", str(e)
-        try:  # where the events came from, when the failure was in the cycles
-            events_source = gaitcmp.events(trial, source=source, method=method)["source"]
+        try:  # where the events came from, and their warnings, when the failure was in the cycles
+            ev = gaitcmp.events(trial, source=source, method=method)
+            events_source, warnings = ev["source"], " | ".join(ev["warnings"])
         except Exception:  # noqa: BLE001
             events_source = ""
     row = ",".join([cell, status, gaitcmp.csv_text(error), number(trial.point_rate), str(trial.frames),

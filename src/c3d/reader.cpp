@@ -572,7 +572,9 @@ void Reader::resolve_layout() {
     std::size_t n = static_cast<std::size_t>(frames);
     if (probe_) {
         if (frame_bytes == 0) n = std::min(n, header_frames_);
-        const std::size_t most = std::numeric_limits<std::size_t>::max();
+        // A size past 64 bits saturates one below SIZE_MAX, which needed_bytes() keeps for "cannot be
+        // known": it is then more than any memory, and refused as such.
+        const std::size_t most = std::numeric_limits<std::size_t>::max() - 1;
         needed_ = frame_bytes > 0 && n > (most - data_offset_) / frame_bytes ? most : data_offset_ + n * frame_bytes;
         return;
     }

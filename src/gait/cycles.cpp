@@ -96,9 +96,11 @@ constexpr double kMovingFloorMmS = 100.0;
 // flat runs from about 8% to heel off at about 30%, Perry & Burnfield 2010, though the heel marker
 // often starts to rise earlier, which the vertical axis leaves out); the component-wise median over
 // both sides' strides, or zero when its speed is below kMovingFloorMmS. Without the pelvis markers
-// the vertical axis is unknown: zero, with a warning when the heels do move (3-D median).
+// the vertical axis is unknown: zero, with a warning when the heels do move (3-D median), and
+// `known` false (the strides measured in the lab may be a belt's, not the foot's).
 Eigen::Vector3d floor_velocity(const Trial& t, const GaitEvents& events, double rate, double scale,
-                               std::vector<std::string>& warnings) {
+                               std::vector<std::string>& warnings, bool& known) {
+    known = true;
     std::optional<Eigen::Vector3d> up;
     try {
         up = vertical_axis(t);
@@ -128,6 +130,7 @@ Eigen::Vector3d floor_velocity(const Trial& t, const GaitEvents& events, double 
         warnings.push_back(fmt::format("the heels move at {:.2f} m/s while the feet are flat, but without the pelvis markers a "
                                        "treadmill belt cannot be told from the heel rising: strides are measured in the lab",
                                        scale * out.norm() / 1000.0));
+        known = false;
         return Eigen::Vector3d::Zero();
     }
     return out;
@@ -234,7 +237,8 @@ GaitCycles gait_cycles(const Trial& trial, const GaitEvents& events) {
     GaitCycles out;
     const double rate = trial.point_rate_hz > 0 ? trial.point_rate_hz : 100.0;
     const double scale = trial.mm_per_point_unit();
-    const Eigen::Vector3d floor_v = floor_velocity(trial, events, rate, scale, out.warnings);
+    bool floor_known = true;
+    const Eigen::Vector3d floor_v = floor_velocity(trial, events, rate, scale, out.warnings, floor_known);
     out.floor_speed_m_s = scale * floor_v.norm() / 1000.0;
     for (Side side : kSides) {
         const Side other = side == Side::Left ? Side::Right : Side::Left;
@@ -246,7 +250,8 @@ GaitCycles gait_cycles(const Trial& trial, const GaitEvents& events) {
         if (!ev.fs.empty() && ev.fs.front() > trial.first_frame)
             side_cycles.push_back(fragment(side, trial.first_frame, ev.fs.front(), first_in(ev.fo, trial.first_frame, ev.fs.front()),
                                            CycleStatus::Initiation, rate));
-        const double foot_mm = scale * foot_length(trial, side, heel);
+        // Strides measured in the lab over a belt of unknown speed say nothing about the steps.
+        const double foot_mm = floor_known ? scale * foot_length(trial, side, heel) : kNaN;
         for (std::size_t k = 0; k + 1 < ev.fs.size(); ++k) {
             side_cycles.push_back(stride(trial, side, ev, k, heel, floor_v, rate, scale));
             mark_unalternated(side_cycles.back(), ev, out.warnings);

@@ -44,14 +44,29 @@ Eigen::MatrixXd channel_data(const Trial& trial, const PlateDescription& d) {
 
 // Below this, a vertical force is no one's weight: 10 kg, lighter than anyone who walks in a gait lab.
 constexpr double kLightestWalkerN = 98.0;
-// How much nearer zero than the ZERO frames an empty plate may read (noise and drift; plate noise is ~1 N).
+// How much less load than in the ZERO frames an empty plate may read (noise and drift; plate noise
+// is ~1 N).
 constexpr double kEmptyLevelN = 10.0;
 
+// Whether the ZERO frames' vertical reading `fz` is the plate's empty level: no sample of the trial
+// reads less load than it by more than kEmptyLevelN. The load's direction is that of the sample
+// farthest from `fz` (the largest load); an offset may have either sign.
+bool is_empty_level(const Eigen::MatrixXd& c, int type, double fz) {
+    auto vertical = [&](Eigen::Index col) { return type == 3 ? c.col(col).segment(4, 4).sum() : c(2, col); };
+    double farthest = 0.0;
+    for (Eigen::Index col = 0; col < c.cols(); ++col)
+        if (std::abs(vertical(col) - fz) > std::abs(farthest)) farthest = vertical(col) - fz;
+    const double load_sign = farthest < 0 ? -1.0 : 1.0;
+    for (Eigen::Index col = 0; col < c.cols(); ++col)
+        if (load_sign * (vertical(col) - fz) < -kEmptyLevelN) return false;
+    return true;
+}
+
 // Subtracts each (calibrated) channel's mean over the ZERO frames. The frames must be unloaded. A
-// baseline whose vertical force is below kReversedLoadN is; one up to kLightestWalkerN is too when
-// the plate never reads nearer zero elsewhere in the trial (that level is the empty plate's offset:
-// sample18's plates read 57 and 69 N whenever no one is on them). Otherwise someone stood on the
-// plate in those frames: no baseline is subtracted, with a warning.
+// baseline whose vertical force is below kReversedLoadN is; one up to kLightestWalkerN is too when it
+// is the plate's empty level (is_empty_level: that is its offset; sample18's plates read 57 and 68 N
+// whenever no one is on them). Otherwise someone stood on the plate in those frames: no baseline is
+// subtracted, with a warning.
 void subtract_baseline(Eigen::MatrixXd& c, const std::optional<ZeroRange>& zero, ForcePlate& plate,
                        std::vector<std::string>& warnings) {
     if (!zero || zero->end_sample <= zero->first_sample || zero->end_sample > static_cast<std::size_t>(c.cols())) return;
@@ -59,12 +74,9 @@ void subtract_baseline(Eigen::MatrixXd& c, const std::optional<ZeroRange>& zero,
     const auto n = static_cast<Eigen::Index>(zero->end_sample - zero->first_sample);
     const Eigen::VectorXd baseline = c.middleCols(first, n).rowwise().mean();
     if (!baseline.allFinite()) return;
-    auto vertical = [&](Eigen::Index col) { return plate.type == 3 ? c.col(col).segment(4, 4).sum() : c(2, col); };
     const double fz = plate.type == 3 ? baseline.segment(4, 4).sum() : baseline(2);
     if (std::abs(fz) > kReversedLoadN) {
-        double nearest_zero = std::abs(fz);
-        for (Eigen::Index col = 0; col < c.cols(); ++col) nearest_zero = std::min(nearest_zero, std::abs(vertical(col)));
-        if (std::abs(fz) >= kLightestWalkerN || nearest_zero < std::abs(fz) - kEmptyLevelN) {
+        if (std::abs(fz) >= kLightestWalkerN || !is_empty_level(c, plate.type, fz)) {
             warnings.push_back(fmt::format("force plate {}: the FORCE_PLATFORM:ZERO frames carry a load ({:.0f} N vertical); "
                                            "no baseline is subtracted",
                                            plate.number, std::abs(fz)));

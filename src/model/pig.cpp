@@ -237,12 +237,13 @@ void pig_dynamic(const Trial& trial, const SubjectMeasurements& subject, PigResu
     if (!has_iad) r.warnings.push_back("no InterAsisDistance: measured as the mean LASI-RASI distance of this trial");
     progression(m, n, r);
     const Axes lab = lab_axes(r);
+    const double mm_per_unit = trial.mm_per_point_unit();
     reset_outputs(r.outputs, n);
     ViconHipCheck check(trial);
     SegmentFrame s;
     for (std::size_t f = 0; f < n; ++f) {
         compute_segments(m, p, f, s);
-        store_frame(s, lab, f, trial.mm_per_point_unit(), r.outputs);
+        store_frame(s, lab, f, mm_per_unit, r.outputs);
         if (check.active) check.add(s, f);
     }
     if (auto w = check.warning(*r.subject.value("MarkerDiameter"))) r.warnings.push_back(*w);

@@ -12,11 +12,16 @@ namespace gaitcmp {
 // POINT:UNITS is free text: "mm" is what gait systems write; metres come from some exporters
 // ("m", "meters", or "mete" cut to four characters). Unstated units are taken as millimetres.
 double Trial::mm_per_point_unit() const noexcept {
-    std::string u;
-    for (char c : point_units)
-        if (std::isalnum(static_cast<unsigned char>(c))) u.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
-    if (u == "m" || u == "mete" || u == "meter" || u == "meters" || u == "metre" || u == "metres") return 1000.0;
-    if (u == "cm") return 10.0;
+    char u[8] = {};  // lower case, letters and digits only; longer texts are no unit we know
+    std::size_t n = 0;
+    for (char c : point_units) {
+        if (!std::isalnum(static_cast<unsigned char>(c))) continue;
+        if (n == sizeof u) return 1.0;
+        u[n++] = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    }
+    const std::string_view v(u, n);
+    if (v == "m" || v == "mete" || v == "meter" || v == "meters" || v == "metre" || v == "metres") return 1000.0;
+    if (v == "cm") return 10.0;
     return 1.0;
 }
 

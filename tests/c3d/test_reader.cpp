@@ -529,8 +529,9 @@ TEST(C3dReader, AnEndlessStreamThatIsNoC3dIsRefusedAtItsHeader) {
 
 namespace {
 
-// A C3D file of `frames` frames of `points` markers, written into `dir` (for the stream tests).
-std::filesystem::path write_raw(const testing::TempDir& dir, int points, int frames, int claimed_frames) {
+// A C3D file of `frames` frames of `points` markers, written into `dir` (for the stream tests). It
+// claims `claimed_frames` (TRIAL:ACTUAL_END_FIELD), or `long_frames` (POINT:LONG_FRAMES) when given.
+std::filesystem::path write_raw(const testing::TempDir& dir, int points, int frames, int claimed_frames, float long_frames = 0) {
     RawC3d r;
     r.points = points;
     r.last_frame = std::min(claimed_frames, 65535);
@@ -538,8 +539,12 @@ std::filesystem::path write_raw(const testing::TempDir& dir, int points, int fra
     std::vector<std::string> labels;
     for (int m = 0; m < points; ++m) labels.push_back(fmt::format("M{}", m + 1));
     r.string_param("POINT", "LABELS", labels);
-    r.int_param("TRIAL", "ACTUAL_START_FIELD", {1, 0});
-    r.int_param("TRIAL", "ACTUAL_END_FIELD", {claimed_frames & 0xFFFF, claimed_frames >> 16});
+    if (long_frames > 0) {
+        r.float_param("POINT", "LONG_FRAMES", {long_frames});
+    } else {
+        r.int_param("TRIAL", "ACTUAL_START_FIELD", {1, 0});
+        r.int_param("TRIAL", "ACTUAL_END_FIELD", {claimed_frames & 0xFFFF, claimed_frames >> 16});
+    }
     for (int f = 0; f < frames; ++f)
         for (int m = 0; m < points; ++m)
             for (float x : {static_cast<float>(f), static_cast<float>(m), 1.0f, 0.0f}) r.putf(r.data, x);
@@ -587,6 +592,12 @@ TEST(C3dReader, AStreamClaimingMoreThanTheMachinesMemoryIsRefused) {
               std::string::npos)
         << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    // 1e18 frames: the size passes 64 bits, and is refused the same way, not read to the end.
+    testing::TempDir dir2;
+    const auto huge = write_raw(dir2, 1000, 0, 65535, 1e18f);
+    const auto h = run_on_endless_stream(huge, "inspect");
+    EXPECT_EQ(h.status, 2) << h.err;
+    EXPECT_NE(h.err.find("more than this machine's memory"), std::string::npos) << h.err;
 }
 
 TEST(C3dReader, UnrecoverableFilesGiveErrorsNamingTheFile) {

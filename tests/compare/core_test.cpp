@@ -193,15 +193,16 @@ TEST(Joints, SideAndDisplayName) {
     EXPECT_EQ(joint_display_name("Trunk"), "Trunk");
 }
 
+// 30 samples 0, 1, 2, ... plus `offset`.
+std::vector<double> ramp(double offset) {
+    std::vector<double> v(30);
+    for (std::size_t i = 0; i < v.size(); ++i) v[i] = static_cast<double>(i) + offset;
+    return v;
+}
+
 // Identical recordings (a trial against itself) name no joint as "differing most", nor do ones
 // that differ by less than the tables show (0.1 deg).
 TEST(Compare, IdenticalRecordingsAreSaidToGiveTheSameAngles) {
-    const std::size_t n = 30;
-    auto ramp = [&](double offset) {
-        std::vector<double> v(n);
-        for (std::size_t i = 0; i < n; ++i) v[i] = static_cast<double>(i) + offset;
-        return v;
-    };
     const std::vector<std::string> names = {"LHip", "LKnee"};
     const Recording a = make_recording("a.c3d", 1, 100, names, {ramp(1), ramp(3)}, {{Side::Left, 11, 20}});
     EXPECT_EQ(compare_recordings(a, a).conclusion, "The recordings give the same angles: no joint differs.");
@@ -211,12 +212,6 @@ TEST(Compare, IdenticalRecordingsAreSaidToGiveTheSameAngles) {
 
 TEST(Compare, RanksJointsAndConcludesInThePapersStyle) {
     // Left cycle frames 11-20 in both (10 samples); A - B is 1 deg for LHip, 3 for LKnee, 2 for LAnkle.
-    const std::size_t n = 30;
-    auto ramp = [&](double offset) {
-        std::vector<double> v(n);
-        for (std::size_t i = 0; i < n; ++i) v[i] = static_cast<double>(i) + offset;
-        return v;
-    };
     const std::vector<std::string> names = {"LHip", "LKnee", "LAnkle"};
     Recording a = make_recording("a.c3d", 1, 100, names, {ramp(1), ramp(3), ramp(2)}, {{Side::Left, 11, 20}});
     Recording b = make_recording("b.c3d", 1, 100, names, {ramp(0), ramp(0), ramp(0)}, {{Side::Left, 11, 20}});

@@ -225,6 +225,25 @@ TEST(Cycles, StridesAreOverTheFloorAlsoOnATreadmill) {
     }
 }
 
+// On a treadmill without pelvis markers the belt's speed is unknown and the strides are measured in
+// the lab, a few mm each: that says nothing about the steps, so no stride is taken for "no step"
+// (the cycles stay, with the warning that says how they are measured).
+TEST(Cycles, ATreadmillWithoutPelvisMarkersKeepsItsCycles) {
+    SynthOptions o;
+    o.noise_mm = 0.0;
+    SynthResult r = synthesize_gait(o);
+    gaitcmp::testing::to_treadmill(r.trial, 1000.0 * r.mean_speed_m_s, 0.0);
+    for (auto& label : r.trial.point_labels)
+        if (label == "LASI" || label == "RASI" || label == "LPSI" || label == "RPSI" || label == "SACR") label = "X" + label;
+    const GaitCycles c = gait_cycles(r.trial, file_gait_events(r.trial));
+    EXPECT_GE(c.complete(Side::Left).size(), 3u);
+    EXPECT_GE(c.complete(Side::Right).size(), 3u);
+    EXPECT_TRUE(std::any_of(c.warnings.begin(), c.warnings.end(),
+                            [](const std::string& w) { return w.find("strides are measured in the lab") != std::string::npos; }));
+    EXPECT_FALSE(std::any_of(c.warnings.begin(), c.warnings.end(),
+                             [](const std::string& w) { return w.find("no step") != std::string::npos; }));
+}
+
 TEST(EventsCli, WriteC3dStoresTheDetectedEventsInTheEventGroup) {
     GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion3_FF.c3d");
     gaitcmp::testing::TempDir dir;

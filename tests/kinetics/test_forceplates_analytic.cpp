@@ -216,31 +216,37 @@ bool mentions(const ForcePlates& fp, const std::string& text) {
 }
 
 // A plate whose every unloaded sample reads the same few tens of newtons (c3d.org sample18's read 57
-// and 69 N) has an offset, not a load, in its ZERO frames: it is subtracted, as the issue asks,
-// when the level is below anyone's weight (98 N, 10 kg) and the plate never reads nearer zero.
+// and 68 N) has an offset, not a load, in its ZERO frames: it is subtracted, as the issue asks,
+// when the level is below anyone's weight (98 N, 10 kg) and the plate never reads less load. The
+// offset may lie either way of zero: against the load's direction, the loading ramp passes through
+// 0 N (a sample here reads 0 N), which is still no less load than the empty plate.
 TEST(ForcePlatesAnalytic, AZeroLevelBelowAnyonesWeightIsTheEmptyPlatesOffset) {
     const Eigen::VectorXd load = six_channels(kSlanted);
     auto with_offset = [&](double newtons, int empty_frames_without_it) {
         Eigen::MatrixXd values = repeat(load, 16);  // 8 frames of 2 samples
-        values.leftCols(4).setZero();   // frames 1-2 (ZERO): empty
-        values.rightCols(4).setZero();  // frames 7-8: empty too
+        values.leftCols(4).setZero();               // frames 1-2 (ZERO): empty
+        values.rightCols(4).setZero();              // frames 7-8: empty too
+        values.col(4) = load * (std::abs(newtons) / 700.0);  // the loading ramp passes |offset| N of load
         Eigen::VectorXd offset = Eigen::VectorXd::Zero(6);
-        offset(2) = std::copysign(newtons, load(2));  // in the direction a load reads
+        offset(2) = std::copysign(std::abs(newtons), newtons * load(2));  // > 0: in the direction a load reads
         values.colwise() += offset;
         values.rightCols(empty_frames_without_it).colwise() -= offset;
         Trial t = plate_trial(2, values, kOrigin);
         t.parameters.set("FORCE_PLATFORM", Parameter::make_ints("ZERO", {1, 2}));
         return force_plates(t);
     };
-    ForcePlates fp = with_offset(60.0, 0);
-    ASSERT_EQ(fp.plates.size(), 1u);
-    EXPECT_TRUE(fp.plates[0].baseline_subtracted);
-    EXPECT_NEAR(fp.plates[0].force.col(0).norm(), 0.0, 1e-3);
-    EXPECT_NEAR(fp.plates[0].force.col(15).norm(), 0.0, 1e-3);
-    EXPECT_NEAR(fp.plates[0].force(2, 8), 700.0, 1e-2);
-    EXPECT_TRUE(mentions(fp, "read 60 N vertical, as the plate does whenever it is empty: an offset, subtracted"));
+    for (double offset : {60.0, -60.0}) {
+        SCOPED_TRACE(offset);
+        const ForcePlates fp = with_offset(offset, 0);
+        ASSERT_EQ(fp.plates.size(), 1u);
+        EXPECT_TRUE(fp.plates[0].baseline_subtracted);
+        EXPECT_NEAR(fp.plates[0].force.col(0).norm(), 0.0, 1e-3);
+        EXPECT_NEAR(fp.plates[0].force.col(15).norm(), 0.0, 1e-3);
+        EXPECT_NEAR(fp.plates[0].force(2, 8), 700.0, 1e-2);
+        EXPECT_TRUE(mentions(fp, "read 60 N vertical, as the plate does whenever it is empty: an offset, subtracted"));
+    }
     // The same 60 N, but the plate reads 0 N later when empty: something lay on it in the ZERO frames.
-    fp = with_offset(60.0, 4);
+    ForcePlates fp = with_offset(60.0, 4);
     EXPECT_FALSE(fp.plates[0].baseline_subtracted);
     EXPECT_TRUE(mentions(fp, "carry a load (60 N vertical)"));
     // 120 N could be a small child standing still through the trial: not taken for an offset.
@@ -248,7 +254,6 @@ TEST(ForcePlatesAnalytic, AZeroLevelBelowAnyonesWeightIsTheEmptyPlatesOffset) {
     EXPECT_FALSE(fp.plates[0].baseline_subtracted);
     EXPECT_TRUE(mentions(fp, "carry a load (120 N vertical)"));
 }
-
 
 TEST(ForcePlatesAnalytic, BadDescriptionsSkipThePlateWithAReason) {
     const Trial good = plate_trial(2, repeat(six_channels(kSlanted), 8), kOrigin);
