@@ -94,15 +94,13 @@ void check_forms(const Opts& o, const CLI::App& cmd) {
         throw CLI::ValidationError("--normative", "normative data are Plug-in Gait curves: use --model pig or --model file");
 }
 
-// The subject of --model pig (pig_measurements): the trial's PROCESSING values, a static trial's
+// The subject of --model pig (pig_measurements): the trial's PROCESSING values, the static trial's
 // offsets, and the --set values over both; nullopt when there is neither (PROCESSING alone). The
 // static trial's warnings are printed.
-std::optional<SubjectMeasurements> pig_subject(const Opts& o, const std::string& static_file, const Trial& trial) {
-    if (static_file.empty() && o.settings.empty()) return std::nullopt;
-    std::optional<Trial> st;
-    if (!static_file.empty()) st = read_c3d(static_file);
+std::optional<SubjectMeasurements> pig_subject(const Opts& o, const Trial* static_trial, const Trial& trial) {
+    if (!static_trial && o.settings.empty()) return std::nullopt;
     PigInputs in;
-    in.static_trial = st ? &*st : nullptr;
+    in.static_trial = static_trial;
     in.settings = o.settings;
     in.options.flat_foot = o.flat_foot;
     PigRun run;
@@ -113,12 +111,15 @@ std::optional<SubjectMeasurements> pig_subject(const Opts& o, const std::string&
 
 std::vector<Recording> load_recordings(const std::vector<std::string>& files, const MarkerSet& ms, RecordingOptions ro,
                                        const Opts& o, const std::string& static_file) {
+    // One static trial for every recording of the condition: read once.
+    std::optional<Trial> static_trial;
+    if (!static_file.empty()) static_trial = read_c3d(static_file);
     std::vector<Recording> out;
     for (const auto& f : files) {
         // The recording's warnings begin with the file's reading warnings: printed here, once.
         const Trial t = read_c3d(f);
         try {
-            ro.subject = pig_subject(o, static_file, t);
+            ro.subject = pig_subject(o, static_trial ? &*static_trial : nullptr, t);
             out.push_back(prepare_recording(t, ms, ro));
         } catch (const Error&) {
             warn(t.source, t.warnings);  // why the file may be short of what was asked (a truncated trial)
