@@ -1,7 +1,9 @@
 // The Plug-in Gait dynamic model and static calibration.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <optional>
@@ -36,6 +38,60 @@ constexpr Convention kHip{{{{{0, -1, 0}, {1, -1, 0}, {2, -1, 0}}}, {{{0, -1, 0},
 constexpr Convention kKnee{{{{{0, 1, 0}, {1, -1, 0}, {2, -1, 0}}}, {{{0, 1, 0}, {1, 1, 0}, {2, 1, 0}}}}};
 constexpr Convention kAnkle{{{{{0, -1, -90}, {2, -1, 0}, {1, -1, 0}}}, {{{0, -1, -90}, {2, 1, 0}, {1, 1, 0}}}}};
 constexpr Convention kFootProgress{{{{{0, 1, 0}, {2, 1, 0}, {1, -1, 0}}}, {{{0, 1, 0}, {2, -1, 0}, {1, 1, 0}}}}};
+
+// Vicon's knee alignment device (KAD) and medial-malleolus calibrations are not part of this model
+// (docs/model.md, "Not covered"): the offsets they leave in the subject (PiG guide, "ThighRotation",
+// "ShankRotation") are not applied, and their markers in a static trial are not used. Both would
+// make the angles differ from Vicon's without a word, so each is said.
+constexpr std::array<const char*, 4> kUnappliedOffsets{"LThighRotation", "RThighRotation", "LShankRotation", "RShankRotation"};
+
+void warn_unapplied_offsets(const SubjectMeasurements& subject, std::vector<std::string>& warnings) {
+    for (const char* name : kUnappliedOffsets) {
+        const Measurement* m = subject.find(name);
+        if (!m || !(std::abs(m->value) > 1e-6)) continue;  // Nexus stores 0 without a KAD
+        const bool thigh = name[1] == 'T';
+        warnings.push_back(fmt::format("{} is {:.4f} rad ({:.1f} deg, from {}): this model does not apply the {} rotation "
+                                       "offset of a KAD or medial-marker calibration, so the {} side's {} angles differ "
+                                       "from Vicon's",
+                                       name, m->value, m->value * kDeg, m->source, thigh ? "thigh" : "shank",
+                                       name[0] == 'L' ? "left" : "right", thigh ? "hip, knee and ankle" : "knee and ankle"));
+    }
+}
+
+}  // namespace
+
+bool pig::unapplied_offset(std::string_view name) {
+    return std::any_of(kUnappliedOffsets.begin(), kUnappliedOffsets.end(), [&](const char* n) { return iequals(n, name); });
+}
+
+namespace {
+
+// The KAD (KAX, KD1, KD2) or medial malleolus (MED) markers of a static trial, by side, when tracked.
+std::vector<std::string> calibration_devices(const Trial& t) {
+    std::vector<std::string> found;
+    for (const char* side : {"L", "R"})
+        for (const char* body : {"KAX", "KD1", "KD2", "MED"}) {
+            const std::string label = std::string(side) + body;
+            if (const auto i = t.find_marker(label); i && t.has_valid_sample(*i)) found.push_back(label);
+        }
+    return found;
+}
+
+void check_calibration_devices(const Trial& t, std::vector<std::string>& warnings) {
+    const std::vector<std::string> devices = calibration_devices(t);
+    if (devices.empty()) return;
+    const std::string list = fmt::format("{}", fmt::join(devices, ", "));
+    for (const char* kne : {"LKNE", "RKNE"})
+        if (!t.find_marker(kne))
+            throw Error(t.source, fmt::format("marker {} is not in the file, which has {}: the knee alignment device and "
+                                              "medial-marker calibrations are not supported (docs/model.md); the static "
+                                              "trial needs the knee markers",
+                                              kne, list));
+    warnings.push_back(fmt::format("the static trial has {}: the knee alignment device and medial-marker calibrations are "
+                                   "not supported, so the knee axes come from the THI and KNE markers and the angles "
+                                   "differ from Vicon's KAD calibration",
+                                   list));
+}
 
 // Degrees in (-180, 180].
 double wrap_deg(double d) {
@@ -235,6 +291,7 @@ void pig_dynamic(const Trial& trial, const SubjectMeasurements& subject, PigResu
     const bool has_iad = subject.value("InterAsisDistance").value_or(0.0) > 0;
     const ModelParams p = resolve_params(subject, r.subject, trial.source, true, has_iad ? 0.0 : mean_asis_distance(m, n));
     if (!has_iad) r.warnings.push_back("no InterAsisDistance: measured as the mean LASI-RASI distance of this trial");
+    warn_unapplied_offsets(subject, r.warnings);
     progression(m, n, r);
     const Axes lab = lab_axes(r);
     const double mm_per_unit = trial.mm_per_point_unit();
@@ -250,9 +307,10 @@ void pig_dynamic(const Trial& trial, const SubjectMeasurements& subject, PigResu
 }
 
 PigStatic pig_static(const Trial& trial, const SubjectMeasurements& subject, const PigOptions& options) {
+    PigStatic out;
+    check_calibration_devices(trial, out.warnings);
     const Markers m = find_markers(trial, true);
     const std::size_t n = trial.frame_count;
-    PigStatic out;
     out.flat_foot = options.flat_foot;
     const bool has_iad = subject.value("InterAsisDistance").value_or(0.0) > 0;
     const double iad = has_iad ? 0.0 : mean_asis_distance(m, n);

@@ -56,6 +56,10 @@ struct ModelParams {
     std::array<LimbParams, 2> limb;
 };
 
+// A subject offset of Vicon's KAD calibration (LThighRotation ... RShankRotation) that the model does
+// not apply and warns about when it is not zero (pig.cpp).
+bool unapplied_offset(std::string_view name);
+
 // The subject's measurements resolved into model parameters. `used` receives every value used, with
 // its source (computed ones included). Throws Error naming `trial_name` and a missing measurement.
 // `need_offsets`: the dynamic model needs the static offsets; the static calibration does not.

@@ -523,6 +523,61 @@ TEST(PigSubject, ASettingTheModelDoesNotUseIsWarnedAbout) {
     EXPECT_DOUBLE_EQ(*calibrated.calibration->subject.value("LSoleDelta"), 30.0);
 }
 
+// Vicon's KAD and medial-marker calibrations leave thigh and shank rotation offsets in the subject
+// (0 without them, as in every shared trial). The model does not apply them (docs/model.md, "Not
+// covered"), so a non-zero one is named in a warning with the angles it changes, instead of the
+// generic "changes nothing"; the angles are those without the offset.
+TEST(PigSubject, KadRotationOffsetsTheModelDoesNotApplyAreWarnedAbout) {
+    GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-One.c3d");
+    const Trial t = read_c3d(path);
+    ASSERT_EQ(measurements_from_processing(t).value("LThighRotation"), 0.0);
+    const PigRun plain = run_pig(t, PigInputs{});
+    for (const auto& w : plain.result.warnings) EXPECT_EQ(w.find("Rotation"), std::string::npos) << w;
+    PigInputs in;
+    in.settings = {"LeftThighRotation=0.2", "RShankRotation=-0.05"};
+    const PigRun run = run_pig(t, in);
+    auto warned = [&](const std::string& text) {
+        return std::count_if(run.result.warnings.begin(), run.result.warnings.end(),
+                             [&](const std::string& w) { return w.find(text) != std::string::npos; });
+    };
+    EXPECT_EQ(warned("LThighRotation is 0.2000 rad (11.5 deg, from --set): this model does not apply the thigh rotation "
+                     "offset of a KAD or medial-marker calibration, so the left side's hip, knee and ankle angles differ"), 1);
+    EXPECT_EQ(warned("RShankRotation is -0.0500 rad (-2.9 deg, from --set): this model does not apply the shank rotation "
+                     "offset of a KAD or medial-marker calibration, so the right side's knee and ankle angles differ"), 1);
+    EXPECT_EQ(warned("changes nothing"), 0);
+    for (const char* name : {"LHipAngles", "RKneeAngles"})
+        for (std::size_t f = 0; f < t.frame_count; ++f) {
+            ASSERT_EQ(run.result.find(name)->valid[f], plain.result.find(name)->valid[f]);
+            if (run.result.find(name)->valid[f]) {
+                EXPECT_EQ(run.result.find(name)->values[f], plain.result.find(name)->values[f]);
+            }
+        }
+}
+
+// A static trial with a knee alignment device (KAX, KD1, KD2) or medial malleolus markers (MED) is
+// calibrated from THI and KNE as without them, with a warning naming the markers; without the knee
+// markers it is an error that says why.
+TEST(PigStaticOffsets, AKneeAlignmentDeviceIsNamedAsNotSupported) {
+    GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Calibration-FlatFoot-One.c3d");
+    Trial st = read_c3d(path);
+    const SubjectMeasurements subject = measurements_from_processing(st);
+    EXPECT_TRUE(pig_static(st, subject, {}).warnings.empty());
+    *std::find(st.point_labels.begin(), st.point_labels.end(), "LFIN") = "LKAX";
+    *std::find(st.point_labels.begin(), st.point_labels.end(), "RFIN") = "RMED";
+    const PigStatic with_device = pig_static(st, subject, {});
+    ASSERT_EQ(with_device.warnings.size(), 1u);
+    EXPECT_NE(with_device.warnings[0].find("the static trial has LKAX, RMED: the knee alignment device and medial-marker "
+                                           "calibrations are not supported"), std::string::npos) << with_device.warnings[0];
+    *std::find(st.point_labels.begin(), st.point_labels.end(), "LKNE") = "XKNE";
+    try {
+        pig_static(st, subject, {});
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("marker LKNE is not in the file, which has LKAX, RMED: the knee alignment device"),
+                  std::string::npos) << e.what();
+    }
+}
+
 TEST(PigSubject, VskOverridesProcessingAndSetOverridesVsk) {
     GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-One.c3d");
     const Trial t = read_c3d(path);
