@@ -15,6 +15,10 @@ std::string squash(std::string_view s);
 // copy trips GCC 12's -Wfree-nonheap-object false positive).
 double median(std::vector<double>& v);
 
+// A foot's length as its markers give it: the median heel-to-toe marker distance over the frames
+// with both (file units); NaN when no frame has both.
+double foot_length(const Trial& t, std::size_t heel, std::size_t toe);
+
 // Sorts by frame, then left before right, then foot strike before foot off.
 void sort_events(std::vector<GaitEvent>& events);
 

@@ -60,17 +60,10 @@ std::optional<std::size_t> heel_marker(const Trial& t, Side side) {
     return t.find_preferred_marker(labels);
 }
 
-// The foot's length as its markers give it: the median heel-toe marker distance over the frames
-// with both (file units); NaN without them.
+// The foot's length (gait_detail::foot_length); NaN without its heel or toe marker.
 double foot_length(const Trial& t, Side side, std::optional<std::size_t> heel) {
     const auto toe = t.find_preferred_marker(gait_detail::side_labels(side, gait_detail::kToeBodies));
-    if (!heel || !toe) return kNaN;
-    const MarkerView h = t.marker(*heel), o = t.marker(*toe);
-    std::vector<double> d;
-    for (std::size_t f = 0; f < t.frame_count; ++f)
-        if (h.is_valid(f) && o.is_valid(f))
-            d.push_back((h.xyz.col(static_cast<Eigen::Index>(f)) - o.xyz.col(static_cast<Eigen::Index>(f))).cast<double>().norm());
-    return gait_detail::median(d);
+    return heel && toe ? gait_detail::foot_length(t, *heel, *toe) : kNaN;
 }
 
 // A foot that moves less than its own length between two strikes has not stepped: a stride is

@@ -720,6 +720,32 @@ void drop_one_footed_steps(const Trial& trial, const std::array<SideSteps, 2>& s
             side_word(side == 0 ? Side::Right : Side::Left)));
     }
 }
+
+// No event at all is said, not left as an empty list. When neither heel moves a foot's length over
+// the floor (the rule of a step, as in cycles' "no step"), the subject stands: a static or
+// calibration trial.
+void explain_no_events(const Trial& trial, const EventMarkers& m, const Vec3& up, double scale, GaitEvents& out) {
+    double travel = 0.0, foot = 0.0;  // mm: the farthest a heel gets from where it was first seen; the longer foot
+    for (Side side : {Side::Left, Side::Right}) {
+        if (!m.has(side)) continue;
+        const Track heel = track_of(trial, m.heel(side), scale);
+        std::optional<Vec3> first;
+        for (std::size_t f = 0; f < heel.p.size(); ++f) {
+            if (!heel.ok[f]) continue;
+            if (!first) first = heel.p[f];
+            travel = std::max(travel, horizontal(heel.p[f] - *first, up).norm());
+        }
+        const double length = scale * gait_detail::foot_length(trial, m.heel(side), m.toe(side));
+        if (std::isfinite(length)) foot = std::max(foot, length);
+    }
+    if (foot > 0 && travel < foot)
+        out.warnings.push_back(fmt::format("no foot strike or foot off: neither heel moves a foot's length over the floor "
+                                           "(at most {:.0f} mm; heel to toe marker {:.0f} mm), so the subject does not step "
+                                           "(a standing or static trial)",
+                                           travel, foot));
+    else
+        out.warnings.push_back("no foot strike or foot off was found in the heel and toe markers' motion");
+}
 }  // namespace
 
 GaitEvents detect_gait_events(const Trial& trial, DetectionMethod method, const DetectionOptions& o) {
@@ -781,6 +807,7 @@ GaitEvents detect_gait_events(const Trial& trial, DetectionMethod method, const 
         }
         add_events(out.events, trial, offs, side, GaitEventType::FootOff, src);
     }
+    if (out.events.empty()) explain_no_events(trial, m, up, scale, out);
     drop_one_footed_steps(trial, steps, out);
     gait_detail::sort_events(out.events);
     return out;

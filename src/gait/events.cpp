@@ -54,6 +54,15 @@ std::string squash(std::string_view s) {
     return out;
 }
 
+double foot_length(const Trial& t, std::size_t heel, std::size_t toe) {
+    const MarkerView h = t.marker(heel), o = t.marker(toe);
+    std::vector<double> d;
+    for (std::size_t f = 0; f < t.frame_count; ++f)
+        if (h.is_valid(f) && o.is_valid(f))
+            d.push_back((h.xyz.col(static_cast<Eigen::Index>(f)) - o.xyz.col(static_cast<Eigen::Index>(f))).cast<double>().norm());
+    return median(d);
+}
+
 void sort_events(std::vector<GaitEvent>& ev) {
     std::stable_sort(ev.begin(), ev.end(), [](const GaitEvent& a, const GaitEvent& b) {
         if (a.frame_number != b.frame_number) return a.frame_number < b.frame_number;

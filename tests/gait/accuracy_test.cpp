@@ -283,6 +283,26 @@ TEST(EventAccuracy, ATrialMovingOneLegIsNotWalking) {
     EXPECT_TRUE(gait_cycles(t, ev).complete(Side::Left).empty());
 }
 
+// A standing trial gives no event, and says why: its heels stay within a foot's length (they move
+// about 1 mm on the shared calibration trials; their heel-to-toe markers are 195-240 mm apart). A
+// walking trial, which has events, gets no such warning.
+TEST(EventAccuracy, AStandingTrialIsSaidNotToStep) {
+    GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Calibration-FlatFoot-Full.c3d");
+    GAITCMP_REQUIRE_SHARED(walk, "pig/PiG_Motion-FlatFoot-Full.c3d");
+    const GaitEvents ev = detect_gait_events(read_c3d(path), DetectionMethod::Coordinate);
+    EXPECT_TRUE(ev.events.empty()) << ev.events.size() << " events";
+    const auto said = [](const GaitEvents& e) {
+        return std::count_if(e.warnings.begin(), e.warnings.end(), [](const std::string& w) {
+            return w.find("no foot strike or foot off: neither heel moves a foot's length over the floor (at most 1 mm; heel "
+                          "to toe marker 195 mm), so the subject does not step") != std::string::npos;
+        });
+    };
+    EXPECT_EQ(said(ev), 1);
+    const GaitEvents walking = detect_gait_events(read_c3d(walk), DetectionMethod::Coordinate);
+    EXPECT_FALSE(walking.events.empty());
+    for (const auto& w : walking.warnings) EXPECT_EQ(w.find("no foot strike"), std::string::npos) << w;
+}
+
 // c3d.org sample04 has Matt:LHEE and Matt:RHEE, but neither has a valid sample: the error names
 // them, instead of "no frame has the pelvis and a heel marker at once".
 TEST(EventAccuracy, HeelsThatAreNeverSeenAreNamed) {
