@@ -53,20 +53,36 @@ double crossing(const std::vector<double>& fz, std::size_t k, double level) {
     return static_cast<double>(k - 1) + (b != a ? (level - a) / (b - a) : 0.5);
 }
 
-std::vector<Contact> find_contacts(const std::vector<double>& fz, const ForcePlateEventOptions& o) {
+// The first sample at or after `s` where the force exceeds `high`; n when none does.
+std::size_t next_loading(const std::vector<double>& fz, std::size_t s, double high) {
+    while (s < fz.size() && !(fz[s] > high)) ++s;
+    return s;
+}
+
+// `bridge` (samples): an unloading shorter than this is not a foot leaving the plate, and the
+// loading after it continues the contact. A foot's swing lasts 0.3 s and more, and the other foot
+// lands on a plate before the first one leaves it (double support), so a gap this short is the
+// signal's noise or dropout (PiG_Motion-FlatFoot-Full's plate 1 drops to 0 N for single samples
+// at 20-30 N as the right foot leaves it).
+std::vector<Contact> find_contacts(const std::vector<double>& fz, const ForcePlateEventOptions& o, std::size_t bridge) {
     std::vector<Contact> out;
     const double high = o.threshold_n + o.hysteresis_n, low = o.threshold_n - o.hysteresis_n, thr = o.threshold_n;
     std::size_t s = 0;
     const std::size_t n = fz.size();
     while (s < n) {
-        while (s < n && !(fz[s] > high)) ++s;
+        s = next_loading(fz, s, high);
         if (s == n) break;
         Contact c;
         std::size_t k = s;
         while (k > 0 && fz[k - 1] >= thr) --k;
         c.on = k;
         if (k > 0) c.strike_sample = crossing(fz, k, thr);
-        while (s < n && !(fz[s] < low)) ++s;  // a NaN sample does not end a contact
+        while (true) {
+            while (s < n && !(fz[s] < low)) ++s;  // a NaN sample does not end a contact
+            const std::size_t again = next_loading(fz, s, high);
+            if (s == n || again == n || again - s >= bridge) break;
+            s = again;
+        }
         k = s;
         while (k > c.on + 1 && !(fz[k - 1] >= thr)) --k;
         c.off = k;
@@ -207,7 +223,8 @@ void plate_events(const Trial& t, const ForcePlate& p, const std::array<Foot, 2>
     std::vector<double> fz(p.sample_count());
     for (std::size_t s = 0; s < fz.size(); ++s) fz[s] = p.normal_force(s);
     const std::size_t spf = t.analog_samples_per_frame;
-    for (const Contact& c : find_contacts(fz, o)) {
+    const auto bridge = static_cast<std::size_t>(std::max(1.0, std::round(o.min_contact_s * t.analog_rate_hz)));
+    for (const Contact& c : find_contacts(fz, o, bridge)) {
         const ContactFrames cf{c.on / spf, (std::max(c.off, c.on + 1) - 1) / spf};
         SkippedContact skip{p.number, t.first_frame + static_cast<int>(cf.first), t.first_frame + static_cast<int>(cf.last), {}};
         const double duration_s = static_cast<double>(c.off - c.on) / t.analog_rate_hz;

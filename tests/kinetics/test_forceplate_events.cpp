@@ -28,6 +28,7 @@ constexpr double kRate = 100;
 struct ContactTrial {
     Trial t;
     Eigen::Vector3d lheel{150, 250, 40}, ltoe{330, 250, 40}, rheel{150, 700, 40}, rtoe{330, 700, 40};
+    std::vector<std::pair<std::size_t, std::size_t>> dropouts;  // analog samples [first, last) read as 0 N
 
     static double fz(double frame) {
         if (frame <= 20 || frame >= 80) return 0.0;
@@ -69,7 +70,8 @@ struct ContactTrial {
         const std::size_t n = kFrames * kSpf;
         t.analog.resize(6 * n);
         for (std::size_t s = 0; s < n; ++s) {
-            const Eigen::Vector3d f(0, 0, -fz(static_cast<double>(s) / kSpf));
+            const bool dropped = std::any_of(dropouts.begin(), dropouts.end(), [&](const auto& d) { return s >= d.first && s < d.second; });
+            const Eigen::Vector3d f(0, 0, dropped ? 0.0 : -fz(static_cast<double>(s) / kSpf));
             const Eigen::Vector3d m = p.cross(f);
             for (std::size_t c = 0; c < 3; ++c) {
                 t.analog[c * n + s] = static_cast<float>(f(static_cast<Eigen::Index>(c)));
@@ -105,6 +107,30 @@ TEST(ForcePlateEvents, CleanContactGivesSubFrameCrossingsOfTheThreshold) {
     EXPECT_EQ(strike.frame_number, 21);
     EXPECT_EQ(off.frame_number, 81);
     EXPECT_EQ(strike.source, EventOrigin::ForcePlate);
+}
+
+// A plate that reads 0 N for a sample or a few while loaded (PiG_Motion-FlatFoot-Full's plate 1
+// does, at 20-30 N) has not been left: an unloading shorter than a contact's 0.08 s minimum is
+// bridged, so the contact keeps its strike and off and no fragment is reported. An unloading of
+// 0.1 s separates two contacts.
+TEST(ForcePlateEvents, ADropoutShorterThanAContactDoesNotSplitIt) {
+    ContactTrial c;
+    c.dropouts = {{250, 251}, {700, 705}};  // 350 N at frame 25; 700 N over frame 70-70.5
+    const ForcePlateEvents ev = force_plate_events(c.build());
+    EXPECT_TRUE(ev.skipped.empty()) << ev.skipped.size() << " skipped, the first: " << ev.skipped[0].reason;
+    ASSERT_EQ(ev.events.events.size(), 2u);
+    EXPECT_NEAR(ev.events.events[0].time_s, file_time(20 + 20.0 / 70), 1e-6);
+    EXPECT_NEAR(ev.events.events[1].time_s, file_time(80 - 20.0 / 70), 1e-6);
+
+    ContactTrial gap;
+    gap.dropouts = {{500, 600}};  // frames 50-60: 0.1 s off the plate
+    const ForcePlateEvents two = force_plate_events(gap.build());
+    EXPECT_TRUE(two.skipped.empty());
+    ASSERT_EQ(two.events.events.size(), 4u);
+    // 700 N at sample 499 and 0 at 500, 0 at 599 and 700 N at 600: 20 N is crossed 680/700 and 20/700
+    // of a sample after 499 and 599.
+    EXPECT_NEAR(two.events.events[1].time_s, file_time((499 + 680.0 / 700) / kSpf), 1e-6);
+    EXPECT_NEAR(two.events.events[2].time_s, file_time((599 + 20.0 / 700) / kSpf), 1e-6);
 }
 
 TEST(ForcePlateEvents, OtherFootStandingOnThePlateIsNotClean) {
@@ -174,7 +200,7 @@ TEST(ForcePlateEvents, AgreeWithTheNexusEventsOnThePlugInGaitTrials) {
     }
 }
 
-// PiG_Motion-FlatFoot-Full, plate 1, frames 256-315: the right heel marker stands 41 mm past the
+// PiG_Motion-FlatFoot-Full, plate 1, frames 256-316: the right heel marker stands 41 mm past the
 // plate's edge through the stance, so the contact is skipped for that reason.
 TEST(ForcePlateEvents, SharedTrialFootOnTheEdgeIsReported) {
     GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-Full.c3d");
