@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 
 #include <cmath>
+#include <numbers>
 
 namespace gaitcmp::pig {
 
@@ -49,6 +50,66 @@ inline Vec3 chord(const Vec3& wand, const Vec3& proximal, const Vec3& marker, do
     // circle's centre, half of it reaches the circle.
     const Vec3 r = v2 * cos2 + n.cross(v2) * sin2;
     return 0.5 * (proximal + marker + r);
+}
+
+// The angle, about the bone axis (proximal - j), from the plane through that axis holding `wand` to
+// the one holding `marker`: 0 when the four points are coplanar as the chord function places them,
+// positive when ((wand - j) x (marker - j)) . (proximal - j) > 0, both projected across the axis
+// (the rotation offset of Vicon's chord function, as pyCGM2's chord measures it).
+inline double chord_beta(const Vec3& j, const Vec3& wand, const Vec3& proximal, const Vec3& marker) {
+    const Vec3 b = unit(proximal - j);
+    const Vec3 pw = (wand - j) - (wand - j).dot(b) * b;
+    const Vec3 pm = (marker - j) - (marker - j).dot(b) * b;
+    return std::atan2(pw.cross(pm).dot(b), pw.dot(pm));
+}
+
+// The chord function with a rotation offset `beta` (radians; PiG's thigh and shank rotation offsets,
+// which a knee alignment device or a misplaced wand calls for): the joint centre stays on the
+// chord's circle (at `delta` from the marker, seen from the proximal centre at a right angle) and
+// is turned about the marker-proximal axis until chord_beta is `beta`. The angle is not linear in
+// the turn: it is solved by the secant method, and when that does not converge, by bisection
+// between the plain chord and the first turn (in steps of 0.05 rad) past `beta`. NaN when no
+// point of the circle makes that angle (a wand nearer the axis than the circle's radius limits it).
+inline Vec3 chord(const Vec3& wand, const Vec3& proximal, const Vec3& marker, double delta, double beta) {
+    const Vec3 j0 = chord(wand, proximal, marker, delta);
+    if (beta == 0.0 || !j0.allFinite()) return j0;
+    const Vec3 e = unit(proximal - marker);
+    const Vec3 centre = marker + (j0 - marker).dot(e) * e;
+    const Vec3 u = j0 - centre, w = e.cross(u);
+    const auto at = [&](double phi) { return Vec3(centre + std::cos(phi) * u + std::sin(phi) * w); };
+    const auto miss = [&](double phi) { return std::remainder(chord_beta(at(phi), wand, proximal, marker) - beta, 2 * std::numbers::pi); };
+    constexpr double kTol = 1e-12;
+    double x0 = 0.0, f0 = miss(x0), x1 = beta, f1 = miss(x1);
+    for (int step = 0; step < 30 && std::abs(f1) > kTol && f1 != f0; ++step) {
+        const double x2 = x1 - f1 * (x1 - x0) / (f1 - f0);
+        x0 = x1;
+        f0 = f1;
+        x1 = x2;
+        f1 = miss(x1);
+    }
+    if (std::abs(f1) <= kTol && std::abs(x1) < std::numbers::pi) return at(x1);
+    // Bracket: walk from the plain chord (miss = -beta) the way the angle grows towards beta.
+    const double grow = (miss(1e-3) - miss(0.0)) * beta > 0 ? 1.0 : -1.0;
+    double lo = 0.0, flo = miss(0.0);
+    for (double phi = 0.05; phi < std::numbers::pi; phi += 0.05) {
+        const double f = miss(grow * phi);
+        if ((f > 0) != (flo > 0) && std::abs(f - flo) < 1.0) {  // a crossing, not the wrap at pi
+            double hi = grow * phi;
+            for (int step = 0; step < 100 && std::abs(hi - lo) > 1e-15; ++step) {
+                const double mid = 0.5 * (lo + hi), fm = miss(mid);
+                if ((fm > 0) == (flo > 0)) {
+                    lo = mid;
+                    flo = fm;
+                } else {
+                    hi = mid;
+                }
+            }
+            return at(0.5 * (lo + hi));
+        }
+        lo = grow * phi;
+        flo = f;
+    }
+    return Vec3::Constant(std::nan(""));
 }
 
 // The YXZ Euler angles (radians) of the distal frame in the proximal one, R = P^T D = Ry(a) Rx(b)

@@ -10,7 +10,6 @@
 #include "gaitcmp/error.hpp"
 #include "gaitcmp/model.hpp"
 #include "gaitcmp/parameters.hpp"
-#include "segments.hpp"
 
 namespace gaitcmp {
 
@@ -129,8 +128,7 @@ PigRun run_pig(const Trial& dynamic, const PigInputs& inputs) {
     // nothing: said, so that `--set MarkerDiamter=16` is not taken for a result.
     for (const auto& s : inputs.settings) {
         const std::string name = processing_name(s.substr(0, s.find('=')));
-        if (!run.result.subject.find(name) && !pig::unapplied_offset(name) &&
-            !(run.calibration && run.calibration->subject.find(name)))
+        if (!run.result.subject.find(name) && !(run.calibration && run.calibration->subject.find(name)))
             run.result.warnings.push_back(
                 fmt::format("--set {}: the lower-body model uses no measurement named {}; it changes nothing", s, name));
     }

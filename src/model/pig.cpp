@@ -40,31 +40,9 @@ constexpr Convention kAnkle{{{{{0, -1, -90}, {2, -1, 0}, {1, -1, 0}}}, {{{0, -1,
 constexpr Convention kFootProgress{{{{{0, 1, 0}, {2, 1, 0}, {1, -1, 0}}}, {{{0, 1, 0}, {2, -1, 0}, {1, 1, 0}}}}};
 
 // Vicon's knee alignment device (KAD) and medial-malleolus calibrations are not part of this model
-// (docs/model.md, "Not covered"): the offsets they leave in the subject (PiG guide, "ThighRotation",
-// "ShankRotation") are not applied, and their markers in a static trial are not used. Both would
-// make the angles differ from Vicon's without a word, so each is said.
-constexpr std::array<const char*, 4> kUnappliedOffsets{"LThighRotation", "RThighRotation", "LShankRotation", "RShankRotation"};
-
-void warn_unapplied_offsets(const SubjectMeasurements& subject, std::vector<std::string>& warnings) {
-    for (const char* name : kUnappliedOffsets) {
-        const Measurement* m = subject.find(name);
-        if (!m || !(std::abs(m->value) > 1e-6)) continue;  // Nexus stores 0 without a KAD
-        const bool thigh = name[1] == 'T';
-        warnings.push_back(fmt::format("{} is {:.4f} rad ({:.1f} deg, from {}): this model does not apply the {} rotation "
-                                       "offset of a KAD or medial-marker calibration, so the {} side's {} angles differ "
-                                       "from Vicon's",
-                                       name, m->value, m->value * kDeg, m->source, thigh ? "thigh" : "shank",
-                                       name[0] == 'L' ? "left" : "right", thigh ? "hip, knee and ankle" : "knee and ankle"));
-    }
-}
-
-}  // namespace
-
-bool pig::unapplied_offset(std::string_view name) {
-    return std::any_of(kUnappliedOffsets.begin(), kUnappliedOffsets.end(), [&](const char* n) { return iequals(n, name); });
-}
-
-namespace {
+// (docs/model.md, "Not covered"): the offsets they measure (ThighRotation, ShankRotation,
+// TibialTorsion) are taken from the subject, and their markers in a static trial are not used. That
+// is said, so that a KAD static is not taken for one whose offsets were measured.
 
 // The KAD (KAX, KD1, KD2) or medial malleolus (MED) markers of a static trial, by side, when tracked.
 std::vector<std::string> calibration_devices(const Trial& t) {
@@ -88,8 +66,9 @@ void check_calibration_devices(const Trial& t, std::vector<std::string>& warning
                                               "trial needs the knee markers",
                                               kne, list));
     warnings.push_back(fmt::format("the static trial has {}: the knee alignment device and medial-marker calibrations are "
-                                   "not supported, so the knee axes come from the THI and KNE markers and the angles "
-                                   "differ from Vicon's KAD calibration",
+                                   "not supported, so the knee and ankle axes come from the THI, KNE, TIB and ANK markers "
+                                   "with the subject's ThighRotation, ShankRotation and TibialTorsion (0 unless given), "
+                                   "not from the device",
                                    list));
 }
 
@@ -196,8 +175,8 @@ void store_frame(const SegmentFrame& s, const Axes& lab, std::size_t f, double m
             put_point(out[kKjcOut + side], f, l.kjc, mm_per_unit);
         }
         if (l.ankle) {
-            // The knee uses the tibia without torsion (PiG guide, "Tibia").
-            put(out[kKneeOut + side], f, convert(yxz(l.femur, l.tibia_untorsioned), kKnee, sd));
+            // The knee uses the tibia turned by the tibial torsion (PiG guide, "Tibial torsion").
+            put(out[kKneeOut + side], f, convert(yxz(l.femur, l.tibia_knee), kKnee, sd));
             put_point(out[kAjcOut + side], f, l.ajc, mm_per_unit);
         }
         if (l.foot) {
@@ -291,7 +270,6 @@ void pig_dynamic(const Trial& trial, const SubjectMeasurements& subject, PigResu
     const bool has_iad = subject.value("InterAsisDistance").value_or(0.0) > 0;
     const ModelParams p = resolve_params(subject, r.subject, trial.source, true, has_iad ? 0.0 : mean_asis_distance(m, n));
     if (!has_iad) r.warnings.push_back("no InterAsisDistance: measured as the mean LASI-RASI distance of this trial");
-    warn_unapplied_offsets(subject, r.warnings);
     progression(m, n, r);
     const Axes lab = lab_axes(r);
     const double mm_per_unit = trial.mm_per_point_unit();

@@ -121,6 +121,8 @@ ModelParams resolve_params(const SubjectMeasurements& subject, SubjectMeasuremen
     static const char* const ankle[] = {"LAnkleWidth", "RAnkleWidth"};
     static const char* const asis_troc[] = {"LAsisTrocanterDistance", "RAsisTrocanterDistance"};
     static const char* const torsion[] = {"LTibialTorsion", "RTibialTorsion"};
+    static const char* const thigh_rot[] = {"LThighRotation", "RThighRotation"};
+    static const char* const shank_rot[] = {"LShankRotation", "RShankRotation"};
     static const char* const plant[] = {"LStaticPlantFlex", "RStaticPlantFlex"};
     static const char* const rot[] = {"LStaticRotOff", "RStaticRotOff"};
     // PiG's default marker diameter is 14 mm; the radius is added to every joint offset.
@@ -154,9 +156,14 @@ ModelParams resolve_params(const SubjectMeasurements& subject, SubjectMeasuremen
         l.knee_delta = *used.value(knee[s]) / 2.0 + radius;
         l.ankle_delta = *used.value(ankle[s]) / 2.0 + radius;
         // Radians, as Nexus stores every "angle" quantity (StaticPlantFlex, Theta, HeadOffset in a .vsk).
-        const double tt = optional_value(subject, used, torsion[s], 0.0, "default");
+        // Each is mirrored on the left: external rotation and torsion are positive on both sides
+        // (docs/model.md, "Rotation offsets and tibial torsion", checked on c3d.org sample09).
+        const double mirror = s == Left ? -1.0 : 1.0;
+        const double tt = mirror * optional_value(subject, used, torsion[s], 0.0, "default");
         l.torsion_cos = std::cos(tt);
         l.torsion_sin = std::sin(tt);
+        l.knee_beta = mirror * optional_value(subject, used, thigh_rot[s], 0.0, "default");
+        l.ankle_beta = mirror * optional_value(subject, used, shank_rot[s], 0.0, "default");
         if (!need_offsets) continue;
         const double pf = required(subject, used, trial, plant[s]);
         // The right rotation offset is stored with the opposite sign (PiG: the offsets are
@@ -203,22 +210,25 @@ void limb(const LimbMarkers& m, const LimbParams& p, Side side, std::size_t f, c
     Vec3 thi, kne, tib, ank, toe;
     out.knee = m.thi.get(f, thi) && m.kne.get(f, kne);
     if (!out.knee) return;
-    out.kjc = chord(thi, out.hjc, kne, p.knee_delta);
+    out.kjc = chord(thi, out.hjc, kne, p.knee_delta, p.knee_beta);
     // Femur: Z from the knee to the hip centre, Y along the knee marker's line through the knee
     // centre (perpendicular to Z by the chord construction), pointing left on both sides.
     out.femur = frame_zy(out.hjc - out.kjc, side == Left ? Vec3(kne - out.kjc) : Vec3(out.kjc - kne));
     out.knee = finite(out.femur);
     out.ankle = out.knee && m.tib.get(f, tib) && m.ank.get(f, ank);
     if (!out.ankle) return;
-    out.ajc = chord(tib, out.kjc, ank, p.ankle_delta);
-    out.tibia_untorsioned = frame_zy(out.kjc - out.ajc, side == Left ? Vec3(ank - out.ajc) : Vec3(out.ajc - ank));
-    // Tibial torsion turns the ankle's flexion axis about the tibia's Z (PiG guide, "Tibia").
+    out.ajc = chord(tib, out.kjc, ank, p.ankle_delta, p.ankle_beta);
+    // The tibia of the ankle and the foot: Z from the ankle to the knee centre, Y along the ankle
+    // marker's line through the ankle centre (the ankle's flexion axis), pointing left.
+    out.tibia = frame_zy(out.kjc - out.ajc, side == Left ? Vec3(ank - out.ajc) : Vec3(out.ajc - ank));
+    // The knee's tibia: the ankle's axis turned back by the tibial torsion about Z, so that it is the
+    // knee's flexion axis (PiG guide, "Tibial torsion"; Vicon's knee angles use this frame, the
+    // ankle angles the untorsioned one: c3d.org sample09, docs/model.md).
     if (p.torsion_sin == 0.0) {
-        out.tibia = out.tibia_untorsioned;
+        out.tibia_knee = out.tibia;
     } else {
-        const Vec3 x0 = out.tibia_untorsioned.col(0), y0 = out.tibia_untorsioned.col(1);
-        out.tibia = axes_from(p.torsion_cos * x0 - p.torsion_sin * y0, p.torsion_sin * x0 + p.torsion_cos * y0,
-                              out.tibia_untorsioned.col(2));
+        const Vec3 x0 = out.tibia.col(0), y0 = out.tibia.col(1);
+        out.tibia_knee = axes_from(p.torsion_cos * x0 + p.torsion_sin * y0, p.torsion_cos * y0 - p.torsion_sin * x0, out.tibia.col(2));
     }
     out.ankle = finite(out.tibia);
     out.foot = out.ankle && m.toe.get(f, toe);

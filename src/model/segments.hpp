@@ -47,6 +47,11 @@ struct LimbParams {
     Vec3 hjc_pelvis = Vec3::Zero();  // hip joint centre in the pelvis frame (Davis 1991)
     double knee_delta = 0.0;         // knee width / 2 + marker radius
     double ankle_delta = 0.0;        // ankle width / 2 + marker radius
+    // Rotation offsets of the knee and ankle chords (radians, chord_beta's sense): PiG's
+    // ThighRotation and ShankRotation, negated on the left (pyCGM2's convention).
+    double knee_beta = 0.0, ankle_beta = 0.0;
+    // The knee's tibia is the ankle's turned about Z by this angle: -TibialTorsion on the left,
+    // +TibialTorsion on the right (external torsion positive on both sides).
     double torsion_cos = 1.0, torsion_sin = 0.0;
     // Static offsets as rotations of the uncorrected foot frame (PiG guide, "Foot").
     double plant_cos = 1.0, plant_sin = 0.0, rot_cos = 1.0, rot_sin = 0.0;
@@ -55,10 +60,6 @@ struct LimbParams {
 struct ModelParams {
     std::array<LimbParams, 2> limb;
 };
-
-// A subject offset of Vicon's KAD calibration (LThighRotation ... RShankRotation) that the model does
-// not apply and warns about when it is not zero (pig.cpp).
-bool unapplied_offset(std::string_view name);
 
 // The subject's measurements resolved into model parameters. `used` receives every value used, with
 // its source (computed ones included). Throws Error naming `trial_name` and a missing measurement.
@@ -70,7 +71,7 @@ ModelParams resolve_params(const SubjectMeasurements& subject, SubjectMeasuremen
 struct LimbFrame {
     bool hip = false, knee = false, ankle = false, foot = false;
     Vec3 hjc, kjc, ajc;
-    Axes femur, tibia, tibia_untorsioned, foot_uncorrected, foot_axes;
+    Axes femur, tibia, tibia_knee, foot_uncorrected, foot_axes;  // tibia: the ankle's (ANK); tibia_knee: turned by the torsion
 };
 
 struct SegmentFrame {

@@ -31,6 +31,36 @@ TEST(PigGeometry, ChordCentreIsCoplanarAtDeltaAndAtARightAngle) {
     EXPECT_FALSE(chord(Vec3(1, 0, 0), Vec3(0, 0, 10), Vec3::Zero(), 11.0).allFinite());
 }
 
+// With a rotation offset the centre stays on the chord's circle (at delta from the marker, at a
+// right angle seen from the proximal centre) and the planes through the bone axis that hold the
+// wand and the marker are beta apart, in chord_beta's sense; beta 0 is the plain chord. The
+// segments are a limb's: the proximal centre 350-450 mm from the marker, the wand 60-150 mm off the
+// axis, delta 40-70 mm, offsets up to 34 deg.
+TEST(PigGeometry, ChordWithARotationOffsetTurnsTheCentreOnItsCircleByThatAngle) {
+    std::mt19937 rng(20261218);
+    std::uniform_real_distribution<double> u(-1.0, 1.0), len(350.0, 450.0), off(60.0, 150.0), along(50.0, 250.0),
+        half(40.0, 70.0), b(-0.6, 0.6);
+    for (int i = 0; i < 1000; ++i) {
+        const Vec3 marker(400 * u(rng), 400 * u(rng), 400 * u(rng));
+        const Vec3 axis = Vec3(u(rng), u(rng), u(rng) + 2.0).normalized();
+        const Vec3 side = axis.cross(Vec3(u(rng), u(rng), u(rng))).normalized();
+        const Vec3 proximal = marker + len(rng) * axis, wand = marker + along(rng) * axis + off(rng) * side;
+        const double delta = half(rng), beta = b(rng), dist = (proximal - marker).norm();
+        const Vec3 j = chord(wand, proximal, marker, delta, beta);
+        ASSERT_TRUE(j.allFinite()) << i;
+        EXPECT_NEAR((j - marker).norm(), delta, 1e-9 * dist) << i;
+        EXPECT_NEAR((j - marker).dot(proximal - j), 0.0, 1e-9 * dist * dist) << i;
+        EXPECT_NEAR(chord_beta(j, wand, proximal, marker), beta, 1e-9) << i;
+        const Vec3 j0 = chord(wand, proximal, marker, delta);
+        EXPECT_NEAR(chord_beta(j0, wand, proximal, marker), 0.0, 1e-9) << i;
+        EXPECT_EQ(chord(wand, proximal, marker, delta, 0.0), j0) << i;
+    }
+    // A wand 41 mm off a 1.1 m axis with a 204 mm offset reaches 0.22 rad at most: no centre, NaN.
+    const Vec3 marker = Vec3::Zero(), proximal(0, 0, 1098.35), wand(41.46, 0, 86.34);
+    EXPECT_TRUE(chord(wand, proximal, marker, 203.6, 0.2).allFinite());
+    EXPECT_FALSE(chord(wand, proximal, marker, 203.6, 0.566).allFinite());
+}
+
 Eigen::Matrix3d rot(int axis, double a) {
     return Eigen::AngleAxisd(a, axis == 0 ? Vec3::UnitX() : axis == 1 ? Vec3::UnitY() : Vec3::UnitZ()).toRotationMatrix();
 }

@@ -183,6 +183,58 @@ TEST(PigVicon, Motion3N18MatchesViconWithItsProcessingValues) {
     }
 }
 
+// c3d.org sample09 (another lab, Vicon's older Plug-in Gait, 60 Hz, integer storage with a 0.0966
+// scale, SACR instead of the PSIS markers) stores Vicon's angles and segment frames but no subject
+// measurement. The measurements below are read off Vicon's own joint centres, with no gaitcmp model
+// output (tests/model/sample09_measurements.py; docs/model.md, "c3d.org sample09"): the hip centre in the pelvis frame gives the mean leg
+// length, the ASIS-trochanter distance and the inter-ASIS distance; |LFEO - LKNE| and |LTIO - LANK|
+// the knee and ankle widths (14 mm markers); the angle, about the bone axis, between the wand's
+// plane and the joint marker's gives the thigh and shank rotation offsets (2.83 and -11.15 deg on
+// the left, 1.74 and 3.66 on the right, constant within 0.03 deg over the trial); the turn of
+// Vicon's tibia from the ankle marker's axis gives the tibial torsion (19.0 and 26.0 deg, external
+// on both sides). With one constant value each, every frame's joint centres and pelvis, hip and
+// knee angles are Vicon's to the file's storage step. The knee uses the tibia turned by the
+// torsion: with the torsion on the ankle's tibia instead, the knee rotation is 19-26 deg off. (The
+// static foot offsets are not stored either, so the ankle and foot angles are not compared.)
+TEST(PigVicon, Sample09WithKneeAndShankOffsetsAndTibialTorsionMatchesVicon) {
+    GAITCMP_REQUIRE_SHARED(path, "c3d.org/sample09/PlugInC3D.c3d");
+    const Trial t = read_c3d(path);
+    SubjectMeasurements s;
+    for (const auto& [name, value] :
+         std::initializer_list<std::pair<const char*, double>>{{"LLegLength", 1040.5}, {"RLegLength", 1040.5},
+                                                               {"InterAsisDistance", 230.06}, {"LAsisTrocanterDistance", 80.51},
+                                                               {"RAsisTrocanterDistance", 80.51}, {"LKneeWidth", 108.10},
+                                                               {"RKneeWidth", 111.89}, {"LAnkleWidth", 82.09},
+                                                               {"RAnkleWidth", 82.92}, {"LStaticPlantFlex", 0}, {"RStaticPlantFlex", 0},
+                                                               {"LStaticRotOff", 0}, {"RStaticRotOff", 0},
+                                                               {"LThighRotation", -0.049468}, {"RThighRotation", 0.030336},
+                                                               {"LShankRotation", 0.194543}, {"RShankRotation", 0.063855},
+                                                               {"LTibialTorsion", 0.331068}, {"RTibialTorsion", 0.454376}})
+        s.set(name, value, "test");
+    const PigResult r = pig_dynamic(t, s);
+    constexpr double kStepDeg = 0.15;  // the storage step is 0.0966 (deg or mm) on the markers and the angles
+    for (const char* name : {"LPelvisAngles", "RPelvisAngles", "LHipAngles", "RHipAngles", "LKneeAngles", "RKneeAngles"}) {
+        const Diff d = angle_diff(t, r, name);
+        EXPECT_GT(d.reference, 140u) << name;
+        EXPECT_EQ(d.compared, d.reference) << name;
+        EXPECT_LE(d.max, kStepDeg) << name;
+        std::printf("  sample09 %-14s max |d| %.4f deg over %zu frames\n", name, d.max, d.compared);
+    }
+    for (const char* side : {"L", "R"}) {
+        EXPECT_LT(point_diff(t, r, std::string(side) + "HJC", std::string(side) + "FEP"), 0.2) << side;
+        EXPECT_LT(point_diff(t, r, std::string(side) + "KJC", std::string(side) + "FEO"), 0.2) << side;
+        EXPECT_LT(point_diff(t, r, std::string(side) + "AJC", std::string(side) + "TIO"), 0.2) << side;
+    }
+    // Without the offsets the knee centres move by 3-5 mm and the knee rotation by 20 deg and more.
+    SubjectMeasurements plain = s;
+    for (const char* name : {"LThighRotation", "RThighRotation", "LShankRotation", "RShankRotation", "LTibialTorsion", "RTibialTorsion"})
+        plain.set(name, 0.0, "test");
+    const PigResult without = pig_dynamic(t, plain);
+    EXPECT_GT(point_diff(t, without, "LKJC", "LFEO"), 4.0);
+    EXPECT_GT(angle_diff(t, without, "LKneeAngles").max, 15.0);
+    EXPECT_GT(angle_diff(t, without, "RKneeAngles").max, 15.0);
+}
+
 // A standing trial: the progression direction is the one the pelvis faces; the pelvis angles are
 // then Vicon's (the static trial stores them too).
 TEST(PigVicon, StandingTrialUsesTheDirectionThePelvisFaces) {
@@ -523,35 +575,27 @@ TEST(PigSubject, ASettingTheModelDoesNotUseIsWarnedAbout) {
     EXPECT_DOUBLE_EQ(*calibrated.calibration->subject.value("LSoleDelta"), 30.0);
 }
 
-// Vicon's KAD and medial-marker calibrations leave thigh and shank rotation offsets in the subject
-// (0 without them, as in every shared trial). The model does not apply them (docs/model.md, "Not
-// covered"), so a non-zero one is named in a warning with the angles it changes, instead of the
-// generic "changes nothing"; the angles are those without the offset.
-TEST(PigSubject, KadRotationOffsetsTheModelDoesNotApplyAreWarnedAbout) {
+// The thigh and shank rotation offsets and the tibial torsion are read like every measurement (0
+// when absent, as in the shared PiG trials), echoed with their source, and change the knee (the
+// values' effect is checked against Vicon on sample09 above).
+TEST(PigSubject, RotationOffsetsAreReadAndEchoedWithTheirSource) {
     GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-One.c3d");
     const Trial t = read_c3d(path);
-    ASSERT_EQ(measurements_from_processing(t).value("LThighRotation"), 0.0);
     const PigRun plain = run_pig(t, PigInputs{});
-    for (const auto& w : plain.result.warnings) EXPECT_EQ(w.find("Rotation"), std::string::npos) << w;
+    EXPECT_EQ(plain.result.subject.value("LThighRotation"), 0.0);
     PigInputs in;
     in.settings = {"LeftThighRotation=0.2", "RShankRotation=-0.05"};
     const PigRun run = run_pig(t, in);
-    auto warned = [&](const std::string& text) {
-        return std::count_if(run.result.warnings.begin(), run.result.warnings.end(),
-                             [&](const std::string& w) { return w.find(text) != std::string::npos; });
-    };
-    EXPECT_EQ(warned("LThighRotation is 0.2000 rad (11.5 deg, from --set): this model does not apply the thigh rotation "
-                     "offset of a KAD or medial-marker calibration, so the left side's hip, knee and ankle angles differ"), 1);
-    EXPECT_EQ(warned("RShankRotation is -0.0500 rad (-2.9 deg, from --set): this model does not apply the shank rotation "
-                     "offset of a KAD or medial-marker calibration, so the right side's knee and ankle angles differ"), 1);
-    EXPECT_EQ(warned("changes nothing"), 0);
-    for (const char* name : {"LHipAngles", "RKneeAngles"})
-        for (std::size_t f = 0; f < t.frame_count; ++f) {
-            ASSERT_EQ(run.result.find(name)->valid[f], plain.result.find(name)->valid[f]);
-            if (run.result.find(name)->valid[f]) {
-                EXPECT_EQ(run.result.find(name)->values[f], plain.result.find(name)->values[f]);
-            }
-        }
+    for (const auto& w : run.result.warnings) EXPECT_EQ(w.find("changes nothing"), std::string::npos) << w;
+    ASSERT_TRUE(run.result.subject.find("LThighRotation"));
+    EXPECT_EQ(run.result.subject.find("LThighRotation")->source, "--set");
+    EXPECT_DOUBLE_EQ(*run.result.subject.value("RShankRotation"), -0.05);
+    double moved = 0.0;
+    for (std::size_t f = 0; f < t.frame_count; ++f)
+        if (run.result.find("LKJC")->valid[f] && plain.result.find("LKJC")->valid[f])
+            for (int k = 0; k < 3; ++k)
+                moved = std::max(moved, std::abs(run.result.find("LKJC")->values[f][k] - plain.result.find("LKJC")->values[f][k]));
+    EXPECT_GT(moved, 2.0);  // 0.2 rad on a ~55 mm chord radius
 }
 
 // A static trial with a knee alignment device (KAX, KD1, KD2) or medial malleolus markers (MED) is
@@ -567,7 +611,9 @@ TEST(PigStaticOffsets, AKneeAlignmentDeviceIsNamedAsNotSupported) {
     const PigStatic with_device = pig_static(st, subject, {});
     ASSERT_EQ(with_device.warnings.size(), 1u);
     EXPECT_NE(with_device.warnings[0].find("the static trial has LKAX, RMED: the knee alignment device and medial-marker "
-                                           "calibrations are not supported"), std::string::npos) << with_device.warnings[0];
+                                           "calibrations are not supported, so the knee and ankle axes come from the THI, "
+                                           "KNE, TIB and ANK markers with the subject's ThighRotation"),
+              std::string::npos) << with_device.warnings[0];
     *std::find(st.point_labels.begin(), st.point_labels.end(), "LKNE") = "XKNE";
     try {
         pig_static(st, subject, {});
