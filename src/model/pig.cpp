@@ -72,6 +72,21 @@ void check_calibration_devices(const Trial& t, std::vector<std::string>& warning
                                    list));
 }
 
+// Nexus stores every angle of the subject in radians; these offsets are tens of degrees at most
+// (tibial torsion 0-40 deg, the static foot offsets and the wand rotation offsets less). A value
+// past 90 deg is a value in degrees (or a typo): said, since read as radians it turns a segment by
+// a meaningless angle.
+void warn_implausible_angles(const SubjectMeasurements& used, std::vector<std::string>& warnings) {
+    for (const char* name : {"LTibialTorsion", "RTibialTorsion", "LThighRotation", "RThighRotation", "LShankRotation",
+                             "RShankRotation", "LStaticPlantFlex", "RStaticPlantFlex", "LStaticRotOff", "RStaticRotOff"}) {
+        const Measurement* m = used.find(name);
+        if (m && std::abs(m->value) > std::numbers::pi / 2)
+            warnings.push_back(fmt::format("{} is {:g} (from {}): read as radians, as Nexus stores angles, that is {:.0f} deg; "
+                                           "if it is in degrees, give {:.6f}",
+                                           name, m->value, m->source, m->value * kDeg, m->value / kDeg));
+    }
+}
+
 // Degrees in (-180, 180].
 double wrap_deg(double d) {
     if (d > 180.0) return d - 360.0;
@@ -270,6 +285,7 @@ void pig_dynamic(const Trial& trial, const SubjectMeasurements& subject, PigResu
     const bool has_iad = subject.value("InterAsisDistance").value_or(0.0) > 0;
     const ModelParams p = resolve_params(subject, r.subject, trial.source, true, has_iad ? 0.0 : mean_asis_distance(m, n));
     if (!has_iad) r.warnings.push_back("no InterAsisDistance: measured as the mean LASI-RASI distance of this trial");
+    warn_implausible_angles(r.subject, r.warnings);
     progression(m, n, r);
     const Axes lab = lab_axes(r);
     const double mm_per_unit = trial.mm_per_point_unit();
@@ -304,6 +320,7 @@ PigStatic pig_static(const Trial& trial, const SubjectMeasurements& subject, con
             used.set(sole[side], sole_mm[side], d ? d->source : "default");
         }
     out.subject = used;
+    warn_implausible_angles(used, out.warnings);
     const Vec3 up = lab_vertical(m, n).unit();
     double sum_plant[2] = {0, 0}, sum_rot[2] = {0, 0};
     std::size_t count[2] = {0, 0};

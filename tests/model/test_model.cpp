@@ -596,6 +596,17 @@ TEST(PigSubject, RotationOffsetsAreReadAndEchoedWithTheirSource) {
             for (int k = 0; k < 3; ++k)
                 moved = std::max(moved, std::abs(run.result.find("LKJC")->values[f][k] - plain.result.find("LKJC")->values[f][k]));
     EXPECT_GT(moved, 2.0);  // 0.2 rad on a ~55 mm chord radius
+
+    // A torsion of 20 is 20 degrees entered where radians are read: said, with the value to give.
+    PigInputs degrees;
+    degrees.settings = {"LTibialTorsion=20"};
+    const PigRun in_degrees = run_pig(t, degrees);
+    EXPECT_EQ(std::count_if(in_degrees.result.warnings.begin(), in_degrees.result.warnings.end(), [](const std::string& w) {
+                  return w == "LTibialTorsion is 20 (from --set): read as radians, as Nexus stores angles, that is 1146 deg; "
+                              "if it is in degrees, give 0.349066";
+              }),
+              1);
+    for (const auto& w : run.result.warnings) EXPECT_EQ(w.find("read as radians"), std::string::npos) << w;
 }
 
 // A static trial with a knee alignment device (KAX, KD1, KD2) or medial malleolus markers (MED) is
