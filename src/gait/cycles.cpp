@@ -12,6 +12,7 @@
 #include <limits>
 
 #include "common.hpp"
+#include "gaitcmp/landmarks.hpp"
 #include "gaitcmp/error.hpp"
 
 namespace gaitcmp {
@@ -56,13 +57,12 @@ std::optional<int> first_in(const std::vector<int>& v, int lo, int hi) {
 
 // The heel marker of a side, for stride length; nullopt when the trial has none.
 std::optional<std::size_t> heel_marker(const Trial& t, Side side) {
-    const auto labels = gait_detail::side_labels(side, gait_detail::kHeelBodies);
-    return t.find_preferred_marker(labels);
+    return find_landmark(t, side, landmarks::kHeel);
 }
 
 // The foot's length (gait_detail::foot_length); NaN without its heel or toe marker.
 double foot_length(const Trial& t, Side side, std::optional<std::size_t> heel) {
-    const auto toe = t.find_preferred_marker(gait_detail::side_labels(side, gait_detail::kToeBodies));
+    const auto toe = find_landmark(t, side, landmarks::kToe);
     return heel && toe ? gait_detail::foot_length(t, *heel, *toe) : kNaN;
 }
 

@@ -17,47 +17,26 @@
 #include "gaitcmp/events.hpp"
 #include "gaitcmp/forceplates.hpp"
 #include "gaitcmp/lab_axes.hpp"
+#include "gaitcmp/landmarks.hpp"
 #include "gaitcmp/markerset.hpp"
 #include "gaitcmp/runs.hpp"
 #include "signal.hpp"
 
 namespace gaitcmp {
 
-namespace gait_detail {
-std::vector<std::string> side_labels(Side side, const std::vector<std::string_view>& bodies) {
-    // Plug-in Gait / Helen Hayes ("LHEE"), spelled out ("LHEEL", "L HEEL", "Left_Heel").
-    static constexpr std::array<std::string_view, 5> kJoins{"", " ", "_", "-", "."};
-    const std::array<std::string_view, 2> prefixes{side == Side::Left ? "L" : "R", side == Side::Left ? "Left" : "Right"};
-    std::vector<std::string> out;
-    for (auto prefix : prefixes)
-        for (auto join : kJoins)
-            for (auto body : bodies) out.push_back(fmt::format("{}{}{}", prefix, join, body));
-    return out;
-}
-
-}  // namespace gait_detail
 
 namespace {
-using gait_detail::side_labels;
-
-std::optional<std::size_t> find_any(const Trial& trial, const std::vector<std::string>& labels) {
-    return trial.find_preferred_marker(labels);
-}
-
-const std::vector<std::string_view> kAsis{"ASI", "ASIS"};
-const std::vector<std::string_view> kPsis{"PSI", "PSIS"};
 
 // Each side's heel and toe into m; the roles not in the file are added to `missing`.
 void find_foot_markers(const Trial& trial, EventMarkers& m, std::vector<std::string>& missing) {
-    auto find = [&](std::optional<std::size_t>& slot, Side side, const std::vector<std::string_view>& bodies,
-                    const char* role, const char* example) {
-        slot = find_any(trial, side_labels(side, bodies));
-        if (!slot) missing.push_back(fmt::format("{} {} ({})", side_word(side), role, example));
+    auto find = [&](std::optional<std::size_t>& slot, Side side, const Landmark& landmark, const char* example) {
+        slot = find_landmark(trial, side, landmark);
+        if (!slot) missing.push_back(fmt::format("{} {} ({})", side_word(side), landmark.role, example));
     };
-    find(m.left_heel, Side::Left, gait_detail::kHeelBodies, "heel", "LHEE");
-    find(m.right_heel, Side::Right, gait_detail::kHeelBodies, "heel", "RHEE");
-    find(m.left_toe, Side::Left, gait_detail::kToeBodies, "toe", "LTOE");
-    find(m.right_toe, Side::Right, gait_detail::kToeBodies, "toe", "RTOE");
+    find(m.left_heel, Side::Left, landmarks::kHeel, "LHEE");
+    find(m.right_heel, Side::Right, landmarks::kHeel, "RHEE");
+    find(m.left_toe, Side::Left, landmarks::kToe, "LTOE");
+    find(m.right_toe, Side::Right, landmarks::kToe, "RTOE");
 }
 
 // A side is used when both its markers are in the file and, if the other side's both have a valid
@@ -89,9 +68,9 @@ EventMarkers find_event_markers(const Trial& trial) {
     EventMarkers m;
     std::vector<std::string> missing;
     find_foot_markers(trial, m, missing);
-    const auto lasi = find_any(trial, side_labels(Side::Left, kAsis)), rasi = find_any(trial, side_labels(Side::Right, kAsis));
-    const auto lpsi = find_any(trial, side_labels(Side::Left, kPsis)), rpsi = find_any(trial, side_labels(Side::Right, kPsis));
-    const auto sacr = find_any(trial, {"SACR", "SACRUM", "VSAC", "SACRAL"});
+    const auto lasi = find_landmark(trial, Side::Left, landmarks::kAsis), rasi = find_landmark(trial, Side::Right, landmarks::kAsis);
+    const auto lpsi = find_landmark(trial, Side::Left, landmarks::kPsis), rpsi = find_landmark(trial, Side::Right, landmarks::kPsis);
+    const auto sacr = find_sacrum(trial);
     // A marker that is in the file but never has a valid sample (a SACR that was not tracked) is no
     // pelvis marker: the roles fall back to the others. (When no pelvis marker has a valid sample at
     // all, the ones present are kept, and detection reports the missing frames.)

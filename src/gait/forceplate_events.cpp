@@ -18,12 +18,11 @@
 #include "gaitcmp/error.hpp"
 #include "gaitcmp/events.hpp"
 #include "gaitcmp/forceplates.hpp"
+#include "gaitcmp/landmarks.hpp"
 
 namespace gaitcmp {
 
 namespace {
-
-using gait_detail::side_labels;
 
 struct Foot {
     Side side = Side::Left;
@@ -31,11 +30,7 @@ struct Foot {
 };
 
 std::optional<Foot> find_foot(const Trial& trial, Side side) {
-    auto find = [&](const std::vector<std::string_view>& bodies) {
-        const std::vector<std::string> labels = side_labels(side, bodies);
-        return trial.find_preferred_marker(labels);
-    };
-    const auto heel = find(gait_detail::kHeelBodies), toe = find(gait_detail::kToeBodies);
+    const auto heel = find_landmark(trial, side, landmarks::kHeel), toe = find_landmark(trial, side, landmarks::kToe);
     if (!heel || !toe) return std::nullopt;
     return Foot{side, *heel, *toe};
 }

@@ -10,6 +10,7 @@
 
 #include "gaitcmp/error.hpp"
 #include "gaitcmp/lab_axes.hpp"
+#include "gaitcmp/landmarks.hpp"
 #include "gaitcmp/model.hpp"
 #include "segments.hpp"
 
@@ -59,12 +60,12 @@ void check_calibration_devices(const Trial& t, std::vector<std::string>& warning
     const std::vector<std::string> devices = calibration_devices(t);
     if (devices.empty()) return;
     const std::string list = fmt::format("{}", fmt::join(devices, ", "));
-    for (const char* kne : {"LKNE", "RKNE"})
-        if (!t.find_marker(kne))
-            throw Error(t.source, fmt::format("marker {} is not in the file, which has {}: the knee alignment device and "
+    for (gaitcmp::Side side : kSides)
+        if (!find_landmark(t, side, landmarks::kKnee))
+            throw Error(t.source, fmt::format("marker {}KNE is not in the file, which has {}: the knee alignment device and "
                                               "medial-marker calibrations are not supported (docs/model.md); the static "
                                               "trial needs the knee markers",
-                                              kne, list));
+                                              side_letter(side), list));
     warnings.push_back(fmt::format("the static trial has {}: the knee alignment device and medial-marker calibrations are "
                                    "not supported, so the knee and ankle axes come from the THI, KNE, TIB and ANK markers "
                                    "with the subject's ThighRotation, ShankRotation and TibialTorsion (0 unless given), "
@@ -94,7 +95,7 @@ double wrap_deg(double d) {
     return d;
 }
 
-std::array<double, 3> convert(const Euler& e, const Convention& c, Side side) {
+std::array<double, 3> convert(const Euler& e, const Convention& c, pig::Side side) {
     const double abc[3] = {e.a * kDeg, e.b * kDeg, e.c * kDeg};
     std::array<double, 3> out{};
     for (int k = 0; k < 3; ++k) {
@@ -181,7 +182,7 @@ void put_point(ModelOutput& o, std::size_t f, const Vec3& mm, double mm_per_unit
 void store_frame(const SegmentFrame& s, const Axes& lab, std::size_t f, double mm_per_unit, std::vector<ModelOutput>& out) {
     const Euler pelvis = s.pelvis ? yxz(lab, s.pelvis_axes) : Euler{};
     for (int side = 0; side < 2; ++side) {
-        const Side sd = static_cast<Side>(side);
+        const pig::Side sd = static_cast<pig::Side>(side);
         const LimbFrame& l = s.limb[side];
         if (s.pelvis) put(out[kPelvisOut + side], f, convert(pelvis, kPelvis, sd));
         if (l.hip) put_point(out[kHjcOut + side], f, l.hjc, mm_per_unit);

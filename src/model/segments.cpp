@@ -6,15 +6,20 @@
 #include <cmath>
 
 #include "gaitcmp/error.hpp"
+#include "gaitcmp/landmarks.hpp"
 
 namespace gaitcmp::pig {
 
 namespace {
 
 
-MarkerInput require(const Trial& t, const char* label, const char* needed_for) {
-    const auto i = t.find_marker(label);
-    if (!i) throw Error(t.source, fmt::format("marker {} is not in the file (Plug-in Gait needs it for the {})", label, needed_for));
+// A side's landmark by any of its spellings (include/gaitcmp/landmarks.hpp); the error names
+// Plug-in Gait's label.
+MarkerInput require(const Trial& t, Side side, const Landmark& landmark, const char* needed_for) {
+    const auto i = find_landmark(t, side == Left ? gaitcmp::Side::Left : gaitcmp::Side::Right, landmark);
+    if (!i)
+        throw Error(t.source, fmt::format("marker {}{} is not in the file (Plug-in Gait needs it for the {})", side == Left ? 'L' : 'R',
+                                          landmark.bodies.front(), needed_for));
     return marker_input(t, *i);
 }
 
@@ -67,10 +72,12 @@ MarkerInput marker_input(const Trial& t, std::size_t index) {
 }
 
 Markers find_markers(const Trial& t, bool with_heels) {
+    using namespace landmarks;
     Markers m;
-    m.lasi = require(t, "LASI", "pelvis");
-    m.rasi = require(t, "RASI", "pelvis");
-    const auto lpsi = t.find_marker("LPSI"), rpsi = t.find_marker("RPSI"), sacr = t.find_marker("SACR");
+    m.lasi = require(t, Left, kAsis, "pelvis");
+    m.rasi = require(t, Right, kAsis, "pelvis");
+    const auto lpsi = find_landmark(t, gaitcmp::Side::Left, kPsis), rpsi = find_landmark(t, gaitcmp::Side::Right, kPsis);
+    const auto sacr = find_sacrum(t);
     // The posterior markers by role: LPSI and RPSI, or SACR in their place (PiG guide); a pair in
     // the file that is never tracked gives way to a tracked SACR, as the event detector does.
     const bool psis_seen = lpsi && rpsi && t.has_valid_sample(*lpsi) && t.has_valid_sample(*rpsi);
@@ -83,21 +90,16 @@ Markers find_markers(const Trial& t, bool with_heels) {
         m.use_sacrum = true;
         m.sacr = marker_input(t, *sacr);
     } else {
-        require(t, lpsi ? "RPSI" : "LPSI", "pelvis (or SACR instead of LPSI and RPSI)");
+        require(t, lpsi ? Right : Left, kPsis, "pelvis (or SACR instead of LPSI and RPSI)");
     }
-    static const char* const thi[] = {"LTHI", "RTHI"};
-    static const char* const kne[] = {"LKNE", "RKNE"};
-    static const char* const tib[] = {"LTIB", "RTIB"};
-    static const char* const ank[] = {"LANK", "RANK"};
-    static const char* const toe[] = {"LTOE", "RTOE"};
-    static const char* const hee[] = {"LHEE", "RHEE"};
-    for (int s = 0; s < 2; ++s) {
-        m.limb[s].thi = require(t, thi[s], "knee joint centre");
-        m.limb[s].kne = require(t, kne[s], "knee joint centre");
-        m.limb[s].tib = require(t, tib[s], "ankle joint centre");
-        m.limb[s].ank = require(t, ank[s], "ankle joint centre");
-        m.limb[s].toe = require(t, toe[s], "foot");
-        if (with_heels) m.limb[s].hee = require(t, hee[s], "static foot offsets");
+    for (Side s : {Left, Right}) {
+        LimbMarkers& l = m.limb[s];
+        l.thi = require(t, s, kThigh, "knee joint centre");
+        l.kne = require(t, s, kKnee, "knee joint centre");
+        l.tib = require(t, s, kTibia, "ankle joint centre");
+        l.ank = require(t, s, kAnkle, "ankle joint centre");
+        l.toe = require(t, s, kToe, "foot");
+        if (with_heels) l.hee = require(t, s, kHeel, "static foot offsets");
     }
     return m;
 }

@@ -492,6 +492,35 @@ TEST(PigAnalytic, AnUntrackedPsisGivesWayToATrackedSacrum) {
     EXPECT_GT(compared, 600u);
 }
 
+// Other marker sets spell the same landmarks differently (Helen Hayes in Cortex: "L.ASIS",
+// "L.Thigh", "L.Shank"; the lower-case c3d.org sets: "l mall", "l met"; spelled-out sides). The
+// model finds them by role, as the event detector does (include/gaitcmp/landmarks.hpp), and gives
+// the same outputs.
+TEST(PigAnalytic, OtherMarkerSetSpellingsGiveTheSameAngles) {
+    GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-One.c3d");
+    const Trial t = read_c3d(path);
+    Trial renamed = t;
+    for (const auto& [from, to] : std::initializer_list<std::pair<const char*, const char*>>{
+             {"LASI", "L.ASIS"}, {"RASI", "R.ASIS"}, {"LPSI", "L.PSIS"}, {"RPSI", "Right_PSIS"}, {"LTHI", "L.Thigh"},
+             {"RTHI", "RTHIGH"}, {"LKNE", "Left Knee"}, {"RKNE", "R.Knee"}, {"LTIB", "L.Shank"}, {"RTIB", "r tibia"},
+             {"LANK", "l mall"}, {"RANK", "R.Ankle"}, {"LTOE", "l met"}, {"RTOE", "R.Toe"}})
+        *std::find(renamed.point_labels.begin(), renamed.point_labels.end(), from) = to;
+    ASSERT_FALSE(renamed.find_marker("LASI"));
+    const PigResult a = pig_dynamic(t, subject_of(t, 16.0)), b = pig_dynamic(renamed, subject_of(renamed, 16.0));
+    std::size_t compared = 0;
+    for (const auto& o : a.outputs) {
+        const ModelOutput* other = b.find(o.name);
+        ASSERT_TRUE(other) << o.name;
+        for (std::size_t f = 0; f < t.frame_count; ++f) {
+            ASSERT_EQ(o.valid[f], other->valid[f]) << o.name << " " << f;
+            if (!o.valid[f]) continue;
+            ++compared;
+            EXPECT_EQ(o.values[f], other->values[f]) << o.name << " " << f;
+        }
+    }
+    EXPECT_GT(compared, 4000u);  // 16 outputs over the 255-frame trial
+}
+
 TEST(PigErrors, MarkerAbsentFromTheFileIsNamed) {
     GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-One.c3d");
     Trial t = read_c3d(path);

@@ -1,0 +1,50 @@
+#pragma once
+// The labels of the lower-limb landmarks as marker sets spell them, for the layers that choose
+// markers by role (the Plug-in Gait model, the event detector, cycles, plate events). One home, so
+// that every layer accepts the same spellings.
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "gaitcmp/side.hpp"
+#include "gaitcmp/trial.hpp"
+
+namespace gaitcmp {
+
+// A side's landmark by body name. The first body is Plug-in Gait's (LASI, LHEE, ...); the others
+// are other sets' spellings: Helen Hayes in Cortex ("L.ASIS", "L.Knee", "L.Shank", "L.Heel"), the
+// lower-case c3d.org sets ("r asis", "r mall", "r met") and spelled-out sides ("Left_Heel").
+struct Landmark {
+    const char* role;                     // "heel": for messages
+    std::vector<std::string_view> bodies;  // after the side prefix
+};
+
+namespace landmarks {
+inline const Landmark kAsis{"anterior superior iliac spine", {"ASI", "ASIS"}};
+inline const Landmark kPsis{"posterior superior iliac spine", {"PSI", "PSIS"}};
+inline const Landmark kThigh{"thigh wand", {"THI", "THIGH"}};
+inline const Landmark kKnee{"lateral knee", {"KNE", "KNEE"}};
+inline const Landmark kTibia{"tibia wand", {"TIB", "TIBIA", "SHANK", "SHA", "SHN"}};
+inline const Landmark kAnkle{"lateral malleolus", {"ANK", "ANKLE", "MALL", "MAL"}};
+inline const Landmark kHeel{"heel", {"HEE", "HEEL", "HEL"}};
+// Plug-in Gait's toe marker sits on the second metatarsal head; other sets call it a metatarsal
+// marker ("r met").
+inline const Landmark kToe{"toe", {"TOE", "MET", "MT2", "META", "MH2"}};
+// The sacrum has no side: Plug-in Gait's SACR, Helen Hayes's V.Sacral / VSAC.
+inline const std::vector<std::string_view> kSacrum{"SACR", "SACRUM", "VSAC", "SACRAL", "V.SACRAL", "V_SACRAL", "V SACRAL"};
+}  // namespace landmarks
+
+// Every spelling of one side's landmark, Plug-in Gait's first: each body after "L" or "Left" (or
+// "R", "Right"), joined directly or by ' ', '_', '-' or '.' ("LHEE", "L HEEL", "Left_Heel",
+// "L.Heel"). Trial::find_marker already ignores case and subject prefixes.
+std::vector<std::string> side_labels(Side side, const std::vector<std::string_view>& bodies);
+
+// The marker of a side's landmark (Trial::find_preferred_marker over side_labels: the first
+// spelling present with a valid sample); nullopt when none is in the file.
+std::optional<std::size_t> find_landmark(const Trial& trial, Side side, const Landmark& landmark);
+
+// The sacrum marker, by the same rule.
+std::optional<std::size_t> find_sacrum(const Trial& trial);
+
+}  // namespace gaitcmp
