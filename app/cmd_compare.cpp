@@ -191,6 +191,7 @@ void register_options(CLI::App* cmd, Opts& o) {
 
 void run_compare(const Opts& o, const std::string& command_line) {
     const bool sets = !o.vs.empty();
+    for (const auto& w : unused_setting_warnings(o.settings)) fmt::print(stderr, "gaitcmp: warning: {}\n", sanitize_utf8(w));
     CompareOptions co;
     co.time = sets || o.time == "normalize" ? TimeMode::Normalize : TimeMode::Scale;
     parse_table_frames(o.table_frames, co);

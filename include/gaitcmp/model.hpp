@@ -134,6 +134,13 @@ SubjectMeasurements pig_measurements(const Trial& dynamic, const PigInputs& inpu
 // pig_measurements, then the dynamic model.
 PigRun run_pig(const Trial& dynamic, const PigInputs& inputs);
 
+// The measurements the lower-body model reads (PROCESSING names: LLegLength, ..., MarkerDiameter,
+// the static offsets, LSoleDelta for the flat-foot static). A "NAME=VALUE" setting whose name is
+// not one of them (a misspelling such as MarkerDiamter, or Bodymass) changes nothing: one warning
+// each, for `model --set` and `compare --set`.
+const std::vector<std::string>& pig_measurement_names();
+std::vector<std::string> unused_setting_warnings(const std::vector<std::string>& settings);
+
 // The trial with every valid output added as a point (angles as x/y/z in degrees), named as Vicon
 // names them; an output whose name the trial already has replaces that point's samples.
 Trial trial_with_model_outputs(const Trial& trial, const PigResult& result);

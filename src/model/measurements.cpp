@@ -119,19 +119,37 @@ SubjectMeasurements pig_measurements(const Trial& dynamic, const PigInputs& inpu
     return subject;
 }
 
+const std::vector<std::string>& pig_measurement_names() {
+    static const std::vector<std::string> names = [] {
+        std::vector<std::string> out{"MarkerDiameter", "InterAsisDistance"};
+        for (const char* side : {"L", "R"})
+            for (const char* body : {"LegLength", "KneeWidth", "AnkleWidth", "AsisTrocanterDistance", "TibialTorsion",
+                                     "ThighRotation", "ShankRotation", "StaticPlantFlex", "StaticRotOff", "SoleDelta"})
+                out.push_back(std::string(side) + body);
+        return out;
+    }();
+    return names;
+}
+
+// A setting the model never reads (a misspelt name, or a measurement of the upper body) changes
+// nothing: said, so that `--set MarkerDiamter=16` is not taken for a result.
+std::vector<std::string> unused_setting_warnings(const std::vector<std::string>& settings) {
+    std::vector<std::string> out;
+    const auto& names = pig_measurement_names();
+    for (const auto& s : settings) {
+        const std::string name = processing_name(s.substr(0, s.find('=')));
+        if (std::none_of(names.begin(), names.end(), [&](const std::string& n) { return iequals(n, name); }))
+            out.push_back(fmt::format("--set {}: the lower-body model uses no measurement named {}; it changes nothing", s, name));
+    }
+    return out;
+}
+
 PigRun run_pig(const Trial& dynamic, const PigInputs& inputs) {
     PigRun run;
     run.warnings = dynamic.warnings;
     const SubjectMeasurements subject = pig_measurements(dynamic, inputs, &run);
     run.result = pig_dynamic(dynamic, subject);
-    // A setting the model never read (a misspelt name, or a measurement of the upper body) changes
-    // nothing: said, so that `--set MarkerDiamter=16` is not taken for a result.
-    for (const auto& s : inputs.settings) {
-        const std::string name = processing_name(s.substr(0, s.find('=')));
-        if (!run.result.subject.find(name) && !(run.calibration && run.calibration->subject.find(name)))
-            run.result.warnings.push_back(
-                fmt::format("--set {}: the lower-body model uses no measurement named {}; it changes nothing", s, name));
-    }
+    for (auto& w : unused_setting_warnings(inputs.settings)) run.result.warnings.push_back(std::move(w));
     run.warnings.insert(run.warnings.end(), run.result.warnings.begin(), run.result.warnings.end());
     return run;
 }

@@ -142,6 +142,15 @@ TEST(CompareModel, SetGivesEveryRecordingsSubjectAMeasurement) {
         gaitcmp_compare(fmt::format("{} {} --model pig --set MarkerDiameter=16 {} -o {}", q(full), q(one), ranges, q(tmp / "pig")));
     ASSERT_EQ(pig.status, 0) << pig.err;
     EXPECT_EQ(pig.err.find("give --set MarkerDiameter=16"), std::string::npos) << pig.err;
+    EXPECT_EQ(pig.err.find("changes nothing"), std::string::npos) << pig.err;
+    // A name the model never reads is said once, as `model --set` says it.
+    const RunResult typo = gaitcmp_compare(
+        fmt::format("{} {} --model pig --set MarkerDiamter=16 {} -o {}", q(full), q(one), ranges, q(tmp / "typo")));
+    ASSERT_EQ(typo.status, 0) << typo.err;
+    const std::string said = "gaitcmp: warning: --set MarkerDiamter=16: the lower-body model uses no measurement named "
+                             "MarkerDiamter; it changes nothing\n";
+    ASSERT_NE(typo.err.find(said), std::string::npos) << typo.err;
+    EXPECT_EQ(typo.err.find(said, typo.err.find(said) + 1), std::string::npos) << typo.err;
     const RunResult file = gaitcmp_compare(fmt::format("{} {} --model file {} -o {}", q(full), q(one), ranges, q(tmp / "file")));
     ASSERT_EQ(file.status, 0) << file.err;
     const auto p = csv_columns(read_text(tmp / "pig" / "differences.csv"));

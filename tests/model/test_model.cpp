@@ -588,6 +588,12 @@ TEST(PigSubject, ASettingTheModelDoesNotUseIsWarnedAbout) {
                            [&](const std::string& w) { return w.find(text) != std::string::npos; });
     };
     EXPECT_TRUE(warned("--set MarkerDiamter=16: the lower-body model uses no measurement named MarkerDiamter"));
+    // The names the model reads are the ones its runs echo (dynamic, and the flat-foot static's sole
+    // deltas): the list the warning checks against stays true.
+    for (const auto& name : pig_measurement_names())
+        if (name.find("SoleDelta") == std::string::npos) {
+            EXPECT_TRUE(run.result.subject.find(name)) << name;
+        }
     EXPECT_FALSE(warned("LeftKneeWidth"));
     EXPECT_DOUBLE_EQ(*run.result.subject.value("LKneeWidth"), 105.0);
 
@@ -602,6 +608,7 @@ TEST(PigSubject, ASettingTheModelDoesNotUseIsWarnedAbout) {
     for (const auto& w : calibrated.result.warnings) EXPECT_EQ(w.find("LSoleDelta"), std::string::npos) << w;
     ASSERT_TRUE(calibrated.calibration);
     EXPECT_DOUBLE_EQ(*calibrated.calibration->subject.value("LSoleDelta"), 30.0);
+    EXPECT_TRUE(calibrated.calibration->subject.find("RSoleDelta"));
 }
 
 // The thigh and shank rotation offsets and the tibial torsion are read like every measurement (0
