@@ -5,6 +5,7 @@
 
 #include <cstdlib>
 #include <memory>
+#include <set>
 
 #include "cli.hpp"
 #include "cli_options.hpp"
@@ -96,8 +97,10 @@ void check_forms(const Opts& o, const CLI::App& cmd) {
 
 // The subject of --model pig (pig_measurements): the trial's PROCESSING values, the static trial's
 // offsets, and the --set values over both; nullopt when there is neither (PROCESSING alone). The
-// static trial's warnings are printed.
-std::optional<SubjectMeasurements> pig_subject(const Opts& o, const Trial* static_trial, const Trial& trial) {
+// static trial's warnings are printed, each once for the condition (`printed`): every recording
+// is calibrated with the same static trial.
+std::optional<SubjectMeasurements> pig_subject(const Opts& o, const Trial* static_trial, const Trial& trial,
+                                               std::set<std::string>& printed) {
     if (!static_trial && o.settings.empty()) return std::nullopt;
     PigInputs in;
     in.static_trial = static_trial;
@@ -105,7 +108,8 @@ std::optional<SubjectMeasurements> pig_subject(const Opts& o, const Trial* stati
     in.options.flat_foot = o.flat_foot;
     PigRun run;
     SubjectMeasurements m = pig_measurements(trial, in, &run);
-    for (const auto& w : run.warnings) fmt::print(stderr, "gaitcmp: warning: {}\n", sanitize_utf8(w));
+    for (const auto& w : run.warnings)
+        if (printed.insert(w).second) fmt::print(stderr, "gaitcmp: warning: {}\n", sanitize_utf8(w));
     return m;
 }
 
@@ -115,11 +119,12 @@ std::vector<Recording> load_recordings(const std::vector<std::string>& files, co
     std::optional<Trial> static_trial;
     if (!static_file.empty()) static_trial = read_c3d(static_file);
     std::vector<Recording> out;
+    std::set<std::string> printed;
     for (const auto& f : files) {
         // The recording's warnings begin with the file's reading warnings: printed here, once.
         const Trial t = read_c3d(f);
         try {
-            ro.subject = pig_subject(o, static_trial ? &*static_trial : nullptr, t);
+            ro.subject = pig_subject(o, static_trial ? &*static_trial : nullptr, t, printed);
             out.push_back(prepare_recording(t, ms, ro));
         } catch (const Error&) {
             warn(t.source, t.warnings);  // why the file may be short of what was asked (a truncated trial)

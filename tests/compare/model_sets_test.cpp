@@ -174,6 +174,23 @@ TEST(CompareModel, SetGivesEveryRecordingsSubjectAMeasurement) {
     EXPECT_NE(paper.err.find("--set: subject measurements need --model pig"), std::string::npos) << paper.err;
 }
 
+// Every recording of a condition is calibrated with its one static trial: the static trial's
+// warnings (PiG_Calibration-FlatFoot-Hole misses markers on 9 of its 300 frames) are printed once,
+// not once per recording.
+TEST(CompareModel, AStaticTrialsWarningsArePrintedOncePerCondition) {
+    GAITCMP_REQUIRE_SHARED(full, kFull);
+    GAITCMP_REQUIRE_SHARED(one, kOne);
+    GAITCMP_REQUIRE_SHARED(hole, "pig/PiG_Calibration-FlatFoot-Hole.c3d");
+    TempDir tmp;
+    const RunResult r = gaitcmp_compare(fmt::format("{} {} --vs {} --model pig --static-a {} --flat-foot --no-plots -o {}", q(one),
+                                                    q(one), q(full), q(hole), q(tmp / "o")));
+    ASSERT_EQ(r.status, 0) << r.err;
+    const std::string said = "static offsets from 291 (left) and 291 (right) of 300 frames (the others miss a marker)";
+    const auto first = r.err.find(said);
+    ASSERT_NE(first, std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find(said, first + 1), std::string::npos) << r.err;
+}
+
 TEST(CompareSets, PooledCyclesSpmGpsFiguresAndReport) {
     GAITCMP_REQUIRE_SHARED(full, kFull);
     GAITCMP_REQUIRE_SHARED(m3, kMotion3);
