@@ -196,6 +196,10 @@ struct ForcePlateEventOptions {
     double hysteresis_n = 5.0;
     // Shorter contacts are not foot contacts (a walking stance lasts 0.4-0.8 s, a sprint's 0.1 s).
     double min_contact_s = 0.08;
+    // An unloading shorter than this (s) does not end a contact: the loading after it continues it.
+    // No foot leaves a plate and returns within it (a swing lasts 0.3 s and more); plate signals
+    // drop out for a few samples (PiG_Motion-FlatFoot-Full's plate 1: 0 N for 1 and 4 ms at 20-30 N).
+    double max_dropout_s = 0.02;
     // The foot outline checked against the plate's edges: HEE, the toe tip (TOE plus this many
     // HEE-TOE lengths, as DetectionOptions::off_tip_ahead) and TOE +- half this width.
     double tip_ahead = 0.37;

@@ -54,11 +54,8 @@ std::size_t next_loading(const std::vector<double>& fz, std::size_t s, double hi
     return s;
 }
 
-// `bridge` (samples): an unloading shorter than this is not a foot leaving the plate, and the
-// loading after it continues the contact. A foot's swing lasts 0.3 s and more, and the other foot
-// lands on a plate before the first one leaves it (double support), so a gap this short is the
-// signal's noise or dropout (PiG_Motion-FlatFoot-Full's plate 1 drops to 0 N for single samples
-// at 20-30 N as the right foot leaves it).
+// `bridge` (samples, ForcePlateEventOptions::max_dropout_s): an unloading shorter than this is
+// not a foot leaving the plate, and the loading after it continues the contact.
 std::vector<Contact> find_contacts(const std::vector<double>& fz, const ForcePlateEventOptions& o, std::size_t bridge) {
     std::vector<Contact> out;
     const double high = o.threshold_n + o.hysteresis_n, low = o.threshold_n - o.hysteresis_n, thr = o.threshold_n;
@@ -218,7 +215,7 @@ void plate_events(const Trial& t, const ForcePlate& p, const std::array<Foot, 2>
     std::vector<double> fz(p.sample_count());
     for (std::size_t s = 0; s < fz.size(); ++s) fz[s] = p.normal_force(s);
     const std::size_t spf = t.analog_samples_per_frame;
-    const auto bridge = static_cast<std::size_t>(std::max(1.0, std::round(o.min_contact_s * t.analog_rate_hz)));
+    const auto bridge = static_cast<std::size_t>(std::max(1.0, std::round(o.max_dropout_s * t.analog_rate_hz)));
     for (const Contact& c : find_contacts(fz, o, bridge)) {
         const ContactFrames cf{c.on / spf, (std::max(c.off, c.on + 1) - 1) / spf};
         SkippedContact skip{p.number, t.first_frame + static_cast<int>(cf.first), t.first_frame + static_cast<int>(cf.last), {}};

@@ -110,9 +110,10 @@ TEST(ForcePlateEvents, CleanContactGivesSubFrameCrossingsOfTheThreshold) {
 }
 
 // A plate that reads 0 N for a sample or a few while loaded (PiG_Motion-FlatFoot-Full's plate 1
-// does, at 20-30 N) has not been left: an unloading shorter than a contact's 0.08 s minimum is
-// bridged, so the contact keeps its strike and off and no fragment is reported. An unloading of
-// 0.1 s separates two contacts.
+// does, at 20-30 N) has not been left: an unloading shorter than 0.02 s is bridged, so the contact
+// keeps its strike and off and no fragment is reported. Longer gaps separate: 0.1 s off the plate
+// makes two contacts, and a touch 60 ms before the contact is its own (skipped) fragment, not the
+// contact's start.
 TEST(ForcePlateEvents, ADropoutShorterThanAContactDoesNotSplitIt) {
     ContactTrial c;
     c.dropouts = {{250, 251}, {700, 705}};  // 350 N at frame 25; 700 N over frame 70-70.5
@@ -131,6 +132,14 @@ TEST(ForcePlateEvents, ADropoutShorterThanAContactDoesNotSplitIt) {
     // of a sample after 499 and 599.
     EXPECT_NEAR(two.events.events[1].time_s, file_time((499 + 680.0 / 700) / kSpf), 1e-6);
     EXPECT_NEAR(two.events.events[2].time_s, file_time((599 + 20.0 / 700) / kSpf), 1e-6);
+
+    ContactTrial touch;  // the ramp's first samples (7-28 N at 201-204) are a touch, then 57 ms at 0 N
+    touch.dropouts = {{205, 262}};
+    const ForcePlateEvents touched = force_plate_events(touch.build());
+    ASSERT_EQ(touched.skipped.size(), 1u);
+    EXPECT_NE(touched.skipped[0].reason.find("shorter than 0.08 s"), std::string::npos) << touched.skipped[0].reason;
+    ASSERT_EQ(touched.events.events.size(), 2u);
+    EXPECT_NEAR(touched.events.events[0].time_s, file_time((261 + 20.0 / 434.0) / kSpf), 1e-6);  // 0 N, then 434 N at 262
 }
 
 TEST(ForcePlateEvents, OtherFootStandingOnThePlateIsNotClean) {
