@@ -26,7 +26,9 @@ inline const Landmark kPsis{"posterior superior iliac spine", {"PSI", "PSIS"}};
 inline const Landmark kThigh{"thigh wand", {"THI", "THIGH"}};
 inline const Landmark kKnee{"lateral knee", {"KNE", "KNEE"}};
 inline const Landmark kTibia{"tibia wand", {"TIB", "TIBIA", "SHANK", "SHA", "SHN"}};
-inline const Landmark kAnkle{"lateral malleolus", {"ANK", "ANKLE", "MALL", "MAL"}};
+// MALL before ANKLE: the c3d.org 561xxa01 set names its malleolus marker "l mall" and a computed
+// ankle centre "l ankle".
+inline const Landmark kAnkle{"lateral malleolus", {"ANK", "MALL", "MAL", "ANKLE"}};
 inline const Landmark kHeel{"heel", {"HEE", "HEEL", "HEL"}};
 // Plug-in Gait's toe marker sits on the second metatarsal head; other sets call it a metatarsal
 // marker ("r met").

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -68,11 +69,13 @@ inline double chord_beta(const Vec3& j, const Vec3& wand, const Vec3& proximal, 
 // chord's circle (at `delta` from the marker, seen from the proximal centre at a right angle) and
 // is turned about the marker-proximal axis until chord_beta is `beta`. The angle is not linear in
 // the turn: it is solved by the secant method, and when that does not converge, by bisection
-// between the plain chord and the first turn (in steps of 0.05 rad) past `beta`. NaN when no
-// point of the circle makes that angle (a wand nearer the axis than the circle's radius limits it).
+// between the plain chord and the first turn (in steps of 0.05 rad, up to half a turn) past `beta`.
+// `beta` is taken modulo a full turn. NaN when no point of the circle makes that angle (a wand
+// nearer the axis than the circle's radius limits it).
 inline Vec3 chord(const Vec3& wand, const Vec3& proximal, const Vec3& marker, double delta, double beta) {
     const Vec3 j0 = chord(wand, proximal, marker, delta);
-    if (beta == 0.0 || !j0.allFinite()) return j0;
+    beta = std::remainder(beta, 2 * std::numbers::pi);
+    if (beta == 0.0 || !j0.allFinite() || !std::isfinite(beta)) return std::isfinite(beta) ? j0 : Vec3::Constant(std::nan(""));
     const Vec3 e = unit(proximal - marker);
     const Vec3 centre = marker + (j0 - marker).dot(e) * e;
     const Vec3 u = j0 - centre, w = e.cross(u);
@@ -91,7 +94,8 @@ inline Vec3 chord(const Vec3& wand, const Vec3& proximal, const Vec3& marker, do
     // Bracket: walk from the plain chord (miss = -beta) the way the angle grows towards beta.
     const double grow = (miss(1e-3) - miss(0.0)) * beta > 0 ? 1.0 : -1.0;
     double lo = 0.0, flo = miss(0.0);
-    for (double phi = 0.05; phi < std::numbers::pi; phi += 0.05) {
+    for (int k = 1; k <= 63; ++k) {  // 63 * 0.05 > pi
+        const double phi = std::min(0.05 * k, std::numbers::pi);
         const double f = miss(grow * phi);
         if ((f > 0) != (flo > 0) && std::abs(f - flo) < 1.0) {  // a crossing, not the wrap at pi
             double hi = grow * phi;

@@ -88,6 +88,25 @@ void warn_implausible_angles(const SubjectMeasurements& used, std::vector<std::s
     }
 }
 
+// Frames whose markers are there but whose knee or ankle centre has no chord solution lose that
+// side's angles below the hip: said, with what can cause it.
+void warn_unsolved_chords(const std::array<std::array<std::size_t, 2>, 2>& unsolved, std::size_t frames,
+                          std::vector<std::string>& warnings) {
+    for (int side = 0; side < 2; ++side)
+        for (int joint = 0; joint < 2; ++joint) {
+            if (unsolved[side][joint] == 0) continue;
+            const char* s = side == 0 ? "left" : "right";
+            const char l = side == 0 ? 'L' : 'R';
+            warnings.push_back(fmt::format(
+                "the {} {} joint centre has no solution on {} of the trial's {} frames where its markers are seen ({}{}Width/2 plus the marker "
+                "radius is longer than the {} marker's distance to the {} centre, or {}{}Rotation is an angle the {} marker's "
+                "position cannot give): those frames have no {} angles",
+                s, joint == 0 ? "knee" : "ankle", unsolved[side][joint], frames, l, joint == 0 ? "Knee" : "Ankle",
+                joint == 0 ? "KNE" : "ANK", joint == 0 ? "hip" : "knee", l, joint == 0 ? "Thigh" : "Shank", joint == 0 ? "THI" : "TIB",
+                joint == 0 ? "hip, knee, ankle and foot" : "knee, ankle and foot"));
+        }
+}
+
 // Degrees in (-180, 180].
 double wrap_deg(double d) {
     if (d > 180.0) return d - 360.0;
@@ -293,12 +312,18 @@ void pig_dynamic(const Trial& trial, const SubjectMeasurements& subject, PigResu
     reset_outputs(r.outputs, n);
     ViconHipCheck check(trial);
     SegmentFrame s;
+    std::array<std::array<std::size_t, 2>, 2> unsolved{};  // [side][knee, ankle]
     for (std::size_t f = 0; f < n; ++f) {
         compute_segments(m, p, f, s);
         store_frame(s, lab, f, mm_per_unit, r.outputs);
         if (check.active) check.add(s, f);
+        for (int side = 0; side < 2; ++side) {
+            unsolved[side][0] += s.limb[side].knee_unsolved;
+            unsolved[side][1] += s.limb[side].ankle_unsolved;
+        }
     }
     if (auto w = check.warning(*r.subject.value("MarkerDiameter"))) r.warnings.push_back(*w);
+    warn_unsolved_chords(unsolved, n, r.warnings);
 }
 
 PigStatic pig_static(const Trial& trial, const SubjectMeasurements& subject, const PigOptions& options) {

@@ -217,6 +217,7 @@ void limb(const LimbMarkers& m, const LimbParams& p, Side side, std::size_t f, c
     // centre (perpendicular to Z by the chord construction), pointing left on both sides.
     out.femur = frame_zy(out.hjc - out.kjc, side == Left ? Vec3(kne - out.kjc) : Vec3(out.kjc - kne));
     out.knee = finite(out.femur);
+    out.knee_unsolved = !out.knee;
     out.ankle = out.knee && m.tib.get(f, tib) && m.ank.get(f, ank);
     if (!out.ankle) return;
     out.ajc = chord(tib, out.kjc, ank, p.ankle_delta, p.ankle_beta);
@@ -233,6 +234,7 @@ void limb(const LimbMarkers& m, const LimbParams& p, Side side, std::size_t f, c
         out.tibia_knee = axes_from(p.torsion_cos * x0 + p.torsion_sin * y0, p.torsion_cos * y0 - p.torsion_sin * x0, out.tibia.col(2));
     }
     out.ankle = finite(out.tibia);
+    out.ankle_unsolved = !out.ankle;
     out.foot = out.ankle && m.toe.get(f, toe);
     if (!out.foot) return;
     // The uncorrected foot (PiG guide, "Foot"): Z from the toe marker to the ankle centre (pointing
@@ -255,7 +257,7 @@ void compute_segments(const Markers& m, const ModelParams& p, std::size_t f, Seg
     out.pelvis = pelvis(m, f, origin, out.pelvis_axes) && finite(out.pelvis_axes);
     for (int s = 0; s < 2; ++s) {
         LimbFrame& l = out.limb[s];
-        l.hip = l.knee = l.ankle = l.foot = false;
+        l.hip = l.knee = l.ankle = l.foot = l.knee_unsolved = l.ankle_unsolved = false;
         if (out.pelvis) limb(m.limb[s], p.limb[s], static_cast<Side>(s), f, origin, out.pelvis_axes, l);
     }
 }

@@ -70,6 +70,9 @@ ModelParams resolve_params(const SubjectMeasurements& subject, SubjectMeasuremen
 
 struct LimbFrame {
     bool hip = false, knee = false, ankle = false, foot = false;
+    // The markers were there but the chord has no solution (an offset longer than the marker's
+    // distance to the proximal centre, or a rotation offset no point of the circle makes).
+    bool knee_unsolved = false, ankle_unsolved = false;
     Vec3 hjc, kjc, ajc;
     Axes femur, tibia, tibia_knee, foot_uncorrected, foot_axes;  // tibia: the ankle's (ANK); tibia_knee: turned by the torsion
 };

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <random>
 
 #include "../../src/model/geometry.hpp"
@@ -59,6 +60,13 @@ TEST(PigGeometry, ChordWithARotationOffsetTurnsTheCentreOnItsCircleByThatAngle) 
     const Vec3 marker = Vec3::Zero(), proximal(0, 0, 1098.35), wand(41.46, 0, 86.34);
     EXPECT_TRUE(chord(wand, proximal, marker, 203.6, 0.2).allFinite());
     EXPECT_FALSE(chord(wand, proximal, marker, 203.6, 0.566).allFinite());
+    // The offset is an angle: a whole turn more is the same offset; not finite is no centre.
+    const Vec3 limb_marker = Vec3::Zero(), limb_proximal(0, 0, 400), limb_wand(80, 0, 150);
+    const Vec3 once = chord(limb_wand, limb_proximal, limb_marker, 55.0, 0.3);
+    EXPECT_LT((chord(limb_wand, limb_proximal, limb_marker, 55.0, 0.3 + 2 * std::numbers::pi) - once).norm(), 1e-9);
+    EXPECT_LT((chord(limb_wand, limb_proximal, limb_marker, 55.0, 0.3 - 4 * std::numbers::pi) - once).norm(), 1e-9);
+    EXPECT_FALSE(chord(limb_wand, limb_proximal, limb_marker, 55.0, std::nan("")).allFinite());
+    EXPECT_FALSE(chord(limb_wand, limb_proximal, limb_marker, 55.0, INFINITY).allFinite());
 }
 
 Eigen::Matrix3d rot(int axis, double a) {

@@ -643,6 +643,19 @@ TEST(PigSubject, RotationOffsetsAreReadAndEchoedWithTheirSource) {
               }),
               1);
     for (const auto& w : run.result.warnings) EXPECT_EQ(w.find("read as radians"), std::string::npos) << w;
+
+    // A knee offset longer than the knee marker's distance to the hip centre has no chord: the frames
+    // lose their values, and that is said.
+    PigInputs wide;
+    wide.settings = {"LKneeWidth=1500"};
+    const PigRun no_knee = run_pig(t, wide);
+    EXPECT_EQ(std::count(no_knee.result.find("LKneeAngles")->valid.begin(), no_knee.result.find("LKneeAngles")->valid.end(), 1), 0);
+    EXPECT_EQ(std::count_if(no_knee.result.warnings.begin(), no_knee.result.warnings.end(), [](const std::string& w) {
+                  return w.starts_with("the left knee joint centre has no solution on ") &&
+                         w.find("those frames have no hip, knee, ankle and foot angles") != std::string::npos;
+              }),
+              1);
+    for (const auto& w : run.result.warnings) EXPECT_EQ(w.find("no solution"), std::string::npos) << w;
 }
 
 // A static trial with a knee alignment device (KAX, KD1, KD2) or medial malleolus markers (MED) is
