@@ -98,7 +98,7 @@ void warn_unsolved_chords(const std::array<std::array<std::size_t, 2>, 2>& unsol
             const char* s = side == 0 ? "left" : "right";
             const char l = side == 0 ? 'L' : 'R';
             warnings.push_back(fmt::format(
-                "the {} {} joint centre has no solution on {} of the trial's {} frames where its markers are seen ({}{}Width/2 plus the marker "
+                "the {} {} joint centre has no solution on {} frames (of the trial's {}) where its markers are seen ({}{}Width/2 plus the marker "
                 "radius is longer than the {} marker's distance to the {} centre, or {}{}Rotation is an angle the {} marker's "
                 "position cannot give): those frames have no {} angles",
                 s, joint == 0 ? "knee" : "ankle", unsolved[side][joint], frames, l, joint == 0 ? "Knee" : "Ankle",
