@@ -297,6 +297,76 @@ Trial decimate(const Trial& t, std::size_t k, std::size_t offset) {
     return d;
 }
 
+// The trial at k times its rate: each marker interpolated between its frames by the Catmull-Rom
+// cubic (a neighbour missing or past the end: the nearest valid one stands in), valid where both
+// frames around the new one are.
+Trial upsample(const Trial& t, std::size_t k) {
+    Trial u;
+    u.source = fmt::format("{} (x{})", t.source, k);
+    u.point_rate_hz = t.point_rate_hz * static_cast<double>(k);
+    u.frame_count = (t.frame_count - 1) * k + 1;
+    u.point_labels = t.point_labels;
+    u.point_descriptions = t.point_descriptions;
+    u.point_units = t.point_units;
+    u.allocate_points();
+    for (std::size_t m = 0; m < t.point_count(); ++m) {
+        const MarkerView v = t.marker(m);
+        const auto at = [&](long f, long fallback) {
+            const long g = f >= 0 && f < static_cast<long>(t.frame_count) && v.is_valid(static_cast<std::size_t>(f)) ? f : fallback;
+            return Eigen::Vector3d(v.xyz.col(g).cast<double>());
+        };
+        for (std::size_t j = 0; j < u.frame_count; ++j) {
+            const auto i = static_cast<long>(j / k);
+            const double x = static_cast<double>(j % k) / static_cast<double>(k);
+            const bool last = j % k == 0;
+            if (!v.is_valid(static_cast<std::size_t>(i)) || (!last && !v.is_valid(static_cast<std::size_t>(i + 1)))) continue;
+            const Eigen::Vector3d p1 = at(i, i), p2 = last ? p1 : at(i + 1, i + 1), p0 = at(i - 1, i), p3 = last ? p2 : at(i + 2, i + 1);
+            const Eigen::Vector3d p = 0.5 * (2 * p1 + (p2 - p0) * x + (2 * p0 - 5 * p1 + 4 * p2 - p3) * x * x +
+                                             (3 * p1 - p0 - 3 * p2 + p3) * x * x * x);
+            u.set_point(m, j, static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()), 0.0f);
+        }
+    }
+    return u;
+}
+
+// Higher marker rates than the shared trials': the four 100 Hz plate trials at 200 and 300 Hz and
+// ADemo1 at 400 and 600 Hz (Catmull-Rom interpolation of the markers), scored in milliseconds
+// against the full-rate plate events. The targets are in frames, and a frame is 3.3 ms at
+// 300 Hz: the detector's foot offs come 5-20 ms before the plates' there (docs/forceplates.md,
+// "Higher marker rates"), which at 100 Hz the frame step hides. The test asserts the measured
+// levels (median within 10 ms, every event within 21 ms) so that a change which moves them fails.
+TEST(KinematicVsPlates, HigherMarkerRates) {
+    const std::vector<const char*> cases{"others/Gait.c3d", "pig/PiG_Motion-FlatFoot-Full.c3d", "pig/PiG_Motion-FlatFoot-One.c3d",
+                                         "pig/PiG_Motion3_FF.c3d", "others/ADemo1_rewrite_c3d_pc_float.c3d"};
+    std::map<double, std::array<std::vector<double>, 2>> ms;  // rate -> errors in ms (strike, off)
+    for (const char* name : cases) {
+        GAITCMP_REQUIRE_SHARED(path, name);
+        const Trial full = read_c3d(path);
+        const auto plate = force_plate_events(full).events.events;
+        for (std::size_t k : {2, 3}) {
+            Loaded l{name, upsample(full, k), plate};
+            for (auto& e : l.plate) e.time_s -= (full.first_frame - 1) / full.point_rate_hz;
+            const GaitEvents kin = detect_gait_events(l.trial, DetectionMethod::Coordinate);
+            std::string list;
+            for (GaitEventType type : {GaitEventType::FootStrike, GaitEventType::FootOff}) {
+                for (double x : errors(l, kin, type)) {
+                    const double t_ms = 1000.0 * x / l.trial.point_rate_hz;
+                    list += fmt::format(" {} {:+.1f} ms", type == GaitEventType::FootStrike ? "FS" : "FO", t_ms);
+                    ms[l.trial.point_rate_hz][type == GaitEventType::FootStrike ? 0 : 1].push_back(t_ms);
+                }
+            }
+            std::printf("%s at %g Hz:%s\n", name, l.trial.point_rate_hz, list.c_str());
+        }
+    }
+    for (const auto& [rate, err] : ms)
+        for (int type = 0; type < 2; ++type) {
+            const Spread a = spread(err[static_cast<std::size_t>(type)]);
+            std::printf("%g Hz, %s: median |error| %.1f ms, worst %.1f ms\n", rate, type ? "foot off" : "foot strike", a.median, a.worst);
+            EXPECT_LE(a.median, 10.0) << rate << " Hz";
+            EXPECT_LE(a.worst, 21.0) << rate << " Hz";
+        }
+}
+
 // Other marker rates, not tuned to: the 100 and 200 Hz plate trials with every 2nd (and for
 // ADemo1 every 4th) frame, each phase of the subsampling, against the plates' sub-frame events of
 // the full-rate trial (in frames of the new rate). Detector defaults throughout. These are the
