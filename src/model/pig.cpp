@@ -44,7 +44,7 @@ constexpr Convention kFootProgress{{{{{0, 1, 0}, {2, 1, 0}, {1, -1, 0}}}, {{{0, 
 // (docs/model.md, "Not covered"): the offsets they measure (ThighRotation, ShankRotation,
 // TibialTorsion) are taken from the subject, and their markers in a static trial are not used. That
 // is said, so that a KAD static is not taken for one whose offsets were measured.
-
+//
 // The KAD (KAX, KD1, KD2) or medial malleolus (MED) markers of a static trial, by side, when tracked.
 std::vector<std::string> calibration_devices(const Trial& t) {
     std::vector<std::string> found;
@@ -98,9 +98,9 @@ void warn_unsolved_chords(const std::array<std::array<std::size_t, 2>, 2>& unsol
             const char* s = side == 0 ? "left" : "right";
             const char l = side == 0 ? 'L' : 'R';
             warnings.push_back(fmt::format(
-                "the {} {} joint centre has no solution on {} frames (of the trial's {}) where its markers are seen ({}{}Width/2 plus the marker "
-                "radius is longer than the {} marker's distance to the {} centre, or {}{}Rotation is an angle the {} marker's "
-                "position cannot give): those frames have no {} angles",
+                "the {} {} joint centre has no solution on {} frames (of the trial's {}) where its markers are seen "
+                "({}{}Width/2 plus the marker radius is longer than the {} marker's distance to the {} centre, or "
+                "{}{}Rotation is an angle the {} marker's position cannot give): those frames have no {} angles",
                 s, joint == 0 ? "knee" : "ankle", unsolved[side][joint], frames, l, joint == 0 ? "Knee" : "Ankle",
                 joint == 0 ? "KNE" : "ANK", joint == 0 ? "hip" : "knee", l, joint == 0 ? "Thigh" : "Shank", joint == 0 ? "THI" : "TIB",
                 joint == 0 ? "hip, knee, ankle and foot" : "knee, ankle and foot"));

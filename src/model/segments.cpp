@@ -159,7 +159,7 @@ ModelParams resolve_params(const SubjectMeasurements& subject, SubjectMeasuremen
         l.ankle_delta = *used.value(ankle[s]) / 2.0 + radius;
         // Radians, as Nexus stores every "angle" quantity (StaticPlantFlex, Theta, HeadOffset in a .vsk).
         // Each is mirrored on the left: external rotation and torsion are positive on both sides
-        // (docs/model.md, "Rotation offsets and tibial torsion", checked on c3d.org sample09).
+        // (docs/model.md, steps 3 and 4, and "c3d.org sample09": checked against Vicon there).
         const double mirror = s == Left ? -1.0 : 1.0;
         const double tt = mirror * optional_value(subject, used, torsion[s], 0.0, "default");
         l.torsion_cos = std::cos(tt);
