@@ -14,6 +14,8 @@
 #include <limits>
 #include <map>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 #include "gaitcmp/c3d.hpp"
 #include "gaitcmp/events.hpp"
@@ -278,15 +280,22 @@ namespace {
 
 // Every k-th frame of the markers from `offset`: the same walk recorded at rate / k. Analogs are
 // left out (the plate events come from the full-rate trial).
-Trial decimate(const Trial& t, std::size_t k, std::size_t offset) {
+// A trial with t's markers (labels, units), no samples, at another rate and frame count.
+Trial resampled_shell(const Trial& t, std::string source, double rate_hz, std::size_t frames) {
     Trial d;
-    d.source = fmt::format("{} (every {}th frame from {})", t.source, k, offset);
-    d.point_rate_hz = t.point_rate_hz / static_cast<double>(k);
-    d.frame_count = (t.frame_count - offset + k - 1) / k;
+    d.source = std::move(source);
+    d.point_rate_hz = rate_hz;
+    d.frame_count = frames;
     d.point_labels = t.point_labels;
     d.point_descriptions = t.point_descriptions;
     d.point_units = t.point_units;
     d.allocate_points();
+    return d;
+}
+
+Trial decimate(const Trial& t, std::size_t k, std::size_t offset) {
+    Trial d = resampled_shell(t, fmt::format("{} (every {}th frame from {})", t.source, k, offset),
+                              t.point_rate_hz / static_cast<double>(k), (t.frame_count - offset + k - 1) / k);
     for (std::size_t m = 0; m < t.point_count(); ++m) {
         const MarkerView v = t.marker(m);
         for (std::size_t j = 0; j < d.frame_count; ++j) {
@@ -301,14 +310,8 @@ Trial decimate(const Trial& t, std::size_t k, std::size_t offset) {
 // cubic (a neighbour missing or past the end: the nearest valid one stands in), valid where both
 // frames around the new one are.
 Trial upsample(const Trial& t, std::size_t k) {
-    Trial u;
-    u.source = fmt::format("{} (x{})", t.source, k);
-    u.point_rate_hz = t.point_rate_hz * static_cast<double>(k);
-    u.frame_count = (t.frame_count - 1) * k + 1;
-    u.point_labels = t.point_labels;
-    u.point_descriptions = t.point_descriptions;
-    u.point_units = t.point_units;
-    u.allocate_points();
+    Trial u = resampled_shell(t, fmt::format("{} (x{})", t.source, k), t.point_rate_hz * static_cast<double>(k),
+                              (t.frame_count - 1) * k + 1);
     for (std::size_t m = 0; m < t.point_count(); ++m) {
         const MarkerView v = t.marker(m);
         const auto at = [&](long f, long fallback) {
