@@ -123,8 +123,17 @@ py::object events_fn(const py::object& trial_or_path, const std::string& source,
     return to_python(doc);
 }
 
+// The cycle choice as the CLI's text: "first", "middle", "last", "all", or a cycle number given as
+// an int or a str.
+std::string cycle_choice(const py::object& cycle) {
+    if (py::isinstance<py::bool_>(cycle) || !(py::isinstance<py::int_>(cycle) || py::isinstance<py::str>(cycle)))
+        throw py::type_error("cycle must be 'first', 'middle', 'last', 'all' or a cycle number");
+    return py::str(cycle).cast<std::string>();
+}
+
 py::object cycles_fn(const py::object& trial_or_path, const std::string& source, const std::string& method,
-                     const std::string& cycle, const std::string& side) {
+                     const py::object& cycle_arg, const std::string& side) {
+    const std::string cycle = cycle_choice(cycle_arg);
     const EventOptions eo = event_options(source, method);
     const auto sides = sides_of(side);
     const auto t = trial_from(trial_or_path);
@@ -245,12 +254,12 @@ void bind_analysis(py::module_& m) {
           py::arg("cycle") = "all", py::arg("side") = "both",
           "Gait cycles with their spatio-temporal parameters: the document of `gaitcmp cycles --json`");
     m.def("compare", [](const py::object& a, const py::object& b, const std::string& markerset, const std::string& convention,
-                        const std::string& side, const std::string& cycle, std::optional<std::string> range_a,
+                        const std::string& side, const py::object& cycle, std::optional<std::string> range_a,
                         std::optional<std::string> range_b, const std::string& time, const py::object& table_frames,
                         const std::string& events, int max_gap, std::optional<double> lowpass, const py::object& output, bool plots) {
         std::optional<std::string> out;
         if (!output.is_none()) out = path_text(output);
-        return compare_fn(a, b, CompareArgs{markerset, convention, side, cycle, time, events, range_a, range_b, table_frames,
+        return compare_fn(a, b, CompareArgs{markerset, convention, side, cycle_choice(cycle), time, events, range_a, range_b, table_frames,
                                             max_gap, lowpass, out, plots});
     }, py::arg("a"), py::arg("b"), py::kw_only(), py::arg("markerset") = "paper", py::arg("convention") = "interior",
           py::arg("side") = "both", py::arg("cycle") = "middle", py::arg("range_a") = py::none(), py::arg("range_b") = py::none(),

@@ -31,6 +31,19 @@ std::shared_ptr<const Trial> trial_from(const py::object& trial_or_path);
 // The trial a gaitcmp.Trial object holds. TypeError for one made by Trial.__new__ without a trial
 // in it (reading it would read uninitialised memory), or for an object that is no Trial.
 std::shared_ptr<Trial> held_trial(const py::handle& self);
+// The C++ value a bound object holds, for the classes made only by the module (no constructor):
+// TypeError for an object made by `Class.__new__`, whose value was never constructed (its methods
+// would read uninitialised memory), or for an object of another class.
+template <class T>
+const T& held_value(const py::handle& self, const char* class_name) {
+    if (!py::isinstance<T>(self)) throw py::type_error(std::string("expected a gaitcmp.") + class_name);
+    auto* inst = reinterpret_cast<py::detail::instance*>(self.ptr());
+    const auto vh = inst->get_value_and_holder(py::detail::get_type_info(typeid(T)));
+    if (!vh.holder_constructed() || vh.value_ptr() == nullptr)
+        throw py::type_error(std::string("this gaitcmp.") + class_name + " holds no value (made with " + class_name +
+                             ".__new__?): take it from a Trial's parameters");
+    return *static_cast<const T*>(vh.value_ptr());
+}
 // A file-system path from str or os.PathLike; ValueError when it holds a NUL character (the C
 // library would cut it there and open another file), TypeError for anything else.
 std::string path_text(const py::handle& path);

@@ -4,6 +4,7 @@
 // array keeps the trial alive after `del trial`; the arrays are read-only because the trial's
 // invariants (an invalid sample is NaN, `valid` says which) must hold when it is written back.
 #include <fmt/format.h>
+#include <pybind11/eval.h>
 #include <pybind11/stl.h>
 
 #include <cstring>
@@ -67,19 +68,29 @@ py::object parameter_value(const Parameter& p) {
         if (p.dims.size() <= 1) return text(p.string());
         return texts(p.strings());
     }
+    const bool real = p.type == ParameterType::Float;
+    if (p.dims.empty()) {
+        if (real) return p.floats.empty() ? py::object(py::none()) : py::object(py::float_(p.floats[0]));
+        return p.ints.empty() ? py::object(py::none()) : py::object(py::int_(p.ints[0]));
+    }
     std::vector<py::ssize_t> shape;
     for (auto it = p.dims.rbegin(); it != p.dims.rend(); ++it) shape.push_back(*it);
-    if (p.type == ParameterType::Float) {
-        if (shape.empty()) return p.floats.empty() ? py::object(py::none()) : py::object(py::float_(p.floats[0]));
+    // numpy has at most 32 dimensions (C3D allows 255), and dimensions that do not multiply to the
+    // value's count cannot shape it: such a value is given flat, as a list.
+    const std::size_t count = real ? p.floats.size() : p.ints.size();
+    std::size_t product = 1;
+    for (const py::ssize_t d : shape) {
+        const auto n = static_cast<std::size_t>(d);
+        product = d < 0 || (n != 0 && product > count / n) ? count + 1 : product * n;
+    }
+    if (shape.size() > 32 || product != count) return real ? py::cast(p.floats) : py::cast(p.ints);
+    if (real) {
         py::array_t<float> a(shape);
-        if (static_cast<std::size_t>(a.size()) != p.floats.size()) return py::cast(p.floats);
-        std::memcpy(a.mutable_data(), p.floats.data(), p.floats.size() * sizeof(float));
+        std::memcpy(a.mutable_data(), p.floats.data(), count * sizeof(float));
         return a;
     }
-    if (shape.empty()) return p.ints.empty() ? py::object(py::none()) : py::object(py::int_(p.ints[0]));
     py::array_t<std::int32_t> a(shape);
-    if (static_cast<std::size_t>(a.size()) != p.ints.size()) return py::cast(p.ints);
-    std::memcpy(a.mutable_data(), p.ints.data(), p.ints.size() * sizeof(std::int32_t));
+    std::memcpy(a.mutable_data(), p.ints.data(), count * sizeof(std::int32_t));
     return a;
 }
 
@@ -126,49 +137,78 @@ py::list tree_keys(const ParametersView& v) {
     return out;
 }
 
-void bind_parameters(py::module_& m) {
+// The value of a ParameterGroup / Parameters object (held_value: TypeError for one made by
+// `__new__`). A view pickles as its trial (and the group's name).
+const GroupView& group_of(const py::handle& self) { return held_value<GroupView>(self, "ParameterGroup"); }
+const ParametersView& tree_of(const py::handle& self) { return held_value<ParametersView>(self, "Parameters"); }
+
+// (unpickler, arguments) of each object (pickle, copy), at every protocol: the default of protocols
+// 0 and 1 (and of __reduce__) builds the object through copyreg, which a pybind11 class cannot do.
+py::tuple reduce_group(const py::object& self) {
+    const GroupView& g = group_of(self);
+    return py::make_tuple(py::module_::import("gaitcmp").attr("_unpickle_parameter_group"),
+                          py::make_tuple(py::cast(g.trial), text(g.group().name)));
+}
+py::tuple reduce_tree(const py::object& self) {
+    return py::make_tuple(py::module_::import("gaitcmp").attr("_unpickle_parameters"), py::make_tuple(py::cast(tree_of(self).trial)));
+}
+
+void bind_parameter_group(py::module_& m) {
+    using O = const py::object&;
+    using S = const std::string&;
     py::class_<GroupView>(m, "ParameterGroup", "One parameter group: a read-only mapping NAME -> typed value")
-        .def_property_readonly("name", [](const GroupView& g) { return text(g.group().name); })
-        .def_property_readonly("description", [](const GroupView& g) { return text(g.group().description); })
-        .def("__getitem__", [](const GroupView& g, const std::string& n) { return parameter_value(g.at(n)); })
-        .def("__contains__", [](const GroupView& g, const std::string& n) { return g.group().find(n) != nullptr; })
-        .def("__len__", [](const GroupView& g) { return g.group().parameters.size(); })
-        .def("keys", &group_keys)
-        .def("__iter__", [](const GroupView& g) { return py::iter(group_keys(g)); })
-        .def("items", [](const GroupView& g) {
+        .def_property_readonly("name", [](O self) { return text(group_of(self).group().name); })
+        .def_property_readonly("description", [](O self) { return text(group_of(self).group().description); })
+        .def("__getitem__", [](O self, S n) { return parameter_value(group_of(self).at(n)); })
+        .def("__contains__", [](O self, S n) { return group_of(self).group().find(n) != nullptr; })
+        .def("__len__", [](O self) { return group_of(self).group().parameters.size(); })
+        .def("keys", [](O self) { return group_keys(group_of(self)); })
+        .def("__iter__", [](O self) { return py::iter(group_keys(group_of(self))); })
+        .def("items", [](O self) {
             py::list out;
-            for (const auto& p : g.group().parameters) out.append(py::make_tuple(text(p.name), parameter_value(p)));
+            for (const auto& p : group_of(self).group().parameters) out.append(py::make_tuple(text(p.name), parameter_value(p)));
             return out;
         })
-        .def("get", [](const GroupView& g, const std::string& n, py::object dflt) {
-            const Parameter* p = g.group().find(n);
+        .def("get", [](O self, S n, O dflt) {
+            const Parameter* p = group_of(self).group().find(n);
             return p ? parameter_value(*p) : dflt;
         }, py::arg("name"), py::arg("default") = py::none())
-        .def("details", [](const GroupView& g, const std::string& n) { return parameter_details(g.at(n)); },
+        .def("details", [](O self, S n) { return parameter_details(group_of(self).at(n)); },
              "type (char, byte, int16, float), dims (C3D order), description, locked and value of one parameter")
-        .def("__repr__", [](const GroupView& g) { return "<gaitcmp.ParameterGroup " + sanitize_utf8(g.group().name) + ">"; });
+        .def("__repr__", [](O self) { return "<gaitcmp.ParameterGroup " + sanitize_utf8(group_of(self).group().name) + ">"; })
+        .def("__reduce__", &reduce_group)
+        .def("__reduce_ex__", [](O self, int) { return reduce_group(self); });
+    m.def("_parameter_group_of", [](O trial, S name) { return ParametersView{held_trial(trial)}.at(name); });
+}
 
+void bind_parameters(py::module_& m) {
+    using O = const py::object&;
+    bind_parameter_group(m);
     py::class_<ParametersView>(m, "Parameters", "The parameter tree: a read-only mapping GROUP -> ParameterGroup (names case-insensitive)")
-        .def("__getitem__", &ParametersView::at)
-        .def("__contains__", [](const ParametersView& v, const std::string& n) { return v.trial->parameters.group(n) != nullptr; })
-        .def("__len__", [](const ParametersView& v) { return v.trial->parameters.groups.size(); })
-        .def("keys", &tree_keys)
-        .def("__iter__", [](const ParametersView& v) { return py::iter(tree_keys(v)); })
-        .def("items", [](const ParametersView& v) {
+        .def("__getitem__", [](O self, const std::string& n) { return tree_of(self).at(n); })
+        .def("__contains__", [](O self, const std::string& n) { return tree_of(self).trial->parameters.group(n) != nullptr; })
+        .def("__len__", [](O self) { return tree_of(self).trial->parameters.groups.size(); })
+        .def("keys", [](O self) { return tree_keys(tree_of(self)); })
+        .def("__iter__", [](O self) { return py::iter(tree_keys(tree_of(self))); })
+        .def("items", [](O self) {
+            const ParametersView& v = tree_of(self);
             py::list out;
             for (std::size_t i = 0; i < v.trial->parameters.groups.size(); ++i)
                 out.append(py::make_tuple(text(v.trial->parameters.groups[i].name), GroupView{v.trial, i}));
             return out;
         })
-        .def("to_dict", [](const ParametersView& v) {
+        .def("to_dict", [](O self) {
             py::dict out;
-            for (const auto& g : v.trial->parameters.groups) {
+            for (const auto& g : tree_of(self).trial->parameters.groups) {
                 py::dict group;
                 for (const auto& p : g.parameters) group[text(p.name)] = parameter_value(p);
                 out[text(g.name)] = std::move(group);
             }
             return out;
-        }, "A plain nested dict copy {GROUP: {NAME: value}}");
+        }, "A plain nested dict copy {GROUP: {NAME: value}}")
+        .def("__reduce__", &reduce_tree)
+        .def("__reduce_ex__", [](O self, int) { return reduce_tree(self); });
+    m.def("_parameters_of", [](O trial) { return ParametersView{held_trial(trial)}; });
 }
 
 Storage parse_storage(const std::string& s) {
@@ -206,6 +246,17 @@ void bind_trial_arrays(py::class_<Trial, TrialPtr>& c) {
         }, "float32 channels x samples, real values (a view)");
 }
 
+py::tuple reduce_trial(const py::object& self) {
+    const TrialPtr t = held_trial(self);
+    std::vector<std::byte> bytes;
+    {
+        py::gil_scoped_release nogil;
+        bytes = encode_c3d(*t);
+    }
+    return py::make_tuple(py::module_::import("gaitcmp").attr("_unpickle_trial"),
+                          py::make_tuple(py::bytes(reinterpret_cast<const char*>(bytes.data()), bytes.size()), text(t->source)));
+}
+
 void bind_trial_class(py::module_& m) {
     py::class_<Trial, TrialPtr> c(m, "Trial", "A C3D trial (gaitcmp::Trial); read it with gaitcmp.read_c3d");
     bind_trial_arrays(c);
@@ -237,29 +288,36 @@ void bind_trial_class(py::module_& m) {
                                t.point_count(), t.frame_count, t.point_rate_hz, t.analog_count());
         }))
         // Pickled as the C3D bytes write_c3d would write (for multiprocessing and Dask workers).
-        .def(py::pickle(
-            [](const py::object& self) {
-                const TrialPtr t = held_trial(self);
-                std::vector<std::byte> bytes;
-                {
-                    py::gil_scoped_release nogil;
-                    bytes = encode_c3d(*t);
-                }
-                return py::make_tuple(py::bytes(reinterpret_cast<const char*>(bytes.data()), bytes.size()), text(t->source));
-            },
-            [](const py::tuple& state) {
-                const std::string bytes = state[0].cast<std::string>();
-                const std::string name = state[1].cast<std::string>();
-                py::gil_scoped_release nogil;
-                return std::make_shared<Trial>(read_c3d(std::as_bytes(std::span(bytes.data(), bytes.size())), name));
-            }));
+        .def("__reduce__", &reduce_trial)
+        .def("__reduce_ex__", [](const py::object& self, int) { return reduce_trial(self); });
+    m.def("_trial_from_c3d_bytes", [](const py::bytes& c3d, const std::string& name) {
+        const std::string bytes = c3d;
+        py::gil_scoped_release nogil;
+        return std::make_shared<Trial>(read_c3d(std::as_bytes(std::span(bytes.data(), bytes.size())), name));
+    });
 }
 
 }  // namespace
 
+// The unpicklers are Python functions of the module: pickle stores a function by its module and
+// name, which a pybind11 function (bound to a capsule) does not allow.
+void define_unpicklers(py::module_& m) {
+    py::exec(R"(
+def _unpickle_trial(c3d, name):
+    return _trial_from_c3d_bytes(c3d, name)
+
+def _unpickle_parameters(trial):
+    return _parameters_of(trial)
+
+def _unpickle_parameter_group(trial, name):
+    return _parameter_group_of(trial, name)
+)", m.attr("__dict__"));
+}
+
 void bind_trial(py::module_& m) {
     bind_parameters(m);
     bind_trial_class(m);
+    define_unpicklers(m);
     m.def("read_c3d", [](const py::object& path) {
         return std::const_pointer_cast<Trial>(trial_from(path));
     }, py::arg("path"), "Reads a C3D file (str or os.PathLike). Raises C3DError for a bad file.");

@@ -66,6 +66,16 @@ def test_cycles_equal_cli(shared, gaitcmp_bin, name, cycle, side):
     assert doc["cycles"], "the test files all have complete cycles"
 
 
+def test_a_cycle_number_is_an_int_or_a_str():
+    t = gaitcmp.synth(cycles=4)
+    assert gaitcmp.cycles(t, cycle=2) == gaitcmp.cycles(t, cycle="2")
+    assert len(gaitcmp.cycles(t, cycle=2, side="left")["cycles"]) == 1
+    assert gaitcmp.compare(t, t, cycle=1) == gaitcmp.compare(t, t, cycle="1")
+    for bad in (True, 1.5, None):
+        with pytest.raises(TypeError, match="cycle must be"):
+            gaitcmp.cycles(t, cycle=bad)
+
+
 def test_cycles_of_a_synthetic_walk_match_its_truth(tmp_path):
     # Independent of the CLI: the generator's contacts are known before the code runs.
     t = gaitcmp.synth(cycles=4, speed=1.3)

@@ -65,3 +65,18 @@ def test_invalid_utf8_label_is_replaced(tmp_path):
                                   "c3d/others/Empty.c3d", "c3d/c3d.org/sample20/phasespace_sample.c3d"])
 def test_damaged_shared_files(shared, name):
     assert _check(shared / name) in ("trial", "error")
+
+
+def test_a_parameter_with_more_dimensions_than_numpy_allows_is_a_flat_list(shared, tmp_path):
+    # One damaged byte gives c3d.org sample01's FPLOC:OBJ 52 dimensions (C3D allows 255, numpy 32):
+    # the value comes as a flat list, and the rest of the tree still converts.
+    data = bytearray((shared / "c3d/c3d.org/sample01/Eb015pi.c3d").read_bytes())
+    data[3499] = 52
+    bad = tmp_path / "many_dims.c3d"
+    bad.write_bytes(bytes(data))
+    t = gaitcmp.read_c3d(bad)
+    details = t.parameters["FPLOC"].details("OBJ")
+    assert len(details["dims"]) == 52
+    assert isinstance(details["value"], list)
+    assert t.parameters.to_dict()["FPLOC"]["OBJ"] == details["value"]
+    assert t.parameters["POINT"]["USED"] == len(t.point_labels)

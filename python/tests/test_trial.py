@@ -1,4 +1,5 @@
 """gaitcmp.read_c3d / write_c3d / Trial: values equal the CLI's export, arrays are views, errors."""
+import copy
 import gc
 import json
 import pickle
@@ -208,3 +209,27 @@ def test_pickle_round_trip():
     back = pickle.loads(pickle.dumps(t))
     np.testing.assert_array_equal(back.points, t.points)
     assert back.point_labels == t.point_labels
+
+
+@pytest.mark.parametrize("protocol", range(pickle.HIGHEST_PROTOCOL + 1))
+def test_every_pickle_protocol_and_copy_round_trip_the_trial_and_its_parameters(protocol):
+    # Protocols 0 and 1 (and copy's __reduce__) used to abort the interpreter: their default builds
+    # the object through copyreg, which a pybind11 class cannot do.
+    t = pickle.loads(pickle.dumps(gaitcmp.synth(cycles=2)))  # a trial read from C3D bytes, with a parameter tree
+    back = pickle.loads(pickle.dumps(t, protocol))
+    np.testing.assert_array_equal(back.points, t.points)
+    assert back.source == t.source
+    assert pickle.loads(pickle.dumps(t.parameters, protocol))["POINT"]["RATE"] == 100.0
+    group = pickle.loads(pickle.dumps(t.parameters["POINT"], protocol))
+    assert group.name == "POINT" and group["USED"] == len(t.point_labels)
+    assert copy.copy(t).frames == t.frames and copy.deepcopy(t.parameters["POINT"])["RATE"] == 100.0
+
+
+@pytest.mark.parametrize("cls", [gaitcmp.Parameters, gaitcmp.ParameterGroup])
+def test_parameter_views_made_without_a_trial_raise_instead_of_crashing(cls):
+    # Made by __new__, the view holds nothing: every access used to read unset memory (SIGSEGV).
+    empty = cls.__new__(cls)
+    for access in (lambda: empty["POINT"], lambda: len(empty), lambda: list(empty), lambda: "x" in empty,
+                   lambda: empty.keys(), lambda: pickle.dumps(empty), lambda: copy.copy(empty)):
+        with pytest.raises(TypeError, match="holds no value"):
+            access()
