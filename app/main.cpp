@@ -13,8 +13,24 @@
 
 namespace gaitcmp::cli {
 
+namespace {
+
+// Text for a one-line message: valid UTF-8, and a newline (a file name may hold one) shown as U+FFFD.
+std::string one_line(std::string_view s) {
+    std::string out;
+    for (const char ch : sanitize_utf8(s)) {
+        if (ch == '\n')
+            out += "\xEF\xBF\xBD";
+        else
+            out += ch;
+    }
+    return out;
+}
+
+}  // namespace
+
 void warn(std::string_view file, std::string_view message) {
-    fmt::print(stderr, "gaitcmp: warning: {}: {}\n", sanitize_utf8(file), sanitize_utf8(message));
+    fmt::print(stderr, "gaitcmp: warning: {}: {}\n", one_line(file), one_line(message));
 }
 
 void warn(std::string_view file, const std::vector<std::string>& messages) {
@@ -83,6 +99,9 @@ int main(int argc, char** argv) {
     gaitcmp::cli::add_forceplates(app);
     gaitcmp::cli::add_spm(app);
     gaitcmp::cli::add_model(app);
+    // Before a command runs: no output may overwrite an input file or another output.
+    for (CLI::App* command : app.get_subcommands([](const CLI::App*) { return true; }))
+        command->parse_complete_callback([command] { gaitcmp::cli::refuse_clashing_paths(*command); });
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -95,16 +114,16 @@ int main(int argc, char** argv) {
         // A bad command line: one line naming the command, and status 1.
         const auto used = app.get_subcommands();
         const std::string command = used.empty() ? "gaitcmp" : "gaitcmp " + used.front()->get_name();
-        fmt::print(stderr, "gaitcmp: error: {}: {} (see {} --help)\n", command, gaitcmp::sanitize_utf8(e.what()), command);
+        fmt::print(stderr, "gaitcmp: error: {}: {} (see {} --help)\n", command, gaitcmp::cli::one_line(e.what()), command);
         return 1;
     } catch (const gaitcmp::Error& e) {
-        fmt::print(stderr, "gaitcmp: error: {}\n", gaitcmp::sanitize_utf8(e.what()));
+        fmt::print(stderr, "gaitcmp: error: {}\n", gaitcmp::cli::one_line(e.what()));
         return 2;
     } catch (const std::bad_alloc&) {
         fmt::print(stderr, "gaitcmp: error: out of memory\n");
         return 2;
     } catch (const std::exception& e) {
-        fmt::print(stderr, "gaitcmp: error: {}\n", gaitcmp::sanitize_utf8(e.what()));
+        fmt::print(stderr, "gaitcmp: error: {}\n", gaitcmp::cli::one_line(e.what()));
         return 2;
     }
     // What the commands printed without emit (tables, lists): a failed write shows here (errno, if

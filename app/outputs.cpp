@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <optional>
 #include <random>
 #include <system_error>
 
@@ -35,6 +36,57 @@ void OutputFiles::commit() {
         std::error_code ec;
         fs::rename(it->first, it->second, ec);
         if (ec) throw Error(it->second.string(), "cannot write file: " + ec.message());
+    }
+}
+
+namespace {
+
+bool is_output_option(const CLI::Option& o) {
+    return o.check_lname("output") || o.check_lname("plot") || o.check_lname("write-c3d");
+}
+
+// Where an output goes (a link's target), or nothing for one written in place or to stdout.
+std::optional<fs::path> output_file(const std::string& value) {
+    if (value.empty() || value == "-") return std::nullopt;
+    const OutputTarget target = resolve_output(value);
+    if (target.in_place) return std::nullopt;
+    std::error_code ec;
+    const fs::path canonical = fs::weakly_canonical(fs::absolute(target.file, ec), ec);
+    return ec ? target.file : canonical;
+}
+
+bool same_file(const fs::path& a, const fs::path& b) {
+    std::error_code ec;
+    const bool same = fs::equivalent(a, b, ec);
+    return ec ? a == b : same;
+}
+
+}  // namespace
+
+void refuse_clashing_paths(const CLI::App& command) {
+    std::vector<std::pair<std::string, fs::path>> outputs;  // (value as given, file)
+    std::vector<std::string> inputs;
+    for (const CLI::Option* o : command.get_options()) {
+        for (const std::string& value : o->results()) {
+            if (is_output_option(*o)) {
+                if (const auto file = output_file(value)) outputs.emplace_back(value, *file);
+            } else {
+                std::error_code ec;
+                if (!value.empty() && fs::is_regular_file(value, ec)) inputs.push_back(value);
+            }
+        }
+    }
+    for (std::size_t i = 0; i < outputs.size(); ++i) {
+        std::error_code ec;
+        if (fs::exists(outputs[i].second, ec))
+            for (const std::string& in : inputs)
+                if (same_file(outputs[i].second, in))
+                    throw CLI::ValidationError(fmt::format("the output {} is the input file {}: it would be overwritten",
+                                                           sanitize_utf8(outputs[i].first), sanitize_utf8(in)));
+        for (std::size_t j = 0; j < i; ++j)
+            if (same_file(outputs[i].second, outputs[j].second))
+                throw CLI::ValidationError(fmt::format("two outputs are the same file ({} and {})", sanitize_utf8(outputs[j].first),
+                                                       sanitize_utf8(outputs[i].first)));
     }
 }
 

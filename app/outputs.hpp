@@ -5,6 +5,8 @@
 // an output written in place (a FIFO, a device, /dev/stdout) is written when it is staged, before
 // the others; and the renames are one after another, so a rename failing (a disk error between
 // them) can leave the outputs renamed before it.
+#include <CLI/CLI.hpp>
+
 #include <filesystem>
 #include <string>
 #include <utility>
@@ -41,5 +43,12 @@ private:
     std::filesystem::path stage(const std::string& path);
     std::vector<std::pair<std::filesystem::path, std::filesystem::path>> staged_;  // temporary, final
 };
+
+// The command's outputs (-o/--output, --plot, --write-c3d) against its inputs (every other value that
+// names an existing file) and each other: an output that is an input file (by its file identity, so
+// through a link too) would destroy it, and two outputs at one path would overwrite each other.
+// Throws CLI::ValidationError (a bad command line, status 1) naming both. FIFOs and devices, written
+// in place, are not compared.
+void refuse_clashing_paths(const CLI::App& command);
 
 }  // namespace gaitcmp::cli

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+
 
 #include "gaitcmp/c3d.hpp"
 #include "gaitcmp/export.hpp"
@@ -145,6 +147,35 @@ TEST(Cli, FailedExportLeavesNoOutputFile) {
     EXPECT_EQ(r.status, 2);
     EXPECT_FALSE(std::filesystem::exists(out));
     EXPECT_EQ(run(cli() + " export " + shell_quote((dir / "x.c3d").string()) + " -o /nonexistent-dir/out.json").status, 2);
+}
+
+// An output onto an input file (directly, through a link, or spelled another way) would destroy
+// the input; two outputs at one path would overwrite each other. Both are bad command lines
+// (status 1, nothing written), and the input is left as it was.
+TEST(Cli, AnOutputOverAnInputOrAnotherOutputIsRefused) {
+    testing::TempDir dir;
+    const auto in = dir / "walk.c3d";
+    ASSERT_EQ(run(cli() + " synth --cycles 2 -o " + shell_quote(in.string())).status, 0);
+    const std::string original = testing::read_text(in);
+    std::filesystem::create_symlink(in.filename(), dir / "link.c3d");
+    const std::string f = shell_quote(in.string());
+    const std::string same_spelled_otherwise = shell_quote((dir / "." / "walk.c3d").string());
+    const std::string link = shell_quote((dir / "link.c3d").string()), out = shell_quote((dir / "out.c3d").string());
+    for (const std::string& args : {" export " + f + " --format csv -o " + f, " export " + f + " -o " + link,
+                                    " angles " + f + " --write-c3d " + same_spelled_otherwise, " events " + f + " --write-c3d " + f,
+                                    " model " + f + " -o " + f}) {
+        SCOPED_TRACE(args);
+        const auto r = run(cli() + args);
+        EXPECT_EQ(r.status, 1);
+        EXPECT_NE(r.err.find("is the input file"), std::string::npos) << r.err;
+        EXPECT_EQ(testing::read_text(in), original);
+    }
+    const auto both = run(cli() + " angles " + f + " -o " + out + " --write-c3d " + out);
+    EXPECT_EQ(both.status, 1);
+    EXPECT_NE(both.err.find("two outputs are the same file"), std::string::npos) << both.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "out.c3d"));
+    // Reading one file twice is no clash, and /dev/null is written in place.
+    EXPECT_EQ(run(cli() + " export " + f + " -o /dev/null").status, 0);
 }
 
 // -o onto what is not a regular file: a FIFO (or a device) is written in place, never replaced by a
@@ -306,6 +337,17 @@ TEST(CliUntrustedText, LineBreaksInLabelsBecomeReplacementCharacters) {
     EXPECT_NE(r.out.find("point labels      NL" + fffd + "END TAB" + fffd + "END PLAIN\n"), std::string::npos) << r.out;
     EXPECT_NE(r.err.find("2 labels, descriptions or units are not valid UTF-8 or hold control characters"), std::string::npos)
         << r.err;
+}
+
+// A file name with a line break in it still gives a one-line error (the break shown as U+FFFD).
+TEST(CliUntrustedText, ALineBreakInAFileNameKeepsTheErrorOnOneLine) {
+    testing::TempDir dir;
+    const auto path = dir / "em\npty.c3d";
+    write_file_atomic(path, "too short");
+    const auto r = run(cli() + " inspect " + shell_quote(path.string()));
+    EXPECT_EQ(r.status, 2);
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find("em\xEF\xBF\xBDpty.c3d: "), std::string::npos) << r.err;
 }
 
 TEST(CliInspect, ParametersListsEveryGroupWithTypesDimensionsAndValues) {
