@@ -17,6 +17,7 @@
 #include <limits>
 #include <mutex>
 #include <random>
+#include <string_view>
 #include <system_error>
 #include <utility>
 
@@ -30,13 +31,27 @@ namespace gaitcmp {
 namespace {
 
 // Text for PLplot: '#' is its escape character, so a literal '#' is doubled.
+// Text for PLplot: valid UTF-8 (PLplot aborts the string, with a multi-line message, on anything
+// else, as a file name can hold), with its escape character '#' doubled.
 std::string plplot_escape(const std::string& text) {
     std::string r;
-    for (char c : text) {
+    for (char c : sanitize_utf8(text)) {
         if (c == '#') r += '#';
         r += c;
     }
     return r;
+}
+
+// The file ends as its format requires: PNG with its IEND chunk, SVG with its closing tag, PDF with
+// its %%EOF marker (within the last bytes, which may hold a line break).
+bool figure_complete(const std::string& bytes, const std::string& dev) {
+    if (dev == "pngcairo") {
+        static constexpr char kIend[] = "\0\0\0\0IEND\xAE\x42\x60\x82";
+        const std::string_view end(kIend, sizeof kIend - 1);
+        return bytes.size() >= end.size() && std::string_view(bytes).substr(bytes.size() - end.size()) == end;
+    }
+    const std::string_view tail = std::string_view(bytes).substr(bytes.size() > 32 ? bytes.size() - 32 : 0);
+    return tail.find(dev == "svgcairo" ? "</svg>" : "%%EOF") != std::string_view::npos;
 }
 
 std::mutex& plplot_mutex() {
@@ -272,6 +287,10 @@ void render_figure(const Figure& fig, const std::filesystem::path& path) {
     std::ifstream in(tmp, std::ios::binary);
     const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     if (bytes.empty()) throw Error(path.string(), "PLplot wrote no figure");
+    // PLplot does not report a failed write (a full disk, a file-size limit): the figure is checked
+    // for its format's end instead.
+    if (!figure_complete(bytes, dev))
+        throw Error(path.string(), fmt::format("PLplot could not write the whole figure ({} bytes; is the disk full?)", bytes.size()));
     write_file_atomic(path, bytes);
 }
 

@@ -83,6 +83,32 @@ TEST(AnglesCli, AFailedOutputLeavesNoneOfTheCommandsOutputs) {
     for (const char* f : {"p.svg", "w.c3d", "a.csv"}) EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
 }
 
+// PLplot does not report a failed write: under a file-size limit (as on a full disk) it used to
+// leave a truncated figure, with status 0. The figure is checked for its end: status 2, no file.
+// A non-UTF-8 file name in the title is drawn with U+FFFD, not refused by PLplot.
+TEST(AnglesCli, ATruncatedFigureIsAnErrorAndATitleNeedNotBeUtf8) {
+    testing::TempDir dir;
+    const std::string bin = shell_quote(testing::cli_binary());
+    const auto c3d = (dir / "walk\xff.c3d").string();
+    ASSERT_EQ(run(bin + " synth --cycles 3 -o " + shell_quote(c3d)).status, 0);
+    for (const char* name : {"p.png", "p.svg"}) {
+        SCOPED_TRACE(name);
+        const auto figure = dir / name;
+        const auto full = run(bin + " angles " + shell_quote(c3d) + " --plot " + shell_quote(figure.string()) + " -o /dev/null");
+        ASSERT_EQ(full.status, 0) << full.err;
+        EXPECT_EQ(full.err.find("PLPLOT"), std::string::npos) << full.err;
+        const auto size = std::filesystem::file_size(figure);
+        std::filesystem::remove(figure);
+        // A limit of half the figure (bash's ulimit -f counts 1024-byte blocks).
+        const auto limited = run("bash -c " + shell_quote("trap '' XFSZ; ulimit -f " + std::to_string(size / 2048) + "; " + bin +
+                                                          " angles " + shell_quote(c3d) + " --plot " + shell_quote(figure.string()) +
+                                                          " -o /dev/null"));
+        EXPECT_EQ(limited.status, 2) << limited.err;
+        EXPECT_NE(limited.err.find("PLplot could not write the whole figure"), std::string::npos) << limited.err;
+        EXPECT_FALSE(std::filesystem::exists(figure));
+    }
+}
+
 TEST(AnglesCli, WriteC3dStoresEachAngleAsAPointLikePlugInGait) {
     testing::TempDir dir;
     const std::string bin = shell_quote(testing::cli_binary());
