@@ -13,6 +13,7 @@
 #include <memory>
 #include <mutex>
 #include <new>
+#include <set>
 #include <thread>
 #include <vector>
 
@@ -25,6 +26,7 @@
 #include "gaitcmp/export.hpp"
 #include "gaitcmp/markerset.hpp"
 #include "gaitcmp/model.hpp"
+#include "gaitcmp/output_folder.hpp"
 #include "gaitcmp/text.hpp"
 
 namespace gaitcmp::cli {
@@ -43,6 +45,7 @@ struct BatchOptions {
 struct InputFile {
     fs::path path;     // as found: DIR/relative, or the argument itself
     std::string name;  // the `file` column: relative to DIR when one folder is given, else the path
+    std::string angles_file;  // with --angles: its CSV in OUT, unique among the batch's (name_angle_files)
 };
 
 // Everything one file contributes to the two tables (already formatted as CSV rows) and its angles.
@@ -77,7 +80,7 @@ std::vector<InputFile> collect_inputs(const std::vector<std::string>& args) {
         // archive: it stops the batch rather than becoming an "unreadable" row.
         if (!fs::exists(arg, ec)) throw Error(arg, "no such file or folder");
         if (!fs::is_directory(arg, ec)) {
-            files.push_back({fs::path(arg), arg});
+            files.push_back({fs::path(arg), arg, {}});
             continue;
         }
         const auto opts = fs::directory_options::skip_permission_denied;
@@ -85,7 +88,7 @@ std::vector<InputFile> collect_inputs(const std::vector<std::string>& args) {
              it.increment(ec)) {
             std::error_code fec;
             if (!it->is_regular_file(fec) || !is_c3d_name(it->path())) continue;
-            files.push_back({it->path(), relative ? it->path().lexically_relative(arg).generic_string() : it->path().string()});
+            files.push_back({it->path(), relative ? it->path().lexically_relative(arg).generic_string() : it->path().string(), {}});
         }
         if (ec) throw Error(arg, "cannot list folder: " + ec.message());
     }
@@ -146,13 +149,22 @@ JointAngles trial_angles(const Trial& t, const Analysis& an) {
     return compute_joint_angles(t, *an.markerset, an.angles);
 }
 
-// Where a trial's angles go under OUT: its `file` name without a root, "." or ".." (a name given
-// as ../x.c3d or /data/x.c3d stays inside OUT/angles).
-std::string angles_name(const std::string& name) {
-    fs::path rel;
-    for (const auto& part : fs::path(name).relative_path())
-        if (part != "." && part != ".." && !part.empty()) rel /= part;
-    return "angles/" + rel.generic_string() + ".csv";
+// The angles CSV of each file: angles/NAME.csv with NAME the file's name less its "..", "." and root
+// parts, made valid UTF-8 (the trials.csv cell names the file as it is on disk). Two files that
+// come to the same name (../a/t.c3d and a/t.c3d, or names that differ only in invalid bytes) get
+// "~2", "~3"... before ".csv", so that no file's angles overwrite another's.
+void name_angle_files(std::vector<InputFile>& files) {
+    std::set<std::string> taken;
+    for (InputFile& f : files) {
+        fs::path rel;
+        for (const auto& part : fs::path(f.name).relative_path())
+            if (part != "." && part != ".." && !part.empty()) rel /= part;
+        const std::string base = "angles/" + sanitize_utf8(rel.generic_string());
+        std::string name = base + ".csv";
+        for (int k = 2; taken.contains(name); ++k) name = fmt::format("{}~{}.csv", base, k);
+        taken.insert(name);
+        f.angles_file = name;
+    }
 }
 
 FileResult process_file(const InputFile& in, const Analysis& an) {
@@ -196,7 +208,7 @@ FileResult process_file(const InputFile& in, const Analysis& an) {
     if (an.markerset) {
         try {
             r.angles_csv = angles_to_csv(trial_angles(*t, an));
-            angles_cell = angles_name(in.name);
+            angles_cell = in.angles_file;
         } catch (...) {
             angles_cell = "error: " + message_of(std::current_exception());
         }
@@ -255,51 +267,26 @@ std::vector<FileResult> run_jobs(const std::vector<InputFile>& files, const Anal
     return results;
 }
 
-// OUT is built in a sibling folder and renamed at the end, so it is complete or absent. An existing
-// OUT is replaced only when it is empty or a previous batch output (trials.csv and known entries).
-void check_replaceable(const fs::path& out) {
-    std::error_code ec;
-    if (!fs::exists(out, ec)) return;
-    if (!fs::is_directory(out, ec)) throw Error(out.string(), "exists and is not a folder; not replaced");
-    bool batch_output = fs::exists(out / "trials.csv", ec), empty = true;
-    for (const auto& e : fs::directory_iterator(out, ec)) {
-        empty = false;
-        const std::string n = e.path().filename().string();
-        if (n != "trials.csv" && n != "cycles.csv" && n != "angles") batch_output = false;
-    }
-    if (!empty && !batch_output) throw Error(out.string(), "exists and is not a gaitcmp batch output; not replaced");
-}
-
-void write_outputs(const fs::path& out, const std::vector<InputFile>& files, const std::vector<FileResult>& results,
-                   const fs::path& staging) {
+// OUT is an OutputFolder: complete or absent, and it replaces only a previous batch output.
+void write_outputs(OutputFolder& out, const std::vector<InputFile>& files, const std::vector<FileResult>& results) {
     std::string trials = kTrialsHeader, cycles = kCyclesHeader;
     for (std::size_t i = 0; i < results.size(); ++i) {
         trials += results[i].trial_row;
         for (const auto& row : results[i].cycle_rows) cycles += row;
         if (results[i].angles_csv.empty()) continue;
-        const fs::path p = staging / angles_name(files[i].name);
+        const fs::path p = out.path() / files[i].angles_file;
         fs::create_directories(p.parent_path());
         write_file_atomic(p, results[i].angles_csv);
     }
-    write_file_atomic(staging / "cycles.csv", cycles);
-    write_file_atomic(staging / "trials.csv", trials);
-    std::error_code ec;
-    const fs::path old = out.parent_path() / fmt::format(".{}.old-{}", out.filename().string(), getpid());
-    if (fs::exists(out, ec)) fs::rename(out, old);
-    fs::rename(staging, out, ec);
-    if (ec) {
-        if (fs::exists(old)) fs::rename(old, out);
-        throw Error(out.string(), "cannot create the output folder: " + ec.message());
-    }
-    fs::remove_all(old, ec);
+    write_file_atomic(out.path() / "cycles.csv", cycles);
+    write_file_atomic(out.path() / "trials.csv", trials);
+    out.commit();
 }
 
 void run_batch(const BatchOptions& o) {
-    fs::path out = fs::absolute(fs::path(o.out)).lexically_normal();
-    if (out.filename().empty()) out = out.parent_path();  // "OUT/" names the folder OUT
-    if (out.filename().empty() || out == out.root_path()) throw Error(o.out, "is not a folder that can be written as a whole");
-    check_replaceable(out);
-    const auto files = collect_inputs(o.inputs);
+    OutputFolder out(o.out, "batch");
+    auto files = collect_inputs(o.inputs);
+    name_angle_files(files);
     Analysis an;
     an.events.source = o.events == "file" ? EventSource::File : o.events == "kinematic" ? EventSource::Kinematic : EventSource::Auto;
     an.events.method = o.method == "velocity" ? DetectionMethod::Velocity : DetectionMethod::Coordinate;
@@ -310,19 +297,9 @@ void run_batch(const BatchOptions& o) {
         an.markerset = ms.get();
         an.angles.convention = *parse_convention(o.convention);
     }
-    const fs::path staging = out.parent_path() / fmt::format(".{}.tmp-{}", out.filename().string(), getpid());
-    std::error_code ec;
-    fs::remove_all(staging, ec);
-    if (!fs::create_directories(staging, ec) || ec) throw Error(out.string(), "cannot create the output folder: " + ec.message());
-    std::vector<FileResult> results;
-    try {
-        const unsigned jobs = o.jobs ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
-        results = run_jobs(files, an, jobs);
-        write_outputs(out, files, results, staging);
-    } catch (...) {
-        fs::remove_all(staging, ec);
-        throw;
-    }
+    const unsigned jobs = o.jobs ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
+    const std::vector<FileResult> results = run_jobs(files, an, jobs);
+    write_outputs(out, files, results);
     std::size_t ok = 0, cycles = 0;
     for (const auto& r : results) {
         ok += r.ok;

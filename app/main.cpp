@@ -1,14 +1,19 @@
 #include <fmt/format.h>
 
+#include <pthread.h>
+
 #include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <iostream>
 #include <new>
+#include <thread>
 
 #include "cli.hpp"
 #include "gaitcmp/c3d.hpp"
 #include "gaitcmp/export.hpp"
+#include "gaitcmp/output_folder.hpp"
 #include "gaitcmp/version.hpp"
 
 namespace gaitcmp::cli {
@@ -81,9 +86,33 @@ std::string shell_command_line(int argc, const char* const* argv) {
     return out;
 }
 
+// A signal that ends the process (Ctrl-C, kill, a closed terminal) first removes the temporary files
+// and folders of the outputs in progress (output_folder.hpp), so none is left behind. The signals are
+// blocked in every thread and taken by one thread that waits for them: the removal runs as ordinary
+// code, not in a signal handler. The process then ends by the same signal, so its status says so.
+void remove_temporaries_on_signals() {
+    sigset_t set;
+    sigemptyset(&set);
+    for (const int s : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&set, s);
+    if (pthread_sigmask(SIG_BLOCK, &set, nullptr) != 0) return;
+    std::thread([set] {
+        int sig = 0;
+        if (sigwait(&set, &sig) != 0) return;
+        remove_temporaries_and_hold();
+        std::signal(sig, SIG_DFL);
+        sigset_t one;
+        sigemptyset(&one);
+        sigaddset(&one, sig);
+        pthread_sigmask(SIG_UNBLOCK, &one, nullptr);
+        std::raise(sig);
+        std::_Exit(128 + sig);
+    }).detach();
+}
+
 }  // namespace gaitcmp::cli
 
 int main(int argc, char** argv) {
+    gaitcmp::cli::remove_temporaries_on_signals();  // before any other thread starts
     CLI::App app{"gaitcmp: read, analyse and compare C3D gait recordings"};
     app.require_subcommand(1);
     app.set_version_flag("--version", gaitcmp::kVersionString);

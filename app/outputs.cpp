@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "gaitcmp/error.hpp"
+#include "gaitcmp/output_folder.hpp"
 #include "gaitcmp/text.hpp"
 
 namespace gaitcmp::cli {
@@ -16,7 +17,10 @@ namespace fs = std::filesystem;
 
 OutputFiles::~OutputFiles() {
     std::error_code ignored;
-    for (const auto& [tmp, final_path] : staged_) fs::remove(tmp, ignored);
+    for (const auto& [tmp, final_path] : staged_) {
+        fs::remove(tmp, ignored);
+        release_temporary(tmp);
+    }
 }
 
 fs::path OutputFiles::stage(const std::string& path) {
@@ -28,14 +32,17 @@ fs::path OutputFiles::stage(const std::string& path) {
     const fs::path tmp = target.file.parent_path() /
                          fmt::format(".{}.part{:08x}{}", target.file.stem().string(), rd(), target.file.extension().string());
     staged_.emplace_back(tmp, target.file);
+    register_temporary(tmp);  // removed if a signal ends the process
     return tmp;
 }
 
 void OutputFiles::commit() {
+    const auto lock = temporaries_lock();
     for (auto it = staged_.begin(); it != staged_.end(); it = staged_.erase(it)) {
         std::error_code ec;
         fs::rename(it->first, it->second, ec);
         if (ec) throw Error(it->second.string(), "cannot write file: " + ec.message());
+        release_temporary(it->first);
     }
 }
 
@@ -47,10 +54,11 @@ bool is_output_option(const CLI::Option& o) {
 
 // Where an output goes (a link's target), or nothing for one written in place or to stdout.
 std::optional<fs::path> output_file(const std::string& value) {
-    if (value.empty() || value == "-") return std::nullopt;
+    std::error_code ec;
+    // A folder (compare -o DIR, batch -o OUT) is no file that could overwrite one.
+    if (value.empty() || value == "-" || fs::is_directory(value, ec)) return std::nullopt;
     const OutputTarget target = resolve_output(value);
     if (target.in_place) return std::nullopt;
-    std::error_code ec;
     const fs::path canonical = fs::weakly_canonical(fs::absolute(target.file, ec), ec);
     return ec ? target.file : canonical;
 }

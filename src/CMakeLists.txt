@@ -53,7 +53,7 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated-include/gaitcmp/version.hpp 
 find_package(pugixml REQUIRED)
 find_package(utf8cpp REQUIRED)
 
-gaitcmp_layer(trial HEADERS error.hpp parameters.hpp trial.hpp sample_array.hpp runs.hpp text.hpp side.hpp
+gaitcmp_layer(trial HEADERS error.hpp parameters.hpp trial.hpp sample_array.hpp runs.hpp text.hpp side.hpp output_folder.hpp
               PUBLIC_LIBS Eigen3::Eigen PRIVATE_LIBS fmt::fmt nlohmann_json::nlohmann_json utf8::cpp)
 gaitcmp_layer(c3d DEPS trial HEADERS c3d.hpp PRIVATE_LIBS fmt::fmt)
 gaitcmp_layer(kinematics DEPS trial HEADERS markerset.hpp angles.hpp filters.hpp synth.hpp lab_axes.hpp landmarks.hpp

@@ -40,9 +40,9 @@ def gaitcmp_bin():
     return path
 
 
-def run_cli(binary, *args, check=True):
-    """Runs the CLI; returns the CompletedProcess (text)."""
-    proc = subprocess.run([binary, *map(str, args)], capture_output=True, text=True)
+def run_cli(binary, *args, check=True, cwd=None):
+    """Runs the CLI (in cwd, if given); returns the CompletedProcess (text)."""
+    proc = subprocess.run([binary, *map(str, args)], capture_output=True, text=True, cwd=cwd)
     if check and proc.returncode != 0:
         raise AssertionError(f"gaitcmp {' '.join(map(str, args))} failed ({proc.returncode}): {proc.stderr}")
     return proc

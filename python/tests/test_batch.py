@@ -3,6 +3,7 @@ import csv
 import io
 import math
 import os
+import shutil
 
 import pytest
 
@@ -166,9 +167,39 @@ def test_model_angles_files_equal_the_angles_command(shared, gaitcmp_bin, tmp_pa
     assert gait["status"] == "ok" and gait["angles"].startswith("error: ")
 
 
+def test_a_file_added_to_a_previous_output_is_never_deleted(synth_dir, gaitcmp_bin, tmp_path):
+    # The output folder is replaced only when it holds nothing but what its manifest lists.
+    out = tmp_path / "out"
+    batch(gaitcmp_bin, out, synth_dir / "walk1.c3d", "--angles")
+    (out / "angles" / "notes.docx").write_text("keep me")
+    proc = batch(gaitcmp_bin, out, synth_dir / "walk1.c3d", check=False)
+    assert proc.returncode == 2 and "angles/notes.docx, which gaitcmp did not write" in proc.stderr
+    assert (out / "angles" / "notes.docx").read_text() == "keep me"
+    (tmp_path / "mine").mkdir()
+    (tmp_path / "mine" / "trials.csv").write_text("my own table")  # a trials.csv alone is no batch output
+    assert batch(gaitcmp_bin, tmp_path / "mine", synth_dir / "walk1.c3d", check=False).returncode == 2
+    assert (tmp_path / "mine" / "trials.csv").read_text() == "my own table"
+
+
+def test_two_trials_that_map_to_one_angles_name_keep_their_own_files(synth_dir, gaitcmp_bin, tmp_path):
+    # "../arch/t.c3d" and "arch/t.c3d" both drop to angles/arch/t.c3d.csv: the second gets "~2".
+    (tmp_path / "arch").mkdir()
+    (tmp_path / "sub" / "arch").mkdir(parents=True)
+    shutil.copy(synth_dir / "walk1.c3d", tmp_path / "arch" / "t.c3d")
+    shutil.copy(synth_dir / "sub" / "walk2.C3D", tmp_path / "sub" / "arch" / "t.c3d")
+    out = tmp_path / "out"
+    run_cli(os.path.abspath(gaitcmp_bin), "batch", "../arch/t.c3d", "arch/t.c3d", "-o", out, "--angles", cwd=tmp_path / "sub")
+    trials = {t["file"]: t for t in table(out / "trials.csv")}
+    names = {trials["../arch/t.c3d"]["angles"], trials["arch/t.c3d"]["angles"]}
+    assert names == {"angles/arch/t.c3d.csv", "angles/arch/t.c3d~2.csv"}
+    for f, source in (("../arch/t.c3d", tmp_path / "arch" / "t.c3d"), ("arch/t.c3d", tmp_path / "sub" / "arch" / "t.c3d")):
+        expected = run_cli(gaitcmp_bin, "angles", source).stdout
+        assert (out / trials[f]["angles"]).read_text() == expected
+
+
 def test_output_folder_with_a_trailing_slash(synth_dir, gaitcmp_bin, tmp_path):
     batch(gaitcmp_bin, str(tmp_path / "out") + "/", synth_dir / "walk1.c3d")
-    assert sorted(os.listdir(tmp_path / "out")) == ["cycles.csv", "trials.csv"]
+    assert sorted(os.listdir(tmp_path / "out")) == [".gaitcmp-output", "cycles.csv", "trials.csv"]
     assert sorted(os.listdir(tmp_path)) == ["out"]
 
 

@@ -23,6 +23,7 @@
 
 #include "gaitcmp/angles.hpp"
 #include "gaitcmp/error.hpp"
+#include "gaitcmp/output_folder.hpp"
 #include "gaitcmp/runs.hpp"
 #include "gaitcmp/text.hpp"
 
@@ -246,18 +247,20 @@ void render_figure(const Figure& fig, const std::filesystem::path& path) {
     // created here first. The figure is then written from it as every output is (write_file_atomic).
     std::random_device rd;
     const fs::path tmp = fs::temp_directory_path() / fmt::format("gaitcmp-plot-{:08x}{}", rd(), ext);
-    if (std::FILE* probe = std::fopen(tmp.string().c_str(), "wb")) {
-        std::fclose(probe);
-    } else {
-        throw Error(path.string(), fmt::format("cannot create the figure's temporary file {}: {}", tmp.string(), std::strerror(errno)));
-    }
+    register_temporary(tmp);  // removed if a signal ends the process (output_folder.hpp)
     struct Remove {
         const fs::path& p;
         ~Remove() {
             std::error_code ignored;
             fs::remove(p, ignored);
+            release_temporary(p);
         }
     } remove_tmp{tmp};
+    if (std::FILE* probe = std::fopen(tmp.string().c_str(), "wb")) {
+        std::fclose(probe);
+    } else {
+        throw Error(path.string(), fmt::format("cannot create the figure's temporary file {}: {}", tmp.string(), std::strerror(errno)));
+    }
     {
         plstream pls;
         pls.sdev(dev.c_str());

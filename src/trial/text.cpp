@@ -12,6 +12,7 @@
 #include <utf8.h>
 
 #include "gaitcmp/error.hpp"
+#include "gaitcmp/output_folder.hpp"
 #include "gaitcmp/text.hpp"
 
 namespace gaitcmp {
@@ -138,18 +139,27 @@ void write_file_atomic(const std::filesystem::path& path, const std::function<bo
     }
     std::random_device rd;
     const auto tmp = target.file.parent_path() / fmt::format(".{}.tmp{:08x}", target.file.filename().string(), rd());
+    register_temporary(tmp);  // removed if a signal ends the process (output_folder.hpp)
     std::FILE* f = std::fopen(tmp.string().c_str(), "wb");
-    if (!f) throw Error(path.string(), "cannot create file for writing: " + os_reason());
+    if (!f) {
+        const std::string reason = os_reason();
+        release_temporary(tmp);
+        throw Error(path.string(), "cannot create file for writing: " + reason);
+    }
     errno = 0;
     const bool ok = write_and_close(f, write);
     const std::string reason = ok ? std::string() : os_reason();
     std::error_code ec;
-    if (ok) fs::rename(tmp, target.file, ec);
-    if (!ok || ec) {
-        std::error_code ignored;
-        fs::remove(tmp, ignored);
-        throw Error(path.string(), "cannot write file: " + (ok ? ec.message() : reason));
+    {
+        const auto lock = temporaries_lock();
+        if (ok) fs::rename(tmp, target.file, ec);
+        if (!ok || ec) {
+            std::error_code ignored;
+            fs::remove(tmp, ignored);
+        }
+        release_temporary(tmp);
     }
+    if (!ok || ec) throw Error(path.string(), "cannot write file: " + (ok ? ec.message() : reason));
 }
 
 }  // namespace gaitcmp

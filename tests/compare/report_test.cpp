@@ -10,7 +10,7 @@
 
 #include "gaitcmp/error.hpp"
 #include "gaitcmp/report.hpp"
-#include "../../src/report/report_internal.hpp"  // base64_encode, StagedDir: internals under test
+#include "../../src/report/report_internal.hpp"  // base64_encode: an internal under test
 #include "test_support.hpp"
 
 namespace gaitcmp {
@@ -159,57 +159,6 @@ TEST(Report, RowsAtGivenOffsets) {
     EXPECT_DOUBLE_EQ(*t[1].frame_b, 41.0);  // B's frame 1 + 0.5 * 80
     EXPECT_EQ(*t[2].frame_a, 101.0);
     EXPECT_EQ(*t[2].frame_b, 81.0);
-}
-
-TEST(StagedDir, UnwritableDestinationIsAnErrorAndLeavesNothing) {
-    TempDir tmp;
-    std::ofstream(tmp / "file") << "x";
-    EXPECT_THROW(StagedDir(tmp / "file" / "out"), Error);
-    EXPECT_THROW(StagedDir(tmp / "file"), Error);  // exists and is not a folder
-    std::size_t entries = 0;
-    for (const auto& e : fs::directory_iterator(tmp.path())) {
-        (void)e;
-        ++entries;
-    }
-    EXPECT_EQ(entries, 1u);
-}
-
-TEST(StagedDir, RefusesToReplaceAFolderThatIsNotAnOutput) {
-    TempDir tmp;
-    fs::create_directories(tmp / "mine");
-    std::ofstream(tmp / "mine" / "thesis.tex") << "x";
-    EXPECT_THROW(StagedDir(tmp / "mine"), Error);
-    EXPECT_TRUE(fs::exists(tmp / "mine" / "thesis.tex"));
-}
-
-TEST(StagedDir, UncommittedFolderIsRemovedAndCommitReplacesThePreviousOutput) {
-    TempDir tmp;
-    const fs::path out = tmp / "out";
-    {
-        StagedDir s(out);
-        std::ofstream(s.path() / "summary.json") << "{}";
-        EXPECT_FALSE(fs::exists(out));
-    }  // an error before commit
-    EXPECT_FALSE(fs::exists(out));
-    std::size_t entries = 0;
-    for (const auto& e : fs::directory_iterator(tmp.path())) {
-        (void)e;
-        ++entries;
-    }
-    EXPECT_EQ(entries, 0u);
-    {
-        StagedDir s(out);
-        std::ofstream(s.path() / "summary.json") << "1";
-        s.commit();
-    }
-    {
-        StagedDir s(out);
-        std::ofstream(s.path() / "summary.json") << "2";
-        std::ofstream(s.path() / "report.html") << "<p>";
-        s.commit();
-    }
-    EXPECT_EQ(read_text(out / "summary.json"), "2");
-    EXPECT_TRUE(fs::exists(out / "report.html"));
 }
 
 TEST(ReportBrowser, PageRendersAndItsImagesDecodeInChromium) {

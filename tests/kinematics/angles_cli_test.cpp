@@ -3,7 +3,14 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <fstream>
+#include <thread>
+#include <vector>
 
 #include "gaitcmp/c3d.hpp"
 #include "test_support.hpp"
@@ -106,6 +113,51 @@ TEST(AnglesCli, ATruncatedFigureIsAnErrorAndATitleNeedNotBeUtf8) {
         EXPECT_EQ(limited.status, 2) << limited.err;
         EXPECT_NE(limited.err.find("PLplot could not write the whole figure"), std::string::npos) << limited.err;
         EXPECT_FALSE(std::filesystem::exists(figure));
+    }
+}
+
+// A command ended by a signal (Ctrl-C, kill) leaves none of its temporary files: the process is
+// stopped while its figure and C3D are staged (its CSV goes to a FIFO nobody reads, so it waits
+// there), and after SIGTERM and SIGINT the folder holds what it held before.
+TEST(AnglesCli, ASignalLeavesNoTemporaryFileBehind) {
+    testing::TempDir dir;
+    const std::string bin = shell_quote(testing::cli_binary());
+    const auto c3d = dir / "walk.c3d";
+    ASSERT_EQ(run(bin + " synth --cycles 3 -o " + shell_quote(c3d.string())).status, 0);
+    const auto fifo = dir / "fifo";
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    const auto only_inputs = [&] {
+        std::vector<std::string> names;
+        for (const auto& e : std::filesystem::directory_iterator(dir.path())) names.push_back(e.path().filename().string());
+        std::sort(names.begin(), names.end());
+        return names;
+    };
+    const std::vector<std::string> before = only_inputs();
+    for (const char* signal : {"TERM", "INT"}) {
+        SCOPED_TRACE(signal);
+        const auto started = run("cd " + shell_quote(dir.path().string()) + " && { " + bin + " angles walk.c3d --plot p.svg --write-c3d w.c3d -o fifo " +
+                                 "> /dev/null 2>&1 < /dev/null & echo $!; }");
+        ASSERT_EQ(started.status, 0);
+        const std::string pid = started.out.substr(0, started.out.find('\n'));
+        // Wait (at most 20 s) until both staged outputs exist, then signal.
+        bool staged = false;
+        for (int i = 0; i < 400 && !staged; ++i) {
+            std::size_t parts = 0;
+            for (const auto& e : std::filesystem::directory_iterator(dir.path()))
+                parts += e.path().filename().string().find(".part") != std::string::npos;
+            staged = parts == 2;
+            if (!staged) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        }
+        ASSERT_TRUE(staged);
+        ASSERT_EQ(run(std::string("kill -") + signal + " " + pid).status, 0);
+        const auto running = [&] {  // a zombie (ended, not yet reaped) has ended
+            std::string stat;
+            std::getline(std::ifstream("/proc/" + pid + "/stat"), stat);
+            const auto paren = stat.rfind(')');
+            return paren != std::string::npos && paren + 2 < stat.size() && stat[paren + 2] != 'Z';
+        };
+        for (int i = 0; i < 400 && running(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        EXPECT_EQ(only_inputs(), before);
     }
 }
 
