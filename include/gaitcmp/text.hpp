@@ -10,7 +10,8 @@
 
 namespace gaitcmp {
 
-// A CSV cell holding text: quoted when needed, and prefixed with ' when it would start a formula.
+// A CSV cell holding text: made valid UTF-8 without control bytes (sanitize_utf8), quoted when needed,
+// and prefixed with ' when it would start a formula.
 std::string csv_text(std::string_view s);
 // A number cell; empty when not finite.
 std::string csv_number(double v);

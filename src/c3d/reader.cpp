@@ -414,8 +414,24 @@ void Reader::resolve_points() {
     const ParameterTree& P = t_.parameters;
 
     // Point count: the header describes the data block's layout.
-    t_.point_rate_hz = h_.rate;
-    if (auto r = P.number("POINT", "RATE"); r && std::isfinite(*r) && *r > 0) t_.point_rate_hz = *r;
+    // A rate past 100 kHz is no motion-capture system's (the fastest run at a few kHz): a damaged
+    // value, which would put every event in frame 1.
+    constexpr double kMaxRateHz = 1e5;
+    const auto plausible = [&](double r) { return std::isfinite(r) && r > 0 && r <= kMaxRateHz; };
+    const double header_rate = h_.rate;
+    t_.point_rate_hz = plausible(header_rate) ? header_rate : 0.0;
+    if (auto r = P.number("POINT", "RATE"); r && std::isfinite(*r) && *r > 0) {
+        if (!plausible(*r)) {
+            warn(fmt::format("POINT:RATE {} Hz is not a plausible rate (above {} Hz); {}", *r, kMaxRateHz,
+                             t_.point_rate_hz > 0 ? fmt::format("the header's {} Hz is used", t_.point_rate_hz) : std::string("it is not used")));
+        } else {
+            if (t_.point_rate_hz > 0 && std::fabs(*r - t_.point_rate_hz) > 0.01 * *r)
+                warn(fmt::format("POINT:RATE is {} Hz but the header says {} Hz; POINT:RATE is used", *r, t_.point_rate_hz));
+            t_.point_rate_hz = *r;
+        }
+    } else if (std::isfinite(header_rate) && header_rate > kMaxRateHz) {
+        warn(fmt::format("the header's point rate {} Hz is not a plausible rate (above {} Hz)", header_rate, kMaxRateHz));
+    }
     if (!(std::isfinite(t_.point_rate_hz) && t_.point_rate_hz > 0)) {
         warn("no valid point rate in the header or POINT:RATE; times are not available");
         t_.point_rate_hz = 0.0;
@@ -482,8 +498,18 @@ void Reader::resolve_analogs() {
     if (spf == 0) channels = 0;
     analog_channels_ = channels;
     t_.analog_samples_per_frame = channels > 0 ? spf : 0;
+    // The data hold spf analog samples per point frame, so their rate is the point rate times spf;
+    // an ANALOG:RATE that says otherwise is damaged (or of another trial) and is not used.
     t_.analog_rate_hz = t_.point_rate_hz * static_cast<double>(spf);
-    if (auto ar = P.number("ANALOG", "RATE"); ar && std::isfinite(*ar) && *ar > 0) t_.analog_rate_hz = *ar;
+    if (auto ar = P.number("ANALOG", "RATE"); ar && std::isfinite(*ar) && *ar > 0) {
+        if (t_.analog_rate_hz > 0 && std::fabs(*ar - t_.analog_rate_hz) > 1e-3 * t_.analog_rate_hz) {
+            if (analog_channels_ > 0)
+                warn(fmt::format("ANALOG:RATE is {} Hz, but the data hold {} samples per frame at {} Hz, so {} Hz; that is used", *ar, spf,
+                                 t_.point_rate_hz, t_.analog_rate_hz));
+        } else if (!(t_.analog_rate_hz > 0)) {
+            t_.analog_rate_hz = *ar;
+        }
+    }
 }
 
 void Reader::resolve_data_start() {

@@ -18,7 +18,7 @@
 namespace gaitcmp {
 
 std::string csv_text(std::string_view s) {
-    std::string cell(s);
+    std::string cell = sanitize_utf8(s);  // valid UTF-8, no control byte but tab and line break
     // OWASP "CSV injection": a cell starting with = + - @ (or a tab / carriage return) is run as a
     // formula by spreadsheets. A leading apostrophe makes it text.
     if (!cell.empty() && std::string_view("=+-@\t\r").find(cell.front()) != std::string_view::npos) cell.insert(0, "'");

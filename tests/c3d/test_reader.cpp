@@ -379,6 +379,48 @@ TEST(C3dReader, AnalogWordCountOverflowingTheHeader) {
     EXPECT_EQ(t.analog_channel(7)[2000], 7 * 10000.0f + 2000.0f);
 }
 
+// Damaged rates: a point rate past 100 kHz is no motion-capture system's (it put every event in
+// frame 1) and gives way to the header's; an ANALOG:RATE that is not the point rate times the
+// samples per frame the data hold is not used. Each with a warning naming the parameter.
+TEST(C3dReader, ImplausibleAndInconsistentRatesAreWarnedAboutAndNotUsed) {
+    const auto has = [](const Trial& t, const std::string& text) {
+        for (const auto& w : t.warnings)
+            if (w.find(text) != std::string::npos) return true;
+        return false;
+    };
+    RawC3d r;
+    r.last_frame = 2;
+    r.scale = -1.0f;
+    r.rate = 120.0f;
+    r.analog_per_frame = 4;
+    r.analog_total = 4;
+    r.int_param("ANALOG", "USED", {1});
+    r.float_param("POINT", "RATE", {1e30f});
+    r.float_param("ANALOG", "RATE", {1e30f});
+    for (int k = 0; k < 8; ++k) r.putf(r.data, static_cast<float>(k));
+    const Trial t = read_c3d(r.bytes(), "raw");
+    EXPECT_DOUBLE_EQ(t.point_rate_hz, 120.0);
+    EXPECT_DOUBLE_EQ(t.analog_rate_hz, 480.0);
+    EXPECT_TRUE(has(t, "POINT:RATE 1.0000000150474662e+30 Hz is not a plausible rate (above 100000 Hz); the header's 120 Hz is used"));
+    EXPECT_TRUE(has(t, "ANALOG:RATE is 1.0000000150474662e+30 Hz, but the data hold 4 samples per frame at 120 Hz, so 480 Hz"));
+
+    RawC3d both;  // no plausible rate anywhere: no times, rather than wrong ones
+    both.last_frame = 2;
+    both.rate = 1e30f;
+    both.float_param("POINT", "RATE", {1e30f});
+    const Trial u = read_c3d(both.bytes(), "raw");
+    EXPECT_EQ(u.point_rate_hz, 0.0);
+    EXPECT_TRUE(has(u, "no valid point rate"));
+
+    RawC3d disagree;  // two plausible rates: POINT:RATE, as before, and a warning
+    disagree.last_frame = 2;
+    disagree.rate = 100.0f;
+    disagree.float_param("POINT", "RATE", {250.0f});
+    const Trial v = read_c3d(disagree.bytes(), "raw");
+    EXPECT_DOUBLE_EQ(v.point_rate_hz, 250.0);
+    EXPECT_TRUE(has(v, "POINT:RATE is 250 Hz but the header says 100 Hz; POINT:RATE is used"));
+}
+
 // Signed analog data (the default) keeps negative raw words negative.
 TEST(C3dReader, SignedAnalogOffsetAndScale) {
     RawC3d r;

@@ -10,6 +10,7 @@
 #include "gaitcmp/parameters.hpp"
 #include "gaitcmp/runs.hpp"
 #include "gaitcmp/sample_array.hpp"
+#include "gaitcmp/text.hpp"
 #include "gaitcmp/trial.hpp"
 
 namespace gaitcmp {
@@ -135,6 +136,25 @@ TEST(Trial, PreferredMarkerFallsBackFromOneNeverSeen) {
     EXPECT_EQ(t.find_preferred_marker(sacrum), 1u);  // SACR exists but has no valid sample
     t.set_point(0, 1, 0, 0, 0);
     EXPECT_EQ(t.find_preferred_marker(sacrum), 0u);
+}
+
+}  // namespace
+}  // namespace gaitcmp
+
+namespace gaitcmp {
+namespace {
+
+// A CSV cell from untrusted text (a marker-set name, a label): no control byte reaches the file
+// (a terminal escape in a name would run when the CSV is printed), invalid UTF-8 is replaced, a
+// formula is defused and a separator quoted.
+TEST(CsvText, ControlBytesAndInvalidUtf8AreReplacedFormulasDefusedSeparatorsQuoted) {
+    const std::string fffd = "\xEF\xBF\xBD";
+    EXPECT_EQ(csv_text("RKnee\x07\x1b[31m"), "RKnee" + fffd + fffd + "[31m");
+    EXPECT_EQ(csv_text("bad\xff"), "bad" + fffd);
+    EXPECT_EQ(csv_text("=SUM(A1)"), "'=SUM(A1)");
+    EXPECT_EQ(csv_text("a,b\"c"), "\"a,b\"\"c\"");
+    EXPECT_EQ(csv_text("two\nlines"), "\"two\nlines\"");
+    EXPECT_EQ(csv_text("plain"), "plain");
 }
 
 }  // namespace
