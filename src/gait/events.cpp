@@ -140,10 +140,18 @@ GaitEvents file_gait_events(const Trial& trial) {
     out.source_used = "file";
     std::set<std::string> unrecognised;
     std::set<std::tuple<int, int, int>> seen;
+    std::size_t outside = 0;
+    const long long first = trial.first_frame, last = static_cast<long long>(trial.last_frame());
     for (const Event& e : trial.events) {
         const auto kind = classify_event(e.context, e.label);
         if (!kind) {
             unrecognised.insert(e.context.empty() ? e.label : e.context + " " + e.label);
+            continue;
+        }
+        // An event past the trial's frames (a truncated file, or events of a longer recording) has
+        // no data: it would make cycles of frames the trial does not hold.
+        if (e.frame_number < first || e.frame_number > last) {
+            ++outside;
             continue;
         }
         // Header and EVENT-group copies of one event are merged by the reader; drop any leftover twin.
@@ -151,6 +159,9 @@ GaitEvents file_gait_events(const Trial& trial) {
         out.events.push_back({kind->side, kind->type, e.frame_number, trial.file_time_s(e.frame_number), EventOrigin::File});
     }
     gait_detail::sort_events(out.events);
+    if (outside > 0)
+        out.warnings.push_back(fmt::format("{} file event(s) lie outside the trial's frames {}-{} (a truncated file?) and are not used",
+                                           outside, first, last));
     if (!unrecognised.empty() && !out.events.empty()) {
         std::string list;
         for (const auto& u : unrecognised) list += (list.empty() ? "'" : ", '") + u + "'";
@@ -165,8 +176,13 @@ GaitEvents gait_events(const Trial& trial, const EventOptions& options) {
         if (!file.events.empty()) return file;
         if (options.source == EventSource::File)
             throw Error(trial.source,
-                        "the file has no foot strike / foot off events (recognised labels: Foot Strike, Foot Off, "
-                        "Heel Strike, Toe Off, HS, TO, FS, FO, IC with a side context or L/R prefix)");
+                        "the file has no foot strike / foot off events" +
+                            std::string(file.warnings.empty() ? "" : " within its frames") +
+                            " (recognised labels: Foot Strike, Foot Off, Heel Strike, Toe Off, HS, TO, FS, FO, IC with a side "
+                            "context or L/R prefix)");
+        GaitEvents detected = detect_gait_events(trial, options.method, options.detection);
+        detected.warnings.insert(detected.warnings.begin(), file.warnings.begin(), file.warnings.end());
+        return detected;
     }
     return detect_gait_events(trial, options.method, options.detection);
 }

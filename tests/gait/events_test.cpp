@@ -1,7 +1,9 @@
 // File events, label spellings, cycles and the events/cycles commands.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <span>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -77,6 +79,41 @@ TEST(FileEvents, SourceFileWithoutEventsIsAnError) {
     EventOptions o;
     o.source = EventSource::File;
     EXPECT_THROW(gait_events(t, o), Error);
+}
+
+// Events past the trial's frames (a file truncated after its events were written, or events of a
+// longer recording) are not used, with a warning: they made "complete" cycles of frames the trial
+// does not hold. With none left, the auto source falls back to the markers and keeps the warning.
+TEST(FileEvents, EventsOutsideTheTrialsFramesAreNotUsed) {
+    GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-Full.c3d");
+    const GaitEvents all = file_gait_events(read_c3d(path));
+    const std::string bytes = gaitcmp::testing::read_text(path);
+    // The file cut after 734464 bytes: its last complete frame is 302.
+    Trial t = read_c3d(std::as_bytes(std::span(bytes.data(), 734464)), "cut.c3d");
+    ASSERT_EQ(t.last_frame(), 302);
+    const GaitEvents ev = file_gait_events(t);
+    std::size_t inside = 0;
+    for (const auto& e : all.events) inside += e.frame_number <= 302;
+    ASSERT_GT(inside, 0u);
+    ASSERT_LT(inside, all.events.size());
+    EXPECT_EQ(ev.events.size(), inside);
+    for (const auto& e : ev.events) EXPECT_LE(e.frame_number, 302);
+    ASSERT_FALSE(ev.warnings.empty());
+    EXPECT_NE(ev.warnings.back().find(fmt::format("{} file event(s) lie outside the trial's frames {}-302", all.events.size() - inside,
+                                                  t.first_frame)),
+              std::string::npos)
+        << ev.warnings.back();
+    for (const auto& c : gait_cycles(t, ev).cycles) EXPECT_LE(c.end_frame, 302);
+
+    t.first_frame = 1000;  // every event before the trial: the markers' events, with the warning
+    t.events.erase(std::remove_if(t.events.begin(), t.events.end(), [](const Event& e) { return e.frame_number >= 1000; }), t.events.end());
+    const GaitEvents fallback = gait_events(t);
+    EXPECT_NE(fallback.source_used, "file");
+    ASSERT_FALSE(fallback.warnings.empty());
+    EXPECT_NE(fallback.warnings.front().find("lie outside the trial's frames"), std::string::npos);
+    EventOptions file_only;
+    file_only.source = EventSource::File;
+    EXPECT_THROW(gait_events(t, file_only), Error);
 }
 
 GaitEvents events_of(std::initializer_list<std::tuple<Side, GaitEventType, int>> list) {
