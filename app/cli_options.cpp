@@ -35,6 +35,11 @@ CLI::Validator at_least(double min) {
         fmt::format("NUMBER >= {:g}", min));
 }
 
+CLI::Validator folder_name() {
+    return CLI::Validator([](std::string& v) { return v.empty() ? std::string("the output folder's name is empty") : std::string(); },
+                          "DIR");
+}
+
 CLI::Validator alpha_rate() {
     return CLI::Validator(
         [](std::string& v) {

@@ -18,6 +18,9 @@ CLI::Validator at_least(double min);
 // value is then a command-line error (status 1, "see --help"), not one of the input file.
 CLI::Validator parsed_by(std::function<void(const std::string&)> parse, std::string description);
 
+// An output folder's name (compare -o, batch -o): not empty.
+CLI::Validator folder_name();
+
 // --alpha: a family-wise error rate above 0 and below 0.5 (SpmOptions::alpha).
 CLI::Validator alpha_rate();
 

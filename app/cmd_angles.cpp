@@ -64,7 +64,9 @@ void add_markersets(CLI::App& app) {
     auto name = std::make_shared<std::string>();
     auto* cmd = app.add_subcommand("markersets", "List the marker-set presets, or print one");
     auto* show = cmd->add_subcommand("show", "Print a preset's TOML file");
-    show->add_option("NAME", *name, "Preset name")->required();
+    show->add_option("NAME", *name, "Preset name")
+        ->required()
+        ->check(parsed_by([](const std::string& n) { (void)markerset_preset_text(n); }, "PRESET"));
     show->callback([name] { emit("", std::string(markerset_preset_text(*name))); });
     cmd->callback([cmd, show] {
         if (show->parsed()) return;

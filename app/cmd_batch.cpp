@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "cli_options.hpp"
 #include "gaitcmp/angles.hpp"
 #include "gaitcmp/c3d.hpp"
 #include "gaitcmp/cycles.hpp"
@@ -315,7 +316,9 @@ void add_batch(CLI::App& app) {
     auto o = std::make_shared<BatchOptions>();
     auto* cmd = app.add_subcommand("batch", "Events and gait cycles of every C3D file under folders, on several threads");
     cmd->add_option("INPUTS", o->inputs, "Folders (searched recursively for *.c3d, any case) and/or C3D files")->required();
-    cmd->add_option("-o,--output", o->out, "Output folder: cycles.csv, trials.csv (and angles/ with --angles)")->required();
+    cmd->add_option("-o,--output", o->out, "Output folder: cycles.csv, trials.csv (and angles/ with --angles)")
+        ->required()
+        ->check(folder_name());
     cmd->add_option("-j,--jobs", o->jobs, "Worker threads (default: all cores)")->check(CLI::Range(1u, 1024u));
     cmd->add_option("--events", o->events, "Where events come from: auto (file if it has any, else detect), file, kinematic")
         ->check(CLI::IsMember({"auto", "file", "kinematic"}))

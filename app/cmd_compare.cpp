@@ -149,7 +149,8 @@ std::shared_ptr<const NormativeData> normative_of(const Opts& o) {
 void register_options(CLI::App* cmd, Opts& o) {
     cmd->add_option("FILES", o.files, "Two recordings A B (C3D), or the trials of condition A with --vs")->required();
     cmd->add_option("--vs", o.vs, "The trials of condition B: compare two sets of trials (every cycle pooled, SPM, GPS)");
-    cmd->add_option("-o,--output", o.out, "Write summary.json, differences.csv, tables, plots/ and report.html into DIR");
+    cmd->add_option("-o,--output", o.out, "Write summary.json, differences.csv, tables, plots/ and report.html into DIR")
+        ->check(folder_name());
     cmd->add_option("--model", o.model, "paper (two-vector angles of --markerset), pig (Plug-in Gait from the markers and "
                                         "PROCESSING values) or file (the model outputs stored in each C3D)")
         ->check(CLI::IsMember({"paper", "pig", "file"}))->capture_default_str();

@@ -2,6 +2,7 @@
 
 #include <pthread.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
@@ -128,8 +129,18 @@ int main(int argc, char** argv) {
     gaitcmp::cli::add_forceplates(app);
     gaitcmp::cli::add_spm(app);
     gaitcmp::cli::add_model(app);
+    // An unknown command is named (CLI11 would only say that a command is required).
+    const auto all_commands = app.get_subcommands([](const CLI::App*) { return true; });
+    if (argc > 1 && argv[1][0] != '-' &&
+        std::none_of(all_commands.begin(), all_commands.end(), [&](const CLI::App* c) { return c->check_name(argv[1]); })) {
+        std::string commands;
+        for (const CLI::App* c : all_commands) commands += (commands.empty() ? "" : ", ") + c->get_name();
+        fmt::print(stderr, "gaitcmp: error: gaitcmp: unknown command '{}' (commands: {}; see gaitcmp --help)\n",
+                   gaitcmp::cli::one_line(argv[1]), commands);
+        return 1;
+    }
     // Before a command runs: no output may overwrite an input file or another output.
-    for (CLI::App* command : app.get_subcommands([](const CLI::App*) { return true; }))
+    for (CLI::App* command : all_commands)
         command->parse_complete_callback([command] { gaitcmp::cli::refuse_clashing_paths(*command); });
     try {
         app.parse(argc, argv);

@@ -3,6 +3,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -52,6 +53,8 @@ std::vector<double> parse_row(std::string_view line, const std::string& path, st
 }  // namespace
 
 Eigen::MatrixXd read_curves_csv(const std::string& path) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) throw Error(path, "is a folder, not a CSV file");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw Error(path, "cannot open the file");
     std::vector<std::vector<double>> rows;
@@ -59,6 +62,8 @@ Eigen::MatrixXd read_curves_csv(const std::string& path) {
     std::size_t row = 0;
     while (std::getline(in, line)) {
         ++row;
+        // A UTF-8 byte-order mark, as spreadsheets write one, is no part of the first number.
+        if (row == 1 && line.starts_with("\xEF\xBB\xBF")) line.erase(0, 3);
         if (trim(line).empty()) continue;  // blank lines (a trailing newline) are not curves
         rows.push_back(parse_row(line, path, row));
         if (rows.back().size() != rows.front().size())

@@ -502,6 +502,7 @@ void check_options(const SynthOptions& o, std::size_t base_markers) {
     if (!(o.speed_m_s >= 0.2 && o.speed_m_s <= 5.0)) throw Error(src, fmt::format("speed {} m/s out of range [0.2, 5]", o.speed_m_s));
     if (!(o.height_m >= 0.5 && o.height_m <= 2.5)) throw Error(src, fmt::format("height {} m out of range [0.5, 2.5]", o.height_m));
     if (!(o.variation >= 0.0 && o.variation <= 5.0)) throw Error(src, fmt::format("variation {} out of range [0, 5]", o.variation));
+    if (!std::isfinite(o.start_phase)) throw Error(src, fmt::format("start phase {} is not a number (a phase of the cycle, 0 to 1)", o.start_phase));
     if (o.frames == 0 && (o.cycles < 1 || o.cycles > 10000)) throw Error(src, fmt::format("cycles {} out of range [1, 10000]", o.cycles));
     if (o.frames > 10'000'000) throw Error(src, "more than 10 000 000 frames");
     if (o.markers != 0 && o.markers < base_markers)

@@ -135,6 +135,12 @@ ModelParams resolve_params(const SubjectMeasurements& subject, SubjectMeasuremen
         length(used, trial, name, false);
     }
     const double legs[2] = {*used.value(leg[0]), *used.value(leg[1])};
+    // InterAsisDistance and the ASIS-trochanter distances: 0 (or absent) means "measure / compute it"
+    // as in Nexus; a negative value is a typo, refused like any impossible length.
+    for (const char* name : {"InterAsisDistance", asis_troc[0], asis_troc[1]})
+        if (const Measurement* m = subject.find(name); m && !(m->value >= 0.0))
+            throw Error(trial, fmt::format("subject measurement {} is {:g} mm (from {}): it must be at least zero (0: computed)", name,
+                                           m->value, m->source));
     double iad = subject.value("InterAsisDistance").value_or(0.0);
     if (iad > 0) {
         used.set("InterAsisDistance", iad, subject.find("InterAsisDistance")->source);

@@ -51,6 +51,16 @@ TEST(Cli, BadCommandLineExitsOneWithOneLineNamingTheCommand) {
     EXPECT_EQ(r.status, 1);
     EXPECT_EQ(r.err, "gaitcmp: error: gaitcmp export: FILE is required (see gaitcmp export --help)\n");
     EXPECT_TRUE(r.out.empty()) << r.out;
+    const auto unknown = run(cli() + " exprot x.c3d");
+    EXPECT_EQ(unknown.status, 1);
+    EXPECT_EQ(unknown.err.rfind("gaitcmp: error: gaitcmp: unknown command 'exprot' (commands: inspect, export, ", 0), 0u) << unknown.err;
+    EXPECT_EQ(run(cli() + " markersets show no-such-preset").status, 1);
+    for (const char* command : {" batch x.c3d -o ''", " compare a.c3d b.c3d -o ''"}) {
+        const auto empty = run(cli() + command);
+        EXPECT_EQ(empty.status, 1) << command;
+        EXPECT_NE(empty.err.find("the output folder's name is empty"), std::string::npos) << empty.err;
+    }
+    EXPECT_EQ(run(cli() + " synth -o x.c3d --start-phase nan").status, 1);
 }
 
 // Option values out of their domain are command-line errors (status 1, the command named, "see

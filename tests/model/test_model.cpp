@@ -559,7 +559,9 @@ TEST(PigErrors, ImpossibleLengthsAreRefusedWithTheirSource) {
     for (const auto& [setting, message] :
          {std::pair{"MarkerDiameter=-100", "MarkerDiameter is -100 mm (from --set): it must be at least zero"},
           std::pair{"LeftKneeWidth=0", "LKneeWidth is 0 mm (from --set): it must be more than zero"},
-          std::pair{"RLegLength=-900", "RLegLength is -900 mm (from --set): it must be more than zero"}}) {
+          std::pair{"RLegLength=-900", "RLegLength is -900 mm (from --set): it must be more than zero"},
+          std::pair{"InterAsisDistance=-5", "InterAsisDistance is -5 mm (from --set): it must be at least zero (0: computed)"},
+          std::pair{"LAsisTrocanterDistance=-1", "LAsisTrocanterDistance is -1 mm (from --set): it must be at least zero"}}) {
         SCOPED_TRACE(setting);
         SubjectMeasurements s = measurements_from_processing(t);
         apply_setting(s, setting);
@@ -572,6 +574,7 @@ TEST(PigErrors, ImpossibleLengthsAreRefusedWithTheirSource) {
     }
     SubjectMeasurements s = measurements_from_processing(t);
     apply_setting(s, "MarkerDiameter=0");
+    apply_setting(s, "InterAsisDistance=0");  // 0: measured from the markers, as in Nexus
     EXPECT_NO_THROW(pig_dynamic(t, s));
 }
 

@@ -174,6 +174,17 @@ TEST(SpmCli, BadInputNamesTheFileAndTheCauseWithStatus2) {
     expect_input_error(text + " " + b, text, "'five' is not a number");
     expect_input_error(a + " " + b + " --paired", b, "as many curves");
     expect_input_error(a + " " + (f.dir / "missing.csv").string(), (f.dir / "missing.csv").string(), "cannot open");
+    expect_input_error(a + " " + f.dir.path().string(), f.dir.path().string(), "is a folder, not a CSV file");
+}
+
+// A spreadsheet's CSV starts with a UTF-8 byte-order mark: it is no part of the first number, and
+// the curves are those of the same file without it.
+TEST(Spm, AByteOrderMarkBeforeTheFirstCurveIsSkipped) {
+    Files f;
+    const std::string body = rows(5, 20, 0);
+    const Eigen::MatrixXd plain = read_curves_csv(f.write("plain.csv", body));
+    const Eigen::MatrixXd marked = read_curves_csv(f.write("bom.csv", "\xEF\xBB\xBF" + body));
+    EXPECT_EQ(marked, plain);
 }
 
 TEST(SpmCli, BadCommandLineIsStatus1AndGoodInputPrintsJson) {
