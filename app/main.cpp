@@ -114,6 +114,9 @@ void remove_temporaries_on_signals() {
 
 int main(int argc, char** argv) {
     gaitcmp::cli::remove_temporaries_on_signals();  // before any other thread starts
+    // A reader that closes the pipe early (`gaitcmp export X | head`) makes a write fail with EPIPE,
+    // which is reported as any failed write (one line, status 2), instead of the process being killed.
+    std::signal(SIGPIPE, SIG_IGN);
     CLI::App app{"gaitcmp: read, analyse and compare C3D gait recordings"};
     app.require_subcommand(1);
     app.set_version_flag("--version", gaitcmp::kVersionString);

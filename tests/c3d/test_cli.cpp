@@ -238,6 +238,21 @@ TEST(Cli, OutputGoesIntoFifosAndThroughSymlinks) {
     EXPECT_NE(folder.err.find("is a directory"), std::string::npos) << folder.err;
 }
 
+// A pipe whose reader stops early (`| head`): the write fails, which is an error line and status 2,
+// not a death by SIGPIPE (status 141).
+TEST(Cli, AClosedPipeIsAWriteErrorNotASignal) {
+    testing::TempDir dir;
+    const auto in = dir / "walk.c3d";
+    ASSERT_EQ(run(cli() + " synth --cycles 20 -o " + shell_quote(in.string())).status, 0);
+    const auto status = dir / "status", err = dir / "err";
+    run("( " + cli() + " export " + shell_quote(in.string()) + " --format csv 2> " + shell_quote(err.string()) + "; echo $? > " +
+        shell_quote(status.string()) + " ) | head -c 10 > /dev/null");
+    const std::string message = testing::read_text(err);
+    EXPECT_EQ(testing::read_text(status), "2\n") << message;
+    EXPECT_NE(message.find("gaitcmp: error: standard output: cannot write: Broken pipe"), std::string::npos) << message;
+    EXPECT_EQ(std::count(message.begin(), message.end(), '\n'), 1) << message;
+}
+
 // Standard output that cannot be written (a full disk): an error and status 2, not a silent
 // truncation with status 0.
 TEST(Cli, AFailedWriteToStandardOutputIsAnError) {
