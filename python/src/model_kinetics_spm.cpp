@@ -1,6 +1,7 @@
 // gaitcmp.model (Plug-in Gait), gaitcmp.forceplates / Trial.forceplates and gaitcmp.spm: the
 // documents of `gaitcmp model`, `gaitcmp forceplates` and `gaitcmp spm --format json`, with the
 // per-frame series as numpy arrays (frames x 3, NaN where invalid) instead of lists, unrounded.
+#include <fmt/format.h>
 #include <pybind11/stl.h>
 
 #include <cmath>
@@ -99,7 +100,9 @@ Eigen::MatrixXd curves(const py::array_t<double, py::array::c_style | py::array:
 py::object spm_fn(const py::array_t<double, py::array::c_style | py::array::forcecast>& a_in,
                   const py::array_t<double, py::array::c_style | py::array::forcecast>& b_in, bool paired, double alpha,
                   bool two_tailed, bool equal_variance) {
-    // The library checks alpha and the curves (gaitcmp.C3DError, a ValueError) as it does for the CLI.
+    // alpha is an argument (ValueError, as the CLI's --alpha is a command-line error); the library
+    // checks the curves (gaitcmp.C3DError, a ValueError too) as it does for the CLI.
+    if (!(alpha > 0.0 && alpha < 0.5)) throw py::value_error(fmt::format("alpha {} is not an error rate above 0 and below 0.5", alpha));
     const Eigen::MatrixXd a = curves(a_in, "A"), b = curves(b_in, "B");
     SpmOptions o;
     o.alpha = alpha;

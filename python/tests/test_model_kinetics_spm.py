@@ -42,8 +42,10 @@ def test_spm_equals_cli_and_spm1d(shared, gaitcmp_bin, case, paired):
 def test_spm_bad_arguments_are_value_errors():
     with pytest.raises(ValueError):
         gaitcmp.spm(np.zeros(10), np.zeros((3, 10)))
-    with pytest.raises(ValueError):
-        gaitcmp.spm(np.random.default_rng(1).normal(size=(3, 10)), np.zeros((3, 10)), alpha=0.7)
+    for alpha in (0.7, 0.0, float("nan")):  # an argument: a plain ValueError, not a bad input (C3DError)
+        with pytest.raises(ValueError, match="not an error rate") as e:
+            gaitcmp.spm(np.random.default_rng(1).normal(size=(3, 10)), np.zeros((3, 10)), alpha=alpha)
+        assert not isinstance(e.value, gaitcmp.C3DError)
     with pytest.raises(ValueError):  # a C3DError (bad input): one curve cannot give a variance
         gaitcmp.spm(np.ones((1, 10)), np.ones((3, 10)))
 
