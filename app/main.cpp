@@ -94,8 +94,16 @@ std::string shell_command_line(int argc, const char* const* argv) {
 void remove_temporaries_on_signals() {
     sigset_t set;
     sigemptyset(&set);
-    for (const int s : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&set, s);
-    if (pthread_sigmask(SIG_BLOCK, &set, nullptr) != 0) return;
+    bool any = false;
+    for (const int s : {SIGINT, SIGTERM, SIGHUP}) {
+        // A signal the parent set to be ignored (nohup, a background job of a script) stays ignored:
+        // waiting for it would take it, and end the process the parent meant to keep running.
+        struct sigaction current {};
+        if (sigaction(s, nullptr, &current) == 0 && current.sa_handler == SIG_IGN) continue;
+        sigaddset(&set, s);
+        any = true;
+    }
+    if (!any || pthread_sigmask(SIG_BLOCK, &set, nullptr) != 0) return;
     std::thread([set] {
         int sig = 0;
         if (sigwait(&set, &sig) != 0) return;

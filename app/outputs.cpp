@@ -52,6 +52,16 @@ bool is_output_option(const CLI::Option& o) {
     return o.check_lname("output") || o.check_lname("plot") || o.check_lname("write-c3d");
 }
 
+// The options whose values are files read (the commands' positionals and the file options): a
+// number or flag value that happens to name a file is none.
+bool is_input_option(const CLI::Option& o) {
+    for (const char* positional : {"FILE", "FILES", "DYNAMIC", "A", "B", "INPUTS"})
+        if (o.get_name() == positional) return true;
+    for (const char* name : {"static", "static-a", "static-b", "subject", "vs", "markerset", "normative"})
+        if (o.check_lname(name)) return true;
+    return false;
+}
+
 // Where an output goes (a link's target), or nothing for one written in place or to stdout.
 std::optional<fs::path> output_file(const std::string& value) {
     std::error_code ec;
@@ -78,7 +88,7 @@ void refuse_clashing_paths(const CLI::App& command) {
         for (const std::string& value : o->results()) {
             if (is_output_option(*o)) {
                 if (const auto file = output_file(value)) outputs.emplace_back(value, *file);
-            } else {
+            } else if (is_input_option(*o)) {
                 std::error_code ec;
                 if (!value.empty() && fs::is_regular_file(value, ec)) inputs.push_back(value);
             }

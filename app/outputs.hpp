@@ -44,8 +44,8 @@ private:
     std::vector<std::pair<std::filesystem::path, std::filesystem::path>> staged_;  // temporary, final
 };
 
-// The command's outputs (-o/--output, --plot, --write-c3d) against its inputs (every other value that
-// names an existing file) and each other: an output that is an input file (by its file identity, so
+// The command's outputs (-o/--output, --plot, --write-c3d) against its inputs (the values of its file
+// positionals and of --static, --subject, --vs, --markerset, --normative) and each other: an output that is an input file (by its file identity, so
 // through a link too) would destroy it, and two outputs at one path would overwrite each other.
 // Throws CLI::ValidationError (a bad command line, status 1) naming both. FIFOs and devices, written
 // in place, are not compared.

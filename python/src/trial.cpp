@@ -78,12 +78,15 @@ py::object parameter_value(const Parameter& p) {
     // numpy has at most 32 dimensions (C3D allows 255), and dimensions that do not multiply to the
     // value's count cannot shape it: such a value is given flat, as a list.
     const std::size_t count = real ? p.floats.size() : p.ints.size();
-    std::size_t product = 1;
+    // (numpy also refuses a zero-size array whose other dimensions multiply past its index range.)
+    std::size_t product = 1, nonzero = 1;
+    constexpr std::size_t kMaxNonzero = std::size_t{1} << 31;
     for (const py::ssize_t d : shape) {
         const auto n = static_cast<std::size_t>(d);
         product = d < 0 || (n != 0 && product > count / n) ? count + 1 : product * n;
+        if (n != 0) nonzero = nonzero > kMaxNonzero / n ? kMaxNonzero + 1 : nonzero * n;
     }
-    if (shape.size() > 32 || product != count) return real ? py::cast(p.floats) : py::cast(p.ints);
+    if (shape.size() > 32 || product != count || nonzero > kMaxNonzero) return real ? py::cast(p.floats) : py::cast(p.ints);
     if (real) {
         py::array_t<float> a(shape);
         std::memcpy(a.mutable_data(), p.floats.data(), count * sizeof(float));
@@ -147,7 +150,7 @@ const ParametersView& tree_of(const py::handle& self) { return held_value<Parame
 py::tuple reduce_group(const py::object& self) {
     const GroupView& g = group_of(self);
     return py::make_tuple(py::module_::import("gaitcmp").attr("_unpickle_parameter_group"),
-                          py::make_tuple(py::cast(g.trial), text(g.group().name)));
+                          py::make_tuple(py::cast(g.trial), g.index, text(g.group().name)));
 }
 py::tuple reduce_tree(const py::object& self) {
     return py::make_tuple(py::module_::import("gaitcmp").attr("_unpickle_parameters"), py::make_tuple(py::cast(tree_of(self).trial)));
@@ -178,7 +181,14 @@ void bind_parameter_group(py::module_& m) {
         .def("__repr__", [](O self) { return "<gaitcmp.ParameterGroup " + sanitize_utf8(group_of(self).group().name) + ">"; })
         .def("__reduce__", &reduce_group)
         .def("__reduce_ex__", [](O self, int) { return reduce_group(self); });
-    m.def("_parameter_group_of", [](O trial, S name) { return ParametersView{held_trial(trial)}.at(name); });
+    // The group at `index` when it still has that name (a file may hold two groups of one name, as
+    // Vicon's PROCESSING), else the first of that name.
+    m.def("_parameter_group_of", [](O trial, std::size_t index, S name) {
+        const ParametersView v{held_trial(trial)};
+        const auto& groups = v.trial->parameters.groups;
+        if (index < groups.size() && text(groups[index].name).cast<std::string>() == name) return GroupView{v.trial, index};
+        return v.at(name);
+    });
 }
 
 void bind_parameters(py::module_& m) {
@@ -246,6 +256,12 @@ void bind_trial_arrays(py::class_<Trial, TrialPtr>& c) {
         }, "float32 channels x samples, real values (a view)");
 }
 
+// The trial a pickle holds: the C3D bytes write_c3d would write, read back without the GIL.
+TrialPtr trial_from_c3d_bytes(const std::string& bytes, const std::string& name) {
+    py::gil_scoped_release nogil;
+    return std::make_shared<Trial>(read_c3d(std::as_bytes(std::span(bytes.data(), bytes.size())), name));
+}
+
 py::tuple reduce_trial(const py::object& self) {
     const TrialPtr t = held_trial(self);
     std::vector<std::byte> bytes;
@@ -289,12 +305,15 @@ void bind_trial_class(py::module_& m) {
         }))
         // Pickled as the C3D bytes write_c3d would write (for multiprocessing and Dask workers).
         .def("__reduce__", &reduce_trial)
-        .def("__reduce_ex__", [](const py::object& self, int) { return reduce_trial(self); });
-    m.def("_trial_from_c3d_bytes", [](const py::bytes& c3d, const std::string& name) {
-        const std::string bytes = c3d;
-        py::gil_scoped_release nogil;
-        return std::make_shared<Trial>(read_c3d(std::as_bytes(std::span(bytes.data(), bytes.size())), name));
-    });
+        .def("__reduce_ex__", [](const py::object& self, int) { return reduce_trial(self); })
+        // The pickles of gaitcmp 0.1.0 before this form (a protocol-2 object with the state (C3D
+        // bytes, name)) still load: their __setstate__. __getstate__ is not used by the reductions.
+        .def(py::pickle([](const py::object& self) { return py::tuple(reduce_trial(self)[1]); },
+                        [](const py::tuple& state) {
+                            if (state.size() != 2) throw py::value_error("not a gaitcmp.Trial pickle state");
+                            return trial_from_c3d_bytes(state[0].cast<std::string>(), state[1].cast<std::string>());
+                        }));
+    m.def("_trial_from_c3d_bytes", [](const py::bytes& c3d, const std::string& name) { return trial_from_c3d_bytes(c3d, name); });
 }
 
 }  // namespace
@@ -309,8 +328,8 @@ def _unpickle_trial(c3d, name):
 def _unpickle_parameters(trial):
     return _parameters_of(trial)
 
-def _unpickle_parameter_group(trial, name):
-    return _parameter_group_of(trial, name)
+def _unpickle_parameter_group(trial, index, name):
+    return _parameter_group_of(trial, index, name)
 )", m.attr("__dict__"));
 }
 

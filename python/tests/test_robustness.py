@@ -80,3 +80,9 @@ def test_a_parameter_with_more_dimensions_than_numpy_allows_is_a_flat_list(share
     assert isinstance(details["value"], list)
     assert t.parameters.to_dict()["FPLOC"]["OBJ"] == details["value"]
     assert t.parameters["POINT"]["USED"] == len(t.point_labels)
+    # Eight dimensions of 255 and one of 0: no value, and an array numpy would refuse as too big.
+    data[3499:3509] = bytes([9] + [255] * 8 + [0])
+    bad.write_bytes(bytes(data))
+    t = gaitcmp.read_c3d(bad)
+    assert t.parameters["FPLOC"].details("OBJ")["dims"] == [255] * 8 + [0]
+    assert t.parameters["FPLOC"]["OBJ"] == [] and t.parameters.to_dict()["FPLOC"]["OBJ"] == []

@@ -1,6 +1,8 @@
 """gaitcmp.read_c3d / write_c3d / Trial: values equal the CLI's export, arrays are views, errors."""
 import copy
+import copyreg
 import gc
+import io
 import json
 import pickle
 
@@ -223,6 +225,31 @@ def test_every_pickle_protocol_and_copy_round_trip_the_trial_and_its_parameters(
     group = pickle.loads(pickle.dumps(t.parameters["POINT"], protocol))
     assert group.name == "POINT" and group["USED"] == len(t.point_labels)
     assert copy.copy(t).frames == t.frames and copy.deepcopy(t.parameters["POINT"])["RATE"] == 100.0
+
+
+def test_a_group_whose_name_appears_twice_pickles_as_itself(shared):
+    # Vicon's files hold two PROCESSING groups (the second empty): each comes back as itself.
+    t = gaitcmp.read_c3d(shared / "c3d/pig/PiG_Motion-FlatFoot-One.c3d")
+    groups = [g for name, g in t.parameters.items() if name == "PROCESSING"]
+    assert [len(g) for g in groups] == [35, 0]
+    assert [len(pickle.loads(pickle.dumps(g))) for g in groups] == [35, 0]
+
+
+def test_a_pickle_of_the_earlier_form_still_loads():
+    # gaitcmp 0.1.0 pickled a Trial as a protocol-2 object with the state (C3D bytes, name), restored
+    # by __setstate__: such pickles (a joblib cache) still load.
+    t = gaitcmp.synth(cycles=2)
+    state = t.__getstate__()
+    assert isinstance(state, tuple) and isinstance(state[0], bytes)
+
+    class EarlierForm(pickle.Pickler):
+        def reducer_override(self, obj):
+            return (copyreg.__newobj__, (gaitcmp.Trial,), state) if obj is t else NotImplemented
+
+    buf = io.BytesIO()
+    EarlierForm(buf, protocol=2).dump(t)
+    back = pickle.loads(buf.getvalue())
+    np.testing.assert_array_equal(back.points, t.points)
 
 
 @pytest.mark.parametrize("cls", [gaitcmp.Parameters, gaitcmp.ParameterGroup])

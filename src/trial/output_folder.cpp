@@ -68,12 +68,14 @@ void check_replaceable(const fs::path& dir, const std::string& kind, const std::
     const fs::file_status st = fs::symlink_status(dir, ec);
     if (!fs::exists(st)) return;
     if (!fs::is_directory(st)) throw Error(shown, "exists and is not a folder; not replaced");
-    const std::vector<std::string> found = entries_under(dir, shown);
-    if (found.empty()) return;
+    // The manifest first: a folder without one (a home folder, /usr) is refused without listing it.
     std::ifstream in(dir / kManifest, std::ios::binary);
     std::string first;
-    if (!in || !std::getline(in, first) || first.rfind("gaitcmp output: ", 0) != 0)
+    if (!in || !std::getline(in, first) || first.rfind("gaitcmp output: ", 0) != 0) {
+        if (fs::is_empty(dir, ec) && !ec) return;
         throw Error(shown, fmt::format("exists and is not a gaitcmp {} output (no {} in it); not replaced", kind, kManifest));
+    }
+    const std::vector<std::string> found = entries_under(dir, shown);
     if (first != "gaitcmp output: " + kind)
         throw Error(shown, fmt::format("holds a gaitcmp {} output, not a {} output; not replaced", first.substr(16), kind));
     std::set<std::string> listed;
@@ -130,15 +132,24 @@ OutputFolder::OutputFolder(fs::path destination, std::string kind) : kind_(std::
     if (ec) d = destination;
     if (!d.has_filename()) d = d.parent_path();  // "OUT/" names the folder OUT
     if (d.filename().empty() || d == d.root_path()) throw Error(shown, "is not a folder that can be written as a whole");
+    // A link to a folder: the folder is the output (as a link's target is the file a single output
+    // replaces), and the link keeps pointing at it.
+    if (fs::is_symlink(fs::symlink_status(d, ec))) {
+        const fs::path target = fs::canonical(d, ec);
+        if (ec) throw Error(shown, "is a symbolic link to nothing; not replaced");
+        d = target;
+    }
     destination_ = d;
     check_replaceable(destination_, kind_, shown);
     const fs::path parent = destination_.parent_path();
     fs::create_directories(parent, ec);
     if (ec) throw Error(shown, fmt::format("cannot create the output folder's parent: {}", ec.message()));
     staging_ = parent / fmt::format(".{}.tmp-{}-{}", destination_.filename().string(), static_cast<long>(::getpid()), g_folder_counter++);
-    if (!fs::create_directory(staging_, ec) || ec)
+    register_temporary(staging_);  // before it exists: a signal in between leaves nothing
+    if (!fs::create_directory(staging_, ec) || ec) {
+        release_temporary(staging_);
         throw Error(shown, fmt::format("cannot create the output folder: {}", ec ? ec.message() : "it already exists"));
-    register_temporary(staging_);
+    }
     // Writable? (as root, permissions do not stop create_directory but may stop nothing else.)
     const fs::path probe = staging_ / ".probe";
     if (!std::ofstream(probe)) {

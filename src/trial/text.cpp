@@ -92,7 +92,13 @@ std::string os_reason() { return errno ? std::strerror(errno) : std::string("wri
 
 // Runs `write` on the open stream and closes it; false on any failure.
 bool write_and_close(std::FILE* f, const std::function<bool(std::FILE*)>& write) {
-    bool ok = write(f);
+    bool ok = false;
+    try {
+        ok = write(f);
+    } catch (...) {  // the writer's own failure (out of memory): the file is closed all the same
+        std::fclose(f);
+        throw;
+    }
     ok = std::fclose(f) == 0 && ok;
     return ok;
 }
@@ -147,7 +153,15 @@ void write_file_atomic(const std::filesystem::path& path, const std::function<bo
         throw Error(path.string(), "cannot create file for writing: " + reason);
     }
     errno = 0;
-    const bool ok = write_and_close(f, write);
+    bool ok = false;
+    try {
+        ok = write_and_close(f, write);
+    } catch (...) {
+        std::error_code ignored;
+        fs::remove(tmp, ignored);
+        release_temporary(tmp);
+        throw;
+    }
     const std::string reason = ok ? std::string() : os_reason();
     std::error_code ec;
     {

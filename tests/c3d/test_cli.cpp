@@ -186,6 +186,10 @@ TEST(Cli, AnOutputOverAnInputOrAnotherOutputIsRefused) {
     EXPECT_FALSE(std::filesystem::exists(dir / "out.c3d"));
     // Reading one file twice is no clash, and /dev/null is written in place.
     EXPECT_EQ(run(cli() + " export " + f + " -o /dev/null").status, 0);
+    // A number that happens to name a file is no input: `synth --cycles 2 -o 2`, twice.
+    const std::string in_dir = "cd " + shell_quote(dir.path().string()) + " && ";
+    EXPECT_EQ(run(in_dir + cli() + " synth --cycles 2 -o 2").status, 0);
+    EXPECT_EQ(run(in_dir + cli() + " synth --cycles 2 -o 2").status, 0);
 }
 
 // -o onto what is not a regular file: a FIFO (or a device) is written in place, never replaced by a

@@ -135,8 +135,10 @@ TEST(AnglesCli, ASignalLeavesNoTemporaryFileBehind) {
     const std::vector<std::string> before = only_inputs();
     for (const char* signal : {"TERM", "INT"}) {
         SCOPED_TRACE(signal);
-        const auto started = run("cd " + shell_quote(dir.path().string()) + " && { " + bin + " angles walk.c3d --plot p.svg --write-c3d w.c3d -o fifo " +
-                                 "> /dev/null 2>&1 < /dev/null & echo $!; }");
+        // (A shell starts a background job with SIGINT ignored; env restores its default, as a
+        // command run from a terminal has it.)
+        const auto started = run("cd " + shell_quote(dir.path().string()) + " && { env --default-signal=INT " + bin +
+                                 " angles walk.c3d --plot p.svg --write-c3d w.c3d -o fifo > /dev/null 2>&1 < /dev/null & echo $!; }");
         ASSERT_EQ(started.status, 0);
         const std::string pid = started.out.substr(0, started.out.find('\n'));
         // Wait (at most 20 s) until both staged outputs exist, then signal.
@@ -159,6 +161,29 @@ TEST(AnglesCli, ASignalLeavesNoTemporaryFileBehind) {
         for (int i = 0; i < 400 && running(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
         EXPECT_EQ(only_inputs(), before);
     }
+}
+
+// A signal the parent set to be ignored (nohup, a background job of a script) stays ignored: the
+// command goes on, and finishes when its FIFO is read.
+TEST(AnglesCli, AnIgnoredSignalStaysIgnored) {
+    testing::TempDir dir;
+    const std::string bin = shell_quote(testing::cli_binary());
+    ASSERT_EQ(run(bin + " synth --cycles 3 -o " + shell_quote((dir / "walk.c3d").string())).status, 0);
+    const auto fifo = dir / "fifo";
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    const std::string cd = "cd " + shell_quote(dir.path().string()) + " && ";
+    const auto started = run(cd + "{ (trap '' HUP INT; exec " + bin + " angles walk.c3d --plot p.svg -o fifo > /dev/null 2>&1 < /dev/null) & echo $!; }");
+    ASSERT_EQ(started.status, 0);
+    const std::string pid = started.out.substr(0, started.out.find('\n'));
+    for (int i = 0; i < 400 && !std::filesystem::exists("/proc/" + pid + "/fd/1"); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // in its wait for the FIFO's reader
+    ASSERT_EQ(run("kill -HUP " + pid + " && kill -INT " + pid).status, 0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    EXPECT_TRUE(std::filesystem::exists("/proc/" + pid)) << "ended by an ignored signal";
+    const auto read = run(cd + "cat fifo");
+    EXPECT_EQ(read.out.rfind("frame,time_s,", 0), 0u) << read.out.substr(0, 80);
+    for (int i = 0; i < 100 && !std::filesystem::exists(dir / "p.svg"); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    EXPECT_TRUE(std::filesystem::exists(dir / "p.svg"));
 }
 
 TEST(AnglesCli, WriteC3dStoresEachAngleAsAPointLikePlugInGait) {

@@ -100,6 +100,19 @@ TEST(OutputFolder, NeverReplacesWhatGaitcmpDidNotWrite) {
     EXPECT_NO_THROW(OutputFolder(tmp / "empty", "batch"));
 }
 
+// A link to a folder: the folder it points to is the output (as a link's target is the file a
+// single output replaces), and the link stays a link. A link to nothing is refused.
+TEST(OutputFolder, ALinkToAFolderWritesTheFolderItPointsTo) {
+    TempDir tmp;
+    make_output(tmp / "real", "compare", {"summary.json"});
+    fs::create_directory_symlink("real", tmp / "link");
+    make_output(tmp / "link", "compare", {"summary.json", "report.html"});
+    EXPECT_TRUE(fs::is_symlink(tmp / "link"));
+    EXPECT_EQ(read_text(tmp / "real" / "report.html"), "report.html");
+    fs::create_directory_symlink("nowhere", tmp / "dangling");
+    EXPECT_THROW(OutputFolder(tmp / "dangling", "compare"), Error);
+}
+
 // The manifest lists any file name exactly: a line break or bytes that are not UTF-8 in a name do
 // not make a previous output unrecognisable.
 TEST(OutputFolder, NamesWithLineBreaksAndInvalidUtf8AreListedExactly) {
