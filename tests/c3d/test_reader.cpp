@@ -404,19 +404,18 @@ TEST(C3dReader, ImplausibleAndInconsistentRatesAreWarnedAboutAndNotUsed) {
     EXPECT_TRUE(has(t, "POINT:RATE 1.0000000150474662e+30 Hz is not a plausible rate (above 100000 Hz); the header's 120 Hz is used"));
     EXPECT_TRUE(has(t, "ANALOG:RATE is 1.0000000150474662e+30 Hz, but the data hold 4 samples per frame at 120 Hz, so 480 Hz"));
 
-    RawC3d both;  // no plausible rate anywhere: no times, rather than wrong ones
-    both.last_frame = 2;
-    both.rate = 1e30f;
-    both.float_param("POINT", "RATE", {1e30f});
-    const Trial u = read_c3d(both.bytes(), "raw");
+    // A file with no data but the header's rate and POINT:RATE.
+    const auto with_rates = [](float header, float parameter) {
+        RawC3d f;
+        f.last_frame = 2;
+        f.rate = header;
+        f.float_param("POINT", "RATE", {parameter});
+        return read_c3d(f.bytes(), "raw");
+    };
+    const Trial u = with_rates(1e30f, 1e30f);  // no plausible rate anywhere: no times, rather than wrong ones
     EXPECT_EQ(u.point_rate_hz, 0.0);
     EXPECT_TRUE(has(u, "no valid point rate"));
-
-    RawC3d disagree;  // two plausible rates: POINT:RATE, as before, and a warning
-    disagree.last_frame = 2;
-    disagree.rate = 100.0f;
-    disagree.float_param("POINT", "RATE", {250.0f});
-    const Trial v = read_c3d(disagree.bytes(), "raw");
+    const Trial v = with_rates(100.0f, 250.0f);  // two plausible rates: POINT:RATE, as before, and a warning
     EXPECT_DOUBLE_EQ(v.point_rate_hz, 250.0);
     EXPECT_TRUE(has(v, "POINT:RATE is 250 Hz but the header says 100 Hz; POINT:RATE is used"));
 }
