@@ -48,6 +48,13 @@ struct DetectionOptions {
     double min_prominence_mm_s = 100.0;
     // Valid stretches shorter than this are not searched (a gap-bounded sliver has no real peak).
     double min_segment_s = 0.15;
+    // Gaps of the event markers (heels, toes, pelvis) at most this long are filled by cubic spline
+    // (fill_gaps, as the angles' --max-gap) before detection: a heel lost for a frame or two at its
+    // landing otherwise splits the stretch where the strike lies, and the strike moves to the gap's
+    // edge or is lost. 0.05 s is half the heel's ~0.1 s descent and landing (Perry & Burnfield,
+    // "Gait Analysis", loading response), short enough for a spline through the samples around it
+    // to follow. 0 disables the filling.
+    double max_gap_s = 0.05;
     // Coordinate method: the heel is most anterior a little before it lands (it is still moving
     // forward relative to the pelvis until its speed falls to the walking speed), so the foot strike
     // is searched between Zeni's peak and the heel's first lowest point within this window after it

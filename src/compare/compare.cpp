@@ -258,6 +258,19 @@ void check_same_angles(const Recording& first, const Recording& other) {
     if (na.empty()) throw Error(first.file, "the marker set defines no angle to compare");
 }
 
+// The recordings whose curve of `name` has no value at all (its markers absent from the file: the
+// angle computation warned), as a list of files; empty when every one has values.
+std::string without_values(std::span<const Recording* const> recordings, const std::string& name) {
+    std::string files;
+    for (const Recording* r : recordings) {
+        const auto idx = r->angles.find(name);
+        if (!idx) continue;
+        const auto& v = r->angles.values_deg[*idx];
+        if (std::none_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); })) files += (files.empty() ? "" : ", ") + r->file;
+    }
+    return files;
+}
+
 bool has_cycles(std::span<const Recording* const> recordings, Side side) {
     return std::any_of(recordings.begin(), recordings.end(), [&](const Recording* r) { return !r->cycles_of(side).empty(); });
 }
@@ -371,6 +384,12 @@ Comparison compare_sets(std::span<const Recording* const> a, std::span<const Rec
         if (!side) side = options.only_side ? *options.only_side : side_both_have(a, b);
         if (!options.only_side && !(has_cycles(a, *side) && has_cycles(b, *side))) {
             left_out[*side == Side::Left ? 0 : 1].push_back(name);
+            continue;
+        }
+        const std::string a_none = without_values(a, name), b_none = without_values(b, name);
+        if (!a_none.empty() || !b_none.empty()) {
+            cmp.warnings.push_back(fmt::format("{} is not compared: it has no value in {}", name,
+                                               a_none.empty() ? b_none : b_none.empty() ? a_none : a_none + ", " + b_none));
             continue;
         }
         cmp.joints.push_back(compare_joint(a, b, name, *side, options, cmp.warnings));

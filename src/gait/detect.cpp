@@ -9,12 +9,14 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <utility>
 #include <vector>
 
 #include "common.hpp"
 #include "gaitcmp/error.hpp"
 #include "gaitcmp/events.hpp"
+#include "gaitcmp/filters.hpp"
 #include "gaitcmp/forceplates.hpp"
 #include "gaitcmp/lab_axes.hpp"
 #include "gaitcmp/landmarks.hpp"
@@ -727,15 +729,55 @@ void explain_no_events(const Trial& trial, const EventMarkers& m, const Vec3& up
 }
 }  // namespace
 
-GaitEvents detect_gait_events(const Trial& trial, DetectionMethod method, const DetectionOptions& o) {
-    if (!(trial.point_rate_hz > 0)) throw Error(trial.source, "kinematic event detection needs a point rate");
-    const EventMarkers m = find_event_markers(trial);
-    require_a_tracked_foot(trial, m);
+// The trial with the event markers' short gaps filled (DetectionOptions::max_gap_s), or nothing
+// when none has such a gap; a warning names what was filled.
+std::optional<Trial> with_short_gaps_filled(const Trial& trial, const EventMarkers& m, const DetectionOptions& o,
+                                            std::vector<std::string>& warnings) {
+    const auto max_gap = static_cast<int>(std::floor(o.max_gap_s * trial.point_rate_hz + 1e-9));
+    if (max_gap < 1) return std::nullopt;
+    std::vector<std::size_t> markers(m.pelvis.begin(), m.pelvis.end());
+    markers.insert(markers.end(), m.asis.begin(), m.asis.end());
+    markers.insert(markers.end(), m.psis.begin(), m.psis.end());
+    for (Side side : {Side::Left, Side::Right})
+        if (m.has(side)) {
+            markers.push_back(m.heel(side));
+            markers.push_back(m.toe(side));
+        }
+    std::sort(markers.begin(), markers.end());
+    markers.erase(std::unique(markers.begin(), markers.end()), markers.end());
+    std::optional<Trial> filled;
+    std::string list;
+    const std::size_t n = trial.frame_count;
+    for (std::size_t i : markers) {
+        const MarkerView v = trial.marker(i);
+        std::vector<float> xyz(v.xyz.data(), v.xyz.data() + 3 * n);
+        std::vector<std::uint8_t> valid(v.valid.begin(), v.valid.end());
+        const GapFill g = fill_gaps(xyz, valid, max_gap);
+        if (g.gaps_filled == 0) continue;
+        if (!filled) filled = trial;
+        std::copy(xyz.begin(), xyz.end(), filled->xyz.data() + i * n * 3);
+        std::copy(valid.begin(), valid.end(), filled->valid.data() + i * n);
+        list += fmt::format("{}{} {} frame(s)", list.empty() ? "" : ", ", v.label, g.frames_filled);
+    }
+    if (filled)
+        warnings.push_back(fmt::format("gaps of at most {} frames ({:g} s) filled by cubic spline before the events were detected: {}",
+                                       max_gap, o.max_gap_s, list));
+    return filled;
+}
+
+GaitEvents detect_gait_events(const Trial& original, DetectionMethod method, const DetectionOptions& o) {
+    if (!(original.point_rate_hz > 0)) throw Error(original.source, "kinematic event detection needs a point rate");
+    const EventMarkers m = find_event_markers(original);
+    require_a_tracked_foot(original, m);
+    std::vector<std::string> fill_warnings;
+    const std::optional<Trial> filled = with_short_gaps_filled(original, m, o, fill_warnings);
+    const Trial& trial = filled ? *filled : original;
     const double scale = trial.mm_per_point_unit();
     GaitEvents out;
     out.source_used = fmt::format("kinematic:{}", to_string(method));
 
     out.warnings = m.warnings;
+    out.warnings.insert(out.warnings.end(), fill_warnings.begin(), fill_warnings.end());
 
     const Track pelvis = pelvis_track(trial, m, scale);
     const Vec3 up = find_up(pelvis, heel_tracks(trial, m, scale), trial.source);

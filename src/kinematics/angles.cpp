@@ -8,6 +8,7 @@
 #include <deque>
 #include <limits>
 #include <numbers>
+#include <optional>
 
 #include "gaitcmp/error.hpp"
 #include "gaitcmp/filters.hpp"
@@ -45,22 +46,41 @@ struct OwnedMarker {
     std::vector<std::uint8_t> valid;
 };
 
-// The four endpoints of every angle, resolved before any work so a missing label fails at once.
+// The four endpoints of every angle, resolved before any work; nullopt for an angle one of whose
+// markers the file does not have (its reason in `missing`).
 using AngleEndpoints = std::array<ResolvedPoint, 4>;
 
-std::vector<AngleEndpoints> resolve_endpoints(const Trial& trial, const MarkerSet& ms, std::vector<std::size_t>& used) {
-    std::vector<AngleEndpoints> resolved;
+std::vector<std::optional<AngleEndpoints>> resolve_endpoints(const Trial& trial, const MarkerSet& ms, std::vector<std::size_t>& used,
+                                                             std::vector<Error>& missing) {
+    std::vector<std::optional<AngleEndpoints>> resolved;
     for (const AngleSpec& a : ms.angles) {
         AngleEndpoints r;
         const PointSpec* specs[4] = {&a.v1.from, &a.v1.to, &a.v2.from, &a.v2.to};
-        for (int k = 0; k < 4; ++k) {
-            r[k] = resolve_point(trial, *specs[k], a.name, ms.name);
-            for (std::size_t m : r[k].markers)
-                if (std::find(used.begin(), used.end(), m) == used.end()) used.push_back(m);
+        try {
+            for (int k = 0; k < 4; ++k) r[k] = resolve_point(trial, *specs[k], a.name, ms.name);
+        } catch (const Error& e) {
+            missing.push_back(e);
+            resolved.emplace_back();
+            continue;
         }
-        resolved.push_back(std::move(r));
+        for (const auto& point : r)
+            for (std::size_t m : point.markers)
+                if (std::find(used.begin(), used.end(), m) == used.end()) used.push_back(m);
+        resolved.emplace_back(std::move(r));
     }
     return resolved;
+}
+
+// An angle whose markers the file lacks (the paper's hip needs the trunk's CLAV, which a lower-body
+// Plug-in Gait trial has not) has no value, and a warning says why; the others are computed. When
+// no angle can be, the first reason is the error, with the ways out.
+void explain_missing_markers(const Trial& trial, const MarkerSet& ms, const std::vector<Error>& missing, JointAngles& out) {
+    if (missing.empty()) return;
+    if (missing.size() == ms.angles.size())
+        throw Error(trial.source, missing.front().problem() +
+                                      "; no angle of this marker set can be computed (choose another with --markerset, see gaitcmp "
+                                      "markersets, or use --model pig|file)");
+    for (const Error& e : missing) out.warnings.push_back(e.problem() + ": that angle has no value");
 }
 
 // The points the angle loop reads. Markers that need processing (gaps, low-pass) get an owned copy;
@@ -167,7 +187,9 @@ JointAngles compute_joint_angles(const Trial& trial, const MarkerSet& ms, const 
     out.frame_count = trial.frame_count;
 
     std::vector<std::size_t> used;  // marker indices, first-use order
-    const std::vector<AngleEndpoints> resolved = resolve_endpoints(trial, ms, used);
+    std::vector<Error> missing;
+    const auto resolved = resolve_endpoints(trial, ms, used, missing);
+    explain_missing_markers(trial, ms, missing, out);
     std::optional<Biquad> lowpass;
     if (options.lowpass_hz) {
         try {
@@ -182,12 +204,16 @@ JointAngles compute_joint_angles(const Trial& trial, const MarkerSet& ms, const 
     const bool clinical = options.convention == Convention::Clinical;
     for (std::size_t ai = 0; ai < ms.angles.size(); ++ai) {
         const AngleSpec& spec = ms.angles[ai];
-        const std::array<PointData, 4> p{points.point(resolved[ai][0]), points.point(resolved[ai][1]),
-                                         points.point(resolved[ai][2]), points.point(resolved[ai][3])};
         out.names.push_back(spec.name);
+        out.clinical_names.push_back(spec.clinical_name);
+        if (!resolved[ai]) {
+            out.values_deg.emplace_back(trial.frame_count, std::numeric_limits<double>::quiet_NaN());
+            continue;
+        }
+        const AngleEndpoints& r = *resolved[ai];
+        const std::array<PointData, 4> p{points.point(r[0]), points.point(r[1]), points.point(r[2]), points.point(r[3])};
         out.values_deg.push_back(two_vector_angles(p, trial.frame_count, clinical ? spec.clinical_offset_deg : 0.0,
                                                    clinical ? spec.clinical_sign : 1.0));
-        out.clinical_names.push_back(spec.clinical_name);
     }
     add_processing_notes(out, options, lowpass.has_value());
     return out;

@@ -333,12 +333,27 @@ void expect_clean_failure(const RunResult& r, const fs::path& parent, const std:
         EXPECT_EQ(e.path().filename().string().find(".out."), std::string::npos) << "left behind: " << e.path();
 }
 
-TEST(CompareCli, MismatchedMarkerSetsFailCleanly) {
+// An angle of the marker set that one file's markers cannot give (the paper's hip is trunk-thigh,
+// and Gait.c3d's Helen Hayes set has no CLAV; neither have the lower-body Motion3 trials) is left
+// out of the comparison with warnings naming the marker and the file; the other joints are
+// compared. A file that can give no angle at all fails cleanly, saying what to do.
+TEST(CompareCli, AnAngleAFileCannotGiveIsLeftOutAndNoAngleAtAllFailsCleanly) {
     GAITCMP_REQUIRE_SHARED(full, kFull);
-    GAITCMP_REQUIRE_SHARED(hh, "others/Gait.c3d");  // Helen Hayes markers: no LTIB, LHEE, ...
+    GAITCMP_REQUIRE_SHARED(hh, "others/Gait.c3d");
+    GAITCMP_REQUIRE_SHARED(cube, "others/MyCube.c3d");
     TempDir tmp;
     const RunResult r = compare(full, hh, "-o " + shell_quote((tmp / "out").string()));
-    expect_clean_failure(r, tmp.path(), "Gait.c3d");
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.err.find("angle 'LHip' needs marker CLAV"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("LHip is not compared: it has no value in " + hh.string()), std::string::npos) << r.err;
+    const json s = json::parse(read_text(tmp / "out" / "summary.json"));
+    EXPECT_FALSE(s["joints"].contains("LHip"));
+    EXPECT_FALSE(s["joints"].contains("RHip"));
+    for (const char* joint : {"LKnee", "LAnkle", "RKnee", "RAnkle"}) EXPECT_TRUE(s["joints"].contains(joint)) << joint;
+    fs::create_directories(tmp / "f");
+    const RunResult none = compare(full, cube, "-o " + shell_quote((tmp / "f" / "out").string()));
+    expect_clean_failure(none, tmp / "f", "MyCube.c3d");
+    EXPECT_NE(none.err.find("no angle of this marker set can be computed"), std::string::npos) << none.err;
 }
 
 TEST(CompareCli, NoCompleteCycleFailsCleanly) {
@@ -440,18 +455,26 @@ TEST(CompareCli, SideRightNeedsOnlyTheRightLegsMarkers) {
     const fs::path no_left = tmp / "no_left_leg.c3d";
     gaitcmp::write_c3d(t, no_left);
     const fs::path intact = without_marker(full, "", tmp / "intact.c3d");
+    // Both sides asked for: the left angles have no value in that file (and its left foot no
+    // events), so the left side is left out, with warnings, and the right side is compared as with
+    // --side right.
     const RunResult both = compare(no_left, one, "-o " + shell_quote((tmp / "both").string()));
-    EXPECT_EQ(both.status, 2);
+    ASSERT_EQ(both.status, 0) << both.err;
     EXPECT_NE(both.err.find("needs marker LKNE"), std::string::npos) << both.err;
+    EXPECT_NE(both.err.find("the left side is not compared (LHip, LKnee, LAnkle)"), std::string::npos) << both.err;
     const RunResult r = compare(no_left, one, "--side right -o " + shell_quote((tmp / "out").string()));
     ASSERT_EQ(r.status, 0) << r.err;
     const RunResult ref = compare(intact, one, "--side right -o " + shell_quote((tmp / "ref").string()));
     ASSERT_EQ(ref.status, 0) << ref.err;
     const json s = json::parse(read_text(tmp / "out" / "summary.json"));
     const json sr = json::parse(read_text(tmp / "ref" / "summary.json"));
-    for (const std::string name : {"RHip", "RKnee", "RAnkle"})
+    const json sb = json::parse(read_text(tmp / "both" / "summary.json"));
+    for (const std::string name : {"RHip", "RKnee", "RAnkle"}) {
         EXPECT_DOUBLE_EQ(s["joints"][name]["mean_abs_diff_deg"].get<double>(), sr["joints"][name]["mean_abs_diff_deg"].get<double>()) << name;
+        EXPECT_DOUBLE_EQ(sb["joints"][name]["mean_abs_diff_deg"].get<double>(), sr["joints"][name]["mean_abs_diff_deg"].get<double>()) << name;
+    }
     EXPECT_EQ(s["conclusion"], sr["conclusion"]);
+    EXPECT_FALSE(sb["joints"].contains("LKnee"));
 }
 
 TEST(CompareCli, UnwritableOutputFolderFailsCleanly) {

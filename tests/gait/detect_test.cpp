@@ -1,5 +1,6 @@
 // Kinematic detection on constructed trials whose foot strikes and foot offs are known by
 // construction: any heading, a turn, a treadmill, a Y-up lab, noise, gaps, missing markers.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -7,8 +8,10 @@
 #include <numbers>
 #include <random>
 
+#include "gaitcmp/c3d.hpp"
 #include "gaitcmp/error.hpp"
 #include "gaitcmp/events.hpp"
+#include "test_support.hpp"
 
 namespace {
 using namespace gaitcmp;
@@ -220,6 +223,48 @@ TEST(Detect, GapsAreSkippedWithACountedWarningAndAddNoEvents) {
     ASSERT_FALSE(ev.warnings.empty());
     EXPECT_NE(ev.warnings.front().find("12 of 500 frames"), std::string::npos) << ev.warnings.front();
     EXPECT_NE(ev.warnings.front().find("LHEE 12"), std::string::npos) << ev.warnings.front();
+}
+
+// A heel lost for up to 0.05 s at its landing (1-5 frames at 100 Hz) is filled by spline before
+// detection: the events are those of the whole recording, within a frame for gaps of 1-3 frames
+// and 2 for 5. One frame missing used to move the strike 2-4 frames early, and 2-4 frames could
+// lose it. A longer gap is not filled.
+TEST(Detect, ShortHeelGapsAtAStrikeAreFilledAndKeepTheEvents) {
+    GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-One.c3d");
+    const Trial whole = read_c3d(path);
+    const GaitEvents base = detect_gait_events(whole, DetectionMethod::Coordinate);
+    const auto heel = *whole.find_marker("LHEE");
+    int tested = 0;
+    for (const auto& strike : base.events) {
+        if (strike.side != Side::Left || strike.type != GaitEventType::FootStrike) continue;
+        // (Not a strike at the recording's first frames: with no samples before the gap there is
+        // nothing to fill it from.)
+        if (strike.frame_number - whole.first_frame < 10 || whole.last_frame() - strike.frame_number < 10) continue;
+        ++tested;
+        for (int length : {1, 2, 3, 5}) {
+            SCOPED_TRACE(fmt::format("LHEE missing for {} frames from frame {}", length, strike.frame_number - length / 2));
+            Trial t = whole;
+            for (int k = 0; k < length; ++k) {
+                const auto f = static_cast<std::size_t>(strike.frame_number - length / 2 + k - whole.first_frame);
+                t.valid[heel * t.frame_count + f] = 0;
+            }
+            const GaitEvents ev = detect_gait_events(t, DetectionMethod::Coordinate);
+            ASSERT_EQ(ev.events.size(), base.events.size());
+            // A spline cannot restore the sharp landing it spans: 5 frames (all of 0.05 s) move the
+            // strike by up to 2 frames (measured on this trial; the strike is lost without the fill).
+            const int tolerance = length <= 3 ? 1 : 2;
+            for (std::size_t i = 0; i < ev.events.size(); ++i)
+                EXPECT_LE(std::abs(ev.events[i].frame_number - base.events[i].frame_number), tolerance);
+            EXPECT_TRUE(std::any_of(ev.warnings.begin(), ev.warnings.end(), [](const std::string& w) {
+                return w.find("filled by cubic spline before the events were detected: LHEE") != std::string::npos;
+            }));
+        }
+        Trial t = whole;  // 6 frames: longer than 0.05 s, left as a gap
+        for (int k = 0; k < 6; ++k) t.valid[heel * t.frame_count + static_cast<std::size_t>(strike.frame_number - 3 + k - whole.first_frame)] = 0;
+        const GaitEvents ev = detect_gait_events(t, DetectionMethod::Coordinate);
+        EXPECT_TRUE(std::none_of(ev.warnings.begin(), ev.warnings.end(), [](const std::string& w) { return w.find("filled") != std::string::npos; }));
+    }
+    EXPECT_GE(tested, 1);
 }
 
 TEST(Detect, MinimumIntervalKeepsOneOfTwoCloseHeelPeaks) {
