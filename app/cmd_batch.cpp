@@ -208,8 +208,11 @@ FileResult process_file(const InputFile& in, const Analysis& an) {
     std::string angles_cell;
     if (an.markerset) {
         try {
-            r.angles_csv = angles_to_csv(trial_angles(*t, an));
+            const JointAngles a = trial_angles(*t, an);
+            r.angles_csv = angles_to_csv(a);
             angles_cell = in.angles_file;
+            // An angle without a value (its markers absent) is said in the row, not only by empty columns.
+            for (const auto& w : a.warnings) warnings += (warnings.empty() ? "" : "; ") + sanitize_utf8(w);
         } catch (...) {
             angles_cell = "error: " + message_of(std::current_exception());
         }

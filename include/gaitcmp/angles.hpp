@@ -54,8 +54,9 @@ struct JointAngles {
 };
 
 // Computes every angle of the marker set on the trial (after optional gap filling and filtering
-// of the markers). Throws gaitcmp::Error naming the angle and the missing label when a marker set
-// entry cannot be resolved.
+// of the markers). An angle one of whose markers the file does not have has no value (NaN in every
+// frame) and a warning naming it and the missing label; gaitcmp::Error, the same message, only when
+// no angle of the set can be computed.
 JointAngles compute_joint_angles(const Trial& trial, const MarkerSet& markerset, const AngleOptions& options = {});
 
 // The trial with one extra point per angle, as Plug-in Gait stores angles (x = angle in degrees,

@@ -167,6 +167,15 @@ def test_model_angles_files_equal_the_angles_command(shared, gaitcmp_bin, tmp_pa
     assert gait["status"] == "ok" and gait["angles"].startswith("error: ")
 
 
+def test_an_angle_without_value_is_said_in_the_trials_row(shared, gaitcmp_bin, tmp_path):
+    # PiG_Motion3_FF has no trunk markers: the paper's hip has no value, and its row says why (the
+    # angles file alone would only show empty columns).
+    batch(gaitcmp_bin, tmp_path / "out", shared / "c3d" / "pig" / "PiG_Motion3_FF.c3d", "--angles")
+    (row,) = table(tmp_path / "out" / "trials.csv")
+    assert row["angles"].endswith("PiG_Motion3_FF.c3d.csv")
+    assert "angle 'LHip' needs marker CLAV" in row["warnings"] and "that angle has no value" in row["warnings"]
+
+
 def test_a_file_added_to_a_previous_output_is_never_deleted(synth_dir, gaitcmp_bin, tmp_path):
     # The output folder is replaced only when it holds nothing but what its manifest lists.
     out = tmp_path / "out"

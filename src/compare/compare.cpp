@@ -378,6 +378,7 @@ Comparison compare_sets(std::span<const Recording* const> a, std::span<const Rec
                 if (r->cycles_of(s).size() > 1) cmp.several_cycles = true;
     if (a.size() > 1 || b.size() > 1) cmp.several_cycles = true;
     std::vector<std::string> left_out[2];
+    std::size_t without_value = 0;
     for (const std::string& name : a.front()->angles.names) {
         std::optional<Side> side = name_side(name);
         if (side && options.only_side && *side != *options.only_side) continue;
@@ -390,11 +391,15 @@ Comparison compare_sets(std::span<const Recording* const> a, std::span<const Rec
         if (!a_none.empty() || !b_none.empty()) {
             cmp.warnings.push_back(fmt::format("{} is not compared: it has no value in {}", name,
                                                a_none.empty() ? b_none : b_none.empty() ? a_none : a_none + ", " + b_none));
+            ++without_value;
             continue;
         }
         cmp.joints.push_back(compare_joint(a, b, name, *side, options, cmp.warnings));
     }
     warn_left_out(a, b, left_out, cmp.warnings);
+    if (cmp.joints.empty() && without_value > 0)
+        throw Error(a.front()->file, fmt::format("no joint has values in both {} (their markers are missing: see the warnings)",
+                                                 a.size() + b.size() > 2 ? "conditions" : "recordings"));
     if (cmp.joints.empty())
         throw Error(a.front()->file, fmt::format("no side has a complete gait cycle in both {}", a.size() + b.size() > 2 ? "conditions" : "recordings"));
     rank_and_conclude(cmp);

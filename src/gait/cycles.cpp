@@ -155,10 +155,14 @@ double stride_length_mm(const Trial& trial, std::optional<std::size_t> heel, con
     const MarkerView v = trial.marker(*heel);
     const auto a = static_cast<std::size_t>(c.start_frame - trial.first_frame);
     const auto b = static_cast<std::size_t>(c.end_frame - trial.first_frame);
-    if (!(a < trial.frame_count && b < trial.frame_count && v.is_valid(a) && v.is_valid(b))) return kNaN;
-    return scale * (v.xyz.col(static_cast<Eigen::Index>(b)).cast<double>() - v.xyz.col(static_cast<Eigen::Index>(a)).cast<double>() -
-                    floor_v * c.duration_s)
-                       .norm();
+    if (!(a < trial.frame_count && b < trial.frame_count)) return kNaN;
+    const auto at = [](const float* xyz, std::size_t f) { return Eigen::Vector3d(xyz[3 * f], xyz[3 * f + 1], xyz[3 * f + 2]); };
+    if (v.is_valid(a) && v.is_valid(b)) return scale * (at(v.xyz.data(), b) - at(v.xyz.data(), a) - floor_v * c.duration_s).norm();
+    // A strike in a short heel gap (the detector fills it, so its strikes can lie there): the same
+    // filled samples give the stride.
+    const gait_detail::FilledMarker f = gait_detail::short_gaps_filled(trial, *heel, DetectionOptions{}.max_gap_s);
+    if (!(f.valid[a] && f.valid[b])) return kNaN;
+    return scale * (at(f.xyz.data(), b) - at(f.xyz.data(), a) - floor_v * c.duration_s).norm();
 }
 
 // One cycle from the strike fs[k] to fs[k + 1], with its spatiotemporal parameters.

@@ -16,7 +16,6 @@
 #include "common.hpp"
 #include "gaitcmp/error.hpp"
 #include "gaitcmp/events.hpp"
-#include "gaitcmp/filters.hpp"
 #include "gaitcmp/forceplates.hpp"
 #include "gaitcmp/lab_axes.hpp"
 #include "gaitcmp/landmarks.hpp"
@@ -727,14 +726,10 @@ void explain_no_events(const Trial& trial, const EventMarkers& m, const Vec3& up
     else
         out.warnings.push_back("no foot strike or foot off was found in the heel and toe markers' motion");
 }
-}  // namespace
-
 // The trial with the event markers' short gaps filled (DetectionOptions::max_gap_s), or nothing
 // when none has such a gap; a warning names what was filled.
 std::optional<Trial> with_short_gaps_filled(const Trial& trial, const EventMarkers& m, const DetectionOptions& o,
                                             std::vector<std::string>& warnings) {
-    const auto max_gap = static_cast<int>(std::floor(o.max_gap_s * trial.point_rate_hz + 1e-9));
-    if (max_gap < 1) return std::nullopt;
     std::vector<std::size_t> markers(m.pelvis.begin(), m.pelvis.end());
     markers.insert(markers.end(), m.asis.begin(), m.asis.end());
     markers.insert(markers.end(), m.psis.begin(), m.psis.end());
@@ -747,23 +742,24 @@ std::optional<Trial> with_short_gaps_filled(const Trial& trial, const EventMarke
     markers.erase(std::unique(markers.begin(), markers.end()), markers.end());
     std::optional<Trial> filled;
     std::string list;
+    int max_gap = 0;
     const std::size_t n = trial.frame_count;
     for (std::size_t i : markers) {
-        const MarkerView v = trial.marker(i);
-        std::vector<float> xyz(v.xyz.data(), v.xyz.data() + 3 * n);
-        std::vector<std::uint8_t> valid(v.valid.begin(), v.valid.end());
-        const GapFill g = fill_gaps(xyz, valid, max_gap);
-        if (g.gaps_filled == 0) continue;
+        const gait_detail::FilledMarker f = gait_detail::short_gaps_filled(trial, i, o.max_gap_s);
+        max_gap = f.max_gap_frames;
+        if (f.gaps_filled == 0) continue;
         if (!filled) filled = trial;
-        std::copy(xyz.begin(), xyz.end(), filled->xyz.data() + i * n * 3);
-        std::copy(valid.begin(), valid.end(), filled->valid.data() + i * n);
-        list += fmt::format("{}{} {} frame(s)", list.empty() ? "" : ", ", v.label, g.frames_filled);
+        std::copy(f.xyz.begin(), f.xyz.end(), filled->xyz.data() + i * n * 3);
+        std::copy(f.valid.begin(), f.valid.end(), filled->valid.data() + i * n);
+        list += fmt::format("{}{} {} frame(s)", list.empty() ? "" : ", ", trial.point_labels[i], f.frames_filled);
     }
     if (filled)
         warnings.push_back(fmt::format("gaps of at most {} frames ({:g} s) filled by cubic spline before the events were detected: {}",
                                        max_gap, o.max_gap_s, list));
     return filled;
 }
+
+}  // namespace
 
 GaitEvents detect_gait_events(const Trial& original, DetectionMethod method, const DetectionOptions& o) {
     if (!(original.point_rate_hz > 0)) throw Error(original.source, "kinematic event detection needs a point rate");

@@ -6,11 +6,13 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <cmath>
 #include <limits>
 #include <set>
 
 #include "common.hpp"
 #include "gaitcmp/error.hpp"
+#include "gaitcmp/filters.hpp"
 
 namespace gaitcmp {
 
@@ -51,6 +53,18 @@ std::string squash(std::string_view s) {
     std::string out;
     for (char c : s)
         if (std::isalnum(static_cast<unsigned char>(c))) out.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
+    return out;
+}
+
+FilledMarker short_gaps_filled(const Trial& t, std::size_t marker, double max_gap_s) {
+    const MarkerView v = t.marker(marker);
+    FilledMarker out{std::vector<float>(v.xyz.data(), v.xyz.data() + 3 * t.frame_count),
+                     std::vector<std::uint8_t>(v.valid.begin(), v.valid.end()), 0, 0, 0};
+    out.max_gap_frames = static_cast<int>(std::floor(max_gap_s * t.point_rate_hz + 1e-9));
+    if (out.max_gap_frames < 1) return out;
+    const GapFill g = fill_gaps(out.xyz, out.valid, out.max_gap_frames);
+    out.gaps_filled = g.gaps_filled;
+    out.frames_filled = g.frames_filled;
     return out;
 }
 

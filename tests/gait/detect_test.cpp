@@ -9,6 +9,7 @@
 #include <random>
 
 #include "gaitcmp/c3d.hpp"
+#include "gaitcmp/cycles.hpp"
 #include "gaitcmp/error.hpp"
 #include "gaitcmp/events.hpp"
 #include "test_support.hpp"
@@ -258,6 +259,14 @@ TEST(Detect, ShortHeelGapsAtAStrikeAreFilledAndKeepTheEvents) {
             EXPECT_TRUE(std::any_of(ev.warnings.begin(), ev.warnings.end(), [](const std::string& w) {
                 return w.find("filled by cubic spline before the events were detected: LHEE") != std::string::npos;
             }));
+            // The strike may now lie in the raw gap: the cycles read the same filled heel, so every
+            // stride keeps its length (within 15 mm of the whole trial's).
+            const GaitCycles whole_cycles = gait_cycles(whole, base), cycles = gait_cycles(t, ev);
+            ASSERT_EQ(cycles.cycles.size(), whole_cycles.cycles.size());
+            for (std::size_t i = 0; i < cycles.cycles.size(); ++i) {
+                if (!std::isfinite(whole_cycles.cycles[i].stride_length_mm)) continue;
+                EXPECT_NEAR(cycles.cycles[i].stride_length_mm, whole_cycles.cycles[i].stride_length_mm, 15.0) << i;
+            }
         }
         Trial t = whole;  // 6 frames: longer than 0.05 s, left as a gap
         for (int k = 0; k < 6; ++k) t.valid[heel * t.frame_count + static_cast<std::size_t>(strike.frame_number - 3 + k - whole.first_frame)] = 0;

@@ -270,12 +270,9 @@ TEST(Validation, PigSagittalTracksViconSagittalAngles) {
     for (const auto& path : {full, one, m3}) {
         const Trial t = read_c3d(path);
         for (const char* preset : {"pig-sagittal", "paper"}) {
-            std::optional<JointAngles> a;
-            try {
-                a = compute_joint_angles(t, load_markerset(preset), o);
-            } catch (const Error&) {
-                continue;  // PiG_Motion3 has no trunk markers for the paper's hip
-            }
+            // (PiG_Motion3 has no trunk markers: its paper hip has no value, r = nan is printed;
+            // only pig-sagittal is asserted.)
+            const std::optional<JointAngles> a = compute_joint_angles(t, load_markerset(preset), o);
             for (const char* side : {"L", "R"})
                 for (const char* joint : {"Hip", "Knee", "Ankle"}) {
                     const std::string name = std::string(side) + joint;
