@@ -105,7 +105,8 @@ struct DetectionOptions {
     // frame, within this window, the first frame of the tip's lift, extrapolated back to the lift-off
     // instant (docs/events.md, "Detection from the markers"; 0 disables the refinement). Zeni's frame is kept when the tip
     // does not lift within the window. The window is for a 1 s stride: it scales with the side's
-    // stride duration (median interval of its detected strikes, taken within 0.5-2 s).
+    // stride duration (median interval of its detected strikes, an interval holding k > 1 strikes of the
+    // other foot counting as k strides; taken within 0.5-2 s).
     double off_refine_window_s = 0.03;
     // The tip has lifted when it rises faster than this (backward difference, unfiltered; a
     // foot-marker velocity threshold in the manner of Ghoussayni et al. 2004, Gait & Posture

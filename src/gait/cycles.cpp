@@ -147,26 +147,41 @@ GaitCycle fragment(Side side, int start, int end, std::optional<int> foot_off, C
     return c;
 }
 
+// A foot's heel and toe markers as the kinematic detector reads them: their short gaps filled
+// (gait_detail::short_gaps_filled, DetectionOptions::max_gap_s), so a strike the detector found in
+// a short gap has its heel there. `heel` empty without a heel marker; `seen` is false on frames where
+// the heel or the toe marker (when there is one) is still missing.
+struct FootTrack {
+    std::optional<gait_detail::FilledMarker> heel;
+    std::vector<std::uint8_t> seen;
+};
+
+FootTrack foot_track(const Trial& t, Side side) {
+    FootTrack out;
+    const double max_gap_s = DetectionOptions{}.max_gap_s;
+    if (const auto heel = heel_marker(t, side)) out.heel = gait_detail::short_gaps_filled(t, *heel, max_gap_s);
+    out.seen = out.heel ? out.heel->valid : std::vector<std::uint8_t>(t.frame_count, 0);
+    if (const auto toe = find_landmark(t, side, landmarks::kToe)) {
+        const gait_detail::FilledMarker f = gait_detail::short_gaps_filled(t, *toe, max_gap_s);
+        for (std::size_t i = 0; i < out.seen.size(); ++i) out.seen[i] = out.seen[i] && f.valid[i];
+    }
+    return out;
+}
+
 // Stride length: the straight-line distance between the heel marker at the two foot strikes, over
 // the floor (on a treadmill the belt carried the first footprint back meanwhile).
-double stride_length_mm(const Trial& trial, std::optional<std::size_t> heel, const GaitCycle& c, const Eigen::Vector3d& floor_v,
-                        double scale) {
-    if (!heel) return kNaN;
-    const MarkerView v = trial.marker(*heel);
+double stride_length_mm(const Trial& trial, const FootTrack& foot, const GaitCycle& c, const Eigen::Vector3d& floor_v, double scale) {
+    if (!foot.heel) return kNaN;
     const auto a = static_cast<std::size_t>(c.start_frame - trial.first_frame);
     const auto b = static_cast<std::size_t>(c.end_frame - trial.first_frame);
-    if (!(a < trial.frame_count && b < trial.frame_count)) return kNaN;
-    const auto at = [](const float* xyz, std::size_t f) { return Eigen::Vector3d(xyz[3 * f], xyz[3 * f + 1], xyz[3 * f + 2]); };
-    if (v.is_valid(a) && v.is_valid(b)) return scale * (at(v.xyz.data(), b) - at(v.xyz.data(), a) - floor_v * c.duration_s).norm();
-    // A strike in a short heel gap (the detector fills it, so its strikes can lie there): the same
-    // filled samples give the stride.
-    const gait_detail::FilledMarker f = gait_detail::short_gaps_filled(trial, *heel, DetectionOptions{}.max_gap_s);
-    if (!(f.valid[a] && f.valid[b])) return kNaN;
-    return scale * (at(f.xyz.data(), b) - at(f.xyz.data(), a) - floor_v * c.duration_s).norm();
+    const gait_detail::FilledMarker& h = *foot.heel;
+    if (!(a < trial.frame_count && b < trial.frame_count && h.valid[a] && h.valid[b])) return kNaN;
+    const auto at = [&](std::size_t f) { return Eigen::Vector3d(h.xyz[3 * f], h.xyz[3 * f + 1], h.xyz[3 * f + 2]); };
+    return scale * (at(b) - at(a) - floor_v * c.duration_s).norm();
 }
 
 // One cycle from the strike fs[k] to fs[k + 1], with its spatiotemporal parameters.
-GaitCycle stride(const Trial& trial, Side side, const SideEvents& ev, std::size_t k, std::optional<std::size_t> heel,
+GaitCycle stride(const Trial& trial, Side side, const SideEvents& ev, std::size_t k, const FootTrack& foot,
                  const Eigen::Vector3d& floor_v, double rate, double scale) {
     GaitCycle c;
     c.side = side;
@@ -177,7 +192,7 @@ GaitCycle stride(const Trial& trial, Side side, const SideEvents& ev, std::size_
     // Two strides per minute of cadence are counted as steps: each stride has two steps.
     c.cadence_steps_per_min = 120.0 / c.duration_s;
     c.stance_pct = c.foot_off_frame ? 100.0 * (*c.foot_off_frame - c.start_frame) / (c.end_frame - c.start_frame) : kNaN;
-    c.stride_length_mm = stride_length_mm(trial, heel, c, floor_v, scale);
+    c.stride_length_mm = stride_length_mm(trial, foot, c, floor_v, scale);
     c.speed_m_s = c.stride_length_mm / 1000.0 / c.duration_s;
     // Double support: from this foot's strike to the other foot's off (loading response), plus
     // from the other foot's strike to this foot's off (pre-swing); Perry 1992.
@@ -201,14 +216,24 @@ GaitCycle stride(const Trial& trial, Side side, const SideEvents& ev, std::size_
 // the stride (one at or before its start, one at or after its end) and none of its strikes falls
 // strictly inside, the stride is no walking stride: left and right strikes on the same frames (a
 // time-normalised file such as Analysis.c3d), or a foot marked twice. Irregular, with a warning.
-// The other side's events not covering the stride (a side marked from later on) is not judged.
-void mark_unalternated(GaitCycle& c, const SideEvents& ev, std::vector<std::string>& warnings) {
+// Not judged: the other side's events not covering the stride (a side marked from later on), and
+// the other foot's heel or toe marker missing inside the stride (beyond the short gaps the detector
+// fills), where its strike may be hidden: as drop_one_footed_steps in detect.cpp, only a foot seen
+// throughout is known not to step.
+void mark_unalternated(GaitCycle& c, const SideEvents& ev, const Trial& trial, const FootTrack& other_foot,
+                       std::vector<std::string>& warnings) {
     if (!c.complete || ev.other_fs.empty()) return;
     std::vector<int> other = ev.other_fs;
     other.insert(other.end(), ev.other_fo.begin(), ev.other_fo.end());
     const auto [lo, hi] = std::minmax_element(other.begin(), other.end());
     if (*lo > c.start_frame || *hi < c.end_frame) return;
     if (std::any_of(ev.other_fs.begin(), ev.other_fs.end(), [&](int f) { return f > c.start_frame && f < c.end_frame; })) return;
+    if (other_foot.heel) {
+        for (int f = c.start_frame + 1; f < c.end_frame; ++f) {
+            const auto i = static_cast<std::size_t>(f - trial.first_frame);
+            if (i < other_foot.seen.size() && !other_foot.seen[i]) return;
+        }
+    }
     c.complete = false;
     c.status = CycleStatus::Irregular;
     warnings.push_back(fmt::format("{} stride {}-{}: the other foot does not strike within it, though its events span it; "
@@ -237,8 +262,11 @@ GaitCycles gait_cycles(const Trial& trial, const GaitEvents& events) {
     bool floor_known = true;
     const Eigen::Vector3d floor_v = floor_velocity(trial, events, rate, scale, out.warnings, floor_known);
     out.floor_speed_m_s = scale * floor_v.norm() / 1000.0;
+    const std::array<FootTrack, 2> feet{foot_track(trial, Side::Left), foot_track(trial, Side::Right)};
     for (Side side : kSides) {
         const Side other = side == Side::Left ? Side::Right : Side::Left;
+        const FootTrack& foot = feet[side == Side::Left ? 0 : 1];
+        const FootTrack& other_foot = feet[side == Side::Left ? 1 : 0];
         const SideEvents ev{frames_of(events, side, GaitEventType::FootStrike), frames_of(events, side, GaitEventType::FootOff),
                             frames_of(events, other, GaitEventType::FootStrike), frames_of(events, other, GaitEventType::FootOff)};
         const auto heel = heel_marker(trial, side);
@@ -250,8 +278,8 @@ GaitCycles gait_cycles(const Trial& trial, const GaitEvents& events) {
         // Strides measured in the lab over a belt of unknown speed say nothing about the steps.
         const double foot_mm = floor_known ? scale * foot_length(trial, side, heel) : kNaN;
         for (std::size_t k = 0; k + 1 < ev.fs.size(); ++k) {
-            side_cycles.push_back(stride(trial, side, ev, k, heel, floor_v, rate, scale));
-            mark_unalternated(side_cycles.back(), ev, out.warnings);
+            side_cycles.push_back(stride(trial, side, ev, k, foot, floor_v, rate, scale));
+            mark_unalternated(side_cycles.back(), ev, trial, other_foot, out.warnings);
             mark_no_step(side_cycles.back(), foot_mm, out.warnings);
         }
         mark_irregular(side_cycles);

@@ -646,12 +646,23 @@ void report_gaps(const Trial& trial, const EventMarkers& m, DetectionMethod meth
             no_dir));
 }
 
-// The median interval of a side's strikes (the stride duration, 0.5-2 s; 1 s with fewer than two).
-double median_stride_s(std::vector<std::size_t> strikes, double rate_hz) {
+// A side's stride duration: the median interval of its strikes, 0.5-2 s (1 s with fewer than two).
+// An interval holding k > 1 strikes of the other foot spans k strides, one of this foot's strikes
+// lost between them (walking alternates the feet, once per stride: Perry & Burnfield 2010), so it
+// counts as k strides of interval / k; an interval the other foot does not strike in (not detected
+// there) counts as it is.
+double median_stride_s(std::vector<std::size_t> strikes, std::vector<std::size_t> other, double rate_hz) {
     if (strikes.size() < 2) return 1.0;
     std::sort(strikes.begin(), strikes.end());
+    std::sort(other.begin(), other.end());
     std::vector<double> intervals;
-    for (std::size_t i = 1; i < strikes.size(); ++i) intervals.push_back(static_cast<double>(strikes[i] - strikes[i - 1]) / rate_hz);
+    for (std::size_t i = 1; i < strikes.size(); ++i) {
+        const auto lo = std::upper_bound(other.begin(), other.end(), strikes[i - 1]);
+        const auto hi = std::lower_bound(other.begin(), other.end(), strikes[i]);
+        const auto k = static_cast<std::size_t>(std::max<std::ptrdiff_t>(1, hi - lo));
+        const double stride = static_cast<double>(strikes[i] - strikes[i - 1]) / rate_hz / static_cast<double>(k);
+        intervals.insert(intervals.end(), k, stride);
+    }
     return std::clamp(gait_detail::median(intervals), 0.5, 2.0);
 }
 
@@ -785,15 +796,18 @@ GaitEvents detect_gait_events(const Trial& original, DetectionMethod method, con
     const auto min_len = static_cast<std::size_t>(std::max(3.0, std::round(o.min_segment_s * trial.point_rate_hz)));
     const EventOrigin src = method == DetectionMethod::Coordinate ? EventOrigin::KinematicCoordinate : EventOrigin::KinematicVelocity;
     std::array<SideSteps, 2> steps;
+    std::array<std::optional<SideSignals>, 2> signals;
+    const bool coordinate = method == DetectionMethod::Coordinate;
+    const double abs_min = coordinate ? o.min_prominence_mm : o.min_prominence_mm_s;
+    const double edge_drop = coordinate ? o.edge_drop_mm : o.edge_drop_mm_s;
+    // The strikes of both feet first: a side's foot-off window takes its stride duration from its
+    // strikes and the other foot's (median_stride_s).
     for (Side side : {Side::Left, Side::Right}) {
         if (!m.has(side)) continue;
         const Track heel = track_of(trial, m.heel(side), scale), toe = track_of(trial, m.toe(side), scale);
-        const SideSignals s = method == DetectionMethod::Coordinate
-                                  ? coordinate_signals(heel, toe, pelvis, fr, o, trial.point_rate_hz, min_len)
-                                  : velocity_signals(heel, toe, up, o, trial.point_rate_hz, min_len);
-        const bool coordinate = method == DetectionMethod::Coordinate;
-        const double abs_min = coordinate ? o.min_prominence_mm : o.min_prominence_mm_s;
-        const double edge_drop = coordinate ? o.edge_drop_mm : o.edge_drop_mm_s;
+        const SideSignals& s = signals[side == Side::Left ? 0 : 1].emplace(
+            coordinate ? coordinate_signals(heel, toe, pelvis, fr, o, trial.point_rate_hz, min_len)
+                       : velocity_signals(heel, toe, up, o, trial.point_rate_hz, min_len));
         auto strikes = event_peaks(trial, s.strike, s.ok, abs_min, edge_drop, o, s.strike_eligible);
         if (coordinate && o.strike_refine_window_s > 0) {
             const StrikeRefinement r{static_cast<std::size_t>(std::round(o.strike_refine_window_s * trial.point_rate_hz)),
@@ -811,12 +825,16 @@ GaitEvents detect_gait_events(const Trial& original, DetectionMethod method, con
         }
         add_events(out.events, trial, strikes, side, GaitEventType::FootStrike, src);
         steps[side == Side::Left ? 0 : 1] = SideSteps{true, strikes, s.ok};
+    }
+    for (Side side : {Side::Left, Side::Right}) {
+        const std::size_t i = side == Side::Left ? 0 : 1;
+        if (!signals[i]) continue;
+        const SideSignals& s = *signals[i];
         auto offs = event_peaks(trial, s.off, s.ok, abs_min, edge_drop, o);
         if (coordinate && o.off_refine_window_s > 0) {
-            // The window is for a 1 s stride and scales with this side's stride duration (the median
-            // interval of its strikes, 0.5-2 s): everything in a slower stride, Zeni's lag included,
-            // takes longer.
-            const double stride_s = median_stride_s(strikes, trial.point_rate_hz);
+            // The window is for a 1 s stride and scales with this side's stride duration (0.5-2 s):
+            // everything in a slower stride, Zeni's lag included, takes longer.
+            const double stride_s = median_stride_s(steps[i].strikes, steps[1 - i].strikes, trial.point_rate_hz);
             const OffRefinement r{static_cast<std::size_t>(std::round(o.off_refine_window_s * stride_s * trial.point_rate_hz)),
                                   static_cast<std::size_t>(std::round(0.3 * trial.point_rate_hz)), o.off_toe_rise_mm_s,
                                   o.off_clearance_mm, o.off_extrapolate_lift};

@@ -12,6 +12,7 @@
 #include "gaitcmp/cycles.hpp"
 #include "gaitcmp/error.hpp"
 #include "gaitcmp/events.hpp"
+#include "gaitcmp/landmarks.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -272,6 +273,42 @@ TEST(Detect, ShortHeelGapsAtAStrikeAreFilledAndKeepTheEvents) {
         for (int k = 0; k < 6; ++k) t.valid[heel * t.frame_count + static_cast<std::size_t>(strike.frame_number - 3 + k - whole.first_frame)] = 0;
         const GaitEvents ev = detect_gait_events(t, DetectionMethod::Coordinate);
         EXPECT_TRUE(std::none_of(ev.warnings.begin(), ev.warnings.end(), [](const std::string& w) { return w.find("filled") != std::string::npos; }));
+    }
+    EXPECT_GE(tested, 1);
+}
+
+// A strike lost in a long heel gap makes that interval of the side's strikes two strides long.
+// The foot-off window scales with the stride duration, so the lost strike must not widen it: the
+// interval that holds two strikes of the other foot counts as two strides. Every foot off of the
+// side stays where it was (the strike's gap, 0.09 s, is far from them).
+TEST(Detect, AStrikeLostInAGapLeavesTheFootOffsOfItsSide) {
+    int tested = 0;
+    for (const char* name : {"pig/PiG_Motion-FlatFoot-Full.c3d", "pig/PiG_Motion-FlatFoot-One.c3d", "pig/PiG_Motion3_FF.c3d",
+                             "others/Gait.c3d"}) {
+        GAITCMP_REQUIRE_SHARED(path, name);
+        const Trial whole = read_c3d(path);
+        const GaitEvents base = detect_gait_events(whole, DetectionMethod::Coordinate);
+        for (Side side : {Side::Left, Side::Right}) {
+            std::vector<int> strikes, offs;
+            for (const auto& e : base.events)
+                if (e.side == side) (e.type == GaitEventType::FootStrike ? strikes : offs).push_back(e.frame_number);
+            if (strikes.size() < 3) continue;
+            const int lost = strikes[1];
+            Trial t = whole;
+            const auto heel = *find_landmark(t, side, landmarks::kHeel);
+            const int half = static_cast<int>(std::lround(0.045 * t.point_rate_hz));
+            for (int f = lost - half; f <= lost + half; ++f) t.set_invalid(heel, static_cast<std::size_t>(f - t.first_frame));
+            const GaitEvents ev = detect_gait_events(t, DetectionMethod::Coordinate);
+            SCOPED_TRACE(fmt::format("{}: {} heel missing over frames {}-{}", name, side_word(side), lost - half, lost + half));
+            std::vector<int> strikes_now, offs_now;
+            for (const auto& e : ev.events)
+                if (e.side == side) (e.type == GaitEventType::FootStrike ? strikes_now : offs_now).push_back(e.frame_number);
+            if (std::find(strikes_now.begin(), strikes_now.end(), lost) != strikes_now.end()) continue;  // not lost
+            std::erase_if(offs_now, [&](int f) { return std::abs(f - lost) <= half + 2; });
+            std::erase_if(offs, [&](int f) { return std::abs(f - lost) <= half + 2; });
+            EXPECT_EQ(offs_now, offs);
+            ++tested;
+        }
     }
     EXPECT_GE(tested, 1);
 }

@@ -181,6 +181,38 @@ TEST(Cycles, AStrideTheOtherFootDoesNotStrikeInIsNotCounted) {
     EXPECT_EQ(gait_cycles(t, later).complete(Side::Left).size(), 1u);
 }
 
+// A long gap in the other foot's heel hides its strike from the detector: the stride around it is
+// not judged unalternated (the other foot may have struck unseen), and keeps counting. Measured on
+// Full: the right heel missing for 0.2 s around its strike inside a left stride.
+TEST(Cycles, AStrideWhoseOtherFootIsUnseenIsNotJudgedUnalternated) {
+    GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-Full.c3d");
+    const Trial whole = read_c3d(path);
+    const GaitEvents base = detect_gait_events(whole, DetectionMethod::Coordinate);
+    const auto left = gait_cycles(whole, base).complete(Side::Left);
+    ASSERT_FALSE(left.empty());
+    const GaitCycle& stride = left.front();
+    const auto inside = std::find_if(base.events.begin(), base.events.end(), [&](const GaitEvent& e) {
+        return e.side == Side::Right && e.type == GaitEventType::FootStrike && e.frame_number > stride.start_frame &&
+               e.frame_number < stride.end_frame;
+    });
+    ASSERT_NE(inside, base.events.end());
+    Trial t = whole;
+    const auto heel = *t.find_marker("RHEE");
+    for (int f = inside->frame_number - 10; f < inside->frame_number + 10; ++f) t.set_invalid(heel, static_cast<std::size_t>(f - t.first_frame));
+    const GaitEvents ev = detect_gait_events(t, DetectionMethod::Coordinate);
+    EXPECT_TRUE(std::none_of(ev.events.begin(), ev.events.end(), [&](const GaitEvent& e) {
+        return e.side == Side::Right && e.type == GaitEventType::FootStrike && e.frame_number > stride.start_frame &&
+               e.frame_number < stride.end_frame;
+    })) << "the gap no longer hides the strike: the test shows nothing";
+    const GaitCycles c = gait_cycles(t, ev);
+    const auto kept = c.complete(Side::Left);
+    EXPECT_TRUE(std::any_of(kept.begin(), kept.end(), [&](const GaitCycle& k) {
+        return k.start_frame == stride.start_frame && k.end_frame == stride.end_frame && k.stride_length_mm == stride.stride_length_mm;
+    }));
+    EXPECT_TRUE(std::none_of(c.warnings.begin(), c.warnings.end(),
+                             [](const std::string& w) { return w.find("does not strike within it") != std::string::npos; }));
+}
+
 // A foot that moves less than its own length between two strikes has not stepped: c3d.org
 // sample21 steps down from a box and squats, and its second right "stride" moves the heel 88 mm
 // (its heel-toe markers are 228 mm apart). The first, 1.17 m, still counts.
