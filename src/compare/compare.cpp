@@ -258,17 +258,29 @@ void check_same_angles(const Recording& first, const Recording& other) {
     if (na.empty()) throw Error(first.file, "the marker set defines no angle to compare");
 }
 
-// The recordings whose curve of `name` has no value at all (its markers absent from the file: the
-// angle computation warned), as a list of files; empty when every one has values.
-std::string without_values(std::span<const Recording* const> recordings, const std::string& name) {
-    std::string files;
+// Whether a recording's curve of `name` has a value somewhere (not when its markers are absent from
+// the file: the angle computation warned). A recording without the angle has nothing to say of it.
+bool has_values(const Recording& r, const std::string& name) {
+    const auto idx = r.angles.find(name);
+    if (!idx) return true;
+    const auto& v = r.angles.values_deg[*idx];
+    return std::any_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+}
+
+// The recordings with values of `name`, and the files of those without, as a list.
+struct WithValues {
+    std::vector<const Recording*> kept;
+    std::string without;
+};
+WithValues with_values(std::span<const Recording* const> recordings, const std::string& name) {
+    WithValues out;
     for (const Recording* r : recordings) {
-        const auto idx = r->angles.find(name);
-        if (!idx) continue;
-        const auto& v = r->angles.values_deg[*idx];
-        if (std::none_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); })) files += (files.empty() ? "" : ", ") + r->file;
+        if (has_values(*r, name))
+            out.kept.push_back(r);
+        else
+            out.without += (out.without.empty() ? "" : ", ") + r->file;
     }
-    return files;
+    return out;
 }
 
 bool has_cycles(std::span<const Recording* const> recordings, Side side) {
@@ -387,14 +399,24 @@ Comparison compare_sets(std::span<const Recording* const> a, std::span<const Rec
             left_out[*side == Side::Left ? 0 : 1].push_back(name);
             continue;
         }
-        const std::string a_none = without_values(a, name), b_none = without_values(b, name);
-        if (!a_none.empty() || !b_none.empty()) {
-            cmp.warnings.push_back(fmt::format("{} is not compared: it has no value in {}", name,
-                                               a_none.empty() ? b_none : b_none.empty() ? a_none : a_none + ", " + b_none));
+        // A trial without the angle's markers is left out of that angle only; a condition with no
+        // trial left leaves the angle out.
+        const WithValues va = with_values(a, name), vb = with_values(b, name);
+        const std::string none = va.without.empty() ? vb.without : vb.without.empty() ? va.without : va.without + ", " + vb.without;
+        if (va.kept.empty() || vb.kept.empty()) {
+            cmp.warnings.push_back(fmt::format("{} is not compared: it has no value in {}", name, none));
             ++without_value;
             continue;
         }
-        cmp.joints.push_back(compare_joint(a, b, name, *side, options, cmp.warnings));
+        if (!none.empty() && !(has_cycles(va.kept, *side) && has_cycles(vb.kept, *side))) {
+            cmp.warnings.push_back(fmt::format("{} is not compared: it has no value in {}, and the other trials have no {} cycle",
+                                               name, none, side_word(*side)));
+            ++without_value;
+            continue;
+        }
+        if (!none.empty())
+            cmp.warnings.push_back(fmt::format("{} is compared without {}: it has no value there", name, none));
+        cmp.joints.push_back(compare_joint(va.kept, vb.kept, name, *side, options, cmp.warnings));
     }
     warn_left_out(a, b, left_out, cmp.warnings);
     if (cmp.joints.empty() && without_value > 0)

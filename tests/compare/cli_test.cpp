@@ -356,6 +356,30 @@ TEST(CompareCli, AnAngleAFileCannotGiveIsLeftOutAndNoAngleAtAllFailsCleanly) {
     EXPECT_NE(none.err.find("no angle of this marker set can be computed"), std::string::npos) << none.err;
 }
 
+// In a set, a trial that cannot give an angle is left out of that angle only: the paper's hip of
+// {Full, Gait.c3d} vs {One} is Full's against One's (Gait.c3d has no CLAV), exactly as {Full} vs
+// {One} gives it, while its knees and ankles pool both trials.
+TEST(CompareCli, ASetTrialWithoutAnAnglesMarkersIsLeftOutOfThatAngleOnly) {
+    GAITCMP_REQUIRE_SHARED(full, kFull);
+    GAITCMP_REQUIRE_SHARED(one, kOne);
+    GAITCMP_REQUIRE_SHARED(hh, "others/Gait.c3d");
+    TempDir tmp;
+    const RunResult pooled = compare(full, hh, fmt::format("--vs {} -o {}", shell_quote(one.string()), shell_quote((tmp / "p").string())));
+    ASSERT_EQ(pooled.status, 0) << pooled.err;
+    EXPECT_NE(pooled.err.find("LHip is compared without " + hh.string() + ": it has no value there"), std::string::npos) << pooled.err;
+    const RunResult alone = run(fmt::format("{}{} compare {} --vs {} -o {}", cli_env(), shell_quote(cli_binary()), shell_quote(full.string()),
+                                            shell_quote(one.string()), shell_quote((tmp / "a").string())));
+    ASSERT_EQ(alone.status, 0) << alone.err;
+    const json p = json::parse(read_text(tmp / "p" / "summary.json")), a = json::parse(read_text(tmp / "a" / "summary.json"));
+    for (const char* joint : {"LHip", "RHip"}) {
+        ASSERT_TRUE(p["joints"].contains(joint)) << joint;
+        EXPECT_EQ(p["joints"][joint]["cycles_a"], a["joints"][joint]["cycles_a"]) << joint;
+        EXPECT_DOUBLE_EQ(p["joints"][joint]["mean_abs_diff_deg"].get<double>(), a["joints"][joint]["mean_abs_diff_deg"].get<double>()) << joint;
+    }
+    for (const char* joint : {"LKnee", "RKnee"})
+        EXPECT_GT(p["joints"][joint]["cycles_a"].get<int>(), a["joints"][joint]["cycles_a"].get<int>()) << joint;
+}
+
 TEST(CompareCli, NoCompleteCycleFailsCleanly) {
     TempDir tmp;
     const std::string bin = shell_quote(cli_binary());
