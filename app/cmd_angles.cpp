@@ -22,21 +22,21 @@ void add_angles(CLI::App& app) {
     };
     auto o = std::make_shared<Opts>();
     auto* cmd = app.add_subcommand("angles", "Joint angles by the paper's two-vector method");
-    cmd->add_option("FILE", o->file, "C3D file")->required();
-    cmd->add_option("--markerset", o->markerset, "Preset name (paper, pig-sagittal, helen-hayes) or a .toml file")->capture_default_str();
+    reads_file(cmd->add_option("FILE", o->file, "C3D file"))->required();
+    reads_file(cmd->add_option("--markerset", o->markerset, "Preset name (paper, pig-sagittal, helen-hayes) or a .toml file"))->capture_default_str();
     cmd->add_option("--convention", o->convention, "interior (the paper's angles) or clinical (flexion-style)")
         ->check(CLI::IsMember({"interior", "clinical"}))
         ->capture_default_str();
     cmd->add_option("--format", o->format, "csv or json")->check(CLI::IsMember({"csv", "json"}))->capture_default_str();
-    cmd->add_option("-o,--output", o->out, "Output file (default: stdout)");
+    writes_file(cmd->add_option("-o,--output", o->out, "Output file (default: stdout)"));
     add_marker_processing_options(cmd, o->max_gap, o->lowpass_hz);
     cmd->add_option("--model", o->model,
                     "paper (two-vector angles of --markerset), pig (Plug-in Gait from the file's markers and PROCESSING "
                     "values; see gaitcmp model) or file (model outputs stored in the C3D, e.g. Vicon's)")
         ->check(CLI::IsMember({"paper", "pig", "file"}))
         ->capture_default_str();
-    cmd->add_option("--plot", o->plot, "Draw the whole-trial curves to OUT.png, OUT.svg or OUT.pdf");
-    cmd->add_option("--write-c3d", o->write_c3d, "Write the trial with each angle as a point (x = angle, y = z = 0)");
+    writes_file(cmd->add_option("--plot", o->plot, "Draw the whole-trial curves to OUT.png, OUT.svg or OUT.pdf"));
+    writes_file(cmd->add_option("--write-c3d", o->write_c3d, "Write the trial with each angle as a point (x = angle, y = z = 0)"));
     cmd->callback([o] {
         const Trial t = load(o->file);
         JointAngles a;

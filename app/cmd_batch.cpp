@@ -318,10 +318,10 @@ void run_batch(const BatchOptions& o) {
 void add_batch(CLI::App& app) {
     auto o = std::make_shared<BatchOptions>();
     auto* cmd = app.add_subcommand("batch", "Events and gait cycles of every C3D file under folders, on several threads");
-    cmd->add_option("INPUTS", o->inputs, "Folders (searched recursively for *.c3d, any case) and/or C3D files")->required();
-    cmd->add_option("-o,--output", o->out, "Output folder: cycles.csv, trials.csv (and angles/ with --angles)")
+    reads_file(cmd->add_option("INPUTS", o->inputs, "Folders (searched recursively for *.c3d, any case) and/or C3D files"))->required();
+    writes_file(cmd->add_option("-o,--output", o->out, "Output folder: cycles.csv, trials.csv (and angles/ with --angles)")
         ->required()
-        ->check(folder_name());
+        ->check(folder_name()));
     cmd->add_option("-j,--jobs", o->jobs, "Worker threads (default: all cores)")->check(CLI::Range(1u, 1024u));
     cmd->add_option("--events", o->events, "Where events come from: auto (file if it has any, else detect), file, kinematic")
         ->check(CLI::IsMember({"auto", "file", "kinematic"}))
@@ -330,7 +330,7 @@ void add_batch(CLI::App& app) {
         ->check(CLI::IsMember({"coordinate", "velocity"}))
         ->capture_default_str();
     cmd->add_flag("--angles", o->angles, "Also write each trial's joint angles to OUT/angles/FILE.csv");
-    cmd->add_option("--markerset", o->markerset, "Marker set of --angles: preset or TOML file")->capture_default_str();
+    reads_file(cmd->add_option("--markerset", o->markerset, "Marker set of --angles: preset or TOML file"))->capture_default_str();
     cmd->add_option("--convention", o->convention, "Convention of --angles: interior or clinical")
         ->check(CLI::IsMember({"interior", "clinical"}))
         ->capture_default_str();

@@ -14,7 +14,7 @@ void add_inspect(CLI::App& app) {
     };
     auto o = std::make_shared<Opts>();
     auto* cmd = app.add_subcommand("inspect", "Summarise a C3D file: formats, rates, frames, labels, events");
-    cmd->add_option("FILE", o->file, "C3D file")->required();
+    reads_file(cmd->add_option("FILE", o->file, "C3D file"))->required();
     cmd->add_flag("--json", o->json, "Print the summary as JSON");
     cmd->add_flag("--parameters", o->parameters, "Also list every parameter group and parameter (type, dimensions, values)");
     cmd->callback([o] {
@@ -37,11 +37,11 @@ void add_export(CLI::App& app) {
     };
     auto o = std::make_shared<Opts>();
     auto* cmd = app.add_subcommand("export", "Export marker (and analog) data as JSON or CSV");
-    cmd->add_option("FILE", o->file, "C3D file")->required();
+    reads_file(cmd->add_option("FILE", o->file, "C3D file"))->required();
     cmd->add_option("--format", o->format, "json or csv")->check(CLI::IsMember({"json", "csv"}))->capture_default_str();
     cmd->add_option("--markers", o->markers, "Only these markers (comma-separated labels)")->delimiter(',');
     cmd->add_flag("--analogs", o->analogs, "Include analog channels in CSV (JSON always has them)");
-    cmd->add_option("-o,--output", o->out, "Output file (default: stdout)");
+    writes_file(cmd->add_option("-o,--output", o->out, "Output file (default: stdout)"));
     cmd->callback([o] {
         const Trial t = load(o->file);
         ExportOptions eo{o->markers, o->analogs};

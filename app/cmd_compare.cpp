@@ -147,25 +147,25 @@ std::shared_ptr<const NormativeData> normative_of(const Opts& o) {
 }
 
 void register_options(CLI::App* cmd, Opts& o) {
-    cmd->add_option("FILES", o.files, "Two recordings A B (C3D), or the trials of condition A with --vs")->required();
-    cmd->add_option("--vs", o.vs, "The trials of condition B: compare two sets of trials (every cycle pooled, SPM, GPS)");
-    cmd->add_option("-o,--output", o.out, "Write summary.json, differences.csv, tables, plots/ and report.html into DIR")
-        ->check(folder_name());
+    reads_file(cmd->add_option("FILES", o.files, "Two recordings A B (C3D), or the trials of condition A with --vs"))->required();
+    reads_file(cmd->add_option("--vs", o.vs, "The trials of condition B: compare two sets of trials (every cycle pooled, SPM, GPS)"));
+    writes_file(cmd->add_option("-o,--output", o.out, "Write summary.json, differences.csv, tables, plots/ and report.html into DIR")
+        ->check(folder_name()));
     cmd->add_option("--model", o.model, "paper (two-vector angles of --markerset), pig (Plug-in Gait from the markers and "
                                         "PROCESSING values) or file (the model outputs stored in each C3D)")
         ->check(CLI::IsMember({"paper", "pig", "file"}))->capture_default_str();
-    cmd->add_option("--static-a", o.static_a, "With --model pig: static trial of A's subject (its offsets replace PROCESSING's)");
-    cmd->add_option("--static-b", o.static_b, "With --model pig: static trial of B's subject");
+    reads_file(cmd->add_option("--static-a", o.static_a, "With --model pig: static trial of A's subject (its offsets replace PROCESSING's)"));
+    reads_file(cmd->add_option("--static-b", o.static_b, "With --model pig: static trial of B's subject"));
     cmd->add_flag("--flat-foot", o.flat_foot, "With --static-a/-b: the flat-foot option of the static calibration");
     cmd->add_option("--set", o.settings, "With --model pig: NAME=VALUE subject measurement for every recording, e.g. "
                                          "MarkerDiameter=16 (repeatable; overrides PROCESSING and the static trial)")
         ->check(subject_setting());
-    cmd->add_option("--normative", o.normative, "Normative data: a file, or a name (schwartz2008) in the shared data");
+    reads_file(cmd->add_option("--normative", o.normative, "Normative data: a file, or a name (schwartz2008) in the shared data"));
     cmd->add_option("--normative-speed", o.normative_speed, "Speed group of the normative data")
         ->check(CLI::IsMember({"VerySlow", "Slow", "Free", "Fast", "VeryFast"}))->capture_default_str();
     cmd->add_option("--alpha", o.alpha, "With --vs: the family-wise error rate of each variable's SPM{t} (0 < alpha < 0.5)")
         ->check(alpha_rate())->capture_default_str();
-    cmd->add_option("--markerset", o.markerset, "Marker-set preset or TOML file")->capture_default_str();
+    reads_file(cmd->add_option("--markerset", o.markerset, "Marker-set preset or TOML file"))->capture_default_str();
     cmd->add_option("--convention", o.convention, "interior or clinical angles")
         ->check(CLI::IsMember({"interior", "clinical"}))->capture_default_str();
     cmd->add_option("--side", o.side, "left, right or both")->check(CLI::IsMember({"left", "right", "both"}))->capture_default_str();

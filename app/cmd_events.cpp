@@ -73,13 +73,13 @@ void add_events(CLI::App& app) {
     };
     auto o = std::make_shared<Opts>();
     auto* cmd = app.add_subcommand("events", "List gait events (foot strike, foot off) from the file or detected from the markers");
-    cmd->add_option("FILE", o->file, "C3D file")->required();
+    reads_file(cmd->add_option("FILE", o->file, "C3D file"))->required();
     add_event_options(cmd, o->ev);
     auto* f = cmd->add_option("--format", o->format, "text, json or csv (as the other commands)")->check(CLI::IsMember({"text", "json", "csv"}));
     auto* j = cmd->add_flag("--json", o->json, "Print JSON (--format json)")->excludes(f);
     cmd->add_flag("--csv", o->csv, "Print CSV (--format csv)")->excludes(j)->excludes(f);
-    cmd->add_option("--write-c3d", o->write_c3d, "Also write a copy of FILE with these events in its EVENT group");
-    cmd->add_option("-o,--output", o->out, "Output file (default: stdout)");
+    writes_file(cmd->add_option("--write-c3d", o->write_c3d, "Also write a copy of FILE with these events in its EVENT group"));
+    writes_file(cmd->add_option("-o,--output", o->out, "Output file (default: stdout)"));
     cmd->callback([o] {
         const Trial t = load(o->file);
         const GaitEvents ev = events_of(t, o->ev);
@@ -125,14 +125,14 @@ void add_cycles(CLI::App& app) {
     };
     auto o = std::make_shared<Opts>();
     auto* cmd = app.add_subcommand("cycles", "List gait cycles per side with their spatio-temporal parameters");
-    cmd->add_option("FILE", o->file, "C3D file")->required();
+    reads_file(cmd->add_option("FILE", o->file, "C3D file"))->required();
     add_event_options(cmd, o->ev);
     cmd->add_option("--cycle", o->which, "first, middle, last, N (1-based among complete cycles) or all")
         ->check(cycle_choice())->capture_default_str();
     cmd->add_option("--side", o->side, "left, right or both")->check(CLI::IsMember({"left", "right", "both"}))->capture_default_str();
     auto* format = cmd->add_option("--format", o->format, "text or json (as the other commands)")->check(CLI::IsMember({"text", "json"}));
     cmd->add_flag("--json", o->json, "Print JSON (--format json)")->excludes(format);
-    cmd->add_option("-o,--output", o->out, "Output file (default: stdout)");
+    writes_file(cmd->add_option("-o,--output", o->out, "Output file (default: stdout)"));
     cmd->callback([o] {
         const Trial t = load(o->file);
         const GaitEvents ev = events_of(t, o->ev);

@@ -21,13 +21,13 @@ void add_forceplates(CLI::App& app) {
     };
     auto o = std::make_shared<Opts>();
     auto* cmd = app.add_subcommand("forceplates", "Ground reaction force, moment, centre of pressure and free moment of each force plate");
-    cmd->add_option("FILE", o->file, "C3D file")->required();
+    reads_file(cmd->add_option("FILE", o->file, "C3D file"))->required();
     cmd->add_option("--format", o->format, "json or csv")->check(CLI::IsMember({"json", "csv"}))->capture_default_str();
     cmd->add_option("--cop-threshold", o->cop_min_force_n, "No centre of pressure below this normal force (N)")
         ->check(at_least(0.0))
         ->capture_default_str();
     cmd->add_flag("--no-zero", o->no_zero, "Do not subtract the FORCE_PLATFORM:ZERO baseline");
-    cmd->add_option("-o,--output", o->out, "Output file (default: stdout)");
+    writes_file(cmd->add_option("-o,--output", o->out, "Output file (default: stdout)"));
     cmd->callback([o] {
         const Trial t = load(o->file);
         ForcePlateOptions options;

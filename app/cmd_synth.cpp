@@ -19,7 +19,7 @@ void add_synth(CLI::App& app) {
     };
     auto o = std::make_shared<Opts>();
     auto* cmd = app.add_subcommand("synth", "Write a synthetic walking trial (Plug-in Gait markers, known angles and contacts)");
-    cmd->add_option("-o,--output", o->out, "Output C3D file")->required();
+    writes_file(cmd->add_option("-o,--output", o->out, "Output C3D file"))->required();
     cmd->add_option("--cycles", o->s.cycles, "Gait cycles to record")->capture_default_str()->check(CLI::Range(1, 10000));
     cmd->add_option("--rate", o->s.rate_hz, "Point rate (Hz)")->capture_default_str();
     cmd->add_option("--speed", o->s.speed_m_s, "Mean walking speed (m/s)")->capture_default_str();

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <optional>
+#include <set>
 #include <random>
 #include <system_error>
 
@@ -48,18 +49,11 @@ void OutputFiles::commit() {
 
 namespace {
 
-bool is_output_option(const CLI::Option& o) {
-    return o.check_lname("output") || o.check_lname("plot") || o.check_lname("write-c3d");
-}
-
-// The options whose values are files read (the commands' positionals and the file options): a
-// number or flag value that happens to name a file is none.
-bool is_input_option(const CLI::Option& o) {
-    for (const char* positional : {"FILE", "FILES", "DYNAMIC", "A", "B", "INPUTS"})
-        if (o.get_name() == positional) return true;
-    for (const char* name : {"static", "static-a", "static-b", "subject", "vs", "markerset", "normative"})
-        if (o.check_lname(name)) return true;
-    return false;
+// The options marked by writes_file and reads_file. The command line is set up and parsed on the
+// main thread before any work starts.
+std::set<const CLI::Option*>& marked(bool output) {
+    static std::set<const CLI::Option*> outputs, inputs;
+    return output ? outputs : inputs;
 }
 
 // Where an output goes (a link's target), or nothing for one written in place or to stdout.
@@ -81,14 +75,24 @@ bool same_file(const fs::path& a, const fs::path& b) {
 
 }  // namespace
 
+CLI::Option* writes_file(CLI::Option* o) {
+    marked(true).insert(o);
+    return o;
+}
+
+CLI::Option* reads_file(CLI::Option* o) {
+    marked(false).insert(o);
+    return o;
+}
+
 void refuse_clashing_paths(const CLI::App& command) {
     std::vector<std::pair<std::string, fs::path>> outputs;  // (value as given, file)
     std::vector<std::string> inputs;
     for (const CLI::Option* o : command.get_options()) {
         for (const std::string& value : o->results()) {
-            if (is_output_option(*o)) {
+            if (marked(true).contains(o)) {
                 if (const auto file = output_file(value)) outputs.emplace_back(value, *file);
-            } else if (is_input_option(*o)) {
+            } else if (marked(false).contains(o)) {
                 std::error_code ec;
                 if (!value.empty() && fs::is_regular_file(value, ec)) inputs.push_back(value);
             }

@@ -44,11 +44,16 @@ private:
     std::vector<std::pair<std::filesystem::path, std::filesystem::path>> staged_;  // temporary, final
 };
 
-// The command's outputs (-o/--output, --plot, --write-c3d) against its inputs (the values of its file
-// positionals and of --static, --subject, --vs, --markerset, --normative) and each other: an output that is an input file (by its file identity, so
-// through a link too) would destroy it, and two outputs at one path would overwrite each other.
-// Throws CLI::ValidationError (a bad command line, status 1) naming both. FIFOs and devices, written
-// in place, are not compared.
+// Marks an option whose values name files the command writes (-o/--output, --plot, --write-c3d) or
+// reads (FILE and the other file positionals, --static, --subject, --vs, --markerset, ...), for
+// refuse_clashing_paths; each command marks its own options where it adds them. Returns `o`.
+CLI::Option* writes_file(CLI::Option* o);
+CLI::Option* reads_file(CLI::Option* o);
+
+// The command's outputs (options marked by writes_file) against its inputs (reads_file) and each
+// other: an output that is an input file (by its file identity, so through a link too) would destroy
+// it, and two outputs at one path would overwrite each other. Throws CLI::ValidationError (a bad
+// command line, status 1) naming both. FIFOs and devices, written in place, are not compared.
 void refuse_clashing_paths(const CLI::App& command);
 
 }  // namespace gaitcmp::cli
