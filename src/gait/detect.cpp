@@ -737,6 +737,45 @@ void explain_no_events(const Trial& trial, const EventMarkers& m, const Vec3& up
     else
         out.warnings.push_back("no foot strike or foot off was found in the heel and toe markers' motion");
 }
+// A side's foot strikes (frame indices): the peaks of its strike signal, refined to the landing by
+// the coordinate method.
+std::vector<std::size_t> side_strikes(const Trial& trial, const SideSignals& s, bool coordinate, const DetectionOptions& o) {
+    const double abs_min = coordinate ? o.min_prominence_mm : o.min_prominence_mm_s;
+    const double edge_drop = coordinate ? o.edge_drop_mm : o.edge_drop_mm_s;
+    auto strikes = event_peaks(trial, s.strike, s.ok, abs_min, edge_drop, o, s.strike_eligible);
+    if (!coordinate || !(o.strike_refine_window_s > 0)) return strikes;
+    const StrikeRefinement r{static_cast<std::size_t>(std::round(o.strike_refine_window_s * trial.point_rate_hz)),
+                             o.strike_refine_hysteresis_mm, o.strike_contact_mm_s / trial.point_rate_hz,
+                             o.strike_heel_speed_mm_s, o.strike_accel_cutoff_hz > 0, o.strike_stop_mm_s,
+                             o.strike_toe_first ? o.off_clearance_mm : 0.0};
+    const auto edge = boundary_strikes(s, strikes, r, event_prominence(s.strike, s.ok, abs_min, o),
+                                       min_distance_frames(trial, o), o.strike_edge_level_mm);
+    for (auto& p : strikes) p = refine_strike(p, s, r);
+    // A strike at a stretch's first frame: the zero-lag filter has no samples before it, so the
+    // heel's acceleration there is the filter's start-up, not the landing; the contact band is used.
+    StrikeRefinement band = r;
+    band.by_acceleration = false;
+    for (auto p : edge) strikes.push_back(refine_strike(p, s, band));
+    return strikes;
+}
+
+// A side's foot offs (frame indices): the peaks of its foot-off signal, moved to the toe tip's lift
+// by the coordinate method. The refinement's window is for a 1 s stride and scales with this side's
+// stride duration `stride_s` (median_stride_s): everything in a slower stride, Zeni's lag included,
+// takes longer.
+std::vector<std::size_t> side_offs(const Trial& trial, const SideSignals& s, bool coordinate, double stride_s,
+                                   const DetectionOptions& o) {
+    const double abs_min = coordinate ? o.min_prominence_mm : o.min_prominence_mm_s;
+    const double edge_drop = coordinate ? o.edge_drop_mm : o.edge_drop_mm_s;
+    auto offs = event_peaks(trial, s.off, s.ok, abs_min, edge_drop, o);
+    if (!coordinate || !(o.off_refine_window_s > 0)) return offs;
+    const OffRefinement r{static_cast<std::size_t>(std::round(o.off_refine_window_s * stride_s * trial.point_rate_hz)),
+                          static_cast<std::size_t>(std::round(0.3 * trial.point_rate_hz)), o.off_toe_rise_mm_s,
+                          o.off_clearance_mm, o.off_extrapolate_lift};
+    for (auto& p : offs) p = refine_off(p, s, r);
+    return offs;
+}
+
 // The trial with the event markers' short gaps filled (DetectionOptions::max_gap_s), or nothing
 // when none has such a gap; a warning names what was filled.
 std::optional<Trial> with_short_gaps_filled(const Trial& trial, const EventMarkers& m, const DetectionOptions& o,
@@ -798,8 +837,6 @@ GaitEvents detect_gait_events(const Trial& original, DetectionMethod method, con
     std::array<SideSteps, 2> steps;
     std::array<std::optional<SideSignals>, 2> signals;
     const bool coordinate = method == DetectionMethod::Coordinate;
-    const double abs_min = coordinate ? o.min_prominence_mm : o.min_prominence_mm_s;
-    const double edge_drop = coordinate ? o.edge_drop_mm : o.edge_drop_mm_s;
     // The strikes of both feet first: a side's foot-off window takes its stride duration from its
     // strikes and the other foot's (median_stride_s).
     for (Side side : {Side::Left, Side::Right}) {
@@ -808,21 +845,7 @@ GaitEvents detect_gait_events(const Trial& original, DetectionMethod method, con
         const SideSignals& s = signals[side == Side::Left ? 0 : 1].emplace(
             coordinate ? coordinate_signals(heel, toe, pelvis, fr, o, trial.point_rate_hz, min_len)
                        : velocity_signals(heel, toe, up, o, trial.point_rate_hz, min_len));
-        auto strikes = event_peaks(trial, s.strike, s.ok, abs_min, edge_drop, o, s.strike_eligible);
-        if (coordinate && o.strike_refine_window_s > 0) {
-            const StrikeRefinement r{static_cast<std::size_t>(std::round(o.strike_refine_window_s * trial.point_rate_hz)),
-                                     o.strike_refine_hysteresis_mm, o.strike_contact_mm_s / trial.point_rate_hz,
-                                     o.strike_heel_speed_mm_s, o.strike_accel_cutoff_hz > 0, o.strike_stop_mm_s,
-                                     o.strike_toe_first ? o.off_clearance_mm : 0.0};
-            const auto edge = boundary_strikes(s, strikes, r, event_prominence(s.strike, s.ok, abs_min, o),
-                                               min_distance_frames(trial, o), o.strike_edge_level_mm);
-            for (auto& p : strikes) p = refine_strike(p, s, r);
-            // A strike at a stretch's first frame: the zero-lag filter has no samples before it, so the
-            // heel's acceleration there is the filter's start-up, not the landing; the contact band is used.
-            StrikeRefinement band = r;
-            band.by_acceleration = false;
-            for (auto p : edge) strikes.push_back(refine_strike(p, s, band));
-        }
+        const auto strikes = side_strikes(trial, s, coordinate, o);
         add_events(out.events, trial, strikes, side, GaitEventType::FootStrike, src);
         steps[side == Side::Left ? 0 : 1] = SideSteps{true, strikes, s.ok};
     }
@@ -830,16 +853,8 @@ GaitEvents detect_gait_events(const Trial& original, DetectionMethod method, con
         const std::size_t i = side == Side::Left ? 0 : 1;
         if (!signals[i]) continue;
         const SideSignals& s = *signals[i];
-        auto offs = event_peaks(trial, s.off, s.ok, abs_min, edge_drop, o);
-        if (coordinate && o.off_refine_window_s > 0) {
-            // The window is for a 1 s stride and scales with this side's stride duration (0.5-2 s):
-            // everything in a slower stride, Zeni's lag included, takes longer.
-            const double stride_s = median_stride_s(steps[i].strikes, steps[1 - i].strikes, trial.point_rate_hz);
-            const OffRefinement r{static_cast<std::size_t>(std::round(o.off_refine_window_s * stride_s * trial.point_rate_hz)),
-                                  static_cast<std::size_t>(std::round(0.3 * trial.point_rate_hz)), o.off_toe_rise_mm_s,
-                                  o.off_clearance_mm, o.off_extrapolate_lift};
-            for (auto& p : offs) p = refine_off(p, s, r);
-        }
+        const double stride_s = median_stride_s(steps[i].strikes, steps[1 - i].strikes, trial.point_rate_hz);
+        const auto offs = side_offs(trial, s, coordinate, stride_s, o);
         add_events(out.events, trial, offs, side, GaitEventType::FootOff, src);
     }
     if (out.events.empty()) explain_no_events(trial, m, up, scale, out);
