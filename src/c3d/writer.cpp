@@ -256,6 +256,35 @@ std::vector<const Parameter*> item_order(const ParameterGroup& g, bool last_grou
     return order;
 }
 
+// A parameter's type, dimensions and values, after its name (C3D guide, "Parameter records").
+void encode_value(Out& out, const Trial& t, const std::string& group, const Parameter& p) {
+    out.u8(static_cast<unsigned>(static_cast<int>(p.type)));
+    if (p.dims.size() > 7) fail(t, fmt::format("parameter '{}:{}' has more than 7 dimensions", group, p.name));
+    out.u8(static_cast<unsigned>(p.dims.size()));
+    for (int d : p.dims) {
+        if (d < 0 || d > 255) fail(t, fmt::format("parameter '{}:{}' has a dimension of {} (at most 255)", group, p.name, d));
+        out.u8(static_cast<unsigned>(d));
+    }
+    const std::size_t count = p.element_count();
+    switch (p.type) {
+        case ParameterType::Char: {
+            std::string c = p.chars;
+            c.resize(count, ' ');
+            out.bytes(c.data(), count);
+            break;
+        }
+        case ParameterType::Byte:
+            for (std::size_t k = 0; k < count; ++k) out.u8(k < p.ints.size() ? static_cast<unsigned>(p.ints[k]) : 0u);
+            break;
+        case ParameterType::Int16:
+            for (std::size_t k = 0; k < count; ++k) out.i16(k < p.ints.size() ? p.ints[k] : 0);
+            break;
+        case ParameterType::Float:
+            for (std::size_t k = 0; k < count; ++k) out.f32(k < p.floats.size() ? p.floats[k] : 0.0f);
+            break;
+    }
+}
+
 void encode_parameters(const Trial& t, const ParameterTree& tree, std::vector<std::byte>& buf) {
     Out out(buf);
     int next_id = 1;
@@ -295,31 +324,7 @@ void encode_parameters(const Trial& t, const ParameterTree& tree, std::vector<st
         for (const Parameter* pp : item_order(g, last_group)) {
             const Parameter& p = *pp;
             item_head(p.name, id, p.locked);
-            out.u8(static_cast<unsigned>(static_cast<int>(p.type)));
-            if (p.dims.size() > 7) fail(t, fmt::format("parameter '{}:{}' has more than 7 dimensions", g.name, p.name));
-            out.u8(static_cast<unsigned>(p.dims.size()));
-            for (int d : p.dims) {
-                if (d < 0 || d > 255) fail(t, fmt::format("parameter '{}:{}' has a dimension of {} (at most 255)", g.name, p.name, d));
-                out.u8(static_cast<unsigned>(d));
-            }
-            const std::size_t count = p.element_count();
-            switch (p.type) {
-                case ParameterType::Char: {
-                    std::string c = p.chars;
-                    c.resize(count, ' ');
-                    out.bytes(c.data(), count);
-                    break;
-                }
-                case ParameterType::Byte:
-                    for (std::size_t k = 0; k < count; ++k) out.u8(k < p.ints.size() ? static_cast<unsigned>(p.ints[k]) : 0u);
-                    break;
-                case ParameterType::Int16:
-                    for (std::size_t k = 0; k < count; ++k) out.i16(k < p.ints.size() ? p.ints[k] : 0);
-                    break;
-                case ParameterType::Float:
-                    for (std::size_t k = 0; k < count; ++k) out.f32(k < p.floats.size() ? p.floats[k] : 0.0f);
-                    break;
-            }
+            encode_value(out, t, g.name, p);
             description(p.description);
             finish_item(g.name + ":" + p.name);
         }
