@@ -208,14 +208,21 @@ void bind_parameters(py::module_& m) {
             return out;
         })
         .def("to_dict", [](O self) {
+            // A name stored twice (a group, or a parameter in a group) keeps its first, as the reader
+            // and __getitem__ do.
             py::dict out;
             for (const auto& g : tree_of(self).trial->parameters.groups) {
+                const py::str name = text(g.name);
+                if (out.contains(name)) continue;
                 py::dict group;
-                for (const auto& p : g.parameters) group[text(p.name)] = parameter_value(p);
-                out[text(g.name)] = std::move(group);
+                for (const auto& p : g.parameters) {
+                    const py::str key = text(p.name);
+                    if (!group.contains(key)) group[key] = parameter_value(p);
+                }
+                out[name] = std::move(group);
             }
             return out;
-        }, "A plain nested dict copy {GROUP: {NAME: value}}")
+        }, "A plain nested dict copy {GROUP: {NAME: value}}; a name stored twice keeps its first")
         .def("__reduce__", &reduce_tree)
         .def("__reduce_ex__", [](O self, int) { return reduce_tree(self); });
     m.def("_parameters_of", [](O trial) { return ParametersView{held_trial(trial)}; });

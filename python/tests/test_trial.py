@@ -86,6 +86,17 @@ def test_parameters_are_typed_and_case_insensitive(shared):
     assert params["POINT"]["USED"] > 0  # the view keeps the trial
 
 
+def test_to_dict_keeps_the_first_of_a_group_stored_twice(shared):
+    # -One stores PROCESSING twice: its subject measurements, then an empty group. The dict, like
+    # __getitem__, has the first (the later one used to overwrite it).
+    t = gaitcmp.read_c3d(shared / "c3d/pig/PiG_Motion-FlatFoot-One.c3d")
+    assert list(t.parameters).count("PROCESSING") == 2
+    d = t.parameters.to_dict()["PROCESSING"]
+    assert len(d) == len(t.parameters["PROCESSING"]) == 35
+    assert d["Bodymass"] == pytest.approx(66.5)
+    assert d["Bodymass"] == t.parameters["PROCESSING"]["Bodymass"]
+
+
 @pytest.mark.parametrize("name", ["c3d/others/Empty.c3d"])
 def test_corrupted_file_raises_c3derror(shared, name):
     with pytest.raises(gaitcmp.C3DError) as info:
