@@ -150,13 +150,32 @@ GaitCycle fragment(Side side, int start, int end, std::optional<int> foot_off, C
 // A foot's heel and toe markers as the kinematic detector reads them: their short gaps filled
 // (gait_detail::short_gaps_filled, DetectionOptions::max_gap_s), so a strike the detector found in
 // a short gap has its heel there. `heel` empty without a heel marker; `seen` is false on frames where
-// the heel or the toe marker (when there is one) is still missing.
+// the heel, the toe marker (when there is one) or the pelvis (pelvis_seen) is still missing: there
+// the detector cannot see the foot's events. (A pelvis centre the detector rebuilds from three other
+// pelvis markers counts as missing here: a stride is then only not judged.)
 struct FootTrack {
     std::optional<gait_detail::FilledMarker> heel;
     std::vector<std::uint8_t> seen;
 };
 
-FootTrack foot_track(const Trial& t, Side side) {
+// The frames where the detector sees the pelvis markers it reads (EventMarkers::pelvis, short gaps
+// filled); every frame when the trial has none (its events then come from elsewhere).
+std::vector<std::uint8_t> pelvis_seen(const Trial& t) {
+    std::vector<std::uint8_t> seen(t.frame_count, 1);
+    std::vector<std::size_t> pelvis;
+    try {
+        pelvis = find_event_markers(t).pelvis;
+    } catch (const Error&) {
+        return seen;
+    }
+    for (std::size_t i : pelvis) {
+        const gait_detail::FilledMarker f = gait_detail::short_gaps_filled(t, i, DetectionOptions{}.max_gap_s);
+        for (std::size_t k = 0; k < seen.size(); ++k) seen[k] = seen[k] && f.valid[k];
+    }
+    return seen;
+}
+
+FootTrack foot_track(const Trial& t, Side side, const std::vector<std::uint8_t>& pelvis) {
     FootTrack out;
     const double max_gap_s = DetectionOptions{}.max_gap_s;
     if (const auto heel = heel_marker(t, side)) out.heel = gait_detail::short_gaps_filled(t, *heel, max_gap_s);
@@ -165,6 +184,7 @@ FootTrack foot_track(const Trial& t, Side side) {
         const gait_detail::FilledMarker f = gait_detail::short_gaps_filled(t, *toe, max_gap_s);
         for (std::size_t i = 0; i < out.seen.size(); ++i) out.seen[i] = out.seen[i] && f.valid[i];
     }
+    for (std::size_t i = 0; i < out.seen.size(); ++i) out.seen[i] = out.seen[i] && pelvis[i];
     return out;
 }
 
@@ -262,7 +282,8 @@ GaitCycles gait_cycles(const Trial& trial, const GaitEvents& events) {
     bool floor_known = true;
     const Eigen::Vector3d floor_v = floor_velocity(trial, events, rate, scale, out.warnings, floor_known);
     out.floor_speed_m_s = scale * floor_v.norm() / 1000.0;
-    const std::array<FootTrack, 2> feet{foot_track(trial, Side::Left), foot_track(trial, Side::Right)};
+    const std::vector<std::uint8_t> pelvis = pelvis_seen(trial);
+    const std::array<FootTrack, 2> feet{foot_track(trial, Side::Left, pelvis), foot_track(trial, Side::Right, pelvis)};
     for (Side side : kSides) {
         const Side other = side == Side::Left ? Side::Right : Side::Left;
         const FootTrack& foot = feet[side == Side::Left ? 0 : 1];

@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -179,10 +180,81 @@ double floor_height(const Trial& t, const Vec3& up, double scale) {
     return level;
 }
 
-Track pelvis_track(const Trial& t, const EventMarkers& m, double scale) {
+// A rigid-body fill needs the centre's place in the frame of three markers from at least this many
+// frames where all are seen (0.1 s at 100 Hz): a median over fewer says little about a wobbling marker.
+constexpr std::size_t kRigidTemplateFrames = 10;
+
+// The frame of three points (origin a, x towards b, z normal to the three), or nothing when they are
+// nearly in line (the angle at a below ~6 deg), where the normal is lost in marker noise.
+std::optional<Eigen::Matrix3d> frame_of(const Vec3& a, const Vec3& b, const Vec3& c) {
+    const Vec3 ab = b - a, ac = c - a;
+    const Vec3 n = ab.cross(ac);
+    if (!(n.norm() > 0.1 * ab.norm() * ac.norm())) return std::nullopt;
+    Eigen::Matrix3d r;
+    r.col(0) = ab.normalized();
+    r.col(2) = n.normalized();
+    r.col(1) = r.col(2).cross(r.col(0));
+    return r;
+}
+
+// The pelvis centre where its own markers are not all seen, rebuilt from three other pelvis markers
+// that are: the pelvis is one rigid segment, so the centre stands still in the frame of any three of
+// its markers (the rigid-body gap fill of Vicon Nexus and of Mokka). Its place in that frame is the
+// median, per axis, over the frames where the centre and the three are seen. `support` lists the
+// pelvis markers ASIS first, so the three span the pelvis. Returns the frames rebuilt.
+std::size_t rebuild_pelvis_centre(const std::vector<Track>& support, Track& centre) {
+    const std::size_t n = centre.p.size();
+    const std::vector<std::uint8_t> was_seen = centre.ok;  // the templates use measured centres only
+    std::map<std::array<std::size_t, 3>, std::optional<Vec3>> placed;  // by the three markers used
+    const auto place = [&](const std::array<std::size_t, 3>& k) -> const std::optional<Vec3>& {
+        if (const auto it = placed.find(k); it != placed.end()) return it->second;
+        std::array<std::vector<double>, 3> local;
+        for (std::size_t f = 0; f < n; ++f) {
+            if (!was_seen[f] || !support[k[0]].ok[f] || !support[k[1]].ok[f] || !support[k[2]].ok[f]) continue;
+            const auto r = frame_of(support[k[0]].p[f], support[k[1]].p[f], support[k[2]].p[f]);
+            if (!r) continue;
+            const Vec3 l = r->transpose() * (centre.p[f] - support[k[0]].p[f]);
+            for (int i = 0; i < 3; ++i) local[static_cast<std::size_t>(i)].push_back(l[i]);
+        }
+        std::optional<Vec3> out;
+        if (local[0].size() >= kRigidTemplateFrames)
+            out = Vec3(gait_detail::median(local[0]), gait_detail::median(local[1]), gait_detail::median(local[2]));
+        return placed.emplace(k, out).first->second;
+    };
+    std::size_t rebuilt = 0;
+    for (std::size_t f = 0; f < n; ++f) {
+        if (was_seen[f]) continue;
+        std::vector<std::size_t> seen;
+        for (std::size_t i = 0; i < support.size() && seen.size() < 3; ++i)
+            if (support[i].ok[f]) seen.push_back(i);
+        if (seen.size() < 3) continue;
+        const std::array<std::size_t, 3> k{seen[0], seen[1], seen[2]};
+        const auto r = frame_of(support[k[0]].p[f], support[k[1]].p[f], support[k[2]].p[f]);
+        const std::optional<Vec3>& l = place(k);
+        if (!r || !l) continue;
+        centre.p[f] = support[k[0]].p[f] + *r * *l;
+        centre.ok[f] = 1;
+        ++rebuilt;
+    }
+    return rebuilt;
+}
+
+// The pelvis centre (Zeni et al. 2008: the sacral marker, or the centre of the pelvis markers), rebuilt
+// where a marker of it is missing from the other pelvis markers (rebuild_pelvis_centre); `rebuilt`
+// counts those frames.
+Track pelvis_track(const Trial& t, const EventMarkers& m, double scale, std::size_t* rebuilt = nullptr) {
     std::vector<Track> parts;
     for (auto i : m.pelvis) parts.push_back(track_of(t, i, scale));
-    return mean_track(parts, t.frame_count);
+    Track centre = mean_track(parts, t.frame_count);
+    std::vector<std::size_t> ids(m.asis.begin(), m.asis.end());
+    for (const auto* list : {&m.psis, &m.pelvis})
+        for (auto i : *list)
+            if (std::find(ids.begin(), ids.end(), i) == ids.end()) ids.push_back(i);
+    std::vector<Track> support;
+    for (auto i : ids) support.push_back(track_of(t, i, scale));
+    const std::size_t r = support.size() >= 3 ? rebuild_pelvis_centre(support, centre) : 0;
+    if (rebuilt) *rebuilt = r;
+    return centre;
 }
 
 Vec3 horizontal(const Vec3& v, const Vec3& up) { return v - v.dot(up) * up; }
@@ -608,15 +680,17 @@ void add_events(std::vector<GaitEvent>& out, const Trial& t, const std::vector<s
     }
 }
 // Gap report: frames where any marker the method uses is missing, and frames without a direction.
-void report_gaps(const Trial& trial, const EventMarkers& m, DetectionMethod method, const Frames& fr, std::vector<std::string>& warnings) {
+void report_gaps(const Trial& trial, const EventMarkers& m, DetectionMethod method, const Frames& fr, const Track& pelvis,
+                 std::size_t pelvis_rebuilt, std::vector<std::string>& warnings) {
     const std::size_t n = trial.frame_count;
     std::vector<std::pair<std::string, std::size_t>> per_marker;
     std::vector<std::uint8_t> gap(n, 0);
-    auto count = [&](std::size_t idx) {
+    // A marker's gaps, counted where `lost` (when given) says they cost the frame.
+    auto count = [&](std::size_t idx, const std::vector<std::uint8_t>* lost) {
         const MarkerView v = trial.marker(idx);
         std::size_t c = 0;
         for (std::size_t f = 0; f < n; ++f)
-            if (!v.is_valid(f)) {
+            if (!v.is_valid(f) && (!lost || (*lost)[f])) {
                 ++c;
                 gap[f] = 1;
             }
@@ -624,11 +698,18 @@ void report_gaps(const Trial& trial, const EventMarkers& m, DetectionMethod meth
     };
     for (Side side : {Side::Left, Side::Right})
         if (m.has(side)) {
-            count(m.heel(side));
-            count(m.toe(side));
+            count(m.heel(side), nullptr);
+            count(m.toe(side), nullptr);
         }
-    if (method == DetectionMethod::Coordinate)
-        for (auto i : m.pelvis) count(i);
+    if (method == DetectionMethod::Coordinate) {
+        std::vector<std::uint8_t> no_centre(n);
+        for (std::size_t f = 0; f < n; ++f) no_centre[f] = pelvis.ok[f] ? 0 : 1;
+        for (auto i : m.pelvis) count(i, &no_centre);
+        if (pelvis_rebuilt)
+            warnings.push_back(fmt::format("the pelvis centre is rebuilt from three other pelvis markers (a rigid-body fill) on {} "
+                                           "frames where {} is missing",
+                                           pelvis_rebuilt, m.pelvis.size() == 1 ? "its marker" : "one of its markers"));
+    }
     const auto frames = static_cast<std::size_t>(std::count(gap.begin(), gap.end(), 1));
     if (frames) {
         std::string list;
@@ -825,12 +906,13 @@ GaitEvents detect_gait_events(const Trial& original, DetectionMethod method, con
     out.warnings = m.warnings;
     out.warnings.insert(out.warnings.end(), fill_warnings.begin(), fill_warnings.end());
 
-    const Track pelvis = pelvis_track(trial, m, scale);
+    std::size_t pelvis_rebuilt = 0;
+    const Track pelvis = pelvis_track(trial, m, scale, &pelvis_rebuilt);
     const Vec3 up = find_up(pelvis, heel_tracks(trial, m, scale), trial.source);
     Frames fr = progression(trial, m, pelvis, up, scale);
     fr.floor_mm = floor_height(trial, up, scale);
 
-    report_gaps(trial, m, method, fr, out.warnings);
+    report_gaps(trial, m, method, fr, pelvis, pelvis_rebuilt, out.warnings);
 
     const auto min_len = static_cast<std::size_t>(std::max(3.0, std::round(o.min_segment_s * trial.point_rate_hz)));
     const EventOrigin src = method == DetectionMethod::Coordinate ? EventOrigin::KinematicCoordinate : EventOrigin::KinematicVelocity;

@@ -313,6 +313,37 @@ TEST(Detect, AStrikeLostInAGapLeavesTheFootOffsOfItsSide) {
     EXPECT_GE(tested, 1);
 }
 
+// A pelvis marker lost beyond the short gaps the spline fills: the pelvis centre (the mean of the
+// four markers on -One, which has no SACR) is rebuilt from the other three as one rigid body, so
+// the events there are still found, at the same frames. Each PSIS and ASIS in turn, 0.1 s at every
+// foot strike and foot off.
+TEST(Detect, APelvisMarkerGapIsBridgedByTheOtherThreeAsARigidBody) {
+    GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-One.c3d");
+    const Trial whole = read_c3d(path);
+    const GaitEvents base = detect_gait_events(whole, DetectionMethod::Coordinate);
+    ASSERT_GE(base.events.size(), 6u);
+    int tested = 0;
+    for (const char* label : {"LPSI", "RPSI", "LASI", "RASI"}) {
+        const auto marker = *whole.find_marker(label);
+        for (const auto& event : base.events) {
+            if (event.frame_number - whole.first_frame < 6 || whole.last_frame() - event.frame_number < 6) continue;
+            Trial t = whole;
+            for (int f = event.frame_number - 5; f < event.frame_number + 5; ++f)
+                t.set_invalid(marker, static_cast<std::size_t>(f - t.first_frame));
+            SCOPED_TRACE(fmt::format("{} missing over frames {}-{}", label, event.frame_number - 5, event.frame_number + 4));
+            const GaitEvents ev = detect_gait_events(t, DetectionMethod::Coordinate);
+            ASSERT_EQ(ev.events.size(), base.events.size());
+            for (std::size_t i = 0; i < ev.events.size(); ++i) EXPECT_EQ(ev.events[i].frame_number, base.events[i].frame_number);
+            EXPECT_TRUE(std::any_of(ev.warnings.begin(), ev.warnings.end(), [](const std::string& w) {
+                return w.find("the pelvis centre is rebuilt from three other pelvis markers (a rigid-body fill) on 10 frames") !=
+                       std::string::npos;
+            }));
+            ++tested;
+        }
+    }
+    EXPECT_GE(tested, 20);
+}
+
 TEST(Detect, MinimumIntervalKeepsOneOfTwoCloseHeelPeaks) {
     Walk w;
     Truth truth;

@@ -213,6 +213,36 @@ TEST(Cycles, AStrideWhoseOtherFootIsUnseenIsNotJudgedUnalternated) {
                              [](const std::string& w) { return w.find("does not strike within it") != std::string::npos; }));
 }
 
+// The same when the gap is the pelvis's (the detector cannot see either foot's events without it):
+// Gait.c3d's only pelvis marker VSAC missing for 0.1 s over the left strike inside the right stride.
+TEST(Cycles, AStrideWithThePelvisUnseenIsNotJudgedUnalternated) {
+    GAITCMP_REQUIRE_SHARED(path, "others/Gait.c3d");
+    const Trial whole = read_c3d(path);
+    const GaitEvents base = detect_gait_events(whole, DetectionMethod::Coordinate);
+    const auto right = gait_cycles(whole, base).complete(Side::Right);
+    ASSERT_EQ(right.size(), 1u);
+    const auto inside = std::find_if(base.events.begin(), base.events.end(), [&](const GaitEvent& e) {
+        return e.side == Side::Left && e.type == GaitEventType::FootStrike && e.frame_number > right[0].start_frame &&
+               e.frame_number < right[0].end_frame;
+    });
+    ASSERT_NE(inside, base.events.end());
+    Trial t = whole;
+    const auto sacrum = *t.find_marker("VSAC");
+    for (int f = inside->frame_number - 5; f < inside->frame_number + 5; ++f) t.set_invalid(sacrum, static_cast<std::size_t>(f - t.first_frame));
+    const GaitEvents ev = detect_gait_events(t, DetectionMethod::Coordinate);
+    ASSERT_TRUE(std::none_of(ev.events.begin(), ev.events.end(), [&](const GaitEvent& e) {
+        return e.side == Side::Left && e.type == GaitEventType::FootStrike && e.frame_number > right[0].start_frame &&
+               e.frame_number < right[0].end_frame;
+    })) << "the gap no longer hides the strike: the test shows nothing";
+    const GaitCycles c = gait_cycles(t, ev);
+    const auto kept = c.complete(Side::Right);
+    ASSERT_EQ(kept.size(), 1u);
+    EXPECT_EQ(kept[0].start_frame, right[0].start_frame);
+    EXPECT_EQ(kept[0].end_frame, right[0].end_frame);
+    EXPECT_TRUE(std::none_of(c.warnings.begin(), c.warnings.end(),
+                             [](const std::string& w) { return w.find("does not strike within it") != std::string::npos; }));
+}
+
 // A foot that moves less than its own length between two strikes has not stepped: c3d.org
 // sample21 steps down from a box and squats, and its second right "stride" moves the heel 88 mm
 // (its heel-toe markers are 228 mm apart). The first, 1.17 m, still counts.
