@@ -22,20 +22,34 @@ namespace {
 double peak_prominence(std::span<const double> x, std::size_t b, std::size_t e, std::size_t i, std::size_t j, double h,
                        double min_edge_drop) {
     double left_min = h, right_min = h;
+    std::size_t left_at = i, right_at = j;
     bool left_edge = true, right_edge = true;  // the search ran into the run's end
     for (std::size_t k = i; k-- > b;) {
         if (x[k] >= h) {  // an equally high peak bounds the search too
             left_edge = false;
             break;
         }
-        left_min = std::min(left_min, x[k]);
+        if (x[k] < left_min) left_min = x[k], left_at = k;
     }
     for (std::size_t k = j + 1; k < e; ++k) {
         if (x[k] >= h) {  // an equally high peak bounds the search too
             right_edge = false;
             break;
         }
-        right_min = std::min(right_min, x[k]);
+        if (x[k] < right_min) right_min = x[k], right_at = k;
+    }
+    // Both sides ran into the run's ends (no sample as high on either side), and one of them, beyond
+    // its lowest point, rises again by at least min_edge_drop before the run ends: that side's valley
+    // is known, so it is no edge, and the peak is judged as it would be had a higher peak followed
+    // before the run's end. Whether one does is decided by a gap or the recording's end far away,
+    // not by the data near the peak (a 60 ms gap 80 frames after a strike lost it).
+    if (left_edge && right_edge) {
+        const double left_rise = *std::max_element(x.begin() + static_cast<std::ptrdiff_t>(b),
+                                                   x.begin() + static_cast<std::ptrdiff_t>(left_at) + 1) - left_min;
+        const double right_rise = *std::max_element(x.begin() + static_cast<std::ptrdiff_t>(right_at),
+                                                    x.begin() + static_cast<std::ptrdiff_t>(e)) - right_min;
+        const bool left_valley = left_rise >= min_edge_drop, right_valley = right_rise >= min_edge_drop;
+        if (left_valley != right_valley) (left_valley ? left_edge : right_edge) = false;
     }
     // A side that runs into the start or end of the data says nothing about the base there (the
     // recording began or a gap opened): judge the peak by its other side alone, so an event a few

@@ -344,6 +344,35 @@ TEST(Detect, APelvisMarkerGapIsBridgedByTheOtherThreeAsARigidBody) {
     EXPECT_GE(tested, 20);
 }
 
+// A peak is judged by the data near it, not by whether a higher peak happens to come before the
+// end of its stretch. On PiG_Motion3_FF, the right strike 733 sits 3 mm below its signal's top at
+// the stretch's start; a 60 ms RHEE gap at 815-820 (mid-swing, 82 frames later) ended the stretch
+// before the next, higher peak, and the strike was lost. Likewise the left strike 786 when the
+// recording starts at 778 (every marker missing before it, as a cropped file).
+TEST(Detect, AFarGapOrTheRecordingsStartDoesNotLoseAStrike) {
+    GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion3_FF.c3d");
+    const Trial whole = read_c3d(path);
+    const GaitEvents base = detect_gait_events(whole, DetectionMethod::Coordinate);
+    const auto has = [](const GaitEvents& ev, Side side, GaitEventType type, int frame) {
+        return std::any_of(ev.events.begin(), ev.events.end(),
+                           [&](const GaitEvent& e) { return e.side == side && e.type == type && e.frame_number == frame; });
+    };
+    ASSERT_TRUE(has(base, Side::Right, GaitEventType::FootStrike, 733));
+    ASSERT_TRUE(has(base, Side::Left, GaitEventType::FootStrike, 786));
+    Trial gap = whole;
+    const auto rhee = *gap.find_marker("RHEE");
+    for (int f = 815; f <= 820; ++f) gap.set_invalid(rhee, static_cast<std::size_t>(f - gap.first_frame));
+    const GaitEvents with_gap = detect_gait_events(gap, DetectionMethod::Coordinate);
+    for (const auto& e : base.events) {
+        if (std::abs(e.frame_number - 818) <= 15) continue;  // the gap's own neighbourhood
+        EXPECT_TRUE(has(with_gap, e.side, e.type, e.frame_number)) << "lost: " << side_word(e.side) << " " << e.frame_number;
+    }
+    Trial cropped = whole;
+    for (std::size_t m = 0; m < cropped.point_count(); ++m)
+        for (int f = cropped.first_frame; f < 778; ++f) cropped.set_invalid(m, static_cast<std::size_t>(f - cropped.first_frame));
+    EXPECT_TRUE(has(detect_gait_events(cropped, DetectionMethod::Coordinate), Side::Left, GaitEventType::FootStrike, 786));
+}
+
 TEST(Detect, MinimumIntervalKeepsOneOfTwoCloseHeelPeaks) {
     Walk w;
     Truth truth;
