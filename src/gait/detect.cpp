@@ -582,6 +582,17 @@ std::size_t refine_off(std::size_t p, const SideSignals& s, const OffRefinement&
     return static_cast<std::size_t>(std::ceil(std::max(earliest, t0) - 1e-9));
 }
 
+// The heel's stance level: the 5th percentile of its height over the side's valid frames (NaN
+// without any).
+double heel_stance_level(const SideSignals& s) {
+    std::vector<double> heights;
+    for (std::size_t f = 0; f < s.ok.size(); ++f)
+        if (s.ok[f]) heights.push_back(s.heel_height[f]);
+    if (heights.empty()) return std::numeric_limits<double>::quiet_NaN();
+    std::sort(heights.begin(), heights.end());
+    return heights[static_cast<std::size_t>(0.05 * static_cast<double>(heights.size() - 1))];
+}
+
 // Strikes whose Zeni maximum lies before the first frame of a valid stretch: the signal only falls
 // from that frame, so no peak can be found, yet the heel may land a few frames later. Taken when the
 // Zeni signal falls from the stretch's first frame by at least `min_prominence` before rising again,
@@ -591,12 +602,8 @@ std::size_t refine_off(std::size_t p, const SideSignals& s, const OffRefinement&
 std::vector<std::size_t> boundary_strikes(const SideSignals& s, const std::vector<std::size_t>& found,
                                           const StrikeRefinement& r, double min_prominence, std::size_t min_distance,
                                           double level_mm) {
-    std::vector<double> heights;
-    for (std::size_t f = 0; f < s.ok.size(); ++f)
-        if (s.ok[f]) heights.push_back(s.heel_height[f]);
-    if (heights.empty()) return {};
-    std::sort(heights.begin(), heights.end());
-    const double stance_level = heights[static_cast<std::size_t>(0.05 * static_cast<double>(heights.size() - 1))];
+    const double stance_level = heel_stance_level(s);
+    if (!std::isfinite(stance_level)) return {};
     std::vector<std::size_t> out;
     for (const auto& run : valid_runs(s.ok)) {
         const std::size_t b = run.begin, e = run.end;  // not a structured binding: clang < 16 cannot capture one
@@ -818,9 +825,26 @@ void explain_no_events(const Trial& trial, const EventMarkers& m, const Vec3& up
     else
         out.warnings.push_back("no foot strike or foot off was found in the heel and toe markers' motion");
 }
+// The heel is still coming down where its data end: from Zeni's frame p its descent runs into the
+// valid stretch's last frame (a gap, or the recording's end) and is still speeding up there (it
+// falls more over the last frame than over the one before). The strike is where the landing
+// decelerates the heel (Hreljac & Marshall 2000: the peak of its upward acceleration), which has not
+// begun: the landing is not in the data, so no strike is placed; the refinement would put it on that
+// last frame, 4-5 frames early at a 60 ms gap (on the shared trials' heels 1-4 frames before their
+// strikes the fall grew by 0.1-0.6 mm per frame; from the strike on it shrinks).
+bool landing_cut_off(std::size_t p, const SideSignals& s, const StrikeRefinement& r) {  // p: Zeni's frame
+    const std::size_t best = lowest_heel(p, s, r);
+    const bool at_end = best + 1 >= s.ok.size() || !s.ok[best + 1];
+    if (!at_end || best < 2 || !s.ok[best - 1] || !s.ok[best - 2]) return false;
+    const double last = s.heel_height[best - 1] - s.heel_height[best], before = s.heel_height[best - 2] - s.heel_height[best - 1];
+    return last > 0.0 && last > before;
+}
+
 // A side's foot strikes (frame indices): the peaks of its strike signal, refined to the landing by
 // the coordinate method.
-std::vector<std::size_t> side_strikes(const Trial& trial, const SideSignals& s, bool coordinate, const DetectionOptions& o) {
+// `cut` receives the last frames of the stretches where a landing was cut off (landing_cut_off).
+std::vector<std::size_t> side_strikes(const Trial& trial, const SideSignals& s, bool coordinate, const DetectionOptions& o,
+                                      std::vector<std::size_t>& cut) {
     const double abs_min = coordinate ? o.min_prominence_mm : o.min_prominence_mm_s;
     const double edge_drop = coordinate ? o.edge_drop_mm : o.edge_drop_mm_s;
     auto strikes = event_peaks(trial, s.strike, s.ok, abs_min, edge_drop, o, s.strike_eligible);
@@ -831,6 +855,11 @@ std::vector<std::size_t> side_strikes(const Trial& trial, const SideSignals& s, 
                              o.strike_toe_first ? o.off_clearance_mm : 0.0};
     const auto edge = boundary_strikes(s, strikes, r, event_prominence(s.strike, s.ok, abs_min, o),
                                        min_distance_frames(trial, o), o.strike_edge_level_mm);
+    std::erase_if(strikes, [&](std::size_t p) {
+        if (!landing_cut_off(p, s, r)) return false;
+        cut.push_back(lowest_heel(p, s, r));
+        return true;
+    });
     for (auto& p : strikes) p = refine_strike(p, s, r);
     // A strike at a stretch's first frame: the zero-lag filter has no samples before it, so the
     // heel's acceleration there is the filter's start-up, not the landing; the contact band is used.
@@ -927,7 +956,12 @@ GaitEvents detect_gait_events(const Trial& original, DetectionMethod method, con
         const SideSignals& s = signals[side == Side::Left ? 0 : 1].emplace(
             coordinate ? coordinate_signals(heel, toe, pelvis, fr, o, trial.point_rate_hz, min_len)
                        : velocity_signals(heel, toe, up, o, trial.point_rate_hz, min_len));
-        const auto strikes = side_strikes(trial, s, coordinate, o);
+        std::vector<std::size_t> cut;
+        const auto strikes = side_strikes(trial, s, coordinate, o, cut);
+        for (std::size_t f : cut)
+            out.warnings.push_back(fmt::format("the {} heel is still coming down at frame {}, where its data end (a marker gap or "
+                                               "the recording's end): its strike is not in the data and is left out",
+                                               side_word(side), trial.first_frame + static_cast<int>(f)));
         add_events(out.events, trial, strikes, side, GaitEventType::FootStrike, src);
         steps[side == Side::Left ? 0 : 1] = SideSteps{true, strikes, s.ok};
     }

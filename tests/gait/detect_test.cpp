@@ -373,6 +373,54 @@ TEST(Detect, AFarGapOrTheRecordingsStartDoesNotLoseAStrike) {
     EXPECT_TRUE(has(detect_gait_events(cropped, DetectionMethod::Coordinate), Side::Left, GaitEventType::FootStrike, 786));
 }
 
+// A heel gap that begins a few frames before a landing cuts the heel's descent off while it is still
+// speeding up: the landing is not in the data, and the strike is left out rather than put on the
+// gap's first frame (4-5 frames early: Motion3's left strikes 786 and 894, -One's 472, 60 ms of
+// LHEE from 3 frames before). A gap that begins at the landing (Gait.c3d's VSAC from its right
+// strike 210 on, where the heel already decelerates) keeps the strike, 2 frames early.
+TEST(Detect, AStrikeWhoseLandingIsInAGapIsLeftOutNotPutBeforeIt) {
+    struct Case {
+        const char* file;
+        const char* marker;
+        Side side;
+        int strike, gap_first, gap_last;
+        bool kept;
+    };
+    for (const Case& c : {Case{"pig/PiG_Motion3_FF.c3d", "LHEE", Side::Left, 786, 783, 788, false},
+                          Case{"pig/PiG_Motion3_FF.c3d", "LHEE", Side::Left, 894, 891, 896, false},
+                          Case{"pig/PiG_Motion-FlatFoot-One.c3d", "LHEE", Side::Left, 472, 469, 474, false},
+                          Case{"others/Gait.c3d", "VSAC", Side::Right, 210, 210, 224, true}}) {
+        GAITCMP_REQUIRE_SHARED(path, c.file);
+        SCOPED_TRACE(fmt::format("{}: {} missing over {}-{}", c.file, c.marker, c.gap_first, c.gap_last));
+        const Trial whole = read_c3d(path);
+        const GaitEvents base = detect_gait_events(whole, DetectionMethod::Coordinate);
+        const auto strike_near = [&](const GaitEvents& ev, int frame, int within) {
+            return std::find_if(ev.events.begin(), ev.events.end(), [&](const GaitEvent& e) {
+                return e.side == c.side && e.type == GaitEventType::FootStrike && std::abs(e.frame_number - frame) <= within;
+            });
+        };
+        ASSERT_NE(strike_near(base, c.strike, 0), base.events.end());
+        Trial t = whole;
+        const auto m = *t.find_marker(c.marker);
+        for (int f = c.gap_first; f <= c.gap_last; ++f) t.set_invalid(m, static_cast<std::size_t>(f - t.first_frame));
+        const GaitEvents ev = detect_gait_events(t, DetectionMethod::Coordinate);
+        if (c.kept)
+            EXPECT_NE(strike_near(ev, c.strike, 2), ev.events.end());
+        else {
+            EXPECT_EQ(strike_near(ev, c.strike, 8), ev.events.end()) << "placed at " << strike_near(ev, c.strike, 8)->frame_number;
+            const std::string said = fmt::format("the left heel is still coming down at frame {}, where its data end", c.gap_first - 1);
+            EXPECT_TRUE(std::any_of(ev.warnings.begin(), ev.warnings.end(), [&](const std::string& w) { return w.find(said) != std::string::npos; }));
+        }
+        // Every event away from the gap stays.
+        for (const auto& e : base.events) {
+            if (e.frame_number >= c.gap_first - 12 && e.frame_number <= c.gap_last + 12) continue;
+            EXPECT_TRUE(std::any_of(ev.events.begin(), ev.events.end(), [&](const GaitEvent& g) {
+                return g.side == e.side && g.type == e.type && g.frame_number == e.frame_number;
+            })) << side_word(e.side) << " " << e.frame_number;
+        }
+    }
+}
+
 TEST(Detect, MinimumIntervalKeepsOneOfTwoCloseHeelPeaks) {
     Walk w;
     Truth truth;
