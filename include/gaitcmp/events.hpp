@@ -130,7 +130,8 @@ struct DetectionOptions {
     // stance height above the lab origin, taken as the floor).
     double off_marker_height_mm = 30.0;
     // A peak whose both sides run into the ends of a valid stretch needs its shallower side to fall
-    // by at least this much (mm for positions, mm/s for velocities); see find_peaks.
+    // by at least this much (mm for positions, mm/s for velocities), or a side that rises again by as
+    // much beyond its lowest point (a known valley, which then judges it); see find_peaks.
     double edge_drop_mm = 5.0;
     double edge_drop_mm_s = 50.0;
     // Velocity method: a foot strike trough counts only while the foot centre is within this

@@ -7,8 +7,10 @@
 #include <pybind11/eval.h>
 #include <pybind11/stl.h>
 
+#include <cctype>
 #include <cstring>
 #include <filesystem>
+#include <set>
 #include <vector>
 
 #include "common.hpp"
@@ -210,16 +212,20 @@ void bind_parameters(py::module_& m) {
         .def("to_dict", [](O self) {
             // A name stored twice (a group, or a parameter in a group) keeps its first, as the reader
             // and __getitem__ do.
+            // (Names compare case-insensitively there, so "Processing" after "PROCESSING" is a duplicate.)
+            const auto upper = [](std::string s) {
+                for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+                return s;
+            };
             py::dict out;
+            std::set<std::string> groups;
             for (const auto& g : tree_of(self).trial->parameters.groups) {
-                const py::str name = text(g.name);
-                if (out.contains(name)) continue;
+                if (!groups.insert(upper(g.name)).second) continue;
                 py::dict group;
-                for (const auto& p : g.parameters) {
-                    const py::str key = text(p.name);
-                    if (!group.contains(key)) group[key] = parameter_value(p);
-                }
-                out[name] = std::move(group);
+                std::set<std::string> names;
+                for (const auto& p : g.parameters)
+                    if (names.insert(upper(p.name)).second) group[text(p.name)] = parameter_value(p);
+                out[text(g.name)] = std::move(group);
             }
             return out;
         }, "A plain nested dict copy {GROUP: {NAME: value}}; a name stored twice keeps its first")

@@ -408,6 +408,8 @@ Comparison compare_sets(std::span<const Recording* const> a, std::span<const Rec
             ++without_value;
             continue;
         }
+        // A side-less angle takes the side both kept sets have cycles of.
+        if (!name_side(name) && !options.only_side) side = side_both_have(va.kept, vb.kept);
         if (!none.empty() && !(has_cycles(va.kept, *side) && has_cycles(vb.kept, *side))) {
             cmp.warnings.push_back(fmt::format("{} is not compared: it has no value in {}, and the other trials have no {} cycle",
                                                name, none, side_word(*side)));

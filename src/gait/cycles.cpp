@@ -128,9 +128,11 @@ Eigen::Vector3d floor_velocity(const Trial& t, const GaitEvents& events, double 
     }
     return out;
 }
-// The events of one side and of the other, as frame numbers.
+// The events of one side and of the other, as frame numbers; whether the other side's come from the
+// markers (a marker gap can hide those, not a file's or a plate's).
 struct SideEvents {
     std::vector<int> fs, fo, other_fs, other_fo;
+    bool other_from_markers = false;
 };
 
 // A fragment (initiation or termination) from `start` to `end`: no spatiotemporal parameters.
@@ -236,10 +238,10 @@ GaitCycle stride(const Trial& trial, Side side, const SideEvents& ev, std::size_
 // the stride (one at or before its start, one at or after its end) and none of its strikes falls
 // strictly inside, the stride is no walking stride: left and right strikes on the same frames (a
 // time-normalised file such as Analysis.c3d), or a foot marked twice. Irregular, with a warning.
-// Not judged: the other side's events not covering the stride (a side marked from later on), and
-// the other foot's heel or toe marker missing inside the stride (beyond the short gaps the detector
-// fills), where its strike may be hidden: as drop_one_footed_steps in detect.cpp, only a foot seen
-// throughout is known not to step.
+// Not judged: the other side's events not covering the stride (a side marked from later on), and,
+// when they were detected from the markers, the other foot's heel or toe marker or the pelvis
+// missing inside the stride (beyond the short gaps the detector fills), where its strike may be
+// hidden: as drop_one_footed_steps in detect.cpp, only a foot seen throughout is known not to step.
 void mark_unalternated(GaitCycle& c, const SideEvents& ev, const Trial& trial, const FootTrack& other_foot,
                        std::vector<std::string>& warnings) {
     if (!c.complete || ev.other_fs.empty()) return;
@@ -248,7 +250,7 @@ void mark_unalternated(GaitCycle& c, const SideEvents& ev, const Trial& trial, c
     const auto [lo, hi] = std::minmax_element(other.begin(), other.end());
     if (*lo > c.start_frame || *hi < c.end_frame) return;
     if (std::any_of(ev.other_fs.begin(), ev.other_fs.end(), [&](int f) { return f > c.start_frame && f < c.end_frame; })) return;
-    if (other_foot.heel) {
+    if (other_foot.heel && ev.other_from_markers) {
         for (int f = c.start_frame + 1; f < c.end_frame; ++f) {
             const auto i = static_cast<std::size_t>(f - trial.first_frame);
             if (i < other_foot.seen.size() && !other_foot.seen[i]) return;
@@ -288,8 +290,12 @@ GaitCycles gait_cycles(const Trial& trial, const GaitEvents& events) {
         const Side other = side == Side::Left ? Side::Right : Side::Left;
         const FootTrack& foot = feet[side == Side::Left ? 0 : 1];
         const FootTrack& other_foot = feet[side == Side::Left ? 1 : 0];
+        const bool other_from_markers = std::any_of(events.events.begin(), events.events.end(), [&](const GaitEvent& e) {
+            return e.side == other && (e.source == EventOrigin::KinematicCoordinate || e.source == EventOrigin::KinematicVelocity);
+        });
         const SideEvents ev{frames_of(events, side, GaitEventType::FootStrike), frames_of(events, side, GaitEventType::FootOff),
-                            frames_of(events, other, GaitEventType::FootStrike), frames_of(events, other, GaitEventType::FootOff)};
+                            frames_of(events, other, GaitEventType::FootStrike), frames_of(events, other, GaitEventType::FootOff),
+                            other_from_markers};
         const auto heel = heel_marker(trial, side);
         std::vector<GaitCycle> side_cycles;
         // Gait initiation: what the trial holds of this foot before its first foot strike.

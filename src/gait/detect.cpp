@@ -738,18 +738,30 @@ void report_gaps(const Trial& trial, const EventMarkers& m, DetectionMethod meth
 // An interval holding k > 1 strikes of the other foot spans k strides, one of this foot's strikes
 // lost between them (walking alternates the feet, once per stride: Perry & Burnfield 2010), so it
 // counts as k strides of interval / k; an interval the other foot does not strike in (not detected
-// there) counts as it is.
+// there) counts as it is. When intervals with one strike of the other foot set a stride, an
+// interval is split only if its k-th part is within 25 % of it (a spurious strike of the other
+// foot does not halve an interval).
 double median_stride_s(std::vector<std::size_t> strikes, std::vector<std::size_t> other, double rate_hz) {
     if (strikes.size() < 2) return 1.0;
     std::sort(strikes.begin(), strikes.end());
     std::sort(other.begin(), other.end());
-    std::vector<double> intervals;
+    std::vector<std::pair<double, std::size_t>> spans;  // (interval s, other-foot strikes inside, at least 1)
+    std::vector<double> single;
     for (std::size_t i = 1; i < strikes.size(); ++i) {
         const auto lo = std::upper_bound(other.begin(), other.end(), strikes[i - 1]);
         const auto hi = std::lower_bound(other.begin(), other.end(), strikes[i]);
         const auto k = static_cast<std::size_t>(std::max<std::ptrdiff_t>(1, hi - lo));
-        const double stride = static_cast<double>(strikes[i] - strikes[i - 1]) / rate_hz / static_cast<double>(k);
-        intervals.insert(intervals.end(), k, stride);
+        spans.emplace_back(static_cast<double>(strikes[i] - strikes[i - 1]) / rate_hz, k);
+        if (k == 1) single.push_back(spans.back().first);
+    }
+    const double stride = single.empty() ? std::numeric_limits<double>::quiet_NaN() : gait_detail::median(single);
+    std::vector<double> intervals;
+    for (const auto& [interval, k] : spans) {
+        const double part = interval / static_cast<double>(k);
+        if (k > 1 && (!std::isfinite(stride) || std::abs(part - stride) <= 0.25 * stride))
+            intervals.insert(intervals.end(), k, part);
+        else
+            intervals.push_back(interval);
     }
     return std::clamp(gait_detail::median(intervals), 0.5, 2.0);
 }
@@ -826,22 +838,22 @@ void explain_no_events(const Trial& trial, const EventMarkers& m, const Vec3& up
         out.warnings.push_back("no foot strike or foot off was found in the heel and toe markers' motion");
 }
 // The heel is still coming down where its data end: from Zeni's frame p its descent runs into the
-// valid stretch's last frame (a gap, or the recording's end) and is still speeding up there (it
-// falls more over the last frame than over the one before). The strike is where the landing
-// decelerates the heel (Hreljac & Marshall 2000: the peak of its upward acceleration), which has not
-// begun: the landing is not in the data, so no strike is placed; the refinement would put it on that
-// last frame, 4-5 frames early at a 60 ms gap (on the shared trials' heels 1-4 frames before their
-// strikes the fall grew by 0.1-0.6 mm per frame; from the strike on it shrinks).
-bool landing_cut_off(std::size_t p, const SideSignals& s, const StrikeRefinement& r) {  // p: Zeni's frame
+// valid stretch's last frame (a gap, or the recording's end), falling there faster than
+// `stop_mm` per frame (strike_stop_mm_s: marker noise on a heel at rest is no descent) over both of
+// the last two frames, and speeding up (it falls more over the last frame than over the one
+// before). The strike is where the landing decelerates the heel (Hreljac & Marshall 2000: the peak
+// of its upward acceleration), which has not begun: the landing is not in the data, so no strike is
+// placed; the refinement would put it on that last frame, 4-5 frames early at a 60 ms gap (on the
+// shared trials' heels 1-4 frames before their strikes the fall grew by 0.1-0.6 mm per frame, at
+// 0.8-2.9 mm per frame; from the strike on it shrinks).
+bool landing_cut_off(std::size_t p, const SideSignals& s, const StrikeRefinement& r, double stop_mm) {
     const std::size_t best = lowest_heel(p, s, r);
     const bool at_end = best + 1 >= s.ok.size() || !s.ok[best + 1];
     if (!at_end || best < 2 || !s.ok[best - 1] || !s.ok[best - 2]) return false;
     const double last = s.heel_height[best - 1] - s.heel_height[best], before = s.heel_height[best - 2] - s.heel_height[best - 1];
-    return last > 0.0 && last > before;
+    return before >= stop_mm && last > before;
 }
 
-// A side's foot strikes (frame indices): the peaks of its strike signal, refined to the landing by
-// the coordinate method.
 // `cut` receives the last frames of the stretches where a landing was cut off (landing_cut_off).
 std::vector<std::size_t> side_strikes(const Trial& trial, const SideSignals& s, bool coordinate, const DetectionOptions& o,
                                       std::vector<std::size_t>& cut) {
@@ -855,8 +867,9 @@ std::vector<std::size_t> side_strikes(const Trial& trial, const SideSignals& s, 
                              o.strike_toe_first ? o.off_clearance_mm : 0.0};
     const auto edge = boundary_strikes(s, strikes, r, event_prominence(s.strike, s.ok, abs_min, o),
                                        min_distance_frames(trial, o), o.strike_edge_level_mm);
+    const double stop_mm = o.strike_stop_mm_s / trial.point_rate_hz;
     std::erase_if(strikes, [&](std::size_t p) {
-        if (!landing_cut_off(p, s, r)) return false;
+        if (!landing_cut_off(p, s, r, stop_mm)) return false;
         cut.push_back(lowest_heel(p, s, r));
         return true;
     });

@@ -38,12 +38,13 @@ double peak_prominence(std::span<const double> x, std::size_t b, std::size_t e, 
         }
         if (x[k] < right_min) right_min = x[k], right_at = k;
     }
-    // Both sides ran into the run's ends (no sample as high on either side), and one of them, beyond
-    // its lowest point, rises again by at least min_edge_drop before the run ends: that side's valley
-    // is known, so it is no edge, and the peak is judged as it would be had a higher peak followed
-    // before the run's end. Whether one does is decided by a gap or the recording's end far away,
-    // not by the data near the peak (a 60 ms gap 80 frames after a strike lost it).
-    if (left_edge && right_edge) {
+    // Both sides ran into the run's ends (no sample as high on either side), the shallower falls by
+    // less than min_edge_drop (the rule below would judge the peak by it), and one of them, beyond its
+    // lowest point, rises again by at least min_edge_drop before the run ends: that side's valley is
+    // known, so it is no edge, and the peak is judged as it would be had a higher peak followed before
+    // the run's end. Whether one does is decided by a gap or the recording's end far away, not by the
+    // data near the peak (a 60 ms gap 80 frames after a strike lost it).
+    if (left_edge && right_edge && h - std::max(left_min, right_min) < min_edge_drop) {
         const double left_rise = *std::max_element(x.begin() + static_cast<std::ptrdiff_t>(b),
                                                    x.begin() + static_cast<std::ptrdiff_t>(left_at) + 1) - left_min;
         const double right_rise = *std::max_element(x.begin() + static_cast<std::ptrdiff_t>(right_at),

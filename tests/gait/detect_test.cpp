@@ -421,6 +421,28 @@ TEST(Detect, AStrikeWhoseLandingIsInAGapIsLeftOutNotPutBeforeIt) {
     }
 }
 
+// The cut-off rule needs a heel still moving down: one at rest after its landing, whose noise makes
+// the stretch's last sample its lowest, keeps its strike. Synthetic walk with 1 mm marker noise, the
+// left heel missing for 10 frames from 4-14 frames after each strike but the first.
+TEST(Detect, AGapAfterTheLandingKeepsTheStrikeDespiteNoise) {
+    Walk w;
+    w.noise_mm = 1.0;
+    Truth truth;
+    const Trial whole = build(w, &truth);
+    const auto m = *whole.find_marker("LHEE");
+    for (int after = 4; after <= 14; ++after) {
+        SCOPED_TRACE(fmt::format("gap from {} frames after each strike", after));
+        Trial t = whole;
+        for (std::size_t k = 1; k < truth.left_strike.size(); ++k)  // (the first sits 30 frames into the trial)
+            for (int f = truth.left_strike[k] + after; f < truth.left_strike[k] + after + 10 && f <= t.last_frame(); ++f)
+                t.set_invalid(m, static_cast<std::size_t>(f - t.first_frame));
+        const GaitEvents ev = detect_gait_events(t, DetectionMethod::Coordinate);
+        expect_match(frames(ev, Side::Left, GaitEventType::FootStrike), truth.left_strike, 2, "left strike");
+        EXPECT_TRUE(std::none_of(ev.warnings.begin(), ev.warnings.end(),
+                                 [](const std::string& warning) { return warning.find("still coming down") != std::string::npos; }));
+    }
+}
+
 TEST(Detect, MinimumIntervalKeepsOneOfTwoCloseHeelPeaks) {
     Walk w;
     Truth truth;
