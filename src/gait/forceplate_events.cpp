@@ -220,7 +220,9 @@ void plate_events(const Trial& t, const ForcePlate& p, const std::array<Foot, 2>
         const ContactFrames cf{c.on / spf, (std::max(c.off, c.on + 1) - 1) / spf};
         SkippedContact skip{p.number, t.first_frame + static_cast<int>(cf.first), t.first_frame + static_cast<int>(cf.last), {}};
         const double duration_s = static_cast<double>(c.off - c.on) / t.analog_rate_hz;
-        if (duration_s < o.min_contact_s) {
+        // A contact cut by the data's start or end is longer than what is seen: its one event stands.
+        const bool cut = !c.strike_sample || !c.off_sample;
+        if (!cut && duration_s < o.min_contact_s) {
             skip.reason = fmt::format("shorter than {:.2f} s ({:.3f} s)", o.min_contact_s, duration_s);
         } else {
             const Verdict v = judge(t, p, feet, cf, o);

@@ -227,21 +227,32 @@ void to_lab(const PlateWrench& w, ForcePlate& plate) {
     plate.free_moment = r * w.free_moment;
 }
 
+// A loading must last this long to give the plate's sign: no foot loads a plate for less (a running
+// foot's contact lasts 0.15 s and more), while a glitch of the ADC or a knock lasts a few samples.
+constexpr double kLoadingMinS = 0.05;
+
 // A plate reporting the force on itself is turned into the reaction on the subject (the COP does
-// not change). The sign is read from the first loading (the first stretch of samples beyond
-// kReversedLoadN): a later stretch can be a saturated channel (sample21's data do not match its
-// parameters and end pinned at the ADC limit).
-void ensure_reaction(ForcePlate& plate, std::vector<std::string>& warnings) {
-    double sum = 0.0;
-    for (std::size_t s = 0; s < plate.sample_count(); ++s) {
-        const double fz = plate.normal_force(s);
+// not change). The sign is read from the first loading (the first stretch of at least kLoadingMinS
+// beyond kReversedLoadN; the longest stretch when none lasts that long): a later stretch can be a
+// saturated channel (sample21's data do not match its parameters and end pinned at the ADC limit),
+// and a shorter one is no foot (a one-sample glitch before the walk used to reverse the plate).
+void ensure_reaction(ForcePlate& plate, double analog_rate_hz, std::vector<std::string>& warnings) {
+    const auto min_samples = static_cast<std::size_t>(std::max(1.0, std::ceil(kLoadingMinS * analog_rate_hz)));
+    double sum = 0.0, longest_sum = 0.0;
+    std::size_t length = 0, longest = 0;
+    for (std::size_t s = 0; s <= plate.sample_count(); ++s) {
+        const double fz = s < plate.sample_count() ? plate.normal_force(s) : 0.0;
         if (std::abs(fz) > kReversedLoadN) {
             sum += fz;
-        } else if (sum != 0.0) {
-            break;
+            ++length;
+            continue;
         }
+        if (length > longest) longest = length, longest_sum = sum;
+        if (length >= min_samples) break;
+        sum = 0.0;
+        length = 0;
     }
-    if (sum >= 0.0) return;
+    if (!(longest_sum < 0.0)) return;
     plate.force = -plate.force;
     plate.moment = -plate.moment;
     plate.free_moment = -plate.free_moment;
@@ -249,6 +260,30 @@ void ensure_reaction(ForcePlate& plate, std::vector<std::string>& warnings) {
     warnings.push_back(fmt::format("force plate {}: its channels give the force on the plate (vertical force negative under load); "
                                    "reversed to the ground reaction on the subject",
                                    plate.number));
+}
+
+// The subject stands on a plate's working surface, so its markers lie on the side its upward normal
+// (-z, the guide's z pointing into the plate) points to. Corners stored the other way round (1, 4,
+// 3, 2) turn z out of the floor: the axes are then mirrored and the ground reaction points down. The
+// guide fixes the order, so the plate is kept as stored, with a warning. The side is the median of
+// the markers' heights above the surface over up to 200 frames; no warning without markers.
+void warn_if_upside_down(const Trial& trial, const ForcePlate& plate, std::vector<std::string>& warnings) {
+    std::vector<double> heights;
+    const std::size_t step = std::max<std::size_t>(1, trial.frame_count / 200);
+    const Eigen::Vector3d up = plate.up();
+    for (std::size_t m = 0; m < trial.point_count(); ++m) {
+        const MarkerView v = trial.marker(m);
+        for (std::size_t f = 0; f < trial.frame_count; f += step)
+            if (v.is_valid(f)) heights.push_back((v.xyz.col(static_cast<Eigen::Index>(f)).cast<double>() - plate.centre).dot(up));
+    }
+    if (heights.empty()) return;
+    auto mid = heights.begin() + static_cast<std::ptrdiff_t>(heights.size() / 2);
+    std::nth_element(heights.begin(), mid, heights.end());
+    if (*mid < 0.0)
+        warnings.push_back(fmt::format("force plate {}: the markers are below its working surface as FORCE_PLATFORM:CORNERS "
+                                       "place it (corners stored the other way round?): its axes are mirrored and its vertical "
+                                       "force points down",
+                                       plate.number));
 }
 
 ForcePlate compute_plate(const Trial& trial, const PlateDescription& d, const std::optional<ZeroRange>& zero,
@@ -282,7 +317,8 @@ ForcePlate compute_plate(const Trial& trial, const PlateDescription& d, const st
         central_axis(w, options.cop_min_force_n);
     }
     to_lab(w, plate);
-    ensure_reaction(plate, warnings);
+    ensure_reaction(plate, trial.analog_rate_hz, warnings);
+    warn_if_upside_down(trial, plate, warnings);
     return plate;
 }
 

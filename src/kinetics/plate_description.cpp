@@ -74,6 +74,16 @@ std::optional<std::string> read_corners(const Trial& trial, int plate, PlateDesc
     const Eigen::Vector3d x = d.corners[0] - d.corners[1], y = d.corners[0] - d.corners[3];
     if (x.norm() <= 0 || y.norm() <= 0 || x.normalized().cross(y.normalized()).norm() < 0.5)
         return "FORCE_PLATFORM:CORNERS do not form a plate (edges of zero length or parallel)";
+    // A plate's working surface is a rectangle: corner 3 lies where corners 1, 2 and 4 put it (its
+    // edges 3-4 and 3-2 equal 2-1 and 4-1). Measured corners are within millimetres of that; one
+    // more than 10 % of the shorter edge away is no plate (the centre, the mean of the four, would be
+    // wrong).
+    const Eigen::Vector3d expected = d.corners[1] + d.corners[3] - d.corners[0];
+    const double off = (d.corners[2] - expected).norm();
+    if (!(off <= 0.1 * std::min(x.norm(), y.norm())))
+        return fmt::format("FORCE_PLATFORM:CORNERS do not form a rectangle (corner 3 is {:.0f} mm from where corners 1, 2 and 4 put "
+                           "it)",
+                           off * trial.mm_per_point_unit());
     return std::nullopt;
 }
 

@@ -29,6 +29,7 @@ struct ContactTrial {
     Trial t;
     Eigen::Vector3d lheel{150, 250, 40}, ltoe{330, 250, 40}, rheel{150, 700, 40}, rtoe{330, 700, 40};
     std::vector<std::pair<std::size_t, std::size_t>> dropouts;  // analog samples [first, last) read as 0 N
+    double shift = 0;  // the force profile starts this many frames in (the recording began later)
 
     static double fz(double frame) {
         if (frame <= 20 || frame >= 80) return 0.0;
@@ -71,7 +72,7 @@ struct ContactTrial {
         t.analog.resize(6 * n);
         for (std::size_t s = 0; s < n; ++s) {
             const bool dropped = std::any_of(dropouts.begin(), dropouts.end(), [&](const auto& d) { return s >= d.first && s < d.second; });
-            const Eigen::Vector3d f(0, 0, dropped ? 0.0 : -fz(static_cast<double>(s) / kSpf));
+            const Eigen::Vector3d f(0, 0, dropped ? 0.0 : -fz(static_cast<double>(s) / kSpf + shift));
             const Eigen::Vector3d m = p.cross(f);
             for (std::size_t c = 0; c < 3; ++c) {
                 t.analog[c * n + s] = static_cast<float>(f(static_cast<Eigen::Index>(c)));
@@ -140,6 +141,19 @@ TEST(ForcePlateEvents, ADropoutShorterThanAContactDoesNotSplitIt) {
     EXPECT_NE(touched.skipped[0].reason.find("shorter than 0.08 s"), std::string::npos) << touched.skipped[0].reason;
     ASSERT_EQ(touched.events.events.size(), 2u);
     EXPECT_NEAR(touched.events.events[0].time_s, file_time((261 + 20.0 / 434.0) / kSpf), 1e-6);  // 0 N, then 434 N at 262
+}
+
+// A contact under way at the first sample is longer than what is seen: the 0.08 s minimum does not
+// apply to it, and its foot off stands. The recording begins 5 frames before the foot leaves
+// (0.05 s of contact seen), which used to skip it as "shorter than 0.08 s".
+TEST(ForcePlateEvents, AContactCutByTheRecordingsStartKeepsItsFootOff) {
+    ContactTrial c;
+    c.shift = 75;
+    const ForcePlateEvents ev = force_plate_events(c.build());
+    EXPECT_TRUE(ev.skipped.empty()) << ev.skipped[0].reason;
+    ASSERT_EQ(ev.events.events.size(), 1u);
+    EXPECT_EQ(ev.events.events[0].type, GaitEventType::FootOff);
+    EXPECT_NEAR(ev.events.events[0].time_s, file_time(5 - 20.0 / 70), 1e-6);
 }
 
 TEST(ForcePlateEvents, OtherFootStandingOnThePlateIsNotClean) {

@@ -185,6 +185,61 @@ TEST(ForcePlatesAnalytic, ForceOnThePlateIsReversedToTheReaction) {
     expect_load(fp, kSlanted);
 }
 
+// The sign comes from the first loading long enough to be a foot (0.05 s): a one-sample glitch of
+// the opposite sign before it (an ADC spike) no longer reverses the plate. 0.2 s of a push on the
+// plate after one 200 N sample of reaction: reversed, as without the glitch.
+TEST(ForcePlatesAnalytic, AGlitchBeforeTheLoadingDoesNotDecideThePlatesSign) {
+    Load on_plate = kSlanted;
+    on_plate.force_lab = -kSlanted.force_lab;  // the file stores the subject's push on the plate
+    Eigen::MatrixXd values = repeat(six_channels(on_plate), 50);
+    values.leftCols(10).setZero();
+    Load glitch = kSlanted;
+    glitch.force_lab = Eigen::Vector3d(0, 0, 200);
+    values.col(2) = six_channels(glitch);
+    const ForcePlates fp = force_plates(plate_trial(2, values, kOrigin));
+    ASSERT_EQ(fp.plates.size(), 1u);
+    EXPECT_TRUE(fp.plates[0].reversed);
+    EXPECT_NEAR(fp.plates[0].force(2, 30), kSlanted.force_lab.z(), 1e-2);
+}
+
+// Corner 3 must lie where corners 1, 2 and 4 put it (a rectangle): one stored on corner 1 made the
+// centre, and every COP, 125 mm off without a word. Such a plate is skipped, with a warning.
+TEST(ForcePlatesAnalytic, CornersThatAreNoRectangleSkipThePlate) {
+    Trial t = plate_trial(2, repeat(six_channels(kSlanted), 8), kOrigin);
+    std::vector<float> c = corners();
+    for (int a = 0; a < 3; ++a) c[static_cast<std::size_t>(6 + a)] = c[static_cast<std::size_t>(a)];
+    t.parameters.set("FORCE_PLATFORM", with_dims(Parameter::make_floats("CORNERS", c), {3, 4, 1}));
+    const ForcePlates fp = force_plates(t);
+    EXPECT_TRUE(fp.plates.empty());
+    ASSERT_FALSE(fp.warnings.empty());
+    EXPECT_NE(fp.warnings[0].find("FORCE_PLATFORM:CORNERS do not form a rectangle (corner 3 is 640 mm"), std::string::npos)
+        << fp.warnings[0];
+}
+
+// The subject's markers lie above the working surface. With the corners stored the other way round
+// (1, 4, 3, 2), the plate's upward normal points into the floor and its vertical force down: kept as
+// stored (the guide fixes the order), with a warning. Markers 1 m above the floor.
+TEST(ForcePlatesAnalytic, CornersStoredTheOtherWayRoundAreWarnedAbout) {
+    const auto with_marker = [](Trial t) {
+        t.point_labels = {"SACR"};
+        t.point_descriptions = {""};
+        t.allocate_points();
+        for (std::size_t f = 0; f < t.frame_count; ++f) t.set_point(0, f, 300.0f, 200.0f, 1000.0f);
+        return t;
+    };
+    const Trial good = with_marker(plate_trial(2, repeat(six_channels(kSlanted), 8), kOrigin));
+    EXPECT_TRUE(force_plates(good).warnings.empty());
+    Trial t = good;
+    std::vector<float> c = corners(), reversed;
+    for (int k : {0, 3, 2, 1})
+        for (int a = 0; a < 3; ++a) reversed.push_back(c[static_cast<std::size_t>(3 * k + a)]);
+    t.parameters.set("FORCE_PLATFORM", with_dims(Parameter::make_floats("CORNERS", reversed), {3, 4, 1}));
+    const ForcePlates fp = force_plates(t);
+    ASSERT_EQ(fp.plates.size(), 1u);
+    ASSERT_FALSE(fp.warnings.empty());
+    EXPECT_NE(fp.warnings[0].find("force plate 1: the markers are below its working surface"), std::string::npos) << fp.warnings[0];
+}
+
 TEST(ForcePlatesAnalytic, ZeroBaselineIsSubtractedOnlyWhenThePlateIsEmpty) {
     Eigen::MatrixXd values = repeat(six_channels(kSlanted), 8);
     Eigen::VectorXd offset(6);
