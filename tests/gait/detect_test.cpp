@@ -443,6 +443,28 @@ TEST(Detect, AGapAfterTheLandingKeepsTheStrikeDespiteNoise) {
     }
 }
 
+// The rigid-body rebuild on a constructed walk (no shared data needed): its pelvis centre is SACR,
+// lost for 0.3 s in each of three places; the ASIS and PSIS rebuild it exactly (a rigid pelvis),
+// so every event is found as with SACR seen throughout.
+TEST(Detect, ALostSacrumIsRebuiltFromTheOtherPelvisMarkers) {
+    Walk w;
+    Truth truth;
+    const Trial whole = build(w, &truth);
+    const GaitEvents base = detect_gait_events(whole, DetectionMethod::Coordinate);
+    expect_truth(base, truth, 1);
+    Trial t = whole;
+    const auto sacrum = *t.find_marker("SACR");
+    for (int first : {truth.left_strike[1] - 15, truth.right_off[2] - 15, truth.left_off[3] - 15})
+        for (int f = first; f < first + 30; ++f) t.set_invalid(sacrum, static_cast<std::size_t>(f - t.first_frame));
+    const GaitEvents ev = detect_gait_events(t, DetectionMethod::Coordinate);
+    ASSERT_EQ(ev.events.size(), base.events.size());
+    for (std::size_t i = 0; i < ev.events.size(); ++i) EXPECT_EQ(ev.events[i].frame_number, base.events[i].frame_number) << i;
+    EXPECT_TRUE(std::any_of(ev.warnings.begin(), ev.warnings.end(), [](const std::string& warning) {
+        return warning.find("the pelvis centre is rebuilt from three other pelvis markers (a rigid-body fill) on 90 frames where "
+                            "its marker is missing") != std::string::npos;
+    }));
+}
+
 TEST(Detect, MinimumIntervalKeepsOneOfTwoCloseHeelPeaks) {
     Walk w;
     Truth truth;
