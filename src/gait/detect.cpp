@@ -837,6 +837,12 @@ void explain_no_events(const Trial& trial, const EventMarkers& m, const Vec3& up
     else
         out.warnings.push_back("no foot strike or foot off was found in the heel and toe markers' motion");
 }
+// The least prominence of an event peak and the least fall of an edge side (find_peaks), in the
+// units of the method's signals: positions (mm) or velocities (mm/s).
+std::pair<double, double> peak_thresholds(bool coordinate, const DetectionOptions& o) {
+    return coordinate ? std::pair{o.min_prominence_mm, o.edge_drop_mm} : std::pair{o.min_prominence_mm_s, o.edge_drop_mm_s};
+}
+
 // The heel is still coming down where its data end: from Zeni's frame p its descent runs into the
 // valid stretch's last frame (a gap, or the recording's end), falling there faster than
 // `stop_mm` per frame (strike_stop_mm_s: marker noise on a heel at rest is no descent) over both of
@@ -857,8 +863,7 @@ bool landing_cut_off(std::size_t p, const SideSignals& s, const StrikeRefinement
 // `cut` receives the last frames of the stretches where a landing was cut off (landing_cut_off).
 std::vector<std::size_t> side_strikes(const Trial& trial, const SideSignals& s, bool coordinate, const DetectionOptions& o,
                                       std::vector<std::size_t>& cut) {
-    const double abs_min = coordinate ? o.min_prominence_mm : o.min_prominence_mm_s;
-    const double edge_drop = coordinate ? o.edge_drop_mm : o.edge_drop_mm_s;
+    const auto [abs_min, edge_drop] = peak_thresholds(coordinate, o);
     auto strikes = event_peaks(trial, s.strike, s.ok, abs_min, edge_drop, o, s.strike_eligible);
     if (!coordinate || !(o.strike_refine_window_s > 0)) return strikes;
     const StrikeRefinement r{static_cast<std::size_t>(std::round(o.strike_refine_window_s * trial.point_rate_hz)),
@@ -888,8 +893,7 @@ std::vector<std::size_t> side_strikes(const Trial& trial, const SideSignals& s, 
 // takes longer.
 std::vector<std::size_t> side_offs(const Trial& trial, const SideSignals& s, bool coordinate, double stride_s,
                                    const DetectionOptions& o) {
-    const double abs_min = coordinate ? o.min_prominence_mm : o.min_prominence_mm_s;
-    const double edge_drop = coordinate ? o.edge_drop_mm : o.edge_drop_mm_s;
+    const auto [abs_min, edge_drop] = peak_thresholds(coordinate, o);
     auto offs = event_peaks(trial, s.off, s.ok, abs_min, edge_drop, o);
     if (!coordinate || !(o.off_refine_window_s > 0)) return offs;
     const OffRefinement r{static_cast<std::size_t>(std::round(o.off_refine_window_s * stride_s * trial.point_rate_hz)),

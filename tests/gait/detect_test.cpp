@@ -297,7 +297,7 @@ TEST(Detect, AStrikeLostInAGapLeavesTheFootOffsOfItsSide) {
             Trial t = whole;
             const auto heel = *find_landmark(t, side, landmarks::kHeel);
             const int half = static_cast<int>(std::lround(0.045 * t.point_rate_hz));
-            for (int f = lost - half; f <= lost + half; ++f) t.set_invalid(heel, static_cast<std::size_t>(f - t.first_frame));
+            gaitcmp::testing::hide(t, heel, lost - half, lost + half);
             const GaitEvents ev = detect_gait_events(t, DetectionMethod::Coordinate);
             SCOPED_TRACE(fmt::format("{}: {} heel missing over frames {}-{}", name, side_word(side), lost - half, lost + half));
             std::vector<int> strikes_now, offs_now;
@@ -328,8 +328,7 @@ TEST(Detect, APelvisMarkerGapIsBridgedByTheOtherThreeAsARigidBody) {
         for (const auto& event : base.events) {
             if (event.frame_number - whole.first_frame < 6 || whole.last_frame() - event.frame_number < 6) continue;
             Trial t = whole;
-            for (int f = event.frame_number - 5; f < event.frame_number + 5; ++f)
-                t.set_invalid(marker, static_cast<std::size_t>(f - t.first_frame));
+            gaitcmp::testing::hide(t, marker, event.frame_number - 5, event.frame_number + 4);
             SCOPED_TRACE(fmt::format("{} missing over frames {}-{}", label, event.frame_number - 5, event.frame_number + 4));
             const GaitEvents ev = detect_gait_events(t, DetectionMethod::Coordinate);
             ASSERT_EQ(ev.events.size(), base.events.size());
@@ -361,7 +360,7 @@ TEST(Detect, AFarGapOrTheRecordingsStartDoesNotLoseAStrike) {
     ASSERT_TRUE(has(base, Side::Left, GaitEventType::FootStrike, 786));
     Trial gap = whole;
     const auto rhee = *gap.find_marker("RHEE");
-    for (int f = 815; f <= 820; ++f) gap.set_invalid(rhee, static_cast<std::size_t>(f - gap.first_frame));
+    gaitcmp::testing::hide(gap, rhee, 815, 820);
     const GaitEvents with_gap = detect_gait_events(gap, DetectionMethod::Coordinate);
     for (const auto& e : base.events) {
         if (std::abs(e.frame_number - 818) <= 15) continue;  // the gap's own neighbourhood
@@ -369,7 +368,7 @@ TEST(Detect, AFarGapOrTheRecordingsStartDoesNotLoseAStrike) {
     }
     Trial cropped = whole;
     for (std::size_t m = 0; m < cropped.point_count(); ++m)
-        for (int f = cropped.first_frame; f < 778; ++f) cropped.set_invalid(m, static_cast<std::size_t>(f - cropped.first_frame));
+        gaitcmp::testing::hide(cropped, m, cropped.first_frame, 777);
     EXPECT_TRUE(has(detect_gait_events(cropped, DetectionMethod::Coordinate), Side::Left, GaitEventType::FootStrike, 786));
 }
 
@@ -402,7 +401,7 @@ TEST(Detect, AStrikeWhoseLandingIsInAGapIsLeftOutNotPutBeforeIt) {
         ASSERT_NE(strike_near(base, c.strike, 0), base.events.end());
         Trial t = whole;
         const auto m = *t.find_marker(c.marker);
-        for (int f = c.gap_first; f <= c.gap_last; ++f) t.set_invalid(m, static_cast<std::size_t>(f - t.first_frame));
+        gaitcmp::testing::hide(t, m, c.gap_first, c.gap_last);
         const GaitEvents ev = detect_gait_events(t, DetectionMethod::Coordinate);
         if (c.kept)
             EXPECT_NE(strike_near(ev, c.strike, 2), ev.events.end());
@@ -434,8 +433,7 @@ TEST(Detect, AGapAfterTheLandingKeepsTheStrikeDespiteNoise) {
         SCOPED_TRACE(fmt::format("gap from {} frames after each strike", after));
         Trial t = whole;
         for (std::size_t k = 1; k < truth.left_strike.size(); ++k)  // (the first sits 30 frames into the trial)
-            for (int f = truth.left_strike[k] + after; f < truth.left_strike[k] + after + 10 && f <= t.last_frame(); ++f)
-                t.set_invalid(m, static_cast<std::size_t>(f - t.first_frame));
+            gaitcmp::testing::hide(t, m, truth.left_strike[k] + after, truth.left_strike[k] + after + 9);
         const GaitEvents ev = detect_gait_events(t, DetectionMethod::Coordinate);
         expect_match(frames(ev, Side::Left, GaitEventType::FootStrike), truth.left_strike, 2, "left strike");
         EXPECT_TRUE(std::none_of(ev.warnings.begin(), ev.warnings.end(),
@@ -455,7 +453,7 @@ TEST(Detect, ALostSacrumIsRebuiltFromTheOtherPelvisMarkers) {
     Trial t = whole;
     const auto sacrum = *t.find_marker("SACR");
     for (int first : {truth.left_strike[1] - 15, truth.right_off[2] - 15, truth.left_off[3] - 15})
-        for (int f = first; f < first + 30; ++f) t.set_invalid(sacrum, static_cast<std::size_t>(f - t.first_frame));
+        gaitcmp::testing::hide(t, sacrum, first, first + 29);
     const GaitEvents ev = detect_gait_events(t, DetectionMethod::Coordinate);
     ASSERT_EQ(ev.events.size(), base.events.size());
     for (std::size_t i = 0; i < ev.events.size(); ++i) EXPECT_EQ(ev.events[i].frame_number, base.events[i].frame_number) << i;

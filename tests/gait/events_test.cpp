@@ -198,7 +198,7 @@ TEST(Cycles, AStrideWhoseOtherFootIsUnseenIsNotJudgedUnalternated) {
     ASSERT_NE(inside, base.events.end());
     Trial t = whole;
     const auto heel = *t.find_marker("RHEE");
-    for (int f = inside->frame_number - 10; f < inside->frame_number + 10; ++f) t.set_invalid(heel, static_cast<std::size_t>(f - t.first_frame));
+    gaitcmp::testing::hide(t, heel, inside->frame_number - 10, inside->frame_number + 9);
     const GaitEvents ev = detect_gait_events(t, DetectionMethod::Coordinate);
     EXPECT_TRUE(std::none_of(ev.events.begin(), ev.events.end(), [&](const GaitEvent& e) {
         return e.side == Side::Right && e.type == GaitEventType::FootStrike && e.frame_number > stride.start_frame &&
@@ -228,7 +228,7 @@ TEST(Cycles, AStrideWithThePelvisUnseenIsNotJudgedUnalternated) {
     ASSERT_NE(inside, base.events.end());
     Trial t = whole;
     const auto sacrum = *t.find_marker("VSAC");
-    for (int f = inside->frame_number - 5; f < inside->frame_number + 5; ++f) t.set_invalid(sacrum, static_cast<std::size_t>(f - t.first_frame));
+    gaitcmp::testing::hide(t, sacrum, inside->frame_number - 5, inside->frame_number + 4);
     const GaitEvents ev = detect_gait_events(t, DetectionMethod::Coordinate);
     ASSERT_TRUE(std::none_of(ev.events.begin(), ev.events.end(), [&](const GaitEvent& e) {
         return e.side == Side::Left && e.type == GaitEventType::FootStrike && e.frame_number > right[0].start_frame &&

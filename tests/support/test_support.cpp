@@ -6,6 +6,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -113,6 +114,11 @@ RunResult run(const std::string& command_line) {
     r.out = read_text(out);
     r.err = read_text(err);
     return r;
+}
+
+void hide(Trial& t, std::size_t marker, int first, int last) {
+    for (int f = std::max(first, t.first_frame); f <= std::min(last, t.last_frame()); ++f)
+        t.set_invalid(marker, static_cast<std::size_t>(f - t.first_frame));
 }
 
 void to_treadmill(Trial& t, double belt_mm_s, double heading_deg) {

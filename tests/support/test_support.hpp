@@ -62,6 +62,10 @@ std::map<std::string, std::vector<double>> csv_columns(const std::string& text);
 // (the belt; from frame 0), then the lab is turned about Z so the walk heads heading_deg from +X.
 void to_treadmill(Trial& t, double belt_mm_s, double heading_deg);
 
+// Marks a marker invalid from C3D frame `first` to frame `last` (inclusive; frames outside the
+// trial are ignored): a marker gap.
+void hide(Trial& t, std::size_t marker, int first, int last);
+
 // A FIFO at `path`, read while something writes into it, without ever blocking: its read end is
 // opened non-blocking before the writer starts, and read until finish() is called and the writer
 // has closed it. A writer that never opens the FIFO (or replaced it with a file) leaves it empty
