@@ -420,9 +420,11 @@ TEST(Detect, AStrikeWhoseLandingIsInAGapIsLeftOutNotPutBeforeIt) {
     }
 }
 
-// The cut-off rule needs a heel still moving down: one at rest after its landing, whose noise makes
-// the stretch's last sample its lowest, keeps its strike. Synthetic walk with 1 mm marker noise, the
-// left heel missing for 10 frames from 4-14 frames after each strike but the first.
+// A gap that opens after the landing leaves the strike, and no "still coming down" warning: the
+// cut-off is for a heel still moving down where its data end. Synthetic walk with 1 mm marker noise,
+// the left heel missing for 10 frames from 4-14 frames after each strike but the first. (These
+// seeds never make a resting heel's last sample its lowest with a growing fall, so the rule's
+// 50 mm/s floor is not what this test shows.)
 TEST(Detect, AGapAfterTheLandingKeepsTheStrikeDespiteNoise) {
     Walk w;
     w.noise_mm = 1.0;
