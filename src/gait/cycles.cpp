@@ -153,8 +153,8 @@ GaitCycle fragment(Side side, int start, int end, std::optional<int> foot_off, C
 // (gait_detail::short_gaps_filled, DetectionOptions::max_gap_s), so a strike the detector found in
 // a short gap has its heel there. `heel` empty without a heel marker; `seen` is false on frames where
 // the heel, the toe marker (when there is one) or the pelvis (pelvis_seen) is still missing: there
-// the detector cannot see the foot's events. (A pelvis centre the detector rebuilds from three other
-// pelvis markers counts as missing here: a stride is then only not judged.)
+// the detector cannot see the foot's events. (A pelvis centre the detector rebuilds from other pelvis
+// markers counts as missing here: a stride is then only not judged.)
 struct FootTrack {
     std::optional<gait_detail::FilledMarker> heel;
     std::vector<std::uint8_t> seen;

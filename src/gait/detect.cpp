@@ -197,21 +197,34 @@ std::optional<Eigen::Matrix3d> frame_of(const Vec3& a, const Vec3& b, const Vec3
     return r;
 }
 
-// The pelvis centre where its own markers are not all seen, rebuilt from three other pelvis markers
-// that are: the pelvis is one rigid segment, so the centre stands still in the frame of any three of
-// its markers (the rigid-body gap fill of Vicon Nexus and of Mokka). Its place in that frame is the
-// median, per axis, over the frames where the centre and the three are seen. `support` lists the
-// pelvis markers ASIS first, so the three span the pelvis. Returns the frames rebuilt.
-std::size_t rebuild_pelvis_centre(const std::vector<Track>& support, Track& centre) {
+// The pelvis centre where its own markers are not all seen, rebuilt from other pelvis markers that
+// are: the pelvis is one rigid segment, so the centre stands still in the frame of any three of its
+// markers (the rigid-body gap fill of Vicon Nexus and of Mokka). With only two seen (the sacrum lost
+// where the pelvis has no PSIS, as Helen Hayes and many Plug-in Gait sets; both PSIS lost), the
+// third point is one above the first along the lab's vertical: the pelvis then counts as turning
+// only about the vertical, and its tilt about the line of the two (about 4 deg over a stride in
+// walking, Perry & Burnfield 2010) moves the rebuilt centre by a few millimetres, vertically.
+// The centre's place in a frame is the median, per axis, over the frames where the centre and the
+// frame's markers are seen. `support` lists the pelvis markers ASIS first, so the markers span the
+// pelvis. Returns the frames rebuilt, and in `from_two` those rebuilt from two markers.
+std::size_t rebuild_pelvis_centre(const std::vector<Track>& support, const Vec3& up, Track& centre, std::size_t& from_two) {
     const std::size_t n = centre.p.size();
+    const std::size_t vertical = support.size();  // the key of the point above the first marker
     const std::vector<std::uint8_t> was_seen = centre.ok;  // the templates use measured centres only
-    std::map<std::array<std::size_t, 3>, std::optional<Vec3>> placed;  // by the three markers used
+    const auto point = [&](std::size_t i, std::size_t first, std::size_t f) -> Vec3 {
+        return i == vertical ? Vec3(support[first].p[f] + 100.0 * up) : support[i].p[f];
+    };
+    const auto seen_at = [&](std::size_t i, std::size_t f) { return i == vertical || support[i].ok[f]; };
+    const auto frame_at = [&](const std::array<std::size_t, 3>& k, std::size_t f) {
+        return frame_of(point(k[0], k[0], f), point(k[1], k[0], f), point(k[2], k[0], f));
+    };
+    std::map<std::array<std::size_t, 3>, std::optional<Vec3>> placed;  // by the three points used
     const auto place = [&](const std::array<std::size_t, 3>& k) -> const std::optional<Vec3>& {
         if (const auto it = placed.find(k); it != placed.end()) return it->second;
         std::array<std::vector<double>, 3> local;
         for (std::size_t f = 0; f < n; ++f) {
-            if (!was_seen[f] || !support[k[0]].ok[f] || !support[k[1]].ok[f] || !support[k[2]].ok[f]) continue;
-            const auto r = frame_of(support[k[0]].p[f], support[k[1]].p[f], support[k[2]].p[f]);
+            if (!was_seen[f] || !seen_at(k[0], f) || !seen_at(k[1], f) || !seen_at(k[2], f)) continue;
+            const auto r = frame_at(k, f);
             if (!r) continue;
             const Vec3 l = r->transpose() * (centre.p[f] - support[k[0]].p[f]);
             for (int i = 0; i < 3; ++i) local[static_cast<std::size_t>(i)].push_back(l[i]);
@@ -222,39 +235,52 @@ std::size_t rebuild_pelvis_centre(const std::vector<Track>& support, Track& cent
         return placed.emplace(k, out).first->second;
     };
     std::size_t rebuilt = 0;
+    from_two = 0;
     for (std::size_t f = 0; f < n; ++f) {
         if (was_seen[f]) continue;
         std::vector<std::size_t> seen;
         for (std::size_t i = 0; i < support.size() && seen.size() < 3; ++i)
             if (support[i].ok[f]) seen.push_back(i);
-        if (seen.size() < 3) continue;
-        const std::array<std::size_t, 3> k{seen[0], seen[1], seen[2]};
-        const auto r = frame_of(support[k[0]].p[f], support[k[1]].p[f], support[k[2]].p[f]);
+        if (seen.size() < 2) continue;
+        const bool two = seen.size() == 2;
+        const std::array<std::size_t, 3> k{seen[0], seen[1], two ? vertical : seen[2]};
+        const auto r = frame_at(k, f);
         const std::optional<Vec3>& l = place(k);
         if (!r || !l) continue;
         centre.p[f] = support[k[0]].p[f] + *r * *l;
         centre.ok[f] = 1;
         ++rebuilt;
+        if (two) ++from_two;
     }
     return rebuilt;
 }
 
-// The pelvis centre (Zeni et al. 2008: the sacral marker, or the centre of the pelvis markers), rebuilt
-// where a marker of it is missing from the other pelvis markers (rebuild_pelvis_centre); `rebuilt`
-// counts those frames.
-Track pelvis_track(const Trial& t, const EventMarkers& m, double scale, std::size_t* rebuilt = nullptr) {
+// The pelvis centre as measured (Zeni et al. 2008: the sacral marker, or the centre of the pelvis
+// markers), valid only where all its markers are seen.
+Track measured_pelvis_centre(const Trial& t, const EventMarkers& m, double scale) {
     std::vector<Track> parts;
     for (auto i : m.pelvis) parts.push_back(track_of(t, i, scale));
-    Track centre = mean_track(parts, t.frame_count);
+    return mean_track(parts, t.frame_count);
+}
+
+// What rebuilding the pelvis centre did: frames rebuilt, of them from two markers.
+struct PelvisRebuild {
+    std::size_t frames = 0;
+    std::size_t from_two = 0;
+};
+
+// The pelvis centre rebuilt, where a marker of it is missing, from the other pelvis markers
+// (rebuild_pelvis_centre).
+PelvisRebuild rebuild_pelvis(const Trial& t, const EventMarkers& m, double scale, const Vec3& up, Track& centre) {
     std::vector<std::size_t> ids(m.asis.begin(), m.asis.end());
     for (const auto* list : {&m.psis, &m.pelvis})
         for (auto i : *list)
             if (std::find(ids.begin(), ids.end(), i) == ids.end()) ids.push_back(i);
     std::vector<Track> support;
     for (auto i : ids) support.push_back(track_of(t, i, scale));
-    const std::size_t r = support.size() >= 3 ? rebuild_pelvis_centre(support, centre) : 0;
-    if (rebuilt) *rebuilt = r;
-    return centre;
+    PelvisRebuild out;
+    if (support.size() >= 2) out.frames = rebuild_pelvis_centre(support, up, centre, out.from_two);
+    return out;
 }
 
 Vec3 horizontal(const Vec3& v, const Vec3& up) { return v - v.dot(up) * up; }
@@ -688,7 +714,7 @@ void add_events(std::vector<GaitEvent>& out, const Trial& t, const std::vector<s
 }
 // Gap report: frames where any marker the method uses is missing, and frames without a direction.
 void report_gaps(const Trial& trial, const EventMarkers& m, DetectionMethod method, const Frames& fr, const Track& pelvis,
-                 std::size_t pelvis_rebuilt, std::vector<std::string>& warnings) {
+                 const PelvisRebuild& pelvis_rebuilt, std::vector<std::string>& warnings) {
     const std::size_t n = trial.frame_count;
     std::vector<std::pair<std::string, std::size_t>> per_marker;
     std::vector<std::uint8_t> gap(n, 0);
@@ -712,10 +738,15 @@ void report_gaps(const Trial& trial, const EventMarkers& m, DetectionMethod meth
         std::vector<std::uint8_t> no_centre(n);
         for (std::size_t f = 0; f < n; ++f) no_centre[f] = pelvis.ok[f] ? 0 : 1;
         for (auto i : m.pelvis) count(i, &no_centre);
-        if (pelvis_rebuilt)
+        const char* which = m.pelvis.size() == 1 ? "its marker" : "one of its markers";
+        if (const std::size_t three = pelvis_rebuilt.frames - pelvis_rebuilt.from_two)
             warnings.push_back(fmt::format("the pelvis centre is rebuilt from three other pelvis markers (a rigid-body fill) on {} "
                                            "frames where {} is missing",
-                                           pelvis_rebuilt, m.pelvis.size() == 1 ? "its marker" : "one of its markers"));
+                                           three, which));
+        if (pelvis_rebuilt.from_two)
+            warnings.push_back(fmt::format("the pelvis centre is rebuilt from two other pelvis markers and the vertical (a rigid-body "
+                                           "fill that takes the pelvis as not tilting about their line) on {} frames where {} is missing",
+                                           pelvis_rebuilt.from_two, which));
     }
     const auto frames = static_cast<std::size_t>(std::count(gap.begin(), gap.end(), 1));
     if (frames) {
@@ -952,9 +983,9 @@ GaitEvents detect_gait_events(const Trial& original, DetectionMethod method, con
     out.warnings = m.warnings;
     out.warnings.insert(out.warnings.end(), fill_warnings.begin(), fill_warnings.end());
 
-    std::size_t pelvis_rebuilt = 0;
-    const Track pelvis = pelvis_track(trial, m, scale, &pelvis_rebuilt);
+    Track pelvis = measured_pelvis_centre(trial, m, scale);
     const Vec3 up = find_up(pelvis, heel_tracks(trial, m, scale), trial.source);
+    const PelvisRebuild pelvis_rebuilt = rebuild_pelvis(trial, m, scale, up, pelvis);
     Frames fr = progression(trial, m, pelvis, up, scale);
     fr.floor_mm = floor_height(trial, up, scale);
 
@@ -999,7 +1030,7 @@ GaitEvents detect_gait_events(const Trial& original, DetectionMethod method, con
 Eigen::Vector3d vertical_axis(const Trial& trial) {
     const EventMarkers m = find_event_markers(trial);
     const double scale = trial.mm_per_point_unit();
-    return find_up(pelvis_track(trial, m, scale), heel_tracks(trial, m, scale), trial.source);
+    return find_up(measured_pelvis_centre(trial, m, scale), heel_tracks(trial, m, scale), trial.source);
 }
 
 }  // namespace gaitcmp

@@ -465,6 +465,69 @@ TEST(Detect, ALostSacrumIsRebuiltFromTheOtherPelvisMarkers) {
     }));
 }
 
+// With the sacrum as the pelvis centre and no PSIS (Helen Hayes, and the Plug-in Gait sets that use
+// SACR), a lost sacrum leaves two pelvis markers, too few for a rigid frame: the lab's vertical is the
+// third direction (a pelvis that turns, not tilts, about the ASIS line). The constructed walk's level
+// pelvis is rebuilt exactly.
+TEST(Detect, ALostSacrumWithoutPsisIsRebuiltFromTheAsisAndTheVertical) {
+    Walk w;
+    w.helen_hayes = true;
+    Truth truth;
+    const Trial whole = build(w, &truth);
+    const GaitEvents base = detect_gait_events(whole, DetectionMethod::Coordinate);
+    expect_truth(base, truth, 1);
+    Trial t = whole;
+    const auto sacrum = *t.find_marker("VSAC");
+    for (int first : {truth.left_strike[1] - 15, truth.right_off[2] - 15, truth.left_off[3] - 15})
+        gaitcmp::testing::hide(t, sacrum, first, first + 29);
+    const GaitEvents ev = detect_gait_events(t, DetectionMethod::Coordinate);
+    ASSERT_EQ(ev.events.size(), base.events.size());
+    for (std::size_t i = 0; i < ev.events.size(); ++i) EXPECT_EQ(ev.events[i].frame_number, base.events[i].frame_number) << i;
+    EXPECT_TRUE(std::any_of(ev.warnings.begin(), ev.warnings.end(), [](const std::string& warning) {
+        return warning.find("the pelvis centre is rebuilt from two other pelvis markers and the vertical") != std::string::npos &&
+               warning.find("on 90 frames where its marker is missing") != std::string::npos;
+    }));
+}
+
+// The same on the shared trials whose pelvis centre is a sacral marker without PSIS (sample09's SACR,
+// Gait.c3d's and sample10 type-2a's VSAC), and on -One without both PSIS: the marker(s) lost for 0.1 s
+// and for 0.3 s around each event in turn. Every event of the whole trial is still found, and all
+// but one on its frame (one of sample09's, 1 frame off). Before, 8-21 events per trial were lost.
+TEST(Detect, ASacrumGapWithoutPsisKeepsTheEvents) {
+    struct Case {
+        const char* file;
+        std::vector<const char*> lost;
+    };
+    for (const Case& c : {Case{"c3d.org/sample09/PlugInC3D.c3d", {"SACR"}}, Case{"others/Gait.c3d", {"VSAC"}},
+                          Case{"c3d.org/sample10/type-2a.c3d", {"VSAC"}}, Case{"pig/PiG_Motion-FlatFoot-One.c3d", {"LPSI", "RPSI"}}}) {
+        GAITCMP_REQUIRE_SHARED(path, c.file);
+        const Trial whole = read_c3d(path);
+        const GaitEvents base = detect_gait_events(whole, DetectionMethod::Coordinate);
+        ASSERT_GE(base.events.size(), 4u) << c.file;
+        int exact = 0, one_off = 0;
+        for (int half : {5, 15})
+            for (const auto& event : base.events) {
+                if (event.frame_number - whole.first_frame <= half || whole.last_frame() - event.frame_number <= half) continue;
+                Trial t = whole;
+                for (const char* label : c.lost) gaitcmp::testing::hide(t, *whole.find_marker(label), event.frame_number - half, event.frame_number + half - 1);
+                SCOPED_TRACE(fmt::format("{}: {} missing over {} frames from {}", c.file, c.lost.front(), 2 * half, event.frame_number - half));
+                const GaitEvents ev = detect_gait_events(t, DetectionMethod::Coordinate);
+                for (const auto& b : base.events) {
+                    int best = 1 << 20;
+                    for (const auto& e : ev.events)
+                        if (e.side == b.side && e.type == b.type) best = std::min(best, std::abs(e.frame_number - b.frame_number));
+                    EXPECT_LE(best, 1) << side_word(b.side) << " " << b.frame_number;
+                    (best == 0 ? exact : one_off) += best <= 1;
+                }
+                EXPECT_TRUE(std::any_of(ev.warnings.begin(), ev.warnings.end(), [](const std::string& w) {
+                    return w.find("rebuilt from two other pelvis markers and the vertical") != std::string::npos;
+                }));
+            }
+        EXPECT_LE(one_off, 1) << c.file;
+        EXPECT_GE(exact, 60) << c.file;
+    }
+}
+
 TEST(Detect, MinimumIntervalKeepsOneOfTwoCloseHeelPeaks) {
     Walk w;
     Truth truth;

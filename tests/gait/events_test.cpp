@@ -214,7 +214,8 @@ TEST(Cycles, AStrideWhoseOtherFootIsUnseenIsNotJudgedUnalternated) {
 }
 
 // The same when the gap is the pelvis's (the detector cannot see either foot's events without it):
-// Gait.c3d's only pelvis marker VSAC missing for 0.1 s over the left strike inside the right stride.
+// Gait.c3d's only pelvis marker VSAC missing for 0.1 s over the left strike inside the right stride,
+// and LASI with it (with both ASIS seen the detector rebuilds VSAC from them).
 TEST(Cycles, AStrideWithThePelvisUnseenIsNotJudgedUnalternated) {
     GAITCMP_REQUIRE_SHARED(path, "others/Gait.c3d");
     const Trial whole = read_c3d(path);
@@ -227,8 +228,7 @@ TEST(Cycles, AStrideWithThePelvisUnseenIsNotJudgedUnalternated) {
     });
     ASSERT_NE(inside, base.events.end());
     Trial t = whole;
-    const auto sacrum = *t.find_marker("VSAC");
-    gaitcmp::testing::hide(t, sacrum, inside->frame_number - 5, inside->frame_number + 4);
+    for (const char* label : {"VSAC", "LASI"}) gaitcmp::testing::hide(t, *t.find_marker(label), inside->frame_number - 5, inside->frame_number + 4);
     const GaitEvents ev = detect_gait_events(t, DetectionMethod::Coordinate);
     ASSERT_TRUE(std::none_of(ev.events.begin(), ev.events.end(), [&](const GaitEvent& e) {
         return e.side == Side::Left && e.type == GaitEventType::FootStrike && e.frame_number > right[0].start_frame &&
