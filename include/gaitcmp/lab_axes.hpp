@@ -1,7 +1,13 @@
 #pragma once
 // The lab's axes as the markers show them: which lab axis is vertical, and along which one a
-// subject walks. One rule for the model (the progression frame) and the event detector.
+// subject walks, and how fast the floor under the feet moves. One rule for the model (the
+// progression frame) and the event detector.
 #include <Eigen/Core>
+
+#include <cstddef>
+#include <vector>
+
+#include "gaitcmp/trial.hpp"
 
 namespace gaitcmp {
 
@@ -23,5 +29,20 @@ LabAxis nearest_lab_axis(const Eigen::Vector3d& direction, LabAxis fallback = {}
 // The same among the two axes perpendicular to `vertical` (a horizontal direction snapped to the
 // lab's floor axes).
 LabAxis nearest_horizontal_axis(const Eigen::Vector3d& direction, const LabAxis& vertical);
+
+// A floor slower than this (mm/s) stands still: marker noise, not a belt.
+inline constexpr double kStillFloorMmS = 100.0;
+
+// The horizontal velocity of the floor under the feet, in mm/s: zero over ground, the belt's on a
+// treadmill, which carries the standing foot back. A toe marker is lowest while its foot stands on
+// the floor (from foot flat to heel off it does not move over the floor), so each of `foot_markers`
+// (indices into `t`: the toe markers) gives its velocity over its lowest 10 % of frames (height along
+// the unit vector `up`; backward differences between valid frames), and the floor's is the
+// component-wise median of them all. Zero when fewer than 10 such velocities exist or the median is
+// slower than kStillFloorMmS. (A heel marker does not do: it is lowest as it lands, still sliding
+// forward, 170-625 mm/s on the shared trials over ground.) The model and the event detector use it
+// to tell a pelvis carried back by a belt running faster than the subject walks from one walking
+// backwards.
+Eigen::Vector3d floor_velocity_mm_s(const Trial& t, const std::vector<std::size_t>& foot_markers, const Eigen::Vector3d& up);
 
 }  // namespace gaitcmp

@@ -12,8 +12,8 @@ namespace gaitcmp::gait_detail {
 // Lower case, letters and digits only: "Foot Strike", "foot_strike" and "FOOT-STRIKE" compare equal.
 std::string squash(std::string_view s);
 
-// The median (mean of the middle two for an even count); NaN when empty. Sorts v in place (a by-value
-// copy trips GCC 12's -Wfree-nonheap-object false positive).
+// The median (mean of the middle two for an even count; Boost.Math's); NaN when empty. Reorders v
+// in place (a by-value copy trips GCC 12's -Wfree-nonheap-object false positive).
 double median(std::vector<double>& v);
 
 // A foot's length as its markers give it: the median heel-to-toe marker distance over the frames

@@ -137,6 +137,8 @@ struct Frames {
     std::vector<Vec3> forward;  // unit, horizontal; valid where ok
     std::vector<std::uint8_t> ok;
     double floor_mm = 0.0;  // the floor's height along `up` (floor_height)
+    Vec3 floor_v = Vec3::Zero();  // the floor's velocity, mm/s (floor_velocity_mm_s): a treadmill's belt
+    std::size_t carried_back = 0;  // frames where a moving floor carries the pelvis back (progression)
 };
 
 // The vertical axis: the lab axis along which the pelvis sits far (about a leg length) from the
@@ -290,15 +292,21 @@ Vec3 horizontal(const Vec3& v, const Vec3& up) { return v - v.dot(up) * up; }
 //    second centred on the frame: any heading, either sign, following turns;
 //  - when it does not (treadmill, turning on the spot), the anterior axis of the pelvis: ASIS
 //    midpoint minus PSIS midpoint (or sacrum), projected on the floor and averaged over one second
-//    to remove the pelvic rotation within the stride.
-Frames progression(const Trial& t, const EventMarkers& m, const Track& pelvis, const Vec3& up, double scale) {
+//    to remove the pelvic rotation within the stride;
+//  - also when the pelvis is carried back: it travels against that axis, and the way the floor
+//    under the feet moves (`floor_v`), as a treadmill belt running faster than the subject walks
+//    does. A subject walking backwards over a floor that stands still keeps its travel. The axis from
+//    the ASIS alone is not used for this: its sign rests on the lab being right-handed.
+Frames progression(const Trial& t, const EventMarkers& m, const Track& pelvis, const Vec3& up, const Vec3& floor_v, double scale) {
     const std::size_t n = t.frame_count;
     const auto half = static_cast<std::size_t>(std::max(1.0, std::round(0.5 * t.point_rate_hz)));
     Frames fr{up, std::vector<Vec3>(n, Vec3::Zero()), std::vector<std::uint8_t>(n, 0)};
+    fr.floor_v = floor_v;
 
     std::vector<Vec3> anterior(n, Vec3::Zero());
     std::vector<std::uint8_t> anterior_ok(n, 0);
-    if (m.asis.size() == 2 && !m.psis.empty()) {
+    const bool posterior = m.asis.size() == 2 && !m.psis.empty();
+    if (posterior) {
         std::vector<Track> asis, psis;
         for (auto i : m.asis) asis.push_back(track_of(t, i, scale));
         for (auto i : m.psis) psis.push_back(track_of(t, i, scale));
@@ -335,21 +343,23 @@ Frames progression(const Trial& t, const EventMarkers& m, const Track& pelvis, c
         std::size_t a2 = a, b2 = b;
         while (a2 < f && !pelvis.ok[a2]) ++a2;
         while (b2 > f && !pelvis.ok[b2]) --b2;
+        const Vec3 facing = cnt[b + 1] > cnt[a] ? Vec3(horizontal(cum[b + 1] - cum[a], up)) : Vec3::Zero();
+        const bool faces = facing.norm() > 1e-9;
         if (pelvis.ok[a2] && pelvis.ok[b2] && b2 > a2 && b2 - a2 >= half) {
             const Vec3 d = horizontal(pelvis.p[b2] - pelvis.p[a2], up);
             const double speed = d.norm() * t.point_rate_hz / static_cast<double>(b2 - a2);
             if (speed > kMovingMmS) {
-                fr.forward[f] = d.normalized();
-                fr.ok[f] = 1;
-                continue;
+                if (!(posterior && faces && d.dot(facing) < 0.0 && d.dot(floor_v) > 0.0)) {
+                    fr.forward[f] = d.normalized();
+                    fr.ok[f] = 1;
+                    continue;
+                }
+                ++fr.carried_back;
             }
         }
-        if (cnt[b + 1] > cnt[a]) {
-            const Vec3 s = horizontal(cum[b + 1] - cum[a], up);
-            if (s.norm() > 1e-9) {
-                fr.forward[f] = s.normalized();
-                fr.ok[f] = 1;
-            }
+        if (faces) {
+            fr.forward[f] = facing.normalized();
+            fr.ok[f] = 1;
         }
     }
     return fr;
@@ -463,9 +473,12 @@ SideSignals coordinate_signals(const Track& heel, const Track& toe, const Track&
     heel_vertical_motion(s, o.strike_accel_cutoff_hz, rate_hz);
     // Backward differences (the heel's motion over the frame that ends at f), unfiltered for the same
     // reason; infinite at a stretch's first frame, where there is no previous sample.
-    // The speed is relative to the floor the foot stands on: on a treadmill the belt carries the
-    // stance heel backwards, so the floor's speed is taken as the median of the heel's velocity along
-    // the progression over its lowest 10% of frames (stance; 0 over ground).
+    // The speed is relative to the heel's own at its lowest: the median of its velocity along the
+    // progression over its lowest 10% of frames. On a treadmill that is the belt's, which carries the
+    // stance heel back; over ground it is not 0 but the heel's forward slide as it lands, where it is
+    // lowest (170-625 mm/s on the shared trials, docs/events.md). The 500 mm/s of the contact rules
+    // were set and tested with this reference (Frames::floor_v, the floor's own velocity from the
+    // toe markers, is 0 on every one of those trials and gives sample09's strikes 1.5 frames median).
     std::vector<double> velocity(n, 0.0);
     std::vector<std::pair<double, double>> low;  // (height, velocity)
     for (std::size_t f = 1; f < n; ++f)
@@ -763,6 +776,10 @@ void report_gaps(const Trial& trial, const EventMarkers& m, DetectionMethod meth
             "{} frames have no direction of progression (the pelvis stands still and no ASIS markers orient it); "
             "they are skipped",
             no_dir));
+    if (method == DetectionMethod::Coordinate && fr.carried_back)
+        warnings.push_back(fmt::format("the floor carries the pelvis backwards, against the way it faces, on {} frames (a treadmill "
+                                       "belt running faster than the subject walks): there the progression is the way it faces",
+                                       fr.carried_back));
 }
 
 // A side's stride duration: the median interval of its strikes, 0.5-2 s (1 s with fewer than two).
@@ -986,7 +1003,10 @@ GaitEvents detect_gait_events(const Trial& original, DetectionMethod method, con
     Track pelvis = measured_pelvis_centre(trial, m, scale);
     const Vec3 up = find_up(pelvis, heel_tracks(trial, m, scale), trial.source);
     const PelvisRebuild pelvis_rebuilt = rebuild_pelvis(trial, m, scale, up, pelvis);
-    Frames fr = progression(trial, m, pelvis, up, scale);
+    std::vector<std::size_t> feet;
+    for (Side side : {Side::Left, Side::Right})
+        if (m.has(side)) feet.push_back(m.toe(side));
+    Frames fr = progression(trial, m, pelvis, up, floor_velocity_mm_s(trial, feet, up), scale);
     fr.floor_mm = floor_height(trial, up, scale);
 
     report_gaps(trial, m, method, fr, pelvis, pelvis_rebuilt, out.warnings);

@@ -10,6 +10,8 @@
 #include <limits>
 #include <set>
 
+#include <boost/math/statistics/univariate_statistics.hpp>
+
 #include "common.hpp"
 #include "gaitcmp/error.hpp"
 #include "gaitcmp/filters.hpp"
@@ -44,9 +46,7 @@ std::string_view to_string(DetectionMethod m) noexcept {
 namespace gait_detail {
 double median(std::vector<double>& v) {
     if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-    std::sort(v.begin(), v.end());
-    const std::size_t m = v.size() / 2;
-    return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+    return boost::math::statistics::median(v);
 }
 
 std::string squash(std::string_view s) {

@@ -12,6 +12,7 @@
 #include "gaitcmp/cycles.hpp"
 #include "gaitcmp/error.hpp"
 #include "gaitcmp/events.hpp"
+#include "gaitcmp/lab_axes.hpp"
 #include "gaitcmp/landmarks.hpp"
 #include "test_support.hpp"
 
@@ -194,6 +195,27 @@ TEST(Detect, TreadmillWithoutNetProgressionUsesThePelvisFrame) {
     const GaitEvents ev = detect_gait_events(build(w, &truth), DetectionMethod::Coordinate);
     expect_truth(ev, truth, 1);
     EXPECT_TRUE(ev.warnings.empty());
+}
+
+// A treadmill whose belt runs faster than the subject walks carries the pelvis back (300 mm/s here,
+// faster than the 150 mm/s that counts as travelling): the progression is then the way the pelvis
+// faces, not the way it travels, which would swap every strike for a foot off. The posterior
+// marker (PSIS, or the sacrum of a Helen Hayes set) orients the pelvis.
+TEST(Detect, APelvisCarriedBackByAFastBeltKeepsItsEvents) {
+    for (const bool helen_hayes : {false, true})
+        for (const double heading : {0.0, kPi / 2, 2.5}) {
+            Walk w;
+            w.speed_mm_s = -300.0;
+            w.heading0_rad = heading;
+            w.helen_hayes = helen_hayes;
+            SCOPED_TRACE(fmt::format("heading {} rad, Helen Hayes {}", heading, helen_hayes));
+            Truth truth;
+            const GaitEvents ev = detect_gait_events(build(w, &truth), DetectionMethod::Coordinate);
+            expect_truth(ev, truth, 1);
+            EXPECT_TRUE(std::any_of(ev.warnings.begin(), ev.warnings.end(), [](const std::string& warning) {
+                return warning.find("the floor carries the pelvis backwards, against the way it faces") != std::string::npos;
+            }));
+        }
 }
 
 TEST(Detect, NoiseAddsNoEvents) {
@@ -463,6 +485,61 @@ TEST(Detect, ALostSacrumIsRebuiltFromTheOtherPelvisMarkers) {
         return warning.find("the pelvis centre is rebuilt from three other pelvis markers (a rigid-body fill) on 90 frames where "
                             "its marker is missing") != std::string::npos;
     }));
+}
+
+// The shared walking trials put on a treadmill: every marker carried back at 0.8, 1.0 and 1.25 times
+// the trial's mean walking speed (the pelvis then drifts forward, stays, or is carried back at a
+// quarter of its speed, 250-440 mm/s). Over ground and on the belt the events are the same: of the
+// 72 events of each belt, every one within 2 frames, at most 7 not on their frame, none extra.
+// Before, a belt at 1.25 times lost all 72 (the backward drift was taken as the progression).
+TEST(Detect, TheSharedTrialsOnATreadmillKeepTheirEvents) {
+    const char* files[] = {"c3d.org/sample09/PlugInC3D.c3d", "others/Gait.c3d", "c3d.org/sample10/type-2a.c3d",
+                           "pig/PiG_Motion-FlatFoot-One.c3d", "pig/PiG_Motion-FlatFoot-Full.c3d", "pig/PiG_Motion3_FF.c3d",
+                           "others/ADemo1_rewrite_c3d_pc_float.c3d"};
+    for (const double belt : {0.8, 1.0, 1.25}) {
+        std::size_t events = 0, moved = 0;
+        for (const char* file : files) {
+            GAITCMP_REQUIRE_SHARED(path, file);
+            const Trial ground = read_c3d(path);
+            const GaitEvents base = detect_gait_events(ground, DetectionMethod::Coordinate);
+            // The mean horizontal velocity of the pelvis's first marker, first to last valid sample.
+            const std::size_t pm = find_event_markers(ground).pelvis.at(0);
+            const MarkerView v = ground.marker(pm);
+            std::size_t a = 0, b = ground.frame_count - 1;
+            while (a < b && !v.is_valid(a)) ++a;
+            while (b > a && !v.is_valid(b)) --b;
+            const Eigen::Vector3d up = vertical_axis(ground);
+            Eigen::Vector3d d(v.xyz(0, b) - v.xyz(0, a), v.xyz(1, b) - v.xyz(1, a), v.xyz(2, b) - v.xyz(2, a));
+            const Eigen::Vector3d speed = (d - d.dot(up) * up) * ground.point_rate_hz / static_cast<double>(b - a);
+            Trial t = ground;
+            for (std::size_t m = 0; m < t.point_count(); ++m)
+                for (std::size_t f = 0; f < t.frame_count; ++f) {
+                    float* p = t.xyz.data() + (m * t.frame_count + f) * 3;
+                    for (int i = 0; i < 3; ++i) p[i] = static_cast<float>(p[i] - belt * speed[i] * static_cast<double>(f) / t.point_rate_hz);
+                }
+            SCOPED_TRACE(fmt::format("{} on a belt at {:.0f} mm/s", file, belt * speed.norm()));
+            // The floor under the toes: still over ground, the belt's velocity on the treadmill. The
+            // toes' own drift at their lowest over ground (below the 100 mm/s that counts as still;
+            // up to 70 mm/s on -One, rolling over the toe) stays in the belt's estimate.
+            const auto m = find_event_markers(ground);
+            const std::vector<std::size_t> toes{m.toe(Side::Left), m.toe(Side::Right)};
+            EXPECT_EQ(floor_velocity_mm_s(ground, toes, up).norm(), 0.0);
+            const Eigen::Vector3d floor = floor_velocity_mm_s(t, toes, up);
+            EXPECT_LT((floor + belt * speed).norm(), 75.0) << floor.transpose();
+            const GaitEvents ev = detect_gait_events(t, DetectionMethod::Coordinate);
+            EXPECT_EQ(ev.events.size(), base.events.size());
+            for (const auto& e : base.events) {
+                int best = 1 << 20;
+                for (const auto& k : ev.events)
+                    if (k.side == e.side && k.type == e.type) best = std::min(best, std::abs(k.frame_number - e.frame_number));
+                EXPECT_LE(best, 2) << side_word(e.side) << " " << to_string(e.type) << " " << e.frame_number;
+                moved += best != 0;
+                ++events;
+            }
+        }
+        EXPECT_EQ(events, 72u) << belt;
+        EXPECT_LE(moved, 7u) << belt;
+    }
 }
 
 // With the sacrum as the pelvis centre and no PSIS (Helen Hayes, and the Plug-in Gait sets that use
