@@ -42,7 +42,9 @@ inline constexpr double kStillFloorMmS = 100.0;
 // slower than kStillFloorMmS. (A heel marker does not do: it is lowest as it lands, still sliding
 // forward, 170-625 mm/s on the shared trials over ground.) The model and the event detector use it
 // to tell a pelvis carried back by a belt running faster than the subject walks from one walking
-// backwards.
+// backwards: a direction. For a belt's speed (stride lengths over the belt) gait cycles measure the
+// floor where each foot is flat, from the strikes (the toes at their lowest still roll forward:
+// this comes about 5 % short of a belt).
 Eigen::Vector3d floor_velocity_mm_s(const Trial& t, const std::vector<std::size_t>& foot_markers, const Eigen::Vector3d& up);
 
 }  // namespace gaitcmp

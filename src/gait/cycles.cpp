@@ -12,6 +12,7 @@
 #include <limits>
 
 #include "common.hpp"
+#include "gaitcmp/lab_axes.hpp"
 #include "gaitcmp/landmarks.hpp"
 #include "gaitcmp/error.hpp"
 
@@ -78,17 +79,18 @@ void mark_no_step(GaitCycle& c, double foot_mm, std::vector<std::string>& warnin
                                    side_word(c.side), c.start_frame, c.end_frame, c.stride_length_mm, foot_mm));
 }
 
-// Below this the floor is taken to stand still: over ground the heel marker of a flat foot drifts
-// horizontally by a few cm/s (0.03-0.04 m/s on the Vicon trials: soft tissue, marker wobble);
-// treadmill belts run at 0.2 m/s and more.
-constexpr double kMovingFloorMmS = 100.0;
-
 // The velocity of the floor under the feet (file units per second): zero over ground, the belt's on
-// a treadmill, where the belt carries the stance foot back. The heel of a flat foot stands still on
+// a treadmill, where the belt carries the stance foot back. Cycles know the strikes, so the floor
+// is measured where the foot is flat, which gives a belt's speed to 1 mm/s on the synthetic walks;
+// floor_velocity_mm_s (gaitcmp/lab_axes.hpp), which the detector and the model use before any event
+// is known, reads the toes at their lowest and comes 5 % short of the belt there (the toe marker
+// rolls forward over the ball), enough for a direction, not for a stride length. Over ground the
+// heel marker of a flat foot drifts horizontally by a few cm/s (0.03-0.04 m/s on the Vicon trials:
+// soft tissue, marker wobble), below kStillFloorMmS. The heel of a flat foot stands still on
 // the floor, so the floor moves as the heel does horizontally from 10% to 25% of each stride (foot
 // flat runs from about 8% to heel off at about 30%, Perry & Burnfield 2010, though the heel marker
 // often starts to rise earlier, which the vertical axis leaves out); the component-wise median over
-// both sides' strides, or zero when its speed is below kMovingFloorMmS. Without the pelvis markers
+// both sides' strides, or zero when its speed is below kStillFloorMmS. Without the pelvis markers
 // the vertical axis is unknown: zero, with a warning when the heels do move (3-D median), and
 // `known` false (the strides measured in the lab may be a belt's, not the foot's).
 Eigen::Vector3d floor_velocity(const Trial& t, const GaitEvents& events, double rate, double scale,
@@ -118,7 +120,7 @@ Eigen::Vector3d floor_velocity(const Trial& t, const GaitEvents& events, double 
     }
     if (v[0].empty()) return Eigen::Vector3d::Zero();
     const Eigen::Vector3d out(gait_detail::median(v[0]), gait_detail::median(v[1]), gait_detail::median(v[2]));
-    if (scale * out.norm() < kMovingFloorMmS) return Eigen::Vector3d::Zero();
+    if (scale * out.norm() < kStillFloorMmS) return Eigen::Vector3d::Zero();
     if (!up) {
         warnings.push_back(fmt::format("the heels move at {:.2f} m/s while the feet are flat, but without the pelvis markers a "
                                        "treadmill belt cannot be told from the heel rising: strides are measured in the lab",
