@@ -542,6 +542,57 @@ TEST(Detect, TheSharedTrialsOnATreadmillKeepTheirEvents) {
     }
 }
 
+// Marker noise added to the shared walking trials (Gaussian, every coordinate of every marker, 5
+// seeds each; on top of the trials' own noise): the events against those of the trial as recorded.
+// Measured: at 0.5 mm, 351 of 360 within 2 frames, 3 lost (-One's left strike 595, on the trial's
+// last-but-one frame); at 1 mm, 338 within 2, 4 lost; never an extra event. The moved ones are
+// strikes put 3-4 frames early (sample09 right 214) and foot offs 3-4 late (ADemo1 at 200 Hz,
+// Full left 263): the refinements read the unfiltered heel and toe tip (docs/events.md).
+TEST(Detect, AddedMarkerNoiseMovesFewEvents) {
+    const char* files[] = {"c3d.org/sample09/PlugInC3D.c3d", "others/Gait.c3d", "c3d.org/sample10/type-2a.c3d",
+                           "pig/PiG_Motion-FlatFoot-One.c3d", "pig/PiG_Motion-FlatFoot-Full.c3d", "pig/PiG_Motion3_FF.c3d",
+                           "others/ADemo1_rewrite_c3d_pc_float.c3d"};
+    struct Level {
+        double sigma_mm;
+        std::size_t within_2, lost;
+    };
+    for (const Level& level : {Level{0.5, 351, 3}, Level{1.0, 338, 4}}) {
+        std::size_t events = 0, within_2 = 0, lost = 0, extra = 0;
+        for (const char* file : files) {
+            GAITCMP_REQUIRE_SHARED(path, file);
+            const Trial recorded = read_c3d(path);
+            const GaitEvents base = detect_gait_events(recorded, DetectionMethod::Coordinate);
+            for (unsigned seed = 0; seed < 5; ++seed) {
+                Trial t = recorded;
+                std::mt19937 rng(seed);
+                std::normal_distribution<double> noise(0.0, level.sigma_mm / t.mm_per_point_unit());
+                for (auto& x : t.xyz) x = static_cast<float>(x + noise(rng));
+                const GaitEvents ev = detect_gait_events(t, DetectionMethod::Coordinate);
+                std::vector<std::uint8_t> matched(ev.events.size(), 0);
+                for (const auto& b : base.events) {
+                    int best = 1 << 20;
+                    std::size_t at = 0;
+                    for (std::size_t i = 0; i < ev.events.size(); ++i)
+                        if (ev.events[i].side == b.side && ev.events[i].type == b.type && std::abs(ev.events[i].frame_number - b.frame_number) < best) {
+                            best = std::abs(ev.events[i].frame_number - b.frame_number);
+                            at = i;
+                        }
+                    ++events;
+                    within_2 += best <= 2;
+                    if (best <= 8) matched[at] = 1;
+                    else ++lost;
+                }
+                extra += static_cast<std::size_t>(std::count(matched.begin(), matched.end(), 0));
+            }
+        }
+        SCOPED_TRACE(fmt::format("noise {} mm", level.sigma_mm));
+        EXPECT_EQ(events, 360u);
+        EXPECT_GE(within_2, level.within_2);
+        EXPECT_LE(lost, level.lost);
+        EXPECT_EQ(extra, 0u);
+    }
+}
+
 // With the sacrum as the pelvis centre and no PSIS (Helen Hayes, and the Plug-in Gait sets that use
 // SACR), a lost sacrum leaves two pelvis markers, too few for a rigid frame: the lab's vertical is the
 // third direction (a pelvis that turns, not tilts, about the ASIS line). The constructed walk's level
