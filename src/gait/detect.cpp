@@ -205,7 +205,8 @@ std::optional<Eigen::Matrix3d> frame_of(const Vec3& a, const Vec3& b, const Vec3
 // where the pelvis has no PSIS, as Helen Hayes and many Plug-in Gait sets; both PSIS lost), the
 // third point is one above the first along the lab's vertical: the pelvis then counts as turning
 // only about the vertical, and its tilt about the line of the two (about 4 deg over a stride in
-// walking, Perry & Burnfield 2010) moves the rebuilt centre by a few millimetres, vertically.
+// walking, Perry & Burnfield 2010) moves a sacrum 150-200 mm behind the ASIS line by about 10 mm,
+// nearly all vertically: a fraction of a millimetre along the progression, which the events read.
 // The centre's place in a frame is the median, per axis, over the frames where the centre and the
 // frame's markers are seen. `support` lists the pelvis markers ASIS first, so the markers span the
 // pelvis. Returns the frames rebuilt, and in `from_two` those rebuilt from two markers.
