@@ -112,6 +112,10 @@ struct DetectionOptions {
     // foot-marker velocity threshold in the manner of Ghoussayni et al. 2004, Gait & Posture
     // 20:266), set from the shared Vicon trials (docs/events.md, "Accuracy") ...
     double off_toe_rise_mm_s = 300.0;
+    // ... measured over the last this many seconds (whole frames, at least one: one frame at 50-149
+    // Hz, 2 at 200 Hz, 3 at 300 Hz), so that marker noise on the rise does not grow with the rate
+    // (noise over one frame scales with it: 1 mm of noise is 280 mm/s at 200 Hz) ...
+    double off_rise_span_s = 0.01;
     // ... and stands at least this far above its lowest point of the preceding 0.3 s (its stance
     // level), so noise on a tip at rest is not a lift.
     double off_clearance_mm = 3.0;

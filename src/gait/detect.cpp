@@ -374,7 +374,7 @@ struct SideSignals {
     std::vector<double> heel_accel;   // coordinate method: heel vertical acceleration (low-passed), mm/s^2
     std::vector<double> heel_fall;    // coordinate method: heel descent speed (low-passed, backward difference), mm/s
     std::vector<double> toe_height;   // coordinate method: toe-tip height, for the foot-off refinement
-    std::vector<double> toe_rise;     // coordinate method: toe-tip vertical speed (backward difference), mm/s
+    std::vector<double> toe_rise;     // coordinate method: toe-tip vertical speed (backward difference over off_rise_span_s), mm/s
     std::vector<std::uint8_t> strike_eligible;  // velocity method: foot centre low enough for a strike
 };
 
@@ -447,8 +447,12 @@ void toe_tip_signals(SideSignals& s, const Track& heel, const Track& toe, const 
         // Axis e1 = (along, up) / len; the sole's normal e2 = (-up, along) / len.
         s.toe_height[f] = toe.p[f].dot(fr.up) + o.off_tip_ahead * up - marker_height * along / len;
     }
-    for (std::size_t f = 1; f < n; ++f)
-        if (s.ok[f] && s.ok[f - 1]) s.toe_rise[f] = (s.toe_height[f] - s.toe_height[f - 1]) * rate_hz;
+    const auto span = static_cast<std::size_t>(std::max(1.0, std::round(o.off_rise_span_s * rate_hz)));
+    std::size_t run = 0;  // valid frames in a row, ending at f
+    for (std::size_t f = 0; f < n; ++f) {
+        run = s.ok[f] ? run + 1 : 0;
+        if (run > span) s.toe_rise[f] = (s.toe_height[f] - s.toe_height[f - span]) * rate_hz / static_cast<double>(span);
+    }
 }
 
 SideSignals coordinate_signals(const Track& heel, const Track& toe, const Track& pelvis, const Frames& fr,

@@ -544,10 +544,11 @@ TEST(Detect, TheSharedTrialsOnATreadmillKeepTheirEvents) {
 
 // Marker noise added to the shared walking trials (Gaussian, every coordinate of every marker, 5
 // seeds each; on top of the trials' own noise): the events against those of the trial as recorded.
-// Measured: at 0.5 mm, 351 of 360 within 2 frames, 3 lost (-One's left strike 595, on the trial's
-// last-but-one frame); at 1 mm, 338 within 2, 4 lost; never an extra event. The moved ones are
-// strikes put 3-4 frames early (sample09 right 214) and foot offs 3-4 late (ADemo1 at 200 Hz,
-// Full left 263): the refinements read the unfiltered heel and toe tip (docs/events.md).
+// Measured: at 0.5 mm, 352 of 360 within 2 frames, 3 lost (-One's left strike 595, on the trial's
+// last-but-one frame); at 1 mm, 343 within 2, 4 lost; never an extra event. The moved ones are
+// strikes put 3-4 frames early (sample09 right 214) and foot offs 3-4 late (Full left 263): the
+// refinements read the unfiltered heel and toe tip (docs/events.md). (With the toe tip's rise over
+// one frame at 200 Hz, rather than over off_rise_span_s, 351 and 338.)
 TEST(Detect, AddedMarkerNoiseMovesFewEvents) {
     const char* files[] = {"c3d.org/sample09/PlugInC3D.c3d", "others/Gait.c3d", "c3d.org/sample10/type-2a.c3d",
                            "pig/PiG_Motion-FlatFoot-One.c3d", "pig/PiG_Motion-FlatFoot-Full.c3d", "pig/PiG_Motion3_FF.c3d",
@@ -556,7 +557,7 @@ TEST(Detect, AddedMarkerNoiseMovesFewEvents) {
         double sigma_mm;
         std::size_t within_2, lost;
     };
-    for (const Level& level : {Level{0.5, 351, 3}, Level{1.0, 338, 4}}) {
+    for (const Level& level : {Level{0.5, 352, 3}, Level{1.0, 343, 4}}) {
         std::size_t events = 0, within_2 = 0, lost = 0, extra = 0;
         for (const char* file : files) {
             GAITCMP_REQUIRE_SHARED(path, file);
@@ -586,6 +587,7 @@ TEST(Detect, AddedMarkerNoiseMovesFewEvents) {
             }
         }
         SCOPED_TRACE(fmt::format("noise {} mm", level.sigma_mm));
+        fmt::print("noise {} mm: {} events, {} within 2 frames, {} lost, {} extra\n", level.sigma_mm, events, within_2, lost, extra);
         EXPECT_EQ(events, 360u);
         EXPECT_GE(within_2, level.within_2);
         EXPECT_LE(lost, level.lost);

@@ -335,9 +335,9 @@ Trial upsample(const Trial& t, std::size_t k) {
 // Higher marker rates than the shared trials': the four 100 Hz plate trials at 200 and 300 Hz and
 // ADemo1 at 400 and 600 Hz (Catmull-Rom interpolation of the markers), scored in milliseconds
 // against the full-rate plate events. The targets are in frames, and a frame is 3.3 ms at
-// 300 Hz: the detector's foot offs come 5-20 ms before the plates' there (docs/forceplates.md,
+// 300 Hz: the detector's foot offs come up to 17 ms before the plates' there (docs/forceplates.md,
 // "Higher marker rates"), which at 100 Hz the frame step hides. The test asserts the measured
-// levels (median within 10 ms, every event within 21 ms) so that a change which moves them fails.
+// levels (median within 6 ms, every event within 17 ms) so that a change which moves them fails.
 TEST(KinematicVsPlates, HigherMarkerRates) {
     const std::vector<const char*> cases{"others/Gait.c3d", "pig/PiG_Motion-FlatFoot-Full.c3d", "pig/PiG_Motion-FlatFoot-One.c3d",
                                          "pig/PiG_Motion3_FF.c3d", "others/ADemo1_rewrite_c3d_pc_float.c3d"};
@@ -365,8 +365,8 @@ TEST(KinematicVsPlates, HigherMarkerRates) {
         for (int type = 0; type < 2; ++type) {
             const Spread a = spread(err[static_cast<std::size_t>(type)]);
             std::printf("%g Hz, %s: median |error| %.1f ms, worst %.1f ms\n", rate, type ? "foot off" : "foot strike", a.median, a.worst);
-            EXPECT_LE(a.median, 10.0) << rate << " Hz";
-            EXPECT_LE(a.worst, 21.0) << rate << " Hz";
+            EXPECT_LE(a.median, 6.0) << rate << " Hz";
+            EXPECT_LE(a.worst, 17.0) << rate << " Hz";
         }
 }
 
