@@ -14,25 +14,28 @@ namespace gaitcmp {
 
 // A side's landmark by body name. The first body is Plug-in Gait's (LASI, LHEE, ...); the others
 // are other sets' spellings: Helen Hayes in Cortex ("L.ASIS", "L.Knee", "L.Shank", "L.Heel"), the
-// lower-case c3d.org sets ("r asis", "r mall", "r met") and spelled-out sides ("Left_Heel").
+// lower-case c3d.org sets ("r asis", "r mall", "r met"), spelled-out sides ("Left_Heel"), and the
+// anatomical names of CAST (Cappozzo et al. 1995, as Qualisys labels it: "L_IAS", "L_IPS",
+// "L_FCC" the calcaneus, "L_FM2" the second metatarsal head; Van Sint Jan 2007) and of the Rizzoli
+// (IOR) foot (Leardini et al. 2007: "LCA", "LSMH").
 struct Landmark {
     const char* role;                     // "heel": for messages
     std::vector<std::string_view> bodies;  // after the side prefix
 };
 
 namespace landmarks {
-inline const Landmark kAsis{"anterior superior iliac spine", {"ASI", "ASIS"}};
-inline const Landmark kPsis{"posterior superior iliac spine", {"PSI", "PSIS"}};
+inline const Landmark kAsis{"anterior superior iliac spine", {"ASI", "ASIS", "IAS"}};
+inline const Landmark kPsis{"posterior superior iliac spine", {"PSI", "PSIS", "IPS"}};
 inline const Landmark kThigh{"thigh wand", {"THI", "THIGH"}};
 inline const Landmark kKnee{"lateral knee", {"KNE", "KNEE"}};
 inline const Landmark kTibia{"tibia wand", {"TIB", "TIBIA", "SHANK", "SHA", "SHN"}};
 // MALL before ANKLE: the c3d.org 561xxa01 set names its malleolus marker "l mall" and a computed
 // ankle centre "l ankle".
 inline const Landmark kAnkle{"lateral malleolus", {"ANK", "MALL", "MAL", "ANKLE"}};
-inline const Landmark kHeel{"heel", {"HEE", "HEEL", "HEL"}};
+inline const Landmark kHeel{"heel", {"HEE", "HEEL", "HEL", "FCC", "CA"}};
 // Plug-in Gait's toe marker sits on the second metatarsal head; other sets call it a metatarsal
-// marker ("r met").
-inline const Landmark kToe{"toe", {"TOE", "MET", "MT2", "META", "MH2"}};
+// marker ("r met") or name the head ("L_FM2", "LSMH").
+inline const Landmark kToe{"toe", {"TOE", "MET", "MT2", "META", "MH2", "FM2", "SMH"}};
 // The sacrum has no side: Plug-in Gait's SACR, Helen Hayes's V.Sacral / VSAC.
 inline const std::vector<std::string_view> kSacrum{"SACR", "SACRUM", "VSAC", "SACRAL", "V.SACRAL", "V_SACRAL", "V SACRAL"};
 }  // namespace landmarks

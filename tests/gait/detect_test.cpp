@@ -780,6 +780,28 @@ TEST(Detect, SeparatedAndSpelledOutSideLabelsAreMappedLikeMarkerSetLabels) {
     EXPECT_EQ(m.pelvis, (std::vector<std::size_t>{4, 5, 6, 7}));  // no sacrum: the four pelvis markers
 }
 
+// A Plug-in Gait trial relabelled as Qualisys labels CAST (pelvis L_IAS/R_IAS/L_IPS/R_IPS, heel
+// L_FCC, second metatarsal head L_FM2) and as the Rizzoli foot labels its markers (LCA, LSMH):
+// the same markers by other names give the same events.
+TEST(Detect, CastAndRizzoliLabelsGiveTheSameEvents) {
+    GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-One.c3d");
+    const Trial pig = read_c3d(path);
+    const GaitEvents base = detect_gait_events(pig, DetectionMethod::Coordinate);
+    ASSERT_GE(base.events.size(), 6u);
+    using Names = std::vector<std::pair<const char*, const char*>>;
+    const Names cast{{"LASI", "L_IAS"}, {"RASI", "R_IAS"}, {"LPSI", "L_IPS"}, {"RPSI", "R_IPS"},
+                     {"LHEE", "L_FCC"}, {"RHEE", "R_FCC"}, {"LTOE", "L_FM2"}, {"RTOE", "R_FM2"}};
+    const Names rizzoli{{"LHEE", "LCA"}, {"RHEE", "RCA"}, {"LTOE", "LSMH"}, {"RTOE", "RSMH"}};
+    for (const Names* names : {&cast, &rizzoli}) {
+        Trial t = pig;
+        for (const auto& [from, to] : *names) t.point_labels[*t.find_marker(from)] = to;
+        for (const char* gone : {"LHEE", "RHEE", "LTOE", "RTOE"}) ASSERT_FALSE(t.find_marker(gone)) << gone;
+        const GaitEvents ev = detect_gait_events(t, DetectionMethod::Coordinate);
+        ASSERT_EQ(ev.events.size(), base.events.size()) << names->front().second;
+        for (std::size_t i = 0; i < ev.events.size(); ++i) EXPECT_EQ(ev.events[i].frame_number, base.events[i].frame_number) << i;
+    }
+}
+
 TEST(Detect, MissingMarkersAreNamed) {
     Trial t;
     t.source = "x.c3d";
