@@ -296,8 +296,8 @@ Vec3 horizontal(const Vec3& v, const Vec3& up) { return v - v.dot(up) * up; }
 //    to remove the pelvic rotation within the stride;
 //  - also when the pelvis is carried back: it travels against that axis, and the way the floor
 //    under the feet moves (`floor_v`), as a treadmill belt running faster than the subject walks
-//    does. A subject walking backwards over a floor that stands still keeps its travel. The axis from
-//    the ASIS alone is not used for this: its sign rests on the lab being right-handed.
+//    does. A subject walking backwards over a floor that stands still keeps its travel. (The axis
+//    from the ASIS alone rests on the lab being right-handed, as the Plug-in Gait model does.)
 Frames progression(const Trial& t, const EventMarkers& m, const Track& pelvis, const Vec3& up, const Vec3& floor_v, double scale) {
     const std::size_t n = t.frame_count;
     const auto half = static_cast<std::size_t>(std::max(1.0, std::round(0.5 * t.point_rate_hz)));
@@ -306,8 +306,7 @@ Frames progression(const Trial& t, const EventMarkers& m, const Track& pelvis, c
 
     std::vector<Vec3> anterior(n, Vec3::Zero());
     std::vector<std::uint8_t> anterior_ok(n, 0);
-    const bool posterior = m.asis.size() == 2 && !m.psis.empty();
-    if (posterior) {
+    if (m.asis.size() == 2 && !m.psis.empty()) {
         std::vector<Track> asis, psis;
         for (auto i : m.asis) asis.push_back(track_of(t, i, scale));
         for (auto i : m.psis) psis.push_back(track_of(t, i, scale));
@@ -350,7 +349,7 @@ Frames progression(const Trial& t, const EventMarkers& m, const Track& pelvis, c
             const Vec3 d = horizontal(pelvis.p[b2] - pelvis.p[a2], up);
             const double speed = d.norm() * t.point_rate_hz / static_cast<double>(b2 - a2);
             if (speed > kMovingMmS) {
-                if (!(posterior && faces && d.dot(facing) < 0.0 && d.dot(floor_v) > 0.0)) {
+                if (!(faces && d.dot(facing) < 0.0 && d.dot(floor_v) > 0.0)) {
                     fr.forward[f] = d.normalized();
                     fr.ok[f] = 1;
                     continue;

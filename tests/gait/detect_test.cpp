@@ -199,18 +199,20 @@ TEST(Detect, TreadmillWithoutNetProgressionUsesThePelvisFrame) {
 
 // A treadmill whose belt runs faster than the subject walks carries the pelvis back (300 mm/s here,
 // faster than the 150 mm/s that counts as travelling): the progression is then the way the pelvis
-// faces, not the way it travels, which would swap every strike for a foot off. The posterior
-// marker (PSIS, or the sacrum of a Helen Hayes set) orients the pelvis.
+// faces, not the way it travels, which would swap every strike for a foot off. The pelvis is
+// oriented by its posterior markers (PSIS), a Helen Hayes sacrum, or the ASIS alone.
 TEST(Detect, APelvisCarriedBackByAFastBeltKeepsItsEvents) {
-    for (const bool helen_hayes : {false, true})
+    for (const int set : {0, 1, 2})  // PSIS and sacrum; Helen Hayes sacrum; ASIS only
         for (const double heading : {0.0, kPi / 2, 2.5}) {
             Walk w;
             w.speed_mm_s = -300.0;
             w.heading0_rad = heading;
-            w.helen_hayes = helen_hayes;
-            SCOPED_TRACE(fmt::format("heading {} rad, Helen Hayes {}", heading, helen_hayes));
+            w.helen_hayes = set > 0;
+            SCOPED_TRACE(fmt::format("heading {} rad, marker set {}", heading, set));
             Truth truth;
-            const GaitEvents ev = detect_gait_events(build(w, &truth), DetectionMethod::Coordinate);
+            Trial t = build(w, &truth);
+            if (set == 2) t.point_labels[*t.find_marker("VSAC")] = "NOT_A_PELVIS_MARKER";
+            const GaitEvents ev = detect_gait_events(t, DetectionMethod::Coordinate);
             expect_truth(ev, truth, 1);
             EXPECT_TRUE(std::any_of(ev.warnings.begin(), ev.warnings.end(), [](const std::string& warning) {
                 return warning.find("the floor carries the pelvis backwards, against the way it faces") != std::string::npos;
