@@ -250,32 +250,6 @@ TEST(PigVicon, StandingTrialUsesTheDirectionThePelvisFaces) {
     }
 }
 
-// -One on a treadmill whose belt runs at 1.25 times its walking speed: the pelvis travels about
-// 0.7 m backwards over the trial while facing +X. Its progression is still +X (the way it faces),
-// so every angle equals Vicon's over ground; taking the travel, as the displacement alone does,
-// turns the pelvis and foot progression angles by 180 deg.
-TEST(PigAnalytic, APelvisCarriedBackByAFastBeltKeepsItsProgression) {
-    GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-One.c3d");
-    const Trial ground = read_c3d(path);
-    const PigResult over_ground = pig_dynamic(ground, subject_of(ground, 16.0));
-    Trial t = ground;
-    const double belt_mm_s = 1.25 * 1100.0;  // -One walks at 1.1 m/s along +X
-    for (std::size_t m = 0; m < t.point_count(); ++m)
-        for (std::size_t f = 0; f < t.frame_count; ++f)
-            t.xyz[(m * t.frame_count + f) * 3] -= static_cast<float>(belt_mm_s * static_cast<double>(f) / t.point_rate_hz);
-    const PigResult r = pig_dynamic(t, subject_of(t, 16.0));
-    EXPECT_EQ(r.progression_axis, over_ground.progression_axis);
-    EXPECT_EQ(r.progression_sign, 1);
-    EXPECT_TRUE(std::any_of(r.warnings.begin(), r.warnings.end(), [](const std::string& w) {
-        return w.find("backwards, against the way it faces") != std::string::npos;
-    }));
-    for (const auto& name : pig_angle_names()) {
-        const Diff d = angle_diff(ground, r, name);  // Vicon's angles of the trial over ground
-        EXPECT_EQ(d.compared, d.reference) << name;
-        EXPECT_LE(d.max, 0.01) << name;
-    }
-}
-
 // The static offsets computed from each calibration trial equal those Nexus stored (radians).
 TEST(PigStaticOffsets, EqualNexusProcessingValues) {
     GAITCMP_REQUIRE_SHARED(probe, "pig/PiG_Calibration3_FF.c3d");
@@ -350,6 +324,38 @@ TEST(PigAnalytic, EveryWalkingDirectionGivesTheSameAngles) {
             const Diff d = angle_diff(ref, r, name);
             EXPECT_EQ(d.compared, d.reference) << name;
             EXPECT_LE(d.max, 2e-3) << c.deg << " deg " << name;
+        }
+    }
+}
+
+// -One on a treadmill whose belt runs at 1.25 times its walking speed: the pelvis travels about
+// 0.7 m backwards over the trial while facing its walking direction (+X, and turned to +Y, -X, -Y).
+// Its progression is still the way it faces, so every angle equals Vicon's over ground; taking the
+// travel, as the displacement alone does, turns the pelvis and foot progression angles by 180 deg.
+TEST(PigAnalytic, APelvisCarriedBackByAFastBeltKeepsItsProgression) {
+    GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-One.c3d");
+    const Trial ground = read_c3d(path);
+    struct Case {
+        double deg;
+        int axis, sign;
+    };
+    for (const Case& c : {Case{0, 0, 1}, Case{90, 1, 1}, Case{180, 0, -1}, Case{270, 1, -1}}) {
+        Trial t = ground;
+        const double belt_mm_s = 1.25 * 1100.0;  // -One walks at 1.1 m/s along +X
+        for (std::size_t m = 0; m < t.point_count(); ++m)
+            for (std::size_t f = 0; f < t.frame_count; ++f)
+                t.xyz[(m * t.frame_count + f) * 3] -= static_cast<float>(belt_mm_s * static_cast<double>(f) / t.point_rate_hz);
+        rotate_about_vertical(t, c.deg);
+        const PigResult r = pig_dynamic(t, subject_of(t, 16.0));
+        EXPECT_EQ(r.progression_axis, c.axis) << c.deg;
+        EXPECT_EQ(r.progression_sign, c.sign) << c.deg;
+        EXPECT_TRUE(std::any_of(r.warnings.begin(), r.warnings.end(), [](const std::string& w) {
+            return w.find("backwards, against the way it faces") != std::string::npos;
+        })) << c.deg;
+        for (const auto& name : pig_angle_names()) {
+            const Diff d = angle_diff(ground, r, name);  // Vicon's angles of the trial over ground
+            EXPECT_EQ(d.compared, d.reference) << name;
+            EXPECT_LE(d.max, 0.01) << c.deg << " deg " << name;
         }
     }
 }
