@@ -52,12 +52,13 @@ def test_jobs_1_and_2_identical_on_shared_data(shared, gaitcmp_bin, tmp_path):
     c3d_files = [os.path.relpath(os.path.join(r, n), shared / "c3d") for r, _, ns in os.walk(shared / "c3d")
                  for n in ns if n.lower().endswith(".c3d")]
     assert [t["file"] for t in trials] == sorted(c3d_files)
-    # What `cycles` warns about reaches the table: sample21's left foot has no markers, so its
-    # cycle is a right one, and the row says why (before, only a count of reading warnings).
+    # What `cycles` warns about reaches the table: sample21's left foot has no markers, and its
+    # right foot stands on a box, steps down and squats (no complete stride), and the row says why
+    # (before, only a count of reading warnings).
     by_file = {t["file"]: t for t in trials}
     s21 = by_file.get("c3d.org/sample21/sample21.c3d")
     if s21 is not None:
-        assert (s21["status"], s21["cycles_left"]) == ("ok", "0")
+        assert (s21["status"], s21["cycles_left"], s21["cycles_right"]) == ("no cycles", "0", "0")
         assert s21["warnings"].startswith("no left heel or toe marker (LHEE, LTOE): the left foot's events are not detected | ")
     # A hip movement (one leg moving) is not walking: no cycles, and the events' warning says why.
     hip = by_file.get("others/FunctionalLHip.c3d")

@@ -955,6 +955,54 @@ std::vector<std::size_t> side_offs(const Trial& trial, const SideSignals& s, boo
     return offs;
 }
 
+// A foot strike ends a swing and a foot off begins one (Perry & Burnfield 2010): in the 0.3 s
+// before a strike the heel was somewhere else, and in the 0.3 s after a foot off the toe will be
+// (relative to the floor, which on a treadmill moves: Frames::floor_v). A foot at rest is not: a
+// Zeni extremum where it stands (the end of a quiet stance as the walk starts from standing, the
+// start of one as it ends) is no event. A swinging foot moves hundreds of millimetres in 0.3 s (a
+// stride, 0.5-1.5 m, in a swing of 0.4-0.5 s; a step down from a box moves it down as much);
+// kSwingTravelMm, the farthest the marker strays in that span from where it is at the event, is far
+// below that and far above marker noise. Not judged when the span leaves the marker's valid stretch
+// (the swing may lie in a gap or before the recording). Removes the events of a foot at rest and
+// returns their frames.
+constexpr double kSwingTravelMm = 50.0;
+constexpr double kSwingSpanS = 0.3;
+
+std::vector<std::size_t> drop_events_at_rest(std::vector<std::size_t>& events, const Track& marker, const Frames& fr,
+                                             double rate_hz, bool before) {
+    const auto span = static_cast<std::size_t>(std::max(1.0, std::round(kSwingSpanS * rate_hz)));
+    const std::size_t n = marker.p.size();
+    std::vector<std::size_t> dropped;
+    std::erase_if(events, [&](std::size_t e) {
+        if (before ? e < span : e + span >= n) return false;
+        const std::size_t a = before ? e - span : e, b = before ? e : e + span;
+        for (std::size_t f = a; f <= b; ++f)
+            if (!marker.ok[f]) return false;
+        for (std::size_t f = a; f <= b; ++f) {
+            const double dt = (static_cast<double>(f) - static_cast<double>(e)) / rate_hz;
+            if ((marker.p[f] - marker.p[e] - dt * fr.floor_v).norm() >= kSwingTravelMm) return false;
+        }
+        dropped.push_back(e);
+        return true;
+    });
+    return dropped;
+}
+
+// drop_events_at_rest on a side's strikes (`marker` its heel) or foot offs (its toe), with a
+// warning that names the frames left out.
+void keep_swing_events(const Trial& trial, Side side, GaitEventType type, const Track& marker, const Frames& fr,
+                       std::vector<std::size_t>& events, std::vector<std::string>& warnings) {
+    const bool strike = type == GaitEventType::FootStrike;
+    const auto dropped = drop_events_at_rest(events, marker, fr, trial.point_rate_hz, strike);
+    if (dropped.empty()) return;
+    std::string frames;
+    for (std::size_t f : dropped) frames += fmt::format("{}{}", frames.empty() ? "" : ", ", trial.first_frame + static_cast<int>(f));
+    warnings.push_back(fmt::format("the {} {} stays within {:g} mm of its place over the floor in the {:g} s {} frame(s) {}: the "
+                                   "foot stands there (as before the walk starts or after it ends), so no {} is taken there",
+                                   side_word(side), strike ? "heel" : "toe", kSwingTravelMm, kSwingSpanS, strike ? "before" : "after",
+                                   frames, strike ? "foot strike" : "foot off"));
+}
+
 // The trial with the event markers' short gaps filled (DetectionOptions::max_gap_s), or nothing
 // when none has such a gap; a warning names what was filled.
 std::optional<Trial> with_short_gaps_filled(const Trial& trial, const EventMarkers& m, const DetectionOptions& o,
@@ -1029,11 +1077,12 @@ GaitEvents detect_gait_events(const Trial& original, DetectionMethod method, con
             coordinate ? coordinate_signals(heel, toe, pelvis, fr, o, trial.point_rate_hz, min_len)
                        : velocity_signals(heel, toe, up, o, trial.point_rate_hz, min_len));
         std::vector<std::size_t> cut;
-        const auto strikes = side_strikes(trial, s, coordinate, o, cut);
+        auto strikes = side_strikes(trial, s, coordinate, o, cut);
         for (std::size_t f : cut)
             out.warnings.push_back(fmt::format("the {} heel is still coming down at frame {}, where its data end (a marker gap or "
                                                "the recording's end): its strike is not in the data and is left out",
                                                side_word(side), trial.first_frame + static_cast<int>(f)));
+        keep_swing_events(trial, side, GaitEventType::FootStrike, heel, fr, strikes, out.warnings);
         add_events(out.events, trial, strikes, side, GaitEventType::FootStrike, src);
         steps[side == Side::Left ? 0 : 1] = SideSteps{true, strikes, s.ok};
     }
@@ -1042,7 +1091,8 @@ GaitEvents detect_gait_events(const Trial& original, DetectionMethod method, con
         if (!signals[i]) continue;
         const SideSignals& s = *signals[i];
         const double stride_s = median_stride_s(steps[i].strikes, steps[1 - i].strikes, trial.point_rate_hz);
-        const auto offs = side_offs(trial, s, coordinate, stride_s, o);
+        auto offs = side_offs(trial, s, coordinate, stride_s, o);
+        keep_swing_events(trial, side, GaitEventType::FootOff, track_of(trial, m.toe(side), scale), fr, offs, out.warnings);
         add_events(out.events, trial, offs, side, GaitEventType::FootOff, src);
     }
     if (out.events.empty()) explain_no_events(trial, m, up, scale, out);

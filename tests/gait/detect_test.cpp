@@ -597,6 +597,66 @@ TEST(Detect, AddedMarkerNoiseMovesFewEvents) {
     }
 }
 
+// A walk that starts and ends standing: the shared walking trials with 1 s of standing before and
+// after, each marker held where it is first and last seen. A foot standing still makes a Zeni
+// extremum where the walk starts (its heel most anterior before the body moves over it) that is no
+// landing. No strike is taken in the standing parts, and every strike of the trial as recorded
+// (those 0.3 s or more from its data's ends: nearer, the recording's start or end took part of the
+// swing) is found on its frame or one off (at most one moved). Before, 9 strikes were
+// taken where a foot stood. (The markers start and stop at once, so a foot off can be found where
+// a foot leaves its held place: not a walk's, and not asserted.)
+TEST(Detect, AFootStandingBeforeOrAfterTheWalkMakesNoStrike) {
+    const char* files[] = {"c3d.org/sample09/PlugInC3D.c3d", "others/Gait.c3d", "c3d.org/sample10/type-2a.c3d",
+                           "pig/PiG_Motion-FlatFoot-One.c3d", "pig/PiG_Motion-FlatFoot-Full.c3d", "pig/PiG_Motion3_FF.c3d",
+                           "others/ADemo1_rewrite_c3d_pc_float.c3d"};
+    std::size_t compared = 0, moved = 0;
+    for (const char* file : files) {
+        GAITCMP_REQUIRE_SHARED(path, file);
+        const Trial walk = read_c3d(path);
+        const GaitEvents base = detect_gait_events(walk, DetectionMethod::Coordinate);
+        const auto pad = static_cast<std::size_t>(walk.point_rate_hz);
+        const std::size_t n = walk.frame_count;
+        Trial t = walk;
+        t.frame_count = n + 2 * pad;
+        t.allocate_points();
+        int first_seen = std::numeric_limits<int>::max(), last_seen = 0;  // frames of the recording
+        for (std::size_t m = 0; m < walk.point_count(); ++m) {
+            const MarkerView v = walk.marker(m);
+            std::size_t a = 0, b = n;
+            while (a < n && !v.is_valid(a)) ++a;
+            while (b > a && !v.is_valid(b - 1)) --b;
+            if (a == n) continue;
+            first_seen = std::min(first_seen, walk.first_frame + static_cast<int>(a));
+            last_seen = std::max(last_seen, walk.first_frame + static_cast<int>(b) - 1);
+            for (std::size_t f = 0; f < t.frame_count; ++f) {
+                const std::size_t src = std::clamp(f < pad ? 0 : f - pad, a, b - 1);
+                if (f >= pad && f - pad >= a && f - pad < b && !v.is_valid(f - pad)) continue;  // the recording's own gaps
+                t.set_point(m, f, v.xyz(0, src), v.xyz(1, src), v.xyz(2, src));
+            }
+        }
+        const int shift = static_cast<int>(pad), edge = static_cast<int>(std::lround(0.3 * walk.point_rate_hz));
+        const GaitEvents ev = detect_gait_events(t, DetectionMethod::Coordinate);
+        for (const auto& e : ev.events) {
+            if (e.type != GaitEventType::FootStrike) continue;
+            const int at = e.frame_number - shift;
+            EXPECT_TRUE(std::any_of(base.events.begin(), base.events.end(), [&](const GaitEvent& b) {
+                return b.side == e.side && b.type == e.type && std::abs(b.frame_number - at) <= 2;
+            })) << file << ": a " << side_word(e.side) << " strike at frame " << at << " of the recording, where the foot stands";
+        }
+        for (const auto& b : base.events) {
+            if (b.type != GaitEventType::FootStrike || b.frame_number - first_seen < edge || last_seen - b.frame_number < edge) continue;
+            int best = 1 << 20;
+            for (const auto& e : ev.events)
+                if (e.side == b.side && e.type == b.type) best = std::min(best, std::abs(e.frame_number - shift - b.frame_number));
+            EXPECT_LE(best, 2) << file << " " << side_word(b.side) << " strike " << b.frame_number;
+            ++compared;
+            moved += best != 0;
+        }
+    }
+    EXPECT_EQ(compared, 27u);
+    EXPECT_LE(moved, 1u);
+}
+
 // With the sacrum as the pelvis centre and no PSIS (Helen Hayes, and the Plug-in Gait sets that use
 // SACR), a lost sacrum leaves two pelvis markers, too few for a rigid frame: the lab's vertical is the
 // third direction (a pelvis that turns, not tilts, about the ASIS line). The constructed walk's level

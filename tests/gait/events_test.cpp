@@ -244,16 +244,20 @@ TEST(Cycles, AStrideWithThePelvisUnseenIsNotJudgedUnalternated) {
 }
 
 // A foot that moves less than its own length between two strikes has not stepped: c3d.org
-// sample21 steps down from a box and squats, and its second right "stride" moves the heel 88 mm
-// (its heel-toe markers are 228 mm apart). The first, 1.17 m, still counts.
+// sample21 stands on a box, steps down and squats, and its right "stride" 362-564 moves the heel
+// 88 mm (its heel-toe markers are 228 mm apart). The Zeni maximum at frame 91 is no strike either:
+// the right heel stands still on the box, 410 mm up, from the first frame to frame 260 (it strays
+// less than 50 mm in the 0.3 s before 91), so the "stride" 91-362 (1.17 m, counted before) is the
+// step down from the box, not a gait cycle. No right cycle is complete.
 TEST(Cycles, AStrideShorterThanTheFootIsNoStep) {
     GAITCMP_REQUIRE_SHARED(path, "c3d.org/sample21/sample21.c3d");
     const Trial t = read_c3d(path);
-    const GaitCycles c = gait_cycles(t, gait_events(t));
-    const auto right = c.complete(Side::Right);
-    ASSERT_EQ(right.size(), 1u);
-    EXPECT_EQ(right[0].start_frame, 91);
-    EXPECT_GT(right[0].stride_length_mm, 1000.0);
+    const GaitEvents ev = gait_events(t);
+    EXPECT_TRUE(std::any_of(ev.warnings.begin(), ev.warnings.end(), [](const std::string& w) {
+        return w.find("the right heel stays within 50 mm of its place over the floor in the 0.3 s before frame(s) 91:") != std::string::npos;
+    }));
+    const GaitCycles c = gait_cycles(t, ev);
+    EXPECT_TRUE(c.complete(Side::Right).empty());
     EXPECT_TRUE(std::any_of(c.warnings.begin(), c.warnings.end(), [](const std::string& w) {
         return w.find("right stride 362-564: the foot moves 88 mm, less than its own length (228 mm") != std::string::npos;
     }));
