@@ -70,10 +70,11 @@ struct DetectionOptions {
     // found does not depend on where the samples fall at lower rates.
     double strike_contact_mm_s = 100.0;
     // ... and the heel has stopped moving forward: its speed along the progression (backward
-    // difference) relative to the floor is below this (a heel-velocity threshold in the manner of
-    // Ghoussayni et al. 2004, Gait & Posture 20:266). The floor's speed is the median heel velocity
-    // over the heel's lowest 10% of frames: 0 over ground, the belt's on a treadmill. The strike
-    // never moves past the heel's lowest point.
+    // difference) relative to the heel's own at its lowest is below this (a heel-velocity threshold
+    // in the manner of Ghoussayni et al. 2004, Gait & Posture 20:266). That reference is the median
+    // heel velocity over the heel's lowest 10% of frames: the belt's on a treadmill, and over ground
+    // not 0 but the heel's forward slide as it lands (170-625 mm/s on the shared trials), with which
+    // this threshold was set (docs/events.md). The strike never moves past the heel's lowest point.
     double strike_heel_speed_mm_s = 500.0;
     // The strike itself: the peak of the heel's upward vertical acceleration, where the floor stops
     // its descent (Hreljac & Marshall 2000, J Biomech 33:783: heel strike at the zero of the heel's

@@ -35,16 +35,21 @@ inline constexpr double kStillFloorMmS = 100.0;
 
 // The horizontal velocity of the floor under the feet, in mm/s: zero over ground, the belt's on a
 // treadmill, which carries the standing foot back. A toe marker is lowest while its foot stands on
-// the floor (from foot flat to heel off it does not move over the floor), so each of `foot_markers`
-// (indices into `t`: the toe markers) gives its velocity over its lowest 10 % of frames (height along
-// the unit vector `up`; backward differences between valid frames), and the floor's is the
-// component-wise median of them all. Zero when fewer than 10 such velocities exist or the median is
-// slower than kStillFloorMmS. (A heel marker does not do: it is lowest as it lands, still sliding
-// forward, 170-625 mm/s on the shared trials over ground.) The model and the event detector use it
-// to tell a pelvis carried back by a belt running faster than the subject walks from one walking
-// backwards: a direction. For a belt's speed (stride lengths over the belt) gait cycles measure the
-// floor where each foot is flat, from the strikes (the toes at their lowest still roll forward:
-// this comes about 5 % short of a belt).
-Eigen::Vector3d floor_velocity_mm_s(const Trial& t, const std::vector<std::size_t>& foot_markers, const Eigen::Vector3d& up);
+// the floor (from foot flat to heel off it does not move over the floor), so each toe marker of `t`
+// (the landmark's spellings, gaitcmp/landmarks.hpp) gives its velocity over its lowest 10 % of frames
+// (height along the unit vector `up`; backward differences between valid frames), and the floor's
+// is the component-wise median of them all. Zero when fewer than 10 such velocities exist or the
+// median is slower than kStillFloorMmS. (A heel marker does not do: it is lowest as it lands, still
+// sliding forward, 170-625 mm/s on the shared trials over ground.) For a direction, not a speed:
+// the toes at their lowest still roll forward, and this comes about 5 % short of a belt; gait
+// cycles measure a belt where each foot is flat, from the strikes.
+Eigen::Vector3d floor_velocity_mm_s(const Trial& t, const Eigen::Vector3d& up);
+
+// Whether a pelvis travelling by `travel` (horizontal) while facing `facing` is carried back by the
+// floor moving at `floor_v`: it travels against the way it faces and with the floor, as on a
+// treadmill whose belt runs faster than the subject walks. Its walking direction is then the way it
+// faces; a subject walking backwards over a floor that stands still is not carried back. One rule
+// for the model's progression frame and the event detector's progression.
+bool carried_back(const Eigen::Vector3d& travel, const Eigen::Vector3d& facing, const Eigen::Vector3d& floor_v);
 
 }  // namespace gaitcmp

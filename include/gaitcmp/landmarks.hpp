@@ -17,7 +17,10 @@ namespace gaitcmp {
 // lower-case c3d.org sets ("r asis", "r mall", "r met"), spelled-out sides ("Left_Heel"), and the
 // anatomical names of CAST (Cappozzo et al. 1995, as Qualisys labels it: "L_IAS", "L_IPS",
 // "L_FCC" the calcaneus, "L_FM2" the second metatarsal head; Van Sint Jan 2007) and of the Rizzoli
-// (IOR) foot (Leardini et al. 2007: "LCA", "LSMH").
+// (IOR) foot (Leardini et al. 2007: "LCA", "LSMH"). Those calcaneus markers are not placed at the
+// toe marker's height, as Plug-in Gait's HEE is (its static calibration assumes so); the model does
+// not run on those sets anyway (no thigh or tibia wand), and in a combined Plug-in Gait and Rizzoli
+// file LHEE and LTOE come first.
 struct Landmark {
     const char* role;                     // "heel": for messages
     std::vector<std::string_view> bodies;  // after the side prefix

@@ -175,8 +175,8 @@ double floor_height(const Trial& t, const Vec3& up, double scale) {
     for (const auto& corners : force_plate_corners(t))
         for (const auto& c : corners) z.push_back(c.dot(up) * scale);
     if (z.empty()) return 0.0;
-    std::vector<double> sorted = z;
-    const double level = gait_detail::median(sorted);
+    std::vector<double> corner_heights = z;
+    const double level = gait_detail::median(corner_heights);
     for (double h : z)
         if (!(std::abs(h - level) <= kLevelMm)) return 0.0;
     return level;
@@ -199,6 +199,12 @@ std::optional<Eigen::Matrix3d> frame_of(const Vec3& a, const Vec3& b, const Vec3
     return r;
 }
 
+// What rebuilding the pelvis centre did: frames rebuilt, of them from two markers.
+struct PelvisRebuild {
+    std::size_t frames = 0;
+    std::size_t from_two = 0;
+};
+
 // The pelvis centre where its own markers are not all seen, rebuilt from other pelvis markers that
 // are: the pelvis is one rigid segment, so the centre stands still in the frame of any three of its
 // markers (the rigid-body gap fill of Vicon Nexus and of Mokka). With only two seen (the sacrum lost
@@ -206,11 +212,13 @@ std::optional<Eigen::Matrix3d> frame_of(const Vec3& a, const Vec3& b, const Vec3
 // third point is one above the first along the lab's vertical: the pelvis then counts as turning
 // only about the vertical, and its tilt about the line of the two (about 4 deg over a stride in
 // walking, Perry & Burnfield 2010) moves a sacrum 150-200 mm behind the ASIS line by about 10 mm,
-// nearly all vertically: a fraction of a millimetre along the progression, which the events read.
+// mostly vertically: 1-3 mm along the progression, which the events read, as the pelvis tilts
+// forward 10-15 deg (the sacrum sits above the ASIS line's level).
 // The centre's place in a frame is the median, per axis, over the frames where the centre and the
-// frame's markers are seen. `support` lists the pelvis markers ASIS first, so the markers span the
-// pelvis. Returns the frames rebuilt, and in `from_two` those rebuilt from two markers.
-std::size_t rebuild_pelvis_centre(const std::vector<Track>& support, const Vec3& up, Track& centre, std::size_t& from_two) {
+// frame's markers are seen (three markers whose frame cannot be placed, too few frames or nearly in
+// line, give way to the first two and the vertical). `support` lists the pelvis markers ASIS first,
+// so the markers span the pelvis.
+PelvisRebuild rebuild_pelvis_centre(const std::vector<Track>& support, const Vec3& up, Track& centre) {
     const std::size_t n = centre.p.size();
     const std::size_t vertical = support.size();  // the key of the point above the first marker
     const std::vector<std::uint8_t> was_seen = centre.ok;  // the templates use measured centres only
@@ -237,25 +245,26 @@ std::size_t rebuild_pelvis_centre(const std::vector<Track>& support, const Vec3&
             out = Vec3(gait_detail::median(local[0]), gait_detail::median(local[1]), gait_detail::median(local[2]));
         return placed.emplace(k, out).first->second;
     };
-    std::size_t rebuilt = 0;
-    from_two = 0;
+    PelvisRebuild out;
     for (std::size_t f = 0; f < n; ++f) {
         if (was_seen[f]) continue;
         std::vector<std::size_t> seen;
         for (std::size_t i = 0; i < support.size() && seen.size() < 3; ++i)
             if (support[i].ok[f]) seen.push_back(i);
         if (seen.size() < 2) continue;
-        const bool two = seen.size() == 2;
-        const std::array<std::size_t, 3> k{seen[0], seen[1], two ? vertical : seen[2]};
-        const auto r = frame_at(k, f);
-        const std::optional<Vec3>& l = place(k);
-        if (!r || !l) continue;
-        centre.p[f] = support[k[0]].p[f] + *r * *l;
-        centre.ok[f] = 1;
-        ++rebuilt;
-        if (two) ++from_two;
+        for (const bool two : {seen.size() == 2, true}) {
+            const std::array<std::size_t, 3> k{seen[0], seen[1], two ? vertical : seen[2]};
+            const auto r = frame_at(k, f);
+            const std::optional<Vec3>& l = place(k);
+            if (!r || !l) continue;
+            centre.p[f] = support[k[0]].p[f] + *r * *l;
+            centre.ok[f] = 1;
+            ++out.frames;
+            out.from_two += two;
+            break;
+        }
     }
-    return rebuilt;
+    return out;
 }
 
 // The pelvis centre as measured (Zeni et al. 2008: the sacral marker, or the centre of the pelvis
@@ -266,12 +275,6 @@ Track measured_pelvis_centre(const Trial& t, const EventMarkers& m, double scale
     return mean_track(parts, t.frame_count);
 }
 
-// What rebuilding the pelvis centre did: frames rebuilt, of them from two markers.
-struct PelvisRebuild {
-    std::size_t frames = 0;
-    std::size_t from_two = 0;
-};
-
 // The pelvis centre rebuilt, where a marker of it is missing, from the other pelvis markers
 // (rebuild_pelvis_centre).
 PelvisRebuild rebuild_pelvis(const Trial& t, const EventMarkers& m, double scale, const Vec3& up, Track& centre) {
@@ -281,12 +284,37 @@ PelvisRebuild rebuild_pelvis(const Trial& t, const EventMarkers& m, double scale
             if (std::find(ids.begin(), ids.end(), i) == ids.end()) ids.push_back(i);
     std::vector<Track> support;
     for (auto i : ids) support.push_back(track_of(t, i, scale));
-    PelvisRebuild out;
-    if (support.size() >= 2) out.frames = rebuild_pelvis_centre(support, up, centre, out.from_two);
-    return out;
+    return support.size() >= 2 ? rebuild_pelvis_centre(support, up, centre) : PelvisRebuild{};
 }
 
 Vec3 horizontal(const Vec3& v, const Vec3& up) { return v - v.dot(up) * up; }
+
+// The pelvis's anterior axis in each frame (unit, horizontal; ok where seen): ASIS midpoint minus
+// PSIS midpoint (or sacrum), or without a posterior marker up x (right ASIS - left ASIS), whose sign
+// rests on the lab being right-handed, as the Plug-in Gait model's does.
+Track anterior_axis(const Trial& t, const EventMarkers& m, const Vec3& up, double scale) {
+    const std::size_t n = t.frame_count;
+    Track out{std::vector<Vec3>(n, Vec3::Zero()), std::vector<std::uint8_t>(n, 0)};
+    if (m.asis.size() != 2) return out;
+    Track front, back;
+    if (!m.psis.empty()) {
+        std::vector<Track> asis, psis;
+        for (auto i : m.asis) asis.push_back(track_of(t, i, scale));
+        for (auto i : m.psis) psis.push_back(track_of(t, i, scale));
+        front = mean_track(asis, n);
+        back = mean_track(psis, n);
+    }
+    const Track l = track_of(t, m.asis[0], scale), r = track_of(t, m.asis[1], scale);
+    for (std::size_t f = 0; f < n; ++f) {
+        const bool seen = m.psis.empty() ? l.ok[f] && r.ok[f] : front.ok[f] && back.ok[f];
+        const Vec3 d = horizontal(m.psis.empty() ? Vec3(up.cross(r.p[f] - l.p[f])) : Vec3(front.p[f] - back.p[f]), up);
+        if (seen && d.norm() > 1.0) {
+            out.p[f] = d.normalized();
+            out.ok[f] = 1;
+        }
+    }
+    return out;
+}
 
 // The direction of progression in each frame (docs/events.md, "Progression direction"):
 //  - when the pelvis travels (overground), the direction of its horizontal displacement over one
@@ -294,47 +322,22 @@ Vec3 horizontal(const Vec3& v, const Vec3& up) { return v - v.dot(up) * up; }
 //  - when it does not (treadmill, turning on the spot), the anterior axis of the pelvis: ASIS
 //    midpoint minus PSIS midpoint (or sacrum), projected on the floor and averaged over one second
 //    to remove the pelvic rotation within the stride;
-//  - also when the pelvis is carried back: it travels against that axis, and the way the floor
-//    under the feet moves (`floor_v`), as a treadmill belt running faster than the subject walks
-//    does. A subject walking backwards over a floor that stands still keeps its travel. (The axis
-//    from the ASIS alone rests on the lab being right-handed, as the Plug-in Gait model does.)
+//  - also when the pelvis is carried back (carried_back): it travels against that axis and with
+//    the floor under the feet (`floor_v`), as a treadmill belt running faster than the subject
+//    walks makes it. A subject walking backwards over a floor that stands still keeps its travel.
 Frames progression(const Trial& t, const EventMarkers& m, const Track& pelvis, const Vec3& up, const Vec3& floor_v, double scale) {
     const std::size_t n = t.frame_count;
     const auto half = static_cast<std::size_t>(std::max(1.0, std::round(0.5 * t.point_rate_hz)));
     Frames fr{up, std::vector<Vec3>(n, Vec3::Zero()), std::vector<std::uint8_t>(n, 0)};
     fr.floor_v = floor_v;
 
-    std::vector<Vec3> anterior(n, Vec3::Zero());
-    std::vector<std::uint8_t> anterior_ok(n, 0);
-    if (m.asis.size() == 2 && !m.psis.empty()) {
-        std::vector<Track> asis, psis;
-        for (auto i : m.asis) asis.push_back(track_of(t, i, scale));
-        for (auto i : m.psis) psis.push_back(track_of(t, i, scale));
-        const Track a = mean_track(asis, n), p = mean_track(psis, n);
-        for (std::size_t f = 0; f < n; ++f) {
-            const Vec3 d = horizontal(a.p[f] - p.p[f], up);
-            if (a.ok[f] && p.ok[f] && d.norm() > 1.0) {
-                anterior[f] = d.normalized();
-                anterior_ok[f] = 1;
-            }
-        }
-    } else if (m.asis.size() == 2) {
-        // No posterior marker: forward = up x (right - left) in a right-handed lab frame.
-        const Track l = track_of(t, m.asis[0], scale), r = track_of(t, m.asis[1], scale);
-        for (std::size_t f = 0; f < n; ++f) {
-            const Vec3 d = horizontal(up.cross(r.p[f] - l.p[f]), up);
-            if (l.ok[f] && r.ok[f] && d.norm() > 1.0) {
-                anterior[f] = d.normalized();
-                anterior_ok[f] = 1;
-            }
-        }
-    }
+    const Track anterior = anterior_axis(t, m, up, scale);
     // Prefix sums for the one-second averages.
     std::vector<Vec3> cum(n + 1, Vec3::Zero());
     std::vector<std::size_t> cnt(n + 1, 0);
     for (std::size_t f = 0; f < n; ++f) {
-        cum[f + 1] = cum[f] + (anterior_ok[f] ? anterior[f] : Vec3::Zero());
-        cnt[f + 1] = cnt[f] + anterior_ok[f];
+        cum[f + 1] = cum[f] + (anterior.ok[f] ? anterior.p[f] : Vec3::Zero());
+        cnt[f + 1] = cnt[f] + anterior.ok[f];
     }
     constexpr double kMovingMmS = 150.0;  // slower than any walk; a treadmill pelvis drifts less
     for (std::size_t f = 0; f < n; ++f) {
@@ -349,7 +352,7 @@ Frames progression(const Trial& t, const EventMarkers& m, const Track& pelvis, c
             const Vec3 d = horizontal(pelvis.p[b2] - pelvis.p[a2], up);
             const double speed = d.norm() * t.point_rate_hz / static_cast<double>(b2 - a2);
             if (speed > kMovingMmS) {
-                if (!(faces && d.dot(facing) < 0.0 && d.dot(floor_v) > 0.0)) {
+                if (!(faces && carried_back(d, facing, floor_v))) {
                     fr.forward[f] = d.normalized();
                     fr.ok[f] = 1;
                     continue;
@@ -490,17 +493,17 @@ SideSignals coordinate_signals(const Track& heel, const Track& toe, const Track&
             velocity[f] = (heel.p[f] - heel.p[f - 1]).dot(fr.forward[f]) * rate_hz;
             low.emplace_back(s.heel_height[f], velocity[f]);
         }
-    double floor_speed = 0.0;
+    double heel_low_speed = 0.0;
     if (low.size() >= 10) {
         const auto cut = low.begin() + static_cast<std::ptrdiff_t>(low.size() / 10);
         std::nth_element(low.begin(), cut, low.end());
         std::vector<double> v;
         for (auto it = low.begin(); it != cut; ++it) v.push_back(it->second);
-        floor_speed = gait_detail::median(v);
+        heel_low_speed = gait_detail::median(v);
     }
     s.heel_speed.assign(n, std::numeric_limits<double>::infinity());
     for (std::size_t f = 1; f < n; ++f)
-        if (s.ok[f] && s.ok[f - 1]) s.heel_speed[f] = std::abs(velocity[f] - floor_speed);
+        if (s.ok[f] && s.ok[f - 1]) s.heel_speed[f] = std::abs(velocity[f] - heel_low_speed);
     toe_tip_signals(s, heel, toe, fr, o, rate_hz);
     return s;
 }
@@ -591,8 +594,8 @@ double tip_level(std::size_t f, const SideSignals& s, const OffRefinement& r) {
     return level;
 }
 
-// The toe tip has left the floor at frame f: it rises faster than the threshold over the frame
-// ending at f, and stands at least `clearance_mm` above its stance level.
+// The toe tip has left the floor at frame f: it rises faster than the threshold over the
+// off_rise_span_s ending at f (toe_rise), and stands at least `clearance_mm` above its stance level.
 bool toe_lifted(std::size_t f, const SideSignals& s, const OffRefinement& r) {
     return s.ok[f] && s.toe_rise[f] > r.rise_mm_s && s.toe_height[f] - tip_level(f, s, r) >= r.clearance_mm;
 }
@@ -1055,10 +1058,7 @@ GaitEvents detect_gait_events(const Trial& original, DetectionMethod method, con
     Track pelvis = measured_pelvis_centre(trial, m, scale);
     const Vec3 up = find_up(pelvis, heel_tracks(trial, m, scale), trial.source);
     const PelvisRebuild pelvis_rebuilt = rebuild_pelvis(trial, m, scale, up, pelvis);
-    std::vector<std::size_t> feet;
-    for (Side side : {Side::Left, Side::Right})
-        if (m.has(side)) feet.push_back(m.toe(side));
-    Frames fr = progression(trial, m, pelvis, up, floor_velocity_mm_s(trial, feet, up), scale);
+    Frames fr = progression(trial, m, pelvis, up, floor_velocity_mm_s(trial, up), scale);
     fr.floor_mm = floor_height(trial, up, scale);
 
     report_gaps(trial, m, method, fr, pelvis, pelvis_rebuilt, out.warnings);

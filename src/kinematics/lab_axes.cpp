@@ -1,5 +1,6 @@
 // The lab's axes from a direction the markers give (include/gaitcmp/lab_axes.hpp).
 #include "gaitcmp/lab_axes.hpp"
+#include "gaitcmp/landmarks.hpp"
 
 #include <algorithm>
 #include <array>
@@ -24,8 +25,11 @@ LabAxis nearest_horizontal_axis(const Eigen::Vector3d& direction, const LabAxis&
     return nearest_lab_axis(d, LabAxis{vertical.axis == 0 ? 1 : 0, 1});
 }
 
-Eigen::Vector3d floor_velocity_mm_s(const Trial& t, const std::vector<std::size_t>& foot_markers, const Eigen::Vector3d& up) {
+Eigen::Vector3d floor_velocity_mm_s(const Trial& t, const Eigen::Vector3d& up) {
     constexpr std::size_t kMinSamples = 10;
+    std::vector<std::size_t> foot_markers;
+    for (Side side : {Side::Left, Side::Right})
+        if (const auto toe = find_landmark(t, side, landmarks::kToe)) foot_markers.push_back(*toe);
     const double scale = t.mm_per_point_unit();
     std::array<std::vector<double>, 3> pooled;
     for (std::size_t index : foot_markers) {
@@ -48,6 +52,10 @@ Eigen::Vector3d floor_velocity_mm_s(const Trial& t, const std::vector<std::size_
     if (pooled[0].size() < kMinSamples) return Eigen::Vector3d::Zero();
     const Eigen::Vector3d v(boost::math::statistics::median(pooled[0]), boost::math::statistics::median(pooled[1]), boost::math::statistics::median(pooled[2]));
     return v.norm() < kStillFloorMmS ? Eigen::Vector3d::Zero() : v;
+}
+
+bool carried_back(const Eigen::Vector3d& travel, const Eigen::Vector3d& facing, const Eigen::Vector3d& floor_v) {
+    return travel.dot(facing) < 0.0 && travel.dot(floor_v) > 0.0;
 }
 
 }  // namespace gaitcmp

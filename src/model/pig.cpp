@@ -148,8 +148,8 @@ constexpr double kOffAxisWarnDeg = 10.0;
 // The walking direction: the lab's horizontal axis (X or Y in a Z-up lab) along which the mid-ASIS
 // point moved most between the first and last frames where it is visible, with that sign. A trial
 // where it moves less than 200 mm (standing) takes the direction the pelvis faces (its mean X axis)
-// instead, and so does one where the floor carries it back: it moves against the way it faces and
-// the way the floor under the feet moves (floor_velocity_mm_s from the toe markers), as on a
+// instead, and so does one the floor carries back (carried_back: it moves against the way it faces
+// and with the floor under the feet, floor_velocity_mm_s from the toe markers), as on a
 // treadmill whose belt runs faster than the subject walks, where the travel would turn the pelvis
 // and foot progression angles by 180 deg. A subject walking backwards over a floor that stands
 // still keeps its travel, as in Nexus. Nexus, like this, snaps the direction to a lab axis (PiG
@@ -168,18 +168,15 @@ void progression(const Trial& t, const Markers& m, std::size_t frames, PigResult
         last = mid;
         facing += (la - ra).cross(up);  // (right-to-left) x up = anterior
     }
-    std::vector<std::size_t> feet;
-    for (gaitcmp::Side side : {gaitcmp::Side::Left, gaitcmp::Side::Right})
-        if (const auto i = find_landmark(t, side, landmarks::kToe)) feet.push_back(*i);
-    const Vec3 floor_v = floor_velocity_mm_s(t, feet, up);
+    const Vec3 floor_v = floor_velocity_mm_s(t, up);
     Vec3 dir = first ? Vec3(*last - *first) : Vec3::UnitX();
     dir -= dir.dot(up) * up;
     const Vec3 faces = facing - facing.dot(up) * up;
-    const bool standing = dir.norm() < 200.0, carried_back = !standing && dir.dot(faces) < 0.0 && dir.dot(floor_v) > 0.0;
+    const bool standing = dir.norm() < 200.0, carried_back_by_floor = !standing && carried_back(dir, faces, floor_v);
     if (standing) {
         dir = faces;
         r.warnings.push_back("the pelvis moves less than 200 mm: the progression direction is the one it faces");
-    } else if (carried_back) {
+    } else if (carried_back_by_floor) {
         r.warnings.push_back(fmt::format("the floor carries the pelvis {:.0f} mm backwards, against the way it faces (a treadmill "
                                          "belt running at {:.2f} m/s, faster than the subject walks): the progression direction is "
                                          "the one it faces",
@@ -194,7 +191,7 @@ void progression(const Trial& t, const Markers& m, std::size_t frames, PigResult
     if (off_deg > kOffAxisWarnDeg)
         r.warnings.push_back(fmt::format("the pelvis {} {:.1f} deg from the lab's {}{} axis, which is the progression "
                                          "direction (as in Nexus): the pelvis and foot progression angles include those {:.1f} deg",
-                                         standing || carried_back ? "faces" : "travels", off_deg, r.progression_sign < 0 ? '-' : '+',
+                                         standing || carried_back_by_floor ? "faces" : "travels", off_deg, r.progression_sign < 0 ? '-' : '+',
                                          "XYZ"[r.progression_axis], off_deg));
 }
 

@@ -523,10 +523,8 @@ TEST(Detect, TheSharedTrialsOnATreadmillKeepTheirEvents) {
             // The floor under the toes: still over ground, the belt's velocity on the treadmill. The
             // toes' own drift at their lowest over ground (below the 100 mm/s that counts as still;
             // up to 70 mm/s on -One, rolling over the toe) stays in the belt's estimate.
-            const auto m = find_event_markers(ground);
-            const std::vector<std::size_t> toes{m.toe(Side::Left), m.toe(Side::Right)};
-            EXPECT_EQ(floor_velocity_mm_s(ground, toes, up).norm(), 0.0);
-            const Eigen::Vector3d floor = floor_velocity_mm_s(t, toes, up);
+            EXPECT_EQ(floor_velocity_mm_s(ground, up).norm(), 0.0);
+            const Eigen::Vector3d floor = floor_velocity_mm_s(t, up);
             EXPECT_LT((floor + belt * speed).norm(), 75.0) << floor.transpose();
             const GaitEvents ev = detect_gait_events(t, DetectionMethod::Coordinate);
             EXPECT_EQ(ev.events.size(), base.events.size());
@@ -546,7 +544,8 @@ TEST(Detect, TheSharedTrialsOnATreadmillKeepTheirEvents) {
 
 // Marker noise added to the shared walking trials (Gaussian, every coordinate of every marker, 5
 // seeds each; on top of the trials' own noise): the events against those of the trial as recorded.
-// Measured: at 0.5 mm, 352 of 360 within 2 frames, 3 lost (-One's left strike 595, on the trial's
+// Measured (asserted with a margin of 3 events; the noise is libstdc++'s normal_distribution):
+// at 0.5 mm, 352 of 360 within 2 frames, 3 lost (-One's left strike 595, on the trial's
 // last-but-one frame); at 1 mm, 343 within 2, 4 lost; never an extra event. The moved ones are
 // strikes put 3-4 frames early (sample09 right 214) and foot offs 3-4 late (Full left 263): the
 // refinements read the unfiltered heel and toe tip (docs/events.md). (With the toe tip's rise over
@@ -559,7 +558,7 @@ TEST(Detect, AddedMarkerNoiseMovesFewEvents) {
         double sigma_mm;
         std::size_t within_2, lost;
     };
-    for (const Level& level : {Level{0.5, 352, 3}, Level{1.0, 343, 4}}) {
+    for (const Level& level : {Level{0.5, 349, 6}, Level{1.0, 340, 7}}) {
         std::size_t events = 0, within_2 = 0, lost = 0, extra = 0;
         for (const char* file : files) {
             GAITCMP_REQUIRE_SHARED(path, file);

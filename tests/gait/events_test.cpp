@@ -12,6 +12,7 @@
 #include "gaitcmp/cycles.hpp"
 #include "gaitcmp/error.hpp"
 #include "gaitcmp/events.hpp"
+#include "gaitcmp/lab_axes.hpp"
 #include "gaitcmp/synth.hpp"
 #include "test_support.hpp"
 
@@ -326,6 +327,36 @@ TEST(Cycles, StridesAreOverTheFloorAlsoOnATreadmill) {
             }
         }
     }
+}
+
+// The floor's velocity from the toes (gaitcmp/lab_axes.hpp) on the synthetic walk (no shared data
+// needed): still over ground; on a treadmill the belt's direction, and its speed to within 8 %
+// (the toe marker rolls forward over the ball while lowest; measured 5 % short); a belt slower
+// than kStillFloorMmS counts as still; with fewer than 10 samples per toe, nothing is known.
+TEST(Cycles, TheFloorsVelocityFromTheToes) {
+    SynthOptions o;
+    o.noise_mm = 0.0;
+    const SynthResult ground = synthesize_gait(o);
+    const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+    EXPECT_EQ(floor_velocity_mm_s(ground.trial, up).norm(), 0.0);
+    const double speed = 1000.0 * ground.mean_speed_m_s;
+    for (const double heading : {0.0, 135.0}) {
+        SynthResult belt = ground;
+        gaitcmp::testing::to_treadmill(belt.trial, speed, heading);
+        const Eigen::Vector3d v = floor_velocity_mm_s(belt.trial, up);
+        const double rad = heading * 3.14159265358979323846 / 180.0;
+        const Eigen::Vector3d backwards(-std::cos(rad), -std::sin(rad), 0.0);
+        EXPECT_NEAR(v.dot(backwards), speed, 0.08 * speed) << heading;
+        EXPECT_LT((v - v.dot(backwards) * backwards).norm(), 0.02 * speed) << heading;
+    }
+    SynthResult slow = ground;
+    gaitcmp::testing::to_treadmill(slow.trial, 0.5 * kStillFloorMmS, 0.0);
+    EXPECT_EQ(floor_velocity_mm_s(slow.trial, up).norm(), 0.0);
+    SynthResult few = ground;  // on a belt, but seen for 50 frames only: 4 lowest samples per toe
+    gaitcmp::testing::to_treadmill(few.trial, speed, 0.0);
+    for (std::size_t m = 0; m < few.trial.point_count(); ++m)
+        gaitcmp::testing::hide(few.trial, m, few.trial.first_frame + 50, few.trial.last_frame());
+    EXPECT_EQ(floor_velocity_mm_s(few.trial, up).norm(), 0.0);
 }
 
 // On a treadmill without pelvis markers the belt's speed is unknown and the strides are measured in

@@ -341,11 +341,7 @@ TEST(PigAnalytic, APelvisCarriedBackByAFastBeltKeepsItsProgression) {
     };
     for (const Case& c : {Case{0, 0, 1}, Case{90, 1, 1}, Case{180, 0, -1}, Case{270, 1, -1}}) {
         Trial t = ground;
-        const double belt_mm_s = 1.25 * 1100.0;  // -One walks at 1.1 m/s along +X
-        for (std::size_t m = 0; m < t.point_count(); ++m)
-            for (std::size_t f = 0; f < t.frame_count; ++f)
-                t.xyz[(m * t.frame_count + f) * 3] -= static_cast<float>(belt_mm_s * static_cast<double>(f) / t.point_rate_hz);
-        rotate_about_vertical(t, c.deg);
+        testing::to_treadmill(t, 1.25 * 1100.0, c.deg);  // -One walks at 1.1 m/s along +X
         const PigResult r = pig_dynamic(t, subject_of(t, 16.0));
         EXPECT_EQ(r.progression_axis, c.axis) << c.deg;
         EXPECT_EQ(r.progression_sign, c.sign) << c.deg;
@@ -358,6 +354,28 @@ TEST(PigAnalytic, APelvisCarriedBackByAFastBeltKeepsItsProgression) {
             EXPECT_LE(d.max, 0.01) << c.deg << " deg " << name;
         }
     }
+}
+
+// -One played backwards: the subject walks backwards, facing +X, over a floor that stands still.
+// That is not a belt carrying the pelvis back: the progression is the travel, -X, as in Nexus (the
+// pelvis and foot progression angles then read the subject as turned round).
+TEST(PigAnalytic, WalkingBackwardsOverAStillFloorKeepsItsTravel) {
+    GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-One.c3d");
+    const Trial forwards = read_c3d(path);
+    Trial t = forwards;
+    const std::size_t n = t.frame_count;
+    for (std::size_t m = 0; m < t.point_count(); ++m)
+        for (std::size_t f = 0; f < n; ++f) {
+            const std::size_t from = (m * n + n - 1 - f) * 3;
+            for (int k = 0; k < 3; ++k) t.xyz[(m * n + f) * 3 + static_cast<std::size_t>(k)] = forwards.xyz[from + static_cast<std::size_t>(k)];
+            t.valid[m * n + f] = forwards.valid[m * n + n - 1 - f];
+        }
+    const PigResult r = pig_dynamic(t, subject_of(t, 16.0));
+    EXPECT_EQ(r.progression_axis, 0);
+    EXPECT_EQ(r.progression_sign, -1);
+    EXPECT_TRUE(std::none_of(r.warnings.begin(), r.warnings.end(), [](const std::string& w) {
+        return w.find("backwards, against the way it faces") != std::string::npos;
+    }));
 }
 
 // Every marker mapped by a proper rotation that permutes the lab axes: new (X, Y, Z) = old
