@@ -467,26 +467,35 @@ TEST(Detect, AGapAfterTheLandingKeepsTheStrikeDespiteNoise) {
     }
 }
 
-// The rigid-body rebuild on a constructed walk (no shared data needed): its pelvis centre is SACR,
-// lost for 0.3 s in each of three places; the ASIS and PSIS rebuild it exactly (a rigid pelvis),
-// so every event is found as with SACR seen throughout.
+// The rigid-body rebuild on a constructed walk (no shared data needed): its pelvis centre is the
+// sacrum, lost for 0.3 s in each of three places. With PSIS, the ASIS and PSIS rebuild it exactly
+// (a rigid pelvis). Without (Helen Hayes, and the Plug-in Gait sets that use SACR), two ASIS are
+// too few for a rigid frame: the lab's vertical is the third direction (a pelvis that turns, not
+// tilts, about the ASIS line), and the constructed walk's level pelvis is rebuilt exactly too.
+// Every event is found as with the sacrum seen throughout.
 TEST(Detect, ALostSacrumIsRebuiltFromTheOtherPelvisMarkers) {
-    Walk w;
-    Truth truth;
-    const Trial whole = build(w, &truth);
-    const GaitEvents base = detect_gait_events(whole, DetectionMethod::Coordinate);
-    expect_truth(base, truth, 1);
-    Trial t = whole;
-    const auto sacrum = *t.find_marker("SACR");
-    for (int first : {truth.left_strike[1] - 15, truth.right_off[2] - 15, truth.left_off[3] - 15})
-        gaitcmp::testing::hide(t, sacrum, first, first + 29);
-    const GaitEvents ev = detect_gait_events(t, DetectionMethod::Coordinate);
-    ASSERT_EQ(ev.events.size(), base.events.size());
-    for (std::size_t i = 0; i < ev.events.size(); ++i) EXPECT_EQ(ev.events[i].frame_number, base.events[i].frame_number) << i;
-    EXPECT_TRUE(std::any_of(ev.warnings.begin(), ev.warnings.end(), [](const std::string& warning) {
-        return warning.find("the pelvis centre is rebuilt from three other pelvis markers (a rigid-body fill) on 90 frames where "
-                            "its marker is missing") != std::string::npos;
-    }));
+    for (const bool helen_hayes : {false, true}) {
+        Walk w;
+        w.helen_hayes = helen_hayes;
+        Truth truth;
+        const Trial whole = build(w, &truth);
+        const GaitEvents base = detect_gait_events(whole, DetectionMethod::Coordinate);
+        expect_truth(base, truth, 1);
+        Trial t = whole;
+        const auto sacrum = *t.find_marker(helen_hayes ? "VSAC" : "SACR");
+        for (int first : {truth.left_strike[1] - 15, truth.right_off[2] - 15, truth.left_off[3] - 15})
+            gaitcmp::testing::hide(t, sacrum, first, first + 29);
+        const GaitEvents ev = detect_gait_events(t, DetectionMethod::Coordinate);
+        ASSERT_EQ(ev.events.size(), base.events.size());
+        for (std::size_t i = 0; i < ev.events.size(); ++i) EXPECT_EQ(ev.events[i].frame_number, base.events[i].frame_number) << i;
+        const std::string said = helen_hayes ? "the pelvis centre is rebuilt from two other pelvis markers and the vertical (a rigid-body "
+                                               "fill that takes the pelvis as not tilting about their line) on 90 frames where its marker is missing"
+                                             : "the pelvis centre is rebuilt from three other pelvis markers (a rigid-body fill) on 90 frames "
+                                               "where its marker is missing";
+        EXPECT_TRUE(std::any_of(ev.warnings.begin(), ev.warnings.end(),
+                                [&](const std::string& warning) { return warning.find(said) != std::string::npos; }))
+            << helen_hayes;
+    }
 }
 
 // The shared walking trials put on a treadmill: every marker carried back at 0.8, 1.0 and 1.25 times
@@ -656,31 +665,7 @@ TEST(Detect, AFootStandingBeforeOrAfterTheWalkMakesNoStrike) {
     EXPECT_LE(moved, 1u);
 }
 
-// With the sacrum as the pelvis centre and no PSIS (Helen Hayes, and the Plug-in Gait sets that use
-// SACR), a lost sacrum leaves two pelvis markers, too few for a rigid frame: the lab's vertical is the
-// third direction (a pelvis that turns, not tilts, about the ASIS line). The constructed walk's level
-// pelvis is rebuilt exactly.
-TEST(Detect, ALostSacrumWithoutPsisIsRebuiltFromTheAsisAndTheVertical) {
-    Walk w;
-    w.helen_hayes = true;
-    Truth truth;
-    const Trial whole = build(w, &truth);
-    const GaitEvents base = detect_gait_events(whole, DetectionMethod::Coordinate);
-    expect_truth(base, truth, 1);
-    Trial t = whole;
-    const auto sacrum = *t.find_marker("VSAC");
-    for (int first : {truth.left_strike[1] - 15, truth.right_off[2] - 15, truth.left_off[3] - 15})
-        gaitcmp::testing::hide(t, sacrum, first, first + 29);
-    const GaitEvents ev = detect_gait_events(t, DetectionMethod::Coordinate);
-    ASSERT_EQ(ev.events.size(), base.events.size());
-    for (std::size_t i = 0; i < ev.events.size(); ++i) EXPECT_EQ(ev.events[i].frame_number, base.events[i].frame_number) << i;
-    EXPECT_TRUE(std::any_of(ev.warnings.begin(), ev.warnings.end(), [](const std::string& warning) {
-        return warning.find("the pelvis centre is rebuilt from two other pelvis markers and the vertical") != std::string::npos &&
-               warning.find("on 90 frames where its marker is missing") != std::string::npos;
-    }));
-}
-
-// The same on the shared trials whose pelvis centre is a sacral marker without PSIS (sample09's SACR,
+// A lost sacrum on the shared trials whose pelvis centre is a sacral marker without PSIS (sample09's SACR,
 // Gait.c3d's and sample10 type-2a's VSAC), and on -One without both PSIS: the marker(s) lost for 0.1 s
 // and for 0.3 s around each event in turn. Every event of the whole trial is still found, and all
 // but one on its frame (one of sample09's, 1 frame off). Before, 8-21 events per trial were lost.
