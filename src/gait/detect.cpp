@@ -252,17 +252,18 @@ PelvisRebuild rebuild_pelvis_centre(const std::vector<Track>& support, const Vec
         for (std::size_t i = 0; i < support.size() && seen.size() < 3; ++i)
             if (support[i].ok[f]) seen.push_back(i);
         if (seen.size() < 2) continue;
-        for (const bool two : {seen.size() == 2, true}) {
-            const std::array<std::size_t, 3> k{seen[0], seen[1], two ? vertical : seen[2]};
+        // The centre from the frame of the points `k`; false when that frame cannot be placed.
+        const auto rebuild_from = [&](const std::array<std::size_t, 3>& k) {
             const auto r = frame_at(k, f);
             const std::optional<Vec3>& l = place(k);
-            if (!r || !l) continue;
+            if (!r || !l) return false;
             centre.p[f] = support[k[0]].p[f] + *r * *l;
             centre.ok[f] = 1;
             ++out.frames;
-            out.from_two += two;
-            break;
-        }
+            return true;
+        };
+        if (seen.size() == 3 && rebuild_from({seen[0], seen[1], seen[2]})) continue;
+        if (rebuild_from({seen[0], seen[1], vertical})) ++out.from_two;
     }
     return out;
 }
@@ -1067,12 +1068,14 @@ GaitEvents detect_gait_events(const Trial& original, DetectionMethod method, con
     const EventOrigin src = method == DetectionMethod::Coordinate ? EventOrigin::KinematicCoordinate : EventOrigin::KinematicVelocity;
     std::array<SideSteps, 2> steps;
     std::array<std::optional<SideSignals>, 2> signals;
+    std::array<Track, 2> toes;  // each side's toe marker, for its foot offs (keep_swing_events)
     const bool coordinate = method == DetectionMethod::Coordinate;
     // The strikes of both feet first: a side's foot-off window takes its stride duration from its
     // strikes and the other foot's (median_stride_s).
     for (Side side : {Side::Left, Side::Right}) {
         if (!m.has(side)) continue;
-        const Track heel = track_of(trial, m.heel(side), scale), toe = track_of(trial, m.toe(side), scale);
+        const Track heel = track_of(trial, m.heel(side), scale);
+        const Track& toe = toes[side == Side::Left ? 0 : 1] = track_of(trial, m.toe(side), scale);
         const SideSignals& s = signals[side == Side::Left ? 0 : 1].emplace(
             coordinate ? coordinate_signals(heel, toe, pelvis, fr, o, trial.point_rate_hz, min_len)
                        : velocity_signals(heel, toe, up, o, trial.point_rate_hz, min_len));
@@ -1092,7 +1095,7 @@ GaitEvents detect_gait_events(const Trial& original, DetectionMethod method, con
         const SideSignals& s = *signals[i];
         const double stride_s = median_stride_s(steps[i].strikes, steps[1 - i].strikes, trial.point_rate_hz);
         auto offs = side_offs(trial, s, coordinate, stride_s, o);
-        keep_swing_events(trial, side, GaitEventType::FootOff, track_of(trial, m.toe(side), scale), fr, offs, out.warnings);
+        keep_swing_events(trial, side, GaitEventType::FootOff, toes[i], fr, offs, out.warnings);
         add_events(out.events, trial, offs, side, GaitEventType::FootOff, src);
     }
     if (out.events.empty()) explain_no_events(trial, m, up, scale, out);
