@@ -165,12 +165,16 @@ std::vector<Track> heel_tracks(const Trial& t, const EventMarkers& m, double sca
     return out;
 }
 
+// How far from a level the floor's surfaces may lie and still count as that level: plate corners
+// around their median height, a foot marker below the floor (a marker rests on the sole, so one seen
+// up to this far below the floor stands on it: a calibration or floor-levelling error of this size).
+constexpr double kLevelMm = 10.0;
+
 // The floor's height along `up`, in mm: the force plates' working surface when the trial has plates
 // lying level (every corner within kLevelMm of their median height; labs set plates flush with the
 // walkway, and an instrumented treadmill's plates are its belt), else the lab origin, which labs put
 // on the floor. The plates make the foot off independent of where the lab put its origin.
 double floor_height(const Trial& t, const Vec3& up, double scale) {
-    constexpr double kLevelMm = 10.0;
     std::vector<double> z;
     for (const auto& corners : force_plate_corners(t))
         for (const auto& c : corners) z.push_back(c.dot(up) * scale);
@@ -412,10 +416,12 @@ void heel_vertical_motion(SideSignals& s, double cutoff_hz, double rate_hz) {
 
 // The TOE marker's height above the sole below it: its stance height (2nd percentile of its height
 // over the trial) above the floor (floor_height). A height from 0 to 150 mm is taken as it is:
-// small ones are real (ADemo1's HEE and TOE stand 0-5 mm above its force plates' surface); a
-// negative one puts the marker below the floor, and one above 150 mm is no foot marker in stance,
-// so that floor (the lab origin, without plates) is not the one walked on, and
-// `off_marker_height_mm` is used instead.
+// small ones are real (ADemo1's HEE and TOE stand 0-5 mm above its force plates' surface); one up
+// to kLevelMm below the floor is a marker on the floor, height 0 (ADemo1's left TOE: -6.4 mm over
+// the whole trial, +0.4 mm over its first 312 frames; a cliff there between 0 and the fallback
+// moved that foot off by 4 frames with where the recording ended). One further below puts the
+// marker under the floor, and one above 150 mm is no foot marker in stance, so that floor (the lab
+// origin, without plates) is not the one walked on, and `off_marker_height_mm` is used instead.
 double toe_marker_height(const Track& toe, const Frames& fr, const SideSignals& s, const DetectionOptions& o) {
     std::vector<double> stance;
     for (std::size_t f = 0; f < s.ok.size(); ++f)
@@ -423,7 +429,7 @@ double toe_marker_height(const Track& toe, const Frames& fr, const SideSignals& 
     if (stance.empty()) return o.off_marker_height_mm;
     std::nth_element(stance.begin(), stance.begin() + static_cast<std::ptrdiff_t>(stance.size() / 50), stance.end());
     const double h = stance[stance.size() / 50];
-    return h >= 0.0 && h <= 150.0 ? h : o.off_marker_height_mm;
+    return h >= -kLevelMm && h <= 150.0 ? std::max(h, 0.0) : o.off_marker_height_mm;
 }
 
 // The toe tip, unfiltered like the heel (its lift-off is a change of slope a low-pass filter would
@@ -601,6 +607,15 @@ bool toe_lifted(std::size_t f, const SideSignals& s, const OffRefinement& r) {
     return s.ok[f] && s.toe_rise[f] > r.rise_mm_s && s.toe_height[f] - tip_level(f, s, r) >= r.clearance_mm;
 }
 
+// The tip is seen on the floor at the frame before f (f being lifted): that frame is valid, and its
+// rise could be measured (off_rise_span_s after its stretch's start) or it stands below the
+// clearance. At a stretch's first frames the rise cannot be measured, and a tip already above the
+// clearance there may be lifting.
+bool lift_seen_starting(std::size_t f, const SideSignals& s, const OffRefinement& r) {
+    if (f == 0 || !s.ok[f - 1]) return false;
+    return std::isfinite(s.toe_rise[f - 1]) || s.toe_height[f - 1] - tip_level(f - 1, s, r) < r.clearance_mm;
+}
+
 // From Zeni's frame p, the first lifted frame: when the tip is already lifting at p, back to the
 // first frame of that lift (every frame from it to p lifted); otherwise forward to the first lifted
 // frame. At most `window` frames either way, inside p's valid stretch. Then the lift's start is
@@ -608,16 +623,20 @@ bool toe_lifted(std::size_t f, const SideSignals& s, const OffRefinement& r) {
 // the square of the time, so sqrt(height above the stance level) is linear in time and its zero is
 // the lift-off instant t0; the foot off is the first frame at or after t0 (the first frame off the
 // floor), at most one frame before f and never more than `window` frames before p. p itself when
-// the tip does not lift within reach.
-std::size_t refine_off(std::size_t p, const SideSignals& s, const OffRefinement& r) {
+// the tip does not lift within reach. Nothing when the lift began before the tip's data do (a
+// recording that starts, or a gap that ends, with the tip already lifting): the frame before the
+// first lifted one must be seen on the floor (lift_seen_starting).
+std::optional<std::size_t> refine_off(std::size_t p, const SideSignals& s, const OffRefinement& r) {
     const std::size_t n = s.ok.size();
     std::size_t f = p;
     if (toe_lifted(p, s, r)) {
         while (f > 0 && p - f < r.window && toe_lifted(f - 1, s, r)) --f;
+        if (p - f < r.window && !lift_seen_starting(f, s, r)) return std::nullopt;
     } else {
         std::size_t g = p + 1;
         while (g <= p + r.window && g < n && s.ok[g] && !toe_lifted(g, s, r)) ++g;
         if (g > p + r.window || g >= n || !s.ok[g]) return p;
+        if (!lift_seen_starting(g, s, r)) return std::nullopt;
         f = g;
     }
     if (!r.extrapolate || f + 1 >= n || !s.ok[f + 1]) return f;
@@ -948,15 +967,24 @@ std::vector<std::size_t> side_strikes(const Trial& trial, const SideSignals& s, 
 // stride duration `stride_s` (median_stride_s): everything in a slower stride, Zeni's lag included,
 // takes longer.
 std::vector<std::size_t> side_offs(const Trial& trial, const SideSignals& s, bool coordinate, double stride_s,
-                                   const DetectionOptions& o) {
+                                   const DetectionOptions& o, std::vector<std::size_t>& cut) {
     const auto [abs_min, edge_drop] = peak_thresholds(coordinate, o);
     auto offs = event_peaks(trial, s.off, s.ok, abs_min, edge_drop, o);
     if (!coordinate || !(o.off_refine_window_s > 0)) return offs;
     const OffRefinement r{static_cast<std::size_t>(std::round(o.off_refine_window_s * stride_s * trial.point_rate_hz)),
                           static_cast<std::size_t>(std::round(0.3 * trial.point_rate_hz)), o.off_toe_rise_mm_s,
                           o.off_clearance_mm, o.off_extrapolate_lift};
-    for (auto& p : offs) p = refine_off(p, s, r);
-    return offs;
+    std::vector<std::size_t> refined;
+    for (std::size_t p : offs) {
+        if (const auto f = refine_off(p, s, r)) {
+            refined.push_back(*f);
+            continue;
+        }
+        std::size_t b = p;  // the first frame of p's valid stretch
+        while (b > 0 && s.ok[b - 1]) --b;
+        cut.push_back(b);
+    }
+    return refined;
 }
 
 // A foot strike ends a swing and a foot off begins one (Perry & Burnfield 2010): in the 0.3 s
@@ -1094,7 +1122,12 @@ GaitEvents detect_gait_events(const Trial& original, DetectionMethod method, con
         if (!signals[i]) continue;
         const SideSignals& s = *signals[i];
         const double stride_s = median_stride_s(steps[i].strikes, steps[1 - i].strikes, trial.point_rate_hz);
-        auto offs = side_offs(trial, s, coordinate, stride_s, o);
+        std::vector<std::size_t> cut;
+        auto offs = side_offs(trial, s, coordinate, stride_s, o, cut);
+        for (std::size_t f : cut)
+            out.warnings.push_back(fmt::format("the {} toe is already lifting at frame {}, where its data begin (a marker gap or "
+                                               "the recording's start): its foot off is not in the data and is left out",
+                                               side_word(side), trial.first_frame + static_cast<int>(f)));
         keep_swing_events(trial, side, GaitEventType::FootOff, toes[i], fr, offs, out.warnings);
         add_events(out.events, trial, offs, side, GaitEventType::FootOff, src);
     }

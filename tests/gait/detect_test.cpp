@@ -665,6 +665,73 @@ TEST(Detect, AFootStandingBeforeOrAfterTheWalkMakesNoStrike) {
     EXPECT_LE(moved, 1u);
 }
 
+// The shared walking trials recorded from a later start or to an earlier end: each cut every
+// 20 ms (every frame at 60 Hz) over their first and last 1.2 s, the markers only. An event the
+// whole trial has, 50 ms or more inside the cut recording's frames, is found there within 2
+// frames; an event of the cut recording more than 2 frames from all of the whole trial's is
+// "extra". Extras lie within 0.1 s of the cut (a strike whose landing lies past the cut, or right
+// at it, comes 3-4 frames before it; sample09 starting in a stance whose heel still sinks, 6
+// frames after). Before the toe marker's height was taken as 0 up to 10 mm below the floor,
+// ADemo1's left TOE (2nd percentile -6.4 mm over the whole trial, +0.4 mm over its first 312
+// frames) put that foot off 4 frames apart with where the recording ended, 0.5 s from the cut.
+TEST(Detect, ARecordingCutAnywhereKeepsItsEvents) {
+    const char* files[] = {"c3d.org/sample09/PlugInC3D.c3d", "others/Gait.c3d", "c3d.org/sample10/type-2a.c3d",
+                           "pig/PiG_Motion-FlatFoot-One.c3d", "pig/PiG_Motion-FlatFoot-Full.c3d", "pig/PiG_Motion3_FF.c3d",
+                           "others/ADemo1_rewrite_c3d_pc_float.c3d"};
+    const auto cut = [](const Trial& whole, std::size_t a, std::size_t b) {
+        Trial t = whole;
+        t.frame_count = b - a;
+        t.first_frame = whole.first_frame + static_cast<int>(a);
+        t.analog_samples_per_frame = 0;
+        t.analog = {};
+        t.analog_labels.clear();
+        t.analog_descriptions.clear();
+        t.analog_units.clear();
+        t.allocate_points();
+        for (std::size_t m = 0; m < whole.point_count(); ++m) {
+            const MarkerView v = whole.marker(m);
+            for (std::size_t f = a; f < b; ++f)
+                if (v.is_valid(f)) t.set_point(m, f - a, v.xyz(0, f), v.xyz(1, f), v.xyz(2, f));
+        }
+        return t;
+    };
+    const auto nearest = [](const GaitEvent& e, const std::vector<GaitEvent>& in) {
+        int best = std::numeric_limits<int>::max();
+        for (const auto& q : in)
+            if (q.side == e.side && q.type == e.type) best = std::min(best, std::abs(q.frame_number - e.frame_number));
+        return best;
+    };
+    std::size_t recordings = 0, extras = 0;
+    for (const char* file : files) {
+        GAITCMP_REQUIRE_SHARED(path, file);
+        const Trial whole = read_c3d(path);
+        const GaitEvents base = detect_gait_events(whole, DetectionMethod::Coordinate);
+        const std::size_t n = whole.frame_count;
+        const auto step = static_cast<std::size_t>(std::max(1.0, std::round(0.02 * whole.point_rate_hz)));
+        const auto reach = static_cast<std::size_t>(1.2 * whole.point_rate_hz);
+        const auto inside = static_cast<int>(std::ceil(0.05 * whole.point_rate_hz)), near_cut = static_cast<int>(std::ceil(0.1 * whole.point_rate_hz));
+        for (bool at_start : {true, false})
+            for (std::size_t s = step; s < reach; s += step) {
+                const Trial t = at_start ? cut(whole, s, n) : cut(whole, 0, n - s);
+                const GaitEvents ev = detect_gait_events(t, DetectionMethod::Coordinate);
+                ++recordings;
+                const std::string where = fmt::format("{} cut {} frames from its {}", file, s, at_start ? "start" : "end");
+                const auto from_cut = [&](int frame) { return at_start ? frame - t.first_frame : t.last_frame() - frame; };
+                for (const auto& q : base.events) {
+                    if (q.frame_number - t.first_frame < inside || t.last_frame() - q.frame_number < inside) continue;
+                    EXPECT_LE(nearest(q, ev.events), 2) << where << ": " << side_word(q.side) << " " << to_string(q.type) << " " << q.frame_number;
+                }
+                for (const auto& e : ev.events) {
+                    if (nearest(e, base.events) <= 2) continue;
+                    ++extras;
+                    EXPECT_LE(from_cut(e.frame_number), near_cut) << where << ": " << side_word(e.side) << " " << to_string(e.type) << " " << e.frame_number;
+                }
+            }
+    }
+    EXPECT_EQ(recordings, 874u);
+    EXPECT_LE(extras, 7u);
+}
+
 // A lost sacrum on the shared trials whose pelvis centre is a sacral marker without PSIS (sample09's SACR,
 // Gait.c3d's and sample10 type-2a's VSAC), and on -One without both PSIS: the marker(s) lost for 0.1 s
 // and for 0.3 s around each event in turn. Every event of the whole trial is still found, and all
