@@ -607,13 +607,14 @@ bool toe_lifted(std::size_t f, const SideSignals& s, const OffRefinement& r) {
     return s.ok[f] && s.toe_rise[f] > r.rise_mm_s && s.toe_height[f] - tip_level(f, s, r) >= r.clearance_mm;
 }
 
-// The tip is seen on the floor at the frame before f (f being lifted): that frame is valid, and its
-// rise could be measured (off_rise_span_s after its stretch's start) or it stands below the
-// clearance. At a stretch's first frames the rise cannot be measured, and a tip already above the
-// clearance there may be lifting.
+// The lift that reaches frame f is seen starting: in the `lookback` frames before f, inside f's
+// valid stretch, the tip is seen not rising (its rise measured, off_rise_span_s after the
+// stretch's start, and slower than the threshold). A stretch that begins with the tip already
+// rising (a recording that starts, or a marker gap that ends, in the lift) does not show it.
 bool lift_seen_starting(std::size_t f, const SideSignals& s, const OffRefinement& r) {
-    if (f == 0 || !s.ok[f - 1]) return false;
-    return std::isfinite(s.toe_rise[f - 1]) || s.toe_height[f - 1] - tip_level(f - 1, s, r) < r.clearance_mm;
+    for (std::size_t g = f; g > 0 && f - g < r.lookback && s.ok[g - 1]; --g)
+        if (std::isfinite(s.toe_rise[g - 1]) && s.toe_rise[g - 1] <= r.rise_mm_s) return true;
+    return false;
 }
 
 // From Zeni's frame p, the first lifted frame: when the tip is already lifting at p, back to the
@@ -624,8 +625,7 @@ bool lift_seen_starting(std::size_t f, const SideSignals& s, const OffRefinement
 // the lift-off instant t0; the foot off is the first frame at or after t0 (the first frame off the
 // floor), at most one frame before f and never more than `window` frames before p. p itself when
 // the tip does not lift within reach. Nothing when the lift began before the tip's data do (a
-// recording that starts, or a gap that ends, with the tip already lifting): the frame before the
-// first lifted one must be seen on the floor (lift_seen_starting).
+// recording that starts, or a gap that ends, with the tip already lifting: lift_seen_starting).
 std::optional<std::size_t> refine_off(std::size_t p, const SideSignals& s, const OffRefinement& r) {
     const std::size_t n = s.ok.size();
     std::size_t f = p;

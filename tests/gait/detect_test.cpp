@@ -665,6 +665,45 @@ TEST(Detect, AFootStandingBeforeOrAfterTheWalkMakesNoStrike) {
     EXPECT_LE(moved, 1u);
 }
 
+// A toe marker lost over the 60 ms before a foot off and one frame after it: its data begin again
+// with the tip already lifting, so the lift's start is not in them. The foot off is left out with
+// a warning, rather than put where the rise can first be measured (before: Full's at 266, 3
+// frames late). Of the shared trials' foot offs so hidden, this is the one whose Zeni minimum
+// lies after the gap; for the others the gap takes the minimum too and no foot off is found there.
+TEST(Detect, AFootOffWhoseLiftBeganInAGapIsLeftOutNotPutAfterIt) {
+    struct Case {
+        const char* file;
+        const char* marker;
+        Side side;
+        int off;
+    };
+    for (const Case& c : {Case{"pig/PiG_Motion-FlatFoot-Full.c3d", "LTOE", Side::Left, 263}}) {
+        GAITCMP_REQUIRE_SHARED(path, c.file);
+        const int first = c.off - 6, last = c.off + 1;
+        SCOPED_TRACE(fmt::format("{}: {} missing over {}-{}", c.file, c.marker, first, last));
+        const Trial whole = read_c3d(path);
+        const GaitEvents base = detect_gait_events(whole, DetectionMethod::Coordinate);
+        const auto off_near = [&](const GaitEvents& ev, int within) {
+            return std::find_if(ev.events.begin(), ev.events.end(), [&](const GaitEvent& e) {
+                return e.side == c.side && e.type == GaitEventType::FootOff && std::abs(e.frame_number - c.off) <= within;
+            });
+        };
+        ASSERT_NE(off_near(base, 0), base.events.end());
+        Trial t = whole;
+        gaitcmp::testing::hide(t, *t.find_marker(c.marker), first, last);
+        const GaitEvents ev = detect_gait_events(t, DetectionMethod::Coordinate);
+        EXPECT_EQ(off_near(ev, 8), ev.events.end()) << "placed at " << off_near(ev, 8)->frame_number;
+        const std::string said = fmt::format("the {} toe is already lifting at frame {}, where its data begin", side_word(c.side), last + 1);
+        EXPECT_TRUE(std::any_of(ev.warnings.begin(), ev.warnings.end(), [&](const std::string& w) { return w.find(said) != std::string::npos; }));
+        for (const auto& e : base.events) {
+            if (e.frame_number >= first - 12 && e.frame_number <= last + 12) continue;
+            EXPECT_TRUE(std::any_of(ev.events.begin(), ev.events.end(), [&](const GaitEvent& g) {
+                return g.side == e.side && g.type == e.type && g.frame_number == e.frame_number;
+            })) << side_word(e.side) << " " << to_string(e.type) << " " << e.frame_number;
+        }
+    }
+}
+
 // The shared walking trials recorded from a later start or to an earlier end: each cut every
 // 20 ms (every frame at 60 Hz) over their first and last 1.2 s, the markers only. An event the
 // whole trial has, 50 ms or more inside the cut recording's frames, is found there within 2
