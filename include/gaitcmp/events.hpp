@@ -90,6 +90,10 @@ struct DetectionOptions {
     // body's weight comes onto it; the acceleration peak at the end of that sinking is not the contact.
     // A heel not yet seen descending since Zeni's frame has stopped only when it also moves forward
     // slower than strike_heel_speed_mm_s: one that skims the floor late in swing has not landed.
+    // These three heel speeds (strike_contact_mm_s, strike_heel_speed_mm_s, strike_stop_mm_s) were
+    // set on strides of 0.85-1.3 s; for a side whose stride (the median interval of its strikes
+    // before refinement) is longer or shorter, each is multiplied by the nearest of those strides
+    // over its own (a heel comes down k times slower in a walk k times slower; docs/events.md).
     double strike_stop_mm_s = 50.0;
     // A strike whose Zeni maximum lies before the first frame of a valid stretch (the recording began
     // mid-approach) is taken only when the heel is seen descending from that frame by more than the

@@ -935,19 +935,42 @@ bool landing_cut_off(std::size_t p, const SideSignals& s, const StrikeRefinement
     return before >= stop_mm && last > before;
 }
 
-// `cut` receives the last frames of the stretches where a landing was cut off (landing_cut_off).
-std::vector<std::size_t> side_strikes(const Trial& trial, const SideSignals& s, bool coordinate, const DetectionOptions& o,
-                                      std::vector<std::size_t>& cut) {
+// A side's strikes before refinement: the peaks of its strike signal (frame indices).
+std::vector<std::size_t> strike_peaks(const Trial& trial, const SideSignals& s, bool coordinate, const DetectionOptions& o) {
     const auto [abs_min, edge_drop] = peak_thresholds(coordinate, o);
-    auto strikes = event_peaks(trial, s.strike, s.ok, abs_min, edge_drop, o, s.strike_eligible);
+    return event_peaks(trial, s.strike, s.ok, abs_min, edge_drop, o, s.strike_eligible);
+}
+
+// The stride durations of the walks the heel's speed thresholds were set and tested on: the seven
+// plate trials, from sample10's 0.85 s to -One's 1.3 s.
+constexpr double kSetOnStrideS[2] = {0.85, 1.3};
+
+// The scale of the heel's speed thresholds for a side whose stride lasts `stride_s`: 1 within the
+// strides they were set on (kSetOnStrideS), and outside them the ratio of the nearest such stride
+// to this one. A walk k times slower brings the heel down k times slower, and a fixed 50 mm/s
+// (strike_stop_mm_s) finds it "stopped" while it still descends: the shared trials slowed to 2.5
+// and 3 times their duration had strikes 15-20 frames early (6-7 frames of their own rate), 1.4
+// frames median and 5.2 worst with the scale (docs/events.md, "Slower walking").
+double heel_speed_scale(double stride_s) {
+    return std::clamp(stride_s, kSetOnStrideS[0], kSetOnStrideS[1]) / stride_s;
+}
+
+// `cut` receives the last frames of the stretches where a landing was cut off (landing_cut_off).
+// The heel's speed thresholds (strike_contact_mm_s, strike_heel_speed_mm_s, strike_stop_mm_s) are
+// scaled for the side's stride duration `stride_s` (median_stride_s) by heel_speed_scale.
+std::vector<std::size_t> side_strikes(const Trial& trial, const SideSignals& s, bool coordinate, const DetectionOptions& o,
+                                      double stride_s, std::vector<std::size_t>& cut) {
+    auto strikes = strike_peaks(trial, s, coordinate, o);
     if (!coordinate || !(o.strike_refine_window_s > 0)) return strikes;
+    const double speed = heel_speed_scale(stride_s);
     const StrikeRefinement r{static_cast<std::size_t>(std::round(o.strike_refine_window_s * trial.point_rate_hz)),
-                             o.strike_refine_hysteresis_mm, o.strike_contact_mm_s / trial.point_rate_hz,
-                             o.strike_heel_speed_mm_s, o.strike_accel_cutoff_hz > 0, o.strike_stop_mm_s,
+                             o.strike_refine_hysteresis_mm, o.strike_contact_mm_s * speed / trial.point_rate_hz,
+                             o.strike_heel_speed_mm_s * speed, o.strike_accel_cutoff_hz > 0, o.strike_stop_mm_s * speed,
                              o.strike_toe_first ? o.off_clearance_mm : 0.0};
+    const auto [abs_min, edge_drop] = peak_thresholds(coordinate, o);
     const auto edge = boundary_strikes(s, strikes, r, event_prominence(s.strike, s.ok, abs_min, o),
                                        min_distance_frames(trial, o), o.strike_edge_level_mm);
-    const double stop_mm = o.strike_stop_mm_s / trial.point_rate_hz;
+    const double stop_mm = r.stop_mm_s / trial.point_rate_hz;
     std::erase_if(strikes, [&](std::size_t p) {
         if (!landing_cut_off(p, s, r, stop_mm)) return false;
         cut.push_back(lowest_heel(p, s, r));
@@ -1098,24 +1121,34 @@ GaitEvents detect_gait_events(const Trial& original, DetectionMethod method, con
     std::array<std::optional<SideSignals>, 2> signals;
     std::array<Track, 2> toes;  // each side's toe marker, for its foot offs (keep_swing_events)
     const bool coordinate = method == DetectionMethod::Coordinate;
-    // The strikes of both feet first: a side's foot-off window takes its stride duration from its
-    // strikes and the other foot's (median_stride_s).
+    std::array<Track, 2> heels;
+    std::array<std::vector<std::size_t>, 2> peaks;  // each side's strikes before refinement
     for (Side side : {Side::Left, Side::Right}) {
         if (!m.has(side)) continue;
-        const Track heel = track_of(trial, m.heel(side), scale);
-        const Track& toe = toes[side == Side::Left ? 0 : 1] = track_of(trial, m.toe(side), scale);
-        const SideSignals& s = signals[side == Side::Left ? 0 : 1].emplace(
-            coordinate ? coordinate_signals(heel, toe, pelvis, fr, o, trial.point_rate_hz, min_len)
-                       : velocity_signals(heel, toe, up, o, trial.point_rate_hz, min_len));
+        const std::size_t i = side == Side::Left ? 0 : 1;
+        heels[i] = track_of(trial, m.heel(side), scale);
+        toes[i] = track_of(trial, m.toe(side), scale);
+        const SideSignals& s = signals[i].emplace(coordinate ? coordinate_signals(heels[i], toes[i], pelvis, fr, o, trial.point_rate_hz, min_len)
+                                                             : velocity_signals(heels[i], toes[i], up, o, trial.point_rate_hz, min_len));
+        peaks[i] = strike_peaks(trial, s, coordinate, o);
+    }
+    // The strikes of both feet first: a side's foot-off window takes its stride duration from its
+    // strikes and the other foot's (median_stride_s), as its strikes' speed thresholds take it from
+    // the strikes before refinement.
+    for (Side side : {Side::Left, Side::Right}) {
+        const std::size_t i = side == Side::Left ? 0 : 1;
+        if (!signals[i]) continue;
+        const SideSignals& s = *signals[i];
+        const Track& heel = heels[i];
         std::vector<std::size_t> cut;
-        auto strikes = side_strikes(trial, s, coordinate, o, cut);
+        auto strikes = side_strikes(trial, s, coordinate, o, median_stride_s(peaks[i], peaks[1 - i], trial.point_rate_hz), cut);
         for (std::size_t f : cut)
             out.warnings.push_back(fmt::format("the {} heel is still coming down at frame {}, where its data end (a marker gap or "
                                                "the recording's end): its strike is not in the data and is left out",
                                                side_word(side), trial.first_frame + static_cast<int>(f)));
         keep_swing_events(trial, side, GaitEventType::FootStrike, heel, fr, strikes, out.warnings);
         add_events(out.events, trial, strikes, side, GaitEventType::FootStrike, src);
-        steps[side == Side::Left ? 0 : 1] = SideSteps{true, strikes, s.ok};
+        steps[i] = SideSteps{true, strikes, s.ok};
     }
     for (Side side : {Side::Left, Side::Right}) {
         const std::size_t i = side == Side::Left ? 0 : 1;

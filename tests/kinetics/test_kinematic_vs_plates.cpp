@@ -419,5 +419,50 @@ TEST(KinematicVsPlates, OtherMarkerRates) {
         }
 }
 
+// Slower walking than the shared trials': each plate trial played k times slower at its own
+// marker rate (Catmull-Rom interpolation; 1.5 and 2.5 by interpolating to 3 and 5 times the frames
+// and keeping every 2nd), its strides then 1.3 to 3.9 s, against the plates' events moved to the
+// slowed time. The events spread over k times the frames, so the errors are reported in frames of
+// the trial's own time (error / k): a detector that holds keeps them near where they are on the
+// trial itself (strikes median 0.48, worst 1.80; foot offs 0.51, 2.74). Slow motion is not slow
+// walking (a slow walker also shortens its steps), but it is what a fixed speed threshold meets
+// there: before the heel's speed thresholds scaled with the stride (heel_speed_scale), the strikes
+// at 2.5 and 3 times came up to 6.9 frames early, median 2.1 and 3.4. The test asserts the levels
+// measured (docs/events.md, "Slower walking").
+TEST(KinematicVsPlates, SlowerWalkingKeepsTheEvents) {
+    std::map<double, std::array<std::vector<double>, 2>> by_k;  // k -> errors / k (strike, off)
+    for (const std::string& name : kTrials) {
+        GAITCMP_REQUIRE_SHARED(path, name);
+        const Trial full = read_c3d(path);
+        const auto plate = force_plate_events(full).events.events;
+        for (double k : {1.5, 2.0, 2.5, 3.0}) {
+            Trial slow = k == 1.5   ? decimate(upsample(full, 3), 2, 0)
+                         : k == 2.5 ? decimate(upsample(full, 5), 2, 0)
+                                    : upsample(full, static_cast<std::size_t>(k));
+            slow.point_rate_hz = full.point_rate_hz;
+            Loaded l{name, slow, plate};
+            for (auto& e : l.plate) e.time_s = (e.time_s - (full.first_frame - 1) / full.point_rate_hz) * k;
+            const GaitEvents kin = detect_gait_events(l.trial, DetectionMethod::Coordinate);
+            std::string list;
+            for (GaitEventType type : {GaitEventType::FootStrike, GaitEventType::FootOff})
+                for (double x : errors(l, kin, type)) {
+                    list += fmt::format(" {} {:+.1f}", type == GaitEventType::FootStrike ? "FS" : "FO", x);
+                    by_k[k][type == GaitEventType::FootStrike ? 0 : 1].push_back(x / k);
+                }
+            std::printf("%s %g times slower (frames at %g Hz):%s\n", name.c_str(), k, full.point_rate_hz, list.c_str());
+        }
+    }
+    for (const auto& [k, err] : by_k)
+        for (int type = 0; type < 2; ++type) {
+            const auto& e = err[static_cast<std::size_t>(type)];
+            const Spread a = spread(e);
+            std::printf("%g times slower, %s: %zu events, median |error| %.2f frames of the trial's time, worst %.2f\n", k,
+                        type ? "foot off" : "foot strike", e.size(), a.median, a.worst);
+            EXPECT_EQ(e.size(), 12u) << k;
+            EXPECT_LE(a.median, type ? 0.9 : 0.6) << k;
+            EXPECT_LE(a.worst, type ? 3.5 : 1.9) << k;
+        }
+}
+
 }  // namespace
 }  // namespace gaitcmp
