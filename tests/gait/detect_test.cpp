@@ -665,6 +665,42 @@ TEST(Detect, AFootStandingBeforeOrAfterTheWalkMakesNoStrike) {
     EXPECT_LE(moved, 1u);
 }
 
+// Labs export in metres or centimetres as well as millimetres (POINT:UNITS): the shared trials with
+// their markers in m and in cm give the same events, frame for frame, and the same stride lengths
+// in mm, as in the millimetres they were recorded in. Every threshold is in mm, so a unit not
+// converted would lose every event (20 mm prominence on a signal 1000 times smaller).
+TEST(Detect, MarkersInMetresOrCentimetresGiveTheSameEvents) {
+    for (const char* file : {"c3d.org/sample09/PlugInC3D.c3d", "others/Gait.c3d", "pig/PiG_Motion-FlatFoot-Full.c3d",
+                             "others/ADemo1_rewrite_c3d_pc_float.c3d"}) {
+        GAITCMP_REQUIRE_SHARED(path, file);
+        const Trial whole = read_c3d(path);
+        const GaitEvents base = detect_gait_events(whole, DetectionMethod::Coordinate);
+        const auto base_cycles = gait_cycles(whole, base).cycles;
+        ASSERT_GE(base.events.size(), 8u) << file;
+        for (const auto& [unit, k] : {std::pair{"m", 0.001f}, {"cm", 0.1f}}) {
+            Trial t = whole;
+            t.point_units = unit;
+            for (std::size_t m = 0; m < t.point_count(); ++m) {
+                const MarkerView v = whole.marker(m);
+                for (std::size_t f = 0; f < t.frame_count; ++f)
+                    if (v.is_valid(f)) t.set_point(m, f, v.xyz(0, f) * k, v.xyz(1, f) * k, v.xyz(2, f) * k, v.residual[f]);
+            }
+            const GaitEvents ev = detect_gait_events(t, DetectionMethod::Coordinate);
+            ASSERT_EQ(ev.events.size(), base.events.size()) << file << " in " << unit;
+            for (std::size_t i = 0; i < ev.events.size(); ++i) {
+                EXPECT_EQ(ev.events[i].frame_number, base.events[i].frame_number) << file << " in " << unit << ", event " << i;
+                EXPECT_EQ(ev.events[i].type, base.events[i].type) << file << " in " << unit << ", event " << i;
+            }
+            const auto cycles = gait_cycles(t, ev).cycles;
+            ASSERT_EQ(cycles.size(), base_cycles.size()) << file << " in " << unit;
+            for (std::size_t i = 0; i < cycles.size(); ++i) {
+                if (!std::isfinite(base_cycles[i].stride_length_mm)) continue;
+                EXPECT_NEAR(cycles[i].stride_length_mm, base_cycles[i].stride_length_mm, 0.01) << file << " in " << unit;
+            }
+        }
+    }
+}
+
 // A toe marker lost over the 60 ms before a foot off and one frame after it: its data begin again
 // with the tip already lifting, so the lift's start is not in them. The foot off is left out with
 // a warning, rather than put where the rise can first be measured (before: Full's at 266, 3
