@@ -949,8 +949,9 @@ constexpr double kSetOnStrideS[2] = {0.85, 1.3};
 // strides they were set on (kSetOnStrideS), and outside them the ratio of the nearest such stride
 // to this one. A walk k times slower brings the heel down k times slower, and a fixed 50 mm/s
 // (strike_stop_mm_s) finds it "stopped" while it still descends: the shared trials slowed to 2.5
-// and 3 times their duration had strikes 15-20 frames early (6-7 frames of their own rate), 1.4
-// frames median and 5.2 worst with the scale (docs/events.md, "Slower walking").
+// and 3 times their duration had strikes up to 6.9 frames of their own time early, and within 1.84
+// with the scale (docs/forceplates.md, "Slower walking"). Within the range the thresholds stay as
+// set: a scale for every stride moved sample09's first strike from +1.8 to +3.8 frames.
 double heel_speed_scale(double stride_s) {
     return std::clamp(stride_s, kSetOnStrideS[0], kSetOnStrideS[1]) / stride_s;
 }
@@ -1091,6 +1092,71 @@ std::optional<Trial> with_short_gaps_filled(const Trial& trial, const EventMarke
     return filled;
 }
 
+// A foot's tracks and signals (none for a side without its markers), and its strikes before
+// refinement.
+struct Foot {
+    Track heel, toe;
+    std::optional<SideSignals> signals;
+    std::vector<std::size_t> peaks;
+};
+
+std::array<Foot, 2> foot_signals(const Trial& trial, const EventMarkers& m, const Track& pelvis, const Frames& fr,
+                                 const DetectionOptions& o, bool coordinate, double scale) {
+    const auto min_len = static_cast<std::size_t>(std::max(3.0, std::round(o.min_segment_s * trial.point_rate_hz)));
+    std::array<Foot, 2> feet;
+    for (Side side : {Side::Left, Side::Right}) {
+        if (!m.has(side)) continue;
+        Foot& f = feet[side == Side::Left ? 0 : 1];
+        f.heel = track_of(trial, m.heel(side), scale);
+        f.toe = track_of(trial, m.toe(side), scale);
+        f.signals.emplace(coordinate ? coordinate_signals(f.heel, f.toe, pelvis, fr, o, trial.point_rate_hz, min_len)
+                                     : velocity_signals(f.heel, f.toe, fr.up, o, trial.point_rate_hz, min_len));
+        f.peaks = strike_peaks(trial, *f.signals, coordinate, o);
+    }
+    return feet;
+}
+
+// Each side's strikes, into `out`, with their warnings. A side's heel speed thresholds take its
+// stride duration from the strikes before refinement (side_strikes).
+std::array<SideSteps, 2> detect_strikes(const Trial& trial, const std::array<Foot, 2>& feet, const Frames& fr,
+                                        const DetectionOptions& o, bool coordinate, EventOrigin src, GaitEvents& out) {
+    std::array<SideSteps, 2> steps;
+    for (Side side : {Side::Left, Side::Right}) {
+        const std::size_t i = side == Side::Left ? 0 : 1;
+        if (!feet[i].signals) continue;
+        const SideSignals& s = *feet[i].signals;
+        std::vector<std::size_t> cut;
+        auto strikes = side_strikes(trial, s, coordinate, o, median_stride_s(feet[i].peaks, feet[1 - i].peaks, trial.point_rate_hz), cut);
+        for (std::size_t f : cut)
+            out.warnings.push_back(fmt::format("the {} heel is still coming down at frame {}, where its data end (a marker gap or "
+                                               "the recording's end): its strike is not in the data and is left out",
+                                               side_word(side), trial.first_frame + static_cast<int>(f)));
+        keep_swing_events(trial, side, GaitEventType::FootStrike, feet[i].heel, fr, strikes, out.warnings);
+        add_events(out.events, trial, strikes, side, GaitEventType::FootStrike, src);
+        steps[i] = SideSteps{true, strikes, s.ok};
+    }
+    return steps;
+}
+
+// Each side's foot offs, into `out`, with their warnings; the refinement's window takes the side's
+// stride duration from its strikes `steps` and the other foot's.
+void detect_offs(const Trial& trial, const std::array<Foot, 2>& feet, const std::array<SideSteps, 2>& steps, const Frames& fr,
+                 const DetectionOptions& o, bool coordinate, EventOrigin src, GaitEvents& out) {
+    for (Side side : {Side::Left, Side::Right}) {
+        const std::size_t i = side == Side::Left ? 0 : 1;
+        if (!feet[i].signals) continue;
+        const double stride_s = median_stride_s(steps[i].strikes, steps[1 - i].strikes, trial.point_rate_hz);
+        std::vector<std::size_t> cut;
+        auto offs = side_offs(trial, *feet[i].signals, coordinate, stride_s, o, cut);
+        for (std::size_t f : cut)
+            out.warnings.push_back(fmt::format("the {} toe is already lifting at frame {}, where its data begin (a marker gap or "
+                                               "the recording's start): its foot off is not in the data and is left out",
+                                               side_word(side), trial.first_frame + static_cast<int>(f)));
+        keep_swing_events(trial, side, GaitEventType::FootOff, feet[i].toe, fr, offs, out.warnings);
+        add_events(out.events, trial, offs, side, GaitEventType::FootOff, src);
+    }
+}
+
 }  // namespace
 
 GaitEvents detect_gait_events(const Trial& original, DetectionMethod method, const DetectionOptions& o) {
@@ -1115,55 +1181,13 @@ GaitEvents detect_gait_events(const Trial& original, DetectionMethod method, con
 
     report_gaps(trial, m, method, fr, pelvis, pelvis_rebuilt, out.warnings);
 
-    const auto min_len = static_cast<std::size_t>(std::max(3.0, std::round(o.min_segment_s * trial.point_rate_hz)));
-    const EventOrigin src = method == DetectionMethod::Coordinate ? EventOrigin::KinematicCoordinate : EventOrigin::KinematicVelocity;
-    std::array<SideSteps, 2> steps;
-    std::array<std::optional<SideSignals>, 2> signals;
-    std::array<Track, 2> toes;  // each side's toe marker, for its foot offs (keep_swing_events)
     const bool coordinate = method == DetectionMethod::Coordinate;
-    std::array<Track, 2> heels;
-    std::array<std::vector<std::size_t>, 2> peaks;  // each side's strikes before refinement
-    for (Side side : {Side::Left, Side::Right}) {
-        if (!m.has(side)) continue;
-        const std::size_t i = side == Side::Left ? 0 : 1;
-        heels[i] = track_of(trial, m.heel(side), scale);
-        toes[i] = track_of(trial, m.toe(side), scale);
-        const SideSignals& s = signals[i].emplace(coordinate ? coordinate_signals(heels[i], toes[i], pelvis, fr, o, trial.point_rate_hz, min_len)
-                                                             : velocity_signals(heels[i], toes[i], up, o, trial.point_rate_hz, min_len));
-        peaks[i] = strike_peaks(trial, s, coordinate, o);
-    }
+    std::array<Foot, 2> feet = foot_signals(trial, m, pelvis, fr, o, coordinate, scale);
+    const EventOrigin src = coordinate ? EventOrigin::KinematicCoordinate : EventOrigin::KinematicVelocity;
     // The strikes of both feet first: a side's foot-off window takes its stride duration from its
-    // strikes and the other foot's (median_stride_s), as its strikes' speed thresholds take it from
-    // the strikes before refinement.
-    for (Side side : {Side::Left, Side::Right}) {
-        const std::size_t i = side == Side::Left ? 0 : 1;
-        if (!signals[i]) continue;
-        const SideSignals& s = *signals[i];
-        const Track& heel = heels[i];
-        std::vector<std::size_t> cut;
-        auto strikes = side_strikes(trial, s, coordinate, o, median_stride_s(peaks[i], peaks[1 - i], trial.point_rate_hz), cut);
-        for (std::size_t f : cut)
-            out.warnings.push_back(fmt::format("the {} heel is still coming down at frame {}, where its data end (a marker gap or "
-                                               "the recording's end): its strike is not in the data and is left out",
-                                               side_word(side), trial.first_frame + static_cast<int>(f)));
-        keep_swing_events(trial, side, GaitEventType::FootStrike, heel, fr, strikes, out.warnings);
-        add_events(out.events, trial, strikes, side, GaitEventType::FootStrike, src);
-        steps[i] = SideSteps{true, strikes, s.ok};
-    }
-    for (Side side : {Side::Left, Side::Right}) {
-        const std::size_t i = side == Side::Left ? 0 : 1;
-        if (!signals[i]) continue;
-        const SideSignals& s = *signals[i];
-        const double stride_s = median_stride_s(steps[i].strikes, steps[1 - i].strikes, trial.point_rate_hz);
-        std::vector<std::size_t> cut;
-        auto offs = side_offs(trial, s, coordinate, stride_s, o, cut);
-        for (std::size_t f : cut)
-            out.warnings.push_back(fmt::format("the {} toe is already lifting at frame {}, where its data begin (a marker gap or "
-                                               "the recording's start): its foot off is not in the data and is left out",
-                                               side_word(side), trial.first_frame + static_cast<int>(f)));
-        keep_swing_events(trial, side, GaitEventType::FootOff, toes[i], fr, offs, out.warnings);
-        add_events(out.events, trial, offs, side, GaitEventType::FootOff, src);
-    }
+    // strikes and the other foot's (median_stride_s).
+    const std::array<SideSteps, 2> steps = detect_strikes(trial, feet, fr, o, coordinate, src, out);
+    detect_offs(trial, feet, steps, fr, o, coordinate, src, out);
     if (out.events.empty()) explain_no_events(trial, m, up, scale, out);
     drop_one_footed_steps(trial, steps, out);
     gait_detail::sort_events(out.events);
