@@ -419,7 +419,7 @@ void heel_vertical_motion(SideSignals& s, double cutoff_hz, double rate_hz) {
 // small ones are real (ADemo1's HEE and TOE stand 0-5 mm above its force plates' surface); one up
 // to kLevelMm below the floor is a marker on the floor, height 0 (ADemo1's left TOE: -6.4 mm over
 // the whole trial, +0.4 mm over its first 312 frames; a cliff there between 0 and the fallback
-// moved that foot off by 4 frames with where the recording ended). One further below puts the
+// moved that foot off by 3-4 frames with where the recording ended). One further below puts the
 // marker under the floor, and one above 150 mm is no foot marker in stance, so that floor (the lab
 // origin, without plates) is not the one walked on, and `off_marker_height_mm` is used instead.
 double toe_marker_height(const Track& toe, const Frames& fr, const SideSignals& s, const DetectionOptions& o) {
@@ -920,9 +920,9 @@ std::pair<double, double> peak_thresholds(bool coordinate, const DetectionOption
 
 // The heel is still coming down where its data end: from Zeni's frame p its descent runs into the
 // valid stretch's last frame (a gap, or the recording's end), falling there faster than
-// `stop_mm` per frame (strike_stop_mm_s: marker noise on a heel at rest is no descent) over both of
-// the last two frames, and speeding up (it falls more over the last frame than over the one
-// before). The strike is where the landing decelerates the heel (Hreljac & Marshall 2000: the peak
+// `stop_mm` per frame (strike_stop_mm_s, scaled by heel_speed_scale: marker noise on a heel at rest
+// is no descent) over both of the last two frames, and speeding up (it falls more over the last
+// frame than over the one before). The strike is where the landing decelerates the heel (Hreljac & Marshall 2000: the peak
 // of its upward acceleration), which has not begun: the landing is not in the data, so no strike is
 // placed; the refinement would put it on that last frame, 4-5 frames early at a 60 ms gap (on the
 // shared trials' heels 1-4 frames before their strikes the fall grew by 0.1-0.6 mm per frame, at
@@ -943,25 +943,26 @@ std::vector<std::size_t> strike_peaks(const Trial& trial, const SideSignals& s, 
 
 // The stride durations of the walks the heel's speed thresholds were set and tested on: the seven
 // plate trials, from sample10's 0.85 s to -One's 1.3 s.
-constexpr double kSetOnStrideS[2] = {0.85, 1.3};
+constexpr double kShortestSetOnStrideS = 0.85, kLongestSetOnStrideS = 1.3;
 
 // The scale of the heel's speed thresholds for a side whose stride lasts `stride_s`: 1 within the
-// strides they were set on (kSetOnStrideS), and outside them the ratio of the nearest such stride
-// to this one. A walk k times slower brings the heel down k times slower, and a fixed 50 mm/s
-// (strike_stop_mm_s) finds it "stopped" while it still descends: the shared trials slowed to 2.5
-// and 3 times their duration had strikes up to 6.9 frames of their own time early, and within 1.84
-// with the scale (docs/forceplates.md, "Slower walking"). Within the range the thresholds stay as
-// set: a scale for every stride moved sample09's first strike from +1.8 to +3.8 frames.
+// strides they were set on (kShortestSetOnStrideS to kLongestSetOnStrideS), and outside them the
+// ratio of the nearest such stride to this one (with median_stride_s's 0.5-2 s, 0.65 to 1.7). A
+// walk k times slower brings the heel down k times slower, and a fixed 50 mm/s (strike_stop_mm_s)
+// finds it "stopped" while it still descends: the shared trials slowed to 2.5 and 3 times their
+// duration had strikes up to 6.9 frames of their own time early, and within 1.84 with the scale
+// (docs/forceplates.md, "Slower walking"). Within the range the thresholds stay as set: a scale
+// for every stride moved sample09's first strike from +1.8 to +3.8 frames.
 double heel_speed_scale(double stride_s) {
-    return std::clamp(stride_s, kSetOnStrideS[0], kSetOnStrideS[1]) / stride_s;
+    return std::clamp(stride_s, kShortestSetOnStrideS, kLongestSetOnStrideS) / stride_s;
 }
 
-// `cut` receives the last frames of the stretches where a landing was cut off (landing_cut_off).
-// The heel's speed thresholds (strike_contact_mm_s, strike_heel_speed_mm_s, strike_stop_mm_s) are
+// A side's strikes from its `peaks` (strike_peaks), refined by the coordinate method. `cut`
+// receives the last frames of the stretches where a landing was cut off (landing_cut_off). The
+// heel's speed thresholds (strike_contact_mm_s, strike_heel_speed_mm_s, strike_stop_mm_s) are
 // scaled for the side's stride duration `stride_s` (median_stride_s) by heel_speed_scale.
-std::vector<std::size_t> side_strikes(const Trial& trial, const SideSignals& s, bool coordinate, const DetectionOptions& o,
-                                      double stride_s, std::vector<std::size_t>& cut) {
-    auto strikes = strike_peaks(trial, s, coordinate, o);
+std::vector<std::size_t> side_strikes(const Trial& trial, const SideSignals& s, std::vector<std::size_t> strikes,
+                                      bool coordinate, const DetectionOptions& o, double stride_s, std::vector<std::size_t>& cut) {
     if (!coordinate || !(o.strike_refine_window_s > 0)) return strikes;
     const double speed = heel_speed_scale(stride_s);
     const StrikeRefinement r{static_cast<std::size_t>(std::round(o.strike_refine_window_s * trial.point_rate_hz)),
@@ -1006,7 +1007,7 @@ std::vector<std::size_t> side_offs(const Trial& trial, const SideSignals& s, boo
         }
         std::size_t b = p;  // the first frame of p's valid stretch
         while (b > 0 && s.ok[b - 1]) --b;
-        cut.push_back(b);
+        if (cut.empty() || cut.back() != b) cut.push_back(b);
     }
     return refined;
 }
@@ -1092,26 +1093,28 @@ std::optional<Trial> with_short_gaps_filled(const Trial& trial, const EventMarke
     return filled;
 }
 
-// A foot's tracks and signals (none for a side without its markers), and its strikes before
-// refinement.
+// A foot's heel and toe tracks, its signals (none for a side without its markers) and its strikes
+// before refinement (strike_peaks).
 struct Foot {
     Track heel, toe;
     std::optional<SideSignals> signals;
     std::vector<std::size_t> peaks;
 };
 
+// Both feet's tracks, the method's signals and the strikes before refinement.
 std::array<Foot, 2> foot_signals(const Trial& trial, const EventMarkers& m, const Track& pelvis, const Frames& fr,
                                  const DetectionOptions& o, bool coordinate, double scale) {
     const auto min_len = static_cast<std::size_t>(std::max(3.0, std::round(o.min_segment_s * trial.point_rate_hz)));
+    const double rate = trial.point_rate_hz;
     std::array<Foot, 2> feet;
     for (Side side : {Side::Left, Side::Right}) {
         if (!m.has(side)) continue;
-        Foot& f = feet[side == Side::Left ? 0 : 1];
-        f.heel = track_of(trial, m.heel(side), scale);
-        f.toe = track_of(trial, m.toe(side), scale);
-        f.signals.emplace(coordinate ? coordinate_signals(f.heel, f.toe, pelvis, fr, o, trial.point_rate_hz, min_len)
-                                     : velocity_signals(f.heel, f.toe, fr.up, o, trial.point_rate_hz, min_len));
-        f.peaks = strike_peaks(trial, *f.signals, coordinate, o);
+        Foot& foot = feet[side == Side::Left ? 0 : 1];
+        foot.heel = track_of(trial, m.heel(side), scale);
+        foot.toe = track_of(trial, m.toe(side), scale);
+        foot.signals.emplace(coordinate ? coordinate_signals(foot.heel, foot.toe, pelvis, fr, o, rate, min_len)
+                                        : velocity_signals(foot.heel, foot.toe, fr.up, o, rate, min_len));
+        foot.peaks = strike_peaks(trial, *foot.signals, coordinate, o);
     }
     return feet;
 }
@@ -1126,7 +1129,8 @@ std::array<SideSteps, 2> detect_strikes(const Trial& trial, const std::array<Foo
         if (!feet[i].signals) continue;
         const SideSignals& s = *feet[i].signals;
         std::vector<std::size_t> cut;
-        auto strikes = side_strikes(trial, s, coordinate, o, median_stride_s(feet[i].peaks, feet[1 - i].peaks, trial.point_rate_hz), cut);
+        const double stride_s = median_stride_s(feet[i].peaks, feet[1 - i].peaks, trial.point_rate_hz);
+        auto strikes = side_strikes(trial, s, feet[i].peaks, coordinate, o, stride_s, cut);
         for (std::size_t f : cut)
             out.warnings.push_back(fmt::format("the {} heel is still coming down at frame {}, where its data end (a marker gap or "
                                                "the recording's end): its strike is not in the data and is left out",
@@ -1149,8 +1153,8 @@ void detect_offs(const Trial& trial, const std::array<Foot, 2>& feet, const std:
         std::vector<std::size_t> cut;
         auto offs = side_offs(trial, *feet[i].signals, coordinate, stride_s, o, cut);
         for (std::size_t f : cut)
-            out.warnings.push_back(fmt::format("the {} toe is already lifting at frame {}, where its data begin (a marker gap or "
-                                               "the recording's start): its foot off is not in the data and is left out",
+            out.warnings.push_back(fmt::format("the {} toe is already lifting at frame {}, where the foot's data begin (a marker "
+                                               "gap or the recording's start): its foot off is not in the data and is left out",
                                                side_word(side), trial.first_frame + static_cast<int>(f)));
         keep_swing_events(trial, side, GaitEventType::FootOff, feet[i].toe, fr, offs, out.warnings);
         add_events(out.events, trial, offs, side, GaitEventType::FootOff, src);

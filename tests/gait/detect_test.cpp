@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <stdexcept>
 
 #include "gaitcmp/c3d.hpp"
 #include "gaitcmp/cycles.hpp"
@@ -665,37 +666,44 @@ TEST(Detect, AFootStandingBeforeOrAfterTheWalkMakesNoStrike) {
     EXPECT_LE(moved, 1u);
 }
 
-// Labs export in metres or centimetres as well as millimetres (POINT:UNITS): the shared trials with
-// their markers in m and in cm give the same events, frame for frame, and the same stride lengths
-// in mm, as in the millimetres they were recorded in. Every threshold is in mm, so a unit not
-// converted would lose every event (20 mm prominence on a signal 1000 times smaller).
+// Labs export in metres or centimetres as well as millimetres (POINT:UNITS), and FORCE_PLATFORM:
+// CORNERS are in the same unit. The shared plate trials with the whole lab raised by 60 mm (so
+// the floor, from the plates, is not at 0), then with markers and corners in m and in cm, give the
+// same events, frame for frame, and the same stride lengths in mm. Every threshold is in mm: a
+// unit not converted would lose every event (20 mm prominence on a signal 1000 times smaller), and
+// corners not converted would put the floor 60 mm below the feet and move the foot offs.
 TEST(Detect, MarkersInMetresOrCentimetresGiveTheSameEvents) {
-    for (const char* file : {"c3d.org/sample09/PlugInC3D.c3d", "others/Gait.c3d", "pig/PiG_Motion-FlatFoot-Full.c3d",
-                             "others/ADemo1_rewrite_c3d_pc_float.c3d"}) {
+    const auto scaled = [](Trial t, float k, float dz) {
+        for (std::size_t i = 0; i < t.xyz.size(); ++i) t.xyz[i] = (t.xyz[i] + (i % 3 == 2 ? dz : 0.0f)) * k;
+        ParameterGroup* g = t.parameters.group("FORCE_PLATFORM");
+        Parameter* corners = g ? g->find("CORNERS") : nullptr;
+        if (corners == nullptr || corners->floats.empty()) throw std::runtime_error(t.source + ": no float CORNERS");
+        for (std::size_t i = 0; i < corners->floats.size(); ++i) corners->floats[i] = (corners->floats[i] + (i % 3 == 2 ? dz : 0.0f)) * k;
+        return t;
+    };
+    for (const char* file : {"others/Gait.c3d", "pig/PiG_Motion-FlatFoot-Full.c3d", "others/ADemo1_rewrite_c3d_pc_float.c3d"}) {
         GAITCMP_REQUIRE_SHARED(path, file);
-        const Trial whole = read_c3d(path);
+        const Trial whole = scaled(read_c3d(path), 1.0f, 60.0f);
+        ASSERT_EQ(whole.point_units, "mm") << file;
         const GaitEvents base = detect_gait_events(whole, DetectionMethod::Coordinate);
         const auto base_cycles = gait_cycles(whole, base).cycles;
         ASSERT_GE(base.events.size(), 8u) << file;
         for (const auto& [unit, k] : {std::pair{"m", 0.001f}, {"cm", 0.1f}}) {
-            Trial t = whole;
+            const std::string where = fmt::format("{} in {}", file, unit);
+            Trial t = scaled(whole, k, 0.0f);
             t.point_units = unit;
-            for (std::size_t m = 0; m < t.point_count(); ++m) {
-                const MarkerView v = whole.marker(m);
-                for (std::size_t f = 0; f < t.frame_count; ++f)
-                    if (v.is_valid(f)) t.set_point(m, f, v.xyz(0, f) * k, v.xyz(1, f) * k, v.xyz(2, f) * k, v.residual[f]);
-            }
             const GaitEvents ev = detect_gait_events(t, DetectionMethod::Coordinate);
-            ASSERT_EQ(ev.events.size(), base.events.size()) << file << " in " << unit;
+            ASSERT_EQ(ev.events.size(), base.events.size()) << where;
             for (std::size_t i = 0; i < ev.events.size(); ++i) {
-                EXPECT_EQ(ev.events[i].frame_number, base.events[i].frame_number) << file << " in " << unit << ", event " << i;
-                EXPECT_EQ(ev.events[i].type, base.events[i].type) << file << " in " << unit << ", event " << i;
+                EXPECT_EQ(ev.events[i].frame_number, base.events[i].frame_number) << where << ", event " << i;
+                EXPECT_EQ(ev.events[i].type, base.events[i].type) << where << ", event " << i;
             }
             const auto cycles = gait_cycles(t, ev).cycles;
-            ASSERT_EQ(cycles.size(), base_cycles.size()) << file << " in " << unit;
+            ASSERT_EQ(cycles.size(), base_cycles.size()) << where;
             for (std::size_t i = 0; i < cycles.size(); ++i) {
+                EXPECT_EQ(std::isfinite(cycles[i].stride_length_mm), std::isfinite(base_cycles[i].stride_length_mm)) << where;
                 if (!std::isfinite(base_cycles[i].stride_length_mm)) continue;
-                EXPECT_NEAR(cycles[i].stride_length_mm, base_cycles[i].stride_length_mm, 0.01) << file << " in " << unit;
+                EXPECT_NEAR(cycles[i].stride_length_mm, base_cycles[i].stride_length_mm, 0.01) << where;
             }
         }
     }
@@ -729,8 +737,10 @@ TEST(Detect, AFootOffWhoseLiftBeganInAGapIsLeftOutNotPutAfterIt) {
         gaitcmp::testing::hide(t, *t.find_marker(c.marker), first, last);
         const GaitEvents ev = detect_gait_events(t, DetectionMethod::Coordinate);
         EXPECT_EQ(off_near(ev, 8), ev.events.end()) << "placed at " << off_near(ev, 8)->frame_number;
-        const std::string said = fmt::format("the {} toe is already lifting at frame {}, where its data begin", side_word(c.side), last + 1);
-        EXPECT_TRUE(std::any_of(ev.warnings.begin(), ev.warnings.end(), [&](const std::string& w) { return w.find(said) != std::string::npos; }));
+        const std::string said =
+            fmt::format("the {} toe is already lifting at frame {}, where the foot's data begin", side_word(c.side), last + 1);
+        EXPECT_TRUE(std::any_of(ev.warnings.begin(), ev.warnings.end(),
+                                [&](const std::string& w) { return w.find(said) != std::string::npos; }));
         for (const auto& e : base.events) {
             if (e.frame_number >= first - 12 && e.frame_number <= last + 12) continue;
             EXPECT_TRUE(std::any_of(ev.events.begin(), ev.events.end(), [&](const GaitEvent& g) {
@@ -748,7 +758,8 @@ TEST(Detect, AFootOffWhoseLiftBeganInAGapIsLeftOutNotPutAfterIt) {
 // at it, comes 3-4 frames before it; sample09 starting in a stance whose heel still sinks, 6
 // frames after). Before the toe marker's height was taken as 0 up to 10 mm below the floor,
 // ADemo1's left TOE (2nd percentile -6.4 mm over the whole trial, +0.4 mm over its first 312
-// frames) put that foot off 4 frames apart with where the recording ended, 0.5 s from the cut.
+// frames) put that foot off 3-4 frames apart with where the recording ended, 0.5 s from the cut.
+// `recordings` guards the loop itself (every cut was run); `extras` is the level measured.
 TEST(Detect, ARecordingCutAnywhereKeepsItsEvents) {
     const char* files[] = {"c3d.org/sample09/PlugInC3D.c3d", "others/Gait.c3d", "c3d.org/sample10/type-2a.c3d",
                            "pig/PiG_Motion-FlatFoot-One.c3d", "pig/PiG_Motion-FlatFoot-Full.c3d", "pig/PiG_Motion3_FF.c3d",
@@ -784,7 +795,8 @@ TEST(Detect, ARecordingCutAnywhereKeepsItsEvents) {
         const std::size_t n = whole.frame_count;
         const auto step = static_cast<std::size_t>(std::max(1.0, std::round(0.02 * whole.point_rate_hz)));
         const auto reach = static_cast<std::size_t>(1.2 * whole.point_rate_hz);
-        const auto inside = static_cast<int>(std::ceil(0.05 * whole.point_rate_hz)), near_cut = static_cast<int>(std::ceil(0.1 * whole.point_rate_hz));
+        const auto inside = static_cast<int>(std::ceil(0.05 * whole.point_rate_hz));
+        const auto near_cut = static_cast<int>(std::ceil(0.1 * whole.point_rate_hz));
         for (bool at_start : {true, false})
             for (std::size_t s = step; s < reach; s += step) {
                 const Trial t = at_start ? cut(whole, s, n) : cut(whole, 0, n - s);
@@ -794,12 +806,14 @@ TEST(Detect, ARecordingCutAnywhereKeepsItsEvents) {
                 const auto from_cut = [&](int frame) { return at_start ? frame - t.first_frame : t.last_frame() - frame; };
                 for (const auto& q : base.events) {
                     if (q.frame_number - t.first_frame < inside || t.last_frame() - q.frame_number < inside) continue;
-                    EXPECT_LE(nearest(q, ev.events), 2) << where << ": " << side_word(q.side) << " " << to_string(q.type) << " " << q.frame_number;
+                    EXPECT_LE(nearest(q, ev.events), 2)
+                        << where << ": " << side_word(q.side) << " " << to_string(q.type) << " " << q.frame_number;
                 }
                 for (const auto& e : ev.events) {
                     if (nearest(e, base.events) <= 2) continue;
                     ++extras;
-                    EXPECT_LE(from_cut(e.frame_number), near_cut) << where << ": " << side_word(e.side) << " " << to_string(e.type) << " " << e.frame_number;
+                    EXPECT_LE(from_cut(e.frame_number), near_cut)
+                        << where << ": " << side_word(e.side) << " " << to_string(e.type) << " " << e.frame_number;
                 }
             }
     }

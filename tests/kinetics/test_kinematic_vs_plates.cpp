@@ -428,7 +428,7 @@ TEST(KinematicVsPlates, OtherMarkerRates) {
 // walking (a slow walker also shortens its steps), but it is what a fixed speed threshold meets
 // there: before the heel's speed thresholds scaled with the stride (heel_speed_scale), the strikes
 // at 2.5 and 3 times came up to 6.9 frames early, median 2.1 and 3.4. The test asserts the levels
-// measured (docs/events.md, "Slower walking").
+// measured (docs/forceplates.md, "Slower walking").
 TEST(KinematicVsPlates, SlowerWalkingKeepsTheEvents) {
     std::map<double, std::array<std::vector<double>, 2>> by_k;  // k -> errors / k (strike, off)
     for (const std::string& name : kTrials) {
@@ -459,6 +459,7 @@ TEST(KinematicVsPlates, SlowerWalkingKeepsTheEvents) {
             std::printf("%g times slower, %s: %zu events, median |error| %.2f frames of the trial's time, worst %.2f\n", k,
                         type ? "foot off" : "foot strike", e.size(), a.median, a.worst);
             EXPECT_EQ(e.size(), 12u) << k;
+            EXPECT_TRUE(std::all_of(e.begin(), e.end(), [](double x) { return std::isfinite(x); })) << k << ": a plate event missed";
             EXPECT_LE(a.median, type ? 0.9 : 0.6) << k;
             EXPECT_LE(a.worst, type ? 3.5 : 1.9) << k;
         }
