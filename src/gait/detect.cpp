@@ -1119,6 +1119,25 @@ std::array<Foot, 2> foot_signals(const Trial& trial, const EventMarkers& m, cons
     return feet;
 }
 
+// A side's strikes or foot offs `events` into `out`. `cut` holds the frames where an event is not in
+// the data (side_strikes, side_offs), each named in a warning; the events of a foot at rest are left
+// out (keep_swing_events, `marker` the heel for strikes, the toe for foot offs).
+void add_side_events(const Trial& trial, Side side, GaitEventType type, const Track& marker, const Frames& fr,
+                     const std::vector<std::size_t>& cut, EventOrigin src, std::vector<std::size_t>& events, GaitEvents& out) {
+    for (std::size_t f : cut) {
+        const int frame = trial.first_frame + static_cast<int>(f);
+        out.warnings.push_back(type == GaitEventType::FootStrike
+                                   ? fmt::format("the {} heel is still coming down at frame {}, where its data end (a marker gap or "
+                                                 "the recording's end): its strike is not in the data and is left out",
+                                                 side_word(side), frame)
+                                   : fmt::format("the {} toe is already lifting at frame {}, where the foot's data begin (a marker "
+                                                 "gap or the recording's start): its foot off is not in the data and is left out",
+                                                 side_word(side), frame));
+    }
+    keep_swing_events(trial, side, type, marker, fr, events, out.warnings);
+    add_events(out.events, trial, events, side, type, src);
+}
+
 // Each side's strikes, into `out`, with their warnings. A side's heel speed thresholds take its
 // stride duration from the strikes before refinement (side_strikes).
 std::array<SideSteps, 2> detect_strikes(const Trial& trial, const std::array<Foot, 2>& feet, const Frames& fr,
@@ -1131,12 +1150,7 @@ std::array<SideSteps, 2> detect_strikes(const Trial& trial, const std::array<Foo
         std::vector<std::size_t> cut;
         const double stride_s = median_stride_s(feet[i].peaks, feet[1 - i].peaks, trial.point_rate_hz);
         auto strikes = side_strikes(trial, s, feet[i].peaks, coordinate, o, stride_s, cut);
-        for (std::size_t f : cut)
-            out.warnings.push_back(fmt::format("the {} heel is still coming down at frame {}, where its data end (a marker gap or "
-                                               "the recording's end): its strike is not in the data and is left out",
-                                               side_word(side), trial.first_frame + static_cast<int>(f)));
-        keep_swing_events(trial, side, GaitEventType::FootStrike, feet[i].heel, fr, strikes, out.warnings);
-        add_events(out.events, trial, strikes, side, GaitEventType::FootStrike, src);
+        add_side_events(trial, side, GaitEventType::FootStrike, feet[i].heel, fr, cut, src, strikes, out);
         steps[i] = SideSteps{true, strikes, s.ok};
     }
     return steps;
@@ -1152,12 +1166,7 @@ void detect_offs(const Trial& trial, const std::array<Foot, 2>& feet, const std:
         const double stride_s = median_stride_s(steps[i].strikes, steps[1 - i].strikes, trial.point_rate_hz);
         std::vector<std::size_t> cut;
         auto offs = side_offs(trial, *feet[i].signals, coordinate, stride_s, o, cut);
-        for (std::size_t f : cut)
-            out.warnings.push_back(fmt::format("the {} toe is already lifting at frame {}, where the foot's data begin (a marker "
-                                               "gap or the recording's start): its foot off is not in the data and is left out",
-                                               side_word(side), trial.first_frame + static_cast<int>(f)));
-        keep_swing_events(trial, side, GaitEventType::FootOff, feet[i].toe, fr, offs, out.warnings);
-        add_events(out.events, trial, offs, side, GaitEventType::FootOff, src);
+        add_side_events(trial, side, GaitEventType::FootOff, feet[i].toe, fr, cut, src, offs, out);
     }
 }
 
