@@ -55,4 +55,16 @@ std::optional<std::size_t> find_landmark(const Trial& trial, Side side, const La
 // The sacrum marker, by the same rule.
 std::optional<std::size_t> find_sacrum(const Trial& trial);
 
+// The marker that stands for a side's heel where events are found (the event detector, plate
+// events, cycles): the heel marker; when no heel spelling has a valid sample, the lateral malleolus
+// (`ankle` true), which rides on the same rigid hindfoot, 50-80 mm above and in front of the heel
+// (marker sets without a heel marker: c3d.org 561xxa01's "l mall", "l met"; docs/events.md, "No
+// heel marker"); a heel marker without a valid sample when no malleolus has one either; nullopt
+// when neither is in the file.
+struct HeelMarker {
+    std::size_t index = 0;
+    bool ankle = false;
+};
+std::optional<HeelMarker> find_heel_marker(const Trial& trial, Side side);
+
 }  // namespace gaitcmp

@@ -56,9 +56,11 @@ std::optional<int> first_in(const std::vector<int>& v, int lo, int hi) {
     return std::nullopt;
 }
 
-// The heel marker of a side, for stride length; nullopt when the trial has none.
+// The heel marker of a side (or the lateral malleolus standing in for it: find_heel_marker), for
+// stride length; nullopt when the trial has neither.
 std::optional<std::size_t> heel_marker(const Trial& t, Side side) {
-    return find_landmark(t, side, landmarks::kHeel);
+    const auto heel = find_heel_marker(t, side);
+    return heel ? std::optional(heel->index) : std::nullopt;
 }
 
 // The foot's length (gait_detail::foot_length); NaN without its heel or toe marker.

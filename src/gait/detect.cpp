@@ -29,14 +29,30 @@ namespace gaitcmp {
 
 namespace {
 
-// Each side's heel and toe into m; the roles not in the file are added to `missing`.
+// The warning for a side whose lateral malleolus stands in for its heel (find_heel_marker).
+std::string ankle_warning(const Trial& trial, Side side, std::size_t ankle) {
+    const auto heel = find_landmark(trial, side, landmarks::kHeel);
+    const std::string why = heel ? fmt::format("{} has no valid sample", trial.point_labels[*heel])
+                                 : fmt::format("no {} heel marker ({}HEE)", side_word(side), side == Side::Left ? 'L' : 'R');
+    return fmt::format("{}: the lateral malleolus marker {} stands in for it (the {} foot's events are less certain: on the shared "
+                       "trials 2-6 frames off where a heel marker's are within 2; docs/events.md, \"No heel marker\")",
+                       why, trial.point_labels[ankle], side_word(side));
+}
+
+// Each side's heel (or the malleolus standing in for it) and toe into m; the roles not in the file
+// are added to `missing`.
 void find_foot_markers(const Trial& trial, EventMarkers& m, std::vector<std::string>& missing) {
     auto find = [&](std::optional<std::size_t>& slot, Side side, const Landmark& landmark, const char* example) {
         slot = find_landmark(trial, side, landmark);
         if (!slot) missing.push_back(fmt::format("{} {} ({})", side_word(side), landmark.role, example));
     };
-    find(m.left_heel, Side::Left, landmarks::kHeel, "LHEE");
-    find(m.right_heel, Side::Right, landmarks::kHeel, "RHEE");
+    for (Side side : {Side::Left, Side::Right}) {
+        const auto heel = find_heel_marker(trial, side);
+        const char letter = side == Side::Left ? 'L' : 'R';
+        if (!heel) missing.push_back(fmt::format("{} heel ({}HEE, or the lateral malleolus {}ANK)", side_word(side), letter, letter));
+        (side == Side::Left ? m.left_heel : m.right_heel) = heel ? std::optional(heel->index) : std::nullopt;
+        (side == Side::Left ? m.left_heel_is_ankle : m.right_heel_is_ankle) = heel && heel->ankle;
+    }
     find(m.left_toe, Side::Left, landmarks::kToe, "LTOE");
     find(m.right_toe, Side::Right, landmarks::kToe, "RTOE");
 }
@@ -61,6 +77,7 @@ void drop_incomplete_sides(const Trial& trial, EventMarkers& m) {
         if (why.empty()) continue;
         heel.reset();
         toe.reset();
+        (side == Side::Left ? m.left_heel_is_ankle : m.right_heel_is_ankle) = false;
         m.warnings.push_back(fmt::format("{}: the {} foot's events are not detected", why, side_word(side)));
     }
 }
@@ -98,6 +115,8 @@ EventMarkers find_event_markers(const Trial& trial) {
         throw Error(trial.source, "kinematic event detection needs heel, toe and pelvis markers; missing: " + list);
     }
     drop_incomplete_sides(trial, m);
+    for (Side side : {Side::Left, Side::Right})
+        if (m.has(side) && m.heel_is_ankle(side)) m.warnings.push_back(ankle_warning(trial, side, m.heel(side)));
     return m;
 }
 
@@ -439,20 +458,44 @@ double toe_marker_height(const Track& toe, const Frames& fr, const SideSignals& 
 // marker's height above the sole below it (toe_marker_height). The TOE marker itself rises while
 // the foot rolls over its toes (it sits ~7 cm behind the tip), so its own lift says little about
 // the tip's.
+// A lateral malleolus standing in for HEE (find_heel_marker) sits 50-80 mm above the TOE marker,
+// not at its height, so its line to TOE is pitched down towards the toes when the foot is flat. That
+// stance pitch (radians, the median over the frames where the marker is lowest, its lowest 10 %:
+// the foot flat) is taken out of the foot's axis, which then lies along the sole as Plug-in Gait's
+// HEE-TOE does. 0 for a heel marker.
+double stance_pitch(const Track& heel, const Track& toe, const Frames& fr, const SideSignals& s, bool heel_is_ankle) {
+    if (!heel_is_ankle) return 0.0;
+    std::vector<std::pair<double, double>> low;  // (marker height, pitch)
+    for (std::size_t f = 0; f < s.ok.size(); ++f)
+        if (s.ok[f]) {
+            const Vec3 d = toe.p[f] - heel.p[f];
+            low.emplace_back(heel.p[f].dot(fr.up), std::atan2(d.dot(fr.up), d.dot(fr.forward[f])));
+        }
+    if (low.size() < 10) return 0.0;
+    const auto cut = low.begin() + static_cast<std::ptrdiff_t>(low.size() / 10);
+    std::nth_element(low.begin(), cut, low.end());
+    std::vector<double> pitch;
+    for (auto it = low.begin(); it != cut; ++it) pitch.push_back(it->second);
+    return gait_detail::median(pitch);
+}
+
 void toe_tip_signals(SideSignals& s, const Track& heel, const Track& toe, const Frames& fr, const DetectionOptions& o,
-                     double rate_hz) {
+                     double rate_hz, bool heel_is_ankle) {
     const std::size_t n = s.ok.size();
     s.toe_height.assign(n, 0.0);
     s.toe_rise.assign(n, -std::numeric_limits<double>::infinity());
     const double marker_height = toe_marker_height(toe, fr, s, o);
+    const double pitch0 = stance_pitch(heel, toe, fr, s, heel_is_ankle);
     for (std::size_t f = 0; f < n; ++f) {
         if (!s.ok[f]) continue;
         const Vec3 d = toe.p[f] - heel.p[f];
-        const double along = d.dot(fr.forward[f]), up = d.dot(fr.up), len = std::hypot(along, up);
+        const double len = std::hypot(d.dot(fr.forward[f]), d.dot(fr.up));
         if (!(len > 0.0)) {
             s.ok[f] = 0;
             continue;
         }
+        const double pitch = std::atan2(d.dot(fr.up), d.dot(fr.forward[f])) - pitch0;
+        const double along = len * std::cos(pitch), up = len * std::sin(pitch);
         // Axis e1 = (along, up) / len; the sole's normal e2 = (-up, along) / len.
         s.toe_height[f] = toe.p[f].dot(fr.up) + o.off_tip_ahead * up - marker_height * along / len;
     }
@@ -465,7 +508,7 @@ void toe_tip_signals(SideSignals& s, const Track& heel, const Track& toe, const 
 }
 
 SideSignals coordinate_signals(const Track& heel, const Track& toe, const Track& pelvis, const Frames& fr,
-                               const DetectionOptions& o, double rate_hz, std::size_t min_len) {
+                               const DetectionOptions& o, double rate_hz, std::size_t min_len, bool heel_is_ankle) {
     const std::size_t n = heel.p.size();
     SideSignals s{std::vector<double>(n, 0.0), std::vector<double>(n, 0.0), std::vector<std::uint8_t>(n, 0), {}, {}, {}, {}, {}, {}, {}};
     for (std::size_t f = 0; f < n; ++f) {
@@ -511,7 +554,7 @@ SideSignals coordinate_signals(const Track& heel, const Track& toe, const Track&
     s.heel_speed.assign(n, std::numeric_limits<double>::infinity());
     for (std::size_t f = 1; f < n; ++f)
         if (s.ok[f] && s.ok[f - 1]) s.heel_speed[f] = std::abs(velocity[f] - heel_low_speed);
-    toe_tip_signals(s, heel, toe, fr, o, rate_hz);
+    toe_tip_signals(s, heel, toe, fr, o, rate_hz, heel_is_ankle);
     return s;
 }
 
@@ -962,7 +1005,8 @@ double heel_speed_scale(double stride_s) {
 // heel's speed thresholds (strike_contact_mm_s, strike_heel_speed_mm_s, strike_stop_mm_s) are
 // scaled for the side's stride duration `stride_s` (median_stride_s) by heel_speed_scale.
 std::vector<std::size_t> side_strikes(const Trial& trial, const SideSignals& s, std::vector<std::size_t> strikes,
-                                      bool coordinate, const DetectionOptions& o, double stride_s, std::vector<std::size_t>& cut) {
+                                      bool coordinate, const DetectionOptions& o, double stride_s, bool heel_is_ankle,
+                                      std::vector<std::size_t>& cut) {
     if (!coordinate || !(o.strike_refine_window_s > 0)) return strikes;
     const double speed = heel_speed_scale(stride_s);
     const StrikeRefinement r{static_cast<std::size_t>(std::round(o.strike_refine_window_s * trial.point_rate_hz)),
@@ -970,8 +1014,12 @@ std::vector<std::size_t> side_strikes(const Trial& trial, const SideSignals& s, 
                              o.strike_heel_speed_mm_s * speed, o.strike_accel_cutoff_hz > 0, o.strike_stop_mm_s * speed,
                              o.strike_toe_first ? o.off_clearance_mm : 0.0};
     const auto [abs_min, edge_drop] = peak_thresholds(coordinate, o);
-    const auto edge = boundary_strikes(s, strikes, r, event_prominence(s.strike, s.ok, abs_min, o),
-                                       min_distance_frames(trial, o), o.strike_edge_level_mm);
+    // The strike at a stretch's first frame needs the heel's own contact evidence (boundary_strikes):
+    // a malleolus standing in for it keeps descending after the heel lands, until the foot is flat
+    // (561xxa01's by 3-8 mm), so its descent shows no landing still to come.
+    const auto edge = heel_is_ankle ? std::vector<std::size_t>{}
+                                    : boundary_strikes(s, strikes, r, event_prominence(s.strike, s.ok, abs_min, o),
+                                                       min_distance_frames(trial, o), o.strike_edge_level_mm);
     const double stop_mm = r.stop_mm_s / trial.point_rate_hz;
     std::erase_if(strikes, [&](std::size_t p) {
         if (!landing_cut_off(p, s, r, stop_mm)) return false;
@@ -1097,6 +1145,7 @@ std::optional<Trial> with_short_gaps_filled(const Trial& trial, const EventMarke
 // before refinement (strike_peaks).
 struct Foot {
     Track heel, toe;
+    bool heel_is_ankle = false;  // EventMarkers::heel_is_ankle
     std::optional<SideSignals> signals;
     std::vector<std::size_t> peaks;
 };
@@ -1112,7 +1161,8 @@ std::array<Foot, 2> foot_signals(const Trial& trial, const EventMarkers& m, cons
         Foot& foot = feet[side == Side::Left ? 0 : 1];
         foot.heel = track_of(trial, m.heel(side), scale);
         foot.toe = track_of(trial, m.toe(side), scale);
-        foot.signals.emplace(coordinate ? coordinate_signals(foot.heel, foot.toe, pelvis, fr, o, rate, min_len)
+        foot.heel_is_ankle = m.heel_is_ankle(side);
+        foot.signals.emplace(coordinate ? coordinate_signals(foot.heel, foot.toe, pelvis, fr, o, rate, min_len, foot.heel_is_ankle)
                                         : velocity_signals(foot.heel, foot.toe, fr.up, o, rate, min_len));
         foot.peaks = strike_peaks(trial, *foot.signals, coordinate, o);
     }
@@ -1149,7 +1199,7 @@ std::array<SideSteps, 2> detect_strikes(const Trial& trial, const std::array<Foo
         const SideSignals& s = *feet[i].signals;
         std::vector<std::size_t> cut;
         const double stride_s = median_stride_s(feet[i].peaks, feet[1 - i].peaks, trial.point_rate_hz);
-        auto strikes = side_strikes(trial, s, feet[i].peaks, coordinate, o, stride_s, cut);
+        auto strikes = side_strikes(trial, s, feet[i].peaks, coordinate, o, stride_s, feet[i].heel_is_ankle, cut);
         add_side_events(trial, side, GaitEventType::FootStrike, feet[i].heel, fr, cut, src, strikes, out);
         steps[i] = SideSteps{true, strikes, s.ok};
     }

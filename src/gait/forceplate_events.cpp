@@ -27,12 +27,14 @@ namespace {
 struct Foot {
     Side side = Side::Left;
     std::size_t heel = 0, toe = 0;
+    bool heel_is_ankle = false;  // the lateral malleolus stands in for the heel (find_heel_marker)
 };
 
 std::optional<Foot> find_foot(const Trial& trial, Side side) {
-    const auto heel = find_landmark(trial, side, landmarks::kHeel), toe = find_landmark(trial, side, landmarks::kToe);
+    const auto heel = find_heel_marker(trial, side);
+    const auto toe = find_landmark(trial, side, landmarks::kToe);
     if (!heel || !toe) return std::nullopt;
-    return Foot{side, *heel, *toe};
+    return Foot{side, heel->index, *toe, heel->ankle};
 }
 
 // A contact: analog samples [on, off) above the threshold, and its crossing positions (fractional
@@ -112,11 +114,18 @@ struct FootShape {
     Eigen::Vector2d heel, toe, tip;
 };
 
+// How far ahead of the heel marker a lateral malleolus standing in for it can sit, as a share of
+// the heel-to-toe-marker distance: on the shared plate trials' 14 feet, 0.14-0.43 in stance (26-80
+// mm). The foot's outline then starts that far behind the malleolus, the longest foot those feet
+// allow, so a heel past the plate's edge is not taken for one on it.
+constexpr double kMalleolusAheadOfHeel = 0.45;
+
 std::optional<FootShape> foot_shape(const Trial& t, const Foot& foot, std::size_t frame, const PlateFrame& pf,
                                     const ForcePlateEventOptions& o) {
     const auto h = marker_at(t, foot.heel, frame), k = marker_at(t, foot.toe, frame);
     if (!h || !k) return std::nullopt;
     FootShape s{pf.local(*h), pf.local(*k), {}};
+    if (foot.heel_is_ankle) s.heel -= kMalleolusAheadOfHeel / (1 - kMalleolusAheadOfHeel) * (s.toe - s.heel);
     s.tip = s.toe + o.tip_ahead * (s.toe - s.heel);
     return s;
 }
@@ -245,10 +254,18 @@ ForcePlateEvents force_plate_events(const Trial& trial, const ForcePlateEventOpt
     if (trial.analog_samples_per_frame == 0 || !(trial.point_rate_hz > 0) || !(trial.analog_rate_hz > 0))
         throw Error(trial.source, "events from force plates: the file has no analog samples or no rates");
     const auto left = find_foot(trial, Side::Left), right = find_foot(trial, Side::Right);
-    if (!left || !right) throw Error(trial.source, "events from force plates need heel and toe markers of both feet (LHEE LTOE RHEE RTOE)");
+    if (!left || !right)
+        throw Error(trial.source, "events from force plates need heel (or lateral malleolus) and toe markers of both feet "
+                                  "(LHEE LTOE RHEE RTOE)");
     ForcePlateEvents out;
     out.events.source_used = "forceplate";
     out.events.warnings = plates.warnings;
+    for (const Foot& foot : {*left, *right})
+        if (foot.heel_is_ankle)
+            out.events.warnings.push_back(fmt::format("no {} heel marker with a valid sample: the lateral malleolus marker {} stands "
+                                                      "in for it in telling the feet apart (the foot's outline is drawn from it "
+                                                      "as the longest foot the shared trials allow; docs/forceplates.md)",
+                                                      side_word(foot.side), trial.point_labels[foot.heel]));
     for (const auto& p : plates.plates) plate_events(trial, p, {*left, *right}, options, out);
     gait_detail::sort_events(out.events.events);
     for (const auto& s : out.skipped)

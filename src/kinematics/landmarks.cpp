@@ -27,4 +27,13 @@ std::optional<std::size_t> find_landmark(const Trial& trial, Side side, const La
 
 std::optional<std::size_t> find_sacrum(const Trial& trial) { return trial.find_preferred_marker(landmarks::kSacrum); }
 
+std::optional<HeelMarker> find_heel_marker(const Trial& trial, Side side) {
+    const auto heel = find_landmark(trial, side, landmarks::kHeel);
+    if (heel && trial.has_valid_sample(*heel)) return HeelMarker{*heel, false};
+    const auto ankle = find_landmark(trial, side, landmarks::kAnkle);
+    if (ankle && (trial.has_valid_sample(*ankle) || !heel)) return HeelMarker{*ankle, true};
+    if (heel) return HeelMarker{*heel, false};
+    return std::nullopt;
+}
+
 }  // namespace gaitcmp

@@ -410,7 +410,7 @@ fs::path without_marker(const fs::path& from, const std::string& marker, const f
     return path;
 }
 
-// A heel marker lost on one foot: that foot has no events, so its side is left out with a warning
+// A toe marker lost on one foot: that foot has no events, so its side is left out with a warning
 // naming the joints and the file, and the other side is compared exactly as without the loss (its
 // events do not depend on the other foot's markers). Lost on both recordings' opposite feet: no side
 // is left to compare, a clean failure.
@@ -419,7 +419,7 @@ TEST(CompareCli, AFootWithLostMarkersLeavesOutOnlyItsSide) {
     GAITCMP_REQUIRE_SHARED(one, kOne);
     TempDir tmp;
     const fs::path intact = without_marker(full, "", tmp / "intact.c3d");
-    const fs::path no_left = without_marker(full, "LHEE", tmp / "no_left_heel.c3d");
+    const fs::path no_left = without_marker(full, "LTOE", tmp / "no_left_toe.c3d");
     const RunResult r = compare(no_left, one, "-o " + shell_quote((tmp / "out").string()));
     ASSERT_EQ(r.status, 0) << r.err;
     const std::string why = "the left side is not compared (LHip, LKnee, LAnkle): " + no_left.string() +
@@ -459,7 +459,7 @@ TEST(CompareCli, AFootWithLostMarkersLeavesOutOnlyItsSide) {
         EXPECT_EQ(t.err.find("LAnkle, Trunk"), std::string::npos) << t.err;
     }
 
-    const fs::path no_right = without_marker(one, "RHEE", tmp / "no_right_heel.c3d");
+    const fs::path no_right = without_marker(one, "RTOE", tmp / "no_right_toe.c3d");
     fs::create_directories(tmp / "w");
     const RunResult none = compare(no_left, no_right, "-o " + shell_quote((tmp / "w" / "out").string()));
     expect_clean_failure(none, tmp / "w", "no side has a complete gait cycle in both recordings");

@@ -175,15 +175,16 @@ TEST(EventAccuracy, VelocityMethodErrorTable) {
     check_method(DetectionMethod::Velocity, {.every_event_found = false, .no_extra_events = false, .medians = false});
 }
 
-// A marker lost before the trial (FlatFoot Full's LHEE never valid): the left foot is left out with a
-// warning, and the right foot's events and cycles are those of the whole trial, but for double
-// support, which needs the left foot's events (NaN).
+// Markers lost before the trial (FlatFoot Full's LHEE and LANK, the malleolus that would stand in
+// for it, never valid): the left foot is left out with a warning, and the right foot's events and
+// cycles are those of the whole trial, but for double support, which needs the left foot's events
+// (NaN).
 TEST(EventAccuracy, ALostHeelMarkerLeavesOutOnlyItsSide) {
     GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-Full.c3d");
     const Trial full = read_c3d(path);
     Trial t = full;
-    const std::size_t heel = *t.find_marker("LHEE");
-    for (std::size_t f = 0; f < t.frame_count; ++f) t.set_invalid(heel, f);
+    for (const char* label : {"LHEE", "LANK"})
+        for (std::size_t f = 0; f < t.frame_count; ++f) t.set_invalid(*t.find_marker(label), f);
     const GaitEvents both = detect_gait_events(full, DetectionMethod::Coordinate);
     const GaitEvents right = detect_gait_events(t, DetectionMethod::Coordinate);
     std::vector<GaitEvent> expected;
@@ -303,12 +304,47 @@ TEST(EventAccuracy, AStandingTrialIsSaidNotToStep) {
     for (const auto& w : walking.warnings) EXPECT_EQ(w.find("no foot strike"), std::string::npos) << w;
 }
 
-// c3d.org sample04 has Matt:LHEE and Matt:RHEE, but neither has a valid sample: the error names
-// them, instead of "no frame has the pelvis and a heel marker at once".
-TEST(EventAccuracy, HeelsThatAreNeverSeenAreNamed) {
+// c3d.org sample04 (60 Hz) has Matt:LHEE and Matt:RHEE, but neither has a valid sample: the lateral
+// malleoli (Matt:LANK, Matt:RANK) stand in, with a warning, and the events are measured against the
+// file's 8 events and the plates' 4 (docs/events.md, "No heel marker"). Without the malleoli too,
+// the error names the heels, instead of "no frame has the pelvis and a heel marker at once".
+TEST(EventAccuracy, HeelsThatAreNeverSeenGiveWayToTheMalleoli) {
     GAITCMP_REQUIRE_SHARED(path, "c3d.org/sample04/sub_labels.c3d");
+    Trial t = read_c3d(path);
+    const GaitEvents kin = detect_gait_events(t, DetectionMethod::Coordinate);
+    for (const char* side : {"left", "right"}) {
+        const std::string label = side[0] == 'l' ? "Matt:LANK" : "Matt:RANK";
+        EXPECT_TRUE(std::any_of(kin.warnings.begin(), kin.warnings.end(), [&](const std::string& w) {
+            return w.find("the lateral malleolus marker " + label + " stands in for it") != std::string::npos;
+        })) << side;
+    }
+    // |kinematic - reference| of the nearest kinematic event of the same side and type, in frames.
+    const auto misses = [&](const std::vector<GaitEvent>& reference) {
+        std::vector<double> out;
+        for (const auto& r : reference) {
+            double best = 99;
+            for (const auto& k : kin.events)
+                if (k.side == r.side && k.type == r.type)
+                    best = std::min(best, std::abs(k.frame_number - (r.time_s * t.point_rate_hz + 1)));
+            out.push_back(best);
+        }
+        std::sort(out.begin(), out.end());
+        return out;
+    };
+    // Measured: file events 0, 0, 1, 1, 1, 1, 2, 5 frames (the first left strike, 63, found at 68);
+    // plates 1.5, 2.7, 3.5, 4.6 (each kinematic event later than the plate's).
+    const auto file = misses(file_gait_events(t).events);
+    ASSERT_EQ(file.size(), 8u);
+    EXPECT_LE(file[3], 1.0);
+    EXPECT_LE(file.back(), 5.0);
+    const auto plate = misses(force_plate_events(t).events.events);
+    ASSERT_EQ(plate.size(), 4u);
+    EXPECT_LE(plate.back(), 4.7);
+
+    for (const char* label : {"Matt:LANK", "Matt:RANK"})
+        for (std::size_t f = 0; f < t.frame_count; ++f) t.set_invalid(*t.find_marker(label), f);
     try {
-        detect_gait_events(read_c3d(path), DetectionMethod::Coordinate);
+        detect_gait_events(t, DetectionMethod::Coordinate);
         FAIL() << "detected events without heels";
     } catch (const Error& e) {
         EXPECT_EQ(e.problem(), "kinematic event detection needs a foot's heel and toe markers, and Matt:LHEE, Matt:RHEE have no valid sample");

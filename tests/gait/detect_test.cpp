@@ -950,7 +950,7 @@ TEST(Detect, ASideWithoutItsMarkersIsLeftOutAndTheOtherSideDetected) {
             FAIL() << "no side has both markers, yet no error";
         } catch (const Error& e) {
             const std::string what = e.what();
-            EXPECT_NE(what.find("left heel (LHEE)"), std::string::npos) << what;
+            EXPECT_NE(what.find("left heel (LHEE, or the lateral malleolus LANK)"), std::string::npos) << what;
             EXPECT_NE(what.find("right toe (RTOE)"), std::string::npos) << what;
         }
     }

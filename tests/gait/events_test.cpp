@@ -414,14 +414,15 @@ TEST(EventsCli, CyclesReportsTheOtherSideWhenOneHasNoCompleteCycle) {
     EXPECT_NE(r.out.find(" 255 "), std::string::npos) << r.out;  // the middle right stride 255 -> 358
 }
 
-// A heel marker lost before the trial: `cycles` (detecting the events) reports the right side, says
-// once why the left is missing, on stderr and in the JSON's warnings, and exits 0.
+// A heel marker (and the malleolus that would stand in for it) lost before the trial: `cycles`
+// (detecting the events) reports the right side, says once why the left is missing, on stderr and in
+// the JSON's warnings, and exits 0.
 TEST(EventsCli, CyclesWithALostHeelMarkerReportTheOtherFootAndSayWhy) {
     GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-Full.c3d");
     gaitcmp::testing::TempDir dir;
     Trial t = read_c3d(path);
-    const std::size_t heel = *t.find_marker("LHEE");
-    for (std::size_t f = 0; f < t.frame_count; ++f) t.set_invalid(heel, f);
+    for (const char* label : {"LHEE", "LANK"})
+        for (std::size_t f = 0; f < t.frame_count; ++f) t.set_invalid(*t.find_marker(label), f);
     t.events.clear();
     const auto file = dir / "no_left_heel.c3d";
     write_c3d(t, file);
@@ -473,11 +474,23 @@ TEST(EventsCli, CyclesOnATreadmillReportTheBeltAndStridesOverIt) {
     EXPECT_GE(complete, 6);
 }
 
+// c3d.org 561xxa01 has toe ("r met") markers but no heel markers; its malleoli ("r mall") stand in.
+// Without them too, the error names the heel and its stand-in, and not the toe, which is there.
 TEST(EventsCli, MissingMarkersExitWithStatusTwoAndNameThem) {
-    GAITCMP_REQUIRE_SHARED(path, "others/561xxa01_anonym.C3D");  // has "r met" / "l met" but no heel markers
-    const auto r = run(shell_quote(gaitcmp::testing::cli_binary()) + " events " + shell_quote(path.string()) + " --source kinematic");
+    GAITCMP_REQUIRE_SHARED(path, "others/561xxa01_anonym.C3D");
+    const std::string events = shell_quote(gaitcmp::testing::cli_binary()) + " events ";
+    const auto with_malleoli = run(events + shell_quote(path.string()) + " --source kinematic");
+    EXPECT_EQ(with_malleoli.status, 0) << with_malleoli.err;
+    EXPECT_NE(with_malleoli.err.find("no left heel marker (LHEE): the lateral malleolus marker l mall stands in for it"),
+              std::string::npos) << with_malleoli.err;
+    gaitcmp::testing::TempDir dir;
+    Trial t = read_c3d(path);
+    for (const char* label : {"l mall", "r mall", "l ankle", "r ankle"}) t.point_labels[*t.find_marker(label)] = std::string("x ") + label;
+    const auto file = dir / "no_heels.c3d";
+    write_c3d(t, file);
+    const auto r = run(events + shell_quote(file.string()) + " --source kinematic");
     EXPECT_EQ(r.status, 2);
-    EXPECT_NE(r.err.find("left heel (LHEE)"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("left heel (LHEE, or the lateral malleolus LANK)"), std::string::npos) << r.err;
     EXPECT_EQ(r.err.find("left toe"), std::string::npos) << r.err;
 }
 

@@ -19,6 +19,7 @@
 
 #include "gaitcmp/c3d.hpp"
 #include "gaitcmp/events.hpp"
+#include "gaitcmp/landmarks.hpp"
 #include "test_support.hpp"
 
 namespace gaitcmp {
@@ -463,6 +464,65 @@ TEST(KinematicVsPlates, SlowerWalkingKeepsTheEvents) {
             EXPECT_LE(a.median, type ? 0.9 : 0.6) << k;
             EXPECT_LE(a.worst, type ? 3.5 : 1.9) << k;
         }
+}
+
+}  // namespace
+}  // namespace gaitcmp
+
+namespace gaitcmp {
+namespace {
+
+// The trial without its heel markers (their labels changed), as a marker set without them.
+Trial without_heels(Trial t) {
+    for (Side side : {Side::Left, Side::Right})
+        if (const auto heel = find_landmark(t, side, landmarks::kHeel)) t.point_labels[*heel] = "hidden heel";
+    return t;
+}
+
+// The lateral malleolus stands in for a heel marker that is not there (find_heel_marker). On the
+// plate trials with their heels hidden, every plate event is still found, the strikes later than
+// with the heel (the malleolus's descent ends after the heel's landing), the foot offs as close; and
+// every plate event (the feet told apart by the malleolus, its outline the longest foot) is one of
+// the heel's: a contact may be skipped, none is taken that the heel's outline puts on an edge.
+TEST(KinematicVsPlates, TheMalleolusStandsInForAHiddenHeel) {
+    std::vector<double> strikes, offs;
+    std::size_t plate_events = 0, heel_plate_events = 0;
+    for (const auto& name : kTrials) {
+        GAITCMP_REQUIRE_SHARED(path, name);
+        const Loaded l{name, without_heels(read_c3d(path)), force_plate_events(read_c3d(path)).events.events};
+        const GaitEvents kin = detect_gait_events(l.trial, DetectionMethod::Coordinate);
+        EXPECT_TRUE(std::any_of(kin.warnings.begin(), kin.warnings.end(), [](const std::string& w) {
+            return w.find("the lateral malleolus marker") != std::string::npos;
+        })) << name;
+        std::string list;
+        for (auto type : {GaitEventType::FootStrike, GaitEventType::FootOff})
+            for (double e : errors(l, kin, type)) {
+                (type == GaitEventType::FootStrike ? strikes : offs).push_back(e);
+                list += fmt::format(" {}{:+.1f}", type == GaitEventType::FootStrike ? "FS" : "FO", e);
+            }
+        std::printf("%s without heels: errors against the plates (frames):%s\n", name.c_str(), list.c_str());
+        // Every plate event with the malleolus is one of the heel's: same side, type and time.
+        const auto plate = force_plate_events(l.trial).events.events;
+        for (const auto& p : plate)
+            EXPECT_TRUE(std::any_of(l.plate.begin(), l.plate.end(), [&](const GaitEvent& h) {
+                return h.side == p.side && h.type == p.type && h.time_s == p.time_s;
+            })) << name << " " << p.time_s;
+        plate_events += plate.size();
+        heel_plate_events += l.plate.size();
+    }
+    std::printf("plate events with the malleolus: %zu of the heel's %zu\n", plate_events, heel_plate_events);
+    EXPECT_GE(plate_events, 16u);
+    const auto fs = spread(strikes), fo = spread(offs);
+    std::printf("without heels: foot strikes median |error| %.2f, worst %.2f; foot offs %.2f, %.2f frames\n", fs.median,
+                fs.worst, fo.median, fo.worst);
+    // Measured (docs/events.md, "No heel marker"): strikes median 1.80, worst 3.91 (ADemo1, 200 Hz:
+    // 20 ms), every one later than the plate's; foot offs median 0.64, worst 2.01. With the heel:
+    // 0.48 / 1.80 and 0.51 / 2.74. The malleolus's outline keeps 16 of the 24 plate events.
+    EXPECT_EQ(strikes.size(), 12u);
+    EXPECT_LE(fs.median, 1.85);
+    EXPECT_LE(fs.worst, 4.0);
+    EXPECT_LE(fo.median, 0.65);
+    EXPECT_LE(fo.worst, 2.1);
 }
 
 }  // namespace
