@@ -57,8 +57,8 @@ std::optional<std::size_t> find_sacrum(const Trial& trial);
 
 // The marker that stands for a side's heel where events are found (the event detector, plate
 // events, cycles): the heel marker; when no heel spelling has a valid sample, the lateral malleolus
-// (`ankle` true), which rides on the same rigid hindfoot, 50-80 mm above and in front of the heel
-// (marker sets without a heel marker: c3d.org 561xxa01's "l mall", "l met"; docs/events.md, "No
+// (`ankle` true), which rides on the same rigid hindfoot, higher than the heel and 26-80 mm in
+// front of it on the shared trials (marker sets without a heel marker: c3d.org 561xxa01's "l mall", "l met"; docs/events.md, "No
 // heel marker"); a heel marker without a valid sample when no malleolus has one either; nullopt
 // when neither is in the file.
 struct HeelMarker {

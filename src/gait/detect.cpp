@@ -451,18 +451,14 @@ double toe_marker_height(const Track& toe, const Frames& fr, const SideSignals& 
     return h >= -kLevelMm && h <= 150.0 ? std::max(h, 0.0) : o.off_marker_height_mm;
 }
 
-// The toe tip, unfiltered like the heel (its lift-off is a change of slope a low-pass filter would
-// smear). It is where the foot last touches the floor, but no marker is there: it is placed on the
-// foot's sagittal axis from HEE to TOE (one rigid segment; Plug-in Gait puts both markers at the
-// same height above the sole), `off_tip_ahead` HEE-TOE distances ahead of TOE, and the TOE
-// marker's height above the sole below it (toe_marker_height). The TOE marker itself rises while
-// the foot rolls over its toes (it sits ~7 cm behind the tip), so its own lift says little about
-// the tip's.
-// A lateral malleolus standing in for HEE (find_heel_marker) sits 50-80 mm above the TOE marker,
-// not at its height, so its line to TOE is pitched down towards the toes when the foot is flat. That
-// stance pitch (radians, the median over the frames where the marker is lowest, its lowest 10 %:
-// the foot flat) is taken out of the foot's axis, which then lies along the sole as Plug-in Gait's
-// HEE-TOE does. 0 for a heel marker.
+// The pitch of a lateral malleolus's line to TOE when the foot is flat (radians; the median over the
+// frames where the malleolus is lowest, its lowest 10 %), for a malleolus standing in for HEE
+// (find_heel_marker): it does not sit at TOE's height above the sole, as Plug-in Gait's HEE does,
+// so that line is pitched (from 5 degrees up to 16 down towards the toes on the shared trials'
+// feet). The pitch is taken out of the foot's axis (toe_tip_signals), which then lies along the
+// sole. 0 for a heel marker: taking out HEE-TOE's own pitch (over the frames where heel and toe are
+// lowest together; sample09's left, 12 degrees up, is the one foot beyond 3.3) left that foot off
+// 2.7 frames late and moved PiG Motion3_FF's left one a frame later.
 double stance_pitch(const Track& heel, const Track& toe, const Frames& fr, const SideSignals& s, bool heel_is_ankle) {
     if (!heel_is_ankle) return 0.0;
     std::vector<std::pair<double, double>> low;  // (marker height, pitch)
@@ -479,6 +475,13 @@ double stance_pitch(const Track& heel, const Track& toe, const Frames& fr, const
     return gait_detail::median(pitch);
 }
 
+// The toe tip, unfiltered like the heel (its lift-off is a change of slope a low-pass filter would
+// smear). It is where the foot last touches the floor, but no marker is there: it is placed on the
+// foot's sagittal axis from HEE to TOE (one rigid segment; Plug-in Gait puts both markers at the
+// same height above the sole), `off_tip_ahead` HEE-TOE distances ahead of TOE, and the TOE
+// marker's height above the sole below it (toe_marker_height). The TOE marker itself rises while
+// the foot rolls over its toes (it sits ~7 cm behind the tip), so its own lift says little about
+// the tip's.
 void toe_tip_signals(SideSignals& s, const Track& heel, const Track& toe, const Frames& fr, const DetectionOptions& o,
                      double rate_hz, bool heel_is_ankle) {
     const std::size_t n = s.ok.size();
