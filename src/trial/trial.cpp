@@ -4,6 +4,9 @@
 #include <cctype>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <unordered_map>
+#include <vector>
 
 #include "gaitcmp/error.hpp"
 
@@ -81,11 +84,48 @@ bool Trial::has_valid_sample(std::size_t m) const {
 }
 
 namespace {
+// What find_marker's loosest pass compares: the label without its subject prefix, trimmed, in upper
+// case (iequals's rule).
+std::string loose_key(std::string_view label) {
+    std::string_view s = without_subject(label);
+    while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
+    while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
+    std::string key(s);
+    for (char& c : key) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    return key;
+}
+
+// find_marker for every alternative in one pass over the labels, so that a file declaring 65535
+// points costs one pass per role, not one per spelling: each label is matched to the alternatives
+// with its loose key, and find_marker's order (exact, then case-insensitive, then without the
+// subject prefix; the first label of each) picks among those labels.
+template <class Labels>
+std::vector<std::optional<std::size_t>> find_all(const Trial& t, const Labels& alternatives) {
+    std::unordered_map<std::string, std::vector<std::size_t>> by_key;  // key -> alternatives
+    for (std::size_t a = 0; a < std::size(alternatives); ++a) by_key[loose_key(alternatives[a])].push_back(a);
+    struct Match {
+        std::optional<std::size_t> exact, loose, stripped;
+    };
+    std::vector<Match> m(std::size(alternatives));
+    for (std::size_t i = 0; i < t.point_labels.size(); ++i) {
+        const auto it = by_key.find(loose_key(t.point_labels[i]));
+        if (it == by_key.end()) continue;
+        for (std::size_t a : it->second) {
+            const std::string_view alt = alternatives[a], label = t.point_labels[i];
+            if (!m[a].exact && label == alt) m[a].exact = i;
+            if (!m[a].loose && loose_equal(label, alt)) m[a].loose = i;
+            if (!m[a].stripped) m[a].stripped = i;
+        }
+    }
+    std::vector<std::optional<std::size_t>> out;
+    for (const Match& x : m) out.push_back(x.exact ? x.exact : x.loose ? x.loose : x.stripped);
+    return out;
+}
+
 template <class Labels>
 std::optional<std::size_t> preferred(const Trial& t, const Labels& alternatives) {
     std::optional<std::size_t> first_present;
-    for (const auto& a : alternatives) {
-        const auto i = t.find_marker(a);
+    for (const auto& i : find_all(t, alternatives)) {
         if (!i) continue;
         if (t.has_valid_sample(*i)) return i;
         if (!first_present) first_present = i;

@@ -138,6 +138,31 @@ TEST(Trial, PreferredMarkerFallsBackFromOneNeverSeen) {
     EXPECT_EQ(t.find_preferred_marker(sacrum), 0u);
 }
 
+// find_preferred_marker matches all spellings in one pass over the labels; it must pick what
+// find_marker picks for each spelling: the exact label, else the first equal ignoring case and
+// blanks, else the first equal without a subject prefix; and the first spelling seen wins.
+TEST(Trial, PreferredMarkerPicksWhatFindMarkerPicks) {
+    Trial t;
+    t.point_rate_hz = 100;
+    t.frame_count = 1;
+    t.point_labels = {"A:lhee", " lhee ", "LHEE", "B:LHEE", "lheel", "X:Y:LTOE", "ltoe"};
+    t.allocate_points();
+    for (std::size_t m = 0; m < t.point_labels.size(); ++m) t.set_point(m, 0, 0, 0, 0);
+    const auto pick = [&](std::vector<std::string_view> a) { return t.find_preferred_marker(a); };
+    EXPECT_EQ(pick({"LHEE"}), 2u);       // exact, though two labels match loosely before it
+    EXPECT_EQ(pick({"Lhee"}), 1u);       // case and blanks: " lhee " comes before "LHEE"
+    EXPECT_EQ(pick({"b:lhee"}), 3u);     // case-insensitive with its subject
+    EXPECT_EQ(pick({"C:LHEE"}), 0u);     // without the subjects: the first label
+    EXPECT_EQ(pick({"LTOE"}), 6u);       // "ltoe" is equal ignoring case; X:Y:LTOE only without its prefix
+    EXPECT_EQ(pick({"Z:LTOE"}), 5u);
+    EXPECT_EQ(pick({"RHEE", "LHEEL", "LHEE"}), 4u);  // the first spelling present, not the first label
+    EXPECT_EQ(pick({"RHEE", "C:RHEE"}), std::nullopt);
+    for (std::string_view a : {"LHEE", "Lhee", "b:lhee", "C:LHEE", "LTOE", "Z:LTOE", "lheel"})
+        EXPECT_EQ(pick({a}), t.find_marker(a)) << a;
+    t.set_invalid(4, 0);
+    EXPECT_EQ(pick({"RHEE", "LHEEL", "LHEE"}), 2u);  // LHEEL never seen: the next spelling
+}
+
 }  // namespace
 }  // namespace gaitcmp
 
