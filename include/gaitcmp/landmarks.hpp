@@ -57,10 +57,11 @@ std::optional<std::size_t> find_sacrum(const Trial& trial);
 
 // The marker that stands for a side's heel where events are found (the event detector, plate
 // events, cycles): the heel marker; when no heel spelling has a valid sample, the lateral malleolus
-// (`ankle` true), which rides on the same rigid hindfoot, higher than the heel and 26-80 mm in
-// front of it on the shared trials (marker sets without a heel marker: c3d.org 561xxa01's "l mall", "l met"; docs/events.md, "No
-// heel marker"); a heel marker without a valid sample when no malleolus has one either; nullopt
-// when neither is in the file.
+// (`ankle` true): on the shank, but close to the ankle's flexion axis, so it moves nearly as a point
+// of the foot; higher than the heel and 26-80 mm in front of it on the shared trials (marker sets
+// without a heel marker: c3d.org 561xxa01's "l mall", "l met"; docs/events.md, "No
+// heel marker"); else the heel marker, never seen, or without one in the file the malleolus,
+// never seen (`ankle` true); nullopt when neither is in the file.
 struct HeelMarker {
     std::size_t index = 0;
     bool ankle = false;

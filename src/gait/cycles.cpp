@@ -324,6 +324,10 @@ GaitCycles gait_cycles(const Trial& trial, const GaitEvents& events) {
                                                ev.fs.size(), ev.fo.size()));
         else if (!heel)
             out.warnings.push_back(fmt::format("no {} heel marker: stride length and speed are unknown", side_word(side)));
+        else if (const auto h = find_heel_marker(trial, side); h && h->ankle && trial.has_valid_sample(h->index))
+            out.warnings.push_back(fmt::format("no {} heel marker with a valid sample: stride length and speed are measured at the "
+                                               "ankle marker {} (lateral malleolus)",
+                                               side_word(side), trial.point_labels[h->index]));
         out.cycles.insert(out.cycles.end(), side_cycles.begin(), side_cycles.end());
     }
     return out;

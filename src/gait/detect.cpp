@@ -34,8 +34,9 @@ std::string ankle_warning(const Trial& trial, Side side, std::size_t ankle) {
     const auto heel = find_landmark(trial, side, landmarks::kHeel);
     const std::string why = heel ? fmt::format("{} has no valid sample", trial.point_labels[*heel])
                                  : fmt::format("no {} heel marker ({}HEE)", side_word(side), side == Side::Left ? 'L' : 'R');
-    return fmt::format("{}: the lateral malleolus marker {} stands in for it (the {} foot's events are less certain: on the shared "
-                       "trials 2-6 frames off where a heel marker's are within 2; docs/events.md, \"No heel marker\")",
+    return fmt::format("{}: the ankle marker {} (lateral malleolus) stands in for it (the {} foot's events are less certain: on "
+                       "the shared trials its strikes are up to 6 frames off, where a heel marker's are within 2-3; docs/events.md, "
+                       "\"No heel marker\")",
                        why, trial.point_labels[ankle], side_word(side));
 }
 
@@ -71,7 +72,8 @@ void drop_incomplete_sides(const Trial& trial, EventMarkers& m) {
         const char letter = side == Side::Left ? 'L' : 'R';
         if (!heel && !toe) why = fmt::format("no {} heel or toe marker ({}HEE, {}TOE)", side_word(side), letter, letter);
         else if (!heel || !toe)
-            why = fmt::format("no {} {} marker ({}{})", side_word(side), heel ? "toe" : "heel", letter, heel ? "TOE" : "HEE");
+            why = heel ? fmt::format("no {} toe marker ({}TOE)", side_word(side), letter)
+                       : fmt::format("no {} heel marker ({}HEE, or the lateral malleolus {}ANK)", side_word(side), letter, letter);
         else if (other_seen && !(seen(heel) && seen(toe)))
             why = fmt::format("{} has no valid sample", trial.point_labels[seen(heel) ? *toe : *heel]);
         if (why.empty()) continue;
@@ -492,13 +494,17 @@ void toe_tip_signals(SideSignals& s, const Track& heel, const Track& toe, const 
     for (std::size_t f = 0; f < n; ++f) {
         if (!s.ok[f]) continue;
         const Vec3 d = toe.p[f] - heel.p[f];
-        const double len = std::hypot(d.dot(fr.forward[f]), d.dot(fr.up));
+        const double len = std::hypot(d.dot(fr.forward[f]), d.dot(fr.up));  // the pitch turns the axis, not its length
         if (!(len > 0.0)) {
             s.ok[f] = 0;
             continue;
         }
-        const double pitch = std::atan2(d.dot(fr.up), d.dot(fr.forward[f])) - pitch0;
-        const double along = len * std::cos(pitch), up = len * std::sin(pitch);
+        double along = d.dot(fr.forward[f]), up = d.dot(fr.up);
+        if (pitch0 != 0.0) {
+            const double pitch = std::atan2(up, along) - pitch0;
+            along = len * std::cos(pitch);
+            up = len * std::sin(pitch);
+        }
         // Axis e1 = (along, up) / len; the sole's normal e2 = (-up, along) / len.
         s.toe_height[f] = toe.p[f].dot(fr.up) + o.off_tip_ahead * up - marker_height * along / len;
     }

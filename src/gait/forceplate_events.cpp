@@ -261,10 +261,11 @@ ForcePlateEvents force_plate_events(const Trial& trial, const ForcePlateEventOpt
     out.events.source_used = "forceplate";
     out.events.warnings = plates.warnings;
     for (const Foot& foot : {*left, *right})
-        if (foot.heel_is_ankle)
-            out.events.warnings.push_back(fmt::format("no {} heel marker with a valid sample: the lateral malleolus marker {} stands "
-                                                      "in for it in telling the feet apart (the foot's outline is drawn from it "
-                                                      "as the longest foot the shared trials allow; docs/forceplates.md)",
+        if (foot.heel_is_ankle && trial.has_valid_sample(foot.heel))
+            out.events.warnings.push_back(fmt::format("no {} heel marker with a valid sample: the ankle marker {} (lateral "
+                                                      "malleolus) stands in for it in telling the feet apart (the foot's outline "
+                                                      "is drawn from it as the longest foot the shared trials allow; "
+                                                      "docs/forceplates.md)",
                                                       side_word(foot.side), trial.point_labels[foot.heel]));
     for (const auto& p : plates.plates) plate_events(trial, p, {*left, *right}, options, out);
     gait_detail::sort_events(out.events.events);

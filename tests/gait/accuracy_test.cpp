@@ -315,7 +315,7 @@ TEST(EventAccuracy, HeelsThatAreNeverSeenGiveWayToTheMalleoli) {
     for (const char* side : {"left", "right"}) {
         const std::string label = side[0] == 'l' ? "Matt:LANK" : "Matt:RANK";
         EXPECT_TRUE(std::any_of(kin.warnings.begin(), kin.warnings.end(), [&](const std::string& w) {
-            return w.find("the lateral malleolus marker " + label + " stands in for it") != std::string::npos;
+            return w.find("the ankle marker " + label + " (lateral malleolus) stands in for it") != std::string::npos;
         })) << side;
     }
     // |kinematic - reference| of the nearest kinematic event of the same side and type, in frames.

@@ -481,7 +481,7 @@ TEST(EventsCli, MissingMarkersExitWithStatusTwoAndNameThem) {
     const std::string events = shell_quote(gaitcmp::testing::cli_binary()) + " events ";
     const auto with_malleoli = run(events + shell_quote(path.string()) + " --source kinematic");
     EXPECT_EQ(with_malleoli.status, 0) << with_malleoli.err;
-    EXPECT_NE(with_malleoli.err.find("no left heel marker (LHEE): the lateral malleolus marker l mall stands in for it"),
+    EXPECT_NE(with_malleoli.err.find("no left heel marker (LHEE): the ankle marker l mall (lateral malleolus) stands in for it"),
               std::string::npos) << with_malleoli.err;
     gaitcmp::testing::TempDir dir;
     Trial t = read_c3d(path);

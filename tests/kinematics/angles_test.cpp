@@ -13,6 +13,7 @@
 #include "gaitcmp/export.hpp"
 #include "gaitcmp/c3d.hpp"
 #include "gaitcmp/filters.hpp"
+#include "gaitcmp/landmarks.hpp"
 #include "gaitcmp/markerset.hpp"
 #include "gaitcmp/synth.hpp"
 #include "test_support.hpp"
@@ -294,6 +295,33 @@ TEST(Validation, PigSagittalTracksViconSagittalAngles) {
 
 namespace gaitcmp {
 namespace {
+
+// The heel where events are found (find_heel_marker): the heel marker when it was ever seen, else
+// a lateral malleolus that was, else the heel marker (never seen), else a malleolus never seen.
+TEST(MarkerFinding, TheMalleolusStandsInOnlyForAHeelNeverSeen) {
+    Trial t;
+    t.frame_count = 2;
+    t.point_labels = {"LHEE", "LANK", "R MALL", "RANK"};
+    t.allocate_points();
+    const auto heel = [&](Side side) { return find_heel_marker(t, side); };
+    ASSERT_TRUE(heel(Side::Left));  // nothing seen: the heel marker itself
+    EXPECT_EQ(heel(Side::Left)->index, 0u);
+    EXPECT_FALSE(heel(Side::Left)->ankle);
+    ASSERT_TRUE(heel(Side::Right));  // no heel at all: the first malleolus spelling, though never seen
+    EXPECT_EQ(heel(Side::Right)->index, 3u);
+    EXPECT_TRUE(heel(Side::Right)->ankle);
+    t.set_point(1, 0, 0, 0, 0);  // LANK seen, LHEE not
+    EXPECT_EQ(heel(Side::Left)->index, 1u);
+    EXPECT_TRUE(heel(Side::Left)->ankle);
+    t.set_point(0, 1, 0, 0, 0);  // LHEE seen once: it is the heel again
+    EXPECT_EQ(heel(Side::Left)->index, 0u);
+    EXPECT_FALSE(heel(Side::Left)->ankle);
+    t.set_point(2, 1, 0, 0, 0);  // "R MALL" seen, RANK not: the seen spelling
+    EXPECT_EQ(heel(Side::Right)->index, 2u);
+    t.point_labels = {"LTOE"};
+    t.allocate_points();
+    EXPECT_FALSE(heel(Side::Left));
+}
 
 // The one marker-finding rule (Trial::find_marker): exact, then case and blanks, then without a
 // subject prefix; and among alternatives, the first that was ever seen.

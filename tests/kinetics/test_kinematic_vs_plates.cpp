@@ -492,7 +492,7 @@ TEST(KinematicVsPlates, TheMalleolusStandsInForAHiddenHeel) {
         const Loaded l{name, without_heels(read_c3d(path)), force_plate_events(read_c3d(path)).events.events};
         const GaitEvents kin = detect_gait_events(l.trial, DetectionMethod::Coordinate);
         EXPECT_TRUE(std::any_of(kin.warnings.begin(), kin.warnings.end(), [](const std::string& w) {
-            return w.find("the lateral malleolus marker") != std::string::npos;
+            return w.find("(lateral malleolus) stands in") != std::string::npos;
         })) << name;
         std::string list;
         for (auto type : {GaitEventType::FootStrike, GaitEventType::FootOff})
@@ -519,6 +519,7 @@ TEST(KinematicVsPlates, TheMalleolusStandsInForAHiddenHeel) {
     // 20 ms), every one later than the plate's; foot offs median 0.64, worst 2.01. With the heel:
     // 0.48 / 1.80 and 0.51 / 2.74. The malleolus's outline keeps 16 of the 24 plate events.
     EXPECT_EQ(strikes.size(), 12u);
+    for (double e : strikes) EXPECT_GT(e, 0.0);  // every strike later than the plate's
     EXPECT_LE(fs.median, 1.85);
     EXPECT_LE(fs.worst, 4.0);
     EXPECT_LE(fo.median, 0.65);
