@@ -465,6 +465,30 @@ TEST(CompareCli, AFootWithLostMarkersLeavesOutOnlyItsSide) {
     expect_clean_failure(none, tmp / "w", "no side has a complete gait cycle in both recordings");
 }
 
+// A heel marker lost on one foot, its lateral malleolus seen: the malleolus stands in for the events
+// (docs/events.md, "No heel marker"), so that side's hip and knee are still compared, with the
+// warning, on a cycle within 2 frames of the one Nexus marked (L FS 203 -> 306); its ankle angle
+// (heel to toe, the paper's foot) has no value and is left out, with a warning.
+TEST(CompareCli, AHeelLostWithItsMalleolusSeenIsStillCompared) {
+    GAITCMP_REQUIRE_SHARED(full, kFull);
+    GAITCMP_REQUIRE_SHARED(one, kOne);
+    TempDir tmp;
+    const fs::path no_left = without_marker(full, "LHEE", tmp / "no_left_heel.c3d");
+    const RunResult r = compare(no_left, one, "-o " + shell_quote((tmp / "out").string()));
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.err.find("LHEE has no valid sample: the ankle marker LANK (lateral malleolus) stands in for it"), std::string::npos)
+        << r.err;
+    EXPECT_NE(r.err.find("LAnkle is not compared: it has no value in " + no_left.string()), std::string::npos) << r.err;
+    const json s = json::parse(read_text(tmp / "out" / "summary.json"));
+    std::set<std::string> joints;
+    for (const auto& [name, _] : s["joints"].items()) joints.insert(name);
+    EXPECT_EQ(joints, (std::set<std::string>{"LHip", "LKnee", "RHip", "RKnee", "RAnkle"}));
+    const auto& left = s["recordings"][0]["cycles"]["left"];
+    ASSERT_EQ(left.size(), 1u) << left.dump();
+    EXPECT_LE(std::abs(left[0]["start_frame"].get<int>() - 203), 2) << left.dump();
+    EXPECT_LE(std::abs(left[0]["end_frame"].get<int>() - 306), 2) << left.dump();
+}
+
 // A recording without one leg's markers at all (never placed: the labels are not in the file) is
 // compared on the other with --side: the left angles are not computed, so their markers are not
 // asked for. The right side's numbers equal the intact file's --side right comparison.
