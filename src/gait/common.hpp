@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "gaitcmp/events.hpp"
@@ -15,6 +16,11 @@ std::string squash(std::string_view s);
 // The median (mean of the middle two for an even count; Boost.Math's); NaN when empty. Reorders v
 // in place (a by-value copy trips GCC 12's -Wfree-nonheap-object false positive).
 double median(std::vector<double>& v);
+
+// The median of the values of `samples` (key, value) over its lowest tenth by key (the frames where
+// a marker is lowest: its foot on the floor); `fallback` with fewer than 10 samples. Reorders
+// samples in place.
+double median_where_lowest(std::vector<std::pair<double, double>>& samples, double fallback);
 
 // A foot's length as its markers give it: the median heel-to-toe marker distance over the frames
 // with both (file units); NaN when no frame has both.

@@ -469,12 +469,7 @@ double stance_pitch(const Track& heel, const Track& toe, const Frames& fr, const
             const Vec3 d = toe.p[f] - heel.p[f];
             low.emplace_back(heel.p[f].dot(fr.up), std::atan2(d.dot(fr.up), d.dot(fr.forward[f])));
         }
-    if (low.size() < 10) return 0.0;
-    const auto cut = low.begin() + static_cast<std::ptrdiff_t>(low.size() / 10);
-    std::nth_element(low.begin(), cut, low.end());
-    std::vector<double> pitch;
-    for (auto it = low.begin(); it != cut; ++it) pitch.push_back(it->second);
-    return gait_detail::median(pitch);
+    return gait_detail::median_where_lowest(low, 0.0);
 }
 
 // The toe tip, unfiltered like the heel (its lift-off is a change of slope a low-pass filter would
@@ -552,14 +547,7 @@ SideSignals coordinate_signals(const Track& heel, const Track& toe, const Track&
             velocity[f] = (heel.p[f] - heel.p[f - 1]).dot(fr.forward[f]) * rate_hz;
             low.emplace_back(s.heel_height[f], velocity[f]);
         }
-    double heel_low_speed = 0.0;
-    if (low.size() >= 10) {
-        const auto cut = low.begin() + static_cast<std::ptrdiff_t>(low.size() / 10);
-        std::nth_element(low.begin(), cut, low.end());
-        std::vector<double> v;
-        for (auto it = low.begin(); it != cut; ++it) v.push_back(it->second);
-        heel_low_speed = gait_detail::median(v);
-    }
+    const double heel_low_speed = gait_detail::median_where_lowest(low, 0.0);
     s.heel_speed.assign(n, std::numeric_limits<double>::infinity());
     for (std::size_t f = 1; f < n; ++f)
         if (s.ok[f] && s.ok[f - 1]) s.heel_speed[f] = std::abs(velocity[f] - heel_low_speed);

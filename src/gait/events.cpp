@@ -49,6 +49,15 @@ double median(std::vector<double>& v) {
     return boost::math::statistics::median(v);
 }
 
+double median_where_lowest(std::vector<std::pair<double, double>>& samples, double fallback) {
+    if (samples.size() < 10) return fallback;
+    const auto cut = samples.begin() + static_cast<std::ptrdiff_t>(samples.size() / 10);
+    std::nth_element(samples.begin(), cut, samples.end());
+    std::vector<double> v;
+    for (auto it = samples.begin(); it != cut; ++it) v.push_back(it->second);
+    return median(v);
+}
+
 std::string squash(std::string_view s) {
     std::string out;
     for (char c : s)
