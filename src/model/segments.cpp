@@ -3,7 +3,12 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <initializer_list>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "gaitcmp/error.hpp"
 #include "gaitcmp/landmarks.hpp"
@@ -13,21 +18,65 @@ namespace gaitcmp::pig {
 namespace {
 
 
-// A side's landmark by any of its spellings (include/gaitcmp/landmarks.hpp); the error names
-// Plug-in Gait's label.
-MarkerInput require(const Trial& t, Side side, const Landmark& landmark, const char* needed_for) {
+// What a trial lacks, gathered so that one error names all of it (a user who adds one missing
+// marker or measurement should not meet the next one only on the next run).
+struct Missing {
+    std::vector<std::pair<std::string, std::string>> items;  // (name, what it is needed for)
+
+    void add(std::string name, std::string needed_for) { items.emplace_back(std::move(name), std::move(needed_for)); }
+
+    // "LTHI, RTHI (knee joint centre), LTIB, RTIB (ankle joint centre)": the names grouped by what
+    // they are needed for, the groups in the order they first appear.
+    std::string list() const {
+        std::vector<std::string> needs;
+        for (const auto& item : items)
+            if (std::find(needs.begin(), needs.end(), item.second) == needs.end()) needs.push_back(item.second);
+        std::string out;
+        for (const std::string& need : needs) {
+            std::string names;
+            for (const auto& item : items)
+                if (item.second == need) names += (names.empty() ? "" : ", ") + item.first;
+            out += (out.empty() ? "" : ", ") + names + " (" + need + ")";
+        }
+        return out;
+    }
+};
+
+// A side's landmark by any of its spellings (include/gaitcmp/landmarks.hpp); when absent, Plug-in
+// Gait's label is added to `missing` and an empty input returned.
+MarkerInput find_or_note(const Trial& t, Side side, const Landmark& landmark, const char* needed_for, Missing& missing) {
     const auto i = find_landmark(t, side == Left ? gaitcmp::Side::Left : gaitcmp::Side::Right, landmark);
-    if (!i)
-        throw Error(t.source, fmt::format("marker {}{} is not in the file (Plug-in Gait needs it for the {})", side == Left ? 'L' : 'R',
-                                          landmark.bodies.front(), needed_for));
-    return marker_input(t, *i);
+    if (i) return marker_input(t, *i);
+    missing.add(fmt::format("{}{}", side == Left ? 'L' : 'R', landmark.bodies.front()), needed_for);
+    return {};
+}
+
+void throw_missing_markers(const Trial& t, const Missing& missing) {
+    if (missing.items.size() == 1)
+        throw Error(t.source, fmt::format("marker {} is not in the file (Plug-in Gait needs it for the {})", missing.items[0].first,
+                                          missing.items[0].second));
+    throw Error(t.source, fmt::format("markers {} are not in the file (Plug-in Gait needs them)", missing.list()));
+}
+
+// Each name of `names` that `subject` lacks, added to `missing`.
+void note_missing(const SubjectMeasurements& subject, std::initializer_list<const char*> names, const char* needed_for,
+                  Missing& missing) {
+    for (const char* name : names)
+        if (!subject.find(name)) missing.add(name, needed_for);
+}
+
+void throw_missing_measurements(const std::string& trial, const Missing& missing) {
+    if (missing.items.size() == 1)
+        throw Error(trial, fmt::format("subject measurement {0}{1} is missing (give it in the PROCESSING group, a .vsk file "
+                                       "or --set {0}=VALUE)", missing.items[0].first,
+                                       missing.items[0].second.empty() ? "" : " (" + missing.items[0].second + ")"));
+    throw Error(trial, fmt::format("subject measurements {} are missing (give them in the PROCESSING group, a .vsk file or "
+                                   "--set NAME=VALUE)", missing.list()));
 }
 
 double required(const SubjectMeasurements& subject, SubjectMeasurements& used, const std::string& trial, const char* name) {
     const Measurement* m = subject.find(name);
-    if (!m)
-        throw Error(trial, fmt::format("subject measurement {} is missing (give it in the PROCESSING group, a .vsk file "
-                                       "or --set {}=VALUE)", name, name));
+    if (!m) throw_missing_measurements(trial, Missing{{{name, ""}}});
     used.set(m->name, m->value, m->source);
     return m->value;
 }
@@ -74,8 +123,9 @@ MarkerInput marker_input(const Trial& t, std::size_t index) {
 Markers find_markers(const Trial& t, bool with_heels) {
     using namespace landmarks;
     Markers m;
-    m.lasi = require(t, Left, kAsis, "pelvis");
-    m.rasi = require(t, Right, kAsis, "pelvis");
+    Missing missing;
+    m.lasi = find_or_note(t, Left, kAsis, "pelvis", missing);
+    m.rasi = find_or_note(t, Right, kAsis, "pelvis", missing);
     const auto lpsi = find_landmark(t, gaitcmp::Side::Left, kPsis), rpsi = find_landmark(t, gaitcmp::Side::Right, kPsis);
     const auto sacr = find_sacrum(t);
     // The posterior markers by role: LPSI and RPSI, or SACR in their place (PiG guide); a pair in
@@ -90,17 +140,19 @@ Markers find_markers(const Trial& t, bool with_heels) {
         m.use_sacrum = true;
         m.sacr = marker_input(t, *sacr);
     } else {
-        require(t, lpsi ? Right : Left, kPsis, "pelvis (or SACR instead of LPSI and RPSI)");
+        for (Side s : {Left, Right})
+            if (!(s == Left ? lpsi : rpsi)) find_or_note(t, s, kPsis, "pelvis, or SACR instead of LPSI and RPSI", missing);
     }
     for (Side s : {Left, Right}) {
         LimbMarkers& l = m.limb[s];
-        l.thi = require(t, s, kThigh, "knee joint centre");
-        l.kne = require(t, s, kKnee, "knee joint centre");
-        l.tib = require(t, s, kTibia, "ankle joint centre");
-        l.ank = require(t, s, kAnkle, "ankle joint centre");
-        l.toe = require(t, s, kToe, "foot");
-        if (with_heels) l.hee = require(t, s, kHeel, "static foot offsets");
+        l.thi = find_or_note(t, s, kThigh, "knee joint centre", missing);
+        l.kne = find_or_note(t, s, kKnee, "knee joint centre", missing);
+        l.tib = find_or_note(t, s, kTibia, "ankle joint centre", missing);
+        l.ank = find_or_note(t, s, kAnkle, "ankle joint centre", missing);
+        l.toe = find_or_note(t, s, kToe, "foot", missing);
+        if (with_heels) l.hee = find_or_note(t, s, kHeel, "static foot offsets", missing);
     }
+    if (!missing.items.empty()) throw_missing_markers(t, missing);
     return m;
 }
 
@@ -130,6 +182,11 @@ ModelParams resolve_params(const SubjectMeasurements& subject, SubjectMeasuremen
     // PiG's default marker diameter is 14 mm; the radius is added to every joint offset.
     optional_value(subject, used, "MarkerDiameter", 14.0, "default");
     const double radius = length(used, trial, "MarkerDiameter", true) / 2.0;
+    Missing missing;
+    note_missing(subject, {leg[0], leg[1]}, "leg lengths", missing);
+    note_missing(subject, {knee[0], knee[1], ankle[0], ankle[1]}, "joint widths", missing);
+    if (need_offsets) note_missing(subject, {plant[0], plant[1], rot[0], rot[1]}, "static foot offsets, or --static with a static trial", missing);
+    if (!missing.items.empty()) throw_missing_measurements(trial, missing);
     for (const char* name : {leg[0], leg[1], knee[0], knee[1], ankle[0], ankle[1]}) {
         required(subject, used, trial, name);
         length(used, trial, name, false);

@@ -823,6 +823,36 @@ TEST(PigCli, JsonContractAndStatusCodes) {
     EXPECT_EQ(testing::run(bin + " model " + testing::shell_quote(no_knee) + " --set LeftKneeWidth=110").status, 0);
 }
 
+// Everything a trial lacks for the model is named in one error, so a user does not meet the next
+// missing marker or measurement only on the next run.
+TEST(PigCli, OneErrorNamesEveryMissingMarkerAndMeasurement) {
+    GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-One.c3d");
+    const std::string bin = testing::shell_quote(testing::cli_binary());
+    testing::TempDir dir;
+    Trial t = read_c3d(path);
+    for (const char* name : {"LKneeWidth", "RAnkleWidth"})
+        while (measurements_from_processing(t).find(name)) t.parameters.erase("PROCESSING", name);
+    const auto no_widths = (dir / "no_widths.c3d").string();
+    write_c3d(t, no_widths);
+    auto r = testing::run(bin + " model " + testing::shell_quote(no_widths));
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.err.find("subject measurements LKneeWidth, RAnkleWidth (joint widths) are missing"), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    // Two markers renamed away (the labels no spelling of theirs matches): both named, by need.
+    t.point_labels[*t.find_marker("LTHI")] = "XTHI";
+    t.point_labels[*t.find_marker("RTIB")] = "XTIB";
+    const auto no_markers = (dir / "no_markers.c3d").string();
+    write_c3d(t, no_markers);
+    r = testing::run(bin + " model " + testing::shell_quote(no_markers));
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.err.find("markers LTHI (knee joint centre), RTIB (ankle joint centre) are not in the file"), std::string::npos) << r.err;
+    // One missing marker keeps the singular.
+    t.point_labels[*t.find_marker("XTIB")] = "RTIB";
+    write_c3d(t, no_markers);
+    r = testing::run(bin + " model " + testing::shell_quote(no_markers));
+    EXPECT_NE(r.err.find("marker LTHI is not in the file (Plug-in Gait needs it for the knee joint centre)"), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace gaitcmp
 
