@@ -168,72 +168,91 @@ double mean_asis_distance(const Markers& m, std::size_t frames) {
     return n ? sum / static_cast<double>(n) : std::nan("");
 }
 
-ModelParams resolve_params(const SubjectMeasurements& subject, SubjectMeasurements& used, const std::string& trial,
-                           bool need_offsets, double measured_iad) {
-    static const char* const leg[] = {"LLegLength", "RLegLength"};
-    static const char* const knee[] = {"LKneeWidth", "RKneeWidth"};
-    static const char* const ankle[] = {"LAnkleWidth", "RAnkleWidth"};
-    static const char* const asis_troc[] = {"LAsisTrocanterDistance", "RAsisTrocanterDistance"};
-    static const char* const torsion[] = {"LTibialTorsion", "RTibialTorsion"};
-    static const char* const thigh_rot[] = {"LThighRotation", "RThighRotation"};
-    static const char* const shank_rot[] = {"LShankRotation", "RShankRotation"};
-    static const char* const plant[] = {"LStaticPlantFlex", "RStaticPlantFlex"};
-    static const char* const rot[] = {"LStaticRotOff", "RStaticRotOff"};
-    // PiG's default marker diameter is 14 mm; the radius is added to every joint offset.
-    optional_value(subject, used, "MarkerDiameter", 14.0, "default");
-    const double radius = length(used, trial, "MarkerDiameter", true) / 2.0;
+namespace {
+
+// The subject measurements the model reads, [left, right].
+constexpr const char* kLeg[] = {"LLegLength", "RLegLength"};
+constexpr const char* kKneeWidth[] = {"LKneeWidth", "RKneeWidth"};
+constexpr const char* kAnkleWidth[] = {"LAnkleWidth", "RAnkleWidth"};
+constexpr const char* kAsisTroc[] = {"LAsisTrocanterDistance", "RAsisTrocanterDistance"};
+constexpr const char* kTorsion[] = {"LTibialTorsion", "RTibialTorsion"};
+constexpr const char* kThighRot[] = {"LThighRotation", "RThighRotation"};
+constexpr const char* kShankRot[] = {"LShankRotation", "RShankRotation"};
+constexpr const char* kPlantFlex[] = {"LStaticPlantFlex", "RStaticPlantFlex"};
+constexpr const char* kRotOff[] = {"LStaticRotOff", "RStaticRotOff"};
+
+// The required measurements: all present (one error names every one missing), the lengths
+// possible, and those that mean "computed" when 0 not negative.
+void check_required(const SubjectMeasurements& subject, const std::string& trial, bool need_offsets) {
     Missing missing;
-    note_missing(subject, {leg[0], leg[1]}, "leg lengths", missing);
-    note_missing(subject, {knee[0], knee[1], ankle[0], ankle[1]}, "joint widths", missing);
-    if (need_offsets) note_missing(subject, {plant[0], plant[1], rot[0], rot[1]}, "static foot offsets, or --static with a static trial", missing);
+    note_missing(subject, {kLeg[0], kLeg[1]}, "leg lengths", missing);
+    note_missing(subject, {kKneeWidth[0], kKneeWidth[1], kAnkleWidth[0], kAnkleWidth[1]}, "joint widths", missing);
+    if (need_offsets)
+        note_missing(subject, {kPlantFlex[0], kPlantFlex[1], kRotOff[0], kRotOff[1]}, "static foot offsets, or --static with a static trial",
+                     missing);
     if (!missing.items.empty()) throw_missing_measurements(trial, missing);
-    for (const char* name : {leg[0], leg[1], knee[0], knee[1], ankle[0], ankle[1]}) {
-        required(subject, used, trial, name);
-        length(used, trial, name, false);
-    }
-    const double legs[2] = {*used.value(leg[0]), *used.value(leg[1])};
     // InterAsisDistance and the ASIS-trochanter distances: 0 (or absent) means "measure / compute it"
     // as in Nexus; a negative value is a typo, refused like any impossible length.
-    for (const char* name : {"InterAsisDistance", asis_troc[0], asis_troc[1]})
+    for (const char* name : {"InterAsisDistance", kAsisTroc[0], kAsisTroc[1]})
         if (const Measurement* m = subject.find(name); m && !(m->value >= 0.0))
             throw Error(trial, fmt::format("subject measurement {} is {:g} mm (from {}): it must be at least zero (0: computed)", name,
                                            m->value, m->source));
-    double iad = subject.value("InterAsisDistance").value_or(0.0);
+}
+
+// InterAsisDistance as given, or (0 or absent) the trial's measured one.
+double inter_asis_distance(const SubjectMeasurements& subject, SubjectMeasurements& used, const std::string& trial, double measured_iad) {
+    const double iad = subject.value("InterAsisDistance").value_or(0.0);
     if (iad > 0) {
         used.set("InterAsisDistance", iad, subject.find("InterAsisDistance")->source);
-    } else {
-        if (!std::isfinite(measured_iad))
-            throw Error(trial, "subject measurement InterAsisDistance is missing and LASI/RASI are never both visible to measure it");
-        iad = measured_iad;
-        used.set("InterAsisDistance", iad, "measured (mean LASI-RASI distance of this trial)");
+        return iad;
     }
+    if (!std::isfinite(measured_iad))
+        throw Error(trial, "subject measurement InterAsisDistance is missing and LASI/RASI are never both visible to measure it");
+    used.set("InterAsisDistance", measured_iad, "measured (mean LASI-RASI distance of this trial)");
+    return measured_iad;
+}
+
+}  // namespace
+
+ModelParams resolve_params(const SubjectMeasurements& subject, SubjectMeasurements& used, const std::string& trial,
+                           bool need_offsets, double measured_iad) {
+    check_required(subject, trial, need_offsets);
+    // PiG's default marker diameter is 14 mm; the radius is added to every joint offset.
+    optional_value(subject, used, "MarkerDiameter", 14.0, "default");
+    const double radius = length(used, trial, "MarkerDiameter", true) / 2.0;
+    for (const char* name : {kLeg[0], kLeg[1], kKneeWidth[0], kKneeWidth[1], kAnkleWidth[0], kAnkleWidth[1]}) {
+        required(subject, used, trial, name);
+        length(used, trial, name, false);
+    }
+    const double legs[2] = {*used.value(kLeg[0]), *used.value(kLeg[1])};
+    const double iad = inter_asis_distance(subject, used, trial, measured_iad);
     ModelParams p;
     for (int s = 0; s < 2; ++s) {
         LimbParams& l = p.limb[s];
-        double at = subject.value(asis_troc[s]).value_or(0.0);
+        double at = subject.value(kAsisTroc[s]).value_or(0.0);
         if (at > 0) {
-            used.set(asis_troc[s], at, subject.find(asis_troc[s])->source);
+            used.set(kAsisTroc[s], at, subject.find(kAsisTroc[s])->source);
         } else {
             at = 0.1288 * legs[s] - 48.56;  // Davis et al. (1991) regression
-            used.set(asis_troc[s], at, "computed (0.1288 leg length - 48.56, Davis 1991)");
+            used.set(kAsisTroc[s], at, "computed (0.1288 leg length - 48.56, Davis 1991)");
         }
         l.hjc_pelvis = davis_hjc((legs[0] + legs[1]) / 2.0, at, iad, radius, static_cast<Side>(s));
-        l.knee_delta = *used.value(knee[s]) / 2.0 + radius;
-        l.ankle_delta = *used.value(ankle[s]) / 2.0 + radius;
+        l.knee_delta = *used.value(kKneeWidth[s]) / 2.0 + radius;
+        l.ankle_delta = *used.value(kAnkleWidth[s]) / 2.0 + radius;
         // Radians, as Nexus stores every "angle" quantity (StaticPlantFlex, Theta, HeadOffset in a .vsk).
         // Each is mirrored on the left: external rotation and torsion are positive on both sides
         // (docs/model.md, steps 3 and 4, and "c3d.org sample09": checked against Vicon there).
         const double mirror = s == Left ? -1.0 : 1.0;
-        const double tt = mirror * optional_value(subject, used, torsion[s], 0.0, "default");
+        const double tt = mirror * optional_value(subject, used, kTorsion[s], 0.0, "default");
         l.torsion_cos = std::cos(tt);
         l.torsion_sin = std::sin(tt);
-        l.knee_beta = mirror * optional_value(subject, used, thigh_rot[s], 0.0, "default");
-        l.ankle_beta = mirror * optional_value(subject, used, shank_rot[s], 0.0, "default");
+        l.knee_beta = mirror * optional_value(subject, used, kThighRot[s], 0.0, "default");
+        l.ankle_beta = mirror * optional_value(subject, used, kShankRot[s], 0.0, "default");
         if (!need_offsets) continue;
-        const double pf = required(subject, used, trial, plant[s]);
+        const double pf = required(subject, used, trial, kPlantFlex[s]);
         // The right rotation offset is stored with the opposite sign (PiG: the offsets are
         // measured in each side's own anatomical sense).
-        const double ro = s == Left ? required(subject, used, trial, rot[s]) : -required(subject, used, trial, rot[s]);
+        const double ro = s == Left ? required(subject, used, trial, kRotOff[s]) : -required(subject, used, trial, kRotOff[s]);
         l.plant_cos = std::cos(pf);
         l.plant_sin = std::sin(pf);
         l.rot_cos = std::cos(ro);
