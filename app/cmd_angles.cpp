@@ -56,7 +56,7 @@ void add_angles(CLI::App& app) {
         OutputFiles files;
         if (!o->plot.empty()) files.write(o->plot, [&](const auto& where) { plot_angles(a, where, t.source); });
         if (!o->write_c3d.empty()) files.write(o->write_c3d, [&](const auto& where) { write_c3d(trial_with_angle_points(t, a), where); });
-        emit_with(files, o->out, o->format == "json" ? angles_to_json(a) : angles_to_csv(a));
+        emit_with(files, o->out, o->format == "json" ? angles_to_json(a, t.warnings) : angles_to_csv(a));
     });
 }
 

@@ -8,6 +8,7 @@
 #include "cli.hpp"
 #include "cli_options.hpp"
 #include "gaitcmp/error.hpp"
+#include "gaitcmp/export.hpp"
 #include "gaitcmp/forceplates.hpp"
 #include "gaitcmp/text.hpp"
 
@@ -37,7 +38,7 @@ void add_forceplates(CLI::App& app) {
         for (const auto& w : plates.warnings)
             warn(t.source, w);
         if (plates.plates.empty()) throw Error(t.source, "no usable force plate (FORCE_PLATFORM group absent, empty or unusable)");
-        emit(o->out, o->format == "json" ? force_plates_to_json(plates).dump() + "\n" : force_plates_to_csv(plates));
+        emit(o->out, o->format == "json" ? with_reading_warnings(t, force_plates_to_json(plates)).dump() + "\n" : force_plates_to_csv(plates));
     });
 }
 

@@ -75,12 +75,14 @@ def process(item, source="auto", method="coordinate"):
             off = "" if c["foot_off_frame"] is None else str(c["foot_off_frame"])
             rows.append(",".join([cell, c["side"], str(c["number"]), str(c["start_frame"]), str(c["end_frame"]), off]
                                  + [number(c[k]) for k in NUMBER_FIELDS]) + "\n")
-        warnings = " | ".join(doc["warnings"])  # the events' then the cycles', as gaitcmp batch
+        # The events' then the cycles', as gaitcmp batch: the reading warnings that open the
+        # document are counted in read_warnings instead.
+        warnings = " | ".join(doc["warnings"][len(trial.warnings):])
     except Exception as e:  # noqa: BLE001
         status, error = "no cycles", str(e)
         try:  # where the events came from, and their warnings, when the failure was in the cycles
             ev = gaitcmp.events(trial, source=source, method=method)
-            events_source, warnings = ev["source"], " | ".join(ev["warnings"])
+            events_source, warnings = ev["source"], " | ".join(ev["warnings"][len(trial.warnings):])
         except Exception:  # noqa: BLE001
             events_source = ""
     row = ",".join([cell, status, gaitcmp.csv_text(error), number(trial.point_rate), str(trial.frames),

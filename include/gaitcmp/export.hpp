@@ -38,17 +38,24 @@ std::string parameters_text(const ParameterTree& tree);
 
 // Outputs of `gaitcmp angles` (docs/angles.md, "Angles"): CSV frame,time_s,NAME... with empty cells for
 // NaN, and JSON {point_rate, first_frame, frames, markerset, convention, angles, notes, ...}.
+// The JSON's warnings are `reading_warnings` (the trial's, Trial::warnings) followed by the angles'.
 std::string angles_to_csv(const JointAngles& angles);
-std::string angles_to_json(const JointAngles& angles);
+std::string angles_to_json(const JointAngles& angles, const std::vector<std::string>& reading_warnings = {});
+
+// `doc` with the trial's reading warnings (Trial::warnings: what reading the file repaired or
+// left out) at the front of its "warnings" array: every JSON document of a command carries what
+// that command printed on stderr, so a pipeline that reads only the JSON learns it too.
+nlohmann::json with_reading_warnings(const Trial& trial, nlohmann::json doc);
 
 // `gaitcmp events --format json`: file, point_rate_hz, source, events [{side, event, frame, time_s,
-// source}], warnings.
+// source}], warnings (the trial's reading warnings, then the events').
 nlohmann::json events_json(const Trial& trial, const GaitEvents& events);
 
 // The cycles `gaitcmp cycles --cycle WHICH` lists for the sides asked: every cycle of the side with
 // "all", else the chosen complete ones; each numbered 1.. among the side's complete cycles (0 for
-// fragments). A side without a complete cycle is a note in missing_sides while another side has rows;
-// with no row at all, gaitcmp::Error naming the file. A bad WHICH is an Error too.
+// fragments). A side without a complete cycle is a note in missing_sides while another side has a
+// complete cycle (with "all", its fragments are still listed); with no complete cycle on any side
+// asked, gaitcmp::Error naming the file. A bad WHICH is an Error too.
 struct CycleRow {
     GaitCycle cycle;
     int number = 0;
@@ -58,7 +65,8 @@ struct CycleRows {
     std::vector<std::string> missing_sides;
 };
 CycleRows cycle_rows(const GaitCycles& cycles, const std::vector<Side>& sides, const std::string& which, const std::string& file);
-// `gaitcmp cycles --format json`: file, events_source, floor_speed_m_s, cycles [...], warnings.
+// `gaitcmp cycles --format json`: file, events_source, floor_speed_m_s, cycles [...], warnings (the
+// trial's reading warnings, the events', then the cycles').
 nlohmann::json cycles_json(const Trial& trial, const GaitEvents& events, const GaitCycles& cycles, const CycleRows& rows);
 
 // `gaitcmp model --format json` (docs/model.md): model, point_rate, first_frame, frames, outputs

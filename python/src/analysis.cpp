@@ -107,7 +107,7 @@ py::object angles_fn(const py::object& trial_or_path, const std::string& markers
         } else {
             a = compute_joint_angles(*t, load_markerset(markerset), ao);
         }
-        doc = angles_to_json(a);
+        doc = angles_to_json(a, t->warnings);
     }
     return json_text_to_python(doc);
 }

@@ -36,7 +36,7 @@ py::object forceplates_fn(const py::object& trial_or_path, double cop_threshold,
     {
         py::gil_scoped_release nogil;
         plates = force_plates(*t, o);
-        doc = force_plates_to_json(plates);
+        doc = with_reading_warnings(*t, force_plates_to_json(plates));
     }
     py::dict d = to_python(doc);
     py::list list = d["plates"];

@@ -22,7 +22,7 @@ std::string angles_to_csv(const JointAngles& a) {
     return s;
 }
 
-std::string angles_to_json(const JointAngles& a) {
+std::string angles_to_json(const JointAngles& a, const std::vector<std::string>& reading_warnings) {
     std::string s = "{\n";
     s += fmt::format(" \"point_rate\": {},\n \"first_frame\": {},\n \"frames\": {},\n", a.rate_hz, a.first_frame, a.frame_count);
     s += fmt::format(" \"markerset\": {},\n \"convention\": {},\n", json_string(a.markerset), json_string(to_string(a.convention)));
@@ -48,7 +48,9 @@ std::string angles_to_json(const JointAngles& a) {
     s += "],\n \"notes\": [";
     for (std::size_t i = 0; i < a.notes.size(); ++i) s += (i ? ", " : "") + json_string(a.notes[i]);
     s += "],\n \"warnings\": [";
-    for (std::size_t i = 0; i < a.warnings.size(); ++i) s += (i ? ", " : "") + json_string(a.warnings[i]);
+    std::size_t n = 0;
+    for (const auto* list : {&reading_warnings, &a.warnings})
+        for (const auto& w : *list) s += (n++ ? ", " : "") + json_string(w);
     s += "]\n}\n";
     return s;
 }

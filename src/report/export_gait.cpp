@@ -41,7 +41,16 @@ nlohmann::json events_json(const Trial& t, const GaitEvents& ev) {
                                {"time_s", e.time_s},
                                {"source", to_string(e.source)}});
     j["warnings"] = ev.warnings;
-    return j;
+    return with_reading_warnings(t, std::move(j));
+}
+
+nlohmann::json with_reading_warnings(const Trial& trial, nlohmann::json doc) {
+    nlohmann::json w = nlohmann::json::array();
+    for (const auto& s : trial.warnings) w.push_back(sanitize_utf8(s));
+    if (doc.contains("warnings"))
+        for (auto& s : doc["warnings"]) w.push_back(std::move(s));
+    doc["warnings"] = std::move(w);
+    return doc;
 }
 
 CycleRows cycle_rows(const GaitCycles& cyc, const std::vector<Side>& sides, const std::string& which, const std::string& file) {
@@ -50,6 +59,9 @@ CycleRows cycle_rows(const GaitCycles& cyc, const std::vector<Side>& sides, cons
         const auto complete = cyc.complete(s);
         if (complete.empty()) {
             out.missing_sides.push_back("no complete gait cycle on the " + std::string(side_word(s)) + " side");
+            if (which == "all")  // what there is of the side: its initiation and termination
+                for (const auto& c : cyc.cycles)
+                    if (c.side == s) out.rows.push_back({c, 0});
             continue;
         }
         const std::vector<GaitCycle> chosen = select_cycles(cyc, s, which, file);
@@ -65,7 +77,7 @@ CycleRows cycle_rows(const GaitCycles& cyc, const std::vector<Side>& sides, cons
             for (const auto& c : chosen) out.rows.push_back({c, number_of(c)});
         }
     }
-    if (out.rows.empty()) {
+    if (out.missing_sides.size() == sides.size()) {
         std::string all;
         for (const auto& f : out.missing_sides) all += (all.empty() ? "" : "; ") + f;
         throw Error(file, all);
@@ -84,7 +96,7 @@ nlohmann::json cycles_json(const Trial& t, const GaitEvents& ev, const GaitCycle
     // a complete cycle, rows.missing_sides).
     j["warnings"] = ev.warnings;
     for (const auto& w : cyc.warnings) j["warnings"].push_back(w);
-    return j;
+    return with_reading_warnings(t, std::move(j));
 }
 
 }  // namespace gaitcmp

@@ -412,6 +412,40 @@ TEST(EventsCli, CyclesReportsTheOtherSideWhenOneHasNoCompleteCycle) {
     EXPECT_NE(r.err.find("no complete gait cycle on the left side"), std::string::npos) << r.err;
     EXPECT_NE(r.out.find("Right"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find(" 255 "), std::string::npos) << r.out;  // the middle right stride 255 -> 358
+    // With --cycle all the left side's fragments are still listed: the trial up to its one strike
+    // (initiation) and from it (termination), as events lists that strike.
+    const auto all = run(shell_quote(gaitcmp::testing::cli_binary()) + " cycles " + shell_quote(file.string()) + " --json");
+    ASSERT_EQ(all.status, 0) << all.err;
+    const auto j = nlohmann::json::parse(all.out);
+    std::vector<std::string> left;
+    for (const auto& c : j["cycles"])
+        if (c["side"] == "Left") left.push_back(c["status"].get<std::string>() + " " + std::to_string(c["start_frame"].get<int>()) + "-" +
+                                                 std::to_string(c["end_frame"].get<int>()));
+    EXPECT_EQ(left, (std::vector<std::string>{"initiation " + std::to_string(t.first_frame) + "-203",
+                                               "termination 203-" + std::to_string(t.last_frame())}));
+}
+
+// Every JSON document carries what its command printed on stderr, the reading warnings first
+// (c3d.org sample06's two scales, sample10 TYPE-2's parameters of an undefined group).
+TEST(EventsCli, JsonDocumentsCarryTheReadingWarnings) {
+    GAITCMP_REQUIRE_SHARED(mac, "c3d.org/sample06/MACsample.c3d");
+    GAITCMP_REQUIRE_SHARED(type2, "c3d.org/sample10/TYPE-2.C3D");
+    const std::string bin = shell_quote(gaitcmp::testing::cli_binary());
+    const std::string scale = "POINT:SCALE is 0.021541154012084007 but the header says 0.05511364";
+    const std::string group = "9 parameter(s) belong to group 7, which the file never defines";
+    for (const char* command : {"events --json", "cycles --json", "angles --markerset helen-hayes --format json"}) {
+        const auto r = run(bin + " " + std::string(command) + " " + shell_quote(mac.string()));
+        ASSERT_EQ(r.status, 0) << command << ": " << r.err;
+        EXPECT_NE(r.err.find(scale), std::string::npos) << r.err;
+        const auto w = nlohmann::json::parse(r.out)["warnings"];
+        ASSERT_FALSE(w.empty()) << command;
+        EXPECT_EQ(w[0].get<std::string>().rfind(scale, 0), 0u) << command << ": " << w.dump();
+    }
+    const auto r = run(bin + " forceplates " + shell_quote(type2.string()));
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto w = nlohmann::json::parse(r.out)["warnings"];
+    ASSERT_FALSE(w.empty());
+    EXPECT_EQ(w[0].get<std::string>().rfind(group, 0), 0u) << w.dump();
 }
 
 // A heel marker (and the malleolus that would stand in for it) lost before the trial: `cycles`
