@@ -9,6 +9,7 @@
 
 #include "gaitcmp/compare.hpp"
 #include "gaitcmp/error.hpp"
+#include "gaitcmp/markerset.hpp"
 #include "gaitcmp/model.hpp"
 
 namespace gaitcmp::cli {
@@ -66,6 +67,14 @@ CLI::Validator cycle_choice() {
     return parsed_by([](const std::string& v) { parse_cycle_choice(v); }, "middle|first|last|N|all");
 }
 
+CLI::Validator markerset_choice() {
+    return parsed_by(
+        [](const std::string& v) {
+            if (!is_markerset_file(v)) markerset_preset_text(v);
+        },
+        "PRESET|FILE.toml");
+}
+
 CLI::Validator subject_setting() {
     return parsed_by(
         [](const std::string& v) {
@@ -91,6 +100,11 @@ void add_marker_processing_options(CLI::App* cmd, int& max_gap_frames, double& l
                 return hz > 0 && hz < 1e6 ? std::string() : std::string("must be a frequency above 0 Hz");
             },
             "HZ > 0"));
+}
+
+void refuse_given(const CLI::App& cmd, std::initializer_list<const char*> names, const std::string& why) {
+    for (const char* name : names)
+        if (cmd.count(name)) throw CLI::ValidationError(name, why);
 }
 
 }  // namespace gaitcmp::cli

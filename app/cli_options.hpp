@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include <functional>
+#include <initializer_list>
 #include <string>
 
 namespace gaitcmp::cli {
@@ -27,7 +28,16 @@ CLI::Validator alpha_rate();
 // --cycle: middle, first, last, all or N >= 1 (parse_cycle_choice).
 CLI::Validator cycle_choice();
 
+// --markerset: a preset name, or a file (gaitcmp::is_markerset_file; its problems are the input
+// file's, status 2). An unknown preset name is a bad command line.
+CLI::Validator markerset_choice();
+
 // --set NAME=VALUE: a subject measurement (apply_setting), for `model` and `compare --model pig`.
 CLI::Validator subject_setting();
+
+// Options that have no effect in the form the command line asks for are refused (status 1), as a
+// value out of range is: "--lowpass: applies to --model paper only (...)" rather than a run that
+// silently ignores them. Throws CLI::ValidationError for the first of `names` given on `cmd`.
+void refuse_given(const CLI::App& cmd, std::initializer_list<const char*> names, const std::string& why);
 
 }  // namespace gaitcmp::cli

@@ -23,7 +23,7 @@ void add_angles(CLI::App& app) {
     auto o = std::make_shared<Opts>();
     auto* cmd = app.add_subcommand("angles", "Joint angles by the paper's two-vector method");
     reads_file(cmd->add_option("FILE", o->file, "C3D file"))->required();
-    reads_file(cmd->add_option("--markerset", o->markerset, "Preset name (paper, pig-sagittal, helen-hayes) or a .toml file"))->capture_default_str();
+    reads_file(cmd->add_option("--markerset", o->markerset, "Preset name (paper, pig-sagittal, helen-hayes) or a .toml file"))->check(markerset_choice())->capture_default_str();
     cmd->add_option("--convention", o->convention, "interior (the paper's angles) or clinical (flexion-style)")
         ->check(CLI::IsMember({"interior", "clinical"}))
         ->capture_default_str();
@@ -37,7 +37,10 @@ void add_angles(CLI::App& app) {
         ->capture_default_str();
     writes_file(cmd->add_option("--plot", o->plot, "Draw the whole-trial curves to OUT.png, OUT.svg or OUT.pdf"));
     writes_file(cmd->add_option("--write-c3d", o->write_c3d, "Write the trial with each angle as a point (x = angle, y = z = 0)"));
-    cmd->callback([o] {
+    cmd->callback([o, cmd] {
+        if (o->model != "paper")
+            refuse_given(*cmd, {"--markerset", "--convention", "--max-gap", "--lowpass"},
+                         "applies to --model paper only (the two-vector angles of a marker set), not to Plug-in Gait's angles (pig, file)");
         const Trial t = load(o->file);
         JointAngles a;
         if (o->model == "pig") {

@@ -330,7 +330,7 @@ void add_batch(CLI::App& app) {
         ->check(CLI::IsMember({"coordinate", "velocity"}))
         ->capture_default_str();
     cmd->add_flag("--angles", o->angles, "Also write each trial's joint angles to OUT/angles/FILE.csv");
-    reads_file(cmd->add_option("--markerset", o->markerset, "Marker set of --angles: preset or TOML file"))->capture_default_str();
+    reads_file(cmd->add_option("--markerset", o->markerset, "Marker set of --angles: preset or TOML file"))->check(markerset_choice())->capture_default_str();
     cmd->add_option("--convention", o->convention, "Convention of --angles: interior or clinical")
         ->check(CLI::IsMember({"interior", "clinical"}))
         ->capture_default_str();

@@ -91,6 +91,10 @@ void check_forms(const Opts& o, const CLI::App& cmd) {
     if ((!o.static_a.empty() || !o.static_b.empty() || o.flat_foot) && o.model != "pig")
         throw CLI::ValidationError("--static-a", "--static-a, --static-b and --flat-foot need --model pig");
     if (!o.settings.empty() && o.model != "pig") throw CLI::ValidationError("--set", "subject measurements need --model pig");
+    if (!sets) refuse_given(cmd, {"--alpha"}, "the SPM{t} family-wise error rate compares sets of trials: give them with --vs");
+    if (o.model != "paper")
+        refuse_given(cmd, {"--markerset", "--convention", "--max-gap", "--lowpass"},
+                     "applies to --model paper only (the two-vector angles of a marker set), not to Plug-in Gait's angles (pig, file)");
     if (!o.normative.empty() && o.model == "paper")
         throw CLI::ValidationError("--normative", "normative data are Plug-in Gait curves: use --model pig or --model file");
 }
@@ -165,7 +169,7 @@ void register_options(CLI::App* cmd, Opts& o) {
         ->check(CLI::IsMember({"VerySlow", "Slow", "Free", "Fast", "VeryFast"}))->capture_default_str();
     cmd->add_option("--alpha", o.alpha, "With --vs: the family-wise error rate of each variable's SPM{t} (0 < alpha < 0.5)")
         ->check(alpha_rate())->capture_default_str();
-    reads_file(cmd->add_option("--markerset", o.markerset, "Marker-set preset or TOML file"))->capture_default_str();
+    reads_file(cmd->add_option("--markerset", o.markerset, "Marker-set preset or TOML file"))->check(markerset_choice())->capture_default_str();
     cmd->add_option("--convention", o.convention, "interior or clinical angles")
         ->check(CLI::IsMember({"interior", "clinical"}))->capture_default_str();
     cmd->add_option("--side", o.side, "left, right or both")->check(CLI::IsMember({"left", "right", "both"}))->capture_default_str();

@@ -33,6 +33,12 @@ void add_event_options(CLI::App* cmd, EventArgs& a) {
 
 EventOptions event_options(const EventArgs& a);
 
+// --method chooses the kinematic detector: with events from the file or the plates it would do nothing.
+void check_event_args(const CLI::App& cmd, const EventArgs& a) {
+    if (a.source == "file" || a.source == "forceplate")
+        refuse_given(cmd, {"--method"}, "chooses the kinematic detector: it needs --source kinematic or auto, not " + a.source);
+}
+
 // --source forceplate: the clean plate contacts (skipped ones are warnings); else gait_events.
 GaitEvents events_of(const Trial& t, const EventArgs& a) {
     return a.source == "forceplate" ? force_plate_events(t).events : gait_events(t, event_options(a));
@@ -80,7 +86,8 @@ void add_events(CLI::App& app) {
     cmd->add_flag("--csv", o->csv, "Print CSV (--format csv)")->excludes(j)->excludes(f);
     writes_file(cmd->add_option("--write-c3d", o->write_c3d, "Also write a copy of FILE with these events in its EVENT group"));
     writes_file(cmd->add_option("-o,--output", o->out, "Output file (default: stdout)"));
-    cmd->callback([o] {
+    cmd->callback([o, cmd] {
+        check_event_args(*cmd, o->ev);
         const Trial t = load(o->file);
         const GaitEvents ev = events_of(t, o->ev);
         warn(t.source, ev.warnings);
@@ -133,7 +140,8 @@ void add_cycles(CLI::App& app) {
     auto* format = cmd->add_option("--format", o->format, "text or json (as the other commands)")->check(CLI::IsMember({"text", "json"}));
     cmd->add_flag("--json", o->json, "Print JSON (--format json)")->excludes(format);
     writes_file(cmd->add_option("-o,--output", o->out, "Output file (default: stdout)"));
-    cmd->callback([o] {
+    cmd->callback([o, cmd] {
+        check_event_args(*cmd, o->ev);
         const Trial t = load(o->file);
         const GaitEvents ev = events_of(t, o->ev);
         warn(t.source, ev.warnings);

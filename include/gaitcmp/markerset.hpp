@@ -61,6 +61,8 @@ struct MarkerSet {
 MarkerSet parse_markerset(std::string_view toml_text, const std::string& source);
 // A preset name ("paper", "pig-sagittal", "helen-hayes") or a path to a .toml file.
 MarkerSet load_markerset(const std::string& name_or_path);
+// Whether load_markerset takes `name_or_path` for a file: it holds a '/' or ends in ".toml".
+bool is_markerset_file(std::string_view name_or_path);
 
 struct PresetInfo {
     std::string name;

@@ -165,9 +165,12 @@ std::string_view markerset_preset_text(std::string_view name) {
                                                fmt::join(names, ", ")));
 }
 
+bool is_markerset_file(std::string_view name_or_path) {
+    return name_or_path.find('/') != std::string_view::npos || name_or_path.ends_with(".toml");
+}
+
 MarkerSet load_markerset(const std::string& name_or_path) {
-    const bool is_file = name_or_path.find('/') != std::string::npos || name_or_path.ends_with(".toml");
-    if (!is_file) return parse_markerset(markerset_preset_text(name_or_path), "preset:" + name_or_path);
+    if (!is_markerset_file(name_or_path)) return parse_markerset(markerset_preset_text(name_or_path), "preset:" + name_or_path);
     std::ifstream in(name_or_path, std::ios::binary);
     if (!in) throw Error(name_or_path, "cannot open marker-set file");
     std::stringstream ss;

@@ -361,6 +361,17 @@ TEST(CompareSets, BadInputsFailCleanly) {
         const RunResult r = gaitcmp_compare(args);
         EXPECT_EQ(r.status, 1) << args << "\n" << r.err;
     }
+    // Options that would change nothing in the form asked: refused, naming the option (status 1).
+    for (const auto& [args, option] : std::vector<std::pair<std::string, std::string>>{
+             {fmt::format("{} {} --alpha 0.01", q(full), q(one)), "--alpha"},                       // no sets
+             {fmt::format("{} {} --model file --lowpass 6", q(full), q(one)), "--lowpass"},          // not the paper's angles
+             {fmt::format("{} --vs {} --model pig --max-gap 0", q(full), q(one)), "--max-gap"},
+             {fmt::format("{} {} --model file --markerset helen-hayes", q(full), q(one)), "--markerset"},
+             {fmt::format("{} {} --markerset nosuch", q(full), q(one)), "--markerset"}}) {  // no such preset
+        const RunResult r = gaitcmp_compare(args);
+        EXPECT_EQ(r.status, 1) << args << "\n" << r.err;
+        EXPECT_NE(r.err.find("gaitcmp compare: " + option + ": "), std::string::npos) << args << "\n" << r.err;
+    }
 }
 
 }  // namespace

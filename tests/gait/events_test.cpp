@@ -425,6 +425,20 @@ TEST(EventsCli, CyclesReportsTheOtherSideWhenOneHasNoCompleteCycle) {
                                                "termination 203-" + std::to_string(t.last_frame())}));
 }
 
+// --method chooses the kinematic detector: with events from the file or the plates it is refused
+// (status 1) rather than ignored; with auto it applies when the file has no events.
+TEST(EventsCli, MethodWithoutTheDetectorIsABadCommandLine) {
+    GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-Full.c3d");
+    const std::string bin = shell_quote(gaitcmp::testing::cli_binary()), f = shell_quote(path.string());
+    for (const char* args : {" events --source file --method velocity ", " cycles --source forceplate --method coordinate "}) {
+        const auto r = run(bin + args + f);
+        EXPECT_EQ(r.status, 1) << args << r.err;
+        EXPECT_NE(r.err.find("--method: chooses the kinematic detector"), std::string::npos) << r.err;
+    }
+    EXPECT_EQ(run(bin + " events --method velocity " + f).status, 0);
+    EXPECT_EQ(run(bin + " events --source kinematic --method velocity " + f).status, 0);
+}
+
 // Every JSON document carries what its command printed on stderr, the reading warnings first
 // (c3d.org sample06's two scales, sample10 TYPE-2's parameters of an undefined group).
 TEST(EventsCli, JsonDocumentsCarryTheReadingWarnings) {

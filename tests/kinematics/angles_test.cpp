@@ -239,7 +239,12 @@ TEST(Synth, FilePassesInspectAndAnglesCli) {
     r = gaitcmp::testing::run(bin + " angles " + gaitcmp::testing::shell_quote(out));
     EXPECT_EQ(r.status, 0) << r.err;
     EXPECT_EQ(r.out.substr(0, r.out.find('\n')), "frame,time_s,LHip,LKnee,LAnkle,RHip,RKnee,RAnkle");
+    // An unknown preset name is a bad command line (status 1, the presets listed); a marker-set file
+    // that cannot be read is a bad input (status 2).
     r = gaitcmp::testing::run(bin + " angles " + gaitcmp::testing::shell_quote(out) + " --markerset nosuch");
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.err.find("no marker-set preset named 'nosuch' (presets: helen-hayes, paper, pig-sagittal"), std::string::npos) << r.err;
+    r = gaitcmp::testing::run(bin + " angles " + gaitcmp::testing::shell_quote(out) + " --markerset /nonexistent/set.toml");
     EXPECT_EQ(r.status, 2);
 }
 

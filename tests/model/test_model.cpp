@@ -901,6 +901,12 @@ TEST(PigAnglesCommand, ModelPigEqualsModelFileAndPaperIsTheDefault) {
     const auto none = testing::run(bin + " angles " + testing::shell_quote(shared("others/Gait.c3d").string()) +
                                    " --model file");
     EXPECT_EQ(none.status, 2) << none.out;
+    // The paper's marker processing does not apply to the model's angles: refused, not ignored.
+    for (const char* args : {" --model pig --lowpass 6", " --model file --markerset helen-hayes", " --model pig --convention clinical"}) {
+        const auto r = testing::run(bin + " angles " + f + args);
+        EXPECT_EQ(r.status, 1) << args << r.err;
+        EXPECT_NE(r.err.find("applies to --model paper only"), std::string::npos) << r.err;
+    }
 }
 
 }  // namespace
