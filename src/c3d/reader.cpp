@@ -10,6 +10,8 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <string_view>
+#include <unordered_map>
 
 #include <cerrno>
 #include <cstring>
@@ -97,6 +99,7 @@ private:
 
     void parse_parameters();
     void warn_repeated();
+    void warn_repeated_labels();
     // One item of the parameter section: where it starts, its body and the next item's offset.
     struct Item {
         std::size_t start = 0, body = 0, next = 0, end = 0;
@@ -245,6 +248,20 @@ void Reader::parse_parameters() {
 // One warning per group whose parameters appear more than once (Nexus writes PROCESSING's subject
 // measurements up to three times): how many, the first names with their counts, and that the first of
 // each is kept.
+namespace {
+
+// "'RKNE' 2 times, 'RANK' 3 times and 4 more": the first few of (name, count).
+std::string repeat_list(const std::vector<std::pair<std::string, int>>& counts) {
+    constexpr std::size_t kShown = 6;
+    std::string list;
+    for (std::size_t i = 0; i < counts.size() && i < kShown; ++i)
+        list += fmt::format("{}'{}' {} times", i ? ", " : "", counts[i].first, counts[i].second);
+    if (counts.size() > kShown) list += fmt::format(" and {} more", counts.size() - kShown);
+    return list;
+}
+
+}  // namespace
+
 void Reader::warn_repeated() {
     for (const auto& [id, names] : repeated_) {
         std::vector<std::pair<std::string, int>> counts;  // in the order of their first repeat
@@ -254,15 +271,30 @@ void Reader::warn_repeated() {
             if (it == counts.end()) counts.emplace_back(n, 2);
             else ++it->second;
         }
-        constexpr std::size_t kShown = 6;
-        std::string list;
-        for (std::size_t i = 0; i < counts.size() && i < kShown; ++i)
-            list += fmt::format("{}'{}' {} times", i ? ", " : "", counts[i].first, counts[i].second);
-        if (counts.size() > kShown) list += fmt::format(" and {} more", counts.size() - kShown);
+        const std::string list = repeat_list(counts);
         const ParameterGroup& g = group_with_id(id);
         const std::string group = g.name.empty() ? fmt::format("group {}", id) : fmt::format("group {} ({})", g.name, id);
         warn(fmt::format("{}: {} parameter(s) appear more than once ({}); the first of each is kept", group, counts.size(), list));
     }
+}
+
+// Points that share a label (Gait.c3d's second RKNE, sample06's three RTHI) are all kept, each with
+// its own samples, but a marker found by its label (a marker set, the event detector, the model,
+// `export --markers`) is the first of them: said, so that the others are not taken for lost.
+void Reader::warn_repeated_labels() {
+    std::unordered_map<std::string_view, int> seen;
+    std::vector<std::pair<std::string, int>> counts;  // in the order of their first repeat
+    for (std::size_t i = 0; i < stored_label_count_; ++i) {
+        const std::string& label = t_.point_labels[i];
+        if (label.empty() || ++seen[label] < 2) continue;
+        auto it = std::find_if(counts.begin(), counts.end(), [&](const auto& c) { return c.first == label; });
+        if (it == counts.end()) counts.emplace_back(label, 2);
+        else ++it->second;
+    }
+    if (counts.empty()) return;
+    warn(fmt::format("{} point label(s) name more than one point ({}): every point is kept, and a marker looked up by its "
+                     "label is the first point of that name",
+                     counts.size(), repeat_list(counts)));
 }
 
 // Parses one group or parameter at `pos`. On success advances `pos` to the next item. Returns false
@@ -647,6 +679,7 @@ void Reader::read_labels() {
     t_.point_label_stored.assign(points, 0);
     std::fill_n(t_.point_label_stored.begin(), stored_label_count_, std::uint8_t{1});
     t_.point_units = P.find("POINT", "UNITS") ? P.find("POINT", "UNITS")->string() : std::string();
+    warn_repeated_labels();
 
     const std::size_t channels = analog_channels_;
     auto alabels = P.strings_continued("ANALOG", "LABELS");

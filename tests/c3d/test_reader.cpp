@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -132,6 +133,16 @@ TEST(C3dReader, DuplicateLabelsKeepTheirOwnTrajectories) {
     EXPECT_GT((a - b).norm(), 10.0f);
     EXPECT_GT((a - c).norm(), 10.0f);
     EXPECT_LT((a - c).norm(), 400.0f);  // still on the same thigh
+    // A lookup by label gives the first; the warning says so, naming the repeats and their counts.
+    EXPECT_EQ(t.find_marker("RTHI"), rthi[0]);
+    const std::string said = "8 point label(s) name more than one point ('RTHI' 3 times, 'RSHA' 3 times, 'LTHI' 3 times, "
+                             "'LSHA' 3 times, 'RKNE' 2 times, 'RANK' 2 times and 2 more): every point is kept";
+    EXPECT_TRUE(std::any_of(t.warnings.begin(), t.warnings.end(), [&](const std::string& w) { return w.rfind(said, 0) == 0; }))
+        << ::testing::PrintToString(t.warnings);
+    // A file whose labels differ says nothing of the kind.
+    GAITCMP_REQUIRE_SHARED(full, "pig/PiG_Motion-FlatFoot-Full.c3d");
+    const Trial f = read_c3d(full);
+    EXPECT_TRUE(std::none_of(f.warnings.begin(), f.warnings.end(), [](const std::string& w) { return w.find("more than one point") != std::string::npos; }));
 }
 
 struct Encoding {

@@ -2,6 +2,7 @@
 // integer storage.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -77,7 +78,12 @@ TEST(C3dWriter, EverySharedFileRoundTripsInFloatAndInteger) {
         const auto out = dir / "rt.c3d";
         write_c3d(a, out);
         const Trial b = read_c3d(out);
-        EXPECT_TRUE(b.warnings.empty()) << (b.warnings.empty() ? "" : b.warnings.front());
+        // A rewritten file has nothing to repair; what it still says is that labels repeat, as the
+        // original did.
+        for (const auto& w : b.warnings) {
+            EXPECT_NE(w.find("name more than one point"), std::string::npos) << w;
+            EXPECT_NE(std::find(a.warnings.begin(), a.warnings.end(), w), a.warnings.end()) << w;
+        }
         EXPECT_EQ(b.storage, Storage::Float);
         expect_same_trial(a, b, 0.0f, true);
 
