@@ -107,17 +107,24 @@ Encoding choose_encoding(const Trial& t, const WriteOptions& o) {
     Encoding e;
     e.is_float = o.storage == Storage::Float;
     const std::size_t n = t.point_count() * t.frame_count;
+    // The residual is stored as a byte of units of |POINT:SCALE| (C3D guide), so the scale is at
+    // least the largest residual / 255: none is capped (a 25.5 mm residual needs 0.1, Vicon's usual
+    // integer scale).
+    float max_abs = 0, max_residual = 0;
+    for (std::size_t k = 0; k < n; ++k)
+        if (t.valid[k]) {
+            for (int a = 0; a < 3; ++a) max_abs = std::max(max_abs, std::fabs(t.xyz[3 * k + a]));
+            if (std::isfinite(t.residual[k])) max_residual = std::max(max_residual, t.residual[k]);
+        }
     if (e.is_float) {
         // POINT:SCALE of a float file only scales the residual: keep the trial's so residuals survive.
         float s = std::fabs(t.point_scale);
         if (!(s > 0 && std::isfinite(s))) s = 0.1f;
-        e.point_scale = -s;
+        e.point_scale = -std::max(s, max_residual / 255.0f);
     } else {
-        float max_abs = 0;
-        for (std::size_t k = 0; k < n; ++k)
-            if (t.valid[k])
-                for (int a = 0; a < 3; ++a) max_abs = std::max(max_abs, std::fabs(t.xyz[3 * k + a]));
-        e.point_scale = max_abs > 0 ? max_abs / 32000.0f : 0.1f;
+        // The coordinates' 16 bits share the scale with the residual.
+        const float scale = std::max(max_abs / 32000.0f, max_residual / 255.0f);
+        e.point_scale = scale > 0 ? scale : 0.1f;
         const std::size_t ns = t.analog_sample_count();
         e.analog_scale.resize(t.analog_count());
         for (std::size_t c = 0; c < t.analog_count(); ++c) {

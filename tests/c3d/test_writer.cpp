@@ -38,10 +38,11 @@ void expect_same_trial(const Trial& a, const Trial& b, float point_tol, bool exa
     for (std::size_t k = 0; k < a.valid.size(); ++k)
         if (a.valid[k]) {
             ASSERT_EQ(b.camera_mask[k], a.camera_mask[k]);
-            // The residual byte counts units of |POINT:SCALE| up to 255 (C3D guide): a residual above
-            // 255 x scale cannot be stored and is written as the largest one that can.
+            // The residual byte counts units of |POINT:SCALE| up to 255 (C3D guide): the writer's
+            // scale leaves room for the largest residual, so none is capped (FunctionalStatic's
+            // 25.5 mm ones were written as 8.3 in integer storage before).
             const float unit = std::fabs(b.point_scale);
-            ASSERT_NEAR(b.residual[k], std::min(a.residual[k], 255 * unit), unit * 0.51f + 1e-6f);
+            ASSERT_NEAR(b.residual[k], a.residual[k], unit * 0.51f + 1e-6f);
         }
     ASSERT_EQ(b.analog_labels, a.analog_labels);
     ASSERT_EQ(b.analog_samples_per_frame, a.analog_samples_per_frame);
