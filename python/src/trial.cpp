@@ -89,14 +89,20 @@ py::object parameter_value(const Parameter& p) {
         if (n != 0) nonzero = nonzero > kMaxNonzero / n ? kMaxNonzero + 1 : nonzero * n;
     }
     if (shape.size() > 32 || product != count || nonzero > kMaxNonzero) return real ? py::cast(p.floats) : py::cast(p.ints);
+    // A copy of the value, read-only like the sample arrays: writing into it would not reach the
+    // trial (nor force_plates, which reads the tree), so it is refused rather than silently lost.
+    auto read_only = [](py::array a) {
+        py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+        return a;
+    };
     if (real) {
         py::array_t<float> a(shape);
         std::memcpy(a.mutable_data(), p.floats.data(), count * sizeof(float));
-        return a;
+        return read_only(std::move(a));
     }
     py::array_t<std::int32_t> a(shape);
     std::memcpy(a.mutable_data(), p.ints.data(), count * sizeof(std::int32_t));
-    return a;
+    return read_only(std::move(a));
 }
 
 py::dict parameter_details(const Parameter& p) {

@@ -77,6 +77,13 @@ def test_parameters_are_typed_and_case_insensitive(shared):
     assert isinstance(scale, np.ndarray) and scale.dtype == np.float32 and scale.shape == (len(t.analog_labels),)
     corners = p["FORCE_PLATFORM"]["CORNERS"]
     assert corners.shape[1:] == (4, 3)  # C3D dims [3, 4, plates] -> numpy (plates, 4, 3)
+    # A copy of the value, read-only: a write would not reach the trial, so it is refused.
+    assert not corners.flags.writeable and not scale.flags.writeable
+    with pytest.raises(ValueError):
+        corners[0, 0, 0] = 0.0
+    writable = np.array(corners)
+    writable[:] = 0.0
+    assert p["FORCE_PLATFORM"]["CORNERS"].any()
     assert set(p.to_dict()) == set(p.keys())
     with pytest.raises(KeyError):
         p["NO_SUCH_GROUP"]

@@ -5,6 +5,8 @@
 // parametric mapping in Python, Computer Methods in Biomechanics and Biomedical Engineering
 // 15(3):295-301; spm1d 0.4: stats/t.py, stats/_reml.py, stats/_spm.py, stats/_clusters.py,
 // rft1d/geom.py). This is our own implementation of those published formulas.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -27,6 +29,11 @@ void check_set(const Eigen::MatrixXd& y, const std::string& name) {
             if (!std::isfinite(y(i, j)))
                 throw Error(name, "curve " + std::to_string(i + 1) + ", node " + std::to_string(j) + " is " +
                                       (std::isnan(y(i, j)) ? "NaN" : "infinite") + " (curves must be finite)");
+    // The variance sums squares of differences: beyond 1e150 they overflow a double (1.8e308), and
+    // the statistics would be NaN.
+    constexpr double kLargest = 1e150;
+    if (const double m = y.cwiseAbs().maxCoeff(); m > kLargest)
+        throw Error(name, fmt::format("a value is {:g}: curves beyond {:g} in magnitude overflow their variance (rescale them)", m, kLargest));
 }
 
 void check_pair(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, const SpmOptions& o) {

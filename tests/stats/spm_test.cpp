@@ -210,6 +210,17 @@ TEST(Spm, LibraryRejectsNonFiniteValuesNamingTheSet) {
         EXPECT_EQ(e.file(), "condition A");
         EXPECT_NE(e.problem().find("NaN"), std::string::npos);
     }
+    // Finite but so large that the variance overflows: named, not a NaN degrees of freedom.
+    a(2, 3) = 0.0;
+    b *= 1e300;
+    o.name_b = "condition B";
+    try {
+        spm_ttest2(a, b, o);
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.file(), "condition B");
+        EXPECT_NE(e.problem().find("overflow their variance"), std::string::npos) << e.problem();
+    }
 }
 
 // Paired differences that are constant but for floating-point rounding (B = A + 1 computed in
