@@ -510,6 +510,20 @@ void check_options(const SynthOptions& o, std::size_t base_markers) {
     if (o.markers > 10000) throw Error(src, "more than 10 000 markers");
 }
 
+// The walker's stride is set by its body (it does not shorten at a slow speed, as a person's does),
+// so a speed far from its own makes a cadence no one walks at: refused rather than written (the
+// cadence of adult walking is about 100-120 steps/min, from 60-70 in slow pathological gait to 140
+// in fast walking; Perry & Burnfield 2010; above ~180 is running).
+void check_cadence(double stride_mm, double speed_mm_s, double cycle_s) {
+    constexpr double kMin = 40.0, kMax = 180.0;  // steps/min
+    const double cadence = 120.0 / cycle_s;
+    if (cadence >= kMin && cadence <= kMax) return;
+    throw Error("synth", fmt::format("a {:.0f} mm stride at {:.2f} m/s is {:.0f} steps/min, not walking ({:g}-{:g}); the walker's "
+                                     "stride follows its height, so give a speed of {:.2f}-{:.2f} m/s for this one",
+                                     stride_mm, speed_mm_s / 1000.0, cadence, kMin, kMax, stride_mm * kMin / 120.0 / 1000.0,
+                                     stride_mm * kMax / 120.0 / 1000.0));
+}
+
 // The trial-to-trial differences of one walk, drawn in a fixed order from the seed.
 struct Variation {
     Amplitudes amp;
@@ -642,6 +656,7 @@ SynthResult synthesize_gait(const SynthOptions& o) {
     const double stride_mm = walker.stride_mm();
     if (!(stride_mm > 100.0)) throw Error(src, "the model produced no forward progression");
     const double cycle_s = stride_mm / var.speed_mm_s;
+    check_cadence(stride_mm, var.speed_mm_s, cycle_s);
     std::size_t n = o.frames;
     if (n == 0) n = static_cast<std::size_t>(std::llround(o.cycles * cycle_s * o.rate_hz)) + 1;
 

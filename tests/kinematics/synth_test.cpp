@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "gaitcmp/error.hpp"
 #include "gaitcmp/synth.hpp"
 
 namespace {
@@ -263,6 +264,29 @@ TEST(SynthPhysics, VariedWalksArePhysical) {
                                         *std::min_element(r.right_sole_height_mm.begin(), r.right_sole_height_mm.end()));
             EXPECT_GE(low, -0.01) << "seed " << seed << " variation " << variation;
         }
+}
+
+// The walker's stride follows its height, not its speed: a speed that would make it step at a
+// cadence no one walks at (outside 40-180 steps/min) is refused, naming the speeds that fit.
+TEST(SynthPhysics, ASpeedGivingACadenceNoOneWalksAtIsRefused) {
+    const double stride_m = synthesize_gait(SynthOptions{}).stride_length_mm / 1000.0;
+    for (double speed : {5.0, 0.2}) {
+        SynthOptions o;
+        o.speed_m_s = speed;
+        try {
+            synthesize_gait(o);
+            ADD_FAILURE() << "speed " << speed << " accepted";
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find("steps/min, not walking (40-180)"), std::string::npos) << e.what();
+        }
+    }
+    // Just inside the limits: accepted, at the cadence asked.
+    for (double cadence : {41.0, 179.0}) {
+        SynthOptions o;
+        o.speed_m_s = stride_m * cadence / 120.0;
+        const SynthResult r = synthesize_gait(o);
+        EXPECT_NEAR(120.0 / r.cycle_duration_s, cadence, 1e-6);
+    }
 }
 
 TEST(SynthPhysics, JointCurvesHaveTheShapeOfNormalGait) {
