@@ -85,6 +85,7 @@ std::vector<InputFile> collect_inputs(const std::vector<std::string>& args) {
             continue;
         }
         const auto opts = fs::directory_options::skip_permission_denied;
+        const std::size_t before = files.size();
         for (auto it = fs::recursive_directory_iterator(arg, opts, ec); !ec && it != fs::recursive_directory_iterator();
              it.increment(ec)) {
             std::error_code fec;
@@ -92,6 +93,7 @@ std::vector<InputFile> collect_inputs(const std::vector<std::string>& args) {
             files.push_back({it->path(), relative ? it->path().lexically_relative(arg).generic_string() : it->path().string(), {}});
         }
         if (ec) throw Error(arg, "cannot list folder: " + ec.message());
+        if (files.size() == before) warn(arg, "no .c3d file in this folder or below it");
     }
     std::sort(files.begin(), files.end(), [](const InputFile& a, const InputFile& b) { return a.name < b.name; });
     files.erase(std::unique(files.begin(), files.end(), [](const InputFile& a, const InputFile& b) { return a.name == b.name; }),
@@ -337,7 +339,15 @@ void add_batch(CLI::App& app) {
     cmd->add_option("--model", o->model, "Angles of --angles, as gaitcmp angles --model: paper (the marker set's), pig (Plug-in Gait) or file")
         ->check(CLI::IsMember({"paper", "pig", "file"}))
         ->capture_default_str();
-    cmd->callback([o] { run_batch(*o); });
+    cmd->callback([o, cmd] {
+        // As elsewhere, an option that would change nothing is refused.
+        if (o->events == "file") refuse_given(*cmd, {"--method"}, "chooses the kinematic detector: it needs --events kinematic or auto");
+        if (o->model != "paper")
+            refuse_given(*cmd, {"--markerset", "--convention"}, "applies to --model paper only (the two-vector angles of a marker set)");
+        else if (!o->angles)
+            refuse_given(*cmd, {"--markerset", "--convention"}, "shapes the angles of --angles: give --angles (or --model pig|file)");
+        run_batch(*o);
+    });
 }
 
 }  // namespace gaitcmp::cli

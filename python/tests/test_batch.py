@@ -218,3 +218,21 @@ def test_a_path_that_does_not_exist_stops_the_batch(synth_dir, gaitcmp_bin, tmp_
     proc = batch(gaitcmp_bin, tmp_path / "out", synth_dir / "walk1.c3d", missing, check=False)
     assert proc.returncode == 2 and proc.stderr == f"gaitcmp: error: {missing}: no such file or folder\n"
     assert not (tmp_path / "out").exists()
+
+
+def test_a_folder_without_c3d_files_is_said(synth_dir, gaitcmp_bin, tmp_path):
+    empty = tmp_path / "nothing-here"
+    empty.mkdir()
+    (empty / "notes.txt").write_text("not a trial")
+    proc = batch(gaitcmp_bin, tmp_path / "out", empty, synth_dir / "walk1.c3d")
+    assert proc.stderr == f"gaitcmp: warning: {empty}: no .c3d file in this folder or below it\n"
+    assert len(table(tmp_path / "out" / "trials.csv")) == 1
+
+
+@pytest.mark.parametrize("args,option", [(["--events", "file", "--method", "velocity"], "--method"),
+                                         (["--markerset", "helen-hayes"], "--markerset"),
+                                         (["--model", "pig", "--convention", "clinical"], "--convention")])
+def test_an_option_that_would_change_nothing_is_refused(synth_dir, gaitcmp_bin, tmp_path, args, option):
+    proc = batch(gaitcmp_bin, tmp_path / "out", synth_dir / "walk1.c3d", *args, check=False)
+    assert proc.returncode == 1 and f"gaitcmp batch: {option}: " in proc.stderr
+    assert not (tmp_path / "out").exists()
