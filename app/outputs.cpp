@@ -75,14 +75,21 @@ bool same_file(const fs::path& a, const fs::path& b) {
 
 }  // namespace
 
+namespace {
+// An empty path names no file: a bad command line (status 1), not an input that cannot be opened.
+CLI::Validator non_empty_path() {
+    return CLI::Validator([](std::string& v) { return v.empty() ? std::string("the path is empty") : std::string(); }, "", "non-empty path");
+}
+}  // namespace
+
 CLI::Option* writes_file(CLI::Option* o) {
     marked(true).insert(o);
-    return o;
+    return o->check(non_empty_path());
 }
 
 CLI::Option* reads_file(CLI::Option* o) {
     marked(false).insert(o);
-    return o;
+    return o->check(non_empty_path());
 }
 
 void refuse_clashing_paths(const CLI::App& command) {

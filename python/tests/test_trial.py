@@ -119,6 +119,10 @@ def test_garbage_and_missing_files_raise_c3derror(tmp_path):
         gaitcmp.read_c3d(bad)
     with pytest.raises(gaitcmp.C3DError, match="missing.c3d"):
         gaitcmp.read_c3d(tmp_path / "missing.c3d")
+    with pytest.raises(gaitcmp.C3DError, match="the path is empty"):
+        gaitcmp.read_c3d("")
+    with pytest.raises(gaitcmp.C3DError, match="the path is empty"):
+        gaitcmp.write_c3d(gaitcmp.synth(cycles=1), "")
     # Truncated inside the parameter section: an error or a trial with warnings, never a crash.
     good = tmp_path / "synth.c3d"
     gaitcmp.write_c3d(gaitcmp.synth(cycles=2), good)

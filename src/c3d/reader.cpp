@@ -1031,6 +1031,7 @@ std::vector<std::byte> read_stream(int fd, const std::string& name) {
 
 Trial read_c3d(const std::filesystem::path& path) {
     const std::string name = path.string();
+    if (name.empty()) throw Error("", "cannot open file: the path is empty");
     const int fd = ::open(name.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd < 0) throw Error(name, std::string("cannot open file: ") + std::strerror(errno));
     struct Closer {

@@ -132,6 +132,7 @@ OutputTarget resolve_output(const std::filesystem::path& path) {
 }
 
 void write_file_atomic(const std::filesystem::path& path, const std::function<bool(std::FILE*)>& write) {
+    if (path.empty()) throw Error("", "cannot write file: the path is empty");
     namespace fs = std::filesystem;
     const OutputTarget target = resolve_output(path);
     if (target.in_place) {

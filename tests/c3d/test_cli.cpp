@@ -75,7 +75,8 @@ TEST(Cli, BadOptionValuesExitOneBeforeAnyFileIsTouched) {
           "compare " + f + " " + f + " --table-frames every:0", "compare " + f + " " + f + " --table-frames 3,x",
           "compare " + f + " " + f + " --range-a 5 --range-b 1:3", "forceplates " + f + " --cop-threshold -1",
           "synth -o " + out + " --rate 0", "synth -o " + out + " --frames 0", "synth -o " + out + " --markers 3",
-          "synth -o " + out + " --frames 4000000000"}) {
+          "synth -o " + out + " --frames 4000000000", std::string("inspect ''"), "export " + f + " --format csv -o ''",
+          std::string("synth -o ''"), "synth -o " + out + " --speed 6"}) {  // an empty path; a cadence no one walks at
         SCOPED_TRACE(args);
         const auto r = run(cli() + " " + args);
         EXPECT_EQ(r.status, 1) << r.err;
