@@ -90,6 +90,8 @@ void check_forms(const Opts& o, const CLI::App& cmd) {
         throw CLI::ValidationError("--vs", "normalises every cycle to 0-100 %: --time scale does not apply");
     if ((!o.static_a.empty() || !o.static_b.empty() || o.flat_foot) && o.model != "pig")
         throw CLI::ValidationError("--static-a", "--static-a, --static-b and --flat-foot need --model pig");
+    if (o.flat_foot && o.static_a.empty() && o.static_b.empty())
+        throw CLI::ValidationError("--flat-foot", "is an option of the static calibration: give --static-a or --static-b");
     if (!o.settings.empty() && o.model != "pig") throw CLI::ValidationError("--set", "subject measurements need --model pig");
     if (!sets) refuse_given(cmd, {"--alpha"}, "the SPM{t} family-wise error rate compares sets of trials: give them with --vs");
     if (o.model != "paper")

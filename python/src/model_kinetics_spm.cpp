@@ -68,6 +68,8 @@ py::dict output_arrays(const PigResult& r) {
 // The steps of `gaitcmp model` (run_pig), and its document (model_json) with arrays for outputs.
 py::object model_fn(const py::object& dynamic, const py::object& static_trial, std::optional<std::string> vsk,
                     const std::vector<std::string>& settings, bool flat_foot) {
+    if (flat_foot && static_trial.is_none())
+        throw py::value_error("flat_foot is an option of the static calibration: give static too");
     const auto t = trial_from(dynamic);
     std::shared_ptr<const Trial> s;
     if (!static_trial.is_none()) s = trial_from(static_trial);

@@ -367,7 +367,8 @@ TEST(CompareSets, BadInputsFailCleanly) {
              {fmt::format("{} {} --model file --lowpass 6", q(full), q(one)), "--lowpass"},          // not the paper's angles
              {fmt::format("{} --vs {} --model pig --max-gap 0", q(full), q(one)), "--max-gap"},
              {fmt::format("{} {} --model file --markerset helen-hayes", q(full), q(one)), "--markerset"},
-             {fmt::format("{} {} --markerset nosuch", q(full), q(one)), "--markerset"}}) {  // no such preset
+             {fmt::format("{} {} --markerset nosuch", q(full), q(one)), "--markerset"},  // no such preset
+             {fmt::format("{} {} --model pig --flat-foot", q(full), q(one)), "--flat-foot"}}) {  // no static trial
         const RunResult r = gaitcmp_compare(args);
         EXPECT_EQ(r.status, 1) << args << "\n" << r.err;
         EXPECT_NE(r.err.find("gaitcmp compare: " + option + ": "), std::string::npos) << args << "\n" << r.err;

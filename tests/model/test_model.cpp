@@ -813,6 +813,10 @@ TEST(PigCli, JsonContractAndStatusCodes) {
     EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 256);
     // Bad --set: command line error (1). Missing measurement in a file: input error (2), named.
     EXPECT_EQ(testing::run(bin + " model " + testing::shell_quote(path.string()) + " --set KneeWidth").status, 1);
+    // --flat-foot without a static trial would change nothing: refused.
+    const auto flat = testing::run(bin + " model " + testing::shell_quote(path.string()) + " --flat-foot");
+    EXPECT_EQ(flat.status, 1);
+    EXPECT_NE(flat.err.find("--flat-foot requires --static"), std::string::npos) << flat.err;
     Trial t = read_c3d(path);
     while (measurements_from_processing(t).find("LKneeWidth")) t.parameters.erase("PROCESSING", "LKneeWidth");
     const auto no_knee = (dir / "no_knee.c3d").string();
