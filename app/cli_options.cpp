@@ -36,11 +36,6 @@ CLI::Validator at_least(double min) {
         fmt::format("NUMBER >= {:g}", min));
 }
 
-CLI::Validator folder_name() {
-    return CLI::Validator([](std::string& v) { return v.empty() ? std::string("the output folder's name is empty") : std::string(); },
-                          "DIR");
-}
-
 CLI::Validator alpha_rate() {
     return CLI::Validator(
         [](std::string& v) {
@@ -105,6 +100,16 @@ void add_marker_processing_options(CLI::App* cmd, int& max_gap_frames, double& l
 void refuse_given(const CLI::App& cmd, std::initializer_list<const char*> names, const std::string& why) {
     for (const char* name : names)
         if (cmd.count(name)) throw CLI::ValidationError(name, why);
+}
+
+void refuse_method_without_detector(const CLI::App& cmd, const char* source_option, const std::string& source) {
+    if (source == "file" || source == "forceplate")
+        refuse_given(cmd, {"--method"}, fmt::format("chooses the kinematic detector: it needs {0} kinematic or auto, not {0} {1}",
+                                                    source_option, source));
+}
+
+void refuse_flat_foot_without_static(const CLI::App& cmd, bool static_given, const std::string& static_options) {
+    if (!static_given) refuse_given(cmd, {"--flat-foot"}, "is an option of the static calibration: give " + static_options);
 }
 
 }  // namespace gaitcmp::cli

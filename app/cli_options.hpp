@@ -19,9 +19,6 @@ CLI::Validator at_least(double min);
 // value is then a command-line error (status 1, "see --help"), not one of the input file.
 CLI::Validator parsed_by(std::function<void(const std::string&)> parse, std::string description);
 
-// An output folder's name (compare -o, batch -o): not empty.
-CLI::Validator folder_name();
-
 // --alpha: a family-wise error rate above 0 and below 0.5 (SpmOptions::alpha).
 CLI::Validator alpha_rate();
 
@@ -39,5 +36,12 @@ CLI::Validator subject_setting();
 // value out of range is: "--lowpass: applies to --model paper only (...)" rather than a run that
 // silently ignores them. Throws CLI::ValidationError for the first of `names` given on `cmd`.
 void refuse_given(const CLI::App& cmd, std::initializer_list<const char*> names, const std::string& why);
+
+// --method chooses the kinematic detector: refused when `source_option` (--source, --events) is
+// `source` "file" or "forceplate", where no detector runs.
+void refuse_method_without_detector(const CLI::App& cmd, const char* source_option, const std::string& source);
+
+// --flat-foot is an option of the static calibration: refused without one of `static_options`.
+void refuse_flat_foot_without_static(const CLI::App& cmd, bool static_given, const std::string& static_options);
 
 }  // namespace gaitcmp::cli

@@ -323,7 +323,7 @@ void add_batch(CLI::App& app) {
     reads_file(cmd->add_option("INPUTS", o->inputs, "Folders (searched recursively for *.c3d, any case) and/or C3D files"))->required();
     writes_file(cmd->add_option("-o,--output", o->out, "Output folder: cycles.csv, trials.csv (and angles/ with --angles)")
         ->required()
-        ->check(folder_name()));
+        ->type_name("DIR"));
     cmd->add_option("-j,--jobs", o->jobs, "Worker threads (default: all cores)")->check(CLI::Range(1u, 1024u));
     cmd->add_option("--events", o->events, "Where events come from: auto (file if it has any, else detect), file, kinematic")
         ->check(CLI::IsMember({"auto", "file", "kinematic"}))
@@ -341,11 +341,11 @@ void add_batch(CLI::App& app) {
         ->capture_default_str();
     cmd->callback([o, cmd] {
         // As elsewhere, an option that would change nothing is refused.
-        if (o->events == "file") refuse_given(*cmd, {"--method"}, "chooses the kinematic detector: it needs --events kinematic or auto");
+        refuse_method_without_detector(*cmd, "--events", o->events);
         if (o->model != "paper")
             refuse_given(*cmd, {"--markerset", "--convention"}, "applies to --model paper only (the two-vector angles of a marker set)");
         else if (!o->angles)
-            refuse_given(*cmd, {"--markerset", "--convention"}, "shapes the angles of --angles: give --angles (or --model pig|file)");
+            refuse_given(*cmd, {"--markerset", "--convention", "--model"}, "shapes the angles of --angles: give --angles");
         run_batch(*o);
     });
 }

@@ -90,8 +90,7 @@ void check_forms(const Opts& o, const CLI::App& cmd) {
         throw CLI::ValidationError("--vs", "normalises every cycle to 0-100 %: --time scale does not apply");
     if ((!o.static_a.empty() || !o.static_b.empty() || o.flat_foot) && o.model != "pig")
         throw CLI::ValidationError("--static-a", "--static-a, --static-b and --flat-foot need --model pig");
-    if (o.flat_foot && o.static_a.empty() && o.static_b.empty())
-        throw CLI::ValidationError("--flat-foot", "is an option of the static calibration: give --static-a or --static-b");
+    refuse_flat_foot_without_static(cmd, !o.static_a.empty() || !o.static_b.empty(), "--static-a or --static-b");
     if (!o.settings.empty() && o.model != "pig") throw CLI::ValidationError("--set", "subject measurements need --model pig");
     if (!sets) refuse_given(cmd, {"--alpha"}, "the SPM{t} family-wise error rate compares sets of trials: give them with --vs");
     if (o.model != "paper")
@@ -156,7 +155,7 @@ void register_options(CLI::App* cmd, Opts& o) {
     reads_file(cmd->add_option("FILES", o.files, "Two recordings A B (C3D), or the trials of condition A with --vs"))->required();
     reads_file(cmd->add_option("--vs", o.vs, "The trials of condition B: compare two sets of trials (every cycle pooled, SPM, GPS)"));
     writes_file(cmd->add_option("-o,--output", o.out, "Write summary.json, differences.csv, tables, plots/ and report.html into DIR")
-        ->check(folder_name()));
+                    ->type_name("DIR"));
     cmd->add_option("--model", o.model, "paper (two-vector angles of --markerset), pig (Plug-in Gait from the markers and "
                                         "PROCESSING values) or file (the model outputs stored in each C3D)")
         ->check(CLI::IsMember({"paper", "pig", "file"}))->capture_default_str();

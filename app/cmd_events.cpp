@@ -33,11 +33,7 @@ void add_event_options(CLI::App* cmd, EventArgs& a) {
 
 EventOptions event_options(const EventArgs& a);
 
-// --method chooses the kinematic detector: with events from the file or the plates it would do nothing.
-void check_event_args(const CLI::App& cmd, const EventArgs& a) {
-    if (a.source == "file" || a.source == "forceplate")
-        refuse_given(cmd, {"--method"}, "chooses the kinematic detector: it needs --source kinematic or auto, not " + a.source);
-}
+void check_event_args(const CLI::App& cmd, const EventArgs& a) { refuse_method_without_detector(cmd, "--source", a.source); }
 
 // --source forceplate: the clean plate contacts (skipped ones are warnings); else gait_events.
 GaitEvents events_of(const Trial& t, const EventArgs& a) {

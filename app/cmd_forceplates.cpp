@@ -38,7 +38,7 @@ void add_forceplates(CLI::App& app) {
         for (const auto& w : plates.warnings)
             warn(t.source, w);
         if (plates.plates.empty()) throw Error(t.source, "no usable force plate (FORCE_PLATFORM group absent, empty or unusable)");
-        emit(o->out, o->format == "json" ? with_reading_warnings(t, force_plates_to_json(plates)).dump() + "\n" : force_plates_to_csv(plates));
+        emit(o->out, o->format == "json" ? force_plates_json(t, plates).dump() + "\n" : force_plates_to_csv(plates));
     });
 }
 

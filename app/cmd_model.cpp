@@ -21,16 +21,16 @@ void add_model(CLI::App& app) {
     auto o = std::make_shared<Opts>();
     auto* cmd = app.add_subcommand("model", "Plug-in Gait (Conventional Gait Model) kinematics, as Vicon Nexus computes them");
     reads_file(cmd->add_option("DYNAMIC", o->file, "Dynamic (walking) C3D trial"))->required();
-    auto* static_opt =
-        reads_file(cmd->add_option("--static", o->static_file, "Static calibration trial: computes the foot offsets (and inter-ASIS distance)"));
+    reads_file(cmd->add_option("--static", o->static_file, "Static calibration trial: computes the foot offsets (and inter-ASIS distance)"));
     reads_file(cmd->add_option("--subject", o->subject, "Vicon subject file (.vsk): overrides the trial's PROCESSING values"));
     cmd->add_option("--set", o->settings, "NAME=VALUE subject measurement, e.g. MarkerDiameter=16 (repeatable; overrides all)")
         ->check(subject_setting());
-    cmd->add_flag("--flat-foot", o->flat_foot, "Static calibration with the flat-foot option")->needs(static_opt);
+    cmd->add_flag("--flat-foot", o->flat_foot, "Static calibration with the flat-foot option");
     cmd->add_option("--format", o->format, "json or csv")->check(CLI::IsMember({"json", "csv"}))->capture_default_str();
     writes_file(cmd->add_option("-o,--output", o->out, "Output file (default: stdout)"));
     writes_file(cmd->add_option("--write-c3d", o->write_c3d, "Write the trial with the model outputs as points"));
-    cmd->callback([o] {
+    cmd->callback([o, cmd] {
+        refuse_flat_foot_without_static(*cmd, !o->static_file.empty(), "--static");
         const Trial t = load(o->file);
         std::optional<Trial> s;
         if (!o->static_file.empty()) s = load(o->static_file);

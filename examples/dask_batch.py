@@ -56,7 +56,7 @@ def number(v):
     return gaitcmp.csv_number(math.nan if v is None else v)
 
 
-def process(item, source="auto", method="coordinate"):
+def process(item, source="auto", method=None):
     """One file's rows: {'trial': trials.csv row, 'cycles': [cycles.csv rows]}. Never raises."""
     path, name = item
     cell = gaitcmp.csv_text(name)
@@ -103,7 +103,7 @@ def write_atomic(path, text):
         raise
 
 
-def run(inputs, out, source="auto", method="coordinate", scheduler=None, local="processes", jobs=None):
+def run(inputs, out, source="auto", method=None, scheduler=None, local="processes", jobs=None):
     files = find_files(inputs)
     client = None
     if scheduler:
@@ -128,7 +128,8 @@ def main(argv=None):
     p.add_argument("inputs", nargs="+", help="folders (searched recursively) and/or C3D files")
     p.add_argument("-o", "--output", required=True, help="output folder (cycles.csv, trials.csv)")
     p.add_argument("--events", default="auto", choices=["auto", "file", "kinematic"])
-    p.add_argument("--method", default="coordinate", choices=["coordinate", "velocity"])
+    p.add_argument("--method", default=None, choices=["coordinate", "velocity"],
+                   help="the kinematic detector (default coordinate); not with --events file, as gaitcmp batch")
     p.add_argument("--scheduler", default=os.environ.get("GAITCMP_DASK_SCHEDULER"),
                    help="dask.distributed scheduler address, e.g. tcp://host:8786 (default: local)")
     p.add_argument("--local", default="processes", choices=["processes", "threads", "sync"],

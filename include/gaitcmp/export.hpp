@@ -12,6 +12,7 @@
 #include "gaitcmp/angles.hpp"
 #include "gaitcmp/cycles.hpp"
 #include "gaitcmp/events.hpp"
+#include "gaitcmp/forceplates.hpp"
 #include "gaitcmp/model.hpp"
 #include "gaitcmp/text.hpp"
 #include "gaitcmp/trial.hpp"
@@ -40,12 +41,16 @@ std::string parameters_text(const ParameterTree& tree);
 // NaN, and JSON {point_rate, first_frame, frames, markerset, convention, angles, notes, ...}.
 // The JSON's warnings are `reading_warnings` (the trial's, Trial::warnings) followed by the angles'.
 std::string angles_to_csv(const JointAngles& angles);
-std::string angles_to_json(const JointAngles& angles, const std::vector<std::string>& reading_warnings = {});
+std::string angles_to_json(const JointAngles& angles, const std::vector<std::string>& reading_warnings);
 
 // `doc` with the trial's reading warnings (Trial::warnings: what reading the file repaired or
 // left out) at the front of its "warnings" array: every JSON document of a command carries what
 // that command printed on stderr, so a pipeline that reads only the JSON learns it too.
 nlohmann::json with_reading_warnings(const Trial& trial, nlohmann::json doc);
+
+// `gaitcmp forceplates --format json` (docs/forceplates.md): force_plates_to_json's document with
+// the trial's reading warnings first.
+nlohmann::json force_plates_json(const Trial& trial, const ForcePlates& plates);
 
 // `gaitcmp events --format json`: file, point_rate_hz, source, events [{side, event, frame, time_s,
 // source}], warnings (the trial's reading warnings, then the events').

@@ -61,7 +61,7 @@ struct MarkerSet {
 MarkerSet parse_markerset(std::string_view toml_text, const std::string& source);
 // A preset name ("paper", "pig-sagittal", "helen-hayes") or a path to a .toml file.
 MarkerSet load_markerset(const std::string& name_or_path);
-// Whether load_markerset takes `name_or_path` for a file: it holds a '/' or ends in ".toml".
+// Whether load_markerset takes `name_or_path` for a file: it holds a '/' or ends in ".toml" (any case).
 bool is_markerset_file(std::string_view name_or_path);
 
 struct PresetInfo {

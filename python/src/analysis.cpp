@@ -49,11 +49,15 @@ T one_of(const std::string& what, const std::string& value, std::initializer_lis
     throw py::value_error(what + " must be one of " + names + ", not '" + value + "'");
 }
 
-EventOptions event_options(const std::string& source, const std::string& method) {
+// `method` (None: coordinate) chooses the kinematic detector: given with source "file" it would do
+// nothing, and is refused as the CLI refuses --method there.
+EventOptions event_options(const std::string& source, const std::optional<std::string>& method) {
     EventOptions o;
     o.source = one_of<EventSource>("source", source,
                                    {{"auto", EventSource::Auto}, {"file", EventSource::File}, {"kinematic", EventSource::Kinematic}});
-    o.method = one_of<DetectionMethod>("method", method,
+    if (method && o.source == EventSource::File)
+        throw py::value_error("method chooses the kinematic detector: it needs source 'kinematic' or 'auto', not 'file'");
+    o.method = one_of<DetectionMethod>("method", method.value_or("coordinate"),
                                        {{"coordinate", DetectionMethod::Coordinate}, {"velocity", DetectionMethod::Velocity}});
     return o;
 }
@@ -90,10 +94,17 @@ json cycles_document(const Trial& t, const GaitEvents& ev, const GaitCycles& cyc
 
 // `gaitcmp angles --model`: paper (the marker set's two-vector angles), pig (Plug-in Gait from the
 // markers and the PROCESSING values) or file (the model outputs stored in the trial).
-py::object angles_fn(const py::object& trial_or_path, const std::string& markerset, const std::string& convention,
-                     int max_gap, std::optional<double> lowpass, const std::string& model) {
-    const AngleOptions ao = angle_options(convention, max_gap, lowpass);
+// markerset, convention, max_gap and lowpass (None: the defaults) shape the paper's angles: given
+// with model "pig" or "file" they would do nothing, and are refused as the CLI refuses them.
+py::object angles_fn(const py::object& trial_or_path, const std::optional<std::string>& markerset_arg,
+                     const std::optional<std::string>& convention, std::optional<int> max_gap, std::optional<double> lowpass,
+                     const std::string& model) {
     one_of<int>("model", model, {{"paper", 0}, {"pig", 1}, {"file", 2}});
+    if (model != "paper" && (markerset_arg || convention || max_gap || lowpass))
+        throw py::value_error("markerset, convention, max_gap and lowpass apply to model='paper' only (the two-vector angles of a "
+                              "marker set), not to Plug-in Gait's angles (pig, file)");
+    const AngleOptions ao = angle_options(convention.value_or("interior"), max_gap.value_or(10), lowpass);
+    const std::string markerset = markerset_arg.value_or("paper");
     without_nul(markerset, "markerset");
     const auto t = trial_from(trial_or_path);
     std::string doc;
@@ -112,7 +123,7 @@ py::object angles_fn(const py::object& trial_or_path, const std::string& markers
     return json_text_to_python(doc);
 }
 
-py::object events_fn(const py::object& trial_or_path, const std::string& source, const std::string& method) {
+py::object events_fn(const py::object& trial_or_path, const std::string& source, const std::optional<std::string>& method) {
     const EventOptions eo = event_options(source, method);
     const auto t = trial_from(trial_or_path);
     json doc;
@@ -131,7 +142,7 @@ std::string cycle_choice(const py::object& cycle) {
     return py::str(cycle).cast<std::string>();
 }
 
-py::object cycles_fn(const py::object& trial_or_path, const std::string& source, const std::string& method,
+py::object cycles_fn(const py::object& trial_or_path, const std::string& source, const std::optional<std::string>& method,
                      const py::object& cycle_arg, const std::string& side) {
     const std::string cycle = cycle_choice(cycle_arg);
     const EventOptions eo = event_options(source, method);
@@ -202,7 +213,7 @@ py::object compare_fn(const py::object& a_in, const py::object& b_in, const Comp
     if (args.range_a.has_value() != args.range_b.has_value()) throw py::value_error("range_a and range_b go together");
     RecordingOptions ro;
     ro.angles = angle_options(args.convention, args.max_gap, args.lowpass);
-    ro.events = event_options(args.events, "coordinate");
+    ro.events = event_options(args.events, std::nullopt);
     ro.cycle = parse_cycle_choice(args.cycle);
     ro.only_side = co.only_side;
     ctx.command_line = "gaitcmp.compare (Python)";
@@ -244,13 +255,15 @@ void bind_analysis(py::module_& m) {
           "A CSV text cell as gaitcmp writes it: quoted when needed, ' before a leading = + - @ (formula injection)");
     m.def("csv_number", [](double v) { return csv_number(v); }, py::arg("value"),
           "A CSV number cell as gaitcmp writes it (9 significant digits; empty for NaN or infinity)");
-    m.def("angles", &angles_fn, py::arg("trial_or_path"), py::arg("markerset") = "paper", py::arg("convention") = "interior",
-          py::arg("max_gap") = 10, py::arg("lowpass") = py::none(), py::arg("model") = "paper",
+    m.def("angles", &angles_fn, py::arg("trial_or_path"), py::arg("markerset") = py::none(), py::arg("convention") = py::none(),
+          py::arg("max_gap") = py::none(), py::arg("lowpass") = py::none(), py::arg("model") = "paper",
           "Joint angles: the document of `gaitcmp angles --format json` (angles: {NAME: [deg or None]}, ...);\n"
-          "model paper (the marker set's), pig (Plug-in Gait) or file (the model outputs stored in the trial)");
-    m.def("events", &events_fn, py::arg("trial_or_path"), py::arg("source") = "auto", py::arg("method") = "coordinate",
-          "Foot strikes and foot offs: the document of `gaitcmp events --json`");
-    m.def("cycles", &cycles_fn, py::arg("trial_or_path"), py::arg("source") = "auto", py::arg("method") = "coordinate",
+          "model paper (the marker set's), pig (Plug-in Gait) or file (the model outputs stored in the trial).\n"
+          "markerset (default 'paper'), convention ('interior'), max_gap (10) and lowpass (off) apply to model='paper' only.");
+    m.def("events", &events_fn, py::arg("trial_or_path"), py::arg("source") = "auto", py::arg("method") = py::none(),
+          "Foot strikes and foot offs: the document of `gaitcmp events --json`. method: coordinate (default) or velocity,\n"
+          "the kinematic detector (not with source='file')");
+    m.def("cycles", &cycles_fn, py::arg("trial_or_path"), py::arg("source") = "auto", py::arg("method") = py::none(),
           py::arg("cycle") = "all", py::arg("side") = "both",
           "Gait cycles with their spatio-temporal parameters: the document of `gaitcmp cycles --json`");
     m.def("compare", [](const py::object& a, const py::object& b, const std::string& markerset, const std::string& convention,

@@ -36,7 +36,7 @@ py::object forceplates_fn(const py::object& trial_or_path, double cop_threshold,
     {
         py::gil_scoped_release nogil;
         plates = force_plates(*t, o);
-        doc = with_reading_warnings(*t, force_plates_to_json(plates));
+        doc = force_plates_json(*t, plates);
     }
     py::dict d = to_python(doc);
     py::list list = d["plates"];
@@ -69,7 +69,7 @@ py::dict output_arrays(const PigResult& r) {
 py::object model_fn(const py::object& dynamic, const py::object& static_trial, std::optional<std::string> vsk,
                     const std::vector<std::string>& settings, bool flat_foot) {
     if (flat_foot && static_trial.is_none())
-        throw py::value_error("flat_foot is an option of the static calibration: give static too");
+        throw py::value_error("flat_foot: is an option of the static calibration: give static");
     const auto t = trial_from(dynamic);
     std::shared_ptr<const Trial> s;
     if (!static_trial.is_none()) s = trial_from(static_trial);

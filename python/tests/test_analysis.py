@@ -66,6 +66,20 @@ def test_cycles_equal_cli(shared, gaitcmp_bin, name, cycle, side):
     assert doc["cycles"], "the test files all have complete cycles"
 
 
+def test_arguments_that_would_change_nothing_are_refused(shared):
+    # As the CLI refuses them: the paper's marker processing with the model's angles, and the
+    # kinematic detector with the file's events.
+    path = shared / GAIT_FILES[0]
+    for kwargs in ({"markerset": "paper"}, {"convention": "clinical"}, {"max_gap": 0}, {"lowpass": 6.0}):
+        with pytest.raises(ValueError, match="apply to model='paper' only"):
+            gaitcmp.angles(path, model="pig", **kwargs)
+    for fn in (gaitcmp.events, gaitcmp.cycles):
+        with pytest.raises(ValueError, match="method chooses the kinematic detector"):
+            fn(path, source="file", method="coordinate")
+        assert fn(path, source="file")["warnings"] is not None  # the file's events, no method given
+    assert gaitcmp.events(path, source="kinematic", method="velocity")["source"] == "kinematic:velocity"
+
+
 def test_a_cycle_number_is_an_int_or_a_str():
     t = gaitcmp.synth(cycles=4)
     assert gaitcmp.cycles(t, cycle=2) == gaitcmp.cycles(t, cycle="2")

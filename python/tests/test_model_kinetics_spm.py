@@ -100,5 +100,5 @@ def test_model_settings_and_errors(shared, tmp_path):
         gaitcmp.model(dyn, settings=["LKneeWidth"])
     with pytest.raises(gaitcmp.C3DError):
         gaitcmp.model(dyn, subject=str(tmp_path / "missing.vsk"))
-    with pytest.raises(ValueError, match="flat_foot is an option of the static calibration"):
+    with pytest.raises(ValueError, match="flat_foot: is an option of the static calibration"):
         gaitcmp.model(dyn, flat_foot=True)  # no static trial: it would change nothing

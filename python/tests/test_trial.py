@@ -81,9 +81,8 @@ def test_parameters_are_typed_and_case_insensitive(shared):
     assert not corners.flags.writeable and not scale.flags.writeable
     with pytest.raises(ValueError):
         corners[0, 0, 0] = 0.0
-    writable = np.array(corners)
-    writable[:] = 0.0
-    assert p["FORCE_PLATFORM"]["CORNERS"].any()
+    assert not p.to_dict()["FORCE_PLATFORM"]["CORNERS"].flags.writeable
+    assert not p["FORCE_PLATFORM"].details("CORNERS")["value"].flags.writeable
     assert set(p.to_dict()) == set(p.keys())
     with pytest.raises(KeyError):
         p["NO_SUCH_GROUP"]

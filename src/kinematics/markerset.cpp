@@ -166,7 +166,11 @@ std::string_view markerset_preset_text(std::string_view name) {
 }
 
 bool is_markerset_file(std::string_view name_or_path) {
-    return name_or_path.find('/') != std::string_view::npos || name_or_path.ends_with(".toml");
+    if (name_or_path.find('/') != std::string_view::npos) return true;
+    constexpr std::string_view ext = ".toml";  // in any case: set.TOML is a file too
+    return name_or_path.size() >= ext.size() &&
+           std::equal(ext.begin(), ext.end(), name_or_path.end() - static_cast<std::ptrdiff_t>(ext.size()),
+                      [](char a, char b) { return a == std::tolower(static_cast<unsigned char>(b)); });
 }
 
 MarkerSet load_markerset(const std::string& name_or_path) {

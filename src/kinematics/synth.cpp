@@ -514,14 +514,19 @@ void check_options(const SynthOptions& o, std::size_t base_markers) {
 // so a speed far from its own makes a cadence no one walks at: refused rather than written (the
 // cadence of adult walking is about 100-120 steps/min, from 60-70 in slow pathological gait to 140
 // in fast walking; Perry & Burnfield 2010; above ~180 is running).
-void check_cadence(double stride_mm, double speed_mm_s, double cycle_s) {
+void check_cadence(const SynthOptions& o, double stride_mm, double speed_mm_s) {
     constexpr double kMin = 40.0, kMax = 180.0;  // steps/min
-    const double cadence = 120.0 / cycle_s;
-    if (cadence >= kMin && cadence <= kMax) return;
-    throw Error("synth", fmt::format("a {:.0f} mm stride at {:.2f} m/s is {:.0f} steps/min, not walking ({:g}-{:g}); the walker's "
-                                     "stride follows its height, so give a speed of {:.2f}-{:.2f} m/s for this one",
-                                     stride_mm, speed_mm_s / 1000.0, cadence, kMin, kMax, stride_mm * kMin / 120.0 / 1000.0,
-                                     stride_mm * kMax / 120.0 / 1000.0));
+    auto cadence = [&](double mm_s) { return 120.0 * mm_s / stride_mm; };
+    if (const double c = cadence(speed_mm_s); c >= kMin && c <= kMax) return;
+    const double asked = cadence(1000.0 * o.speed_m_s);
+    if (asked < kMin || asked > kMax)
+        throw Error("synth", fmt::format("a {:.0f} mm stride at {:.2f} m/s is {:.0f} steps/min, not walking ({:g}-{:g}); the walker's "
+                                         "stride follows its height, so give a speed of {:.2f}-{:.2f} m/s for this one",
+                                         stride_mm, o.speed_m_s, asked, kMin, kMax, stride_mm * kMin / 120.0 / 1000.0,
+                                         stride_mm * kMax / 120.0 / 1000.0));
+    throw Error("synth", fmt::format("with seed {} and variation {:g} the walk is at {:.2f} m/s, {:.0f} steps/min, not walking "
+                                     "({:g}-{:g}); use a smaller --variation, another --seed or a speed further inside the range",
+                                     o.seed, o.variation, speed_mm_s / 1000.0, cadence(speed_mm_s), kMin, kMax));
 }
 
 // The trial-to-trial differences of one walk, drawn in a fixed order from the seed.
@@ -656,7 +661,7 @@ SynthResult synthesize_gait(const SynthOptions& o) {
     const double stride_mm = walker.stride_mm();
     if (!(stride_mm > 100.0)) throw Error(src, "the model produced no forward progression");
     const double cycle_s = stride_mm / var.speed_mm_s;
-    check_cadence(stride_mm, var.speed_mm_s, cycle_s);
+    check_cadence(o, stride_mm, var.speed_mm_s);
     std::size_t n = o.frames;
     if (n == 0) n = static_cast<std::size_t>(std::llround(o.cycles * cycle_s * o.rate_hz)) + 1;
 

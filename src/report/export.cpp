@@ -153,6 +153,19 @@ std::string trial_to_csv(const Trial& t, const ExportOptions& o) {
     return out;
 }
 
+nlohmann::json with_reading_warnings(const Trial& trial, nlohmann::json doc) {
+    nlohmann::json w = nlohmann::json::array();
+    for (const auto& s : trial.warnings) w.push_back(sanitize_utf8(s));
+    if (doc.contains("warnings"))
+        for (auto& s : doc["warnings"]) w.push_back(std::move(s));
+    doc["warnings"] = std::move(w);
+    return doc;
+}
+
+nlohmann::json force_plates_json(const Trial& trial, const ForcePlates& plates) {
+    return with_reading_warnings(trial, force_plates_to_json(plates));
+}
+
 nlohmann::json trial_summary_json(const Trial& t) {
     std::size_t valid = 0;
     for (auto v : t.valid) valid += v;

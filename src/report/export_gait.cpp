@@ -44,14 +44,6 @@ nlohmann::json events_json(const Trial& t, const GaitEvents& ev) {
     return with_reading_warnings(t, std::move(j));
 }
 
-nlohmann::json with_reading_warnings(const Trial& trial, nlohmann::json doc) {
-    nlohmann::json w = nlohmann::json::array();
-    for (const auto& s : trial.warnings) w.push_back(sanitize_utf8(s));
-    if (doc.contains("warnings"))
-        for (auto& s : doc["warnings"]) w.push_back(std::move(s));
-    doc["warnings"] = std::move(w);
-    return doc;
-}
 
 CycleRows cycle_rows(const GaitCycles& cyc, const std::vector<Side>& sides, const std::string& which, const std::string& file) {
     CycleRows out;

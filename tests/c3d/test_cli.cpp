@@ -58,7 +58,7 @@ TEST(Cli, BadCommandLineExitsOneWithOneLineNamingTheCommand) {
     for (const char* command : {" batch x.c3d -o ''", " compare a.c3d b.c3d -o ''"}) {
         const auto empty = run(cli() + command);
         EXPECT_EQ(empty.status, 1) << command;
-        EXPECT_NE(empty.err.find("the output folder's name is empty"), std::string::npos) << empty.err;
+        EXPECT_NE(empty.err.find("--output: the path is empty"), std::string::npos) << empty.err;
     }
     EXPECT_EQ(run(cli() + " synth -o x.c3d --start-phase nan").status, 1);
 }
@@ -76,7 +76,7 @@ TEST(Cli, BadOptionValuesExitOneBeforeAnyFileIsTouched) {
           "compare " + f + " " + f + " --range-a 5 --range-b 1:3", "forceplates " + f + " --cop-threshold -1",
           "synth -o " + out + " --rate 0", "synth -o " + out + " --frames 0", "synth -o " + out + " --markers 3",
           "synth -o " + out + " --frames 4000000000", std::string("inspect ''"), "export " + f + " --format csv -o ''",
-          std::string("synth -o ''"), "synth -o " + out + " --speed 6"}) {  // an empty path; a cadence no one walks at
+          std::string("synth -o ''"), "synth -o " + out + " --speed 3"}) {  // an empty path; a cadence no one walks at
         SCOPED_TRACE(args);
         const auto r = run(cli() + " " + args);
         EXPECT_EQ(r.status, 1) << r.err;
@@ -85,6 +85,9 @@ TEST(Cli, BadOptionValuesExitOneBeforeAnyFileIsTouched) {
         EXPECT_NE(r.err.find("(see gaitcmp " + command + " --help)"), std::string::npos) << r.err;
         EXPECT_FALSE(std::filesystem::exists(dir / "out.c3d"));
     }
+    // --speed 3 is within synth's range but not a walking cadence for its stride: the cadence check
+    // (not the range check) refuses it.
+    EXPECT_NE(run(cli() + " synth -o " + out + " --speed 3").err.find("steps/min, not walking (40-180)"), std::string::npos);
 }
 
 TEST(Cli, BadInputExitsTwoWithOneLineNamingTheFile) {

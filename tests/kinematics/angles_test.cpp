@@ -87,7 +87,7 @@ TEST(Angles, InvalidMarkerGivesNaNNotZeroAngle) {
     EXPECT_NEAR(a.values_deg[0][19], 180.0, 1e-9);
     for (std::size_t f = 20; f < 40; ++f) EXPECT_TRUE(std::isnan(a.values_deg[0][f])) << f;
     EXPECT_NE(angles_to_csv(a).find("\n40,0.39,\n"), std::string::npos);
-    EXPECT_NE(angles_to_json(a).find("null"), std::string::npos);
+    EXPECT_NE(angles_to_json(a, {}).find("null"), std::string::npos);
 }
 
 TEST(Angles, ShortGapIsFilledBySplineAndCounted) {

@@ -816,7 +816,7 @@ TEST(PigCli, JsonContractAndStatusCodes) {
     // --flat-foot without a static trial would change nothing: refused.
     const auto flat = testing::run(bin + " model " + testing::shell_quote(path.string()) + " --flat-foot");
     EXPECT_EQ(flat.status, 1);
-    EXPECT_NE(flat.err.find("--flat-foot requires --static"), std::string::npos) << flat.err;
+    EXPECT_NE(flat.err.find("--flat-foot: is an option of the static calibration: give --static"), std::string::npos) << flat.err;
     Trial t = read_c3d(path);
     while (measurements_from_processing(t).find("LKneeWidth")) t.parameters.erase("PROCESSING", "LKneeWidth");
     const auto no_knee = (dir / "no_knee.c3d").string();
