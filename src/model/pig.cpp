@@ -308,6 +308,7 @@ PigResult pig_dynamic(const Trial& trial, const SubjectMeasurements& subject) {
 }
 
 void pig_dynamic(const Trial& trial, const SubjectMeasurements& subject, PigResult& r) {
+    check_inputs(trial, subject, false, true);
     const Markers m = find_markers(trial, false);
     const std::size_t n = trial.frame_count;
     r.subject = SubjectMeasurements{};
@@ -342,6 +343,7 @@ void pig_dynamic(const Trial& trial, const SubjectMeasurements& subject, PigResu
 PigStatic pig_static(const Trial& trial, const SubjectMeasurements& subject, const PigOptions& options) {
     PigStatic out;
     check_calibration_devices(trial, out.warnings);
+    check_inputs(trial, subject, true, false);
     const Markers m = find_markers(trial, true);
     const std::size_t n = trial.frame_count;
     out.flat_foot = options.flat_foot;

@@ -51,11 +51,10 @@ MarkerInput find_or_note(const Trial& t, Side side, const Landmark& landmark, co
     return {};
 }
 
-void throw_missing_markers(const Trial& t, const Missing& missing) {
+std::string markers_problem(const Missing& missing) {
     if (missing.items.size() == 1)
-        throw Error(t.source, fmt::format("marker {} is not in the file (Plug-in Gait needs it for the {})", missing.items[0].first,
-                                          missing.items[0].second));
-    throw Error(t.source, fmt::format("markers {} are not in the file (Plug-in Gait needs them)", missing.list()));
+        return fmt::format("marker {} is not in the file (Plug-in Gait needs it for the {})", missing.items[0].first, missing.items[0].second);
+    return fmt::format("markers {} are not in the file (Plug-in Gait needs them)", missing.list());
 }
 
 // Each name of `names` that `subject` lacks, added to `missing`.
@@ -65,18 +64,17 @@ void note_missing(const SubjectMeasurements& subject, std::initializer_list<cons
         if (!subject.find(name)) missing.add(name, needed_for);
 }
 
-void throw_missing_measurements(const std::string& trial, const Missing& missing) {
+std::string measurements_problem(const Missing& missing) {
     if (missing.items.size() == 1)
-        throw Error(trial, fmt::format("subject measurement {0}{1} is missing (give it in the PROCESSING group, a .vsk file "
-                                       "or --set {0}=VALUE)", missing.items[0].first,
-                                       missing.items[0].second.empty() ? "" : " (" + missing.items[0].second + ")"));
-    throw Error(trial, fmt::format("subject measurements {} are missing (give them in the PROCESSING group, a .vsk file or "
-                                   "--set NAME=VALUE)", missing.list()));
+        return fmt::format("subject measurement {0}{1} is missing (give it in the PROCESSING group, a .vsk file or --set {0}=VALUE)",
+                           missing.items[0].first, missing.items[0].second.empty() ? "" : " (" + missing.items[0].second + ")");
+    return fmt::format("subject measurements {} are missing (give them in the PROCESSING group, a .vsk file or --set NAME=VALUE)",
+                       missing.list());
 }
 
 double required(const SubjectMeasurements& subject, SubjectMeasurements& used, const std::string& trial, const char* name) {
     const Measurement* m = subject.find(name);
-    if (!m) throw_missing_measurements(trial, Missing{{{name, ""}}});
+    if (!m) throw Error(trial, measurements_problem(Missing{{{name, ""}}}));
     used.set(m->name, m->value, m->source);
     return m->value;
 }
@@ -120,10 +118,12 @@ MarkerInput marker_input(const Trial& t, std::size_t index) {
     return {t.xyz.data() + index * t.frame_count * 3, t.valid.data() + index * t.frame_count, t.mm_per_point_unit()};
 }
 
-Markers find_markers(const Trial& t, bool with_heels) {
+namespace {
+
+// find_markers without its error: what is absent goes to `missing`.
+Markers gather_markers(const Trial& t, bool with_heels, Missing& missing) {
     using namespace landmarks;
     Markers m;
-    Missing missing;
     m.lasi = find_or_note(t, Left, kAsis, "pelvis", missing);
     m.rasi = find_or_note(t, Right, kAsis, "pelvis", missing);
     const auto lpsi = find_landmark(t, gaitcmp::Side::Left, kPsis), rpsi = find_landmark(t, gaitcmp::Side::Right, kPsis);
@@ -152,7 +152,15 @@ Markers find_markers(const Trial& t, bool with_heels) {
         l.toe = find_or_note(t, s, kToe, "foot", missing);
         if (with_heels) l.hee = find_or_note(t, s, kHeel, "static foot offsets", missing);
     }
-    if (!missing.items.empty()) throw_missing_markers(t, missing);
+    return m;
+}
+
+}  // namespace
+
+Markers find_markers(const Trial& t, bool with_heels) {
+    Missing missing;
+    Markers m = gather_markers(t, with_heels, missing);
+    if (!missing.items.empty()) throw Error(t.source, markers_problem(missing));
     return m;
 }
 
@@ -181,16 +189,21 @@ constexpr const char* kShankRot[] = {"LShankRotation", "RShankRotation"};
 constexpr const char* kPlantFlex[] = {"LStaticPlantFlex", "RStaticPlantFlex"};
 constexpr const char* kRotOff[] = {"LStaticRotOff", "RStaticRotOff"};
 
-// The required measurements: all present (one error names every one missing), the lengths
-// possible, and those that mean "computed" when 0 not negative.
-void check_required(const SubjectMeasurements& subject, const std::string& trial, bool need_offsets) {
-    Missing missing;
+// The required measurements that `subject` lacks, added to `missing`.
+void note_required(const SubjectMeasurements& subject, bool need_offsets, Missing& missing) {
     note_missing(subject, {kLeg[0], kLeg[1]}, "leg lengths", missing);
     note_missing(subject, {kKneeWidth[0], kKneeWidth[1], kAnkleWidth[0], kAnkleWidth[1]}, "joint widths", missing);
     if (need_offsets)
         note_missing(subject, {kPlantFlex[0], kPlantFlex[1], kRotOff[0], kRotOff[1]}, "static foot offsets, or --static with a static trial",
                      missing);
-    if (!missing.items.empty()) throw_missing_measurements(trial, missing);
+}
+
+// The required measurements: all present (one error names every one missing), the lengths
+// possible, and those that mean "computed" when 0 not negative.
+void check_required(const SubjectMeasurements& subject, const std::string& trial, bool need_offsets) {
+    Missing missing;
+    note_required(subject, need_offsets, missing);
+    if (!missing.items.empty()) throw Error(trial, measurements_problem(missing));
     // InterAsisDistance and the ASIS-trochanter distances: 0 (or absent) means "measure / compute it"
     // as in Nexus; a negative value is a typo, refused like any impossible length.
     for (const char* name : {"InterAsisDistance", kAsisTroc[0], kAsisTroc[1]})
@@ -213,6 +226,16 @@ double inter_asis_distance(const SubjectMeasurements& subject, SubjectMeasuremen
 }
 
 }  // namespace
+
+void check_inputs(const Trial& trial, const SubjectMeasurements& subject, bool with_heels, bool need_offsets) {
+    Missing markers, measurements;
+    gather_markers(trial, with_heels, markers);
+    note_required(subject, need_offsets, measurements);
+    if (markers.items.empty() && measurements.items.empty()) return;
+    std::string problem = markers.items.empty() ? std::string() : markers_problem(markers);
+    if (!measurements.items.empty()) problem += (problem.empty() ? "" : "; and ") + measurements_problem(measurements);
+    throw Error(trial.source, problem);
+}
 
 ModelParams resolve_params(const SubjectMeasurements& subject, SubjectMeasurements& used, const std::string& trial,
                            bool need_offsets, double measured_iad) {

@@ -39,9 +39,14 @@ struct Markers {
     std::array<LimbMarkers, 2> limb;
 };
 
-// Looks up every marker the model needs; throws Error naming the trial and the first one absent.
+// Looks up every marker the model needs; throws Error naming the trial and every one absent.
 // `with_heels`: the static calibration also needs LHEE and RHEE.
 Markers find_markers(const Trial& trial, bool with_heels);
+
+// Every marker (find_markers) and required measurement (resolve_params) the model needs, checked
+// together: one Error names all that is missing, markers and measurements, so one run tells the
+// user everything to add.
+void check_inputs(const Trial& trial, const SubjectMeasurements& subject, bool with_heels, bool need_offsets);
 
 struct LimbParams {
     Vec3 hjc_pelvis = Vec3::Zero();  // hip joint centre in the pelvis frame (Davis 1991)

@@ -849,7 +849,11 @@ TEST(PigCli, OneErrorNamesEveryMissingMarkerAndMeasurement) {
     write_c3d(t, no_markers);
     r = testing::run(bin + " model " + testing::shell_quote(no_markers));
     EXPECT_EQ(r.status, 2);
-    EXPECT_NE(r.err.find("markers LTHI (knee joint centre), RTIB (ankle joint centre) are not in the file"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("markers LTHI (knee joint centre), RTIB (ankle joint centre) are not in the file (Plug-in Gait needs "
+                         "them); and subject measurements LKneeWidth, RAnkleWidth (joint widths) are missing"),
+              std::string::npos)
+        << r.err;  // the markers and the measurements in one line: one run tells everything to add
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     // One missing marker keeps the singular.
     t.point_labels[*t.find_marker("XTIB")] = "RTIB";
     write_c3d(t, no_markers);
