@@ -97,14 +97,14 @@ struct PigResult {
 };
 
 // Computes the static offsets (and the inter-ASIS distance when the subject has none) from a static
-// standing trial. Throws Error naming the trial and the measurement or marker when one is missing.
+// standing trial. Throws Error naming the trial and every measurement and marker missing, in one message.
 PigStatic pig_static(const Trial& static_trial, const SubjectMeasurements& subject, const PigOptions& options = {});
 // Puts the static results into the measurements (source "static FILE").
 void apply_static(SubjectMeasurements& m, const PigStatic& s, const std::string& static_name);
 
 // The dynamic model on every frame of `trial`. Required measurements: L/RLegLength, L/RKneeWidth,
-// L/RAnkleWidth, L/RStaticPlantFlex, L/RStaticRotOff. Throws Error naming the trial and what is
-// missing (a measurement, or a marker absent from the file).
+// L/RAnkleWidth, L/RStaticPlantFlex, L/RStaticRotOff. Throws Error naming the trial and all that is
+// missing (the measurements, and the markers absent from the file), in one message.
 PigResult pig_dynamic(const Trial& trial, const SubjectMeasurements& subject);
 // The same into `out`, reusing its storage (for repeated runs on trials of similar length).
 void pig_dynamic(const Trial& trial, const SubjectMeasurements& subject, PigResult& out);
