@@ -73,13 +73,11 @@ bool same_file(const fs::path& a, const fs::path& b) {
     return ec ? a == b : same;
 }
 
-}  // namespace
-
-namespace {
 // An empty path names no file: a bad command line (status 1), not an input that cannot be opened.
 CLI::Validator non_empty_path() {
     return CLI::Validator([](std::string& v) { return v.empty() ? std::string("the path is empty") : std::string(); }, "", "non-empty path");
 }
+
 }  // namespace
 
 CLI::Option* writes_file(CLI::Option* o) {
