@@ -4,6 +4,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace gaitcmp {
 
@@ -20,5 +21,13 @@ private:
     std::string problem_;
     std::optional<std::uint64_t> byte_offset_;
 };
+
+// Who reads the messages. An error or a warning that names a way out ("give --set MarkerDiameter=16")
+// spells it as the interface in use does: the command line's options by default, the Python module's
+// keyword arguments once the module is imported (it calls set_interface in its init; docs/python.md).
+enum class Interface { command_line, python };
+void set_interface(Interface interface) noexcept;
+// `command_line` or `python`, whichever interface is in use.
+std::string in_user_terms(std::string_view command_line, std::string_view python);
 
 }  // namespace gaitcmp

@@ -45,6 +45,9 @@ PYBIND11_MODULE(gaitcmp, m) {
     if (!c3d_error_type) throw py::error_already_set();
     m.attr("C3DError") = py::reinterpret_borrow<py::object>(c3d_error_type);
     py::register_exception_translator(&translate);
+    // Messages name their ways out as keyword arguments (settings=['MarkerDiameter=16'], cycle=3), not
+    // as the command line's options.
+    gaitcmp::set_interface(gaitcmp::Interface::python);
 
     gaitcmp::python::bind_trial(m);
     gaitcmp::python::bind_analysis(m);

@@ -1,5 +1,6 @@
 """The dict-returning functions equal the CLI's JSON documents for the same inputs."""
 import math
+import re
 
 import pytest
 
@@ -10,8 +11,14 @@ GAIT_FILES = ["c3d/pig/PiG_Motion-FlatFoot-Full.c3d", "c3d/pig/PiG_Motion-FlatFo
               "c3d/pig/PiG_Motion3_FF.c3d", "c3d/c3d.org/sample09/PlugInC3D.c3d"]
 
 
+def in_python_terms(cli_text):
+    """The CLI's text as the module words it: its ways out name keyword arguments, not options."""
+    return re.sub(r"--set (\S+=[^\s,;)]+)", r"settings=['\1']", cli_text)
+
+
 def same(a, b, path="$"):
-    """Equal documents; floats equal to the last bit except for JSON's text round trip (1e-12)."""
+    """Equal documents (b the CLI's); floats equal to the last bit except for JSON's text round trip
+    (1e-12); texts equal once the CLI's option names are the module's."""
     if isinstance(a, float) or isinstance(b, float):
         assert isinstance(a, (int, float)) and isinstance(b, (int, float)), f"{path}: {a!r} vs {b!r}"
         assert math.isclose(a, b, rel_tol=1e-12, abs_tol=1e-12), f"{path}: {a!r} vs {b!r}"
@@ -23,6 +30,8 @@ def same(a, b, path="$"):
         assert isinstance(b, list) and len(a) == len(b), f"{path}: length {len(a)} vs {len(b)}"
         for i, (x, y) in enumerate(zip(a, b)):
             same(x, y, f"{path}[{i}]")
+    elif isinstance(b, str):
+        assert a == in_python_terms(b), f"{path}: {a!r} vs {b!r}"
     else:
         assert a == b, f"{path}: {a!r} vs {b!r}"
 
@@ -88,6 +97,13 @@ def test_a_cycle_number_is_an_int_or_a_str():
     for bad in (True, 1.5, None):
         with pytest.raises(TypeError, match="cycle must be"):
             gaitcmp.cycles(t, cycle=bad)
+    # The library's own refusals name the keyword argument, not the command line's --cycle.
+    with pytest.raises(gaitcmp.C3DError, match="^synth: cycle=9: the left side has only 3 complete cycle"):
+        gaitcmp.cycles(t, cycle=9, side="left")
+    with pytest.raises(gaitcmp.C3DError, match="^synth: cycle='0': expected first, middle, last, all or a number from 1$"):
+        gaitcmp.cycles(t, cycle=0)
+    with pytest.raises(gaitcmp.C3DError, match="^synth: markers=3: the model writes at least"):
+        gaitcmp.synth(markers=3)
 
 
 def test_cycles_of_a_synthetic_walk_match_its_truth(tmp_path):

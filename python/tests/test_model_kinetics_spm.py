@@ -102,3 +102,19 @@ def test_model_settings_and_errors(shared, tmp_path):
         gaitcmp.model(dyn, subject=str(tmp_path / "missing.vsk"))
     with pytest.raises(ValueError, match="flat_foot: is an option of the static calibration"):
         gaitcmp.model(dyn, flat_foot=True)  # no static trial: it would change nothing
+
+
+def test_model_messages_name_keyword_arguments(shared):
+    # The ways out are spelt as this module takes them, not as the command line's --set.
+    doc = gaitcmp.model(shared / PIG, settings=["MarkerDiamter=16"])
+    assert "give settings=['MarkerDiameter=16'] to reproduce its outputs" in doc["warnings"][-2]
+    assert doc["warnings"][-1] == ("settings=['MarkerDiamter=16']: the lower-body model uses no measurement named "
+                                   "MarkerDiamter; it changes nothing")
+    assert not any("--" in w for w in doc["warnings"])
+    with pytest.raises(gaitcmp.C3DError, match="^settings: 'LKneeWidth' is not NAME=VALUE$") as e:
+        gaitcmp.model(shared / PIG, settings=["LKneeWidth"])
+    assert e.value.file == "settings"
+    assert gaitcmp.model(shared / PIG, settings=["LKneeWidth=125"])["subject"]["LKneeWidth"]["source"] == "settings"
+    with pytest.raises(gaitcmp.C3DError, match=r"\(give them in the PROCESSING group, a \.vsk file \(subject=\) or "
+                                               r"settings=\['NAME=VALUE'\]\)$"):
+        gaitcmp.model(gaitcmp.synth(cycles=3))  # the synthetic walker carries no subject measurements

@@ -347,9 +347,11 @@ std::vector<GaitCycle> select_cycles(const GaitCycles& cycles, Side side, const 
     const auto* end = which.data() + which.size();
     const auto r = std::from_chars(which.data(), end, n);
     if (r.ec != std::errc{} || r.ptr != end || n < 1)
-        throw Error(file_for_messages, fmt::format("--cycle '{}': expected first, middle, last, all or a number from 1", which));
+        throw Error(file_for_messages, fmt::format("{}'{}': expected first, middle, last, all or a number from 1",
+                                                   in_user_terms("--cycle ", "cycle="), which));
     if (static_cast<std::size_t>(n) > all.size())
-        throw Error(file_for_messages, fmt::format("--cycle {}: the {} side has only {} complete cycle(s)", n, name, all.size()));
+        throw Error(file_for_messages, fmt::format("{}{}: the {} side has only {} complete cycle(s)", in_user_terms("--cycle ", "cycle="), n,
+                                                   name, all.size()));
     return {all[static_cast<std::size_t>(n - 1)]};
 }
 

@@ -77,9 +77,10 @@ std::vector<std::optional<AngleEndpoints>> resolve_endpoints(const Trial& trial,
 void explain_missing_markers(const Trial& trial, const MarkerSet& ms, const std::vector<Error>& missing, JointAngles& out) {
     if (missing.empty()) return;
     if (missing.size() == ms.angles.size())
-        throw Error(trial.source, missing.front().problem() +
-                                      "; no angle of this marker set can be computed (choose another with --markerset, see gaitcmp "
-                                      "markersets, or use --model pig|file)");
+        throw Error(trial.source, missing.front().problem() + "; no angle of this marker set can be computed (" +
+                                      in_user_terms("choose another with --markerset, see gaitcmp markersets, or use --model pig|file",
+                                                    "choose another with markerset=, or use model='pig' or 'file'") +
+                                      ")");
     for (const Error& e : missing) out.warnings.push_back(e.problem() + ": that angle has no value");
 }
 

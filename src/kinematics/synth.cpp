@@ -506,8 +506,14 @@ void check_options(const SynthOptions& o, std::size_t base_markers) {
     if (o.frames == 0 && (o.cycles < 1 || o.cycles > 10000)) throw Error(src, fmt::format("cycles {} out of range [1, 10000]", o.cycles));
     if (o.frames > 10'000'000) throw Error(src, "more than 10 000 000 frames");
     if (o.markers != 0 && o.markers < base_markers)
-        throw Error(src, fmt::format("--markers {}: the model writes at least {} markers", o.markers, base_markers));
+        throw Error(src, fmt::format("{}{}: the model writes at least {} markers", in_user_terms("--markers ", "markers="), o.markers,
+                                     base_markers));
     if (o.markers > 10000) throw Error(src, "more than 10 000 markers");
+}
+
+// The way out of a walk the seed and variation made impossible, in the caller's terms.
+std::string other_draw() {
+    return in_user_terms("a smaller --variation or another --seed", "a smaller variation or another seed");
 }
 
 // The walker's stride is set by its body (it does not shorten at a slow speed, as a person's does),
@@ -525,8 +531,8 @@ void check_cadence(const SynthOptions& o, double stride_mm, double speed_mm_s) {
                                          stride_mm, o.speed_m_s, asked, kMin, kMax, stride_mm * kMin / 120.0 / 1000.0,
                                          stride_mm * kMax / 120.0 / 1000.0));
     throw Error("synth", fmt::format("with seed {} and variation {:g} the walk is at {:.2f} m/s, {:.0f} steps/min, not walking "
-                                     "({:g}-{:g}); use a smaller --variation, another --seed or a speed further inside the range",
-                                     o.seed, o.variation, speed_mm_s / 1000.0, cadence(speed_mm_s), kMin, kMax));
+                                     "({:g}-{:g}); use {}, or a speed further inside the range",
+                                     o.seed, o.variation, speed_mm_s / 1000.0, cadence(speed_mm_s), kMin, kMax, other_draw()));
 }
 
 // The trial-to-trial differences of one walk, drawn in a fixed order from the seed.
@@ -594,16 +600,16 @@ void check_physical(const SynthOptions& o, double cycle_s, const std::vector<dou
     const auto low = std::min_element(h.begin(), h.end());
     if (low != h.end() && *low < -0.01)
         throw Error(src, fmt::format("with seed {} and variation {} the {} foot passes {:.2f} mm through the floor at frame {}; "
-                                     "use a smaller --variation or another --seed",
-                                     o.seed, o.variation, side, -*low, low - h.begin() + 1));
+                                     "use {}",
+                                     o.seed, o.variation, side, -*low, low - h.begin() + 1, other_draw()));
     const auto min_run = static_cast<std::size_t>(0.3 * cycle_s * o.rate_hz);
     std::size_t begin = 0;
     for (std::size_t f = 1; f <= n; ++f) {
         if (f < n && on[f] == on[begin]) continue;
         if (begin > 0 && f < n && f - begin < min_run)
             throw Error(src, fmt::format("with seed {} and variation {} the {} foot is {} for only {} frames from frame {}; "
-                                         "use a smaller --variation or another --seed",
-                                         o.seed, o.variation, side, on[begin] ? "down" : "up", f - begin, begin + 1));
+                                         "use {}",
+                                         o.seed, o.variation, side, on[begin] ? "down" : "up", f - begin, begin + 1, other_draw()));
         begin = f;
     }
 }

@@ -94,11 +94,11 @@ void merge_vsk(SubjectMeasurements& m, const std::filesystem::path& vsk) {
 
 void apply_setting(SubjectMeasurements& m, std::string_view setting) {
     const auto eq = setting.find('=');
-    if (eq == std::string_view::npos || eq == 0)
-        throw Error("--set", fmt::format("'{}' is not NAME=VALUE", setting));
+    const std::string option = in_user_terms("--set", "settings");
+    if (eq == std::string_view::npos || eq == 0) throw Error(option, fmt::format("'{}' is not NAME=VALUE", setting));
     const auto v = parse_number(setting.substr(eq + 1));
-    if (!v) throw Error("--set", fmt::format("'{}': the value is not a number", setting));
-    m.set(processing_name(setting.substr(0, eq)), *v, "--set");
+    if (!v) throw Error(option, fmt::format("'{}': the value is not a number", setting));
+    m.set(processing_name(setting.substr(0, eq)), *v, option);
 }
 
 SubjectMeasurements pig_measurements(const Trial& dynamic, const PigInputs& inputs, PigRun* run) {
@@ -139,7 +139,8 @@ std::vector<std::string> unused_setting_warnings(const std::vector<std::string>&
     for (const auto& s : settings) {
         const std::string name = processing_name(s.substr(0, s.find('=')));
         if (std::none_of(names.begin(), names.end(), [&](const std::string& n) { return iequals(n, name); }))
-            out.push_back(fmt::format("--set {}: the lower-body model uses no measurement named {}; it changes nothing", s, name));
+            out.push_back(fmt::format("{}: the lower-body model uses no measurement named {}; it changes nothing",
+                                      in_user_terms("--set " + s, "settings=['" + s + "']"), name));
     }
     return out;
 }

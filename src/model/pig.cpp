@@ -280,9 +280,11 @@ struct ViconHipCheck {
         std::nth_element(along.begin(), along.begin() + static_cast<std::ptrdiff_t>(along.size() / 2), along.end());
         const double shift = along[along.size() / 2];
         if (std::abs(shift) < 0.25 || worst_across > 0.05) return std::nullopt;
+        const std::string setting = fmt::format("MarkerDiameter={:g}", std::round(2.0 * (diameter_mm / 2.0 + shift) * 10.0) / 10.0);
         return fmt::format("Vicon's hip joint centres stored in this file (LFEP, RFEP) are {:.3f} mm from these along the marker-radius "
-                           "direction: Nexus used MarkerDiameter={:g} mm, not {:g}; give --set MarkerDiameter={:g} to reproduce its outputs",
-                           shift, diameter_mm + 2.0 * shift, diameter_mm, std::round(2.0 * (diameter_mm / 2.0 + shift) * 10.0) / 10.0);
+                           "direction: Nexus used MarkerDiameter={:g} mm, not {:g}; give {} to reproduce its outputs",
+                           shift, diameter_mm + 2.0 * shift, diameter_mm,
+                           in_user_terms("--set " + setting, "settings=['" + setting + "']"));
     }
 };
 

@@ -65,11 +65,15 @@ void note_missing(const SubjectMeasurements& subject, std::initializer_list<cons
 }
 
 std::string measurements_problem(const Missing& missing) {
-    if (missing.items.size() == 1)
-        return fmt::format("subject measurement {0}{1} is missing (give it in the PROCESSING group, a .vsk file or --set {0}=VALUE)",
-                           missing.items[0].first, missing.items[0].second.empty() ? "" : " (" + missing.items[0].second + ")");
-    return fmt::format("subject measurements {} are missing (give them in the PROCESSING group, a .vsk file or --set NAME=VALUE)",
-                       missing.list());
+    if (missing.items.size() == 1) {
+        const std::string& name = missing.items[0].first;
+        return fmt::format("subject measurement {}{} is missing (give it in the PROCESSING group, {})", name,
+                           missing.items[0].second.empty() ? "" : " (" + missing.items[0].second + ")",
+                           in_user_terms(fmt::format("a .vsk file or --set {}=VALUE", name),
+                                         fmt::format("a .vsk file (subject=) or settings=['{}=VALUE']", name)));
+    }
+    return fmt::format("subject measurements {} are missing (give them in the PROCESSING group, {})", missing.list(),
+                       in_user_terms("a .vsk file or --set NAME=VALUE", "a .vsk file (subject=) or settings=['NAME=VALUE']"));
 }
 
 double required(const SubjectMeasurements& subject, SubjectMeasurements& used, const std::string& trial, const char* name) {
@@ -194,7 +198,7 @@ void note_required(const SubjectMeasurements& subject, bool need_offsets, Missin
     note_missing(subject, {kLeg[0], kLeg[1]}, "leg lengths", missing);
     note_missing(subject, {kKneeWidth[0], kKneeWidth[1], kAnkleWidth[0], kAnkleWidth[1]}, "joint widths", missing);
     if (need_offsets)
-        note_missing(subject, {kPlantFlex[0], kPlantFlex[1], kRotOff[0], kRotOff[1]}, "static foot offsets, or --static with a static trial",
+        note_missing(subject, {kPlantFlex[0], kPlantFlex[1], kRotOff[0], kRotOff[1]}, "static foot offsets, or a static trial to compute them",
                      missing);
 }
 
