@@ -67,10 +67,8 @@ ojson model_json(const PigRun& run, bool with_outputs) {
 
 std::string model_csv(const PigResult& r) {
     std::string s = "frame,time_s";
-    // The components are named as everywhere else (LKneeAngles.X: compare's tables and summary, the
-    // normative bands, the Python module's curves).
     for (const auto& o : r.outputs)
-        for (const char* c : {".X", ".Y", ".Z"}) s += "," + csv_text(o.name + c);
+        for (const char* c : {"_X", "_Y", "_Z"}) s += "," + csv_text(o.name + c);
     s += "\n";
     for (std::size_t f = 0; f < r.frames; ++f) {
         s += fmt::format("{},{}", r.first_frame + static_cast<int>(f), csv_number(r.point_rate_hz > 0 ? static_cast<double>(f) / r.point_rate_hz : 0.0));

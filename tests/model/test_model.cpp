@@ -809,7 +809,7 @@ TEST(PigCli, JsonContractAndStatusCodes) {
     // CSV: one row per frame.
     r = testing::run(bin + " model " + testing::shell_quote(path.string()) + " --format csv");
     ASSERT_EQ(r.status, 0) << r.err;
-    EXPECT_EQ(r.out.rfind("frame,time_s,LPelvisAngles.X,LPelvisAngles.Y,LPelvisAngles.Z,", 0), 0u);
+    EXPECT_EQ(r.out.rfind("frame,time_s,LPelvisAngles_X,LPelvisAngles_Y,LPelvisAngles_Z,", 0), 0u);
     EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 256);
     // Bad --set: command line error (1). Missing measurement in a file: input error (2), named.
     EXPECT_EQ(testing::run(bin + " model " + testing::shell_quote(path.string()) + " --set KneeWidth").status, 1);
