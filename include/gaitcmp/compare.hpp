@@ -154,6 +154,15 @@ struct TableRow {
     double angle_a_deg = 0.0, angle_b_deg = 0.0, abs_diff_deg = 0.0;
 };
 
+// A cycle of one variable with frames that have no value (a gap in the curve): after time
+// normalisation some of its 101 points have none.
+struct IncompleteCycle {
+    Role role = Role::A;
+    std::string file;
+    CycleRange range;
+    std::size_t missing_frames = 0;  // of range.frame_count()
+};
+
 struct JointComparison {
     std::string name;   // as in the marker set (LKnee) or the model output component (LKneeAngles.X)
     std::string label;  // readable: "left knee", "Left knee flexion/extension"
@@ -161,6 +170,9 @@ struct JointComparison {
     AlignedCurves aligned;  // of the single cycles, or of the per-recording mean curves with --cycle all
     std::vector<std::vector<double>> cycles_a_norm, cycles_b_norm;  // 101-point cycles (CMC, bands, SPM, GPS)
     std::vector<double> k_a, k_b;  // per cycle: t_reference / t_cycle (scale mode)
+    // The cycles of cycles_a_norm / cycles_b_norm with a point without value: SPM and the GPS take
+    // whole cycles and leave these out; the mean curves and the CMC use their other points.
+    std::vector<IncompleteCycle> incomplete_cycles;
     JointMetrics metrics;
     std::vector<TableRow> table;
     // Sets of trials only (compare_conditions): SPM{t} of the A cycles against the B cycles, or none

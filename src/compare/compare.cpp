@@ -212,6 +212,18 @@ std::string joint_label(const Recording& r, const std::string& name) {
     return joint_display_name(name);
 }
 
+// The cycles whose normalised curve has a point without value, with the frames missing in the trial.
+void note_incomplete(JointComparison& jc, Role role, const std::vector<CycleSamples>& raw,
+                     const std::vector<std::vector<double>>& normalised) {
+    const auto finite = [](double v) { return std::isfinite(v); };
+    for (std::size_t i = 0; i < raw.size() && i < normalised.size(); ++i) {
+        if (std::all_of(normalised[i].begin(), normalised[i].end(), finite)) continue;
+        const auto missing = static_cast<std::size_t>(std::count_if(raw[i].samples.begin(), raw[i].samples.end(),
+                                                                    [&](double v) { return !finite(v); }));
+        jc.incomplete_cycles.push_back({role, raw[i].recording->file, raw[i].range, missing});
+    }
+}
+
 JointComparison compare_joint(std::span<const Recording* const> a, std::span<const Recording* const> b,
                               const std::string& name, Side side, const CompareOptions& options,
                               std::vector<std::string>& warnings) {
@@ -222,6 +234,8 @@ JointComparison compare_joint(std::span<const Recording* const> a, std::span<con
     const auto sa = gather_cycles(a, name, side), sb = gather_cycles(b, name, side);
     for (const auto& c : sa) jc.cycles_a_norm.push_back(normalize_cycle(c.samples, c.rate_hz));
     for (const auto& c : sb) jc.cycles_b_norm.push_back(normalize_cycle(c.samples, c.rate_hz));
+    note_incomplete(jc, Role::A, sa, jc.cycles_a_norm);
+    note_incomplete(jc, Role::B, sb, jc.cycles_b_norm);
 
     const bool single = sa.size() == 1 && sb.size() == 1;
     const ReferenceStep ref = reference_step(sa, sb);

@@ -151,6 +151,38 @@ void add_gps(Comparison& cmp) {
     cmp.gps = std::move(g);
 }
 
+// One warning per cycle left out of SPM and the GPS of some variables for a gap in their curves,
+// naming its file, frames and variables (in the order the files and variables come).
+void warn_incomplete_cycles(Comparison& cmp) {
+    struct Gap {
+        const IncompleteCycle* cycle;
+        std::vector<std::string> variables;
+        std::size_t most_missing = 0;
+    };
+    std::vector<Gap> gaps;
+    for (const auto& jc : cmp.joints) {
+        for (const auto& c : jc.incomplete_cycles) {
+            auto same = [&](const Gap& g) {
+                return g.cycle->role == c.role && g.cycle->file == c.file && g.cycle->range.side == c.range.side &&
+                       g.cycle->range.start_frame == c.range.start_frame && g.cycle->range.end_frame == c.range.end_frame;
+            };
+            auto it = std::find_if(gaps.begin(), gaps.end(), same);
+            if (it == gaps.end()) it = gaps.insert(gaps.end(), Gap{&c, {}, 0});
+            it->variables.push_back(jc.name);
+            it->most_missing = std::max(it->most_missing, c.missing_frames);
+        }
+    }
+    for (const auto& g : gaps) {
+        std::string names;
+        for (const auto& v : g.variables) names += (names.empty() ? "" : ", ") + v;
+        const CycleRange& r = g.cycle->range;
+        cmp.warnings.push_back(fmt::format("{}: the {} cycle of frames {}-{} has {} frame(s) without a value in {}: SPM and the GPS "
+                                           "leave that cycle out of {} (the mean curves keep its other frames)",
+                                           g.cycle->file, side_word(r.side), r.start_frame, r.end_frame,
+                                           g.most_missing, names, g.variables.size() == 1 ? "that variable" : "these variables"));
+    }
+}
+
 Comparison compare_conditions(std::span<const Recording> a, std::span<const Recording> b, const CompareOptions& options) {
     if (a.empty() || b.empty()) throw Error("compare", "each condition needs at least one trial");
     CompareOptions o = options;
@@ -172,6 +204,7 @@ Comparison compare_conditions(std::span<const Recording> a, std::span<const Reco
         cmp.conditions.push_back(std::move(c));
     }
     for (auto& jc : cmp.joints) add_spm(jc, o);
+    warn_incomplete_cycles(cmp);
     add_gps(cmp);
     return cmp;
 }

@@ -1,7 +1,9 @@
 // The alignment maths, the metrics and the CMC against hand-computed and closed-form values.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "gaitcmp/compare.hpp"
@@ -279,6 +281,40 @@ TEST(Compare, SeveralCyclesGiveCmcAndMeanSd) {
         EXPECT_TRUE(std::isfinite(m.cmc));
         EXPECT_LT(m.cmc, 1.0);
     }
+}
+
+// Sets: a cycle with a gap in its curve cannot enter SPM (it takes whole curves): it is left out of
+// that variable's SPM with a warning naming the file, the cycle and the variable, and the other
+// variable keeps it.
+TEST(CompareSets, ACycleWithAGapIsLeftOutOfSpmAndSaid) {
+    const std::size_t n = 40;
+    std::vector<double> knee(n), hip(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        knee[i] = 30.0 * std::sin(2 * kPi * static_cast<double>(i % 10) / 10.0) + 0.1 * static_cast<double>(i % 7);
+        hip[i] = 0.5 * knee[i] + 0.05 * static_cast<double>(i % 3);
+    }
+    const std::vector<CycleRange> cyc = {{Side::Left, 1, 11}, {Side::Left, 11, 21}, {Side::Left, 21, 31}};
+    std::vector<double> knee_gap = knee;
+    knee_gap[14] = knee_gap[15] = std::numeric_limits<double>::quiet_NaN();  // frames 15-16: the second cycle
+    const std::vector<Recording> a = {make_recording("a.c3d", 1, 100, {"LKnee", "LHip"}, {knee, hip}, cyc)};
+    std::vector<double> knee_b = knee, hip_b = hip;
+    for (auto& v : knee_b) v += 2.0;
+    const std::vector<Recording> b = {make_recording("b.c3d", 1, 100, {"LKnee", "LHip"}, {knee_gap, hip_b}, cyc)};
+    const Comparison c = compare_conditions(a, b);
+    ASSERT_EQ(c.joints.size(), 2u);
+    const auto& k = c.joints[0].name == "LKnee" ? c.joints[0] : c.joints[1];
+    const auto& h = c.joints[0].name == "LKnee" ? c.joints[1] : c.joints[0];
+    ASSERT_EQ(k.incomplete_cycles.size(), 1u);
+    EXPECT_EQ(k.incomplete_cycles[0].role, Role::B);
+    EXPECT_EQ(k.incomplete_cycles[0].range.start_frame, 11);
+    EXPECT_EQ(k.incomplete_cycles[0].missing_frames, 2u);
+    EXPECT_TRUE(h.incomplete_cycles.empty());
+    ASSERT_TRUE(k.spm && h.spm);
+    EXPECT_EQ(k.spm->n_b, 2);  // the gap's cycle left out
+    EXPECT_EQ(h.spm->n_b, 3);
+    const std::string said = "b.c3d: the left cycle of frames 11-21 has 2 frame(s) without a value in LKnee: SPM and the GPS leave "
+                             "that cycle out of that variable (the mean curves keep its other frames)";
+    EXPECT_NE(std::find(c.warnings.begin(), c.warnings.end(), said), c.warnings.end()) << testing::PrintToString(c.warnings);
 }
 
 TEST(Compare, MismatchedAngleNamesAreAnError) {
