@@ -166,15 +166,19 @@ std::string figures_html(const std::vector<FigureFile>& figures, Section section
 std::string spm_html(const Comparison& cmp, const std::vector<FigureFile>& figures, int& number) {
     std::string h = "<h2 id=\"spm\">SPM: where the conditions differ</h2>\n";
     h += fmt::format("<p>Two-sample SPM{{t}} (spm1d's ttest2: unequal variances) of the A cycles against the B cycles of "
-                     "each variable, alpha {}, two-tailed; random field theory threshold and cluster p values.</p>\n",
+                     "each variable, alpha {}, two-tailed, not corrected for the number of variables tested; random field "
+                     "theory threshold and cluster p values.</p>\n",
                      cmp.options.spm_alpha);
     std::string sentences, notes;
+    std::size_t tested = 0;
     for (const auto& jc : cmp.joints) {
         for (const auto& s : jc.spm_sentences) sentences += "<li>" + esc(s) + "</li>\n";
-        if (!jc.spm) notes += fmt::format("<li>{} ({}): {}</li>\n", esc(jc.name), esc(jc.label), esc(jc.spm_note));
+        if (jc.spm) ++tested;
+        else notes += fmt::format("<li>{} ({}): {}</li>\n", esc(jc.name), esc(jc.label), esc(jc.spm_note));
     }
-    h += sentences.empty() ? "<p id=\"spm-none\">No variable differs significantly.</p>\n"
-                           : "<ul id=\"spm-sentences\">\n" + sentences + "</ul>\n";
+    if (tested == 0) h += "<p id=\"spm-none\">SPM was not run: no variable could be tested (below).</p>\n";
+    else if (sentences.empty()) h += fmt::format("<p id=\"spm-none\">No variable differs significantly ({} tested).</p>\n", tested);
+    else h += "<ul id=\"spm-sentences\">\n" + sentences + "</ul>\n";
     if (!notes.empty()) h += "<p>Not tested:</p>\n<ul id=\"spm-notes\">\n" + notes + "</ul>\n";
     return h + figures_html(figures, Section::Spm, number);
 }

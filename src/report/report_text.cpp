@@ -266,25 +266,42 @@ std::string tables_csv(const Comparison& cmp) {
 }
 
 namespace {
+// The SPM clusters in words; the variables not tested, grouped by the reason; what alpha means.
+std::string spm_text(const Comparison& cmp) {
+    std::string out;
+    std::size_t clusters = 0, tested = 0;
+    std::vector<std::pair<std::string, std::string>> untested;  // reason -> variables
+    for (const auto& jc : cmp.joints) {
+        if (jc.spm) ++tested;
+        for (const auto& sentence : jc.spm_sentences) {
+            out += "SPM: " + sanitize_utf8(sentence) + "\n";
+            ++clusters;
+        }
+        if (jc.spm) continue;
+        std::string_view reason = jc.spm_note;
+        if (reason.starts_with("no SPM: ")) reason.remove_prefix(8);
+        auto it = std::find_if(untested.begin(), untested.end(), [&](const auto& u) { return u.first == reason; });
+        if (it == untested.end()) it = untested.insert(untested.end(), {std::string(reason), std::string()});
+        it->second += (it->second.empty() ? "" : ", ") + sanitize_utf8(jc.name);
+    }
+    if (tested == 0) {
+        out += "SPM: not run, no variable could be tested\n";
+    } else {
+        if (clusters == 0) out += "SPM: no variable differs significantly\n";
+        out += fmt::format("SPM: alpha {} for each of the {} variables tested, two-tailed, not corrected for their number\n",
+                           cmp.options.spm_alpha, tested);
+    }
+    for (const auto& [reason, names] : untested) out += "SPM: not tested: " + names + ": " + sanitize_utf8(reason) + "\n";
+    return out;
+}
+
 // For sets: the conditions, the SPM clusters in words, the GPS.
 std::string sets_text(const Comparison& cmp) {
     std::string out;
     for (const auto& c : cmp.conditions)
         out += fmt::format("condition {}: {} file{}, {} left and {} right cycles\n", to_string(c.role), c.files.size(),
                            c.files.size() == 1 ? "" : "s", c.cycles_left, c.cycles_right);
-    if (cmp.sets) {
-        std::size_t clusters = 0, tested = 0;
-        for (const auto& jc : cmp.joints) {
-            if (jc.spm) ++tested;
-            for (const auto& sentence : jc.spm_sentences) {
-                out += "SPM: " + sanitize_utf8(sentence) + "\n";
-                ++clusters;
-            }
-        }
-        if (clusters == 0)
-            out += fmt::format("SPM: no variable differs significantly (alpha {}, {} variables tested)\n",
-                               cmp.options.spm_alpha, tested);
-    }
+    if (cmp.sets) out += spm_text(cmp);
     if (cmp.gps) {
         const auto& g = *cmp.gps;
         out += fmt::format("GPS: A {} deg, B {} deg, B - A {} deg (MCID {} deg, Baker et al. 2012)\n",

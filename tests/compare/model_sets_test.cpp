@@ -315,6 +315,25 @@ TEST(CompareSets, ConditionWithOneCycleGetsNoSpmButANote) {
         EXPECT_TRUE(j["spm"].is_null()) << name;
         EXPECT_EQ(j["spm_note"], "no SPM: condition B has 1 complete cycle on the right side (SPM needs at least 2 per condition)");
     }
+    // The text says that nothing was tested, and why, rather than "no variable differs".
+    const RunResult text = gaitcmp_compare(fmt::format("{} --vs {} --model file --side right --no-plots", q(full), q(one)));
+    ASSERT_EQ(text.status, 0) << text.err;
+    EXPECT_NE(text.out.find("SPM: not run, no variable could be tested\nSPM: not tested: RPelvisAngles.X, RPelvisAngles.Y, "
+                            "RPelvisAngles.Z, RHipAngles.X"),
+              std::string::npos)
+        << text.out;
+    EXPECT_NE(text.out.find("RFootProgressAngles.Z: condition B has 1 complete cycle on the right side (SPM needs at least 2 "
+                            "per condition)\n"),
+              std::string::npos)
+        << text.out;
+    EXPECT_EQ(text.out.find("differs significantly"), std::string::npos) << text.out;
+    // With both sides, the left is tested: its alpha is said to be per variable, uncorrected.
+    const RunResult both = gaitcmp_compare(fmt::format("{} --vs {} --model file --no-plots", q(full), q(one)));
+    ASSERT_EQ(both.status, 0) << both.err;
+    EXPECT_NE(both.out.find("SPM: alpha 0.05 for each of the 15 variables tested, two-tailed, not corrected for their number\n"
+                            "SPM: not tested: RPelvisAngles.X"),
+              std::string::npos)
+        << both.out;
 }
 
 TEST(CompareSets, BadInputsFailCleanly) {
