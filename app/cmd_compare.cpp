@@ -79,6 +79,17 @@ AngleModel model_of(const std::string& m) {
     return m == "pig" ? AngleModel::Pig : m == "file" ? AngleModel::File : AngleModel::Paper;
 }
 
+// A trial given twice in one condition would count its cycles twice, as if they were another
+// trial's: refused (the two-file form may compare a file with itself).
+void refuse_repeated_trials(const std::vector<std::string>& files, const char* condition) {
+    for (std::size_t i = 0; i < files.size(); ++i)
+        for (std::size_t j = 0; j < i; ++j)
+            if (same_file(files[j], files[i]))
+                throw CLI::ValidationError(condition == std::string_view("A") ? "FILES" : "--vs",
+                                           fmt::format("{} and {} are the same trial, given twice in condition {}: each trial counts once",
+                                                       sanitize_utf8(files[j]), sanitize_utf8(files[i]), condition));
+}
+
 // The command-line checks CLI11 cannot express: the two forms and what each accepts.
 void check_forms(const Opts& o, const CLI::App& cmd) {
     const bool sets = !o.vs.empty();
@@ -98,6 +109,10 @@ void check_forms(const Opts& o, const CLI::App& cmd) {
                      "applies to --model paper only (the two-vector angles of a marker set), not to Plug-in Gait's angles (pig, file)");
     if (!o.normative.empty() && o.model == "paper")
         throw CLI::ValidationError("--normative", "normative data are Plug-in Gait curves: use --model pig or --model file");
+    if (sets) {
+        refuse_repeated_trials(o.files, "A");
+        refuse_repeated_trials(o.vs, "B");
+    }
 }
 
 // The subject of --model pig (pig_measurements): the trial's PROCESSING values, the static trial's
@@ -226,6 +241,10 @@ void run_compare(const Opts& o, const std::string& command_line) {
     const MarkerSet ms = load_markerset(o.markerset);
     const std::vector<std::string> files_a = sets ? o.files : std::vector<std::string>{o.files[0]};
     const std::vector<std::string> files_b = sets ? o.vs : std::vector<std::string>{o.files[1]};
+    if (sets)
+        for (const auto& fa : files_a)
+            for (const auto& fb : files_b)
+                if (same_file(fa, fb)) warn(fa, fmt::format("this trial is in both conditions (also as {}): its cycles are on both sides of every test", fb));
     const std::vector<Recording> a = load_recordings(files_a, ms, ro_a, o, o.static_a);
     const std::vector<Recording> b = load_recordings(files_b, ms, ro_b, o, o.static_b);
     const Comparison cmp = sets ? compare_conditions(a, b, co) : compare_recordings(a[0], b[0], co);

@@ -67,18 +67,18 @@ std::optional<fs::path> output_file(const std::string& value) {
     return ec ? target.file : canonical;
 }
 
-bool same_file(const fs::path& a, const fs::path& b) {
-    std::error_code ec;
-    const bool same = fs::equivalent(a, b, ec);
-    return ec ? a == b : same;
-}
-
 // An empty path names no file: a bad command line (status 1), not an input that cannot be opened.
 CLI::Validator non_empty_path() {
     return CLI::Validator([](std::string& v) { return v.empty() ? std::string("the path is empty") : std::string(); }, "", "non-empty path");
 }
 
 }  // namespace
+
+bool same_file(const fs::path& a, const fs::path& b) {
+    std::error_code ec;
+    const bool same = fs::equivalent(a, b, ec);
+    return ec ? a == b : same;
+}
 
 CLI::Option* writes_file(CLI::Option* o) {
     marked(true).insert(o);

@@ -392,6 +392,20 @@ TEST(CompareSets, BadInputsFailCleanly) {
         EXPECT_EQ(r.status, 1) << args << "\n" << r.err;
         EXPECT_NE(r.err.find("gaitcmp compare: " + option + ": "), std::string::npos) << args << "\n" << r.err;
     }
+    // A trial given twice in one condition would count its cycles twice: refused, through a link too.
+    fs::create_symlink(one, tmp / "link.c3d");
+    for (const auto& [args, option] : std::vector<std::pair<std::string, std::string>>{
+             {fmt::format("{} {} --vs {} --model file", q(full), q(full), q(one)), "FILES"},
+             {fmt::format("{} --vs {} {} --model file", q(full), q(one), q(tmp / "link.c3d")), "--vs"}}) {
+        const RunResult r = gaitcmp_compare(args);
+        EXPECT_EQ(r.status, 1) << args << "\n" << r.err;
+        EXPECT_NE(r.err.find("gaitcmp compare: " + option + ": "), std::string::npos) << r.err;
+        EXPECT_NE(r.err.find("given twice in condition"), std::string::npos) << r.err;
+    }
+    // In both conditions: allowed (a check of the method), with a warning.
+    const RunResult both = gaitcmp_compare(fmt::format("{} {} --vs {} --model file --no-plots", q(full), q(one), q(tmp / "link.c3d")));
+    EXPECT_EQ(both.status, 0) << both.err;
+    EXPECT_NE(both.err.find(": this trial is in both conditions (also as "), std::string::npos) << both.err;
 }
 
 }  // namespace
