@@ -12,7 +12,8 @@
 
 namespace gaitcmp::cli {
 
-// Prints "gaitcmp: warning: FILE: MESSAGE" on stderr (both as valid UTF-8).
+// Prints "gaitcmp: warning: FILE: MESSAGE" on stderr (both as valid UTF-8; without "FILE: " when
+// file is empty).
 void warn(std::string_view file, std::string_view message);
 void warn(std::string_view file, const std::vector<std::string>& messages);
 // Prints the trial's warnings on stderr, one line each, naming the file.

@@ -36,7 +36,8 @@ std::string one_line(std::string_view s) {
 }  // namespace
 
 void warn(std::string_view file, std::string_view message) {
-    fmt::print(stderr, "gaitcmp: warning: {}: {}\n", one_line(file), one_line(message));
+    if (file.empty()) fmt::print(stderr, "gaitcmp: warning: {}\n", one_line(message));
+    else fmt::print(stderr, "gaitcmp: warning: {}: {}\n", one_line(file), one_line(message));
 }
 
 void warn(std::string_view file, const std::vector<std::string>& messages) {

@@ -47,6 +47,10 @@ struct SpmResult {
     bool two_tailed = true;
     std::vector<SpmCluster> clusters;  // left to right
     double p_set = 1;                  // set-level p value (spm1d's p_set); 1 without clusters
+    // Nodes where no curve varies from its group's mean (every curve equal there, as after shifting
+    // the curves to start at 0): left out of the smoothness estimate, and said here.
+    std::vector<int> constant_nodes;
+    std::vector<std::string> warnings;
 };
 
 // Two-sample test of A (rows: curves) against B. Throws gaitcmp::Error(name, cause) for fewer than 2
@@ -71,8 +75,10 @@ std::string spm_text(const SpmResult& r);
 
 // The building blocks, exposed for tests and for other statistics.
 namespace spm {
-// rft1d.geom.estimate_fwhm: from residuals (rows: curves), the FWHM in nodes.
-double estimate_fwhm(const Eigen::MatrixXd& residuals);
+// rft1d.geom.estimate_fwhm: from residuals (rows: curves), the FWHM in nodes. Nodes whose sum of
+// squared residuals is at most `no_variation` are left out of the mean (rft1d means to mask them,
+// but its eps keeps them in, where they count as infinitely rough).
+double estimate_fwhm(const Eigen::MatrixXd& residuals, double no_variation = 0.0);
 // The expected number of upcrossings of a 1-D t field with df degrees of freedom and `resels`
 // resolution elements above height u (Euler characteristic, Worsley et al. 1996).
 double expected_upcrossings(double u, double df, double resels);

@@ -203,7 +203,11 @@ Comparison compare_conditions(std::span<const Recording> a, std::span<const Reco
         }
         cmp.conditions.push_back(std::move(c));
     }
-    for (auto& jc : cmp.joints) add_spm(jc, o);
+    for (auto& jc : cmp.joints) {
+        add_spm(jc, o);
+        if (jc.spm)
+            for (const auto& w : jc.spm->warnings) cmp.warnings.push_back(jc.name + ": " + w);
+    }
     warn_incomplete_cycles(cmp);
     add_gps(cmp);
     return cmp;

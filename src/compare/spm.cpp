@@ -178,10 +178,25 @@ void inference(SpmResult& r) {
 // Residuals no larger than the rounding of the data they come from (1000 machine epsilons of the
 // largest value: B = A + 1 computed in floating point leaves differences of about one epsilon) are
 // no variation: t would be a ratio of rounding errors.
+// A node where no residual exceeds that rounding has no variation: its gradient over a zero variance
+// would make the field look infinitely rough there (FWHM towards 0, the threshold up to
+// Bonferroni's), so it is left out of the smoothness estimate, with a warning.
 void smoothness(SpmResult& r, const Eigen::MatrixXd& residuals, double data_scale, const std::string& name) {
     const double rounding = 1e3 * std::numeric_limits<double>::epsilon() * data_scale;
     if (!(residuals.array().abs().maxCoeff() > rounding)) throw Error(name, "the curves do not vary: SPM{t} is undefined");
-    r.fwhm = spm::estimate_fwhm(residuals);
+    const double no_variation = static_cast<double>(residuals.rows()) * rounding * rounding;
+    for (Eigen::Index n = 0; n < residuals.cols(); ++n)
+        if (residuals.col(n).squaredNorm() <= no_variation) r.constant_nodes.push_back(static_cast<int>(n));
+    if (!r.constant_nodes.empty()) {
+        std::string list;
+        for (std::size_t i = 0; i < r.constant_nodes.size() && i < 10; ++i) list += (i ? ", " : "") + std::to_string(r.constant_nodes[i]);
+        if (r.constant_nodes.size() > 10) list += fmt::format(" and {} more", r.constant_nodes.size() - 10);
+        r.warnings.push_back(fmt::format("{}: {} of the {} nodes (node {}) have no variation, every curve equal to its mean there: "
+                                         "the smoothness is estimated from the other nodes (spm1d would count them as infinitely "
+                                         "rough, and its threshold would rise towards Bonferroni's)",
+                                         name, r.constant_nodes.size(), r.nodes, list));
+    }
+    r.fwhm = spm::estimate_fwhm(residuals, no_variation);
     r.resels = static_cast<double>(r.nodes - 1) / r.fwhm;  // rft1d.geom.resel_counts, node-based
 }
 }  // namespace
@@ -192,10 +207,13 @@ namespace spm {
 // spm1d's "Method 2"): the gradient along the nodes (central differences inside, one-sided at the
 // ends, numpy.gradient), v = sum_j (dR_j)^2 / (sum_j R_j^2 + eps) per node, resels per node
 // sqrt(v / (4 ln 2)), FWHM = 1 / mean(resels per node).
-double estimate_fwhm(const Eigen::MatrixXd& residuals) {
+double estimate_fwhm(const Eigen::MatrixXd& residuals, double no_variation) {
     const Eigen::Index q = residuals.cols();
     double sum_resels_per_node = 0;
+    Eigen::Index used = 0;
     for (Eigen::Index n = 0; n < q; ++n) {
+        if (residuals.col(n).squaredNorm() <= no_variation) continue;
+        ++used;
         Eigen::VectorXd grad;
         if (n == 0) grad = residuals.col(1) - residuals.col(0);
         else if (n == q - 1) grad = residuals.col(q - 1) - residuals.col(q - 2);
@@ -203,7 +221,7 @@ double estimate_fwhm(const Eigen::MatrixXd& residuals) {
         const double v = grad.squaredNorm() / (residuals.col(n).squaredNorm() + kEps);
         sum_resels_per_node += std::sqrt(v / (4.0 * std::numbers::ln2));
     }
-    return static_cast<double>(q) / sum_resels_per_node;
+    return static_cast<double>(used) / sum_resels_per_node;
 }
 }  // namespace spm
 

@@ -101,6 +101,8 @@ nlohmann::json spm_json(const SpmResult& r, bool cycle_percent) {
         j["clusters"].push_back(cj);
     }
     j["p_set"] = r.p_set;
+    j["constant_nodes"] = r.constant_nodes;
+    j["warnings"] = r.warnings;
     return j;
 }
 

@@ -182,8 +182,9 @@ TEST(CompareModel, AStaticTrialsWarningsArePrintedOncePerCondition) {
     GAITCMP_REQUIRE_SHARED(one, kOne);
     GAITCMP_REQUIRE_SHARED(hole, "pig/PiG_Calibration-FlatFoot-Hole.c3d");
     TempDir tmp;
+    fs::copy_file(one, tmp / "one-again.c3d");  // a second trial of A (one file given twice is refused)
     const RunResult r = gaitcmp_compare(fmt::format("{} {} --vs {} --model pig --static-a {} --flat-foot --no-plots -o {}", q(one),
-                                                    q(one), q(full), q(hole), q(tmp / "o")));
+                                                    q(tmp / "one-again.c3d"), q(full), q(hole), q(tmp / "o")));
     ASSERT_EQ(r.status, 0) << r.err;
     const std::string said = "static offsets from 291 (left) and 291 (right) of 300 frames (the others miss a marker)";
     const auto first = r.err.find(said);

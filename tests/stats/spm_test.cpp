@@ -110,6 +110,29 @@ TEST(Spm, OneTailedKeepsOnlyPositiveClustersAtTheFullAlpha) {
     }
 }
 
+// Curves shifted to start at 0 (a common normalisation) have no variation at node 0. spm1d's
+// smoothness estimate divides that node's gradient by its zero variance (plus eps): the FWHM falls to
+// ~1e-5 nodes and the threshold to Bonferroni's, so every cluster vanishes. Left out of the estimate,
+// the FWHM stays that of the field (within 15 % of the unshifted curves'), and a warning says so.
+TEST(Spm, ANodeWithoutVariationIsLeftOutOfTheSmoothness) {
+    REQUIRE_SPM_CASE(c, "t2_SimulatedTwoLocalMax");
+    const Eigen::MatrixXd a = read_curves_csv(c.a.string()), b = read_curves_csv(c.b.string());
+    const SpmResult plain = spm_ttest2(a, b);
+    EXPECT_TRUE(plain.constant_nodes.empty());
+    EXPECT_TRUE(plain.warnings.empty());
+    const Eigen::MatrixXd a0 = a.colwise() - a.col(0), b0 = b.colwise() - b.col(0);
+    SpmOptions o;
+    o.name_a = "A.csv";
+    o.name_b = "B.csv";
+    const SpmResult r = spm_ttest2(a0, b0, o);
+    EXPECT_EQ(r.constant_nodes, std::vector<int>{0});
+    EXPECT_NEAR(r.fwhm, plain.fwhm, 0.15 * plain.fwhm);
+    EXPECT_LT(r.t_critical, 1.15 * plain.t_critical);
+    ASSERT_EQ(r.warnings.size(), 1u);
+    EXPECT_EQ(r.warnings[0].rfind("A.csv and B.csv: 1 of the 101 nodes (node 0) have no variation", 0), 0u) << r.warnings[0];
+    EXPECT_EQ(spm_json(r)["constant_nodes"], nlohmann::json::array({0}));
+}
+
 // rft1d.prob.RFTCalculator('T', (1,8), 101, 15.0).expected.number_of_upcrossings(u): the docstring
 // gives 1.343 at u = 1.0 and 0.0223 at u = 4.5 (three significant digits, so +/- 1e-4).
 TEST(SpmRft, ExpectedUpcrossingsEqualRft1dsDocumentedValues) {
