@@ -312,7 +312,7 @@ void run_batch(const BatchOptions& o) {
         cycles += r.cycle_rows.size();
     }
     fmt::print("{} files: {} with gait cycles ({} cycles), {} without; tables in {}\n", files.size(), ok, cycles,
-               files.size() - ok, sanitize_utf8(o.out));
+               files.size() - ok, one_line(o.out));
 }
 
 }  // namespace

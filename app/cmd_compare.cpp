@@ -65,7 +65,7 @@ void print_recording_warnings(const Recording& r) {
 }
 
 std::string cycles_line(std::string_view role, const Recording& r) {
-    std::string s = fmt::format("{}: {}", role, sanitize_utf8(r.file));
+    std::string s = fmt::format("{}: {}", role, one_line(r.file));
     for (Side side : kSides) {
         const auto cs = r.cycles_of(side);
         if (cs.empty()) continue;
@@ -129,7 +129,7 @@ std::optional<SubjectMeasurements> pig_subject(const Opts& o, const Trial* stati
     PigRun run;
     SubjectMeasurements m = pig_measurements(trial, in, &run);
     for (const auto& w : run.warnings)
-        if (printed.insert(w).second) fmt::print(stderr, "gaitcmp: warning: {}\n", sanitize_utf8(w));
+        if (printed.insert(w).second) warn("", w);
     return m;
 }
 
@@ -217,7 +217,7 @@ void register_options(CLI::App* cmd, Opts& o) {
 
 void run_compare(const Opts& o, const std::string& command_line) {
     const bool sets = !o.vs.empty();
-    for (const auto& w : unused_setting_warnings(o.settings)) fmt::print(stderr, "gaitcmp: warning: {}\n", sanitize_utf8(w));
+    for (const auto& w : unused_setting_warnings(o.settings)) warn("", w);
     CompareOptions co;
     co.time = sets || o.time == "normalize" ? TimeMode::Normalize : TimeMode::Scale;
     parse_table_frames(o.table_frames, co);
@@ -248,7 +248,7 @@ void run_compare(const Opts& o, const std::string& command_line) {
     const std::vector<Recording> a = load_recordings(files_a, ms, ro_a, o, o.static_a);
     const std::vector<Recording> b = load_recordings(files_b, ms, ro_b, o, o.static_b);
     const Comparison cmp = sets ? compare_conditions(a, b, co) : compare_recordings(a[0], b[0], co);
-    for (const auto& w : cmp.warnings) fmt::print(stderr, "gaitcmp: warning: {}\n", sanitize_utf8(w));
+    for (const auto& w : cmp.warnings) warn("", w);
 
     ReportContext ctx;
     ctx.command_line = command_line;
@@ -268,7 +268,7 @@ void run_compare(const Opts& o, const std::string& command_line) {
     for (const auto& r : a) text += cycles_line("A", r);
     for (const auto& r : b) text += cycles_line("B", r);
     text += metrics_text(cmp);
-    if (!o.out.empty()) text += fmt::format("report: {}\n", sanitize_utf8((std::filesystem::path(o.out) / "report.html").string()));
+    if (!o.out.empty()) text += fmt::format("report: {}\n", one_line((std::filesystem::path(o.out) / "report.html").string()));
     emit("", text);
 }
 

@@ -19,22 +19,6 @@
 
 namespace gaitcmp::cli {
 
-namespace {
-
-// Text for a one-line message: valid UTF-8, and a newline (a file name may hold one) shown as U+FFFD.
-std::string one_line(std::string_view s) {
-    std::string out;
-    for (const char ch : sanitize_utf8(s)) {
-        if (ch == '\n')
-            out += "\xEF\xBF\xBD";
-        else
-            out += ch;
-    }
-    return out;
-}
-
-}  // namespace
-
 void warn(std::string_view file, std::string_view message) {
     if (file.empty()) fmt::print(stderr, "gaitcmp: warning: {}\n", one_line(message));
     else fmt::print(stderr, "gaitcmp: warning: {}: {}\n", one_line(file), one_line(message));
@@ -148,7 +132,7 @@ int main(int argc, char** argv) {
         std::string commands;
         for (const CLI::App* c : all_commands) commands += (commands.empty() ? "" : ", ") + c->get_name();
         fmt::print(stderr, "gaitcmp: error: gaitcmp: unknown command '{}' (commands: {}; see gaitcmp --help)\n",
-                   gaitcmp::cli::one_line(argv[1]), commands);
+                   gaitcmp::one_line(argv[1]), commands);
         return 1;
     }
     // Before a command runs: no output may overwrite an input file or another output.
@@ -166,16 +150,16 @@ int main(int argc, char** argv) {
         // A bad command line: one line naming the command, and status 1.
         const auto used = app.get_subcommands();
         const std::string command = used.empty() ? "gaitcmp" : "gaitcmp " + used.front()->get_name();
-        fmt::print(stderr, "gaitcmp: error: {}: {} (see {} --help)\n", command, gaitcmp::cli::one_line(e.what()), command);
+        fmt::print(stderr, "gaitcmp: error: {}: {} (see {} --help)\n", command, gaitcmp::one_line(e.what()), command);
         return 1;
     } catch (const gaitcmp::Error& e) {
-        fmt::print(stderr, "gaitcmp: error: {}\n", gaitcmp::cli::one_line(e.what()));
+        fmt::print(stderr, "gaitcmp: error: {}\n", gaitcmp::one_line(e.what()));
         return 2;
     } catch (const std::bad_alloc&) {
         fmt::print(stderr, "gaitcmp: error: out of memory\n");
         return 2;
     } catch (const std::exception& e) {
-        fmt::print(stderr, "gaitcmp: error: {}\n", gaitcmp::cli::one_line(e.what()));
+        fmt::print(stderr, "gaitcmp: error: {}\n", gaitcmp::one_line(e.what()));
         return 2;
     }
     // What the commands printed without emit (tables, lists): a failed write shows here (errno, if

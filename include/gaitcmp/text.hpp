@@ -7,6 +7,7 @@
 #include <functional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace gaitcmp {
 
@@ -19,12 +20,19 @@ std::string html_escape(std::string_view s);
 // A JSON string literal, escaped, with invalid UTF-8 replaced.
 std::string json_string(std::string_view s);
 
-// True when s is valid UTF-8 (no overlong forms, no surrogates) without control bytes other than
-// tab and newline.
+// True when s is valid UTF-8 (no overlong forms, no surrogates) without control characters other
+// than tab and newline: the C0 and C1 controls, DEL, U+2028/U+2029 and the bidirectional formatting
+// characters (U+061C, U+200E/F, U+202A-U+202E, U+2066-U+2069) are controls here.
 bool is_clean_utf8(std::string_view s);
-// s with every invalid UTF-8 sequence and every control byte (other than tab and newline) replaced by
-// U+FFFD, so any output format can carry it.
+// s with every invalid UTF-8 sequence and every control character (other than tab and newline)
+// replaced by U+FFFD, so any output format can carry it and no terminal or viewer acts on it.
 std::string sanitize_utf8(std::string_view s);
+// sanitize_utf8(s) with its line breaks shown as U+FFFD too: for text that must stay on its line (a
+// message, a listing's field, a file name on a summary line).
+std::string one_line(std::string_view s);
+// "a, b, c and 4 more": the first `shown` items, then how many were left out, so that a message
+// listing what a file holds stays short whatever the file holds.
+std::string first_few(const std::vector<std::string>& items, std::size_t shown);
 
 // Where an output named `path` goes: the one rule every writer follows.
 struct OutputTarget {

@@ -252,12 +252,9 @@ namespace {
 
 // "'RKNE' 2 times, 'RANK' 3 times and 4 more": the first few of (name, count).
 std::string repeat_list(const std::vector<std::pair<std::string, int>>& counts) {
-    constexpr std::size_t kShown = 6;
-    std::string list;
-    for (std::size_t i = 0; i < counts.size() && i < kShown; ++i)
-        list += fmt::format("{}'{}' {} times", i ? ", " : "", counts[i].first, counts[i].second);
-    if (counts.size() > kShown) list += fmt::format(" and {} more", counts.size() - kShown);
-    return list;
+    std::vector<std::string> items;
+    for (const auto& [name, n] : counts) items.push_back(fmt::format("'{}' {} times", name, n));
+    return first_few(items, 6);
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "gaitcmp/error.hpp"
+#include "gaitcmp/text.hpp"
 #include "gaitcmp/spm.hpp"
 
 namespace gaitcmp {
@@ -188,9 +189,9 @@ void smoothness(SpmResult& r, const Eigen::MatrixXd& residuals, double data_scal
     for (Eigen::Index n = 0; n < residuals.cols(); ++n)
         if (residuals.col(n).squaredNorm() <= no_variation) r.constant_nodes.push_back(static_cast<int>(n));
     if (!r.constant_nodes.empty()) {
-        std::string list;
-        for (std::size_t i = 0; i < r.constant_nodes.size() && i < 10; ++i) list += (i ? ", " : "") + std::to_string(r.constant_nodes[i]);
-        if (r.constant_nodes.size() > 10) list += fmt::format(" and {} more", r.constant_nodes.size() - 10);
+        std::vector<std::string> nodes;
+        for (int n : r.constant_nodes) nodes.push_back(std::to_string(n));
+        const std::string list = first_few(nodes, 10);
         r.warnings.push_back(fmt::format("{}: {} of the {} nodes (node {}) have no variation, every curve equal to its mean there: "
                                          "the smoothness is estimated from the other nodes (spm1d would count them as infinitely "
                                          "rough, and its threshold would rise towards Bonferroni's)",

@@ -15,6 +15,7 @@
 #include "common.hpp"
 #include "gaitcmp/error.hpp"
 #include "gaitcmp/filters.hpp"
+#include "gaitcmp/text.hpp"
 
 namespace gaitcmp {
 
@@ -186,9 +187,9 @@ GaitEvents file_gait_events(const Trial& trial) {
         out.warnings.push_back(fmt::format("{} file event(s) lie outside the trial's frames {}-{} (a truncated file?) and are not used",
                                            outside, first, last));
     if (!unrecognised.empty() && !out.events.empty()) {
-        std::string list;
-        for (const auto& u : unrecognised) list += (list.empty() ? "'" : ", '") + u + "'";
-        out.warnings.push_back(fmt::format("file events not taken as foot strike / foot off: {}", list));
+        std::vector<std::string> quoted;
+        for (const auto& u : unrecognised) quoted.push_back("'" + u + "'");
+        out.warnings.push_back(fmt::format("file events not taken as foot strike / foot off: {}", first_few(quoted, 10)));
     }
     return out;
 }

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "gaitcmp/error.hpp"
+#include "gaitcmp/text.hpp"
 #include "presets.hpp"
 
 namespace gaitcmp {
@@ -23,6 +24,8 @@ const AngleSpec* MarkerSet::find(std::string_view angle_name) const {
 }
 
 namespace {
+
+constexpr std::size_t kMaxAngleName = 64;  // bytes; the presets' longest is 6
 
 using PointTable = std::vector<std::pair<std::string, PointSpec>>;
 
@@ -126,6 +129,10 @@ MarkerSet parse_markerset(std::string_view text, const std::string& source) {
         AngleSpec a;
         a.name = (*t)["name"].value_or(std::string{});
         if (a.name.empty()) bad(source, where + ": missing name");
+        // The name heads table rows, plot titles and file names: one short line of text.
+        if (!is_clean_utf8(a.name) || a.name.find_first_of("\t\n") != std::string::npos || a.name.size() > kMaxAngleName)
+            bad(source, fmt::format("{}: the name '{}' must be one line of text of at most {} bytes, without control characters",
+                                    where, one_line(a.name.substr(0, kMaxAngleName)), kMaxAngleName));
         if (ms.find(a.name)) bad(source, "angle '" + a.name + "' defined twice");
         for (const char* key : {"v1", "v2"}) {
             const auto* v = (*t)[key].as_array();

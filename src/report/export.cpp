@@ -190,24 +190,25 @@ nlohmann::json trial_summary_json(const Trial& t) {
             {"warnings", string_array(t.warnings)}};
 }
 
+// Every field on its own line: a line break in a label or a file name shows as U+FFFD.
 std::string trial_summary_text(const Trial& t) {
     std::string s;
     auto line = [&](std::string_view k, const std::string& v) { s += fmt::format("{:<18}{}\n", k, v); };
-    line("file", sanitize_utf8(t.source));
+    line("file", one_line(t.source));
     line("format", fmt::format("{} processor, {} storage", to_string(t.processor), to_string(t.storage)));
     line("point rate", fmt::format("{} Hz", t.point_rate_hz));
     line("frames", fmt::format("{}-{} ({} frames, {:.3f} s)", t.first_frame, t.last_frame(), t.frame_count, t.duration_s()));
-    line("points", fmt::format("{} ({})", t.point_count(), t.point_units.empty() ? "no units" : sanitize_utf8(t.point_units)));
+    line("points", fmt::format("{} ({})", t.point_count(), t.point_units.empty() ? "no units" : one_line(t.point_units)));
     line("analogs", fmt::format("{} channels at {} Hz ({} per frame)", t.analog_count(), t.analog_rate_hz, t.analog_samples_per_frame));
     std::string labels;
-    for (std::size_t i = 0; i < t.point_labels.size(); ++i) labels += (i ? " " : "") + sanitize_utf8(t.point_labels[i]);
+    for (std::size_t i = 0; i < t.point_labels.size(); ++i) labels += (i ? " " : "") + one_line(t.point_labels[i]);
     line("point labels", labels.empty() ? "-" : labels);
     labels.clear();
-    for (std::size_t i = 0; i < t.analog_labels.size(); ++i) labels += (i ? " | " : "") + sanitize_utf8(t.analog_labels[i]);
+    for (std::size_t i = 0; i < t.analog_labels.size(); ++i) labels += (i ? " | " : "") + one_line(t.analog_labels[i]);
     line("analog labels", labels.empty() ? "-" : labels);
     line("events", std::to_string(t.events.size()));
     for (const Event& e : t.events)
-        s += fmt::format("  frame {:>6}  {:>9.4f} s  {:<8} {}\n", e.frame_number, e.time_s, sanitize_utf8(e.context), sanitize_utf8(e.label));
+        s += fmt::format("  frame {:>6}  {:>9.4f} s  {:<8} {}\n", e.frame_number, e.time_s, one_line(e.context), one_line(e.label));
     return s;
 }
 
@@ -252,19 +253,21 @@ nlohmann::json parameters_json(const ParameterTree& tree) {
     return groups;
 }
 
+// One line per group and parameter, whatever its text holds (a line break in a value would forge a
+// line of the listing).
 std::string parameters_text(const ParameterTree& tree) {
     std::string s;
     for (const auto& g : tree.groups) {
-        s += fmt::format("{}  (group {}{}){}\n", sanitize_utf8(g.name), g.id, g.locked ? ", locked" : "",
-                         g.description.empty() ? "" : "  " + sanitize_utf8(g.description));
+        s += fmt::format("{}  (group {}{}){}\n", one_line(g.name), g.id, g.locked ? ", locked" : "",
+                         g.description.empty() ? "" : "  " + one_line(g.description));
         for (const auto& p : g.parameters) {
             const std::string dims = p.dims.empty() ? "scalar" : fmt::format("{}", fmt::join(p.dims, "x"));
             const nlohmann::json v = parameter_values(p);
             std::string values = v.is_string() ? v.get<std::string>() : v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
             if (values.size() > 200) values = values.substr(0, 200) + fmt::format("... ({} bytes)", values.size());
-            s += fmt::format("  {}:{}  {} [{}]{}  {}{}\n", sanitize_utf8(g.name), sanitize_utf8(p.name), to_string(p.type), dims,
-                             p.locked ? " locked" : "", sanitize_utf8(values),
-                             p.description.empty() ? "" : "  -- " + sanitize_utf8(p.description));
+            s += fmt::format("  {}:{}  {} [{}]{}  {}{}\n", one_line(g.name), one_line(p.name), to_string(p.type), dims,
+                             p.locked ? " locked" : "", one_line(values),
+                             p.description.empty() ? "" : "  -- " + one_line(p.description));
         }
     }
     return s;

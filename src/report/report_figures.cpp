@@ -43,10 +43,11 @@ Rgb side_colour(Side s) { return s == Side::Left ? kLeft : kRight; }
 // The joint without its side: "LKnee" -> "Knee"; names without a side stay as they are.
 std::string base_name(const std::string& name) { return std::string(strip_side(name)); }
 
-// A file name from a label of the file: only [A-Za-z0-9_.-] (after a prefix, so never a dot file).
+// A file name from a label of the file: only [A-Za-z0-9_.-] (after a prefix, so never a dot file),
+// at most 100 bytes (a file system takes 255 per name; unique_stem tells apart those cut alike).
 std::string file_stem(const std::string& s) {
     std::string out;
-    for (char ch : s)
+    for (char ch : s.substr(0, 100))
         out += (std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_' || ch == '.') ? ch : '_';
     return out.empty() ? std::string("joint") : out;
 }

@@ -1,5 +1,6 @@
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -56,14 +57,30 @@ std::string html_escape(std::string_view s) {
 }
 
 namespace {
-bool is_control(unsigned char c) { return c < 0x20 && c != '\t' && c != '\n'; }
+// A code point that would act on a terminal or on how text is shown rather than be shown: the C0
+// controls but tab and line feed, DEL, the C1 controls (U+009B is a terminal's CSI), the line and
+// paragraph separators, and the bidirectional marks, embeddings, overrides and isolates (U+202E
+// shows "\u202Egpj.c3d" as "c3d.jpg"; Unicode UAX #9).
+bool is_control(char32_t cp) {
+    if (cp < 0x20) return cp != '\t' && cp != '\n';
+    if (cp < 0x7F) return false;
+    if (cp <= 0x9F) return true;
+    return cp == 0x061C || cp == 0x200E || cp == 0x200F || cp == 0x2028 || cp == 0x2029 || (cp >= 0x202A && cp <= 0x202E) ||
+           (cp >= 0x2066 && cp <= 0x2069);
+}
+
+bool is_ascii(std::string_view s) {
+    return std::all_of(s.begin(), s.end(), [](char ch) { return static_cast<unsigned char>(ch) < 0x80; });
+}
 }  // namespace
 
 bool is_clean_utf8(std::string_view s) {
-    for (char ch : s)
-        if (is_control(static_cast<unsigned char>(ch))) return false;
+    if (is_ascii(s)) return std::none_of(s.begin(), s.end(), [](char ch) { return is_control(static_cast<unsigned char>(ch)); });
     // utfcpp rejects overlong forms (C0 80), surrogates (ED A0 80) and code points above U+10FFFF.
-    return utf8::is_valid(s.begin(), s.end());
+    if (!utf8::is_valid(s.begin(), s.end())) return false;
+    for (auto it = s.begin(); it != s.end();)
+        if (is_control(utf8::unchecked::next(it))) return false;
+    return true;
 }
 
 std::string sanitize_utf8(std::string_view s) {
@@ -73,12 +90,32 @@ std::string sanitize_utf8(std::string_view s) {
     utf8::replace_invalid(s.begin(), s.end(), std::back_inserter(repaired), 0xFFFDu);
     std::string out;
     out.reserve(repaired.size());
-    for (char ch : repaired) {
-        if (is_control(static_cast<unsigned char>(ch)))
+    for (auto it = repaired.begin(); it != repaired.end();) {
+        const auto start = it;
+        const char32_t cp = utf8::unchecked::next(it);
+        if (is_control(cp))
             out += "\xEF\xBF\xBD";  // U+FFFD
+        else
+            out.append(start, it);
+    }
+    return out;
+}
+
+std::string one_line(std::string_view s) {
+    std::string out;
+    for (const char ch : sanitize_utf8(s)) {
+        if (ch == '\n')
+            out += "\xEF\xBF\xBD";
         else
             out += ch;
     }
+    return out;
+}
+
+std::string first_few(const std::vector<std::string>& items, std::size_t shown) {
+    std::string out;
+    for (std::size_t i = 0; i < items.size() && i < shown; ++i) out += (i ? ", " : "") + items[i];
+    if (items.size() > shown) out += fmt::format(" and {} more", items.size() - shown);
     return out;
 }
 

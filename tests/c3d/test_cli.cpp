@@ -424,5 +424,50 @@ TEST(CliInspect, ParametersListsEveryGroupWithTypesDimensionsAndValues) {
     EXPECT_NE(text.out.find("  POINT:LABELS  char [4x2]  [\"LHEE\",\"RHEE\"]"), std::string::npos) << text.out;
 }
 
+// The parameter tree keeps the file's bytes (only the labels that reach the data are repaired), so
+// the listing must keep each field on its line: a line break in a one-dimensional Char value or a
+// description would forge a parameter ("POINT:RATE ... [250]") or a group. A line break in the file
+// name must not forge a summary line either; a C1 control (U+009B, a terminal's CSI) or a bidi
+// override in a label becomes U+FFFD in every output.
+TEST(CliUntrustedText, TextFieldsCannotForgeLinesOrReachTheTerminal) {
+    Trial t;
+    t.source = "forged";
+    t.point_rate_hz = 100;
+    t.frame_count = 1;
+    t.point_labels = {"C1\xC2\x9B" "31m", "\xE2\x80\xAEgpj.c3d"};
+    t.allocate_points();
+    Parameter company;
+    company.name = "COMPANY";
+    company.type = ParameterType::Char;
+    company.chars = "Vicon\n  POINT:RATE  float [scalar]  [250]";
+    company.dims = {static_cast<int>(company.chars.size())};
+    t.parameters.set("MANUFACTURER", company);
+    t.parameters.group("MANUFACTURER")->description = "maker\nFAKEGROUP  (group 99)";
+    testing::TempDir dir;
+    const auto path = dir / "x\npoint rate        999 Hz.c3d";
+    write_c3d(t, path);
+    const std::string fffd = "\xEF\xBF\xBD";
+
+    const auto listing = run(cli() + " inspect " + shell_quote(path.string()) + " --parameters");
+    ASSERT_EQ(listing.status, 0) << listing.err;
+    EXPECT_EQ(listing.out.find("\n  POINT:RATE  float [scalar]  [250]"), std::string::npos) << listing.out;
+    EXPECT_EQ(listing.out.find("\nFAKEGROUP"), std::string::npos) << listing.out;
+    EXPECT_NE(listing.out.find("  MANUFACTURER:COMPANY  char [" + std::to_string(company.chars.size()) + "]  Vicon" + fffd +
+                               "  POINT:RATE  float [scalar]  [250]\n"),
+              std::string::npos)
+        << listing.out;
+    EXPECT_NE(listing.out.find("maker" + fffd + "FAKEGROUP  (group 99)\n"), std::string::npos) << listing.out;
+    EXPECT_EQ(listing.out.find("\npoint rate        999 Hz"), std::string::npos) << listing.out;
+    EXPECT_NE(listing.out.find("file              " + (dir / ("x" + fffd + "point rate        999 Hz.c3d")).string() + "\n"),
+              std::string::npos)
+        << listing.out;
+    EXPECT_NE(listing.out.find("point labels      C1" + fffd + "31m " + fffd + "gpj.c3d\n"), std::string::npos) << listing.out;
+    for (const std::string& out : {listing.out, listing.err, run(cli() + " export " + shell_quote(path.string()) + " --format csv").out,
+                                   run(cli() + " export " + shell_quote(path.string()) + " --format json").out}) {
+        EXPECT_EQ(out.find("\xC2\x9B"), std::string::npos) << out;
+        EXPECT_EQ(out.find("\xE2\x80\xAE"), std::string::npos) << out;
+    }
+}
+
 }  // namespace
 }  // namespace gaitcmp

@@ -161,6 +161,25 @@ TEST(Markersets, MissingLabelErrorNamesAngleAndCloseLabels) {
     }
 }
 
+// An angle's name heads table rows, plot titles and figure file names: a line break would split the
+// stdout table, a 300-byte name make a figure name longer than a file system takes. Refused, naming
+// the marker-set file and the angle.
+TEST(Markersets, AnAngleNameMustBeOneShortLineOfText) {
+    const std::string body = "\"\nv1 = [\"LKNE\", \"LTHI\"]\nv2 = [\"LTIB\", \"LANK\"]\n";
+    for (const std::string& name : {std::string("L\\nKnee"), std::string("L\\u009bKnee"), std::string(65, 'K')}) {
+        SCOPED_TRACE(name);
+        try {
+            parse_markerset("name = \"x\"\n[[angle]]\nname = \"" + name + body, "set.toml");
+            FAIL() << "accepted";
+        } catch (const Error& e) {
+            EXPECT_EQ(e.file(), "set.toml");
+            EXPECT_EQ(e.problem().rfind("marker set: angle[0]: the name '", 0), 0u) << e.problem();
+            EXPECT_NE(e.problem().find("must be one line of text of at most 64 bytes"), std::string::npos) << e.problem();
+        }
+    }
+    EXPECT_EQ(parse_markerset("name = \"x\"\n[[angle]]\nname = \"" + std::string(64, 'K') + body, "set.toml").angles.size(), 1u);
+}
+
 TEST(Markersets, PresetsParseAndEmbeddedCopiesMatchFiles) {
     for (const char* name : {"paper", "pig-sagittal", "helen-hayes"}) {
         const MarkerSet ms = load_markerset(name);

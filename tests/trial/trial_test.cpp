@@ -182,5 +182,29 @@ TEST(CsvText, ControlBytesAndInvalidUtf8AreReplacedFormulasDefusedSeparatorsQuot
     EXPECT_EQ(csv_text("plain"), "plain");
 }
 
+// The controls that act on a terminal or on how text is shown are replaced too, not only the bytes
+// below 0x20: DEL, the C1 controls (U+009B is CSI to an xterm), the line and paragraph separators
+// and the bidirectional formatting characters (U+202E shows "\u202Egpj.c3d" as "c3d.jpg"). Other
+// text, accents and CJK included, is kept byte for byte, and so are tab and line feed.
+TEST(SanitizeUtf8, TerminalAndBidiControlsBecomeTheReplacementCharacter) {
+    const std::string fffd = "\xEF\xBF\xBD";
+    for (const std::string control : {"\x7F", "\xC2\x80", "\xC2\x85", "\xC2\x9B", "\xC2\x9F", "\xD8\x9C", "\xE2\x80\x8E",
+                                      "\xE2\x80\x8F", "\xE2\x80\xA8", "\xE2\x80\xA9", "\xE2\x80\xAA", "\xE2\x80\xAE",
+                                      "\xE2\x81\xA6", "\xE2\x81\xA9"}) {
+        SCOPED_TRACE(testing::PrintToString(control));
+        EXPECT_FALSE(is_clean_utf8("a" + control + "b"));
+        EXPECT_EQ(sanitize_utf8("a" + control + "b"), "a" + fffd + "b");
+    }
+    for (const std::string kept : {"Sm\xC5\x82ka", "\xC2\xA0nbsp", "\xE2\x80\x8B", "\xE6\xAD\xA9\xE8\xA1\x8C", "tab\tand\nline",
+                                   "\xF0\x9F\x91\xA3", "\xC2\xA9 \xE2\x80\xAF"}) {
+        SCOPED_TRACE(testing::PrintToString(kept));
+        EXPECT_TRUE(is_clean_utf8(kept));
+        EXPECT_EQ(sanitize_utf8(kept), kept);
+    }
+    EXPECT_EQ(one_line("two\nlines\x1b"), "two" + fffd + "lines" + fffd);
+    EXPECT_EQ(first_few({"a", "b", "c"}, 2), "a, b and 1 more");
+    EXPECT_EQ(first_few({"a", "b"}, 2), "a, b");
+}
+
 }  // namespace
 }  // namespace gaitcmp
