@@ -904,10 +904,12 @@ struct SideSteps {
 
 // Walking moves both feet in turn: between two strikes of one foot the other foot steps once
 // (Perry & Burnfield 2010: the opposite initial contact at 50 % of the cycle). A foot that strikes
-// while the other, seen the whole time, never moves enough to make one strike is not walking: a hip
-// or range-of-motion trial that moves one leg, or a foot swung while standing (the shared
-// FunctionalLHip.c3d moves its left leg; its right foot stands still). Its events would be cycles
-// of nothing, so they are left out, with a warning that says why.
+// while the other, seen the whole time, never moves enough to make one event (neither a strike nor
+// a foot off) is not walking: a hip or range-of-motion trial that moves one leg, or a foot swung
+// while standing (the shared FunctionalLHip.c3d moves its left leg; its right foot stands still).
+// Its events would be cycles of nothing, so they are left out, with a warning that says why. A
+// foot with foot offs there does step, even when its strikes were missed (sample09's right foot
+// with the velocity method).
 void drop_one_footed_steps(const Trial& trial, const std::array<SideSteps, 2>& steps, GaitEvents& out) {
     for (int side = 0; side < 2; ++side) {
         const SideSteps& a = steps[static_cast<std::size_t>(side)];
@@ -917,6 +919,11 @@ void drop_one_footed_steps(const Trial& trial, const std::array<SideSteps, 2>& s
         std::size_t seen = 0;
         for (std::size_t f = *lo; f <= *hi; ++f) seen += b.ok[f] != 0;
         if (seen < *hi - *lo + 1) continue;  // the other foot unseen somewhere: its steps may be there
+        const Side other = side == 0 ? Side::Right : Side::Left;
+        const int from = trial.first_frame + static_cast<int>(*lo), to = trial.first_frame + static_cast<int>(*hi);
+        if (std::any_of(out.events.begin(), out.events.end(),
+                        [&](const GaitEvent& e) { return e.side == other && e.frame_number >= from && e.frame_number <= to; }))
+            continue;
         const Side dropped = side == 0 ? Side::Left : Side::Right;
         std::erase_if(out.events, [&](const GaitEvent& e) { return e.side == dropped; });
         out.warnings.push_back(fmt::format(
