@@ -904,33 +904,37 @@ struct SideSteps {
 
 // Walking moves both feet in turn: between two strikes of one foot the other foot steps once
 // (Perry & Burnfield 2010: the opposite initial contact at 50 % of the cycle). A foot that strikes
-// while the other, seen the whole time, never moves enough to make one event (neither a strike nor
-// a foot off) is not walking: a hip or range-of-motion trial that moves one leg, or a foot swung
-// while standing (the shared FunctionalLHip.c3d moves its left leg; its right foot stands still).
-// Its events would be cycles of nothing, so they are left out, with a warning that says why. A
-// foot with foot offs there does step, even when its strikes were missed (sample09's right foot
-// with the velocity method).
+// (or lifts off) twice or more while the other, seen the whole time, never moves enough to make one
+// event (neither a strike nor a foot off) is not walking: a hip or range-of-motion trial that moves
+// one leg, or a foot swung while standing (the shared FunctionalLHip.c3d moves its left leg; its
+// right foot stands still). Its events would be cycles of nothing, so they are left out, with a
+// warning that says why. A foot with foot offs there does step, even when its strikes were missed
+// (sample09's right foot with the velocity method).
 void drop_one_footed_steps(const Trial& trial, const std::array<SideSteps, 2>& steps, GaitEvents& out) {
     for (int side = 0; side < 2; ++side) {
-        const SideSteps& a = steps[static_cast<std::size_t>(side)];
         const SideSteps& b = steps[static_cast<std::size_t>(1 - side)];
-        if (!a.detected || !b.detected || a.strikes.size() < 2 || !b.strikes.empty()) continue;
-        const auto [lo, hi] = std::minmax_element(a.strikes.begin(), a.strikes.end());
-        std::size_t seen = 0;
-        for (std::size_t f = *lo; f <= *hi; ++f) seen += b.ok[f] != 0;
-        if (seen < *hi - *lo + 1) continue;  // the other foot unseen somewhere: its steps may be there
-        const Side other = side == 0 ? Side::Right : Side::Left;
-        const int from = trial.first_frame + static_cast<int>(*lo), to = trial.first_frame + static_cast<int>(*hi);
+        if (!steps[static_cast<std::size_t>(side)].detected || !b.detected) continue;
+        const Side moving = side == 0 ? Side::Left : Side::Right, other = side == 0 ? Side::Right : Side::Left;
+        std::vector<int> strikes, offs;
+        for (const GaitEvent& e : out.events)
+            if (e.side == moving) (e.type == GaitEventType::FootStrike ? strikes : offs).push_back(e.frame_number);
+        const std::vector<int>& a = strikes.size() >= 2 ? strikes : offs;
+        if (a.size() < 2) continue;
+        const auto [lo, hi] = std::minmax_element(a.begin(), a.end());
+        bool seen = true;
+        for (int f = *lo; f <= *hi && seen; ++f) {
+            const auto i = static_cast<std::size_t>(f - trial.first_frame);
+            seen = i < b.ok.size() && b.ok[i] != 0;
+        }
+        if (!seen) continue;  // the other foot unseen somewhere: its steps may be there
         if (std::any_of(out.events.begin(), out.events.end(),
-                        [&](const GaitEvent& e) { return e.side == other && e.frame_number >= from && e.frame_number <= to; }))
+                        [&](const GaitEvent& e) { return e.side == other && e.frame_number >= *lo && e.frame_number <= *hi; }))
             continue;
-        const Side dropped = side == 0 ? Side::Left : Side::Right;
-        std::erase_if(out.events, [&](const GaitEvent& e) { return e.side == dropped; });
         out.warnings.push_back(fmt::format(
-            "the {} foot strikes {} times (frames {}-{}) while the {} foot, seen throughout, never steps: this is not "
+            "the {} foot {} {} times (frames {}-{}) while the {} foot, seen throughout, never steps: this is not "
             "walking (one leg moving, as in a hip or range-of-motion trial), so no events are detected",
-            side_word(dropped), a.strikes.size(), trial.first_frame + static_cast<int>(*lo), trial.first_frame + static_cast<int>(*hi),
-            side_word(side == 0 ? Side::Right : Side::Left)));
+            side_word(moving), &a == &strikes ? "strikes" : "lifts off", a.size(), *lo, *hi, side_word(other)));
+        std::erase_if(out.events, [&](const GaitEvent& e) { return e.side == moving; });
     }
 }
 

@@ -282,6 +282,23 @@ TEST(EventAccuracy, ATrialMovingOneLegIsNotWalking) {
     });
     EXPECT_TRUE(said);
     EXPECT_TRUE(gait_cycles(t, ev).complete(Side::Left).empty());
+    // The velocity method says the same of it.
+    EXPECT_TRUE(detect_gait_events(t, DetectionMethod::Velocity).events.empty());
+}
+
+// A foot whose strikes a method misses still steps when it lifts: the velocity method finds none of
+// sample09's right strikes but its three right foot offs, and the left foot's events stay (they
+// were all dropped as a one-legged movement).
+TEST(EventAccuracy, AFootWithFootOffsStepsEvenWithoutStrikes) {
+    GAITCMP_REQUIRE_SHARED(path, "c3d.org/sample09/PlugInC3D.c3d");
+    const GaitEvents ev = detect_gait_events(read_c3d(path), DetectionMethod::Velocity);
+    const auto count = [&](Side side, GaitEventType type) {
+        return std::count_if(ev.events.begin(), ev.events.end(), [&](const GaitEvent& e) { return e.side == side && e.type == type; });
+    };
+    EXPECT_EQ(count(Side::Right, GaitEventType::FootStrike), 0);
+    EXPECT_EQ(count(Side::Right, GaitEventType::FootOff), 3);
+    EXPECT_EQ(count(Side::Left, GaitEventType::FootStrike), 3);  // 39, 109, 181 (the file: 40, 110, 181)
+    for (const auto& w : ev.warnings) EXPECT_EQ(w.find("never steps"), std::string::npos) << w;
 }
 
 // A standing trial gives no event, and says why: its heels stay within a foot's length (they move
