@@ -81,13 +81,13 @@ AngleModel model_of(const std::string& m) {
 
 // A trial given twice in one condition would count its cycles twice, as if they were another
 // trial's: refused (the two-file form may compare a file with itself).
-void refuse_repeated_trials(const std::vector<std::string>& files, const char* condition) {
+void refuse_repeated_trials(const std::vector<std::string>& files, const char* option, const char* condition) {
     for (std::size_t i = 0; i < files.size(); ++i)
         for (std::size_t j = 0; j < i; ++j)
             if (same_file(files[j], files[i]))
-                throw CLI::ValidationError(condition == std::string_view("A") ? "FILES" : "--vs",
-                                           fmt::format("{} and {} are the same trial, given twice in condition {}: each trial counts once",
-                                                       sanitize_utf8(files[j]), sanitize_utf8(files[i]), condition));
+                throw CLI::ValidationError(option, fmt::format("{} and {} are the same trial, given twice in condition {}: each trial "
+                                                               "counts once",
+                                                               sanitize_utf8(files[j]), sanitize_utf8(files[i]), condition));
 }
 
 // The command-line checks CLI11 cannot express: the two forms and what each accepts.
@@ -110,8 +110,8 @@ void check_forms(const Opts& o, const CLI::App& cmd) {
     if (!o.normative.empty() && o.model == "paper")
         throw CLI::ValidationError("--normative", "normative data are Plug-in Gait curves: use --model pig or --model file");
     if (sets) {
-        refuse_repeated_trials(o.files, "A");
-        refuse_repeated_trials(o.vs, "B");
+        refuse_repeated_trials(o.files, "FILES", "A");
+        refuse_repeated_trials(o.vs, "--vs", "B");
     }
 }
 

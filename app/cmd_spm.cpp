@@ -34,7 +34,7 @@ void add_spm(CLI::App& app) {
         opt.name_a = o->a;
         opt.name_b = o->b;
         const SpmResult r = o->paired ? spm_ttest_paired(a, b, opt) : spm_ttest2(a, b, opt);
-        warn("", r.warnings);
+        warn(o->a + " and " + o->b, r.warnings);
         emit(o->out, o->format == "json" ? spm_json(r).dump(1) + "\n" : spm_text(r));
     });
 }

@@ -131,6 +131,7 @@ struct CycleRange {
     int start_frame = 0;  // C3D frame number (foot strike, or --range START)
     int end_frame = 0;    // C3D frame number (next foot strike of the same foot, or --range END)
     int frame_count() const { return end_frame - start_frame + 1; }
+    bool operator==(const CycleRange&) const = default;
 };
 
 // One recording as the comparison needs it.
@@ -179,7 +180,7 @@ struct JointComparison {
     // with the reason in spm_note (fewer than 2 complete cycles on that side, ...); and the
     // differences in words, one sentence per cluster.
     std::shared_ptr<const SpmResult> spm;
-    std::string spm_note;
+    std::string spm_note;  // why there is no SPM: "condition B has 1 complete cycle on the right side ..."
     std::vector<std::string> spm_sentences;
 };
 

@@ -10,6 +10,7 @@
 //   cluster-level p values.
 #include <Eigen/Core>
 #include <nlohmann/json_fwd.hpp>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -75,10 +76,10 @@ std::string spm_text(const SpmResult& r);
 
 // The building blocks, exposed for tests and for other statistics.
 namespace spm {
-// rft1d.geom.estimate_fwhm: from residuals (rows: curves), the FWHM in nodes. Nodes whose sum of
-// squared residuals is at most `no_variation` are left out of the mean (rft1d means to mask them,
-// but its eps keeps them in, where they count as infinitely rough).
-double estimate_fwhm(const Eigen::MatrixXd& residuals, double no_variation = 0.0);
+// rft1d.geom.estimate_fwhm: from residuals (rows: curves), the FWHM in nodes, the nodes of
+// `left_out` (those without variation: rft1d means to mask them, but its eps keeps them in, where
+// they count as infinitely rough) left out of the mean; NaN when no node is left.
+double estimate_fwhm(const Eigen::MatrixXd& residuals, std::span<const int> left_out = {});
 // The expected number of upcrossings of a 1-D t field with df degrees of freedom and `resels`
 // resolution elements above height u (Euler characteristic, Worsley et al. 1996).
 double expected_upcrossings(double u, double df, double resels);

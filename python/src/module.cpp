@@ -48,6 +48,15 @@ PYBIND11_MODULE(gaitcmp, m) {
     // Messages name their ways out as keyword arguments (settings=['MarkerDiameter=16'], cycle=3), not
     // as the command line's options.
     gaitcmp::set_interface(gaitcmp::Interface::python);
+    m.def(
+        "_set_message_terms",
+        [](const std::string& terms) {
+            if (terms != "python" && terms != "command_line") throw py::value_error("terms must be 'python' or 'command_line'");
+            gaitcmp::set_interface(terms == "python" ? gaitcmp::Interface::python : gaitcmp::Interface::command_line);
+        },
+        py::arg("terms"),
+        "For tests that compare documents with the CLI's: 'command_line' words the messages' ways out as the CLI\n"
+        "does (--set ...), 'python' (the default) as this module does. Process-wide.");
 
     gaitcmp::python::bind_trial(m);
     gaitcmp::python::bind_analysis(m);

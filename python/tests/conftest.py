@@ -50,3 +50,12 @@ def run_cli(binary, *args, check=True, cwd=None):
 
 def cli_json(binary, *args):
     return json.loads(run_cli(binary, *args).stdout)
+
+
+@pytest.fixture
+def command_line_terms():
+    """The module's messages worded as the CLI words them, for the length of one test."""
+    import gaitcmp
+    gaitcmp._set_message_terms("command_line")
+    yield
+    gaitcmp._set_message_terms("python")

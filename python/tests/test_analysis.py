@@ -1,6 +1,5 @@
 """The dict-returning functions equal the CLI's JSON documents for the same inputs."""
 import math
-import re
 
 import pytest
 
@@ -11,14 +10,10 @@ GAIT_FILES = ["c3d/pig/PiG_Motion-FlatFoot-Full.c3d", "c3d/pig/PiG_Motion-FlatFo
               "c3d/pig/PiG_Motion3_FF.c3d", "c3d/c3d.org/sample09/PlugInC3D.c3d"]
 
 
-def in_python_terms(cli_text):
-    """The CLI's text as the module words it: its ways out name keyword arguments, not options."""
-    return re.sub(r"--set (\S+=[^\s,;)]+)", r"settings=['\1']", cli_text)
-
-
 def same(a, b, path="$"):
-    """Equal documents (b the CLI's); floats equal to the last bit except for JSON's text round trip
-    (1e-12); texts equal once the CLI's option names are the module's."""
+    """Equal documents; floats equal to the last bit except for JSON's text round trip (1e-12). The
+    tests comparing with the CLI use the command_line_terms fixture: the module words the ways out of
+    its messages as keyword arguments, the CLI as options."""
     if isinstance(a, float) or isinstance(b, float):
         assert isinstance(a, (int, float)) and isinstance(b, (int, float)), f"{path}: {a!r} vs {b!r}"
         assert math.isclose(a, b, rel_tol=1e-12, abs_tol=1e-12), f"{path}: {a!r} vs {b!r}"
@@ -30,14 +25,13 @@ def same(a, b, path="$"):
         assert isinstance(b, list) and len(a) == len(b), f"{path}: length {len(a)} vs {len(b)}"
         for i, (x, y) in enumerate(zip(a, b)):
             same(x, y, f"{path}[{i}]")
-    elif isinstance(b, str):
-        assert a == in_python_terms(b), f"{path}: {a!r} vs {b!r}"
     else:
         assert a == b, f"{path}: {a!r} vs {b!r}"
 
 
 @pytest.mark.parametrize("name", GAIT_FILES)
 @pytest.mark.parametrize("markerset,convention", [("pig-sagittal", "clinical"), ("paper", "interior")])
+@pytest.mark.usefixtures("command_line_terms")
 def test_angles_equal_cli(shared, gaitcmp_bin, name, markerset, convention):
     path = shared / name
     proc = run_cli(gaitcmp_bin, "angles", path, "--markerset", markerset, "--convention", convention,
@@ -52,6 +46,7 @@ def test_angles_equal_cli(shared, gaitcmp_bin, name, markerset, convention):
 
 @pytest.mark.parametrize("name", GAIT_FILES[:3])
 @pytest.mark.parametrize("model", ["pig", "file"])
+@pytest.mark.usefixtures("command_line_terms")
 def test_model_angles_equal_cli(shared, gaitcmp_bin, name, model):
     path = shared / name
     import json
@@ -61,6 +56,7 @@ def test_model_angles_equal_cli(shared, gaitcmp_bin, name, model):
 
 @pytest.mark.parametrize("name", GAIT_FILES)
 @pytest.mark.parametrize("source", ["auto", "kinematic"])
+@pytest.mark.usefixtures("command_line_terms")
 def test_events_equal_cli(shared, gaitcmp_bin, name, source):
     path = shared / name
     same(gaitcmp.events(path, source=source), cli_json(gaitcmp_bin, "events", path, "--source", source, "--json"))
@@ -68,6 +64,7 @@ def test_events_equal_cli(shared, gaitcmp_bin, name, source):
 
 @pytest.mark.parametrize("name", GAIT_FILES)
 @pytest.mark.parametrize("cycle,side", [("all", "both"), ("middle", "left"), ("1", "right")])
+@pytest.mark.usefixtures("command_line_terms")
 def test_cycles_equal_cli(shared, gaitcmp_bin, name, cycle, side):
     path = shared / name
     doc = gaitcmp.cycles(gaitcmp.read_c3d(path), cycle=cycle, side=side)
@@ -100,8 +97,10 @@ def test_a_cycle_number_is_an_int_or_a_str():
     # The library's own refusals name the keyword argument, not the command line's --cycle.
     with pytest.raises(gaitcmp.C3DError, match="^synth: cycle=9: the left side has only 3 complete cycle"):
         gaitcmp.cycles(t, cycle=9, side="left")
-    with pytest.raises(gaitcmp.C3DError, match="^synth: cycle='0': expected first, middle, last, all or a number from 1$"):
+    with pytest.raises(gaitcmp.C3DError, match="^synth: cycle=0: expected first, middle, last, all or a number from 1$"):
         gaitcmp.cycles(t, cycle=0)
+    with pytest.raises(gaitcmp.C3DError, match="^synth: cycle='second': expected first"):
+        gaitcmp.cycles(t, cycle="second")
     with pytest.raises(gaitcmp.C3DError, match="^synth: markers=3: the model writes at least"):
         gaitcmp.synth(markers=3)
 
@@ -126,6 +125,7 @@ def test_cycles_of_a_synthetic_walk_match_its_truth(tmp_path):
     ({"markerset": "pig-sagittal", "side": "left", "table_frames": [0, 10, 20]},
      ["--markerset", "pig-sagittal", "--side", "left", "--table-frames", "0,10,20"]),
 ])
+@pytest.mark.usefixtures("command_line_terms")
 def test_compare_equals_cli_summary(shared, gaitcmp_bin, options, cli, tmp_path):
     a = shared / "c3d/pig/PiG_Motion-FlatFoot-Full.c3d"
     b = shared / "c3d/pig/PiG_Motion-FlatFoot-One.c3d"

@@ -107,7 +107,7 @@ def test_model_settings_and_errors(shared, tmp_path):
 def test_model_messages_name_keyword_arguments(shared):
     # The ways out are spelt as this module takes them, not as the command line's --set.
     doc = gaitcmp.model(shared / PIG, settings=["MarkerDiamter=16"])
-    assert "give settings=['MarkerDiameter=16'] to reproduce its outputs" in doc["warnings"][-2]
+    assert "give gaitcmp.model(..., settings=['MarkerDiameter=16']) to reproduce its outputs" in doc["warnings"][-2]
     assert doc["warnings"][-1] == ("settings=['MarkerDiamter=16']: the lower-body model uses no measurement named "
                                    "MarkerDiamter; it changes nothing")
     assert not any("--" in w for w in doc["warnings"])
@@ -115,6 +115,6 @@ def test_model_messages_name_keyword_arguments(shared):
         gaitcmp.model(shared / PIG, settings=["LKneeWidth"])
     assert e.value.file == "settings"
     assert gaitcmp.model(shared / PIG, settings=["LKneeWidth=125"])["subject"]["LKneeWidth"]["source"] == "settings"
-    with pytest.raises(gaitcmp.C3DError, match=r"\(give them in the PROCESSING group, a \.vsk file \(subject=\) or "
-                                               r"settings=\['NAME=VALUE'\]\)$"):
+    with pytest.raises(gaitcmp.C3DError, match=r"\(give them in the PROCESSING group, a \.vsk file or settings=\['NAME=VALUE'\] "
+                                               r"\(gaitcmp\.model's subject= and settings=\)\)$"):
         gaitcmp.model(gaitcmp.synth(cycles=3))  # the synthetic walker carries no subject measurements

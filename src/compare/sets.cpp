@@ -1,6 +1,7 @@
 // Sets of trials per condition: the pooled cycles, SPM{t} per variable with its clusters in words,
 // and the Gait Profile Score of each condition (Baker et al. 2009) against normative data.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cctype>
@@ -33,7 +34,7 @@ void add_spm(JointComparison& jc, const CompareOptions& options) {
     const std::string_view side = side_word(jc.side);
     if (a.rows() < 2 || b.rows() < 2) {
         const bool a_short = a.rows() < 2;
-        jc.spm_note = fmt::format("no SPM: condition {} has {} on the {} side (SPM needs at least 2 per condition)",
+        jc.spm_note = fmt::format("condition {} has {} on the {} side (SPM needs at least 2 per condition)",
                                   a_short ? "A" : "B", cycles_word(a_short ? a.rows() : b.rows()), side);
         return;
     }
@@ -44,7 +45,7 @@ void add_spm(JointComparison& jc, const CompareOptions& options) {
     try {
         jc.spm = std::make_shared<SpmResult>(spm_ttest2(a, b, o));
     } catch (const Error& e) {
-        jc.spm_note = fmt::format("no SPM: {}: {}", e.file(), e.problem());
+        jc.spm_note = fmt::format("{}: {}", e.file(), e.problem());
         return;
     }
     const std::vector<double> ma(jc.spm->mean_a.data(), jc.spm->mean_a.data() + jc.spm->mean_a.size());
@@ -151,35 +152,37 @@ void add_gps(Comparison& cmp) {
     cmp.gps = std::move(g);
 }
 
-// One warning per cycle left out of SPM and the GPS of some variables for a gap in their curves,
-// naming its file, frames and variables (in the order the files and variables come).
+// One warning per cycle left out of SPM (and the GPS, with normative data) for a gap in some
+// variables' curves, naming its file, frames and variables, in the order the files and variables
+// come.
 void warn_incomplete_cycles(Comparison& cmp) {
     struct Gap {
         const IncompleteCycle* cycle;
         std::vector<std::string> variables;
-        std::size_t most_missing = 0;
+        std::size_t fewest_missing = 0, most_missing = 0;
     };
     std::vector<Gap> gaps;
     for (const auto& jc : cmp.joints) {
         for (const auto& c : jc.incomplete_cycles) {
-            auto same = [&](const Gap& g) {
-                return g.cycle->role == c.role && g.cycle->file == c.file && g.cycle->range.side == c.range.side &&
-                       g.cycle->range.start_frame == c.range.start_frame && g.cycle->range.end_frame == c.range.end_frame;
-            };
-            auto it = std::find_if(gaps.begin(), gaps.end(), same);
-            if (it == gaps.end()) it = gaps.insert(gaps.end(), Gap{&c, {}, 0});
+            auto it = std::find_if(gaps.begin(), gaps.end(), [&](const Gap& g) {
+                return g.cycle->role == c.role && g.cycle->file == c.file && g.cycle->range == c.range;
+            });
+            if (it == gaps.end()) it = gaps.insert(gaps.end(), Gap{&c, {}, c.missing_frames, c.missing_frames});
             it->variables.push_back(jc.name);
+            it->fewest_missing = std::min(it->fewest_missing, c.missing_frames);
             it->most_missing = std::max(it->most_missing, c.missing_frames);
         }
     }
+    const char* tests = cmp.options.normative ? "SPM and the GPS leave" : "SPM leaves";
     for (const auto& g : gaps) {
-        std::string names;
-        for (const auto& v : g.variables) names += (names.empty() ? "" : ", ") + v;
         const CycleRange& r = g.cycle->range;
-        cmp.warnings.push_back(fmt::format("{}: the {} cycle of frames {}-{} has {} frame(s) without a value in {}: SPM and the GPS "
-                                           "leave that cycle out of {} (the mean curves keep its other frames)",
-                                           g.cycle->file, side_word(r.side), r.start_frame, r.end_frame,
-                                           g.most_missing, names, g.variables.size() == 1 ? "that variable" : "these variables"));
+        const std::string frames = g.fewest_missing == g.most_missing ? std::to_string(g.most_missing)
+                                                                      : fmt::format("{}-{}", g.fewest_missing, g.most_missing);
+        cmp.warnings.push_back(fmt::format("{}: the {} cycle of frames {}-{} has {} frame(s) without a value in {}: {} that cycle "
+                                           "out of {} (the mean curves keep its other frames)",
+                                           g.cycle->file, side_word(r.side), r.start_frame, r.end_frame, frames,
+                                           fmt::join(g.variables, ", "), tests,
+                                           g.variables.size() == 1 ? "that variable" : "these variables"));
     }
 }
 

@@ -185,19 +185,19 @@ void inference(SpmResult& r) {
 void smoothness(SpmResult& r, const Eigen::MatrixXd& residuals, double data_scale, const std::string& name) {
     const double rounding = 1e3 * std::numeric_limits<double>::epsilon() * data_scale;
     if (!(residuals.array().abs().maxCoeff() > rounding)) throw Error(name, "the curves do not vary: SPM{t} is undefined");
-    const double no_variation = static_cast<double>(residuals.rows()) * rounding * rounding;
     for (Eigen::Index n = 0; n < residuals.cols(); ++n)
-        if (residuals.col(n).squaredNorm() <= no_variation) r.constant_nodes.push_back(static_cast<int>(n));
+        if (!(residuals.col(n).cwiseAbs().maxCoeff() > rounding)) r.constant_nodes.push_back(static_cast<int>(n));
     if (!r.constant_nodes.empty()) {
         std::vector<std::string> nodes;
         for (int n : r.constant_nodes) nodes.push_back(std::to_string(n));
-        const std::string list = first_few(nodes, 10);
-        r.warnings.push_back(fmt::format("{}: {} of the {} nodes (node {}) have no variation, every curve equal to its mean there: "
-                                         "the smoothness is estimated from the other nodes (spm1d would count them as infinitely "
-                                         "rough, and its threshold would rise towards Bonferroni's)",
-                                         name, r.constant_nodes.size(), r.nodes, list));
+        const bool one = nodes.size() == 1;
+        r.warnings.push_back(fmt::format("{} of the {} nodes ({} {}) {} no variation, every curve equal to its group's mean "
+                                         "there: the smoothness is estimated from the other nodes (spm1d would count {} as "
+                                         "infinitely rough, and its threshold would rise towards Bonferroni's)",
+                                         nodes.size(), r.nodes, one ? "node" : "nodes", first_few(nodes, 10), one ? "has" : "have",
+                                         one ? "it" : "them"));
     }
-    r.fwhm = spm::estimate_fwhm(residuals, no_variation);
+    r.fwhm = spm::estimate_fwhm(residuals, r.constant_nodes);
     r.resels = static_cast<double>(r.nodes - 1) / r.fwhm;  // rft1d.geom.resel_counts, node-based
 }
 }  // namespace
@@ -208,12 +208,12 @@ namespace spm {
 // spm1d's "Method 2"): the gradient along the nodes (central differences inside, one-sided at the
 // ends, numpy.gradient), v = sum_j (dR_j)^2 / (sum_j R_j^2 + eps) per node, resels per node
 // sqrt(v / (4 ln 2)), FWHM = 1 / mean(resels per node).
-double estimate_fwhm(const Eigen::MatrixXd& residuals, double no_variation) {
+double estimate_fwhm(const Eigen::MatrixXd& residuals, std::span<const int> left_out) {
     const Eigen::Index q = residuals.cols();
     double sum_resels_per_node = 0;
     Eigen::Index used = 0;
     for (Eigen::Index n = 0; n < q; ++n) {
-        if (residuals.col(n).squaredNorm() <= no_variation) continue;
+        if (std::find(left_out.begin(), left_out.end(), static_cast<int>(n)) != left_out.end()) continue;
         ++used;
         Eigen::VectorXd grad;
         if (n == 0) grad = residuals.col(1) - residuals.col(0);
@@ -222,7 +222,7 @@ double estimate_fwhm(const Eigen::MatrixXd& residuals, double no_variation) {
         const double v = grad.squaredNorm() / (residuals.col(n).squaredNorm() + kEps);
         sum_resels_per_node += std::sqrt(v / (4.0 * std::numbers::ln2));
     }
-    return static_cast<double>(used) / sum_resels_per_node;
+    return used > 0 ? static_cast<double>(used) / sum_resels_per_node : std::numeric_limits<double>::quiet_NaN();
 }
 }  // namespace spm
 

@@ -346,9 +346,13 @@ std::vector<GaitCycle> select_cycles(const GaitCycles& cycles, Side side, const 
     int n = 0;
     const auto* end = which.data() + which.size();
     const auto r = std::from_chars(which.data(), end, n);
-    if (r.ec != std::errc{} || r.ptr != end || n < 1)
-        throw Error(file_for_messages, fmt::format("{}'{}': expected first, middle, last, all or a number from 1",
-                                                   in_user_terms("--cycle ", "cycle="), which));
+    if (r.ec != std::errc{} || r.ptr != end || n < 1) {
+        // Python's cycle=0 is an int: shown as given, without the quotes of a text.
+        const bool number = r.ec == std::errc{} && r.ptr == end;
+        throw Error(file_for_messages, fmt::format("{}: expected first, middle, last, all or a number from 1",
+                                                   in_user_terms("--cycle '" + which + "'",
+                                                                 number ? "cycle=" + which : "cycle='" + which + "'")));
+    }
     if (static_cast<std::size_t>(n) > all.size())
         throw Error(file_for_messages, fmt::format("{}{}: the {} side has only {} complete cycle(s)", in_user_terms("--cycle ", "cycle="), n,
                                                    name, all.size()));

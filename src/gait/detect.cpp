@@ -911,6 +911,7 @@ struct SideSteps {
 // warning that says why. A foot with foot offs there does step, even when its strikes were missed
 // (sample09's right foot with the velocity method).
 void drop_one_footed_steps(const Trial& trial, const std::array<SideSteps, 2>& steps, GaitEvents& out) {
+    std::vector<Side> dropped;  // both sides judged on the events as detected, then dropped
     for (int side = 0; side < 2; ++side) {
         const SideSteps& b = steps[static_cast<std::size_t>(1 - side)];
         if (!steps[static_cast<std::size_t>(side)].detected || !b.detected) continue;
@@ -934,8 +935,9 @@ void drop_one_footed_steps(const Trial& trial, const std::array<SideSteps, 2>& s
             "the {} foot {} {} times (frames {}-{}) while the {} foot, seen throughout, never steps: this is not "
             "walking (one leg moving, as in a hip or range-of-motion trial), so no events are detected",
             side_word(moving), &a == &strikes ? "strikes" : "lifts off", a.size(), *lo, *hi, side_word(other)));
-        std::erase_if(out.events, [&](const GaitEvent& e) { return e.side == moving; });
+        dropped.push_back(moving);
     }
+    std::erase_if(out.events, [&](const GaitEvent& e) { return std::find(dropped.begin(), dropped.end(), e.side) != dropped.end(); });
 }
 
 // No event at all is said, not left as an empty list. When neither heel moves a foot's length over

@@ -79,7 +79,8 @@ void explain_missing_markers(const Trial& trial, const MarkerSet& ms, const std:
     if (missing.size() == ms.angles.size())
         throw Error(trial.source, missing.front().problem() + "; no angle of this marker set can be computed (" +
                                       in_user_terms("choose another with --markerset, see gaitcmp markersets, or use --model pig|file",
-                                                    "choose another with markerset=, or use model='pig' or 'file'") +
+                                                    "choose another with markerset=, or use Plug-in Gait's angles, "
+                                                    "gaitcmp.angles(..., model='pig' or 'file')") +
                                       ")");
     for (const Error& e : missing) out.warnings.push_back(e.problem() + ": that angle has no value");
 }

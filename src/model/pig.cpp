@@ -284,7 +284,8 @@ struct ViconHipCheck {
         return fmt::format("Vicon's hip joint centres stored in this file (LFEP, RFEP) are {:.3f} mm from these along the marker-radius "
                            "direction: Nexus used MarkerDiameter={:g} mm, not {:g}; give {} to reproduce its outputs",
                            shift, diameter_mm + 2.0 * shift, diameter_mm,
-                           in_user_terms("--set " + setting, "settings=['" + setting + "']"));
+                           in_user_terms("--set " + setting + " (gaitcmp model, compare)",
+                                         "gaitcmp.model(..., settings=['" + setting + "'])"));
     }
 };
 

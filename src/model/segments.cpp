@@ -70,10 +70,11 @@ std::string measurements_problem(const Missing& missing) {
         return fmt::format("subject measurement {}{} is missing (give it in the PROCESSING group, {})", name,
                            missing.items[0].second.empty() ? "" : " (" + missing.items[0].second + ")",
                            in_user_terms(fmt::format("a .vsk file or --set {}=VALUE", name),
-                                         fmt::format("a .vsk file (subject=) or settings=['{}=VALUE']", name)));
+                                         fmt::format("a .vsk file or settings=['{}=VALUE'] (gaitcmp.model's subject= and settings=)", name)));
     }
     return fmt::format("subject measurements {} are missing (give them in the PROCESSING group, {})", missing.list(),
-                       in_user_terms("a .vsk file or --set NAME=VALUE", "a .vsk file (subject=) or settings=['NAME=VALUE']"));
+                       in_user_terms("a .vsk file or --set NAME=VALUE",
+                                     "a .vsk file or settings=['NAME=VALUE'] (gaitcmp.model's subject= and settings=)"));
 }
 
 double required(const SubjectMeasurements& subject, SubjectMeasurements& used, const std::string& trial, const char* name) {

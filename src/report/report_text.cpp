@@ -267,7 +267,7 @@ std::string tables_csv(const Comparison& cmp) {
 
 namespace {
 // The SPM clusters in words; the variables not tested, grouped by the reason; what alpha means.
-std::string spm_text(const Comparison& cmp) {
+std::string sets_spm_lines(const Comparison& cmp) {
     std::string out;
     std::size_t clusters = 0, tested = 0;
     std::vector<std::pair<std::string, std::string>> untested;  // reason -> variables
@@ -278,10 +278,8 @@ std::string spm_text(const Comparison& cmp) {
             ++clusters;
         }
         if (jc.spm) continue;
-        std::string_view reason = jc.spm_note;
-        if (reason.starts_with("no SPM: ")) reason.remove_prefix(8);
-        auto it = std::find_if(untested.begin(), untested.end(), [&](const auto& u) { return u.first == reason; });
-        if (it == untested.end()) it = untested.insert(untested.end(), {std::string(reason), std::string()});
+        auto it = std::find_if(untested.begin(), untested.end(), [&](const auto& u) { return u.first == jc.spm_note; });
+        if (it == untested.end()) it = untested.insert(untested.end(), {jc.spm_note, std::string()});
         it->second += (it->second.empty() ? "" : ", ") + sanitize_utf8(jc.name);
     }
     if (tested == 0) {
@@ -301,7 +299,7 @@ std::string sets_text(const Comparison& cmp) {
     for (const auto& c : cmp.conditions)
         out += fmt::format("condition {}: {} file{}, {} left and {} right cycles\n", to_string(c.role), c.files.size(),
                            c.files.size() == 1 ? "" : "s", c.cycles_left, c.cycles_right);
-    if (cmp.sets) out += spm_text(cmp);
+    if (cmp.sets) out += sets_spm_lines(cmp);
     if (cmp.gps) {
         const auto& g = *cmp.gps;
         out += fmt::format("GPS: A {} deg, B {} deg, B - A {} deg (MCID {} deg, Baker et al. 2012)\n",

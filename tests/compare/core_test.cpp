@@ -312,8 +312,8 @@ TEST(CompareSets, ACycleWithAGapIsLeftOutOfSpmAndSaid) {
     ASSERT_TRUE(k.spm && h.spm);
     EXPECT_EQ(k.spm->n_b, 2);  // the gap's cycle left out
     EXPECT_EQ(h.spm->n_b, 3);
-    const std::string said = "b.c3d: the left cycle of frames 11-21 has 2 frame(s) without a value in LKnee: SPM and the GPS leave "
-                             "that cycle out of that variable (the mean curves keep its other frames)";
+    const std::string said = "b.c3d: the left cycle of frames 11-21 has 2 frame(s) without a value in LKnee: SPM leaves that cycle "
+                             "out of that variable (the mean curves keep its other frames)";  // no normative data: no GPS
     EXPECT_NE(std::find(c.warnings.begin(), c.warnings.end(), said), c.warnings.end()) << testing::PrintToString(c.warnings);
 }
 

@@ -314,7 +314,7 @@ TEST(CompareSets, ConditionWithOneCycleGetsNoSpmButANote) {
     ASSERT_EQ(s["joints"].size(), 15u);
     for (const auto& [name, j] : s["joints"].items()) {
         EXPECT_TRUE(j["spm"].is_null()) << name;
-        EXPECT_EQ(j["spm_note"], "no SPM: condition B has 1 complete cycle on the right side (SPM needs at least 2 per condition)");
+        EXPECT_EQ(j["spm_note"], "condition B has 1 complete cycle on the right side (SPM needs at least 2 per condition)");
     }
     // The text says that nothing was tested, and why, rather than "no variable differs".
     const RunResult text = gaitcmp_compare(fmt::format("{} --vs {} --model file --side right --no-plots", q(full), q(one)));

@@ -121,15 +121,12 @@ TEST(Spm, ANodeWithoutVariationIsLeftOutOfTheSmoothness) {
     EXPECT_TRUE(plain.constant_nodes.empty());
     EXPECT_TRUE(plain.warnings.empty());
     const Eigen::MatrixXd a0 = a.colwise() - a.col(0), b0 = b.colwise() - b.col(0);
-    SpmOptions o;
-    o.name_a = "A.csv";
-    o.name_b = "B.csv";
-    const SpmResult r = spm_ttest2(a0, b0, o);
+    const SpmResult r = spm_ttest2(a0, b0);
     EXPECT_EQ(r.constant_nodes, std::vector<int>{0});
     EXPECT_NEAR(r.fwhm, plain.fwhm, 0.15 * plain.fwhm);
     EXPECT_LT(r.t_critical, 1.15 * plain.t_critical);
     ASSERT_EQ(r.warnings.size(), 1u);
-    EXPECT_EQ(r.warnings[0].rfind("A.csv and B.csv: 1 of the 101 nodes (node 0) have no variation", 0), 0u) << r.warnings[0];
+    EXPECT_EQ(r.warnings[0].rfind("1 of the 101 nodes (node 0) has no variation", 0), 0u) << r.warnings[0];
     EXPECT_EQ(spm_json(r)["constant_nodes"], nlohmann::json::array({0}));
 }
 
