@@ -26,7 +26,7 @@ struct Opts {
     std::vector<std::string> files, vs;
     std::string out, markerset = "paper", convention = "interior", side = "both", cycle = "middle";
     std::string range_a, range_b, time = "scale", table_frames = "every:30", format = "text", events = "auto";
-    std::string model = "paper", static_a, static_b, normative, normative_speed = "Free";
+    std::string model = "paper", static_a, static_b, normative, normative_speed = "Free", spm_unit = "cycle";
     std::vector<std::string> settings;  // --set NAME=VALUE, every recording's subject
     bool no_plots = false, flat_foot = false;
     int max_gap = 10;
@@ -103,7 +103,7 @@ void check_forms(const Opts& o, const CLI::App& cmd) {
         throw CLI::ValidationError("--static-a", "--static-a, --static-b and --flat-foot need --model pig");
     refuse_flat_foot_without_static(cmd, !o.static_a.empty() || !o.static_b.empty(), "--static-a or --static-b");
     if (!o.settings.empty() && o.model != "pig") throw CLI::ValidationError("--set", "subject measurements need --model pig");
-    if (!sets) refuse_given(cmd, {"--alpha"}, "the SPM{t} family-wise error rate compares sets of trials: give them with --vs");
+    if (!sets) refuse_given(cmd, {"--alpha", "--spm-unit"}, "SPM{t} compares sets of trials: give them with --vs");
     if (o.model != "paper")
         refuse_given(cmd, {"--markerset", "--convention", "--max-gap", "--lowpass"},
                      "applies to --model paper only (the two-vector angles of a marker set), not to Plug-in Gait's angles (pig, file)");
@@ -185,6 +185,8 @@ void register_options(CLI::App* cmd, Opts& o) {
         ->check(CLI::IsMember({"VerySlow", "Slow", "Free", "Fast", "VeryFast"}))->capture_default_str();
     cmd->add_option("--alpha", o.alpha, "With --vs: the family-wise error rate of each variable's SPM{t} (0 < alpha < 0.5)")
         ->check(alpha_rate())->capture_default_str();
+    cmd->add_option("--spm-unit", o.spm_unit, "With --vs: SPM{t}'s samples, every cycle pooled, or one mean curve per trial")
+        ->check(CLI::IsMember({"cycle", "trial"}))->capture_default_str();
     reads_file(cmd->add_option("--markerset", o.markerset, "Marker-set preset or TOML file"))->check(markerset_choice())->capture_default_str();
     cmd->add_option("--convention", o.convention, "interior or clinical angles")
         ->check(CLI::IsMember({"interior", "clinical"}))->capture_default_str();
@@ -224,6 +226,7 @@ void run_compare(const Opts& o, const std::string& command_line) {
     if (o.side != "both") co.only_side = o.side == "left" ? Side::Left : Side::Right;
     co.normative = normative_of(o);
     co.spm_alpha = o.alpha;
+    co.spm_unit = o.spm_unit == "trial" ? SpmUnit::Trial : SpmUnit::Cycle;
 
     RecordingOptions ro;
     ro.model = model_of(o.model);

@@ -170,6 +170,7 @@ struct JointComparison {
     Side side = Side::Left;
     AlignedCurves aligned;  // of the single cycles, or of the per-recording mean curves with --cycle all
     std::vector<std::vector<double>> cycles_a_norm, cycles_b_norm;  // 101-point cycles (CMC, bands, SPM, GPS)
+    std::vector<std::string> cycles_a_files, cycles_b_files;        // the recording of each of those cycles
     std::vector<double> k_a, k_b;  // per cycle: t_reference / t_cycle (scale mode)
     // The cycles of cycles_a_norm / cycles_b_norm with a point without value: SPM and the GPS take
     // whole cycles and leave these out; the mean curves and the CMC use their other points.
@@ -189,6 +190,10 @@ struct RankEntry {
     double mean_abs_diff_deg = 0.0;
 };
 
+// What SPM{t} of sets of trials takes as its samples: every cycle (pooled, the default), or one mean
+// curve per trial (the cycles of one trial are not independent samples; its mean is one).
+enum class SpmUnit { Cycle, Trial };
+
 struct CompareOptions {
     TimeMode time = TimeMode::Scale;
     int table_every_frames = 30;      // rows every N frames from the step start ...
@@ -197,6 +202,7 @@ struct CompareOptions {
     // Normative data (--normative): drawn as bands and, for the Plug-in Gait variables, the GPS.
     std::shared_ptr<const NormativeData> normative;
     double spm_alpha = 0.05;
+    SpmUnit spm_unit = SpmUnit::Cycle;
 };
 
 // One condition of a comparison of sets of trials: its files and the cycles pooled per side.

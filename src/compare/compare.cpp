@@ -234,6 +234,8 @@ JointComparison compare_joint(std::span<const Recording* const> a, std::span<con
     const auto sa = gather_cycles(a, name, side), sb = gather_cycles(b, name, side);
     for (const auto& c : sa) jc.cycles_a_norm.push_back(normalize_cycle(c.samples, c.rate_hz));
     for (const auto& c : sb) jc.cycles_b_norm.push_back(normalize_cycle(c.samples, c.rate_hz));
+    for (const auto& c : sa) jc.cycles_a_files.push_back(c.recording->file);
+    for (const auto& c : sb) jc.cycles_b_files.push_back(c.recording->file);
     note_incomplete(jc, Role::A, sa, jc.cycles_a_norm);
     note_incomplete(jc, Role::B, sb, jc.cycles_b_norm);
 

@@ -28,14 +28,39 @@ Eigen::MatrixXd complete_cycles(const std::vector<std::vector<double>>& cycles) 
 }
 
 std::string cycles_word(Eigen::Index n) { return n == 1 ? "1 complete cycle" : fmt::format("{} complete cycles", n); }
+std::string trials_word(Eigen::Index n) {
+    return n == 1 ? "1 trial with a complete cycle" : fmt::format("{} trials with a complete cycle", n);
+}
+
+// One row per recording (in the order they come): the mean of its complete cycles; a recording
+// without one adds no row.
+Eigen::MatrixXd trial_means(const std::vector<std::vector<double>>& cycles, const std::vector<std::string>& files) {
+    std::vector<std::string> order;
+    for (const auto& f : files)
+        if (std::find(order.begin(), order.end(), f) == order.end()) order.push_back(f);
+    std::vector<Eigen::VectorXd> means;
+    for (const auto& f : order) {
+        std::vector<std::vector<double>> own;
+        for (std::size_t i = 0; i < cycles.size() && i < files.size(); ++i)
+            if (files[i] == f) own.push_back(cycles[i]);
+        const Eigen::MatrixXd m = complete_cycles(own);
+        if (m.rows() > 0) means.push_back(m.colwise().mean().transpose());
+    }
+    if (means.empty()) return {};
+    Eigen::MatrixXd out(static_cast<Eigen::Index>(means.size()), means.front().size());
+    for (std::size_t r = 0; r < means.size(); ++r) out.row(static_cast<Eigen::Index>(r)) = means[r].transpose();
+    return out;
+}
 
 void add_spm(JointComparison& jc, const CompareOptions& options) {
-    const Eigen::MatrixXd a = complete_cycles(jc.cycles_a_norm), b = complete_cycles(jc.cycles_b_norm);
+    const bool per_trial = options.spm_unit == SpmUnit::Trial;
+    const Eigen::MatrixXd a = per_trial ? trial_means(jc.cycles_a_norm, jc.cycles_a_files) : complete_cycles(jc.cycles_a_norm);
+    const Eigen::MatrixXd b = per_trial ? trial_means(jc.cycles_b_norm, jc.cycles_b_files) : complete_cycles(jc.cycles_b_norm);
     const std::string_view side = side_word(jc.side);
     if (a.rows() < 2 || b.rows() < 2) {
-        const bool a_short = a.rows() < 2;
-        jc.spm_note = fmt::format("condition {} has {} on the {} side (SPM needs at least 2 per condition)",
-                                  a_short ? "A" : "B", cycles_word(a_short ? a.rows() : b.rows()), side);
+        const Eigen::Index n = a.rows() < 2 ? a.rows() : b.rows();
+        jc.spm_note = fmt::format("condition {} has {} on the {} side (SPM needs at least 2 per condition{})", a.rows() < 2 ? "A" : "B",
+                                  per_trial ? trials_word(n) : cycles_word(n), side, per_trial ? ", one mean curve per trial" : "");
         return;
     }
     SpmOptions o;

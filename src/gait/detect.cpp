@@ -921,20 +921,21 @@ void drop_one_footed_steps(const Trial& trial, const std::array<SideSteps, 2>& s
             if (e.side == moving) (e.type == GaitEventType::FootStrike ? strikes : offs).push_back(e.frame_number);
         const std::vector<int>& a = strikes.size() >= 2 ? strikes : offs;
         if (a.size() < 2) continue;
-        const auto [lo, hi] = std::minmax_element(a.begin(), a.end());
+        const auto span = std::minmax_element(a.begin(), a.end());
+        const int lo = *span.first, hi = *span.second;
         bool seen = true;
-        for (int f = *lo; f <= *hi && seen; ++f) {
+        for (int f = lo; f <= hi && seen; ++f) {
             const auto i = static_cast<std::size_t>(f - trial.first_frame);
             seen = i < b.ok.size() && b.ok[i] != 0;
         }
         if (!seen) continue;  // the other foot unseen somewhere: its steps may be there
         if (std::any_of(out.events.begin(), out.events.end(),
-                        [&](const GaitEvent& e) { return e.side == other && e.frame_number >= *lo && e.frame_number <= *hi; }))
+                        [&](const GaitEvent& e) { return e.side == other && e.frame_number >= lo && e.frame_number <= hi; }))
             continue;
         out.warnings.push_back(fmt::format(
             "the {} foot {} {} times (frames {}-{}) while the {} foot, seen throughout, never steps: this is not "
             "walking (one leg moving, as in a hip or range-of-motion trial), so no events are detected",
-            side_word(moving), &a == &strikes ? "strikes" : "lifts off", a.size(), *lo, *hi, side_word(other)));
+            side_word(moving), &a == &strikes ? "strikes" : "lifts off", a.size(), lo, hi, side_word(other)));
         dropped.push_back(moving);
     }
     std::erase_if(out.events, [&](const GaitEvent& e) { return std::find(dropped.begin(), dropped.end(), e.side) != dropped.end(); });

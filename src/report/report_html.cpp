@@ -165,9 +165,11 @@ std::string figures_html(const std::vector<FigureFile>& figures, Section section
 // SPM{t} per variable (Pataky 2012; spm1d's ttest2): the clusters in words, the notes, the figures.
 std::string spm_html(const Comparison& cmp, const std::vector<FigureFile>& figures, int& number) {
     std::string h = "<h2 id=\"spm\">SPM: where the conditions differ</h2>\n";
-    h += fmt::format("<p>Two-sample SPM{{t}} (spm1d's ttest2: unequal variances) of the A cycles against the B cycles of "
+    h += fmt::format("<p>Two-sample SPM{{t}} (spm1d's ttest2: unequal variances) of {} of "
                      "each variable, alpha {}, two-tailed, not corrected for the number of variables tested; random field "
                      "theory threshold and cluster p values.</p>\n",
+                     cmp.options.spm_unit == SpmUnit::Trial ? "the A trials' mean curves against the B trials'"
+                                                            : "the A cycles against the B cycles",
                      cmp.options.spm_alpha);
     std::string sentences, notes;
     std::size_t tested = 0;

@@ -154,6 +154,10 @@ json summary_json(const Conditions& in, const Comparison& cmp, const ReportConte
                     {"time", std::string(to_string(cmp.options.time))},
                     {"cycle", text(ctx.cycle)},           {"side", ctx.side},
                     {"table_frames", text(ctx.table_frames)}, {"model", text(ctx.model)}};
+    if (cmp.sets) {
+        j["options"]["alpha"] = cmp.options.spm_alpha;
+        j["options"]["spm_unit"] = cmp.options.spm_unit == SpmUnit::Trial ? "trial" : "cycle";
+    }
     if (cmp.options.normative)
         j["options"]["normative"] = {{"name", text(cmp.options.normative->name)},
                                      {"file", text(cmp.options.normative->file)},
@@ -286,8 +290,9 @@ std::string sets_spm_lines(const Comparison& cmp) {
         out += "SPM: not run, no variable could be tested\n";
     } else {
         if (clusters == 0) out += "SPM: no variable differs significantly\n";
-        out += fmt::format("SPM: alpha {} for each of the {} variables tested, two-tailed, not corrected for their number\n",
-                           cmp.options.spm_alpha, tested);
+        out += fmt::format("SPM: alpha {} for each of the {} variables tested, two-tailed, not corrected for their number; {}\n",
+                           cmp.options.spm_alpha, tested,
+                           cmp.options.spm_unit == SpmUnit::Trial ? "one mean curve per trial" : "every cycle a sample");
     }
     for (const auto& [reason, names] : untested) out += "SPM: not tested: " + names + ": " + sanitize_utf8(reason) + "\n";
     return out;

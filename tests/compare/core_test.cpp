@@ -8,6 +8,7 @@
 
 #include "gaitcmp/compare.hpp"
 #include "gaitcmp/error.hpp"
+#include "gaitcmp/spm.hpp"
 
 namespace gaitcmp {
 namespace {
@@ -315,6 +316,53 @@ TEST(CompareSets, ACycleWithAGapIsLeftOutOfSpmAndSaid) {
     const std::string said = "b.c3d: the left cycle of frames 11-21 has 2 frame(s) without a value in LKnee: SPM leaves that cycle "
                              "out of that variable (the mean curves keep its other frames)";  // no normative data: no GPS
     EXPECT_NE(std::find(c.warnings.begin(), c.warnings.end(), said), c.warnings.end()) << testing::PrintToString(c.warnings);
+}
+
+// SPM per trial: each trial's cycles are f + g and f - g around its own mean curve (101 frames a
+// cycle at 100 Hz, so normalising takes the samples as they are and the mean is exact). The test's
+// samples are then the trials' means, two per condition, and its t is spm_ttest2's of those known
+// curves; pooled, the four cycles of each condition are the samples.
+TEST(CompareSets, SpmPerTrialTestsEachTrialsMeanCurve) {
+    const auto f = [](double t, double shift) { return 20.0 * std::sin(2 * kPi * t) + 4.0 * std::cos(6 * kPi * t) + shift; };
+    const auto g = [](double t) { return 3.0 * std::sin(4 * kPi * t) + 1.5 * std::sin(2 * kPi * t); };
+    const auto bump = [](double t) { return 6.0 * std::exp(-std::pow((t - 0.6) / 0.08, 2)); };
+    const auto trial = [&](const std::string& file, double shift, bool with_bump) {
+        std::vector<double> v(201);
+        for (std::size_t k = 0; k < v.size(); ++k) {
+            const bool second = k > 100;
+            const double t = static_cast<double>(second ? k - 100 : k) / 100.0;
+            v[k] = f(t, shift) + (with_bump ? bump(t) : 0.0) + (second ? -g(t) : g(t));
+        }
+        return make_recording(file, 1, 100, {"LKnee"}, {v}, {{Side::Left, 1, 101}, {Side::Left, 101, 201}});
+    };
+    const std::vector<Recording> a = {trial("a1.c3d", 0.0, false), trial("a2.c3d", 1.0, false)};
+    const std::vector<Recording> b = {trial("b1.c3d", 0.5, true), trial("b2.c3d", 2.5, true)};
+    CompareOptions o;
+    o.spm_unit = SpmUnit::Trial;
+    const Comparison per_trial = compare_conditions(a, b, o);
+    ASSERT_TRUE(per_trial.joints.at(0).spm) << per_trial.joints[0].spm_note;
+    const SpmResult& r = *per_trial.joints[0].spm;
+    Eigen::MatrixXd ma(2, 101), mb(2, 101);
+    for (int p = 0; p <= 100; ++p) {
+        const double t = p / 100.0;
+        ma(0, p) = f(t, 0.0);
+        ma(1, p) = f(t, 1.0);
+        mb(0, p) = f(t, 0.5) + bump(t);
+        mb(1, p) = f(t, 2.5) + bump(t);
+    }
+    const SpmResult expected = spm_ttest2(ma, mb);
+    EXPECT_EQ(r.n_a, 2);
+    EXPECT_EQ(r.n_b, 2);
+    EXPECT_LT((r.t - expected.t).cwiseAbs().maxCoeff(), 1e-9);
+    EXPECT_NEAR(r.df, expected.df, 1e-9);
+    const Comparison pooled = compare_conditions(a, b);
+    ASSERT_TRUE(pooled.joints.at(0).spm);
+    EXPECT_EQ(pooled.joints[0].spm->n_a, 4);
+    // One trial per condition cannot be tested per trial, whatever its cycles.
+    const Comparison one = compare_conditions(std::vector<Recording>{a[0]}, b, o);
+    EXPECT_FALSE(one.joints.at(0).spm);
+    EXPECT_EQ(one.joints[0].spm_note,
+              "condition A has 1 trial with a complete cycle on the left side (SPM needs at least 2 per condition, one mean curve per trial)");
 }
 
 TEST(Compare, MismatchedAngleNamesAreAnError) {

@@ -331,10 +331,32 @@ TEST(CompareSets, ConditionWithOneCycleGetsNoSpmButANote) {
     // With both sides, the left is tested: its alpha is said to be per variable, uncorrected.
     const RunResult both = gaitcmp_compare(fmt::format("{} --vs {} --model file --no-plots", q(full), q(one)));
     ASSERT_EQ(both.status, 0) << both.err;
-    EXPECT_NE(both.out.find("SPM: alpha 0.05 for each of the 15 variables tested, two-tailed, not corrected for their number\n"
+    EXPECT_NE(both.out.find("SPM: alpha 0.05 for each of the 15 variables tested, two-tailed, not corrected for their number; every "
+                            "cycle a sample\n"
                             "SPM: not tested: RPelvisAngles.X"),
               std::string::npos)
         << both.out;
+}
+
+// --spm-unit trial: each trial's mean curve is one sample (two trials per condition here), and the
+// summary records the choice; the default pools the cycles (4 + 5 left ones here).
+TEST(CompareSets, SpmPerTrialTakesOneCurvePerTrial) {
+    GAITCMP_REQUIRE_SHARED(full, kFull);
+    GAITCMP_REQUIRE_SHARED(one, kOne);
+    GAITCMP_REQUIRE_SHARED(ff, "pig/PiG_Motion3_FF.c3d");
+    GAITCMP_REQUIRE_SHARED(n18, "pig/PiG_Motion3_FF_N18.c3d");
+    const std::string files = fmt::format("{} {} --vs {} {} --model file --side left --no-plots --format json", q(full), q(one), q(ff), q(n18));
+    const RunResult per_trial = gaitcmp_compare(files + " --spm-unit trial");
+    ASSERT_EQ(per_trial.status, 0) << per_trial.err;
+    const json t = json::parse(per_trial.out);
+    EXPECT_EQ(t["options"]["spm_unit"], "trial");
+    EXPECT_EQ(t["joints"]["LKneeAngles.X"]["spm"]["n"], (json{{"A", 2}, {"B", 2}}));
+    const RunResult pooled = gaitcmp_compare(files);
+    ASSERT_EQ(pooled.status, 0) << pooled.err;
+    const json p = json::parse(pooled.out);
+    EXPECT_EQ(p["options"]["spm_unit"], "cycle");
+    EXPECT_EQ(p["joints"]["LKneeAngles.X"]["spm"]["n"]["A"], p["conditions"]["A"]["cycles"]["left"]);
+    EXPECT_GT(p["joints"]["LKneeAngles.X"]["spm"]["n"]["A"].get<int>(), 2);
 }
 
 TEST(CompareSets, BadInputsFailCleanly) {
@@ -384,6 +406,7 @@ TEST(CompareSets, BadInputsFailCleanly) {
     // Options that would change nothing in the form asked: refused, naming the option (status 1).
     for (const auto& [args, option] : std::vector<std::pair<std::string, std::string>>{
              {fmt::format("{} {} --alpha 0.01", q(full), q(one)), "--alpha"},                       // no sets
+             {fmt::format("{} {} --spm-unit trial", q(full), q(one)), "--spm-unit"},
              {fmt::format("{} {} --model file --lowpass 6", q(full), q(one)), "--lowpass"},          // not the paper's angles
              {fmt::format("{} --vs {} --model pig --max-gap 0", q(full), q(one)), "--max-gap"},
              {fmt::format("{} {} --model file --markerset helen-hayes", q(full), q(one)), "--markerset"},
