@@ -104,6 +104,11 @@ Eigen::Vector3d surface_offset(Eigen::Vector3d o) { return o.z() > 0 ? Eigen::Ve
 void six_component(const Eigen::MatrixXd& c, const Eigen::Vector3d& origin, PlateWrench& w) {
     const Eigen::Vector3d o = surface_offset(origin);
     w.force = c.topRows(3);
+    // Rows 3-5 of a trial without samples: Eigen would offset the empty matrix's null data (UB).
+    if (c.cols() == 0) {
+        w.moment.resize(3, 0);
+        return;
+    }
     w.moment = c.middleRows(3, 3);
     // M_surface = M_origin + F x (surface - origin)
     for (Eigen::Index s = 0; s < c.cols(); ++s) w.moment.col(s) += w.force.col(s).cross(o);

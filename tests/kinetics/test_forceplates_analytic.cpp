@@ -132,6 +132,23 @@ TEST(ForcePlatesAnalytic, Type2PointLoadGivesItsForceAndCop) {
     for (const Load& l : {kSlanted, kTwisted}) expect_load(force_plates(plate_trial(2, repeat(six_channels(l), 8), kOrigin)), l);
 }
 
+// A truncated file can hold the plates' description and no analog sample: every type gives a plate
+// with no sample (and no undefined behaviour on the way: UBSan caught an offset into the empty
+// channel matrix of types 2 and 4, found by the fuzzer).
+TEST(ForcePlatesAnalytic, APlateWithoutSamplesHasEmptySeries) {
+    for (const int type : {1, 2, 3, 4}) {
+        SCOPED_TRACE(type);
+        const Eigen::Index channels = type == 3 ? 8 : 6;
+        const ForcePlates fp = force_plates(plate_trial(type, Eigen::MatrixXd(channels, 0), kOrigin,
+                                                        type == 4 ? std::optional<Eigen::MatrixXd>(Eigen::MatrixXd::Identity(6, 6))
+                                                                  : std::nullopt));
+        ASSERT_EQ(fp.plates.size(), 1u);
+        EXPECT_EQ(fp.plates[0].force.cols(), 0);
+        EXPECT_EQ(fp.plates[0].moment.cols(), 0);
+        EXPECT_EQ(fp.plates[0].cop.cols(), 0);
+    }
+}
+
 TEST(ForcePlatesAnalytic, Type2OriginStoredPositiveIsReversed) {
     // Vicon Nexus stores ORIGIN with z > 0: the whole vector is the opposite of the guide's.
     expect_load(force_plates(plate_trial(2, repeat(six_channels(kSlanted), 8), -kOrigin)), kSlanted);
