@@ -247,7 +247,8 @@ void run_compare(const Opts& o, const std::string& command_line) {
     if (sets)
         for (const auto& fa : files_a)
             for (const auto& fb : files_b)
-                if (same_file(fa, fb)) warn(fa, fmt::format("this trial is in both conditions (also as {}): its cycles are on both sides of every test", fb));
+                if (same_file(fa, fb))
+                    warn(fa, fmt::format("this trial is in both conditions (also as {}): its cycles are on both sides of every test", fb));
     const std::vector<Recording> a = load_recordings(files_a, ms, ro_a, o, o.static_a);
     const std::vector<Recording> b = load_recordings(files_b, ms, ro_b, o, o.static_b);
     const Comparison cmp = sets ? compare_conditions(a, b, co) : compare_recordings(a[0], b[0], co);
