@@ -80,7 +80,8 @@ CLI::Validator subject_setting() {
 }
 
 void add_marker_processing_options(CLI::App* cmd, int& max_gap_frames, double& lowpass_hz) {
-    cmd->add_option("--max-gap", max_gap_frames, "Fill marker gaps of at most this many frames by cubic spline (0: off)")
+    cmd->add_option("--max-gap", max_gap_frames, "Fill marker gaps of at most this many frames by cubic spline (0: off); "
+                                                 "with --model pig the default is 0 (as Vicon's model)")
         ->check(CLI::Range(0, 100000))
         ->capture_default_str();
     cmd->add_option("--lowpass", lowpass_hz, "Zero-lag 4th-order Butterworth low-pass of the markers at HZ (default off)")
@@ -96,6 +97,17 @@ void add_marker_processing_options(CLI::App* cmd, int& max_gap_frames, double& l
             },
             "HZ > 0"));
 }
+
+void refuse_angle_options_of_other_models(const CLI::App& cmd, const std::string& model) {
+    if (model != "paper")
+        refuse_given(cmd, {"--markerset", "--convention", "--lowpass"},
+                     "applies to --model paper only (the two-vector angles of a marker set), not to Plug-in Gait's angles (pig, file)");
+    if (model == "file")
+        refuse_given(cmd, {"--max-gap"}, "fills the markers' gaps before the angles are computed (--model paper or pig), not "
+                                         "the model outputs stored in the file (--model file)");
+}
+
+int model_max_gap(const CLI::App& cmd, int max_gap_frames) { return cmd.count("--max-gap") ? max_gap_frames : 0; }
 
 void refuse_given(const CLI::App& cmd, std::initializer_list<const char*> names, const std::string& why) {
     for (const char* name : names)

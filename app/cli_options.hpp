@@ -9,8 +9,16 @@
 namespace gaitcmp::cli {
 
 // --max-gap N (0..100000 frames; 0: off) and --lowpass HZ (> 0; off by default): the marker
-// processing of the paper's angles (`angles`, `compare`).
+// processing of the paper's angles (`angles`, `compare`). --max-gap also fills the markers of
+// --model pig, where its default is 0 (as Vicon's model: see model_max_gap).
 void add_marker_processing_options(CLI::App* cmd, int& max_gap_frames, double& lowpass_hz);
+
+// The options of the paper's angles that `model` (paper, pig or file) cannot take, refused:
+// --markerset, --convention and --lowpass need paper; --max-gap needs paper or pig.
+void refuse_angle_options_of_other_models(const CLI::App& cmd, const std::string& model);
+
+// --max-gap for --model pig: the value given, or 0 (no gap filled, as Vicon's model) when not given.
+int model_max_gap(const CLI::App& cmd, int max_gap_frames);
 
 // A number at least `min` (CLI11's NonNegativeNumber prints the largest double in its message).
 CLI::Validator at_least(double min);

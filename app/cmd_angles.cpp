@@ -38,13 +38,13 @@ void add_angles(CLI::App& app) {
     writes_file(cmd->add_option("--plot", o->plot, "Draw the whole-trial curves to OUT.png, OUT.svg or OUT.pdf"));
     writes_file(cmd->add_option("--write-c3d", o->write_c3d, "Write the trial with each angle as a point (x = angle, y = z = 0)"));
     cmd->callback([o, cmd] {
-        if (o->model != "paper")
-            refuse_given(*cmd, {"--markerset", "--convention", "--max-gap", "--lowpass"},
-                         "applies to --model paper only (the two-vector angles of a marker set), not to Plug-in Gait's angles (pig, file)");
+        refuse_angle_options_of_other_models(*cmd, o->model);
         const Trial t = load(o->file);
         JointAngles a;
         if (o->model == "pig") {
-            a = pig_joint_angles(pig_dynamic(t, measurements_from_processing(t)));  // docs/model.md
+            PigOptions po;
+            po.max_gap_frames = model_max_gap(*cmd, o->max_gap);
+            a = pig_joint_angles(pig_dynamic(t, measurements_from_processing(t), po));  // docs/model.md
         } else if (o->model == "file") {
             a = stored_joint_angles(t);
         } else {

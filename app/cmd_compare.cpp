@@ -29,7 +29,8 @@ struct Opts {
     std::string model = "paper", static_a, static_b, normative, normative_speed = "Free", spm_unit = "cycle";
     std::vector<std::string> settings;  // --set NAME=VALUE, every recording's subject
     bool no_plots = false, flat_foot = false;
-    int max_gap = 10;
+    int max_gap = 10;     // --model paper's default
+    int pig_max_gap = 0;  // --model pig's: model_max_gap
     double lowpass_hz = 0.0, alpha = 0.05;
 };
 
@@ -104,9 +105,7 @@ void check_forms(const Opts& o, const CLI::App& cmd) {
     refuse_flat_foot_without_static(cmd, !o.static_a.empty() || !o.static_b.empty(), "--static-a or --static-b");
     if (!o.settings.empty() && o.model != "pig") throw CLI::ValidationError("--set", "subject measurements need --model pig");
     if (!sets) refuse_given(cmd, {"--alpha", "--spm-unit"}, "SPM{t} compares sets of trials: give them with --vs");
-    if (o.model != "paper")
-        refuse_given(cmd, {"--markerset", "--convention", "--max-gap", "--lowpass"},
-                     "applies to --model paper only (the two-vector angles of a marker set), not to Plug-in Gait's angles (pig, file)");
+    refuse_angle_options_of_other_models(cmd, o.model);
     if (!o.normative.empty() && o.model == "paper")
         throw CLI::ValidationError("--normative", "normative data are Plug-in Gait curves: use --model pig or --model file");
     if (sets) {
@@ -125,7 +124,7 @@ std::optional<SubjectMeasurements> pig_subject(const Opts& o, const Trial* stati
     PigInputs in;
     in.static_trial = static_trial;
     in.settings = o.settings;
-    in.options.flat_foot = o.flat_foot;
+    in.options.flat_foot = o.flat_foot;  // the dynamic model's options are RecordingOptions::pig
     PigRun run;
     SubjectMeasurements m = pig_measurements(trial, in, &run);
     for (const auto& w : run.warnings)
@@ -232,6 +231,7 @@ void run_compare(const Opts& o, const std::string& command_line) {
     ro.model = model_of(o.model);
     ro.angles.convention = o.convention == "clinical" ? Convention::Clinical : Convention::Interior;
     ro.angles.max_gap_frames = o.max_gap;
+    ro.pig.max_gap_frames = o.pig_max_gap;
     if (o.lowpass_hz > 0) ro.angles.lowpass_hz = o.lowpass_hz;
     ro.events.source = o.events == "file" ? EventSource::File : o.events == "kinematic" ? EventSource::Kinematic : EventSource::Auto;
     ro.cycle = sets ? CycleChoice(CycleChoice::Kind::All) : parse_cycle_choice(o.cycle);
@@ -284,6 +284,7 @@ void add_compare(CLI::App& app, const std::string& command_line) {
     register_options(cmd, *o);
     cmd->callback([o, cmd, command_line] {
         check_forms(*o, *cmd);
+        o->pig_max_gap = model_max_gap(*cmd, o->max_gap);
         run_compare(*o, command_line);
     });
 }

@@ -17,6 +17,7 @@ void add_model(CLI::App& app) {
         std::string file, static_file, subject, format = "json", out, write_c3d;
         std::vector<std::string> settings;
         bool flat_foot = false;
+        int max_gap = 0;
     };
     auto o = std::make_shared<Opts>();
     auto* cmd = app.add_subcommand("model", "Plug-in Gait (Conventional Gait Model) kinematics, as Vicon Nexus computes them");
@@ -26,6 +27,10 @@ void add_model(CLI::App& app) {
     cmd->add_option("--set", o->settings, "NAME=VALUE subject measurement, e.g. MarkerDiameter=16 (repeatable; overrides all)")
         ->check(subject_setting());
     cmd->add_flag("--flat-foot", o->flat_foot, "Static calibration with the flat-foot option");
+    cmd->add_option("--max-gap", o->max_gap, "Fill the model's marker gaps of at most this many frames by cubic spline first "
+                                             "(0: none, as Vicon's model)")
+        ->check(CLI::Range(0, 100000))
+        ->capture_default_str();
     cmd->add_option("--format", o->format, "json or csv")->check(CLI::IsMember({"json", "csv"}))->capture_default_str();
     writes_file(cmd->add_option("-o,--output", o->out, "Output file (default: stdout)"));
     writes_file(cmd->add_option("--write-c3d", o->write_c3d, "Write the trial with the model outputs as points"));
@@ -39,6 +44,7 @@ void add_model(CLI::App& app) {
         if (!o->subject.empty()) in.vsk = o->subject;
         in.settings = o->settings;
         in.options.flat_foot = o->flat_foot;
+        in.options.max_gap_frames = o->max_gap;
         const PigRun run = run_pig(t, in);
         if (run.calibration) warn(s->source, run.calibration->warnings);
         warn(t.source, run.result.warnings);

@@ -33,6 +33,10 @@ struct MarkerGapFill {
     std::size_t gaps_left = 0;  // longer than max_gap_frames, or at a trial end
 };
 
+// The note every output carries about gap filling: "gap filling: off", or the method, the limit and
+// the frames filled per marker (the angles' and the Plug-in Gait model's --max-gap).
+std::string gap_fill_note(int max_gap_frames, const std::vector<MarkerGapFill>& gap_fill);
+
 // Angle curves of one trial: names x frames, NaN where an angle is not defined (a marker invalid).
 struct JointAngles {
     std::string markerset;  // name of the marker set used

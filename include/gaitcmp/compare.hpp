@@ -287,6 +287,7 @@ struct RecordingOptions {
     // model Pig: the subject measurements (for example from a static trial, see pig_static);
     // empty = the trial's own PROCESSING group.
     std::optional<SubjectMeasurements> subject;
+    PigOptions pig;  // model Pig: its max_gap_frames (0: no gap filled, as Vicon's model)
     EventOptions events;
     CycleChoice cycle;                         // per side
     std::optional<std::pair<int, int>> range;  // explicit C3D frame range, replaces the cycles

@@ -57,6 +57,10 @@ void apply_setting(SubjectMeasurements& m, std::string_view name_equals_value);
 
 struct PigOptions {
     bool flat_foot = false;  // static calibration: the foot's long axis is taken parallel to the floor
+    // The dynamic model: each marker it reads has its invalid runs of at most this many frames filled
+    // first, by the angles' cubic spline (fill_gaps, gaitcmp/filters.hpp). 0, the default, fills
+    // nothing, as Vicon's model: no output where a marker is missing.
+    int max_gap_frames = 0;
 };
 
 // What the static calibration computes (Vicon's names; the offsets in radians).
@@ -91,6 +95,8 @@ struct PigResult {
     int progression_sign = 1;
     int vertical_axis = 2;
     int vertical_sign = 1;
+    int max_gap_frames = 0;               // PigOptions::max_gap_frames
+    std::vector<MarkerGapFill> gap_fill;  // with max_gap_frames > 0: every marker the model read
     std::vector<std::string> warnings;
 
     const ModelOutput* find(std::string_view name) const;
@@ -104,10 +110,11 @@ void apply_static(SubjectMeasurements& m, const PigStatic& s, const std::string&
 
 // The dynamic model on every frame of `trial`. Required measurements: L/RLegLength, L/RKneeWidth,
 // L/RAnkleWidth, L/RStaticPlantFlex, L/RStaticRotOff. Throws Error naming the trial and all that is
-// missing (the measurements, and the markers absent from the file), in one message.
-PigResult pig_dynamic(const Trial& trial, const SubjectMeasurements& subject);
+// missing (the measurements, and the markers absent from the file), in one message. Of `options`,
+// only max_gap_frames applies (flat_foot is the static calibration's).
+PigResult pig_dynamic(const Trial& trial, const SubjectMeasurements& subject, const PigOptions& options = {});
 // The same into `out`, reusing its storage (for repeated runs on trials of similar length).
-void pig_dynamic(const Trial& trial, const SubjectMeasurements& subject, PigResult& out);
+void pig_dynamic(const Trial& trial, const SubjectMeasurements& subject, PigResult& out, const PigOptions& options = {});
 
 // What a whole model run takes besides the dynamic trial (`gaitcmp model`, `gaitcmp.model`).
 struct PigInputs {

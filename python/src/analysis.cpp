@@ -100,10 +100,14 @@ py::object angles_fn(const py::object& trial_or_path, const std::optional<std::s
                      const std::optional<std::string>& convention, std::optional<int> max_gap, std::optional<double> lowpass,
                      const std::string& model) {
     one_of<int>("model", model, {{"paper", 0}, {"pig", 1}, {"file", 2}});
-    if (model != "paper" && (markerset_arg || convention || max_gap || lowpass))
-        throw py::value_error("markerset, convention, max_gap and lowpass apply to model='paper' only (the two-vector angles of a "
+    if (model != "paper" && (markerset_arg || convention || lowpass))
+        throw py::value_error("markerset, convention and lowpass apply to model='paper' only (the two-vector angles of a "
                               "marker set), not to Plug-in Gait's angles (pig, file)");
-    const AngleOptions ao = angle_options(convention.value_or("interior"), max_gap.value_or(10), lowpass);
+    if (model == "file" && max_gap)
+        throw py::value_error("max_gap fills the markers' gaps before the angles are computed (model='paper' or 'pig'), not the "
+                              "model outputs stored in the file (model='file')");
+    // model='pig' fills no gap unless max_gap is given, as Vicon's model.
+    const AngleOptions ao = angle_options(convention.value_or("interior"), max_gap.value_or(model == "pig" ? 0 : 10), lowpass);
     const std::string markerset = markerset_arg.value_or("paper");
     without_nul(markerset, "markerset");
     const auto t = trial_from(trial_or_path);
@@ -112,7 +116,9 @@ py::object angles_fn(const py::object& trial_or_path, const std::optional<std::s
         py::gil_scoped_release nogil;
         JointAngles a;
         if (model == "pig") {
-            a = pig_joint_angles(pig_dynamic(*t, measurements_from_processing(*t)));
+            PigOptions po;
+            po.max_gap_frames = ao.max_gap_frames;
+            a = pig_joint_angles(pig_dynamic(*t, measurements_from_processing(*t), po));
         } else if (model == "file") {
             a = stored_joint_angles(*t);
         } else {
@@ -259,7 +265,8 @@ void bind_analysis(py::module_& m) {
           py::arg("max_gap") = py::none(), py::arg("lowpass") = py::none(), py::arg("model") = "paper",
           "Joint angles: the document of `gaitcmp angles --format json` (angles: {NAME: [deg or None]}, ...);\n"
           "model paper (the marker set's), pig (Plug-in Gait) or file (the model outputs stored in the trial).\n"
-          "markerset (default 'paper'), convention ('interior'), max_gap (10) and lowpass (off) apply to model='paper' only.");
+          "markerset (default 'paper'), convention ('interior') and lowpass (off) apply to model='paper' only; max_gap\n"
+          "(frames of a marker gap filled by cubic spline) to 'paper' (default 10) and 'pig' (default 0, as Vicon's model).");
     m.def("events", &events_fn, py::arg("trial_or_path"), py::arg("source") = "auto", py::arg("method") = py::none(),
           "Foot strikes and foot offs: the document of `gaitcmp events --json`. method: coordinate (default) or velocity,\n"
           "the kinematic detector (not with source='file')");

@@ -67,7 +67,8 @@ py::dict output_arrays(const PigResult& r) {
 
 // The steps of `gaitcmp model` (run_pig), and its document (model_json) with arrays for outputs.
 py::object model_fn(const py::object& dynamic, const py::object& static_trial, std::optional<std::string> vsk,
-                    const std::vector<std::string>& settings, bool flat_foot) {
+                    const std::vector<std::string>& settings, bool flat_foot, int max_gap) {
+    if (max_gap < 0) throw py::value_error("max_gap must be >= 0");
     if (flat_foot && static_trial.is_none())
         throw py::value_error("flat_foot: is an option of the static calibration: give static");
     const auto t = trial_from(dynamic);
@@ -78,6 +79,7 @@ py::object model_fn(const py::object& dynamic, const py::object& static_trial, s
     if (vsk) in.vsk = without_nul(*vsk, "subject");
     in.settings = settings;
     in.options.flat_foot = flat_foot;
+    in.options.max_gap_frames = max_gap;
     PigRun run;
     std::string doc;
     {
@@ -128,10 +130,11 @@ void bind_model_kinetics_spm(py::module_& m) {
           "Force plates: the document of `gaitcmp forceplates --format json`, with force, moment, cop and free_moment as\n"
           "numpy arrays (samples x 3, unrounded, NaN where undefined). cop_threshold: N; zero=False: no ZERO baseline.");
     m.def("model", &model_fn, py::arg("trial_or_path"), py::kw_only(), py::arg("static") = py::none(), py::arg("subject") = py::none(),
-          py::arg("settings") = std::vector<std::string>{}, py::arg("flat_foot") = false,
+          py::arg("settings") = std::vector<std::string>{}, py::arg("flat_foot") = false, py::arg("max_gap") = 0,
           "Plug-in Gait kinematics: the document of `gaitcmp model --format json` with each output as a numpy array\n"
           "(frames x 3, NaN where invalid, unrounded). static: calibration trial or path; subject: .vsk path;\n"
-          "settings: ['NAME=VALUE', ...] (like --set).");
+          "settings: ['NAME=VALUE', ...] (like --set); max_gap: fill the model's marker gaps of at most this many\n"
+          "frames by cubic spline first (0, the default: none, as Vicon's model; like --max-gap).");
     m.def("spm", &spm_fn, py::arg("A"), py::arg("B"), py::arg("paired") = false, py::kw_only(), py::arg("alpha") = 0.05,
           py::arg("two_tailed") = true, py::arg("equal_variance") = false,
           "SPM{t} of two sets of curves (numpy, one curve per row): the document of `gaitcmp spm --format json`.");

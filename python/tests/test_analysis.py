@@ -76,9 +76,14 @@ def test_arguments_that_would_change_nothing_are_refused(shared):
     # As the CLI refuses them: the paper's marker processing with the model's angles, and the
     # kinematic detector with the file's events.
     path = shared / GAIT_FILES[0]
-    for kwargs in ({"markerset": "paper"}, {"convention": "clinical"}, {"max_gap": 0}, {"lowpass": 6.0}):
+    for kwargs in ({"markerset": "paper"}, {"convention": "clinical"}, {"lowpass": 6.0}):
         with pytest.raises(ValueError, match="apply to model='paper' only"):
             gaitcmp.angles(path, model="pig", **kwargs)
+    # max_gap fills the markers of the paper's angles and of Plug-in Gait, not the outputs in a file.
+    with pytest.raises(ValueError, match="max_gap fills the markers' gaps"):
+        gaitcmp.angles(path, model="file", max_gap=0)
+    assert gaitcmp.angles(path, model="pig", max_gap=5)["notes"][1].startswith("gap filling: modified-Akima")
+    assert gaitcmp.angles(path, model="pig")["notes"][1] == "gap filling: off (as Vicon's model)"
     for fn in (gaitcmp.events, gaitcmp.cycles):
         with pytest.raises(ValueError, match="method chooses the kinematic detector"):
             fn(path, source="file", method="coordinate")

@@ -104,6 +104,17 @@ def test_model_settings_and_errors(shared, tmp_path):
         gaitcmp.model(dyn, flat_foot=True)  # no static trial: it would change nothing
 
 
+def test_model_max_gap_equals_cli(shared, gaitcmp_bin):
+    dyn = shared / PIG
+    assert gaitcmp.model(dyn)["max_gap"] == 0 and gaitcmp.model(dyn)["gap_fill"] == []  # as Vicon's model
+    doc = gaitcmp.model(dyn, max_gap=3)
+    cli = cli_json(gaitcmp_bin, "model", dyn, "--max-gap", "3", "--format", "json")
+    assert doc["max_gap"] == cli["max_gap"] == 3
+    assert doc["gap_fill"] == cli["gap_fill"] and len(doc["gap_fill"]) == 14  # every marker the model read
+    with pytest.raises(ValueError, match="max_gap must be >= 0"):
+        gaitcmp.model(dyn, max_gap=-1)
+
+
 def test_model_messages_name_keyword_arguments(shared):
     # The ways out are spelt as this module takes them, not as the command line's --set.
     doc = gaitcmp.model(shared / PIG, settings=["MarkerDiamter=16"])

@@ -20,7 +20,7 @@ JointAngles recording_angles(const Trial& trial, const MarkerSet& markerset, con
         case AngleModel::Pig:
             // docs/model.md: the subject measurements from the trial's PROCESSING group unless given.
             return pig_joint_angles(
-                pig_dynamic(trial, options.subject ? *options.subject : measurements_from_processing(trial)));
+                pig_dynamic(trial, options.subject ? *options.subject : measurements_from_processing(trial), options.pig));
         case AngleModel::File: return stored_joint_angles(trial);
         case AngleModel::Paper: break;
     }

@@ -160,17 +160,9 @@ std::vector<double> two_vector_angles(const std::array<PointData, 4>& p, std::si
 
 // The processing, stated in every output.
 void add_processing_notes(JointAngles& out, const AngleOptions& options, bool lowpass) {
-    std::vector<std::string> filled;
     std::size_t left = 0;
-    for (const auto& g : out.gap_fill) {
-        if (g.frames_filled) filled.push_back(fmt::format("{} {}", g.label, g.frames_filled));
-        left += g.gaps_left;
-    }
-    out.notes.push_back(options.max_gap_frames > 0
-                            ? fmt::format("gap filling: modified-Akima cubic spline (Boost.Math makima) over gaps of at most {} frames; "
-                                          "frames filled per marker: {}; {} longer or end gaps left invalid",
-                                          options.max_gap_frames, filled.empty() ? std::string("none") : fmt::format("{}", fmt::join(filled, ", ")), left)
-                            : "gap filling: off");
+    for (const auto& g : out.gap_fill) left += g.gaps_left;
+    out.notes.push_back(gap_fill_note(options.max_gap_frames, out.gap_fill));
     out.notes.push_back(lowpass ? fmt::format("low-pass: zero-lag Butterworth, 2nd order run forward and backward (4th order effective), "
                                               "{} Hz cutoff per pass, applied to the markers",
                                               *options.lowpass_hz)
@@ -179,6 +171,19 @@ void add_processing_notes(JointAngles& out, const AngleOptions& options, bool lo
 }
 
 }  // namespace
+
+std::string gap_fill_note(int max_gap_frames, const std::vector<MarkerGapFill>& gap_fill) {
+    if (max_gap_frames <= 0) return "gap filling: off";
+    std::vector<std::string> filled;
+    std::size_t left = 0;
+    for (const auto& g : gap_fill) {
+        if (g.frames_filled) filled.push_back(fmt::format("{} {}", g.label, g.frames_filled));
+        left += g.gaps_left;
+    }
+    return fmt::format("gap filling: modified-Akima cubic spline (Boost.Math makima) over gaps of at most {} frames; "
+                       "frames filled per marker: {}; {} longer or end gaps left invalid",
+                       max_gap_frames, filled.empty() ? std::string("none") : fmt::format("{}", fmt::join(filled, ", ")), left);
+}
 
 JointAngles compute_joint_angles(const Trial& trial, const MarkerSet& ms, const AngleOptions& options) {
     JointAngles out;

@@ -48,6 +48,8 @@ JointAngles empty(const std::string& source, double rate, int first, std::size_t
 JointAngles pig_joint_angles(const PigResult& r) {
     JointAngles a = empty("pig", r.point_rate_hz, r.first_frame, r.frames);
     a.notes.push_back("Plug-in Gait (Conventional Gait Model 1) angles computed by gaitcmp (docs/model.md)");
+    a.notes.push_back(gap_fill_note(r.max_gap_frames, r.gap_fill) + (r.max_gap_frames > 0 ? "" : " (as Vicon's model)"));
+    a.gap_fill = r.gap_fill;
     a.warnings = r.warnings;
     for (const auto& name : pig_angle_names()) {
         const ModelOutput* o = r.find(name);

@@ -149,7 +149,7 @@ PigRun run_pig(const Trial& dynamic, const PigInputs& inputs) {
     PigRun run;
     run.warnings = dynamic.warnings;
     const SubjectMeasurements subject = pig_measurements(dynamic, inputs, &run);
-    run.result = pig_dynamic(dynamic, subject);
+    run.result = pig_dynamic(dynamic, subject, inputs.options);
     for (auto& w : unused_setting_warnings(inputs.settings)) run.result.warnings.push_back(std::move(w));
     run.warnings.insert(run.warnings.end(), run.result.warnings.begin(), run.result.warnings.end());
     return run;

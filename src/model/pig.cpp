@@ -5,10 +5,12 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <deque>
 #include <numbers>
 #include <optional>
 
 #include "gaitcmp/error.hpp"
+#include "gaitcmp/filters.hpp"
 #include "gaitcmp/lab_axes.hpp"
 #include "gaitcmp/landmarks.hpp"
 #include "gaitcmp/model.hpp"
@@ -289,6 +291,47 @@ struct ViconHipCheck {
     }
 };
 
+// The model's markers with their gaps filled (PigOptions::max_gap_frames): owned copies, which the
+// inputs then point to; a deque, so the addresses stay valid.
+struct FilledMarker {
+    std::vector<float> xyz;
+    std::vector<std::uint8_t> valid;
+};
+using FilledMarkers = std::deque<FilledMarker>;
+
+template <typename F>
+void for_each_input(Markers& m, F&& f) {
+    for (MarkerInput* in : {&m.lasi, &m.rasi, &m.lpsi, &m.rpsi, &m.sacr}) f(*in);
+    for (LimbMarkers& l : m.limb)
+        for (MarkerInput* in : {&l.thi, &l.kne, &l.tib, &l.ank, &l.toe, &l.hee}) f(*in);
+}
+
+// Fills each marker's invalid runs of at most `max_gap` frames by the angles' spline (fill_gaps);
+// every marker read is listed in r.gap_fill, and the gaps left are said once.
+void fill_marker_gaps(Markers& m, std::size_t frames, int max_gap, FilledMarkers& store, PigResult& r) {
+    std::size_t left = 0;
+    for_each_input(m, [&](MarkerInput& in) {
+        if (!in.xyz) return;
+        MarkerGapFill report;
+        report.label = std::string(in.label);
+        if (std::find(in.valid, in.valid + frames, std::uint8_t{0}) != in.valid + frames) {
+            FilledMarker& copy = store.emplace_back(FilledMarker{std::vector<float>(in.xyz, in.xyz + 3 * frames),
+                                                                 std::vector<std::uint8_t>(in.valid, in.valid + frames)});
+            const GapFill g = fill_gaps(copy.xyz, copy.valid, max_gap);
+            report.frames_filled = g.frames_filled;
+            report.gaps_filled = g.gaps_filled;
+            report.gaps_left = g.gaps_left;
+            left += g.gaps_left;
+            in.xyz = copy.xyz.data();
+            in.valid = copy.valid.data();
+        }
+        r.gap_fill.push_back(std::move(report));
+    });
+    if (left > 0)
+        r.warnings.push_back(fmt::format("{} gaps of the model's markers were longer than {} frames (or at a trial end) and "
+                                         "stay unfilled; their frames have no output", left, max_gap));
+}
+
 }  // namespace
 
 const std::vector<std::string>& pig_angle_names() {
@@ -304,18 +347,22 @@ const ModelOutput* PigResult::find(std::string_view name) const {
     return nullptr;
 }
 
-PigResult pig_dynamic(const Trial& trial, const SubjectMeasurements& subject) {
+PigResult pig_dynamic(const Trial& trial, const SubjectMeasurements& subject, const PigOptions& options) {
     PigResult r;
-    pig_dynamic(trial, subject, r);
+    pig_dynamic(trial, subject, r, options);
     return r;
 }
 
-void pig_dynamic(const Trial& trial, const SubjectMeasurements& subject, PigResult& r) {
+void pig_dynamic(const Trial& trial, const SubjectMeasurements& subject, PigResult& r, const PigOptions& options) {
     check_inputs(trial, subject, false, true);
-    const Markers m = find_markers(trial, false);
+    Markers m = find_markers(trial, false);
     const std::size_t n = trial.frame_count;
     r.subject = SubjectMeasurements{};
     r.warnings.clear();
+    r.max_gap_frames = std::max(options.max_gap_frames, 0);
+    r.gap_fill.clear();
+    FilledMarkers filled;
+    if (r.max_gap_frames > 0) fill_marker_gaps(m, n, r.max_gap_frames, filled, r);
     r.point_rate_hz = trial.point_rate_hz;
     r.first_frame = trial.first_frame;
     r.frames = n;

@@ -120,7 +120,8 @@ Vec3 davis_hjc(double mean_leg_mm, double asis_trochanter_mm, double inter_asis_
 }  // namespace
 
 MarkerInput marker_input(const Trial& t, std::size_t index) {
-    return {t.xyz.data() + index * t.frame_count * 3, t.valid.data() + index * t.frame_count, t.mm_per_point_unit()};
+    return {t.xyz.data() + index * t.frame_count * 3, t.valid.data() + index * t.frame_count, t.mm_per_point_unit(),
+            t.point_labels[index]};
 }
 
 namespace {

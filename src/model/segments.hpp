@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <string_view>
 
 #include "gaitcmp/model.hpp"
 #include "geometry.hpp"
@@ -15,9 +16,10 @@ enum Side : int { Left = 0, Right = 1 };
 // One marker's samples, read in millimetres whatever the file's point units (the subject's
 // measurements are in mm).
 struct MarkerInput {
-    const float* xyz = nullptr;
+    const float* xyz = nullptr;  // null: a marker the model does not use (SACR beside LPSI and RPSI)
     const std::uint8_t* valid = nullptr;
     double mm_per_unit = 1.0;
+    std::string_view label;  // the trial's label
     bool get(std::size_t f, Vec3& out) const {
         if (!valid[f]) return false;
         const float* p = xyz + f * 3;

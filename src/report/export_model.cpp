@@ -59,6 +59,12 @@ ojson model_json(const PigRun& run, bool with_outputs) {
     for (const auto& m : r.subject.all()) subject[sanitize_utf8(m.name)] = {{"value", m.value}, {"source", sanitize_utf8(m.source)}};
     j["subject"] = std::move(subject);
     j["static"] = run.calibration ? static_json(*run.calibration, run.static_source) : ojson(nullptr);
+    j["max_gap"] = r.max_gap_frames;
+    ojson fills = ojson::array();
+    for (const auto& g : r.gap_fill)
+        fills.push_back({{"marker", sanitize_utf8(g.label)}, {"frames_filled", g.frames_filled}, {"gaps_filled", g.gaps_filled},
+                         {"gaps_left", g.gaps_left}});
+    j["gap_fill"] = std::move(fills);
     ojson w = ojson::array();
     for (const auto& s : run.warnings) w.push_back(sanitize_utf8(s));
     j["warnings"] = std::move(w);

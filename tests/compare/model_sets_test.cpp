@@ -359,6 +359,34 @@ TEST(CompareSets, SpmPerTrialTakesOneCurvePerTrial) {
     EXPECT_GT(p["joints"]["LKneeAngles.X"]["spm"]["n"]["A"].get<int>(), 2);
 }
 
+// --model pig fills no marker gap unless --max-gap is given (as Vicon's model): a 6-frame LKNE gap in
+// a left swing takes that cycle out of the left knee's and hip's SPM, with a warning; with
+// --max-gap 10 the spline fills it, the cycle stays, and the recording's notes say what was filled.
+TEST(CompareSets, MaxGapFillsTheModelsMarkersWhenGiven) {
+    GAITCMP_REQUIRE_SHARED(full, kFull);
+    GAITCMP_REQUIRE_SHARED(one, kOne);
+    TempDir tmp;
+    gaitcmp::Trial t = gaitcmp::read_c3d(one);
+    const std::size_t kne = *t.find_marker("LKNE");
+    for (std::size_t f = 95; f < 101; ++f) t.valid[kne * t.frame_count + f] = 0;  // frames 437-442, left swing 419-473
+    gaitcmp::write_c3d(t, tmp / "gap.c3d");
+    const std::string base = fmt::format("{} --vs {} --model pig --set MarkerDiameter=16 --no-plots", q(full), q(tmp / "gap.c3d"));
+    const RunResult off = gaitcmp_compare(base + " -o " + q(tmp / "off"));
+    ASSERT_EQ(off.status, 0) << off.err;
+    EXPECT_NE(off.err.find("gap.c3d: the left cycle of frames 344-473 has 6 frame(s) without a value in"), std::string::npos) << off.err;
+    const RunResult on = gaitcmp_compare(base + " --max-gap 10 -o " + q(tmp / "on"));
+    ASSERT_EQ(on.status, 0) << on.err;
+    EXPECT_EQ(on.err.find("frame(s) without a value"), std::string::npos) << on.err;
+    const json summary = json::parse(read_text(tmp / "on" / "summary.json"));
+    bool said = false;
+    for (const auto& r : summary["recordings"])
+        for (const auto& n : r["notes"])
+            said |= n.get<std::string>().find("frames filled per marker: LKNE 6;") != std::string::npos;
+    EXPECT_TRUE(said) << summary["recordings"].dump();
+    const json before = json::parse(read_text(tmp / "off" / "summary.json"));
+    EXPECT_NE(before["recordings"][1]["notes"].dump().find("gap filling: off (as Vicon's model)"), std::string::npos);
+}
+
 TEST(CompareSets, BadInputsFailCleanly) {
     GAITCMP_REQUIRE_SHARED(full, kFull);
     GAITCMP_REQUIRE_SHARED(one, kOne);
@@ -408,7 +436,7 @@ TEST(CompareSets, BadInputsFailCleanly) {
              {fmt::format("{} {} --alpha 0.01", q(full), q(one)), "--alpha"},                       // no sets
              {fmt::format("{} {} --spm-unit trial", q(full), q(one)), "--spm-unit"},
              {fmt::format("{} {} --model file --lowpass 6", q(full), q(one)), "--lowpass"},          // not the paper's angles
-             {fmt::format("{} --vs {} --model pig --max-gap 0", q(full), q(one)), "--max-gap"},
+             {fmt::format("{} --vs {} --model file --max-gap 0", q(full), q(one)), "--max-gap"},  // pig's markers only
              {fmt::format("{} {} --model file --markerset helen-hayes", q(full), q(one)), "--markerset"},
              {fmt::format("{} {} --markerset nosuch", q(full), q(one)), "--markerset"},  // no such preset
              {fmt::format("{} {} --model pig --flat-foot", q(full), q(one)), "--flat-foot"}}) {  // no static trial

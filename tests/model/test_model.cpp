@@ -5,6 +5,7 @@
 // offsets Nexus wrote in the PROCESSING groups. Which calibration matches which motion file is in
 // ../shared/data/README.md; the marker diameter of the -One and -Full subjects (16 mm, not PiG's
 // default 14 mm) is explained in docs/model.md and tested below.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -506,6 +507,65 @@ TEST(PigAnalytic, MissingMarkerFramesGiveNoValueOnlyWhereNeeded) {
     }
 }
 
+// PigOptions::max_gap_frames (model --max-gap): gaps of 6 frames (60 ms) cut into markers where they
+// move fastest (LTOE just after foot off, LKNE in mid-swing, RTOE in swing, RASI) are filled by the
+// spline, and the outputs there stay close to Vicon's, computed from the real markers; elsewhere
+// they are untouched. A limit shorter than the gaps fills nothing and says how many were left.
+TEST(PigAnalytic, MarkerGapsUpToMaxGapAreFilledAndTheOutputsStayNearVicons) {
+    GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-One.c3d");
+    const Trial intact = read_c3d(path);
+    Trial t = intact;
+    const std::pair<const char*, std::size_t> gaps[] = {{"LTOE", 80}, {"LKNE", 95}, {"RTOE", 160}, {"RASI", 150}};
+    std::vector<std::uint8_t> in_gap(t.frame_count, 0);
+    for (const auto& [label, first] : gaps) {
+        const std::size_t m = *t.find_marker(label);
+        for (std::size_t f = first; f < first + 6; ++f) {
+            t.valid[m * t.frame_count + f] = 0;
+            in_gap[f] = 1;
+        }
+    }
+    PigOptions fill;
+    fill.max_gap_frames = 10;
+    const PigResult r = pig_dynamic(t, subject_of(t, 16.0), fill);
+    EXPECT_EQ(r.max_gap_frames, 10);
+    std::size_t filled = 0;
+    for (const auto& g : r.gap_fill) filled += g.frames_filled;
+    EXPECT_EQ(filled, 24u);
+    EXPECT_EQ(r.gap_fill.size(), 14u);  // every marker the model read: 4 pelvis, 5 per limb
+    double worst_gap = 0.0, worst_elsewhere = 0.0;
+    std::string worst_name;
+    for (const auto& name : pig_angle_names()) {
+        const MarkerView v = intact.marker(*intact.find_marker(name));
+        const ModelOutput* o = r.find(name);
+        for (std::size_t f = 0; f < t.frame_count; ++f) {
+            if (!v.is_valid(f) || (v.xyz(0, f) == 0 && v.xyz(1, f) == 0 && v.xyz(2, f) == 0)) continue;
+            ASSERT_TRUE(o->valid[f]) << name << " frame " << f;
+            for (int k = 0; k < 3; ++k) {
+                const double d = std::abs(o->values[f][k] - v.xyz(k, f));
+                if (in_gap[f] && d > worst_gap) worst_name = fmt::format("{}.{} frame {}", name, "XYZ"[k], t.first_frame + static_cast<int>(f));
+                (in_gap[f] ? worst_gap : worst_elsewhere) = std::max(in_gap[f] ? worst_gap : worst_elsewhere, d);
+            }
+        }
+    }
+    std::printf("  filled 6-frame gaps: max |gaitcmp - Vicon| %.3f deg in the gaps (%s), %.6f deg elsewhere\n", worst_gap,
+                worst_name.c_str(), worst_elsewhere);
+    EXPECT_LE(worst_elsewhere, kTolDeg);
+    EXPECT_GT(worst_gap, kTolDeg);  // the gaps were real: the spline is not the markers
+    EXPECT_LE(worst_gap, 1.0);
+
+    PigOptions too_short;
+    too_short.max_gap_frames = 5;
+    const PigResult none = pig_dynamic(t, subject_of(t, 16.0), too_short);
+    EXPECT_FALSE(none.find("LKneeAngles")->valid[97]);
+    EXPECT_FALSE(none.find("RPelvisAngles")->valid[152]);
+    EXPECT_TRUE(std::any_of(none.warnings.begin(), none.warnings.end(), [](const std::string& w) {
+        return w.find("4 gaps of the model's markers were longer than 5 frames") != std::string::npos;
+    })) << ::testing::PrintToString(none.warnings);
+    const PigResult off = pig_dynamic(t, subject_of(t, 16.0));
+    EXPECT_TRUE(off.gap_fill.empty());
+    EXPECT_FALSE(off.find("LKneeAngles")->valid[97]);
+}
+
 // Markers chosen by role fall back when the preferred one is never tracked (issue 12): a trial whose
 // LPSI has no valid sample but whose SACR is tracked uses SACR, as a trial with SACR alone does.
 TEST(PigAnalytic, AnUntrackedPsisGivesWayToATrackedSacrum) {
@@ -811,6 +871,16 @@ TEST(PigCli, JsonContractAndStatusCodes) {
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_EQ(r.out.rfind("frame,time_s,LPelvisAngles_X,LPelvisAngles_Y,LPelvisAngles_Z,", 0), 0u);
     EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 256);
+    // --max-gap: the limit and every marker the model read are in the document; none by default.
+    EXPECT_EQ(j["max_gap"], 0);
+    EXPECT_TRUE(j["gap_fill"].empty());
+    r = testing::run(bin + " model " + testing::shell_quote(path.string()) + " --max-gap 3");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto filled = nlohmann::json::parse(r.out);
+    EXPECT_EQ(filled["max_gap"], 3);
+    ASSERT_EQ(filled["gap_fill"].size(), 14u);
+    EXPECT_EQ(filled["gap_fill"][0], nlohmann::json({{"marker", "LASI"}, {"frames_filled", 0}, {"gaps_filled", 0}, {"gaps_left", 0}}));
+    EXPECT_EQ(testing::run(bin + " model " + testing::shell_quote(path.string()) + " --max-gap -1").status, 1);
     // Bad --set: command line error (1). Missing measurement in a file: input error (2), named.
     EXPECT_EQ(testing::run(bin + " model " + testing::shell_quote(path.string()) + " --set KneeWidth").status, 1);
     // --flat-foot without a static trial would change nothing: refused.
