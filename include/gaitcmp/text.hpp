@@ -30,6 +30,9 @@ std::string sanitize_utf8(std::string_view s);
 // sanitize_utf8(s) with its line breaks shown as U+FFFD too: for text that must stay on its line (a
 // message, a listing's field, a file name on a summary line).
 std::string one_line(std::string_view s);
+// The columns a terminal gives s, as fmt counts them when it pads a field ("{:<N}"): one per code
+// point, two for an East Asian wide character. For aligning tables whose cells are such text.
+std::size_t display_width(std::string_view s);
 // "a, b, c and 4 more": the first `shown` items, then how many were left out, so that a message
 // listing what a file holds stays short whatever the file holds.
 std::string first_few(const std::vector<std::string>& items, std::size_t shown);

@@ -201,7 +201,13 @@ std::string trial_summary_text(const Trial& t) {
     line("points", fmt::format("{} ({})", t.point_count(), t.point_units.empty() ? "no units" : one_line(t.point_units)));
     line("analogs", fmt::format("{} channels at {} Hz ({} per frame)", t.analog_count(), t.analog_rate_hz, t.analog_samples_per_frame));
     std::string labels;
-    for (std::size_t i = 0; i < t.point_labels.size(); ++i) labels += (i ? " " : "") + one_line(t.point_labels[i]);
+    // A label with a blank or a quote (c3d.org's "l mall"), or an empty one, is shown quoted as a JSON
+    // string, so the blanks between labels are never ambiguous.
+    for (std::size_t i = 0; i < t.point_labels.size(); ++i) {
+        const std::string& label = t.point_labels[i];
+        const bool plain = !label.empty() && label.find_first_of(" \t\"") == std::string::npos;
+        labels += (i ? " " : "") + (plain ? one_line(label) : json_string(label));
+    }
     line("point labels", labels.empty() ? "-" : labels);
     labels.clear();
     for (std::size_t i = 0; i < t.analog_labels.size(); ++i) labels += (i ? " | " : "") + one_line(t.analog_labels[i]);

@@ -318,7 +318,7 @@ std::string sets_text(const Comparison& cmp) {
 
 std::string metrics_text(const Comparison& cmp) {
     std::size_t w = 5;
-    for (const auto& jc : cmp.joints) w = std::max(w, sanitize_utf8(jc.name).size());
+    for (const auto& jc : cmp.joints) w = std::max(w, display_width(sanitize_utf8(jc.name)));  // fmt pads by columns too
     auto f = [](double v, int d) { return fixed_or(v, d, kTextNone); };
     std::string out = fmt::format("{:<{}}  {:>7} {:>7} {:>5} {:>7} {:>7} {:>6} {:>7} {:>7}", "joint", w, "mean|d|",
                                   "max|d|", "at%", "RMSD", "offset", "r", "ROM A", "ROM B");

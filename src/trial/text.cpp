@@ -112,6 +112,13 @@ std::string one_line(std::string_view s) {
     return out;
 }
 
+std::size_t display_width(std::string_view s) {
+    // fmt pads a string to N columns by its own width count (code points, wide characters twice):
+    // the padding it adds tells that count without repeating its table of wide characters.
+    const std::size_t n = 2 * s.size() + 1;
+    return n - (fmt::format("{:<{}}", s, n).size() - s.size());
+}
+
 std::string first_few(const std::vector<std::string>& items, std::size_t shown) {
     std::string out;
     for (std::size_t i = 0; i < items.size() && i < shown; ++i) out += (i ? ", " : "") + items[i];

@@ -372,6 +372,23 @@ TEST(CliUntrustedText, LineBreaksInLabelsBecomeReplacementCharacters) {
         << r.err;
 }
 
+// inspect separates point labels by blanks: a label holding a blank or a quote (c3d.org's "l mall")
+// is shown as a JSON string, so where one label ends stays plain.
+TEST(CliUntrustedText, LabelsWithBlanksAreQuotedInTheSummary) {
+    Trial t;
+    t.source = "blanks";
+    t.point_rate_hz = 100;
+    t.frame_count = 1;
+    t.point_labels = {"l mall", "say \"hi\"", "PLAIN"};
+    t.allocate_points();
+    testing::TempDir dir;
+    const auto path = dir / "blanks.c3d";
+    write_c3d(t, path);
+    const auto r = run(cli() + " inspect " + shell_quote(path.string()));
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.out.find("point labels      \"l mall\" \"say \\\"hi\\\"\" PLAIN\n"), std::string::npos) << r.out;
+}
+
 // A file name with a line break in it still gives a one-line error (the break shown as U+FFFD).
 TEST(CliUntrustedText, ALineBreakInAFileNameKeepsTheErrorOnOneLine) {
     testing::TempDir dir;

@@ -7,9 +7,11 @@
 #include <cmath>
 #include <fstream>
 #include <numbers>
+#include <sstream>
 
 #include "gaitcmp/error.hpp"
 #include "gaitcmp/report.hpp"
+#include "gaitcmp/text.hpp"
 #include "../../src/report/report_internal.hpp"  // base64_encode: an internal under test
 #include "test_support.hpp"
 
@@ -91,6 +93,33 @@ struct Fixture {
         ctx.table_frames = "every:30";
     }
 };
+
+// The stdout table's name column is as wide as the widest name in a terminal's columns, not in
+// bytes (fmt pads each name by columns): with a Polish name (two-byte letters) and a wide CJK
+// character (two columns), the rows stay aligned and the column has no blanks to spare.
+TEST(Report, TheMetricsTableAlignsNamesByColumns) {
+    EXPECT_EQ(display_width(""), 0u);
+    EXPECT_EQ(display_width("LHip"), 4u);
+    EXPECT_EQ(display_width("\u0142\u0105k"), 3u);    // łąk: 3 columns, 5 bytes
+    EXPECT_EQ(display_width("\u819d L"), 4u);         // 膝 is two columns wide
+    Fixture fx;
+    fx.cmp.joints[0].name = "Kolano \u0142\u0105kowe";  // the longest name, 15 bytes for 13 columns
+    fx.cmp.joints[1].name = "\u819d L";
+    const std::string table = metrics_text(fx.cmp);
+    // Columns counted independently: one per code point (a byte that does not continue one), two for 膝.
+    auto columns = [](std::string_view line) {
+        std::size_t n = 0;
+        for (unsigned char c : line) n += (c & 0xC0) != 0x80;
+        for (auto at = line.find("\u819d"); at != std::string_view::npos; at = line.find("\u819d", at + 1)) ++n;
+        return n;
+    };
+    std::istringstream lines(table);
+    std::string header, row;
+    std::getline(lines, header);
+    for (std::size_t i = 0; i < fx.cmp.joints.size() && std::getline(lines, row); ++i)
+        EXPECT_EQ(columns(row), columns(header)) << "row " << i << ": " << row << "\n" << table;
+    EXPECT_EQ(header.rfind("joint" + std::string(13 - 5, ' ') + "  mean|d|", 0), 0u) << table;
+}
 
 TEST(Report, WritesEveryOutputComplete) {
     Fixture f;
