@@ -44,6 +44,9 @@ void run_stages(const gaitcmp::Trial& t) {
             for (const char* side : {"L", "R"})
                 if (!m.value(std::string(side) + name)) m.set(std::string(side) + name, value, "fuzz");
         (void)pig_joint_angles(pig_dynamic(t, m));
+        PigOptions fill;  // the model's gap filling (--max-gap) on whatever gaps the file has
+        fill.max_gap_frames = 10;
+        (void)pig_joint_angles(pig_dynamic(t, m, fill));
     });
 }
 
