@@ -103,41 +103,38 @@ void remove_temporaries_on_signals() {
     }).detach();
 }
 
-}  // namespace gaitcmp::cli
+// Every command, in the order --help lists them.
+void add_commands(CLI::App& app, const std::string& command_line) {
+    add_inspect(app);
+    add_export(app);
+    add_compare(app, command_line);
+    add_events(app);
+    add_cycles(app);
+    add_synth(app);
+    add_batch(app);
+    add_angles(app);
+    add_markersets(app);
+    add_forceplates(app);
+    add_spm(app);
+    add_model(app);
+}
 
-int main(int argc, char** argv) {
-    gaitcmp::cli::remove_temporaries_on_signals();  // before any other thread starts
-    // A reader that closes the pipe early (`gaitcmp export X | head`) makes a write fail with EPIPE,
-    // which is reported as any failed write (one line, status 2), instead of the process being killed.
-    std::signal(SIGPIPE, SIG_IGN);
-    CLI::App app{"gaitcmp: read, analyse and compare C3D gait recordings"};
-    app.require_subcommand(1);
-    app.set_version_flag("--version", gaitcmp::kVersionString);
-    gaitcmp::cli::add_inspect(app);
-    gaitcmp::cli::add_export(app);
-    gaitcmp::cli::add_compare(app, gaitcmp::cli::shell_command_line(argc, argv));
-    gaitcmp::cli::add_events(app);
-    gaitcmp::cli::add_cycles(app);
-    gaitcmp::cli::add_synth(app);
-    gaitcmp::cli::add_batch(app);
-    gaitcmp::cli::add_angles(app);
-    gaitcmp::cli::add_markersets(app);
-    gaitcmp::cli::add_forceplates(app);
-    gaitcmp::cli::add_spm(app);
-    gaitcmp::cli::add_model(app);
-    // An unknown command is named (CLI11 would only say that a command is required).
+// An unknown command is named (CLI11 would only say that a command is required): true when
+// argv[1] is one, after the error line.
+bool refuse_unknown_command(const CLI::App& app, int argc, char** argv) {
     const auto all_commands = app.get_subcommands([](const CLI::App*) { return true; });
-    if (argc > 1 && argv[1][0] != '-' &&
-        std::none_of(all_commands.begin(), all_commands.end(), [&](const CLI::App* c) { return c->check_name(argv[1]); })) {
-        std::string commands;
-        for (const CLI::App* c : all_commands) commands += (commands.empty() ? "" : ", ") + c->get_name();
-        fmt::print(stderr, "gaitcmp: error: gaitcmp: unknown command '{}' (commands: {}; see gaitcmp --help)\n",
-                   gaitcmp::one_line(argv[1]), commands);
-        return 1;
-    }
-    // Before a command runs: no output may overwrite an input file or another output.
-    for (CLI::App* command : all_commands)
-        command->parse_complete_callback([command] { gaitcmp::cli::refuse_clashing_paths(*command); });
+    if (argc < 2 || argv[1][0] == '-' ||
+        std::any_of(all_commands.begin(), all_commands.end(), [&](const CLI::App* c) { return c->check_name(argv[1]); }))
+        return false;
+    std::string commands;
+    for (const CLI::App* c : all_commands) commands += (commands.empty() ? "" : ", ") + c->get_name();
+    fmt::print(stderr, "gaitcmp: error: gaitcmp: unknown command '{}' (commands: {}; see gaitcmp --help)\n", one_line(argv[1]),
+               commands);
+    return true;
+}
+
+// Parses and runs the command: its exit status (README: 1 for a bad command line, 2 for a bad input).
+int parse_and_run(CLI::App& app, int argc, char** argv) {
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -150,18 +147,37 @@ int main(int argc, char** argv) {
         // A bad command line: one line naming the command, and status 1.
         const auto used = app.get_subcommands();
         const std::string command = used.empty() ? "gaitcmp" : "gaitcmp " + used.front()->get_name();
-        fmt::print(stderr, "gaitcmp: error: {}: {} (see {} --help)\n", command, gaitcmp::one_line(e.what()), command);
+        fmt::print(stderr, "gaitcmp: error: {}: {} (see {} --help)\n", command, one_line(e.what()), command);
         return 1;
-    } catch (const gaitcmp::Error& e) {
-        fmt::print(stderr, "gaitcmp: error: {}\n", gaitcmp::one_line(e.what()));
+    } catch (const Error& e) {
+        fmt::print(stderr, "gaitcmp: error: {}\n", one_line(e.what()));
         return 2;
     } catch (const std::bad_alloc&) {
         fmt::print(stderr, "gaitcmp: error: out of memory\n");
         return 2;
     } catch (const std::exception& e) {
-        fmt::print(stderr, "gaitcmp: error: {}\n", gaitcmp::one_line(e.what()));
+        fmt::print(stderr, "gaitcmp: error: {}\n", one_line(e.what()));
         return 2;
     }
+    return 0;
+}
+
+}  // namespace gaitcmp::cli
+
+int main(int argc, char** argv) {
+    gaitcmp::cli::remove_temporaries_on_signals();  // before any other thread starts
+    // A reader that closes the pipe early (`gaitcmp export X | head`) makes a write fail with EPIPE,
+    // which is reported as any failed write (one line, status 2), instead of the process being killed.
+    std::signal(SIGPIPE, SIG_IGN);
+    CLI::App app{"gaitcmp: read, analyse and compare C3D gait recordings"};
+    app.require_subcommand(1);
+    app.set_version_flag("--version", gaitcmp::kVersionString);
+    gaitcmp::cli::add_commands(app, gaitcmp::cli::shell_command_line(argc, argv));
+    if (gaitcmp::cli::refuse_unknown_command(app, argc, argv)) return 1;
+    // Before a command runs: no output may overwrite an input file or another output.
+    for (CLI::App* command : app.get_subcommands([](const CLI::App*) { return true; }))
+        command->parse_complete_callback([command] { gaitcmp::cli::refuse_clashing_paths(*command); });
+    if (const int status = gaitcmp::cli::parse_and_run(app, argc, argv); status != 0) return status;
     // What the commands printed without emit (tables, lists): a failed write shows here (errno, if
     // the failure was earlier, may no longer say why).
     errno = 0;

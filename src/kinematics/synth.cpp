@@ -649,6 +649,31 @@ void write_events(SynthResult& res) {
     }
 }
 
+// The trial's header: n frames of the base markers and the EXTRA ones up to o.markers, all invalid.
+void start_trial(Trial& t, const SynthOptions& o, const std::vector<std::string>& base, std::size_t n) {
+    t.source = "synth";
+    t.point_rate_hz = o.rate_hz;
+    t.first_frame = 1;
+    t.frame_count = n;
+    t.point_units = "mm";
+    t.point_labels = base;
+    const std::size_t total_markers = std::max(o.markers, base.size());
+    for (std::size_t i = base.size(); i < total_markers; ++i) t.point_labels.push_back(fmt::format("EXTRA{:03}", i - base.size() + 1));
+    t.point_descriptions.assign(t.point_labels.size(), "");
+    t.allocate_points();
+}
+
+// After the frames: the feet's contacts checked, listed in time order, and written as the events.
+void finish_contacts(SynthResult& res, const SynthOptions& o, double cycle_s) {
+    check_physical(o, cycle_s, res.left_sole_height_mm, res.left_on_ground, "left");
+    check_physical(o, cycle_s, res.right_sole_height_mm, res.right_on_ground, "right");
+    add_contacts(res, res.left_on_ground, "Left", o.rate_hz);
+    add_contacts(res, res.right_on_ground, "Right", o.rate_hz);
+    std::stable_sort(res.true_contacts.begin(), res.true_contacts.end(),
+                     [](const SynthContact& a, const SynthContact& b) { return a.frame_number < b.frame_number; });
+    write_events(res);
+}
+
 }  // namespace
 
 SynthResult synthesize_gait(const SynthOptions& o) {
@@ -679,16 +704,8 @@ SynthResult synthesize_gait(const SynthOptions& o) {
     size_result(res, n);
 
     Trial& t = res.trial;
-    t.source = src;
-    t.point_rate_hz = o.rate_hz;
-    t.first_frame = 1;
-    t.frame_count = n;
-    t.point_units = "mm";
-    t.point_labels = base;
-    const std::size_t total_markers = std::max(o.markers, base.size());
-    for (std::size_t i = base.size(); i < total_markers; ++i) t.point_labels.push_back(fmt::format("EXTRA{:03}", i - base.size() + 1));
-    t.point_descriptions.assign(t.point_labels.size(), "");
-    t.allocate_points();
+    start_trial(t, o, base, n);
+    const std::size_t total_markers = t.point_count();
 
     std::array<V3, 21> pts{};
     for (std::size_t f = 0; f < n; ++f) {
@@ -713,13 +730,7 @@ SynthResult synthesize_gait(const SynthOptions& o) {
             t.set_point(m, f, static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z));
         }
     }
-    check_physical(o, cycle_s, res.left_sole_height_mm, res.left_on_ground, "left");
-    check_physical(o, cycle_s, res.right_sole_height_mm, res.right_on_ground, "right");
-    add_contacts(res, res.left_on_ground, "Left", o.rate_hz);
-    add_contacts(res, res.right_on_ground, "Right", o.rate_hz);
-    std::stable_sort(res.true_contacts.begin(), res.true_contacts.end(),
-                     [](const SynthContact& a, const SynthContact& b) { return a.frame_number < b.frame_number; });
-    write_events(res);
+    finish_contacts(res, o, cycle_s);
     return res;
 }
 

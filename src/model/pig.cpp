@@ -332,6 +332,29 @@ void fill_marker_gaps(Markers& m, std::size_t frames, int max_gap, FilledMarkers
                                          "stay unfilled; their frames have no output", left, max_gap));
 }
 
+// One foot's static offsets at frame f, (plantar flexion, rotation) in radians, or nothing where its
+// markers or segments are missing. `flat_sole_mm`: the flat-foot option with this sole delta.
+std::optional<std::pair<double, double>> foot_offsets(const LimbFrame& l, const LimbMarkers& markers, std::size_t f,
+                                                      std::optional<double> flat_sole_mm, const Vec3& up) {
+    Vec3 toe, hee;
+    if (!l.foot || !markers.toe.get(f, toe) || !markers.hee.get(f, hee)) return std::nullopt;
+    // The anatomical foot: Z from the toe marker to the heel marker; with the flat-foot option the
+    // heel is taken at the toe's height plus the sole delta, so the foot's long axis is parallel to
+    // the floor (PiG guide, "Static offsets").
+    if (flat_sole_mm) hee += (toe.dot(up) + *flat_sole_mm - hee.dot(up)) * up;
+    const Vec3 z = (hee - toe).normalized();
+    const Vec3 x = l.tibia.col(1).cross(z).normalized();
+    const Axes anatomical = axes_from(x, z.cross(x), z);
+    // The offsets are the YXZ angles of the anatomical foot in the uncorrected one: plantar flexion
+    // about Y, rotation about X (the PiG guide's "StaticPlantFlex", "StaticRotOff").
+    const Axes& u = l.foot_uncorrected;
+    const double r02 = u.col(0).dot(anatomical.col(2)), r22 = u.col(2).dot(anatomical.col(2));
+    const double r12 = u.col(1).dot(anatomical.col(2));
+    const double plant = std::atan(-r02 / r22), rot = std::atan(r12 / std::sqrt(r02 * r02 + r22 * r22));
+    if (!std::isfinite(plant) || !std::isfinite(rot)) return std::nullopt;
+    return std::pair{plant, rot};
+}
+
 }  // namespace
 
 const std::vector<std::string>& pig_angle_names() {
@@ -419,25 +442,11 @@ PigStatic pig_static(const Trial& trial, const SubjectMeasurements& subject, con
     for (std::size_t f = 0; f < n; ++f) {
         compute_segments(m, p, f, s);
         for (int side = 0; side < 2; ++side) {
-            const LimbFrame& l = s.limb[side];
-            Vec3 toe, hee;
-            if (!l.foot || !m.limb[side].toe.get(f, toe) || !m.limb[side].hee.get(f, hee)) continue;
-            // The anatomical foot: Z from the toe marker to the heel marker; with the flat-foot
-            // option the heel is taken at the toe's height plus the sole delta, so the foot's long
-            // axis is parallel to the floor (PiG guide, "Static offsets").
-            if (options.flat_foot) hee += (toe.dot(up) + sole_mm[side] - hee.dot(up)) * up;
-            const Vec3 z = (hee - toe).normalized();
-            const Vec3 x = l.tibia.col(1).cross(z).normalized();
-            const Axes anatomical = axes_from(x, z.cross(x), z);
-            // The offsets are the YXZ angles of the anatomical foot in the uncorrected one: plantar
-            // flexion about Y, rotation about X (the PiG guide's "StaticPlantFlex", "StaticRotOff").
-            const Axes& u = l.foot_uncorrected;
-            const double r02 = u.col(0).dot(anatomical.col(2)), r22 = u.col(2).dot(anatomical.col(2));
-            const double r12 = u.col(1).dot(anatomical.col(2));
-            const double plant = std::atan(-r02 / r22), rot = std::atan(r12 / std::sqrt(r02 * r02 + r22 * r22));
-            if (!std::isfinite(plant) || !std::isfinite(rot)) continue;
-            sum_plant[side] += plant;
-            sum_rot[side] += rot;
+            const std::optional<double> flat_sole = options.flat_foot ? std::optional(sole_mm[side]) : std::nullopt;
+            const auto offsets = foot_offsets(s.limb[side], m.limb[side], f, flat_sole, up);
+            if (!offsets) continue;
+            sum_plant[side] += offsets->first;
+            sum_rot[side] += offsets->second;
             ++count[side];
         }
     }

@@ -226,15 +226,47 @@ void draw_panel(plstream& pls, const Panel& p) {
     if (p.legend) draw_legend(pls, p, L);
 }
 
+// The PLplot cairo device of a figure file's extension (.png, .svg, .pdf, either case).
+std::string cairo_device(const std::filesystem::path& path) {
+    const std::string ext = path.extension().string();
+    if (ext == ".png" || ext == ".PNG") return "pngcairo";
+    if (ext == ".svg" || ext == ".SVG") return "svgcairo";
+    if (ext == ".pdf" || ext == ".PDF") return "pdfcairo";
+    throw Error(path.string(), "unknown figure format (use .png, .svg or .pdf)");
+}
+
+// Draws every panel of `fig` with device `dev` into the file `into`, closed on return (the
+// stream's destructor ends it). The caller holds the PLplot lock.
+void draw_figure(const Figure& fig, const std::string& dev, const std::filesystem::path& into) {
+    plstream pls;
+    pls.sdev(dev.c_str());
+    pls.sfnam(into.string().c_str());
+    pls.spage(0, 0, fig.width_px, fig.height_px, 0, 0);
+    pls.scol0(0, 255, 255, 255);  // background: white, set before init
+    pls.scol0(1, 0, 0, 0);        // axes and text: black
+    pls.ssub(static_cast<PLINT>(fig.cols), static_cast<PLINT>(fig.rows));
+    pls.setopt("quiet", "");
+    pls.init();
+    pls.schr(0, 0.8);
+    for (std::size_t i = 0; i < fig.rows * fig.cols; ++i) {
+        if (i >= fig.panels.size()) {
+            pls.adv(0);
+        } else if (i == 0 && !fig.title.empty()) {
+            // The figure title heads the first panel (PLplot subpages have no common title area).
+            Panel first = fig.panels[0];
+            first.title = fig.title + (first.title.empty() ? "" : ": " + first.title);
+            draw_panel(pls, first);
+        } else {
+            draw_panel(pls, fig.panels[i]);
+        }
+    }
+}
+
 }  // namespace
 
 void render_figure(const Figure& fig, const std::filesystem::path& path) {
     const std::string ext = path.extension().string();
-    std::string dev;
-    if (ext == ".png" || ext == ".PNG") dev = "pngcairo";
-    else if (ext == ".svg" || ext == ".SVG") dev = "svgcairo";
-    else if (ext == ".pdf" || ext == ".PDF") dev = "pdfcairo";
-    else throw Error(path.string(), "unknown figure format (use .png, .svg or .pdf)");
+    const std::string dev = cairo_device(path);
     if (fig.rows == 0 || fig.cols == 0) throw Error(path.string(), "figure has no panel grid");
 
     std::lock_guard<std::mutex> lock(plplot_mutex());
@@ -261,32 +293,7 @@ void render_figure(const Figure& fig, const std::filesystem::path& path) {
     } else {
         throw Error(path.string(), fmt::format("cannot create the figure's temporary file {}: {}", tmp.string(), std::strerror(errno)));
     }
-    {
-        plstream pls;
-        pls.sdev(dev.c_str());
-        pls.sfnam(tmp.string().c_str());
-        pls.spage(0, 0, fig.width_px, fig.height_px, 0, 0);
-        pls.scol0(0, 255, 255, 255);  // background: white, set before init
-        pls.scol0(1, 0, 0, 0);        // axes and text: black
-        pls.ssub(static_cast<PLINT>(fig.cols), static_cast<PLINT>(fig.rows));
-        pls.setopt("quiet", "");
-        pls.init();
-        pls.schr(0, 0.8);
-        for (std::size_t i = 0; i < fig.rows * fig.cols; ++i) {
-            if (i < fig.panels.size()) {
-                // The figure title heads the first panel (PLplot subpages have no common title area).
-                if (i == 0 && !fig.title.empty()) {
-                    Panel first = fig.panels[0];
-                    first.title = fig.title + (first.title.empty() ? "" : ": " + first.title);
-                    draw_panel(pls, first);
-                } else {
-                    draw_panel(pls, fig.panels[i]);
-                }
-            } else {
-                pls.adv(0);
-            }
-        }
-    }  // the destructor ends the stream and closes the file
+    draw_figure(fig, dev, tmp);
     std::ifstream in(tmp, std::ios::binary);
     const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     if (bytes.empty()) throw Error(path.string(), "PLplot wrote no figure");
