@@ -3,9 +3,8 @@
 // and, against normative data, the GPS.
 #include <fmt/format.h>
 
-#include <cstdlib>
+#include <algorithm>
 #include <memory>
-#include <set>
 
 #include "cli.hpp"
 #include "cli_options.hpp"
@@ -83,12 +82,8 @@ AngleModel model_of(const std::string& m) {
 // A trial given twice in one condition would count its cycles twice, as if they were another
 // trial's: refused (the two-file form may compare a file with itself).
 void refuse_repeated_trials(const std::vector<std::string>& files, const char* option, const char* condition) {
-    for (std::size_t i = 0; i < files.size(); ++i)
-        for (std::size_t j = 0; j < i; ++j)
-            if (same_file(files[j], files[i]))
-                throw CLI::ValidationError(option, fmt::format("{} and {} are the same trial, given twice in condition {}: each trial "
-                                                               "counts once",
-                                                               sanitize_utf8(files[j]), sanitize_utf8(files[i]), condition));
+    if (const auto twice = repeated_trial(files))
+        throw CLI::ValidationError(option, repeated_trial_problem(files[twice->first], files[twice->second], condition));
 }
 
 // The command-line checks CLI11 cannot express: the two forms and what each accepts.
@@ -114,36 +109,40 @@ void check_forms(const Opts& o, const CLI::App& cmd) {
     }
 }
 
-// The subject of --model pig (pig_measurements): the trial's PROCESSING values, the static trial's
-// offsets, and the --set values over both; nullopt when there is neither (PROCESSING alone). The
-// static trial's warnings are printed, each once for the condition (`printed`): every recording
-// is calibrated with the same static trial.
-std::optional<SubjectMeasurements> pig_subject(const Opts& o, const Trial* static_trial, const Trial& trial,
-                                               std::set<std::string>& printed) {
-    if (!static_trial && o.settings.empty()) return std::nullopt;
-    PigInputs in;
-    in.static_trial = static_trial;
-    in.settings = o.settings;
-    in.options.flat_foot = o.flat_foot;  // the dynamic model's options are RecordingOptions::pig
-    PigRun run;
-    SubjectMeasurements m = pig_measurements(trial, in, &run);
-    for (const auto& w : run.warnings)
-        if (printed.insert(w).second) warn("", w);
+// The warnings of the steps before the comparison (the settings, a trial in both conditions, the
+// normative file, the static trials): each printed once as it arises, and kept for the summary's
+// `warnings` (put before the comparison's own), so summary.json records them too.
+struct EarlyWarnings {
+    std::vector<std::string> said;
+    void add(const std::string& file, const std::string& message) {
+        std::string line = file.empty() ? message : file + ": " + message;
+        if (std::find(said.begin(), said.end(), line) != said.end()) return;
+        warn(file, message);
+        said.push_back(std::move(line));
+    }
+};
+
+// The subject of --model pig (condition_subject): the trial's PROCESSING values, the static trial's
+// offsets, and the --set values over both; nullopt when there is neither (PROCESSING alone). Every
+// recording is calibrated with the same static trial, whose warnings are said once.
+std::optional<SubjectMeasurements> pig_subject(const Opts& o, const Trial* static_trial, const Trial& trial, EarlyWarnings& early) {
+    std::vector<std::string> warnings;
+    auto m = condition_subject(trial, ConditionSubject{static_trial, o.settings, o.flat_foot}, warnings);
+    for (const auto& w : warnings) early.add("", w);
     return m;
 }
 
 std::vector<Recording> load_recordings(const std::vector<std::string>& files, const MarkerSet& ms, RecordingOptions ro,
-                                       const Opts& o, const std::string& static_file) {
+                                       const Opts& o, const std::string& static_file, EarlyWarnings& early) {
     // One static trial for every recording of the condition: read once.
     std::optional<Trial> static_trial;
     if (!static_file.empty()) static_trial = read_c3d(static_file);
     std::vector<Recording> out;
-    std::set<std::string> printed;
     for (const auto& f : files) {
         // The recording's warnings begin with the file's reading warnings: printed here, once.
         const Trial t = read_c3d(f);
         try {
-            ro.subject = pig_subject(o, static_trial ? &*static_trial : nullptr, t, printed);
+            ro.subject = pig_subject(o, static_trial ? &*static_trial : nullptr, t, early);
             out.push_back(prepare_recording(t, ms, ro));
         } catch (const Error&) {
             warn(t.source, t.warnings);  // why the file may be short of what was asked (a truncated trial)
@@ -155,13 +154,11 @@ std::vector<Recording> load_recordings(const std::vector<std::string>& files, co
 }
 
 // --normative FILE|NAME: the file, or NAME.json in $GAITCMP_SHARED_DATA/normative or ../shared/data/normative.
-std::shared_ptr<const NormativeData> normative_of(const Opts& o) {
+std::shared_ptr<const NormativeData> normative_of(const Opts& o, EarlyWarnings& early) {
     if (o.normative.empty()) return nullptr;
-    std::vector<std::filesystem::path> dirs;
-    if (const char* env = std::getenv("GAITCMP_SHARED_DATA"); env && *env) dirs.push_back(std::filesystem::path(env) / "normative");
-    dirs.push_back(std::filesystem::path("..") / "shared" / "data" / "normative");
-    auto norm = std::make_shared<NormativeData>(load_normative(resolve_normative(o.normative, dirs).string(), o.normative_speed));
-    warn(norm->file, norm->warnings);
+    auto norm = std::make_shared<NormativeData>(
+        load_normative(resolve_normative(o.normative, normative_search_dirs()).string(), o.normative_speed));
+    for (const auto& w : norm->warnings) early.add(norm->file, w);
     return norm;
 }
 
@@ -218,12 +215,13 @@ void register_options(CLI::App* cmd, Opts& o) {
 
 void run_compare(const Opts& o, const std::string& command_line) {
     const bool sets = !o.vs.empty();
-    for (const auto& w : unused_setting_warnings(o.settings)) warn("", w);
+    EarlyWarnings early;
+    for (const auto& w : unused_setting_warnings(o.settings)) early.add("", w);
     CompareOptions co;
     co.time = sets || o.time == "normalize" ? TimeMode::Normalize : TimeMode::Scale;
     parse_table_frames(o.table_frames, co);
     if (o.side != "both") co.only_side = o.side == "left" ? Side::Left : Side::Right;
-    co.normative = normative_of(o);
+    co.normative = normative_of(o, early);
     co.spm_alpha = o.alpha;
     co.spm_unit = o.spm_unit == "trial" ? SpmUnit::Trial : SpmUnit::Cycle;
 
@@ -247,12 +245,12 @@ void run_compare(const Opts& o, const std::string& command_line) {
     if (sets)
         for (const auto& fa : files_a)
             for (const auto& fb : files_b)
-                if (same_file(fa, fb))
-                    warn(fa, fmt::format("this trial is in both conditions (also as {}): its cycles are on both sides of every test", fb));
-    const std::vector<Recording> a = load_recordings(files_a, ms, ro_a, o, o.static_a);
-    const std::vector<Recording> b = load_recordings(files_b, ms, ro_b, o, o.static_b);
-    const Comparison cmp = sets ? compare_conditions(a, b, co) : compare_recordings(a[0], b[0], co);
+                if (same_file(fa, fb)) early.add(fa, trial_in_both_conditions(fb));
+    const std::vector<Recording> a = load_recordings(files_a, ms, ro_a, o, o.static_a, early);
+    const std::vector<Recording> b = load_recordings(files_b, ms, ro_b, o, o.static_b, early);
+    Comparison cmp = sets ? compare_conditions(a, b, co) : compare_recordings(a[0], b[0], co);
     for (const auto& w : cmp.warnings) warn("", w);
+    cmp.warnings.insert(cmp.warnings.begin(), early.said.begin(), early.said.end());
 
     ReportContext ctx;
     ctx.command_line = command_line;

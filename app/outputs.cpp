@@ -74,12 +74,6 @@ CLI::Validator non_empty_path() {
 
 }  // namespace
 
-bool same_file(const fs::path& a, const fs::path& b) {
-    std::error_code ec;
-    const bool same = fs::equivalent(a, b, ec);
-    return ec ? a == b : same;
-}
-
 CLI::Option* writes_file(CLI::Option* o) {
     marked(true).insert(o);
     return o->check(non_empty_path());

@@ -50,10 +50,6 @@ private:
 CLI::Option* writes_file(CLI::Option* o);
 CLI::Option* reads_file(CLI::Option* o);
 
-// Whether two paths name one file (its identity: through a link too); the paths compared as text
-// when either cannot be checked (it does not exist).
-bool same_file(const std::filesystem::path& a, const std::filesystem::path& b);
-
 // The command's outputs (options marked by writes_file) against its inputs (reads_file) and each
 // other: an output that is an input file (by its file identity, so through a link too) would destroy
 // it, and two outputs at one path would overwrite each other. Throws CLI::ValidationError (a bad

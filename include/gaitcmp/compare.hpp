@@ -299,6 +299,28 @@ struct RecordingOptions {
 // cycle or the range lies outside the trial.
 Recording prepare_recording(const Trial& trial, const MarkerSet& markerset, const RecordingOptions& options);
 
+// --model pig's subject for every recording of one condition: a static calibration and settings.
+struct ConditionSubject {
+    const Trial* static_trial = nullptr;
+    std::vector<std::string> settings;  // "NAME=VALUE", over PROCESSING and the static trial
+    bool flat_foot = false;             // the static calibration's option
+};
+// The subject measurements of `trial` under `condition` (pig_measurements): nullopt when there is
+// neither a static trial nor a setting (the recording's own PROCESSING group serves then, see
+// RecordingOptions::subject). The static trial's warnings (reading and calibration, each prefixed
+// with its file) are appended to `warnings`. Throws Error as pig_measurements does.
+std::optional<SubjectMeasurements> condition_subject(const Trial& trial, const ConditionSubject& condition,
+                                                     std::vector<std::string>& warnings);
+
+// The first two of `files` that name one file (same_file: through a link too), or nothing: a trial
+// given twice in one condition would count its cycles twice.
+std::optional<std::pair<std::size_t, std::size_t>> repeated_trial(std::span<const std::string> files);
+// "A.c3d and ./A.c3d are the same trial, given twice in condition A: each trial counts once".
+std::string repeated_trial_problem(const std::string& first, const std::string& second, std::string_view condition);
+// "this trial is in both conditions (also as B.c3d): its cycles are on both sides of every test",
+// the warning for a trial of condition A that is also in B (allowed: a check of the method).
+std::string trial_in_both_conditions(const std::string& as_in_b);
+
 // Parses "START:END" (C3D frame numbers, START < END). Throws gaitcmp::Error naming `what`.
 std::pair<int, int> parse_frame_range(std::string_view text, const std::string& what);
 

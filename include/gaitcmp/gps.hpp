@@ -52,6 +52,9 @@ NormativeData load_normative(const std::string& path, const std::string& speed =
 // search_dirs that has it (for example $GAITCMP_SHARED_DATA/normative). Throws
 // gaitcmp::Error(file_or_name, ...) listing where it looked.
 std::filesystem::path resolve_normative(const std::string& file_or_name, const std::vector<std::filesystem::path>& search_dirs);
+// Where a normative NAME is looked for: $GAITCMP_SHARED_DATA/normative (when set), then
+// ../shared/data/normative (the CLI's --normative and Python's normative=).
+std::vector<std::filesystem::path> normative_search_dirs();
 
 // "LHipAngles.X" -> "HipAngles.X": normative data are shared by both sides.
 std::string normative_key(const std::string& pig_variable);

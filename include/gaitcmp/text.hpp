@@ -37,6 +37,10 @@ std::size_t display_width(std::string_view s);
 // listing what a file holds stays short whatever the file holds.
 std::string first_few(const std::vector<std::string>& items, std::size_t shown);
 
+// Whether two paths name one file (its identity: through a link too); the paths compared as text
+// when either cannot be checked (it does not exist).
+bool same_file(const std::filesystem::path& a, const std::filesystem::path& b);
+
 // Where an output named `path` goes: the one rule every writer follows.
 struct OutputTarget {
     // Written into where it is, never renamed over: a FIFO, a device (/dev/null), or an open

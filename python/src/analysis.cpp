@@ -2,8 +2,10 @@
 // by the library (angles_to_json, summary_json) or, where the CLI assembles it in app/ (events,
 // cycles), from the same library results with the same fields. tests/test_analysis.py checks every
 // one against the CLI's own output.
+#include <fmt/format.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <mutex>
@@ -16,10 +18,12 @@
 #include "gaitcmp/cycles.hpp"
 #include "gaitcmp/error.hpp"
 #include "gaitcmp/events.hpp"
+#include "gaitcmp/gps.hpp"
 #include "gaitcmp/export.hpp"
 #include "gaitcmp/markerset.hpp"
 #include "gaitcmp/model.hpp"
 #include "gaitcmp/report.hpp"
+#include "gaitcmp/text.hpp"
 
 namespace gaitcmp::python {
 
@@ -92,6 +96,21 @@ json cycles_document(const Trial& t, const GaitEvents& ev, const GaitCycles& cyc
     return cycles_json(t, ev, cyc, cycle_rows(cyc, sides, which, t.source));
 }
 
+// model paper, pig or file; markerset, convention and lowpass (None: not given) apply to paper only,
+// max_gap to paper and pig: given with another model they would do nothing, and are refused as the
+// CLI refuses them (refuse_angle_options_of_other_models).
+void refuse_options_of_other_models(const std::string& model, const std::optional<std::string>& markerset,
+                                    const std::optional<std::string>& convention, std::optional<int> max_gap,
+                                    std::optional<double> lowpass) {
+    one_of<int>("model", model, {{"paper", 0}, {"pig", 1}, {"file", 2}});
+    if (model != "paper" && (markerset || convention || lowpass))
+        throw py::value_error("markerset, convention and lowpass apply to model='paper' only (the two-vector angles of a "
+                              "marker set), not to Plug-in Gait's angles (pig, file)");
+    if (model == "file" && max_gap)
+        throw py::value_error("max_gap fills the markers' gaps before the angles are computed (model='paper' or 'pig'), not the "
+                              "model outputs stored in the file (model='file')");
+}
+
 // `gaitcmp angles --model`: paper (the marker set's two-vector angles), pig (Plug-in Gait from the
 // markers and the PROCESSING values) or file (the model outputs stored in the trial).
 // markerset, convention, max_gap and lowpass (None: the defaults) shape the paper's angles: given
@@ -99,13 +118,7 @@ json cycles_document(const Trial& t, const GaitEvents& ev, const GaitCycles& cyc
 py::object angles_fn(const py::object& trial_or_path, const std::optional<std::string>& markerset_arg,
                      const std::optional<std::string>& convention, std::optional<int> max_gap, std::optional<double> lowpass,
                      const std::string& model) {
-    one_of<int>("model", model, {{"paper", 0}, {"pig", 1}, {"file", 2}});
-    if (model != "paper" && (markerset_arg || convention || lowpass))
-        throw py::value_error("markerset, convention and lowpass apply to model='paper' only (the two-vector angles of a "
-                              "marker set), not to Plug-in Gait's angles (pig, file)");
-    if (model == "file" && max_gap)
-        throw py::value_error("max_gap fills the markers' gaps before the angles are computed (model='paper' or 'pig'), not the "
-                              "model outputs stored in the file (model='file')");
+    refuse_options_of_other_models(model, markerset_arg, convention, max_gap, lowpass);
     // model='pig' fills no gap unless max_gap is given, as Vicon's model.
     const AngleOptions ao = angle_options(convention.value_or("interior"), max_gap.value_or(model == "pig" ? 0 : 10), lowpass);
     const std::string markerset = markerset_arg.value_or("paper");
@@ -252,6 +265,138 @@ py::object compare_fn(const py::object& a_in, const py::object& b_in, const Comp
     return to_python(doc);
 }
 
+// compare_sets' arguments: `gaitcmp compare A... --vs B...`'s options. None: not given.
+struct SetsArgs {
+    std::string model;
+    std::optional<std::string> markerset, convention;
+    std::optional<int> max_gap;
+    std::optional<double> lowpass;
+    std::string side, events;
+    py::object static_a, static_b;
+    std::vector<std::string> settings;
+    bool flat_foot = false;
+    std::optional<std::string> normative;
+    std::string normative_speed;
+    double alpha = 0.05;
+    std::string spm_unit;
+    std::optional<std::string> output;
+    bool plots = false;
+};
+
+// The trials of one condition: a non-empty sequence of Trial objects or paths (a lone path is a
+// TypeError, not a condition of one trial per character).
+std::vector<std::shared_ptr<const Trial>> condition_trials(const py::object& trials, const char* name) {
+    if (py::isinstance<py::str>(trials) || py::isinstance<py::bytes>(trials) || !py::hasattr(trials, "__iter__") ||
+        py::hasattr(trials, "__fspath__"))
+        throw py::type_error(std::string(name) + " must be a list of trials or paths (one condition's trials)");
+    std::vector<std::shared_ptr<const Trial>> out;
+    for (const auto& item : trials) out.push_back(trial_from(py::reinterpret_borrow<py::object>(item)));
+    if (out.empty()) throw py::value_error(std::string(name) + ": each condition needs at least one trial");
+    return out;
+}
+
+// The checks of check_forms for the sets form: what the model chosen cannot take is refused.
+void check_sets_args(const SetsArgs& args) {
+    refuse_options_of_other_models(args.model, args.markerset, args.convention, args.max_gap, args.lowpass);
+    const bool has_static = !args.static_a.is_none() || !args.static_b.is_none();
+    if ((has_static || args.flat_foot || !args.settings.empty()) && args.model != "pig")
+        throw py::value_error("static_a, static_b, flat_foot and settings apply to model='pig' (Plug-in Gait from the markers)");
+    if (args.flat_foot && !has_static)
+        throw py::value_error("flat_foot: is an option of the static calibration: give static_a or static_b");
+    if (args.normative && args.model == "paper")
+        throw py::value_error("normative data are Plug-in Gait curves: use model='pig' or model='file'");
+    if (!(args.alpha > 0.0 && args.alpha < 0.5))
+        throw py::value_error(fmt::format("alpha {} is not an error rate above 0 and below 0.5", args.alpha));
+    if (std::find(kNormativeSpeeds.begin(), kNormativeSpeeds.end(), args.normative_speed) == kNormativeSpeeds.end())
+        throw py::value_error("normative_speed must be one of VerySlow, Slow, Free, Fast, VeryFast, not '" + args.normative_speed + "'");
+}
+
+// A condition's trials as recordings, each with its subject under model 'pig' (condition_subject);
+// the static trial's warnings go once into `warnings`.
+std::vector<Recording> condition_recordings(const std::vector<std::shared_ptr<const Trial>>& trials, const MarkerSet& ms,
+                                            RecordingOptions ro, const ConditionSubject& subject, std::vector<std::string>& warnings) {
+    std::vector<Recording> out;
+    for (const auto& t : trials) {
+        std::vector<std::string> said;
+        ro.subject = condition_subject(*t, subject, said);
+        for (auto& w : said)
+            if (std::find(warnings.begin(), warnings.end(), w) == warnings.end()) warnings.push_back(std::move(w));
+        out.push_back(prepare_recording(*t, ms, ro));
+    }
+    return out;
+}
+
+// Sources of the trials, for repeated_trial (a Trial read from a file has its path as source).
+std::vector<std::string> sources(const std::vector<std::shared_ptr<const Trial>>& trials) {
+    std::vector<std::string> out;
+    for (const auto& t : trials) out.push_back(t->source);
+    return out;
+}
+
+py::object compare_sets_fn(const py::object& a_in, const py::object& b_in, const SetsArgs& args) {
+    check_sets_args(args);
+    const auto a_trials = condition_trials(a_in, "a"), b_trials = condition_trials(b_in, "b");
+    const std::vector<std::string> a_files = sources(a_trials), b_files = sources(b_trials);
+    for (const auto& [files, condition] : {std::pair{&a_files, "A"}, std::pair{&b_files, "B"}})
+        if (const auto twice = repeated_trial(*files))
+            throw py::value_error(repeated_trial_problem((*files)[twice->first], (*files)[twice->second], condition));
+    std::shared_ptr<const Trial> static_a, static_b;
+    if (!args.static_a.is_none()) static_a = trial_from(args.static_a);
+    if (!args.static_b.is_none()) static_b = trial_from(args.static_b);
+    if (args.markerset) without_nul(*args.markerset, "markerset");
+    if (args.normative) without_nul(*args.normative, "normative");
+
+    CompareOptions co;
+    co.time = TimeMode::Normalize;
+    if (sides_of(args.side).size() == 1) co.only_side = args.side == "left" ? Side::Left : Side::Right;
+    co.spm_alpha = args.alpha;
+    co.spm_unit = one_of<SpmUnit>("spm_unit", args.spm_unit, {{"cycle", SpmUnit::Cycle}, {"trial", SpmUnit::Trial}});
+    RecordingOptions ro;
+    ro.model = args.model == "pig" ? AngleModel::Pig : args.model == "file" ? AngleModel::File : AngleModel::Paper;
+    ro.angles = angle_options(args.convention.value_or("interior"), args.max_gap.value_or(10), args.lowpass);
+    ro.pig.max_gap_frames = args.model == "pig" ? args.max_gap.value_or(0) : 0;  // none unless given, as Vicon's model
+    ro.events = event_options(args.events, std::nullopt);
+    ro.cycle = CycleChoice(CycleChoice::Kind::All);
+    ro.only_side = co.only_side;
+    ReportContext ctx;
+    ctx.command_line = "gaitcmp.compare_sets (Python)";
+    ctx.markerset = args.model == "paper" ? args.markerset.value_or("paper") : args.model;
+    ctx.convention = args.model == "paper" ? args.convention.value_or("interior") : "clinical";
+    ctx.cycle = "all";
+    ctx.side = args.side;
+    ctx.table_frames = "every:" + std::to_string(co.table_every_frames);
+    ctx.model = args.model;
+    json doc;
+    {
+        py::gil_scoped_release nogil;
+        // In the CLI's order: the settings, the normative file, a trial in both conditions, the static trials.
+        std::vector<std::string> warnings = unused_setting_warnings(args.settings);
+        if (args.normative) {
+            auto norm = std::make_shared<NormativeData>(
+                load_normative(resolve_normative(*args.normative, normative_search_dirs()).string(), args.normative_speed));
+            for (const auto& w : norm->warnings) warnings.push_back(norm->file + ": " + w);
+            co.normative = std::move(norm);
+        }
+        for (const auto& fa : a_files)
+            for (const auto& fb : b_files)
+                if (same_file(fa, fb)) warnings.push_back(fa + ": " + trial_in_both_conditions(fb));
+        const MarkerSet ms = load_markerset(args.markerset.value_or("paper"));
+        const auto a = condition_recordings(a_trials, ms, ro, ConditionSubject{static_a.get(), args.settings, args.flat_foot}, warnings);
+        const auto b = condition_recordings(b_trials, ms, ro, ConditionSubject{static_b.get(), args.settings, args.flat_foot}, warnings);
+        Comparison cmp = compare_conditions(a, b, co);
+        // The warnings of the steps before the comparison come first, as in the CLI's summary.
+        cmp.warnings.insert(cmp.warnings.begin(), warnings.begin(), warnings.end());
+        const Conditions in(a, b);
+        doc = summary_json(in, cmp, ctx);
+        if (args.output) {
+            std::unique_lock<std::mutex> lock(plot_mutex, std::defer_lock);
+            if (args.plots) lock.lock();
+            write_compare_outputs(*args.output, in, cmp, ctx, args.plots);
+        }
+    }
+    return to_python(doc);
+}
+
 }  // namespace
 
 void bind_analysis(py::module_& m) {
@@ -287,6 +432,26 @@ void bind_analysis(py::module_& m) {
           py::arg("lowpass") = py::none(), py::arg("output") = py::none(), py::arg("plots") = false,
           "The comparison of two recordings: the summary.json document of `gaitcmp compare`. output=DIR also writes\n"
           "the outputs of `gaitcmp compare -o DIR` (summary.json, differences.csv, tables, report.html; figures with plots=True).");
+    m.def("compare_sets", [](const py::object& a, const py::object& b, const std::string& model, std::optional<std::string> markerset,
+                             std::optional<std::string> convention, std::optional<int> max_gap, std::optional<double> lowpass,
+                             const std::string& side, const std::string& events, const py::object& static_a, const py::object& static_b,
+                             const std::vector<std::string>& settings, bool flat_foot, std::optional<std::string> normative,
+                             const std::string& normative_speed, double alpha, const std::string& spm_unit, const py::object& output,
+                             bool plots) {
+        std::optional<std::string> out;
+        if (!output.is_none()) out = path_text(output);
+        return compare_sets_fn(a, b, SetsArgs{model, markerset, convention, max_gap, lowpass, side, events, static_a, static_b, settings,
+                                              flat_foot, normative, normative_speed, alpha, spm_unit, out, plots});
+    }, py::arg("a"), py::arg("b"), py::kw_only(), py::arg("model") = "paper", py::arg("markerset") = py::none(),
+          py::arg("convention") = py::none(), py::arg("max_gap") = py::none(), py::arg("lowpass") = py::none(), py::arg("side") = "both",
+          py::arg("events") = "auto", py::arg("static_a") = py::none(), py::arg("static_b") = py::none(),
+          py::arg("settings") = std::vector<std::string>{}, py::arg("flat_foot") = false, py::arg("normative") = py::none(),
+          py::arg("normative_speed") = "Free", py::arg("alpha") = 0.05, py::arg("spm_unit") = "cycle", py::arg("output") = py::none(),
+          py::arg("plots") = false,
+          "Two sets of trials (a, b: lists of trials or paths): the summary.json document of `gaitcmp compare A1 A2 ... --vs\n"
+          "B1 ...`, every complete cycle pooled per condition, SPM{t} per variable, with normative= (a file, or a name such as\n"
+          "'schwartz2008') the GPS. model paper|pig|file; static_a/static_b, settings, flat_foot and max_gap as the CLI's\n"
+          "--static-a/--static-b, --set, --flat-foot and --max-gap. output=DIR also writes the CLI's output folder.");
 }
 
 }  // namespace gaitcmp::python

@@ -169,3 +169,72 @@ def test_compare_output_folder_equals_cli(shared, gaitcmp_bin, tmp_path):
     gaitcmp.compare(a, b, markerset="pig-sagittal", output=tmp_path / "figs", plots=True)
     pngs = list((tmp_path / "figs" / "plots").glob("*.png"))
     assert pngs and all(p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for p in pngs)
+
+
+PIG = "c3d/pig/"
+SETS = [
+    # (condition A, condition B, keyword arguments, the same as command-line options)
+    ([PIG + "PiG_Motion-FlatFoot-Full.c3d", PIG + "PiG_Motion3_FF.c3d"], [PIG + "PiG_Motion-FlatFoot-One.c3d"],
+     {"model": "file", "normative": "NORMATIVE"}, ["--model", "file", "--normative", "NORMATIVE"]),
+    ([PIG + "PiG_Motion3_FF.c3d"], [PIG + "PiG_Motion-FlatFoot-Full.c3d", PIG + "PiG_Motion-FlatFoot-One.c3d"],
+     {"model": "pig", "static_a": PIG + "PiG_Calibration3_FF.c3d", "flat_foot": True, "settings": ["MarkerDiameter=16"],
+      "max_gap": 5, "alpha": 0.01, "side": "left"},
+     ["--model", "pig", "--static-a", PIG + "PiG_Calibration3_FF.c3d", "--flat-foot", "--set", "MarkerDiameter=16",
+      "--max-gap", "5", "--alpha", "0.01", "--side", "left"]),
+    ([PIG + "PiG_Motion-FlatFoot-Full.c3d", PIG + "PiG_Motion3_FF.c3d"], [PIG + "PiG_Motion-FlatFoot-One.c3d",
+                                                                         PIG + "PiG_Motion-FlatFoot-Full.c3d"],
+     {"markerset": "pig-sagittal", "convention": "clinical", "spm_unit": "trial"},
+     ["--markerset", "pig-sagittal", "--convention", "clinical", "--spm-unit", "trial"]),
+]
+
+
+@pytest.mark.parametrize("a,b,options,cli", SETS)
+@pytest.mark.usefixtures("command_line_terms")
+def test_compare_sets_equals_cli_summary(shared, gaitcmp_bin, a, b, options, cli):
+    # Paths in the shared folder; the normative data by file, so neither side depends on the folder it runs in.
+    norm = str(shared / "normative" / "schwartz2008.json")
+    resolve = lambda v: norm if v == "NORMATIVE" else str(shared / v) if isinstance(v, str) and v.startswith(PIG) else v
+    options = {k: resolve(v) for k, v in options.items()}
+    cli = [resolve(v) for v in cli]
+    a, b = [shared / p for p in a], [shared / p for p in b]
+    import json
+    expected = json.loads(run_cli(gaitcmp_bin, "compare", *a, "--vs", *b, *cli, "--format", "json", "--no-plots").stdout)
+    got = gaitcmp.compare_sets([str(a[0])] + [gaitcmp.read_c3d(p) for p in a[1:]], b, **options)
+    assert got.pop("command_line") == "gaitcmp.compare_sets (Python)"
+    expected.pop("command_line")
+    same(got, expected)
+
+
+def test_compare_sets_output_folder_and_warnings(shared, tmp_path):
+    full, one = shared / PIG / "PiG_Motion-FlatFoot-Full.c3d", shared / PIG / "PiG_Motion-FlatFoot-One.c3d"
+    doc = gaitcmp.compare_sets([full], [one, full], model="file", output=tmp_path / "out")
+    import json
+    assert json.loads((tmp_path / "out" / "summary.json").read_text()) == json.loads(json.dumps(doc))
+    assert (tmp_path / "out" / "report.html").exists() and not (tmp_path / "out" / "plots").exists()
+    # One trial in both conditions is allowed (a check of the method), and said first in the warnings.
+    assert doc["warnings"][0] == f"{full}: this trial is in both conditions (also as {full}): its cycles are on both sides of every test"
+    assert [r["role"] for r in doc["recordings"]] == ["A", "B", "B"]
+
+
+def test_compare_sets_refuses_what_would_change_nothing(shared):
+    full, one = shared / PIG / "PiG_Motion-FlatFoot-Full.c3d", shared / PIG / "PiG_Motion-FlatFoot-One.c3d"
+    cal = shared / PIG / "PiG_Calibration3_FF.c3d"
+    with pytest.raises(TypeError, match="a must be a list of trials or paths"):
+        gaitcmp.compare_sets(full, [one])  # a lone path is not a condition
+    with pytest.raises(ValueError, match="b: each condition needs at least one trial"):
+        gaitcmp.compare_sets([full], [])
+    with pytest.raises(ValueError, match="given twice in condition A: each trial counts once"):
+        gaitcmp.compare_sets([full, str(full)], [one])
+    for kwargs, message in [({"model": "file", "markerset": "paper"}, "apply to model='paper' only"),
+                            ({"model": "file", "max_gap": 3}, "max_gap fills the markers' gaps"),
+                            ({"normative": "schwartz2008"}, "normative data are Plug-in Gait curves"),
+                            ({"model": "file", "static_a": cal}, "apply to model='pig'"),
+                            ({"model": "pig", "flat_foot": True}, "flat_foot: is an option of the static calibration"),
+                            ({"model": "file", "alpha": 0.7}, "alpha 0.7 is not an error rate"),
+                            ({"model": "file", "spm_unit": "subject"}, "spm_unit must be one of cycle, trial"),
+                            ({"model": "file", "normative_speed": "Walk"}, "normative_speed must be one of"),
+                            ({"model": "sideways"}, "model must be one of paper, pig, file")]:
+        with pytest.raises(ValueError, match=message):
+            gaitcmp.compare_sets([full], [one], **kwargs)
+    with pytest.raises(gaitcmp.C3DError):
+        gaitcmp.compare_sets([full], [shared / "no-such-file.c3d"])

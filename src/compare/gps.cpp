@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -150,6 +151,13 @@ std::filesystem::path resolve_normative(const std::string& file_or_name, const s
         }
     }
     throw Error(file_or_name, looked.empty() ? "no such normative file" : "no such normative file or data set (looked for " + looked + ")");
+}
+
+std::vector<std::filesystem::path> normative_search_dirs() {
+    std::vector<std::filesystem::path> dirs;
+    if (const char* env = std::getenv("GAITCMP_SHARED_DATA"); env && *env) dirs.push_back(std::filesystem::path(env) / "normative");
+    dirs.push_back(std::filesystem::path("..") / "shared" / "data" / "normative");
+    return dirs;
 }
 
 std::string normative_key(const std::string& pig_variable) {

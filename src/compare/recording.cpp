@@ -9,6 +9,7 @@
 #include "gaitcmp/error.hpp"
 #include "gaitcmp/markerset.hpp"
 #include "gaitcmp/side.hpp"
+#include "gaitcmp/text.hpp"
 #include "gaitcmp/trial.hpp"
 
 namespace gaitcmp {
@@ -122,6 +123,35 @@ Recording prepare_recording(const Trial& trial, const MarkerSet& markerset, cons
     for (const auto& w : events.warnings) r.warnings.push_back(w);
     add_cycles(r, trial, events, options, sides);
     return r;
+}
+
+std::optional<SubjectMeasurements> condition_subject(const Trial& trial, const ConditionSubject& condition,
+                                                     std::vector<std::string>& warnings) {
+    if (!condition.static_trial && condition.settings.empty()) return std::nullopt;
+    PigInputs in;
+    in.static_trial = condition.static_trial;
+    in.settings = condition.settings;
+    in.options.flat_foot = condition.flat_foot;
+    PigRun run;
+    SubjectMeasurements m = pig_measurements(trial, in, &run);
+    warnings.insert(warnings.end(), run.warnings.begin(), run.warnings.end());
+    return m;
+}
+
+std::optional<std::pair<std::size_t, std::size_t>> repeated_trial(std::span<const std::string> files) {
+    for (std::size_t i = 1; i < files.size(); ++i)
+        for (std::size_t j = 0; j < i; ++j)
+            if (same_file(files[j], files[i])) return std::pair{j, i};
+    return std::nullopt;
+}
+
+std::string repeated_trial_problem(const std::string& first, const std::string& second, std::string_view condition) {
+    return fmt::format("{} and {} are the same trial, given twice in condition {}: each trial counts once", sanitize_utf8(first),
+                       sanitize_utf8(second), condition);
+}
+
+std::string trial_in_both_conditions(const std::string& as_in_b) {
+    return fmt::format("this trial is in both conditions (also as {}): its cycles are on both sides of every test", sanitize_utf8(as_in_b));
 }
 
 }  // namespace gaitcmp

@@ -126,6 +126,12 @@ std::string first_few(const std::vector<std::string>& items, std::size_t shown) 
     return out;
 }
 
+bool same_file(const std::filesystem::path& a, const std::filesystem::path& b) {
+    std::error_code ec;
+    const bool same = std::filesystem::equivalent(a, b, ec);
+    return ec ? a == b : same;
+}
+
 std::string json_string(std::string_view s) { return nlohmann::json(sanitize_utf8(s)).dump(); }
 
 namespace {

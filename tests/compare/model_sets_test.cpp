@@ -458,6 +458,13 @@ TEST(CompareSets, BadInputsFailCleanly) {
     const RunResult both = gaitcmp_compare(fmt::format("{} {} --vs {} --model file --no-plots", q(full), q(one), q(tmp / "link.c3d")));
     EXPECT_EQ(both.status, 0) << both.err;
     EXPECT_NE(both.err.find(": this trial is in both conditions (also as "), std::string::npos) << both.err;
+    // The summary records it too, before the comparison's own warnings.
+    const RunResult summary = gaitcmp_compare(fmt::format("{} {} --vs {} --model file --format json", q(full), q(one), q(tmp / "link.c3d")));
+    ASSERT_EQ(summary.status, 0) << summary.err;
+    const json warnings = json::parse(summary.out)["warnings"];
+    ASSERT_FALSE(warnings.empty());
+    EXPECT_EQ(warnings[0], one.string() + ": this trial is in both conditions (also as " + (tmp / "link.c3d").string() +
+                               "): its cycles are on both sides of every test");
 }
 
 }  // namespace
