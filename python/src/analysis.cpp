@@ -177,16 +177,6 @@ py::object cycles_fn(const py::object& trial_or_path, const std::string& source,
     return to_python(doc);
 }
 
-struct CompareArgs {
-    std::string markerset, convention, side, cycle, time, events;
-    std::optional<std::string> range_a, range_b;
-    py::object table_frames;
-    int max_gap = 10;
-    std::optional<double> lowpass;
-    std::optional<std::string> output;  // write the compare outputs into this folder
-    bool plots = false;
-};
-
 // PLplot is not thread-safe (notes/dependencies.md): figures are drawn by one thread at a time.
 std::mutex plot_mutex;
 
@@ -223,65 +213,47 @@ std::string table_frames_of(const py::object& spec, CompareOptions& co) {
     return text;
 }
 
-py::object compare_fn(const py::object& a_in, const py::object& b_in, const CompareArgs& args) {
-    CompareOptions co;
-    co.time = one_of<TimeMode>("time", args.time, {{"scale", TimeMode::Scale}, {"normalize", TimeMode::Normalize}});
-    ReportContext ctx;
-    ctx.table_frames = table_frames_of(args.table_frames, co);
-    if (sides_of(args.side).size() == 1) co.only_side = args.side == "left" ? Side::Left : Side::Right;
-    if (args.range_a.has_value() != args.range_b.has_value()) throw py::value_error("range_a and range_b go together");
-    RecordingOptions ro;
-    ro.angles = angle_options(args.convention, args.max_gap, args.lowpass);
-    ro.events = event_options(args.events, std::nullopt);
-    ro.cycle = parse_cycle_choice(args.cycle);
-    ro.only_side = co.only_side;
-    ctx.command_line = "gaitcmp.compare (Python)";
-    ctx.markerset = args.markerset;
-    ctx.convention = args.convention;
-    ctx.cycle = args.range_a ? "range" : args.cycle;
-    ctx.side = args.side;
-    without_nul(args.markerset, "markerset");
-    const auto ta = trial_from(a_in);
-    const auto tb = trial_from(b_in);
-    json doc;
-    {
-        py::gil_scoped_release nogil;
-        RecordingOptions ro_a = ro, ro_b = ro;
-        if (args.range_a) {
-            ro_a.range = parse_frame_range(*args.range_a, "range_a");
-            ro_b.range = parse_frame_range(*args.range_b, "range_b");
-        }
-        const MarkerSet ms = load_markerset(args.markerset);
-        const Recording a = prepare_recording(*ta, ms, ro_a);
-        const Recording b = prepare_recording(*tb, ms, ro_b);
-        const Comparison cmp = compare_recordings(a, b, co);
-        doc = summary_json(a, b, cmp, ctx);
-        if (args.output) {
-            std::unique_lock<std::mutex> lock(plot_mutex, std::defer_lock);
-            if (args.plots) lock.lock();
-            write_compare_outputs(*args.output, a, b, cmp, ctx, args.plots);
-        }
-    }
-    return to_python(doc);
-}
-
-// compare_sets' arguments: `gaitcmp compare A... --vs B...`'s options. None: not given.
-struct SetsArgs {
-    std::string model;
+// The curves compared and what shapes them, common to compare and compare_sets: `--model` and the
+// options of the paper's angles, of Plug-in Gait (static trials, settings) and the normative data.
+// None: not given (the CLI's defaults then, and an option given where it would change nothing is
+// refused).
+struct CurveArgs {
+    std::string model = "paper";
     std::optional<std::string> markerset, convention;
     std::optional<int> max_gap;
     std::optional<double> lowpass;
-    std::string side, events;
-    py::object static_a, static_b;
+    py::object static_a = py::none(), static_b = py::none();
     std::vector<std::string> settings;
     bool flat_foot = false;
     std::optional<std::string> normative;
-    std::string normative_speed;
-    double alpha = 0.05;
-    std::string spm_unit;
-    std::optional<std::string> output;
-    bool plots = false;
+    std::string normative_speed = "Free";
 };
+
+// check_forms' checks of the curves: what the model chosen cannot take is refused (ValueError).
+void check_curve_args(const CurveArgs& c) {
+    refuse_options_of_other_models(c.model, c.markerset, c.convention, c.max_gap, c.lowpass);
+    const bool has_static = !c.static_a.is_none() || !c.static_b.is_none();
+    if ((has_static || c.flat_foot || !c.settings.empty()) && c.model != "pig")
+        throw py::value_error("static_a, static_b, flat_foot and settings apply to model='pig' (Plug-in Gait from the markers)");
+    if (c.flat_foot && !has_static)
+        throw py::value_error("flat_foot: is an option of the static calibration: give static_a or static_b");
+    if (c.normative && c.model == "paper")
+        throw py::value_error("normative data are Plug-in Gait curves: use model='pig' or model='file'");
+    if (std::find(kNormativeSpeeds.begin(), kNormativeSpeeds.end(), c.normative_speed) == kNormativeSpeeds.end())
+        throw py::value_error("normative_speed must be one of VerySlow, Slow, Free, Fast, VeryFast, not '" + c.normative_speed + "'");
+    if (c.markerset) without_nul(*c.markerset, "markerset");
+    if (c.normative) without_nul(*c.normative, "normative");
+}
+
+// The recordings' options and the report's names of the curves.
+void set_curves(const CurveArgs& c, RecordingOptions& ro, ReportContext& ctx) {
+    ro.model = c.model == "pig" ? AngleModel::Pig : c.model == "file" ? AngleModel::File : AngleModel::Paper;
+    ro.angles = angle_options(c.convention.value_or("interior"), c.max_gap.value_or(10), c.lowpass);
+    ro.pig.max_gap_frames = c.model == "pig" ? c.max_gap.value_or(0) : 0;  // none unless given, as Vicon's model
+    ctx.markerset = c.model == "paper" ? c.markerset.value_or("paper") : c.model;
+    ctx.convention = c.model == "paper" ? c.convention.value_or("interior") : "clinical";
+    ctx.model = c.model;
+}
 
 // The trials of one condition: a non-empty sequence of Trial objects or paths (a lone path is a
 // TypeError, not a condition of one trial per character).
@@ -295,20 +267,19 @@ std::vector<std::shared_ptr<const Trial>> condition_trials(const py::object& tri
     return out;
 }
 
-// The checks of check_forms for the sets form: what the model chosen cannot take is refused.
-void check_sets_args(const SetsArgs& args) {
-    refuse_options_of_other_models(args.model, args.markerset, args.convention, args.max_gap, args.lowpass);
-    const bool has_static = !args.static_a.is_none() || !args.static_b.is_none();
-    if ((has_static || args.flat_foot || !args.settings.empty()) && args.model != "pig")
-        throw py::value_error("static_a, static_b, flat_foot and settings apply to model='pig' (Plug-in Gait from the markers)");
-    if (args.flat_foot && !has_static)
-        throw py::value_error("flat_foot: is an option of the static calibration: give static_a or static_b");
-    if (args.normative && args.model == "paper")
-        throw py::value_error("normative data are Plug-in Gait curves: use model='pig' or model='file'");
-    if (!(args.alpha > 0.0 && args.alpha < 0.5))
-        throw py::value_error(fmt::format("alpha {} is not an error rate above 0 and below 0.5", args.alpha));
-    if (std::find(kNormativeSpeeds.begin(), kNormativeSpeeds.end(), args.normative_speed) == kNormativeSpeeds.end())
-        throw py::value_error("normative_speed must be one of VerySlow, Slow, Free, Fast, VeryFast, not '" + args.normative_speed + "'");
+// Everything a comparison reads, read with the GIL held: the trials of each condition and the
+// static trials.
+struct ComparisonInputs {
+    std::vector<std::shared_ptr<const Trial>> a, b;
+    std::shared_ptr<const Trial> static_a, static_b;
+};
+
+ComparisonInputs read_inputs(std::vector<std::shared_ptr<const Trial>> a, std::vector<std::shared_ptr<const Trial>> b,
+                             const CurveArgs& c) {
+    ComparisonInputs in{std::move(a), std::move(b), nullptr, nullptr};
+    if (!c.static_a.is_none()) in.static_a = trial_from(c.static_a);
+    if (!c.static_b.is_none()) in.static_b = trial_from(c.static_b);
+    return in;
 }
 
 // A condition's trials as recordings, each with its subject under model 'pig' (condition_subject);
@@ -333,66 +304,114 @@ std::vector<std::string> sources(const std::vector<std::shared_ptr<const Trial>>
     return out;
 }
 
-py::object compare_sets_fn(const py::object& a_in, const py::object& b_in, const SetsArgs& args) {
-    check_sets_args(args);
-    const auto a_trials = condition_trials(a_in, "a"), b_trials = condition_trials(b_in, "b");
-    const std::vector<std::string> a_files = sources(a_trials), b_files = sources(b_trials);
-    for (const auto& [files, condition] : {std::pair{&a_files, "A"}, std::pair{&b_files, "B"}})
-        if (const auto twice = repeated_trial(*files))
-            throw py::value_error(repeated_trial_problem((*files)[twice->first], (*files)[twice->second], condition));
-    std::shared_ptr<const Trial> static_a, static_b;
-    if (!args.static_a.is_none()) static_a = trial_from(args.static_a);
-    if (!args.static_b.is_none()) static_b = trial_from(args.static_b);
-    if (args.markerset) without_nul(*args.markerset, "markerset");
-    if (args.normative) without_nul(*args.normative, "normative");
+// The run_compare of the CLI, without the GIL: the warnings of the steps before the comparison (in
+// the CLI's order: the settings, the normative file, a trial in both conditions, the static trials)
+// go first into the summary's, and output=DIR gets the CLI's folder.
+json run_comparison(const ComparisonInputs& in, const CurveArgs& c, RecordingOptions ro_a, RecordingOptions ro_b, CompareOptions co,
+                    const ReportContext& ctx, bool sets, const std::optional<std::string>& output, bool plots) {
+    std::vector<std::string> warnings = unused_setting_warnings(c.settings);
+    if (c.normative) {
+        auto norm = std::make_shared<NormativeData>(
+            load_normative(resolve_normative(*c.normative, normative_search_dirs()).string(), c.normative_speed));
+        for (const auto& w : norm->warnings) warnings.push_back(norm->file + ": " + w);
+        co.normative = std::move(norm);
+    }
+    if (sets)
+        for (const auto& fa : sources(in.a))
+            for (const auto& fb : sources(in.b))
+                if (same_file(fa, fb)) warnings.push_back(fa + ": " + trial_in_both_conditions(fb));
+    const MarkerSet ms = load_markerset(c.markerset.value_or("paper"));
+    const auto a = condition_recordings(in.a, ms, ro_a, ConditionSubject{in.static_a.get(), c.settings, c.flat_foot}, warnings);
+    const auto b = condition_recordings(in.b, ms, ro_b, ConditionSubject{in.static_b.get(), c.settings, c.flat_foot}, warnings);
+    Comparison cmp = sets ? compare_conditions(a, b, co) : compare_recordings(a[0], b[0], co);
+    cmp.warnings.insert(cmp.warnings.begin(), warnings.begin(), warnings.end());
+    const Conditions conditions(a, b);
+    json doc = summary_json(conditions, cmp, ctx);
+    if (output) {
+        std::unique_lock<std::mutex> lock(plot_mutex, std::defer_lock);
+        if (plots) lock.lock();
+        write_compare_outputs(*output, conditions, cmp, ctx, plots);
+    }
+    return doc;
+}
 
+// compare's own arguments (besides the curves').
+struct CompareArgs {
+    std::string side, cycle, time, events;
+    std::optional<std::string> range_a, range_b;
+    py::object table_frames;
+    std::optional<std::string> output;  // write the compare outputs into this folder
+    bool plots = false;
+};
+
+py::object compare_fn(const py::object& a_in, const py::object& b_in, const CurveArgs& curves, const CompareArgs& args) {
+    check_curve_args(curves);
+    CompareOptions co;
+    co.time = one_of<TimeMode>("time", args.time, {{"scale", TimeMode::Scale}, {"normalize", TimeMode::Normalize}});
+    ReportContext ctx;
+    ctx.table_frames = table_frames_of(args.table_frames, co);
+    if (sides_of(args.side).size() == 1) co.only_side = args.side == "left" ? Side::Left : Side::Right;
+    if (args.range_a.has_value() != args.range_b.has_value()) throw py::value_error("range_a and range_b go together");
+    RecordingOptions ro;
+    set_curves(curves, ro, ctx);
+    ro.events = event_options(args.events, std::nullopt);
+    ro.cycle = parse_cycle_choice(args.cycle);
+    ro.only_side = co.only_side;
+    ctx.command_line = "gaitcmp.compare (Python)";
+    ctx.cycle = args.range_a ? "range" : args.cycle;
+    ctx.side = args.side;
+    RecordingOptions ro_a = ro, ro_b = ro;
+    if (args.range_a) {
+        ro_a.range = parse_frame_range(*args.range_a, "range_a");
+        ro_b.range = parse_frame_range(*args.range_b, "range_b");
+    }
+    const ComparisonInputs in = read_inputs({trial_from(a_in)}, {trial_from(b_in)}, curves);
+    json doc;
+    {
+        py::gil_scoped_release nogil;
+        doc = run_comparison(in, curves, ro_a, ro_b, co, ctx, false, args.output, args.plots);
+    }
+    return to_python(doc);
+}
+
+// compare_sets' own arguments (besides the curves').
+struct SetsArgs {
+    std::string side, events;
+    double alpha = 0.05;
+    std::string spm_unit;
+    std::optional<std::string> output;
+    bool plots = false;
+};
+
+py::object compare_sets_fn(const py::object& a_in, const py::object& b_in, const CurveArgs& curves, const SetsArgs& args) {
+    check_curve_args(curves);
+    if (!(args.alpha > 0.0 && args.alpha < 0.5))
+        throw py::value_error(fmt::format("alpha {} is not an error rate above 0 and below 0.5", args.alpha));
     CompareOptions co;
     co.time = TimeMode::Normalize;
     if (sides_of(args.side).size() == 1) co.only_side = args.side == "left" ? Side::Left : Side::Right;
     co.spm_alpha = args.alpha;
     co.spm_unit = one_of<SpmUnit>("spm_unit", args.spm_unit, {{"cycle", SpmUnit::Cycle}, {"trial", SpmUnit::Trial}});
     RecordingOptions ro;
-    ro.model = args.model == "pig" ? AngleModel::Pig : args.model == "file" ? AngleModel::File : AngleModel::Paper;
-    ro.angles = angle_options(args.convention.value_or("interior"), args.max_gap.value_or(10), args.lowpass);
-    ro.pig.max_gap_frames = args.model == "pig" ? args.max_gap.value_or(0) : 0;  // none unless given, as Vicon's model
+    ReportContext ctx;
+    set_curves(curves, ro, ctx);
     ro.events = event_options(args.events, std::nullopt);
     ro.cycle = CycleChoice(CycleChoice::Kind::All);
     ro.only_side = co.only_side;
-    ReportContext ctx;
     ctx.command_line = "gaitcmp.compare_sets (Python)";
-    ctx.markerset = args.model == "paper" ? args.markerset.value_or("paper") : args.model;
-    ctx.convention = args.model == "paper" ? args.convention.value_or("interior") : "clinical";
     ctx.cycle = "all";
     ctx.side = args.side;
     ctx.table_frames = "every:" + std::to_string(co.table_every_frames);
-    ctx.model = args.model;
+    const ComparisonInputs in = read_inputs(condition_trials(a_in, "a"), condition_trials(b_in, "b"), curves);
+    for (const auto& [trials, condition] : {std::pair{&in.a, "A"}, std::pair{&in.b, "B"}}) {
+        const std::vector<std::string> files = sources(*trials);
+        if (const auto twice = repeated_trial(files))
+            throw py::value_error(repeated_trial_problem(files[twice->first], files[twice->second], condition));
+    }
     json doc;
     {
         py::gil_scoped_release nogil;
-        // In the CLI's order: the settings, the normative file, a trial in both conditions, the static trials.
-        std::vector<std::string> warnings = unused_setting_warnings(args.settings);
-        if (args.normative) {
-            auto norm = std::make_shared<NormativeData>(
-                load_normative(resolve_normative(*args.normative, normative_search_dirs()).string(), args.normative_speed));
-            for (const auto& w : norm->warnings) warnings.push_back(norm->file + ": " + w);
-            co.normative = std::move(norm);
-        }
-        for (const auto& fa : a_files)
-            for (const auto& fb : b_files)
-                if (same_file(fa, fb)) warnings.push_back(fa + ": " + trial_in_both_conditions(fb));
-        const MarkerSet ms = load_markerset(args.markerset.value_or("paper"));
-        const auto a = condition_recordings(a_trials, ms, ro, ConditionSubject{static_a.get(), args.settings, args.flat_foot}, warnings);
-        const auto b = condition_recordings(b_trials, ms, ro, ConditionSubject{static_b.get(), args.settings, args.flat_foot}, warnings);
-        Comparison cmp = compare_conditions(a, b, co);
-        // The warnings of the steps before the comparison come first, as in the CLI's summary.
-        cmp.warnings.insert(cmp.warnings.begin(), warnings.begin(), warnings.end());
-        const Conditions in(a, b);
-        doc = summary_json(in, cmp, ctx);
-        if (args.output) {
-            std::unique_lock<std::mutex> lock(plot_mutex, std::defer_lock);
-            if (args.plots) lock.lock();
-            write_compare_outputs(*args.output, in, cmp, ctx, args.plots);
-        }
+        doc = run_comparison(in, curves, ro, ro, co, ctx, true, args.output, args.plots);
     }
     return to_python(doc);
 }
@@ -418,40 +437,53 @@ void bind_analysis(py::module_& m) {
     m.def("cycles", &cycles_fn, py::arg("trial_or_path"), py::arg("source") = "auto", py::arg("method") = py::none(),
           py::arg("cycle") = "all", py::arg("side") = "both",
           "Gait cycles with their spatio-temporal parameters: the document of `gaitcmp cycles --json`");
-    m.def("compare", [](const py::object& a, const py::object& b, const std::string& markerset, const std::string& convention,
+    // The curves' keyword arguments, common to compare and compare_sets.
+    m.def("compare", [](const py::object& a, const py::object& b, const std::string& model, std::optional<std::string> markerset,
+                        std::optional<std::string> convention, std::optional<int> max_gap, std::optional<double> lowpass,
+                        const py::object& static_a, const py::object& static_b, const std::vector<std::string>& settings,
+                        bool flat_foot, std::optional<std::string> normative, const std::string& normative_speed,
                         const std::string& side, const py::object& cycle, std::optional<std::string> range_a,
                         std::optional<std::string> range_b, const std::string& time, const py::object& table_frames,
-                        const std::string& events, int max_gap, std::optional<double> lowpass, const py::object& output, bool plots) {
+                        const std::string& events, const py::object& output, bool plots) {
         std::optional<std::string> out;
         if (!output.is_none()) out = path_text(output);
-        return compare_fn(a, b, CompareArgs{markerset, convention, side, cycle_choice(cycle), time, events, range_a, range_b, table_frames,
-                                            max_gap, lowpass, out, plots});
-    }, py::arg("a"), py::arg("b"), py::kw_only(), py::arg("markerset") = "paper", py::arg("convention") = "interior",
+        return compare_fn(a, b,
+                          CurveArgs{model, markerset, convention, max_gap, lowpass, static_a, static_b, settings, flat_foot, normative,
+                                    normative_speed},
+                          CompareArgs{side, cycle_choice(cycle), time, events, range_a, range_b, table_frames, out, plots});
+    }, py::arg("a"), py::arg("b"), py::kw_only(), py::arg("model") = "paper", py::arg("markerset") = py::none(),
+          py::arg("convention") = py::none(), py::arg("max_gap") = py::none(), py::arg("lowpass") = py::none(),
+          py::arg("static_a") = py::none(), py::arg("static_b") = py::none(), py::arg("settings") = std::vector<std::string>{},
+          py::arg("flat_foot") = false, py::arg("normative") = py::none(), py::arg("normative_speed") = "Free",
           py::arg("side") = "both", py::arg("cycle") = "middle", py::arg("range_a") = py::none(), py::arg("range_b") = py::none(),
-          py::arg("time") = "scale", py::arg("table_frames") = 30, py::arg("events") = "auto", py::arg("max_gap") = 10,
-          py::arg("lowpass") = py::none(), py::arg("output") = py::none(), py::arg("plots") = false,
-          "The comparison of two recordings: the summary.json document of `gaitcmp compare`. output=DIR also writes\n"
-          "the outputs of `gaitcmp compare -o DIR` (summary.json, differences.csv, tables, report.html; figures with plots=True).");
+          py::arg("time") = "scale", py::arg("table_frames") = 30, py::arg("events") = "auto",
+          py::arg("output") = py::none(), py::arg("plots") = false,
+          "The comparison of two recordings: the summary.json document of `gaitcmp compare`. model paper (default: the\n"
+          "paper's angles of markerset, convention, max_gap, lowpass), pig (Plug-in Gait; static_a/static_b, settings,\n"
+          "flat_foot and max_gap as --static-a/--static-b, --set, --flat-foot, --max-gap) or file; normative= (pig, file)\n"
+          "a file or a name such as 'schwartz2008'. output=DIR also writes the outputs of `gaitcmp compare -o DIR`\n"
+          "(summary.json, differences.csv, tables, report.html; figures with plots=True).");
     m.def("compare_sets", [](const py::object& a, const py::object& b, const std::string& model, std::optional<std::string> markerset,
                              std::optional<std::string> convention, std::optional<int> max_gap, std::optional<double> lowpass,
-                             const std::string& side, const std::string& events, const py::object& static_a, const py::object& static_b,
-                             const std::vector<std::string>& settings, bool flat_foot, std::optional<std::string> normative,
-                             const std::string& normative_speed, double alpha, const std::string& spm_unit, const py::object& output,
-                             bool plots) {
+                             const py::object& static_a, const py::object& static_b, const std::vector<std::string>& settings,
+                             bool flat_foot, std::optional<std::string> normative, const std::string& normative_speed,
+                             const std::string& side, const std::string& events, double alpha, const std::string& spm_unit,
+                             const py::object& output, bool plots) {
         std::optional<std::string> out;
         if (!output.is_none()) out = path_text(output);
-        return compare_sets_fn(a, b, SetsArgs{model, markerset, convention, max_gap, lowpass, side, events, static_a, static_b, settings,
-                                              flat_foot, normative, normative_speed, alpha, spm_unit, out, plots});
+        return compare_sets_fn(a, b,
+                               CurveArgs{model, markerset, convention, max_gap, lowpass, static_a, static_b, settings, flat_foot,
+                                         normative, normative_speed},
+                               SetsArgs{side, events, alpha, spm_unit, out, plots});
     }, py::arg("a"), py::arg("b"), py::kw_only(), py::arg("model") = "paper", py::arg("markerset") = py::none(),
-          py::arg("convention") = py::none(), py::arg("max_gap") = py::none(), py::arg("lowpass") = py::none(), py::arg("side") = "both",
-          py::arg("events") = "auto", py::arg("static_a") = py::none(), py::arg("static_b") = py::none(),
-          py::arg("settings") = std::vector<std::string>{}, py::arg("flat_foot") = false, py::arg("normative") = py::none(),
-          py::arg("normative_speed") = "Free", py::arg("alpha") = 0.05, py::arg("spm_unit") = "cycle", py::arg("output") = py::none(),
-          py::arg("plots") = false,
+          py::arg("convention") = py::none(), py::arg("max_gap") = py::none(), py::arg("lowpass") = py::none(),
+          py::arg("static_a") = py::none(), py::arg("static_b") = py::none(), py::arg("settings") = std::vector<std::string>{},
+          py::arg("flat_foot") = false, py::arg("normative") = py::none(), py::arg("normative_speed") = "Free",
+          py::arg("side") = "both", py::arg("events") = "auto", py::arg("alpha") = 0.05, py::arg("spm_unit") = "cycle",
+          py::arg("output") = py::none(), py::arg("plots") = false,
           "Two sets of trials (a, b: lists of trials or paths): the summary.json document of `gaitcmp compare A1 A2 ... --vs\n"
-          "B1 ...`, every complete cycle pooled per condition, SPM{t} per variable, with normative= (a file, or a name such as\n"
-          "'schwartz2008') the GPS. model paper|pig|file; static_a/static_b, settings, flat_foot and max_gap as the CLI's\n"
-          "--static-a/--static-b, --set, --flat-foot and --max-gap. output=DIR also writes the CLI's output folder.");
+          "B1 ...`, every complete cycle pooled per condition, SPM{t} per variable (alpha, spm_unit cycle|trial), with\n"
+          "normative= the GPS. The curves' arguments as compare's. output=DIR also writes the CLI's output folder.");
 }
 
 }  // namespace gaitcmp::python

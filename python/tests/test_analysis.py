@@ -129,11 +129,22 @@ def test_cycles_of_a_synthetic_walk_match_its_truth(tmp_path):
      ["--markerset", "pig-sagittal", "--convention", "clinical", "--time", "normalize", "--cycle", "all"]),
     ({"markerset": "pig-sagittal", "side": "left", "table_frames": [0, 10, 20]},
      ["--markerset", "pig-sagittal", "--side", "left", "--table-frames", "0,10,20"]),
+    ({"model": "file", "normative": "NORMATIVE", "normative_speed": "Slow"},
+     ["--model", "file", "--normative", "NORMATIVE", "--normative-speed", "Slow"]),
+    ({"model": "pig", "settings": ["MarkerDiameter=16", "Bodymass=60"], "max_gap": 3, "cycle": "first"},
+     ["--model", "pig", "--set", "MarkerDiameter=16", "--set", "Bodymass=60", "--max-gap", "3", "--cycle", "first"]),
+    ({"model": "pig", "static_b": "STATIC", "flat_foot": True, "time": "normalize"},
+     ["--model", "pig", "--static-b", "STATIC", "--flat-foot", "--time", "normalize"]),
 ])
 @pytest.mark.usefixtures("command_line_terms")
 def test_compare_equals_cli_summary(shared, gaitcmp_bin, options, cli, tmp_path):
     a = shared / "c3d/pig/PiG_Motion-FlatFoot-Full.c3d"
     b = shared / "c3d/pig/PiG_Motion-FlatFoot-One.c3d"
+    # The normative data by file, so neither side depends on the folder it runs in.
+    files = {"NORMATIVE": str(shared / "normative" / "schwartz2008.json"),
+             "STATIC": str(shared / "c3d/pig/PiG_Calibration-FlatFoot-One.c3d")}
+    options = {k: files.get(v, v) if isinstance(v, str) else v for k, v in options.items()}
+    cli = [files.get(v, v) for v in cli]
     proc = run_cli(gaitcmp_bin, "compare", a, b, *cli, "--format", "json", "--no-plots", check=False)
     if proc.returncode != 0:
         with pytest.raises(gaitcmp.C3DError):
