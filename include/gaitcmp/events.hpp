@@ -88,13 +88,20 @@ struct DetectionOptions {
     // velocity threshold of Ghoussayni et al. 2004 (Gait & Posture 20:266: 50 mm/s). A heel that lands
     // softly stops on the floor first and only then sinks a few millimetres into the heel pad as the
     // body's weight comes onto it; the acceleration peak at the end of that sinking is not the contact.
-    // A heel not yet seen descending since Zeni's frame has stopped only when it also moves forward
-    // slower than strike_heel_speed_mm_s: one that skims the floor late in swing has not landed.
+    // The heel has stopped only when it also moves forward slower than strike_heel_speed_mm_s (the
+    // sagittal speed Ghoussayni et al. threshold, not the vertical alone) and stands within
+    // strike_stop_above_lowest_mm of its lowest point: one that skims or hovers over the floor late
+    // in swing, moving forward or still well above its landing, has not landed.
     // These three heel speeds (strike_contact_mm_s, strike_heel_speed_mm_s, strike_stop_mm_s) were
     // set on strides of 0.85-1.3 s; for a side whose stride (the median interval of its strikes
     // before refinement) is longer or shorter, each is multiplied by the nearest of those strides
     // over its own (a heel comes down k times slower in a walk k times slower; docs/events.md).
     double strike_stop_mm_s = 50.0;
+    // The heel pad, about 18 mm thick, is compressed by about 35-40 % (6-7 mm) under the body's weight
+    // in walking (Wearing et al. 2009, Clin Biomech 24:397, fluoroscopy): a heel that stops more than
+    // this above its lowest point in the window is still in the air, not sinking into its pad (a
+    // slow swing's heel hovering 15 mm above the floor, falling and moving forward slowly).
+    double strike_stop_above_lowest_mm = 10.0;
     // A strike whose Zeni maximum lies before the first frame of a valid stretch (the recording began
     // mid-approach) is taken only when the heel is seen descending from that frame by more than the
     // hysteresis to a lowest point within this height of the side's stance level (5th percentile of

@@ -560,6 +560,7 @@ struct StrikeRefinement {
     double hysteresis_mm = 0, contact_mm = 0, heel_speed_mm_s = 0;
     bool by_acceleration = false;  // the heel's acceleration peak (else the contact band)
     double stop_mm_s = 0;          // the heel has stopped descending: it falls slower than this
+    double stop_above_lowest_mm = 0;  // ... within this height of its lowest point (strike_stop_above_lowest_mm)
     double tip_contact_mm = 0;     // a toe tip this close to its stance level is on the floor (0: not looked for)
 };
 
@@ -587,11 +588,10 @@ std::size_t lowest_heel(std::size_t p, const SideSignals& s, const StrikeRefinem
 std::size_t strike_by_acceleration(std::size_t p, std::size_t best, const SideSignals& s, const StrikeRefinement& r) {
     std::size_t peak = p;
     double top = -std::numeric_limits<double>::infinity();
-    bool descending = false;
     for (std::size_t f = p; f <= best; ++f) {
         if (s.heel_accel[f] > top) top = s.heel_accel[f], peak = f;
-        if (s.heel_fall[f] >= r.stop_mm_s) descending = true;
-        else if (descending || s.heel_speed[f] < r.heel_speed_mm_s) break;
+        const bool slow = s.heel_fall[f] < r.stop_mm_s && s.heel_speed[f] < r.heel_speed_mm_s;
+        if (slow && s.heel_height[f] - s.heel_height[best] <= r.stop_above_lowest_mm) break;
     }
     return peak;
 }
@@ -1020,10 +1020,10 @@ std::vector<std::size_t> side_strikes(const Trial& trial, const SideSignals& s, 
                                       std::vector<std::size_t>& cut) {
     if (!coordinate || !(o.strike_refine_window_s > 0)) return strikes;
     const double speed = heel_speed_scale(stride_s);
-    const StrikeRefinement r{static_cast<std::size_t>(std::round(o.strike_refine_window_s * trial.point_rate_hz)),
+    const StrikeRefinement r{static_cast<std::size_t>(std::round(o.strike_refine_window_s / speed * trial.point_rate_hz)),
                              o.strike_refine_hysteresis_mm, o.strike_contact_mm_s * speed / trial.point_rate_hz,
                              o.strike_heel_speed_mm_s * speed, o.strike_accel_cutoff_hz > 0, o.strike_stop_mm_s * speed,
-                             o.strike_toe_first ? o.off_clearance_mm : 0.0};
+                             o.strike_stop_above_lowest_mm, o.strike_toe_first ? o.off_clearance_mm : 0.0};
     const auto [abs_min, edge_drop] = peak_thresholds(coordinate, o);
     // The strike at a stretch's first frame needs the heel's own contact evidence (boundary_strikes):
     // a malleolus standing in for it keeps descending after the heel lands, until the foot is flat
@@ -1056,7 +1056,7 @@ std::vector<std::size_t> side_offs(const Trial& trial, const SideSignals& s, boo
     auto offs = event_peaks(trial, s.off, s.ok, abs_min, edge_drop, o);
     if (!coordinate || !(o.off_refine_window_s > 0)) return offs;
     const OffRefinement r{static_cast<std::size_t>(std::round(o.off_refine_window_s * stride_s * trial.point_rate_hz)),
-                          static_cast<std::size_t>(std::round(0.3 * trial.point_rate_hz)), o.off_toe_rise_mm_s,
+                          static_cast<std::size_t>(std::round(0.3 * trial.point_rate_hz)), o.off_toe_rise_mm_s * heel_speed_scale(stride_s),
                           o.off_clearance_mm, o.off_extrapolate_lift};
     std::vector<std::size_t> refined;
     for (std::size_t p : offs) {

@@ -127,6 +127,38 @@ TEST(SynthEvents, ExtrapolatedFootOffsMatchTheGeneratorsContacts) {
     expect_contacts_match(GaitEventType::FootOff, o, {-1, 1, 2, true});
 }
 
+// Typical varied walks (variation 1: speed, cycle and amplitudes varied, 0.5 mm marker noise) at
+// 1.0 m/s (strides about 1.3 s, 20 seeds) and at 0.6 m/s (about 2.2 s, 8 seeds, slower than the
+// strides the detector was set on). There the heel comes down slowly, hovering 10-20 mm over the
+// floor while it creeps forward, and noise made it look "stopped" at Zeni's frame: one strike in
+// four walks at 1.0 m/s came 11-21 frames early, and most at 0.6 m/s 17-21 (the heel is stopped
+// only when it is also slow forward and near its landing, DetectionOptions::strike_stop_above_lowest_mm).
+// Now every strike is within 3 % of the cycle of the generator's contact (measured: -3..+1 frames
+// at 1.0 m/s, -6..+1 at 0.6 m/s) and every foot off 0-4 % late (0..+5, +1..+8: a slow toe takes
+// longer to rise the clearance above the floor; docs/events.md).
+TEST(SynthEvents, TypicalVariedWalksAtNormalAndSlowSpeedsKeepTheirEvents) {
+    for (const auto& [speed, seeds] : {std::pair{1.0, 20u}, std::pair{0.6, 8u}}) {
+        for (unsigned seed = 1; seed <= seeds; ++seed) {
+            const Walk w{seed, 1.0, speed, 1.75, -1.0};
+            SynthOptions o;
+            o.seed = w.seed;
+            o.cycles = 6;
+            o.variation = w.variation;
+            o.speed_m_s = w.speed_m_s;
+            const double cycle_frames = synthesize_gait(o).cycle_duration_s * o.rate_hz;
+            int checked = 0;
+            for (int e : errors(w, GaitEventType::FootStrike, {}, checked))
+                EXPECT_LE(std::abs(e), 0.03 * cycle_frames) << describe(w) << ": strike error " << e;
+            EXPECT_GE(checked, 8) << describe(w);
+            for (int e : errors(w, GaitEventType::FootOff, {}, checked)) {
+                EXPECT_GE(e, 0) << describe(w) << ": foot off error " << e;
+                EXPECT_LE(e, 0.04 * cycle_frames) << describe(w) << ": foot off error " << e;
+            }
+            EXPECT_GE(checked, 8) << describe(w);
+        }
+    }
+}
+
 // The same walks on a treadmill: the markers are carried back at the walk's mean speed (the belt)
 // and turned to a heading of 135 deg, so there is no net progression (the detector falls back to
 // the pelvis's own axis) and the stance foot moves with the belt. Every contact within one frame,
