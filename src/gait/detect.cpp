@@ -1056,7 +1056,7 @@ std::vector<std::size_t> side_offs(const Trial& trial, const SideSignals& s, boo
     auto offs = event_peaks(trial, s.off, s.ok, abs_min, edge_drop, o);
     if (!coordinate || !(o.off_refine_window_s > 0)) return offs;
     const OffRefinement r{static_cast<std::size_t>(std::round(o.off_refine_window_s * stride_s * trial.point_rate_hz)),
-                          static_cast<std::size_t>(std::round(0.3 * trial.point_rate_hz)), o.off_toe_rise_mm_s * heel_speed_scale(stride_s),
+                          static_cast<std::size_t>(std::round(0.3 * trial.point_rate_hz)), o.off_toe_rise_mm_s,
                           o.off_clearance_mm, o.off_extrapolate_lift};
     std::vector<std::size_t> refined;
     for (std::size_t p : offs) {
