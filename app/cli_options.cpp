@@ -82,7 +82,7 @@ CLI::Validator subject_setting() {
 void add_marker_processing_options(CLI::App* cmd, int& max_gap_frames, double& lowpass_hz) {
     cmd->add_option("--max-gap", max_gap_frames, "Fill marker gaps of at most this many frames by cubic spline (0: off); "
                                                  "with --model pig the default is 0 (as Vicon's model)")
-        ->check(CLI::Range(0, 100000))
+        ->check(CLI::Range(0, kMaxGapFramesLimit))
         ->capture_default_str();
     cmd->add_option("--lowpass", lowpass_hz, "Zero-lag 4th-order Butterworth low-pass of the markers at HZ (default off)")
         ->check(CLI::Validator(

@@ -29,7 +29,7 @@ void add_model(CLI::App& app) {
     cmd->add_flag("--flat-foot", o->flat_foot, "Static calibration with the flat-foot option");
     cmd->add_option("--max-gap", o->max_gap, "Fill the model's marker gaps of at most this many frames by cubic spline first "
                                              "(0: none, as Vicon's model)")
-        ->check(CLI::Range(0, 100000))
+        ->check(CLI::Range(0, kMaxGapFramesLimit))
         ->capture_default_str();
     cmd->add_option("--format", o->format, "json or csv")->check(CLI::IsMember({"json", "csv"}))->capture_default_str();
     writes_file(cmd->add_option("-o,--output", o->out, "Output file (default: stdout)"));

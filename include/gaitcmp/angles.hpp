@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "gaitcmp/filters.hpp"
 #include "gaitcmp/trial.hpp"
 
 namespace gaitcmp {
@@ -30,12 +31,20 @@ struct MarkerGapFill {
     std::string label;
     std::size_t frames_filled = 0;
     std::size_t gaps_filled = 0;
-    std::size_t gaps_left = 0;  // longer than max_gap_frames, or at a trial end
+    std::size_t gaps_left = 0;  // longer than max_gap_frames, at a trial end, or without context
+    GapFill reasons;            // why each gap left was (too_long, at_end, no_context, never_seen)
 };
 
 // The note every output carries about gap filling: "gap filling: off", or the method, the limit and
 // the frames filled per marker (the angles' and the Plug-in Gait model's --max-gap).
 std::string gap_fill_note(int max_gap_frames, const std::vector<MarkerGapFill>& gap_fill);
+// Why the gaps of `gap_fill` that were not filled stayed so: "3 longer than 10 frames, 1 at a trial
+// end, 128 with fewer than 2 valid samples next to them on a side, 1 marker never seen".
+std::string unfilled_gap_reasons(int max_gap_frames, const std::vector<MarkerGapFill>& gap_fill);
+// The warning for `left` gaps not filled: "5 marker gaps could not be filled (REASONS); their frames
+// have no OUTPUT" ("angle", "output"), or "... (gap filling is off) ..." with max_gap_frames 0.
+std::string unfilled_gaps_warning(std::size_t left, int max_gap_frames, const std::vector<MarkerGapFill>& gap_fill,
+                                  std::string_view output);
 
 // Angle curves of one trial: names x frames, NaN where an angle is not defined (a marker invalid).
 struct JointAngles {

@@ -28,7 +28,11 @@ void filtfilt(const Biquad& section, std::span<double> samples);
 struct GapFill {
     std::size_t frames_filled = 0;
     std::size_t gaps_filled = 0;
-    std::size_t gaps_left = 0;  // gaps longer than the limit, at a trial end, or without context
+    std::size_t gaps_left = 0;  // gaps not filled, the sum of the four below:
+    std::size_t too_long = 0;    // longer than the limit
+    std::size_t at_end = 0;      // at a trial end (nothing on one side to interpolate from)
+    std::size_t no_context = 0;  // fewer than 2 valid samples next to it on a side
+    std::size_t never_seen = 0;  // the marker has no valid sample at all
 };
 
 // Fills invalid runs of at most max_gap_frames frames between valid samples of one marker
@@ -36,6 +40,8 @@ struct GapFill {
 // (boost::math::interpolators::makima) through up to 8 valid samples on each side. Runs at the ends
 // of the trial, longer runs and runs with fewer than 2 valid samples on a side stay invalid.
 GapFill fill_gaps(std::span<float> xyz, std::span<std::uint8_t> valid, int max_gap_frames);
+// The largest max_gap_frames the command line and the Python module take (--max-gap, max_gap=).
+inline constexpr int kMaxGapFramesLimit = 100000;
 
 // Low-pass filters each coordinate of a marker over each run of valid samples separately (an
 // invalid sample is never read). Runs shorter than 4 samples are left as they are.

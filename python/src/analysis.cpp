@@ -70,8 +70,7 @@ AngleOptions angle_options(const std::string& convention, int max_gap, std::opti
     AngleOptions ao;
     ao.convention = one_of<Convention>("convention", convention,
                                        {{"interior", Convention::Interior}, {"clinical", Convention::Clinical}});
-    if (max_gap < 0) throw py::value_error("max_gap must be >= 0");
-    ao.max_gap_frames = max_gap;
+    ao.max_gap_frames = checked_max_gap(max_gap);
     if (lowpass_hz) {
         if (!(*lowpass_hz > 0)) throw py::value_error("lowpass must be a positive frequency in Hz");
         ao.lowpass_hz = lowpass_hz;

@@ -50,6 +50,10 @@ std::string path_text(const py::handle& path);
 // `text` itself, or ValueError naming `what` when it holds a NUL character (a file name given as str).
 const std::string& without_nul(const std::string& text, const char* what);
 
+// max_gap (frames of a marker gap filled), checked as the CLI's --max-gap: 0 to kMaxGapFramesLimit,
+// else ValueError.
+int checked_max_gap(int max_gap);
+
 // gaitcmp.forceplates(trial) with the default options (Trial.forceplates).
 py::object forceplates_of(const py::object& trial);
 

@@ -4,6 +4,7 @@
 #include "common.hpp"
 #include "gaitcmp/c3d.hpp"
 #include "gaitcmp/export.hpp"
+#include "gaitcmp/filters.hpp"
 
 namespace gaitcmp::python {
 
@@ -60,6 +61,12 @@ std::string path_text(const py::handle& path) {
     const py::object os = py::module_::import("os");
     const std::string bytes = os.attr("fsencode")(os.attr("fspath")(path)).cast<std::string>();
     return without_nul(bytes, "the path");
+}
+
+int checked_max_gap(int max_gap) {
+    if (max_gap < 0 || max_gap > kMaxGapFramesLimit)
+        throw py::value_error("max_gap must be 0 to " + std::to_string(kMaxGapFramesLimit) + " frames, not " + std::to_string(max_gap));
+    return max_gap;
 }
 
 const std::string& without_nul(const std::string& text, const char* what) {

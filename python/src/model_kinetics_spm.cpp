@@ -67,8 +67,7 @@ py::dict output_arrays(const PigResult& r) {
 
 // The steps of `gaitcmp model` (run_pig), and its document (model_json) with arrays for outputs.
 py::object model_fn(const py::object& dynamic, const py::object& static_trial, std::optional<std::string> vsk,
-                    const std::vector<std::string>& settings, bool flat_foot, int max_gap) {
-    if (max_gap < 0) throw py::value_error("max_gap must be >= 0");
+                    const std::vector<std::string>& settings, bool flat_foot, std::optional<int> max_gap) {
     if (flat_foot && static_trial.is_none())
         throw py::value_error("flat_foot: is an option of the static calibration: give static");
     const auto t = trial_from(dynamic);
@@ -79,7 +78,7 @@ py::object model_fn(const py::object& dynamic, const py::object& static_trial, s
     if (vsk) in.vsk = without_nul(*vsk, "subject");
     in.settings = settings;
     in.options.flat_foot = flat_foot;
-    in.options.max_gap_frames = max_gap;
+    in.options.max_gap_frames = checked_max_gap(max_gap.value_or(0));
     PigRun run;
     std::string doc;
     {
@@ -130,7 +129,7 @@ void bind_model_kinetics_spm(py::module_& m) {
           "Force plates: the document of `gaitcmp forceplates --format json`, with force, moment, cop and free_moment as\n"
           "numpy arrays (samples x 3, unrounded, NaN where undefined). cop_threshold: N; zero=False: no ZERO baseline.");
     m.def("model", &model_fn, py::arg("trial_or_path"), py::kw_only(), py::arg("static") = py::none(), py::arg("subject") = py::none(),
-          py::arg("settings") = std::vector<std::string>{}, py::arg("flat_foot") = false, py::arg("max_gap") = 0,
+          py::arg("settings") = std::vector<std::string>{}, py::arg("flat_foot") = false, py::arg("max_gap") = py::none(),
           "Plug-in Gait kinematics: the document of `gaitcmp model --format json` with each output as a numpy array\n"
           "(frames x 3, NaN where invalid, unrounded). static: calibration trial or path; subject: .vsk path;\n"
           "settings: ['NAME=VALUE', ...] (like --set); max_gap: fill the model's marker gaps of at most this many\n"

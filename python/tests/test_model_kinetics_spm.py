@@ -111,8 +111,10 @@ def test_model_max_gap_equals_cli(shared, gaitcmp_bin):
     cli = cli_json(gaitcmp_bin, "model", dyn, "--max-gap", "3", "--format", "json")
     assert doc["max_gap"] == cli["max_gap"] == 3
     assert doc["gap_fill"] == cli["gap_fill"] and len(doc["gap_fill"]) == 14  # every marker the model read
-    with pytest.raises(ValueError, match="max_gap must be >= 0"):
-        gaitcmp.model(dyn, max_gap=-1)
+    for bad in (-1, 100001):  # the CLI's --max-gap range
+        with pytest.raises(ValueError, match=f"max_gap must be 0 to 100000 frames, not {bad}"):
+            gaitcmp.model(dyn, max_gap=bad)
+    assert gaitcmp.model(dyn, max_gap=None)["max_gap"] == 0
 
 
 def test_model_messages_name_keyword_arguments(shared):

@@ -107,6 +107,7 @@ public:
             gf.frames_filled = g.frames_filled;
             gf.gaps_filled = g.gaps_filled;
             gf.gaps_left = g.gaps_left;
+            gf.reasons = g;
         }
         if (lowpass) lowpass_marker(o.xyz, o.valid, *lowpass);
         data_[m] = {o.xyz.data(), o.valid.data()};
@@ -167,10 +168,33 @@ void add_processing_notes(JointAngles& out, const AngleOptions& options, bool lo
                                               "{} Hz cutoff per pass, applied to the markers",
                                               *options.lowpass_hz)
                                 : std::string("low-pass: off (as in the paper)"));
-    if (left > 0) out.warnings.push_back(fmt::format("{} marker gaps were too long (or at a trial end) to fill; their frames have no angle", left));
+    if (left > 0) out.warnings.push_back(unfilled_gaps_warning(left, options.max_gap_frames, out.gap_fill, "angle"));
 }
 
 }  // namespace
+
+std::string unfilled_gap_reasons(int max_gap_frames, const std::vector<MarkerGapFill>& gap_fill) {
+    GapFill sum;
+    for (const auto& g : gap_fill) {
+        sum.too_long += g.reasons.too_long;
+        sum.at_end += g.reasons.at_end;
+        sum.no_context += g.reasons.no_context;
+        sum.never_seen += g.reasons.never_seen;
+    }
+    std::vector<std::string> parts;
+    if (sum.too_long) parts.push_back(fmt::format("{} longer than {} frame{}", sum.too_long, max_gap_frames, max_gap_frames == 1 ? "" : "s"));
+    if (sum.at_end) parts.push_back(fmt::format("{} at a trial end", sum.at_end));
+    if (sum.no_context) parts.push_back(fmt::format("{} with fewer than 2 valid samples next to {} on a side", sum.no_context,
+                                                    sum.no_context == 1 ? "it" : "them"));
+    if (sum.never_seen) parts.push_back(fmt::format("{} marker{} never seen", sum.never_seen, sum.never_seen == 1 ? "" : "s"));
+    return fmt::format("{}", fmt::join(parts, ", "));
+}
+
+std::string unfilled_gaps_warning(std::size_t left, int max_gap_frames, const std::vector<MarkerGapFill>& gap_fill, std::string_view output) {
+    const std::string gaps = fmt::format("{} marker gap{}", left, left == 1 ? "" : "s");
+    if (max_gap_frames <= 0) return fmt::format("{} (gap filling is off); their frames have no {}", gaps, output);
+    return fmt::format("{} could not be filled ({}); their frames have no {}", gaps, unfilled_gap_reasons(max_gap_frames, gap_fill), output);
+}
 
 std::string gap_fill_note(int max_gap_frames, const std::vector<MarkerGapFill>& gap_fill) {
     if (max_gap_frames <= 0) return "gap filling: off";

@@ -70,6 +70,7 @@ GapFill fill_gaps(std::span<float> xyz, std::span<std::uint8_t> valid, int max_g
         const std::size_t len = g1 - g0;
         if (g0 == 0 || g1 == n || max_gap_frames <= 0 || len > static_cast<std::size_t>(max_gap_frames)) {
             ++r.gaps_left;
+            ++(g0 == 0 && g1 == n ? r.never_seen : g0 == 0 || g1 == n ? r.at_end : r.too_long);
             continue;
         }
         // Contiguous valid context on each side (the samples of earlier filled gaps count as valid).
@@ -78,6 +79,7 @@ GapFill fill_gaps(std::span<float> xyz, std::span<std::uint8_t> valid, int max_g
         while (after < kContext && g1 + after < n && valid[g1 + after]) ++after;
         if (before < 2 || after < 2) {
             ++r.gaps_left;
+            ++r.no_context;
             continue;
         }
         for (int axis = 0; axis < 3; ++axis) {

@@ -321,15 +321,14 @@ void fill_marker_gaps(Markers& m, std::size_t frames, int max_gap, FilledMarkers
             report.frames_filled = g.frames_filled;
             report.gaps_filled = g.gaps_filled;
             report.gaps_left = g.gaps_left;
+            report.reasons = g;
             left += g.gaps_left;
             in.xyz = copy.xyz.data();
             in.valid = copy.valid.data();
         }
         r.gap_fill.push_back(std::move(report));
     });
-    if (left > 0)
-        r.warnings.push_back(fmt::format("{} gaps of the model's markers were longer than {} frames (or at a trial end) and "
-                                         "stay unfilled; their frames have no output", left, max_gap));
+    if (left > 0) r.warnings.push_back("the model's markers: " + unfilled_gaps_warning(left, max_gap, r.gap_fill, "output"));
 }
 
 // One foot's static offsets at frame f, (plantar flexion, rotation) in radians, or nothing where its

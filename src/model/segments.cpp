@@ -69,11 +69,12 @@ std::string measurements_problem(const Missing& missing) {
         const std::string& name = missing.items[0].first;
         return fmt::format("subject measurement {}{} is missing (give it in the PROCESSING group, {})", name,
                            missing.items[0].second.empty() ? "" : " (" + missing.items[0].second + ")",
-                           in_user_terms(fmt::format("a .vsk file or --set {}=VALUE", name),
+                           in_user_terms(fmt::format("a .vsk file or --set {}=VALUE: gaitcmp model --subject, --set; compare "
+                                                     "--model pig --set", name),
                                          fmt::format("a .vsk file or settings=['{}=VALUE'] (gaitcmp.model's subject= and settings=)", name)));
     }
     return fmt::format("subject measurements {} are missing (give them in the PROCESSING group, {})", missing.list(),
-                       in_user_terms("a .vsk file or --set NAME=VALUE",
+                       in_user_terms("a .vsk file or --set NAME=VALUE: gaitcmp model --subject, --set; compare --model pig --set",
                                      "a .vsk file or settings=['NAME=VALUE'] (gaitcmp.model's subject= and settings=)"));
 }
 

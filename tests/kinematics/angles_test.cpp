@@ -110,6 +110,35 @@ TEST(Angles, ShortGapIsFilledBySplineAndCounted) {
     EXPECT_TRUE(std::isnan(compute_joint_angles(t, ms, o).values_deg[0][32]));
 }
 
+// Each gap left unfilled is counted with its reason, and the warning says them: a gap longer than
+// the limit, one at a trial end, one between single valid samples (a spline needs two on each side),
+// and a marker never seen.
+TEST(Filters, AGapLeftUnfilledIsCountedWithItsReason) {
+    auto fill = [](const std::string& pattern, int max_gap) {  // '.' valid, 'x' invalid, one frame each
+        std::vector<float> xyz(3 * pattern.size(), 1.0f);
+        std::vector<std::uint8_t> valid;
+        for (char c : pattern) valid.push_back(c == '.');
+        return fill_gaps(xyz, valid, max_gap);
+    };
+    const GapFill g = fill("xx...xxxxxx...x.x...xx..", 4);
+    EXPECT_EQ(g.gaps_filled, 1u);  // the last "xx": two valid samples on each side
+    EXPECT_EQ(g.at_end, 1u);
+    EXPECT_EQ(g.too_long, 1u);
+    EXPECT_EQ(g.no_context, 2u);  // the two single frames around ".x.": one valid sample on a side
+    EXPECT_EQ(g.gaps_left, 4u);
+    EXPECT_EQ(fill("xxxxxx", 4).never_seen, 1u);
+    MarkerGapFill m;
+    m.gaps_left = g.gaps_left;
+    m.reasons = g;
+    MarkerGapFill unseen;
+    unseen.gaps_left = 1;
+    unseen.reasons = fill("xxxxxx", 4);
+    EXPECT_EQ(unfilled_gaps_warning(5, 4, {m, unseen}, "angle"),
+              "5 marker gaps could not be filled (1 longer than 4 frames, 1 at a trial end, 2 with fewer than 2 valid samples next "
+              "to them on a side, 1 marker never seen); their frames have no angle");
+    EXPECT_EQ(unfilled_gaps_warning(1, 0, {m}, "output"), "1 marker gap (gap filling is off); their frames have no output");
+}
+
 TEST(Filters, ButterworthKeepsDcAndHalvesPowerAtCutoffEachPass) {
     const double fs = 100, fc = 6;
     const Biquad q = butterworth_lowpass(fc, fs);

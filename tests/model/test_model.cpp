@@ -559,7 +559,7 @@ TEST(PigAnalytic, MarkerGapsUpToMaxGapAreFilledAndTheOutputsStayNearVicons) {
     EXPECT_FALSE(none.find("LKneeAngles")->valid[97]);
     EXPECT_FALSE(none.find("RPelvisAngles")->valid[152]);
     EXPECT_TRUE(std::any_of(none.warnings.begin(), none.warnings.end(), [](const std::string& w) {
-        return w.find("4 gaps of the model's markers were longer than 5 frames") != std::string::npos;
+        return w == "the model's markers: 4 marker gaps could not be filled (4 longer than 5 frames); their frames have no output";
     })) << ::testing::PrintToString(none.warnings);
     const PigResult off = pig_dynamic(t, subject_of(t, 16.0));
     EXPECT_TRUE(off.gap_fill.empty());
