@@ -450,6 +450,7 @@ Comparison compare_recordings(const Recording& a, const Recording& b, const Comp
     const Recording* pa[] = {&a};
     const Recording* pb[] = {&b};
     Comparison cmp = compare_sets(pa, pb, options);
+    warn_incomplete_cycles(cmp, false);
     if (options.normative) add_gps(cmp);
     return cmp;
 }

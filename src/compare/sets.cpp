@@ -177,10 +177,8 @@ void add_gps(Comparison& cmp) {
     cmp.gps = std::move(g);
 }
 
-// One warning per cycle left out of SPM (and the GPS, with normative data) for a gap in some
-// variables' curves, naming its file, frames and variables, in the order the files and variables
-// come.
-void warn_incomplete_cycles(Comparison& cmp) {
+// In the order the files and variables come (compare_internal.hpp).
+void warn_incomplete_cycles(Comparison& cmp, bool sets) {
     struct Gap {
         const IncompleteCycle* cycle;
         std::vector<std::string> variables;
@@ -203,11 +201,14 @@ void warn_incomplete_cycles(Comparison& cmp) {
         const CycleRange& r = g.cycle->range;
         const std::string frames = g.fewest_missing == g.most_missing ? std::to_string(g.most_missing)
                                                                       : fmt::format("{}-{}", g.fewest_missing, g.most_missing);
-        cmp.warnings.push_back(fmt::format("{}: the {} cycle of frames {}-{} has {} frame(s) without a value in {}: {} that cycle "
-                                           "out of {} (the mean curves keep its other frames)",
-                                           g.cycle->file, side_word(r.side), r.start_frame, r.end_frame, frames,
-                                           fmt::join(g.variables, ", "), tests,
-                                           g.variables.size() == 1 ? "that variable" : "these variables"));
+        const char* which = g.variables.size() == 1 ? "that variable" : "these variables";
+        const std::string consequence =
+            sets ? fmt::format("{} that cycle out of {} (the mean curves keep its other frames)", tests, which)
+                 : fmt::format("the differences and metrics of {} leave those frames out{}", which,
+                               cmp.options.normative ? ", and the GPS that cycle" : "");
+        cmp.warnings.push_back(fmt::format("{}: the {} cycle of frames {}-{} has {} frame(s) without a value in {}: {}", g.cycle->file,
+                                           side_word(r.side), r.start_frame, r.end_frame, frames, fmt::join(g.variables, ", "),
+                                           consequence));
     }
 }
 
@@ -236,7 +237,7 @@ Comparison compare_conditions(std::span<const Recording> a, std::span<const Reco
         if (jc.spm)
             for (const auto& w : jc.spm->warnings) cmp.warnings.push_back(jc.name + ": " + w);
     }
-    warn_incomplete_cycles(cmp);
+    warn_incomplete_cycles(cmp, true);
     add_gps(cmp);
     return cmp;
 }

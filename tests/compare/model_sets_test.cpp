@@ -385,6 +385,16 @@ TEST(CompareSets, MaxGapFillsTheModelsMarkersWhenGiven) {
     EXPECT_TRUE(said) << summary["recordings"].dump();
     const json before = json::parse(read_text(tmp / "off" / "summary.json"));
     EXPECT_NE(before["recordings"][1]["notes"].dump().find("gap filling: off (as Vicon's model)"), std::string::npos);
+    // Two recordings: the differences leave the frames out, and that is said too.
+    const RunResult two = gaitcmp_compare(fmt::format("{} {} --model pig --set MarkerDiameter=16 --cycle first --no-plots --format json",
+                                                      q(tmp / "gap.c3d"), q(full)));
+    ASSERT_EQ(two.status, 0) << two.err;
+    const std::string warned = "gap.c3d: the left cycle of frames 344-473 has 6 frame(s) without a value in LHipAngles.X, LHipAngles.Y, "
+                             "LHipAngles.Z, LKneeAngles.X";
+    EXPECT_NE(two.err.find(warned), std::string::npos) << two.err;
+    EXPECT_NE(two.err.find("LFootProgressAngles.Z: the differences and metrics of these variables leave those frames out\n"),
+              std::string::npos) << two.err;
+    EXPECT_NE(json::parse(two.out)["warnings"].dump().find(warned), std::string::npos);
 }
 
 TEST(CompareSets, BadInputsFailCleanly) {
