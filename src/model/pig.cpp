@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <deque>
+#include <limits>
 #include <numbers>
 #include <optional>
 
@@ -88,6 +89,63 @@ void warn_implausible_angles(const SubjectMeasurements& used, std::vector<std::s
                                            "if it is in degrees, give {:.6f}",
                                            name, m->value, m->source, m->value * kDeg, m->value / kDeg));
     }
+}
+
+// The median over the frames of the distance between two markers (mm), or NaN when no frame has both.
+double median_distance(const MarkerInput& a, const MarkerInput& b, std::size_t frames) {
+    std::vector<double> d;
+    Vec3 pa, pb;
+    for (std::size_t f = 0; f < frames; ++f)
+        if (a.get(f, pa) && b.get(f, pb)) d.push_back((pa - pb).norm());
+    if (d.empty()) return std::nan("");
+    std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
+    return d[d.size() / 2];
+}
+
+// A length far from what the markers show is most likely a typo (centimetres for millimetres, a
+// digit too many): said, since the model runs with it and gives angles without meaning. The
+// inter-ASIS distance against the LASI-RASI marker distance (Nexus measures it so; the shared
+// trials' values are 1.00-1.12 of it), the leg length (ASIS to medial malleolus) against the
+// ASI-KNE-ANK marker path (0.92-1.01 on them): outside 0.5-1.5 and 0.7-1.3 of those. A marker
+// diameter above 40 mm is no motion-capture marker (they are 4-25 mm).
+void warn_implausible_lengths(const SubjectMeasurements& used, const Markers& m, std::size_t frames,
+                              std::vector<std::string>& warnings) {
+    auto check = [&](const char* name, double markers_mm, double low, double high, const char* what) {
+        const Measurement* v = used.find(name);
+        if (!v || !(v->value > 0) || !std::isfinite(markers_mm)) return;
+        const double ratio = v->value / markers_mm;
+        if (ratio >= low && ratio <= high) return;
+        warnings.push_back(fmt::format("{} is {:g} mm (from {}), {:.2f} times the {} ({:.0f} mm): check its value and unit (mm)",
+                                       name, v->value, v->source, ratio, what, markers_mm));
+    };
+    check("InterAsisDistance", median_distance(m.lasi, m.rasi, frames), 0.5, 1.5, "LASI-RASI marker distance");
+    for (int side = 0; side < 2; ++side) {
+        const LimbMarkers& l = m.limb[side];
+        const double path = median_distance(side == 0 ? m.lasi : m.rasi, l.kne, frames) + median_distance(l.kne, l.ank, frames);
+        check(side == 0 ? "LLegLength" : "RLegLength", path, 0.7, 1.3, side == 0 ? "LASI-LKNE-LANK marker path" : "RASI-RKNE-RANK marker path");
+    }
+    if (const Measurement* d = used.find("MarkerDiameter"); d && d->value > 40.0)
+        warnings.push_back(fmt::format("MarkerDiameter is {:g} mm (from {}): motion-capture markers are 4-25 mm; check its value and "
+                                       "unit (mm)", d->value, d->source));
+}
+
+// A static calibration is a standing trial: a pelvis that travels (a walking trial given as the
+// static) makes the offsets an average over moving feet. Said when the ASIS midpoint's horizontal
+// range exceeds 100 mm (the shared static trials: 15 mm at most; a walk: metres).
+void warn_moving_static(const Markers& m, std::size_t frames, const Vec3& up, std::vector<std::string>& warnings) {
+    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo, l, r;
+    for (std::size_t f = 0; f < frames; ++f) {
+        if (!m.lasi.get(f, l) || !m.rasi.get(f, r)) continue;
+        const Vec3 mid = 0.5 * (l + r);
+        const Vec3 flat = mid - mid.dot(up) * up;
+        lo = lo.cwiseMin(flat);
+        hi = hi.cwiseMax(flat);
+    }
+    if (!(hi - lo).allFinite()) return;
+    const double travel = (hi - lo).norm();
+    if (travel > 100.0)
+        warnings.push_back(fmt::format("the pelvis travels {:.0f} mm over the static trial: a static calibration is a standing "
+                                       "trial, and its offsets average every frame, moving ones too", travel));
 }
 
 // Frames whose markers are there but whose knee or ankle centre has no chord solution lose that
@@ -392,6 +450,7 @@ void pig_dynamic(const Trial& trial, const SubjectMeasurements& subject, PigResu
     const ModelParams p = resolve_params(subject, r.subject, trial.source, true, has_iad ? 0.0 : mean_asis_distance(m, n));
     if (!has_iad) r.warnings.push_back("no InterAsisDistance: measured as the mean LASI-RASI distance of this trial");
     warn_implausible_angles(r.subject, r.warnings);
+    warn_implausible_lengths(r.subject, m, n, r.warnings);
     progression(trial, m, n, r);
     const Axes lab = lab_axes(r);
     const double mm_per_unit = trial.mm_per_point_unit();
@@ -434,7 +493,9 @@ PigStatic pig_static(const Trial& trial, const SubjectMeasurements& subject, con
         }
     out.subject = used;
     warn_implausible_angles(used, out.warnings);
+    warn_implausible_lengths(used, m, n, out.warnings);
     const Vec3 up = lab_vertical(m, n).unit();
+    warn_moving_static(m, n, up, out.warnings);
     double sum_plant[2] = {0, 0}, sum_rot[2] = {0, 0};
     std::size_t count[2] = {0, 0};
     SegmentFrame s;

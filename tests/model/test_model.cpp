@@ -727,6 +727,36 @@ TEST(PigSubject, ASettingTheModelDoesNotUseIsWarnedAbout) {
 // The thigh and shank rotation offsets and the tibial torsion are read like every measurement (0
 // when absent, as in the shared PiG trials), echoed with their source, and change the knee (the
 // values' effect is checked against Vicon on sample09 above).
+// A length far from what the markers show is most likely a typo: said, with the markers' figure.
+// The shared motion trials' own values warn nothing, nor does their static trial; a walking trial
+// given as the static is said to travel.
+TEST(PigSubject, ImplausibleLengthsAndAWalkingStaticAreWarnedAbout) {
+    GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-Full.c3d");
+    const Trial t = read_c3d(path);
+    auto has = [](const std::vector<std::string>& warnings, const std::string& part) {
+        return std::any_of(warnings.begin(), warnings.end(), [&](const std::string& w) { return w.find(part) != std::string::npos; });
+    };
+    for (const char* motion : {"pig/PiG_Motion-FlatFoot-Full.c3d", "pig/PiG_Motion-FlatFoot-One.c3d", "pig/PiG_Motion3_FF.c3d",
+                               "pig/PiG_Motion3_noFF.c3d", "pig/PiG_Motion3_FF_N18.c3d"}) {
+        const Trial m = read_c3d(shared(motion));
+        const PigResult plain = pig_dynamic(m, measurements_from_processing(m));
+        EXPECT_FALSE(has(plain.warnings, "check its value and unit")) << motion << ::testing::PrintToString(plain.warnings);
+    }
+    const PigStatic standing = pig_static(read_c3d(shared("pig/PiG_Calibration3_FF.c3d")), measurements_from_processing(t));
+    EXPECT_FALSE(has(standing.warnings, "check its value") || has(standing.warnings, "travels")) << ::testing::PrintToString(standing.warnings);
+    SubjectMeasurements typos = subject_of(t, 500.0);
+    apply_setting(typos, "InterAsisDistance=5000");
+    apply_setting(typos, "LLegLength=80");  // centimetres
+    const PigResult r = pig_dynamic(t, typos);
+    EXPECT_TRUE(has(r.warnings, "InterAsisDistance is 5000 mm (from --set), 25.01 times the LASI-RASI marker distance (200 mm)"))
+        << ::testing::PrintToString(r.warnings);
+    EXPECT_TRUE(has(r.warnings, "LLegLength is 80 mm (from --set), 0.09 times the LASI-LKNE-LANK marker path"));
+    EXPECT_FALSE(has(r.warnings, "RLegLength is"));
+    EXPECT_TRUE(has(r.warnings, "MarkerDiameter is 500 mm (from test): motion-capture markers are 4-25 mm"));
+    const PigStatic walking = pig_static(t, subject_of(t, 16.0));
+    EXPECT_TRUE(has(walking.warnings, "the pelvis travels 3638 mm over the static trial")) << ::testing::PrintToString(walking.warnings);
+}
+
 TEST(PigSubject, RotationOffsetsAreReadAndEchoedWithTheirSource) {
     GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-One.c3d");
     const Trial t = read_c3d(path);
