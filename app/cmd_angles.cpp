@@ -35,7 +35,9 @@ void add_angles(CLI::App& app) {
                     "values; see gaitcmp model) or file (model outputs stored in the C3D, e.g. Vicon's)")
         ->check(CLI::IsMember({"paper", "pig", "file"}))
         ->capture_default_str();
-    writes_file(cmd->add_option("--plot", o->plot, "Draw the whole-trial curves to OUT.png, OUT.svg or OUT.pdf"));
+    writes_file(cmd->add_option("--plot", o->plot, "Draw the whole-trial curves to OUT.png, OUT.svg or OUT.pdf"))
+        ->check(CLI::Validator([](std::string& v) { return is_figure_path(v) ? std::string() : std::string("must end in .png, .svg or .pdf"); },
+                               "OUT.png|.svg|.pdf"));
     writes_file(cmd->add_option("--write-c3d", o->write_c3d, "Write the trial with each angle as a point (x = angle, y = z = 0)"));
     cmd->callback([o, cmd] {
         refuse_angle_options_of_other_models(*cmd, o->model);

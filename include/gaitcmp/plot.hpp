@@ -57,6 +57,8 @@ struct Figure {
 // Renders to `path` (.png, .svg or .pdf). Throws gaitcmp::Error when the extension is unknown, the
 // PLplot driver is missing, or the file cannot be written.
 void render_figure(const Figure& figure, const std::filesystem::path& path);
+// Whether a figure can be written at `path`: its extension is .png, .svg or .pdf (either case).
+bool is_figure_path(const std::filesystem::path& path);
 
 struct JointAngles;
 // The whole-trial angle curves as the paper's Fig. 2: one panel per joint (hip, knee, ankle), left

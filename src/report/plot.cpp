@@ -226,13 +226,19 @@ void draw_panel(plstream& pls, const Panel& p) {
     if (p.legend) draw_legend(pls, p, L);
 }
 
-// The PLplot cairo device of a figure file's extension (.png, .svg, .pdf, either case).
-std::string cairo_device(const std::filesystem::path& path) {
+// The PLplot cairo device of a figure file's extension (.png, .svg, .pdf, either case), or "".
+std::string device_of(const std::filesystem::path& path) {
     const std::string ext = path.extension().string();
     if (ext == ".png" || ext == ".PNG") return "pngcairo";
     if (ext == ".svg" || ext == ".SVG") return "svgcairo";
     if (ext == ".pdf" || ext == ".PDF") return "pdfcairo";
-    throw Error(path.string(), "unknown figure format (use .png, .svg or .pdf)");
+    return "";
+}
+
+std::string cairo_device(const std::filesystem::path& path) {
+    std::string dev = device_of(path);
+    if (dev.empty()) throw Error(path.string(), "unknown figure format (use .png, .svg or .pdf)");
+    return dev;
 }
 
 // Draws every panel of `fig` with device `dev` into the file `into`, closed on return (the
@@ -263,6 +269,8 @@ void draw_figure(const Figure& fig, const std::string& dev, const std::filesyste
 }
 
 }  // namespace
+
+bool is_figure_path(const std::filesystem::path& path) { return !device_of(path).empty(); }
 
 void render_figure(const Figure& fig, const std::filesystem::path& path) {
     const std::string ext = path.extension().string();

@@ -58,9 +58,10 @@ TEST(AnglesCli, PlotWritesDecodablePngAndSvg) {
     EXPECT_EQ(r.status, 2);
     EXPECT_EQ(r.err, "gaitcmp: error: " + nowhere.string() + ": cannot create file for writing: No such file or directory\n");
     EXPECT_FALSE(std::filesystem::exists(dir / "d.csv"));
-    // An unknown figure type is refused before anything is written.
+    // An unknown figure type is a bad command line (status 1), refused before anything is read or written.
     r = run(bin + " angles " + shell_quote(c3d) + " --plot " + shell_quote((dir / "x.bmp").string()));
-    EXPECT_NE(r.status, 0);
+    EXPECT_EQ(r.status, 1) << r.err;
+    EXPECT_NE(r.err.find("gaitcmp angles: --plot: must end in .png, .svg or .pdf"), std::string::npos) << r.err;
     EXPECT_FALSE(std::filesystem::exists(dir / "x.bmp"));
 }
 
