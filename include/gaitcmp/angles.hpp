@@ -26,13 +26,9 @@ struct AngleOptions {
     std::optional<double> lowpass_hz;  // zero-lag 4th-order Butterworth; off by default (as the paper)
 };
 
-// Gap filling of one marker used by the angles.
-struct MarkerGapFill {
+// Gap filling of one marker the angles (or the Plug-in Gait model) read: fill_gaps' counts.
+struct MarkerGapFill : GapFill {
     std::string label;
-    std::size_t frames_filled = 0;
-    std::size_t gaps_filled = 0;
-    std::size_t gaps_left = 0;  // longer than max_gap_frames, at a trial end, or without context
-    GapFill reasons;            // why each gap left was (too_long, at_end, no_context, never_seen)
 };
 
 // The note every output carries about gap filling: "gap filling: off", or the method, the limit and

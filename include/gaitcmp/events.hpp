@@ -58,7 +58,8 @@ struct DetectionOptions {
     // Coordinate method: the heel is most anterior a little before it lands (it is still moving
     // forward relative to the pelvis until its speed falls to the walking speed), so the foot strike
     // is searched between Zeni's peak and the heel's first lowest point within this window after it
-    // (0 disables the refinement; see strike_accel_cutoff_hz for the frame taken).
+    // (0 disables the refinement; see strike_accel_cutoff_hz for the frame taken). For strides
+    // outside 0.85-1.3 s it scales as the heel's speeds below do, inversely (a slower heel takes longer).
     double strike_refine_window_s = 0.2;
     // The heel has stopped descending once it is this far above its lowest point (above marker noise).
     double strike_refine_hysteresis_mm = 3.0;
@@ -98,9 +99,10 @@ struct DetectionOptions {
     // over its own (a heel comes down k times slower in a walk k times slower; docs/events.md).
     double strike_stop_mm_s = 50.0;
     // The heel pad, about 18 mm thick, is compressed by about 35-40 % (6-7 mm) under the body's weight
-    // in walking (Wearing et al. 2009, Clin Biomech 24:397, fluoroscopy): a heel that stops more than
-    // this above its lowest point in the window is still in the air, not sinking into its pad (a
-    // slow swing's heel hovering 15 mm above the floor, falling and moving forward slowly).
+    // in walking (Wearing et al. 2009, Clin Biomech 24:397, fluoroscopy); with the 3 mm above marker
+    // noise that a lowest point needs (strike_refine_hysteresis_mm), a heel sinking into its pad
+    // stands at most about 10 mm above its lowest point. One that is "stopped" higher than this is
+    // still in the air (a slow swing's heel hovering over the floor, falling and moving forward slowly).
     double strike_stop_above_lowest_mm = 10.0;
     // A strike whose Zeni maximum lies before the first frame of a valid stretch (the recording began
     // mid-approach) is taken only when the heel is seen descending from that frame by more than the

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <vector>
 
 namespace gaitcmp {
 
@@ -40,6 +41,15 @@ struct GapFill {
 // (boost::math::interpolators::makima) through up to 8 valid samples on each side. Runs at the ends
 // of the trial, longer runs and runs with fewer than 2 valid samples on a side stay invalid.
 GapFill fill_gaps(std::span<float> xyz, std::span<std::uint8_t> valid, int max_gap_frames);
+// A marker's samples copied, with their gaps filled (fill_gaps), and what was filled: for code that
+// reads a trial it must not change (the angles, the Plug-in Gait model).
+struct FilledSamples {
+    std::vector<float> xyz;
+    std::vector<std::uint8_t> valid;
+    GapFill fill;
+};
+FilledSamples filled_copy(std::span<const float> xyz, std::span<const std::uint8_t> valid, int max_gap_frames);
+
 // The largest max_gap_frames the command line and the Python module take (--max-gap, max_gap=).
 inline constexpr int kMaxGapFramesLimit = 100000;
 

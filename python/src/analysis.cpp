@@ -7,9 +7,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <mutex>
 #include <optional>
+#include <system_error>
 #include <type_traits>
 
 #include "common.hpp"
@@ -281,6 +283,21 @@ ComparisonInputs read_inputs(std::vector<std::shared_ptr<const Trial>> a, std::v
     return in;
 }
 
+// One trial given twice: the same object, or two read from one existing file (same_file, through a
+// link too). Trials made in memory (gaitcmp.synth: source "synth") that are different objects are
+// different trials, whatever their source says.
+bool same_trial(const std::shared_ptr<const Trial>& a, const std::shared_ptr<const Trial>& b) {
+    if (a == b) return true;
+    std::error_code ec;
+    return std::filesystem::is_regular_file(a->source, ec) && std::filesystem::is_regular_file(b->source, ec) &&
+           same_file(a->source, b->source);
+}
+
+// The warning-once rule of the CLI's EarlyWarnings: a warning already said is not said again.
+void add_once(std::vector<std::string>& warnings, std::string w) {
+    if (std::find(warnings.begin(), warnings.end(), w) == warnings.end()) warnings.push_back(std::move(w));
+}
+
 // A condition's trials as recordings, each with its subject under model 'pig' (condition_subject);
 // the static trial's warnings go once into `warnings`.
 std::vector<Recording> condition_recordings(const std::vector<std::shared_ptr<const Trial>>& trials, const MarkerSet& ms,
@@ -289,36 +306,30 @@ std::vector<Recording> condition_recordings(const std::vector<std::shared_ptr<co
     for (const auto& t : trials) {
         std::vector<std::string> said;
         ro.subject = condition_subject(*t, subject, said);
-        for (auto& w : said)
-            if (std::find(warnings.begin(), warnings.end(), w) == warnings.end()) warnings.push_back(std::move(w));
+        for (auto& w : said) add_once(warnings, std::move(w));
         out.push_back(prepare_recording(*t, ms, ro));
     }
     return out;
 }
 
-// Sources of the trials, for repeated_trial (a Trial read from a file has its path as source).
-std::vector<std::string> sources(const std::vector<std::shared_ptr<const Trial>>& trials) {
-    std::vector<std::string> out;
-    for (const auto& t : trials) out.push_back(t->source);
-    return out;
-}
 
 // The run_compare of the CLI, without the GIL: the warnings of the steps before the comparison (in
 // the CLI's order: the settings, the normative file, a trial in both conditions, the static trials)
 // go first into the summary's, and output=DIR gets the CLI's folder.
 json run_comparison(const ComparisonInputs& in, const CurveArgs& c, RecordingOptions ro_a, RecordingOptions ro_b, CompareOptions co,
                     const ReportContext& ctx, bool sets, const std::optional<std::string>& output, bool plots) {
-    std::vector<std::string> warnings = unused_setting_warnings(c.settings);
+    std::vector<std::string> warnings;
+    for (auto& w : unused_setting_warnings(c.settings)) add_once(warnings, std::move(w));
     if (c.normative) {
         auto norm = std::make_shared<NormativeData>(
             load_normative(resolve_normative(*c.normative, normative_search_dirs()).string(), c.normative_speed));
-        for (const auto& w : norm->warnings) warnings.push_back(norm->file + ": " + w);
+        for (const auto& w : norm->warnings) add_once(warnings, norm->file + ": " + w);
         co.normative = std::move(norm);
     }
     if (sets)
-        for (const auto& fa : sources(in.a))
-            for (const auto& fb : sources(in.b))
-                if (same_file(fa, fb)) warnings.push_back(fa + ": " + trial_in_both_conditions(fb));
+        for (const auto& ta : in.a)
+            for (const auto& tb : in.b)
+                if (same_trial(ta, tb)) add_once(warnings, ta->source + ": " + trial_in_both_conditions(tb->source));
     const MarkerSet ms = load_markerset(c.markerset.value_or("paper"));
     const auto a = condition_recordings(in.a, ms, ro_a, ConditionSubject{in.static_a.get(), c.settings, c.flat_foot}, warnings);
     const auto b = condition_recordings(in.b, ms, ro_b, ConditionSubject{in.static_b.get(), c.settings, c.flat_foot}, warnings);
@@ -364,7 +375,9 @@ py::object compare_fn(const py::object& a_in, const py::object& b_in, const Curv
         ro_a.range = parse_frame_range(*args.range_a, "range_a");
         ro_b.range = parse_frame_range(*args.range_b, "range_b");
     }
-    const ComparisonInputs in = read_inputs({trial_from(a_in)}, {trial_from(b_in)}, curves);
+    auto a = trial_from(a_in);  // A before B, as the CLI reads them (the first bad file is named)
+    auto b = trial_from(b_in);
+    const ComparisonInputs in = read_inputs({std::move(a)}, {std::move(b)}, curves);
     json doc;
     {
         py::gil_scoped_release nogil;
@@ -401,12 +414,14 @@ py::object compare_sets_fn(const py::object& a_in, const py::object& b_in, const
     ctx.cycle = "all";
     ctx.side = args.side;
     ctx.table_frames = "every:" + std::to_string(co.table_every_frames);
-    const ComparisonInputs in = read_inputs(condition_trials(a_in, "a"), condition_trials(b_in, "b"), curves);
-    for (const auto& [trials, condition] : {std::pair{&in.a, "A"}, std::pair{&in.b, "B"}}) {
-        const std::vector<std::string> files = sources(*trials);
-        if (const auto twice = repeated_trial(files))
-            throw py::value_error(repeated_trial_problem(files[twice->first], files[twice->second], condition));
-    }
+    auto a = condition_trials(a_in, "a");  // A before B, as the CLI reads them
+    auto b = condition_trials(b_in, "b");
+    const ComparisonInputs in = read_inputs(std::move(a), std::move(b), curves);
+    for (const auto& [trials, condition] : {std::pair{&in.a, "A"}, std::pair{&in.b, "B"}})
+        for (std::size_t i = 1; i < trials->size(); ++i)
+            for (std::size_t j = 0; j < i; ++j)
+                if (same_trial((*trials)[j], (*trials)[i]))
+                    throw py::value_error(repeated_trial_problem((*trials)[j]->source, (*trials)[i]->source, condition));
     json doc;
     {
         py::gil_scoped_release nogil;
@@ -415,28 +430,8 @@ py::object compare_sets_fn(const py::object& a_in, const py::object& b_in, const
     return to_python(doc);
 }
 
-}  // namespace
-
-void bind_analysis(py::module_& m) {
-    // The CSV cell writers of the CLI's tables, so Python code writing the same tables (examples/
-    // dask_batch.py) produces the same bytes.
-    m.def("csv_text", [](const std::string& s) { return text(csv_text(sanitize_utf8(s))); }, py::arg("text"),
-          "A CSV text cell as gaitcmp writes it: quoted when needed, ' before a leading = + - @ (formula injection)");
-    m.def("csv_number", [](double v) { return csv_number(v); }, py::arg("value"),
-          "A CSV number cell as gaitcmp writes it (9 significant digits; empty for NaN or infinity)");
-    m.def("angles", &angles_fn, py::arg("trial_or_path"), py::arg("markerset") = py::none(), py::arg("convention") = py::none(),
-          py::arg("max_gap") = py::none(), py::arg("lowpass") = py::none(), py::arg("model") = "paper",
-          "Joint angles: the document of `gaitcmp angles --format json` (angles: {NAME: [deg or None]}, ...);\n"
-          "model paper (the marker set's), pig (Plug-in Gait) or file (the model outputs stored in the trial).\n"
-          "markerset (default 'paper'), convention ('interior') and lowpass (off) apply to model='paper' only; max_gap\n"
-          "(frames of a marker gap filled by cubic spline) to 'paper' (default 10) and 'pig' (default 0, as Vicon's model).");
-    m.def("events", &events_fn, py::arg("trial_or_path"), py::arg("source") = "auto", py::arg("method") = py::none(),
-          "Foot strikes and foot offs: the document of `gaitcmp events --json`. method: coordinate (default) or velocity,\n"
-          "the kinematic detector (not with source='file')");
-    m.def("cycles", &cycles_fn, py::arg("trial_or_path"), py::arg("source") = "auto", py::arg("method") = py::none(),
-          py::arg("cycle") = "all", py::arg("side") = "both",
-          "Gait cycles with their spatio-temporal parameters: the document of `gaitcmp cycles --json`");
-    // The curves' keyword arguments, common to compare and compare_sets.
+// compare and compare_sets, with the curves' keyword arguments common to both.
+void bind_compare(py::module_& m) {
     m.def("compare", [](const py::object& a, const py::object& b, const std::string& model, std::optional<std::string> markerset,
                         std::optional<std::string> convention, std::optional<int> max_gap, std::optional<double> lowpass,
                         const py::object& static_a, const py::object& static_b, const std::vector<std::string>& settings,
@@ -483,6 +478,30 @@ void bind_analysis(py::module_& m) {
           "Two sets of trials (a, b: lists of trials or paths): the summary.json document of `gaitcmp compare A1 A2 ... --vs\n"
           "B1 ...`, every complete cycle pooled per condition, SPM{t} per variable (alpha, spm_unit cycle|trial), with\n"
           "normative= the GPS. The curves' arguments as compare's. output=DIR also writes the CLI's output folder.");
+}
+
+}  // namespace
+
+void bind_analysis(py::module_& m) {
+    // The CSV cell writers of the CLI's tables, so Python code writing the same tables (examples/
+    // dask_batch.py) produces the same bytes.
+    m.def("csv_text", [](const std::string& s) { return text(csv_text(sanitize_utf8(s))); }, py::arg("text"),
+          "A CSV text cell as gaitcmp writes it: quoted when needed, ' before a leading = + - @ (formula injection)");
+    m.def("csv_number", [](double v) { return csv_number(v); }, py::arg("value"),
+          "A CSV number cell as gaitcmp writes it (9 significant digits; empty for NaN or infinity)");
+    m.def("angles", &angles_fn, py::arg("trial_or_path"), py::arg("markerset") = py::none(), py::arg("convention") = py::none(),
+          py::arg("max_gap") = py::none(), py::arg("lowpass") = py::none(), py::arg("model") = "paper",
+          "Joint angles: the document of `gaitcmp angles --format json` (angles: {NAME: [deg or None]}, ...);\n"
+          "model paper (the marker set's), pig (Plug-in Gait) or file (the model outputs stored in the trial).\n"
+          "markerset (default 'paper'), convention ('interior') and lowpass (off) apply to model='paper' only; max_gap\n"
+          "(frames of a marker gap filled by cubic spline) to 'paper' (default 10) and 'pig' (default 0, as Vicon's model).");
+    m.def("events", &events_fn, py::arg("trial_or_path"), py::arg("source") = "auto", py::arg("method") = py::none(),
+          "Foot strikes and foot offs: the document of `gaitcmp events --json`. method: coordinate (default) or velocity,\n"
+          "the kinematic detector (not with source='file')");
+    m.def("cycles", &cycles_fn, py::arg("trial_or_path"), py::arg("source") = "auto", py::arg("method") = py::none(),
+          py::arg("cycle") = "all", py::arg("side") = "both",
+          "Gait cycles with their spatio-temporal parameters: the document of `gaitcmp cycles --json`");
+    bind_compare(m);
 }
 
 }  // namespace gaitcmp::python

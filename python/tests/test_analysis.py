@@ -249,3 +249,20 @@ def test_compare_sets_refuses_what_would_change_nothing(shared):
             gaitcmp.compare_sets([full], [one], **kwargs)
     with pytest.raises(gaitcmp.C3DError):
         gaitcmp.compare_sets([full], [shared / "no-such-file.c3d"])
+
+
+def test_compare_sets_tells_trials_made_in_memory_apart_and_reads_a_first(tmp_path):
+    # Synthetic trials all have the source "synth": different objects are different trials.
+    a = [gaitcmp.synth(seed=1, variation=1.0), gaitcmp.synth(seed=2, variation=1.0)]
+    b = [gaitcmp.synth(seed=3, variation=1.0)]
+    doc = gaitcmp.compare_sets(a, b)
+    assert not any("in both conditions" in w for w in doc["warnings"]), doc["warnings"]
+    assert len(doc["recordings"]) == 3
+    with pytest.raises(ValueError, match="given twice in condition A"):
+        gaitcmp.compare_sets([a[0], a[0]], b)  # the same object twice
+    # A is read before B, as the CLI reads them: the error names A's file.
+    for fn, args in ((gaitcmp.compare, (tmp_path / "a.c3d", tmp_path / "b.c3d")),
+                     (gaitcmp.compare_sets, ([tmp_path / "a.c3d"], [tmp_path / "b.c3d"]))):
+        with pytest.raises(gaitcmp.C3DError) as e:
+            fn(*args)
+        assert e.value.file.endswith("a.c3d"), e.value.file

@@ -579,10 +579,12 @@ std::size_t lowest_heel(std::size_t p, const SideSignals& s, const StrikeRefinem
 
 // Hreljac & Marshall 2000: the strike at the peak of the heel's upward acceleration, searched from
 // Zeni's frame p to the heel's lowest point `best`, ending early at the first frame where the heel
-// has stopped (Ghoussayni et al. 2004): it falls slower than `stop_mm_s` after falling faster since
-// p, or, not yet seen falling, it falls slower and also moves forward slower than
-// `heel_speed_mm_s`. A heel that skims the floor late in swing (ADemo1's, 4 mm above its landing
-// height for 50 ms at 1-3 m/s) has not stopped: the strike is the landing that follows. (A parabola
+// has stopped (Ghoussayni et al. 2004): it falls slower than `stop_mm_s`, moves forward slower than
+// `heel_speed_mm_s` and stands within `stop_above_lowest_mm` of its height at `best` (a heel sinking
+// into its pad after a soft landing, as sample09's). A heel that skims the floor late in swing
+// (ADemo1's, 4 mm above its landing height for 50 ms at 1-3 m/s), or hovers well above it falling
+// and creeping forward slowly (slow synthetic walks), has not stopped: the strike is the landing
+// that follows. (A parabola
 // through the peak and its neighbours puts the instant within half a frame of the peak, so rounding
 // it to the nearest frame gives the peak's frame.) p itself when no frame has an acceleration.
 std::size_t strike_by_acceleration(std::size_t p, std::size_t best, const SideSignals& s, const StrikeRefinement& r) {
@@ -1014,7 +1016,8 @@ double heel_speed_scale(double stride_s) {
 // A side's strikes from its `peaks` (strike_peaks), refined by the coordinate method. `cut`
 // receives the last frames of the stretches where a landing was cut off (landing_cut_off). The
 // heel's speed thresholds (strike_contact_mm_s, strike_heel_speed_mm_s, strike_stop_mm_s) are
-// scaled for the side's stride duration `stride_s` (median_stride_s) by heel_speed_scale.
+// scaled for the side's stride duration `stride_s` (median_stride_s) by heel_speed_scale, and the
+// window (strike_refine_window_s) by its inverse: a heel k times slower takes k times longer.
 std::vector<std::size_t> side_strikes(const Trial& trial, const SideSignals& s, std::vector<std::size_t> strikes,
                                       bool coordinate, const DetectionOptions& o, double stride_s, bool heel_is_ankle,
                                       std::vector<std::size_t>& cut) {

@@ -41,11 +41,6 @@ struct PointData {
     const std::uint8_t* valid = nullptr;
 };
 
-struct OwnedMarker {
-    std::vector<float> xyz;
-    std::vector<std::uint8_t> valid;
-};
-
 // The four endpoints of every angle, resolved before any work; nullopt for an angle one of whose
 // markers the file does not have (its reason in `missing`).
 using AngleEndpoints = std::array<ResolvedPoint, 4>;
@@ -100,15 +95,8 @@ public:
             data_[m] = {v.xyz.data(), v.valid.data()};
             return gf;
         }
-        OwnedMarker& o = owned_.emplace_back(
-            OwnedMarker{std::vector<float>(v.xyz.data(), v.xyz.data() + 3 * n_), std::vector<std::uint8_t>(v.valid.begin(), v.valid.end())});
-        if (has_gap) {
-            const GapFill g = fill_gaps(o.xyz, o.valid, options.max_gap_frames);
-            gf.frames_filled = g.frames_filled;
-            gf.gaps_filled = g.gaps_filled;
-            gf.gaps_left = g.gaps_left;
-            gf.reasons = g;
-        }
+        FilledSamples& o = owned_.emplace_back(filled_copy(std::span(v.xyz.data(), 3 * n_), v.valid, options.max_gap_frames));
+        static_cast<GapFill&>(gf) = o.fill;
         if (lowpass) lowpass_marker(o.xyz, o.valid, *lowpass);
         data_[m] = {o.xyz.data(), o.valid.data()};
         return gf;
@@ -116,7 +104,7 @@ public:
 
     PointData point(const ResolvedPoint& rp) {
         if (rp.markers.size() == 1) return data_[rp.markers[0]];
-        OwnedMarker& o = owned_.emplace_back(OwnedMarker{std::vector<float>(3 * n_, 0.0f), std::vector<std::uint8_t>(n_, 1)});
+        FilledSamples& o = owned_.emplace_back(FilledSamples{std::vector<float>(3 * n_, 0.0f), std::vector<std::uint8_t>(n_, 1), {}});
         const float w = 1.0f / static_cast<float>(rp.markers.size());
         for (std::size_t m : rp.markers) {
             const PointData d = data_[m];
@@ -131,7 +119,7 @@ public:
 private:
     std::size_t n_;
     std::vector<PointData> data_;
-    std::deque<OwnedMarker> owned_;  // a deque: the addresses handed out stay valid
+    std::deque<FilledSamples> owned_;  // a deque: the addresses handed out stay valid
 };
 
 // The paper's eq. 1 for every frame: 4 points in, one angle out, no allocation; memory-bound
@@ -176,10 +164,10 @@ void add_processing_notes(JointAngles& out, const AngleOptions& options, bool lo
 std::string unfilled_gap_reasons(int max_gap_frames, const std::vector<MarkerGapFill>& gap_fill) {
     GapFill sum;
     for (const auto& g : gap_fill) {
-        sum.too_long += g.reasons.too_long;
-        sum.at_end += g.reasons.at_end;
-        sum.no_context += g.reasons.no_context;
-        sum.never_seen += g.reasons.never_seen;
+        sum.too_long += g.too_long;
+        sum.at_end += g.at_end;
+        sum.no_context += g.no_context;
+        sum.never_seen += g.never_seen;
     }
     std::vector<std::string> parts;
     if (sum.too_long) parts.push_back(fmt::format("{} longer than {} frame{}", sum.too_long, max_gap_frames, max_gap_frames == 1 ? "" : "s"));
@@ -205,7 +193,8 @@ std::string gap_fill_note(int max_gap_frames, const std::vector<MarkerGapFill>& 
         left += g.gaps_left;
     }
     return fmt::format("gap filling: modified-Akima cubic spline (Boost.Math makima) over gaps of at most {} frames; "
-                       "frames filled per marker: {}; {} longer or end gaps left invalid",
+                       "frames filled per marker: {}; {} gaps left invalid (longer, at a trial end, or without 2 valid "
+                       "samples on a side)",
                        max_gap_frames, filled.empty() ? std::string("none") : fmt::format("{}", fmt::join(filled, ", ")), left);
 }
 

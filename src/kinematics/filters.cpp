@@ -62,6 +62,12 @@ void filtfilt(const Biquad& q, std::span<double> s) {
     std::copy(x.begin() + static_cast<std::ptrdiff_t>(pad), x.begin() + static_cast<std::ptrdiff_t>(pad + n), s.begin());
 }
 
+FilledSamples filled_copy(std::span<const float> xyz, std::span<const std::uint8_t> valid, int max_gap_frames) {
+    FilledSamples out{std::vector<float>(xyz.begin(), xyz.end()), std::vector<std::uint8_t>(valid.begin(), valid.end()), {}};
+    out.fill = fill_gaps(out.xyz, out.valid, max_gap_frames);
+    return out;
+}
+
 GapFill fill_gaps(std::span<float> xyz, std::span<std::uint8_t> valid, int max_gap_frames) {
     GapFill r;
     const std::size_t n = valid.size();

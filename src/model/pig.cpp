@@ -105,7 +105,7 @@ double median_distance(const MarkerInput& a, const MarkerInput& b, std::size_t f
 // A length far from what the markers show is most likely a typo (centimetres for millimetres, a
 // digit too many): said, since the model runs with it and gives angles without meaning. The
 // inter-ASIS distance against the LASI-RASI marker distance (Nexus measures it so; the shared
-// trials' values are 1.00-1.12 of it), the leg length (ASIS to medial malleolus) against the
+// trials' values are 0.99-1.12 of it), the leg length (ASIS to medial malleolus) against the
 // ASI-KNE-ANK marker path (0.92-1.01 on them): outside 0.5-1.5 and 0.7-1.3 of those. A marker
 // diameter above 40 mm is no motion-capture marker (they are 4-25 mm).
 void warn_implausible_lengths(const SubjectMeasurements& used, const Markers& m, std::size_t frames,
@@ -131,7 +131,7 @@ void warn_implausible_lengths(const SubjectMeasurements& used, const Markers& m,
 
 // A static calibration is a standing trial: a pelvis that travels (a walking trial given as the
 // static) makes the offsets an average over moving feet. Said when the ASIS midpoint's horizontal
-// range exceeds 100 mm (the shared static trials: 15 mm at most; a walk: metres).
+// range exceeds 100 mm (the shared static trials: 16 mm at most; a walk: metres).
 void warn_moving_static(const Markers& m, std::size_t frames, const Vec3& up, std::vector<std::string>& warnings) {
     Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo, l, r;
     for (std::size_t f = 0; f < frames; ++f) {
@@ -351,11 +351,7 @@ struct ViconHipCheck {
 
 // The model's markers with their gaps filled (PigOptions::max_gap_frames): owned copies, which the
 // inputs then point to; a deque, so the addresses stay valid.
-struct FilledMarker {
-    std::vector<float> xyz;
-    std::vector<std::uint8_t> valid;
-};
-using FilledMarkers = std::deque<FilledMarker>;
+using FilledMarkers = std::deque<FilledSamples>;
 
 template <typename F>
 void for_each_input(Markers& m, F&& f) {
@@ -373,14 +369,9 @@ void fill_marker_gaps(Markers& m, std::size_t frames, int max_gap, FilledMarkers
         MarkerGapFill report;
         report.label = std::string(in.label);
         if (std::find(in.valid, in.valid + frames, std::uint8_t{0}) != in.valid + frames) {
-            FilledMarker& copy = store.emplace_back(FilledMarker{std::vector<float>(in.xyz, in.xyz + 3 * frames),
-                                                                 std::vector<std::uint8_t>(in.valid, in.valid + frames)});
-            const GapFill g = fill_gaps(copy.xyz, copy.valid, max_gap);
-            report.frames_filled = g.frames_filled;
-            report.gaps_filled = g.gaps_filled;
-            report.gaps_left = g.gaps_left;
-            report.reasons = g;
-            left += g.gaps_left;
+            const FilledSamples& copy = store.emplace_back(filled_copy({in.xyz, 3 * frames}, {in.valid, frames}, max_gap));
+            static_cast<GapFill&>(report) = copy.fill;
+            left += copy.fill.gaps_left;
             in.xyz = copy.xyz.data();
             in.valid = copy.valid.data();
         }

@@ -128,11 +128,9 @@ TEST(Filters, AGapLeftUnfilledIsCountedWithItsReason) {
     EXPECT_EQ(g.gaps_left, 4u);
     EXPECT_EQ(fill("xxxxxx", 4).never_seen, 1u);
     MarkerGapFill m;
-    m.gaps_left = g.gaps_left;
-    m.reasons = g;
+    static_cast<GapFill&>(m) = g;
     MarkerGapFill unseen;
-    unseen.gaps_left = 1;
-    unseen.reasons = fill("xxxxxx", 4);
+    static_cast<GapFill&>(unseen) = fill("xxxxxx", 4);
     EXPECT_EQ(unfilled_gaps_warning(5, 4, {m, unseen}, "angle"),
               "5 marker gaps could not be filled (1 longer than 4 frames, 1 at a trial end, 2 with fewer than 2 valid samples next "
               "to them on a side, 1 marker never seen); their frames have no angle");
