@@ -348,18 +348,23 @@ TEST(CliUntrustedText, InvalidUtf8LabelsBecomeReplacementCharacters) {
     EXPECT_NE(csv.out.find("A" + fffd + "_x"), std::string::npos) << csv.out;
 }
 
+// A one-frame C3D file at `path` whose points have these labels.
+void write_labelled(const std::filesystem::path& path, std::vector<std::string> labels) {
+    Trial t;
+    t.source = path.string();
+    t.point_rate_hz = 100;
+    t.frame_count = 1;
+    t.point_labels = std::move(labels);
+    t.allocate_points();
+    write_c3d(t, path);
+}
+
 // A line break or tab inside a label (garbage in a fixed-width name) would split the rows of the text
 // outputs: it becomes U+FFFD like an invalid byte, with the same one warning.
 TEST(CliUntrustedText, LineBreaksInLabelsBecomeReplacementCharacters) {
-    Trial t;
-    t.source = "line-breaks";
-    t.point_rate_hz = 100;
-    t.frame_count = 1;
-    t.point_labels = {"NL\nEND", "TAB\tEND", "PLAIN"};
-    t.allocate_points();
     testing::TempDir dir;
     const auto path = dir / "breaks.c3d";
-    write_c3d(t, path);
+    write_labelled(path, {"NL\nEND", "TAB\tEND", "PLAIN"});
     const std::string fffd = "\xEF\xBF\xBD";
     const Trial back = read_c3d(path);
     EXPECT_EQ(back.point_labels[0], "NL" + fffd + "END");
@@ -375,15 +380,9 @@ TEST(CliUntrustedText, LineBreaksInLabelsBecomeReplacementCharacters) {
 // inspect separates point labels by blanks: a label holding a blank or a quote (c3d.org's "l mall")
 // is shown as a JSON string, so where one label ends stays plain.
 TEST(CliUntrustedText, LabelsWithBlanksAreQuotedInTheSummary) {
-    Trial t;
-    t.source = "blanks";
-    t.point_rate_hz = 100;
-    t.frame_count = 1;
-    t.point_labels = {"l mall", "say \"hi\"", "PLAIN"};
-    t.allocate_points();
     testing::TempDir dir;
     const auto path = dir / "blanks.c3d";
-    write_c3d(t, path);
+    write_labelled(path, {"l mall", "say \"hi\"", "PLAIN"});
     const auto r = run(cli() + " inspect " + shell_quote(path.string()));
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_NE(r.out.find("point labels      \"l mall\" \"say \\\"hi\\\"\" PLAIN\n"), std::string::npos) << r.out;
