@@ -121,8 +121,10 @@ void warn_implausible_lengths(const SubjectMeasurements& used, const Markers& m,
     check("InterAsisDistance", median_distance(m.lasi, m.rasi, frames), 0.5, 1.5, "LASI-RASI marker distance");
     for (int side = 0; side < 2; ++side) {
         const LimbMarkers& l = m.limb[side];
-        const double path = median_distance(side == 0 ? m.lasi : m.rasi, l.kne, frames) + median_distance(l.kne, l.ank, frames);
-        check(side == 0 ? "LLegLength" : "RLegLength", path, 0.7, 1.3, side == 0 ? "LASI-LKNE-LANK marker path" : "RASI-RKNE-RANK marker path");
+        const double path =
+            median_distance(side == 0 ? m.lasi : m.rasi, l.kne, frames) + median_distance(l.kne, l.ank, frames);
+        check(side == 0 ? "LLegLength" : "RLegLength", path, 0.7, 1.3,
+              side == 0 ? "LASI-LKNE-LANK marker path" : "RASI-RKNE-RANK marker path");
     }
     if (const Measurement* d = used.find("MarkerDiameter"); d && d->value > 40.0)
         warnings.push_back(fmt::format("MarkerDiameter is {:g} mm (from {}): motion-capture markers are 4-25 mm; check its value and "
