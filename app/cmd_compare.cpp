@@ -12,9 +12,7 @@
 #include "gaitcmp/compare.hpp"
 #include "gaitcmp/error.hpp"
 #include "gaitcmp/export.hpp"
-#include "gaitcmp/gps.hpp"
 #include "gaitcmp/markerset.hpp"
-#include "gaitcmp/model.hpp"
 #include "gaitcmp/report.hpp"
 
 namespace gaitcmp::cli {
@@ -109,41 +107,19 @@ void check_forms(const Opts& o, const CLI::App& cmd) {
     }
 }
 
-// The warnings of the steps before the comparison (the settings, a trial in both conditions, the
-// normative file, the static trials): each printed once as it arises, and kept for the summary's
-// `warnings` (put before the comparison's own), so summary.json records them too.
-struct EarlyWarnings {
-    std::vector<std::string> said;
-    void add(const std::string& file, const std::string& message) {
-        std::string line = file.empty() ? message : file + ": " + message;
-        if (std::find(said.begin(), said.end(), line) != said.end()) return;
-        warn(file, message);
-        said.push_back(std::move(line));
-    }
-};
-
-// The subject of --model pig (condition_subject): the trial's PROCESSING values, the static trial's
-// offsets, and the --set values over both; nullopt when there is neither (PROCESSING alone). Every
-// recording is calibrated with the same static trial, whose warnings are said once.
-std::optional<SubjectMeasurements> pig_subject(const Opts& o, const Trial* static_trial, const Trial& trial, EarlyWarnings& early) {
-    std::vector<std::string> warnings;
-    auto m = condition_subject(trial, ConditionSubject{static_trial, o.settings, o.flat_foot}, warnings);
-    for (const auto& w : warnings) early.add("", w);
-    return m;
-}
-
-std::vector<Recording> load_recordings(const std::vector<std::string>& files, const MarkerSet& ms, RecordingOptions ro,
-                                       const Opts& o, const std::string& static_file, EarlyWarnings& early) {
-    // One static trial for every recording of the condition: read once.
+// A condition's recordings, each trial read as it is needed (its reading warnings printed then,
+// once), under model pig with the condition's static trial (read once) and settings.
+std::vector<Recording> load_recordings(const std::vector<std::string>& files, const MarkerSet& ms, const RecordingOptions& ro,
+                                       const Opts& o, const std::string& static_file, ComparisonSteps& steps) {
     std::optional<Trial> static_trial;
     if (!static_file.empty()) static_trial = read_c3d(static_file);
+    const ConditionSubject subject{static_trial ? &*static_trial : nullptr, o.settings, o.flat_foot};
     std::vector<Recording> out;
     for (const auto& f : files) {
         // The recording's warnings begin with the file's reading warnings: printed here, once.
         const Trial t = read_c3d(f);
         try {
-            ro.subject = pig_subject(o, static_trial ? &*static_trial : nullptr, t, early);
-            out.push_back(prepare_recording(t, ms, ro));
+            out.push_back(steps.recording(t, ms, ro, subject));
         } catch (const Error&) {
             warn(t.source, t.warnings);  // why the file may be short of what was asked (a truncated trial)
             throw;
@@ -151,15 +127,6 @@ std::vector<Recording> load_recordings(const std::vector<std::string>& files, co
         print_recording_warnings(out.back());
     }
     return out;
-}
-
-// --normative FILE|NAME: the file, or NAME.json in $GAITCMP_SHARED_DATA/normative or ../shared/data/normative.
-std::shared_ptr<const NormativeData> normative_of(const Opts& o, EarlyWarnings& early) {
-    if (o.normative.empty()) return nullptr;
-    auto norm = std::make_shared<NormativeData>(
-        load_normative(resolve_normative(o.normative, normative_search_dirs()).string(), o.normative_speed));
-    for (const auto& w : norm->warnings) early.add(norm->file, w);
-    return norm;
 }
 
 void register_options(CLI::App* cmd, Opts& o) {
@@ -215,13 +182,14 @@ void register_options(CLI::App* cmd, Opts& o) {
 
 void run_compare(const Opts& o, const std::string& command_line) {
     const bool sets = !o.vs.empty();
-    EarlyWarnings early;
-    for (const auto& w : unused_setting_warnings(o.settings)) early.add("", w);
+    // Each warning of the steps before the comparison printed once as it arises (and kept for the summary).
+    ComparisonSteps steps(o.settings, [](const std::string& file, const std::string& message) { warn(file, message); });
     CompareOptions co;
     co.time = sets || o.time == "normalize" ? TimeMode::Normalize : TimeMode::Scale;
     parse_table_frames(o.table_frames, co);
     if (o.side != "both") co.only_side = o.side == "left" ? Side::Left : Side::Right;
-    co.normative = normative_of(o, early);
+    // --normative FILE|NAME: the file, or NAME.json in $GAITCMP_SHARED_DATA/normative or ../shared/data/normative.
+    if (!o.normative.empty()) steps.use_normative(o.normative, o.normative_speed, co);
     co.spm_alpha = o.alpha;
     co.spm_unit = o.spm_unit == "trial" ? SpmUnit::Trial : SpmUnit::Cycle;
 
@@ -245,12 +213,10 @@ void run_compare(const Opts& o, const std::string& command_line) {
     if (sets)
         for (const auto& fa : files_a)
             for (const auto& fb : files_b)
-                if (same_file(fa, fb)) early.add(fa, trial_in_both_conditions(fb));
-    const std::vector<Recording> a = load_recordings(files_a, ms, ro_a, o, o.static_a, early);
-    const std::vector<Recording> b = load_recordings(files_b, ms, ro_b, o, o.static_b, early);
-    Comparison cmp = sets ? compare_conditions(a, b, co) : compare_recordings(a[0], b[0], co);
-    for (const auto& w : cmp.warnings) warn("", w);
-    cmp.warnings.insert(cmp.warnings.begin(), early.said.begin(), early.said.end());
+                if (same_file(fa, fb)) steps.trial_in_both(fa, fb);
+    const std::vector<Recording> a = load_recordings(files_a, ms, ro_a, o, o.static_a, steps);
+    const std::vector<Recording> b = load_recordings(files_b, ms, ro_b, o, o.static_b, steps);
+    const Comparison cmp = steps.compare(a, b, co, sets);
 
     ReportContext ctx;
     ctx.command_line = command_line;

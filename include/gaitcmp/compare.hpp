@@ -9,6 +9,7 @@
 // it can be tested without files; `prepare_recording` builds those inputs from a Trial.
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -305,12 +306,39 @@ struct ConditionSubject {
     std::vector<std::string> settings;  // "NAME=VALUE", over PROCESSING and the static trial
     bool flat_foot = false;             // the static calibration's option
 };
-// The subject measurements of `trial` under `condition` (pig_measurements): nullopt when there is
-// neither a static trial nor a setting (the recording's own PROCESSING group serves then, see
-// RecordingOptions::subject). The static trial's warnings (reading and calibration, each prefixed
-// with its file) are appended to `warnings`. Throws Error as pig_measurements does.
-std::optional<SubjectMeasurements> condition_subject(const Trial& trial, const ConditionSubject& condition,
-                                                     std::vector<std::string>& warnings);
+// The steps of a comparison once its trials are read: one home for `gaitcmp compare` and Python's
+// compare/compare_sets. The warnings of the steps before the comparison itself (the unused
+// settings, the normative file, a trial in both conditions, the static trials) are each kept once,
+// in the order they arise, and told to `on_warning` as they do (the CLI prints them); compare()
+// tells it the comparison's own too, and puts the early ones first in Comparison::warnings, so
+// summary.json records them all. A recording's own warnings (Recording::warnings) are not among
+// them: they go into the summary with the recording.
+class ComparisonSteps {
+public:
+    using WarningSink = std::function<void(const std::string& file, const std::string& message)>;
+    // `settings` ("NAME=VALUE", every recording's) are the ones of the conditions' ConditionSubject;
+    // those no model reads are warned about here.
+    explicit ComparisonSteps(const std::vector<std::string>& settings, WarningSink on_warning = {});
+    // Normative data: a file, or a name such as "schwartz2008" in normative_search_dirs(), with
+    // its speed group, into `options`. Throws Error as load_normative does.
+    void use_normative(const std::string& file_or_name, const std::string& speed_group, CompareOptions& options);
+    // Trial `a` of condition A is also trial `b` of condition B (allowed: a check of the method).
+    void trial_in_both(const std::string& a, const std::string& b);
+    // One trial of a condition as a recording (prepare_recording): under model Pig with the
+    // subject measurements of `condition` (pig_measurements over the trial's PROCESSING group; the
+    // group alone when there is neither a static trial nor a setting). Throws Error as
+    // prepare_recording and pig_measurements do.
+    Recording recording(const Trial& trial, const MarkerSet& markerset, RecordingOptions options, const ConditionSubject& condition);
+    // compare_conditions (sets) or compare_recordings of the first recording of each.
+    Comparison compare(std::span<const Recording> a, std::span<const Recording> b, const CompareOptions& options, bool sets) const;
+    // The early warnings so far, "FILE: message" (or the message alone).
+    const std::vector<std::string>& warnings() const noexcept { return said_; }
+
+private:
+    void add(const std::string& file, const std::string& message);
+    WarningSink on_warning_;
+    std::vector<std::string> said_;
+};
 
 // The first two of `files` that name one file (same_file: through a link too), or nothing: a trial
 // given twice in one condition would count its cycles twice.

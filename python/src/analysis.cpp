@@ -293,48 +293,29 @@ bool same_trial(const std::shared_ptr<const Trial>& a, const std::shared_ptr<con
            same_file(a->source, b->source);
 }
 
-// The warning-once rule of the CLI's EarlyWarnings: a warning already said is not said again.
-void add_once(std::vector<std::string>& warnings, std::string w) {
-    if (std::find(warnings.begin(), warnings.end(), w) == warnings.end()) warnings.push_back(std::move(w));
-}
-
-// A condition's trials as recordings, each with its subject under model 'pig' (condition_subject);
-// the static trial's warnings go once into `warnings`.
+// A condition's trials as recordings (ComparisonSteps::recording).
 std::vector<Recording> condition_recordings(const std::vector<std::shared_ptr<const Trial>>& trials, const MarkerSet& ms,
-                                            RecordingOptions ro, const ConditionSubject& subject, std::vector<std::string>& warnings) {
+                                            const RecordingOptions& ro, const ConditionSubject& subject, ComparisonSteps& steps) {
     std::vector<Recording> out;
-    for (const auto& t : trials) {
-        std::vector<std::string> said;
-        ro.subject = condition_subject(*t, subject, said);
-        for (auto& w : said) add_once(warnings, std::move(w));
-        out.push_back(prepare_recording(*t, ms, ro));
-    }
+    for (const auto& t : trials) out.push_back(steps.recording(*t, ms, ro, subject));
     return out;
 }
 
-
-// The run_compare of the CLI, without the GIL: the warnings of the steps before the comparison (in
-// the CLI's order: the settings, the normative file, a trial in both conditions, the static trials)
-// go first into the summary's, and output=DIR gets the CLI's folder.
-json run_comparison(const ComparisonInputs& in, const CurveArgs& c, RecordingOptions ro_a, RecordingOptions ro_b, CompareOptions co,
-                    const ReportContext& ctx, bool sets, const std::optional<std::string>& output, bool plots) {
-    std::vector<std::string> warnings;
-    for (auto& w : unused_setting_warnings(c.settings)) add_once(warnings, std::move(w));
-    if (c.normative) {
-        auto norm = std::make_shared<NormativeData>(
-            load_normative(resolve_normative(*c.normative, normative_search_dirs()).string(), c.normative_speed));
-        for (const auto& w : norm->warnings) add_once(warnings, norm->file + ": " + w);
-        co.normative = std::move(norm);
-    }
+// The run_compare of the CLI, without the GIL: the same ComparisonSteps (the warnings of the steps
+// before the comparison first in the summary's, in the CLI's order), and output=DIR gets the CLI's
+// folder.
+json run_comparison(const ComparisonInputs& in, const CurveArgs& c, const RecordingOptions& ro_a, const RecordingOptions& ro_b,
+                    CompareOptions co, const ReportContext& ctx, bool sets, const std::optional<std::string>& output, bool plots) {
+    ComparisonSteps steps(c.settings);
+    if (c.normative) steps.use_normative(*c.normative, c.normative_speed, co);
     if (sets)
         for (const auto& ta : in.a)
             for (const auto& tb : in.b)
-                if (same_trial(ta, tb)) add_once(warnings, ta->source + ": " + trial_in_both_conditions(tb->source));
+                if (same_trial(ta, tb)) steps.trial_in_both(ta->source, tb->source);
     const MarkerSet ms = load_markerset(c.markerset.value_or("paper"));
-    const auto a = condition_recordings(in.a, ms, ro_a, ConditionSubject{in.static_a.get(), c.settings, c.flat_foot}, warnings);
-    const auto b = condition_recordings(in.b, ms, ro_b, ConditionSubject{in.static_b.get(), c.settings, c.flat_foot}, warnings);
-    Comparison cmp = sets ? compare_conditions(a, b, co) : compare_recordings(a[0], b[0], co);
-    cmp.warnings.insert(cmp.warnings.begin(), warnings.begin(), warnings.end());
+    const auto a = condition_recordings(in.a, ms, ro_a, ConditionSubject{in.static_a.get(), c.settings, c.flat_foot}, steps);
+    const auto b = condition_recordings(in.b, ms, ro_b, ConditionSubject{in.static_b.get(), c.settings, c.flat_foot}, steps);
+    const Comparison cmp = steps.compare(a, b, co, sets);
     const Conditions conditions(a, b);
     json doc = summary_json(conditions, cmp, ctx);
     if (output) {

@@ -2,7 +2,9 @@
 // chosen cycles.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <charconv>
+#include <stdexcept>
 
 #include "gaitcmp/compare.hpp"
 #include "gaitcmp/cycles.hpp"
@@ -125,17 +127,48 @@ Recording prepare_recording(const Trial& trial, const MarkerSet& markerset, cons
     return r;
 }
 
-std::optional<SubjectMeasurements> condition_subject(const Trial& trial, const ConditionSubject& condition,
-                                                     std::vector<std::string>& warnings) {
-    if (!condition.static_trial && condition.settings.empty()) return std::nullopt;
-    PigInputs in;
-    in.static_trial = condition.static_trial;
-    in.settings = condition.settings;
-    in.options.flat_foot = condition.flat_foot;
-    PigRun run;
-    SubjectMeasurements m = pig_measurements(trial, in, &run);
-    warnings.insert(warnings.end(), run.warnings.begin(), run.warnings.end());
-    return m;
+ComparisonSteps::ComparisonSteps(const std::vector<std::string>& settings, WarningSink on_warning)
+    : on_warning_(std::move(on_warning)) {
+    for (const auto& w : unused_setting_warnings(settings)) add("", w);
+}
+
+void ComparisonSteps::add(const std::string& file, const std::string& message) {
+    std::string line = file.empty() ? message : file + ": " + message;
+    if (std::find(said_.begin(), said_.end(), line) != said_.end()) return;
+    if (on_warning_) on_warning_(file, message);
+    said_.push_back(std::move(line));
+}
+
+void ComparisonSteps::use_normative(const std::string& file_or_name, const std::string& speed_group, CompareOptions& options) {
+    auto norm = std::make_shared<NormativeData>(load_normative(resolve_normative(file_or_name, normative_search_dirs()).string(), speed_group));
+    for (const auto& w : norm->warnings) add(norm->file, w);
+    options.normative = std::move(norm);
+}
+
+void ComparisonSteps::trial_in_both(const std::string& a, const std::string& b) { add(a, trial_in_both_conditions(b)); }
+
+Recording ComparisonSteps::recording(const Trial& trial, const MarkerSet& markerset, RecordingOptions options,
+                                     const ConditionSubject& condition) {
+    if (condition.static_trial || !condition.settings.empty()) {
+        PigInputs in;
+        in.static_trial = condition.static_trial;
+        in.settings = condition.settings;
+        in.options.flat_foot = condition.flat_foot;
+        PigRun run;
+        options.subject = pig_measurements(trial, in, &run);
+        for (const auto& w : run.warnings) add("", w);  // the static trial's, each naming its file: said once
+    }
+    return prepare_recording(trial, markerset, options);
+}
+
+Comparison ComparisonSteps::compare(std::span<const Recording> a, std::span<const Recording> b, const CompareOptions& options,
+                                    bool sets) const {
+    if (a.empty() || b.empty()) throw std::invalid_argument("ComparisonSteps::compare needs a recording in each condition");
+    Comparison cmp = sets ? compare_conditions(a, b, options) : compare_recordings(a[0], b[0], options);
+    if (on_warning_)
+        for (const auto& w : cmp.warnings) on_warning_("", w);
+    cmp.warnings.insert(cmp.warnings.begin(), said_.begin(), said_.end());
+    return cmp;
 }
 
 std::optional<std::pair<std::size_t, std::size_t>> repeated_trial(std::span<const std::string> files) {
