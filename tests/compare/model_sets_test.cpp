@@ -17,6 +17,7 @@
 #include "gaitcmp/compare.hpp"
 #include "gaitcmp/error.hpp"
 #include "gaitcmp/gps.hpp"
+#include "gaitcmp/markerset.hpp"
 #include "gaitcmp/model.hpp"
 #include "test_support.hpp"
 
@@ -190,6 +191,48 @@ TEST(CompareModel, AStaticTrialsWarningsArePrintedOncePerCondition) {
     const auto first = r.err.find(said);
     ASSERT_NE(first, std::string::npos) << r.err;
     EXPECT_EQ(r.err.find(said, first + 1), std::string::npos) << r.err;
+}
+
+// The library's ComparisonSteps, which the CLI and Python share: each early warning told once as it
+// arises (the unused setting, then the static trial's, for two trials of A), and put before the
+// comparison's own in Comparison::warnings, in that order.
+TEST(CompareModel, ComparisonStepsSayEachEarlyWarningOnceAndFirst) {
+    GAITCMP_REQUIRE_SHARED(full, kFull);
+    GAITCMP_REQUIRE_SHARED(one, kOne);
+    GAITCMP_REQUIRE_SHARED(hole, "pig/PiG_Calibration-FlatFoot-Hole.c3d");
+    using namespace gaitcmp;
+    std::vector<std::string> told;
+    ComparisonSteps steps({"MarkerDiamter=16"}, [&](const std::string& file, const std::string& message) {
+        told.push_back(file.empty() ? message : file + ": " + message);
+    });
+    ASSERT_EQ(told.size(), 1u);
+    EXPECT_EQ(told[0], "--set MarkerDiamter=16: the lower-body model uses no measurement named MarkerDiamter; it changes nothing");
+    steps.trial_in_both(one.string(), full.string());
+    steps.trial_in_both(one.string(), full.string());  // said once
+    ASSERT_EQ(told.size(), 2u);
+    EXPECT_EQ(told[1], one.string() + ": this trial is in both conditions (also as " + full.string() +
+                           "): its cycles are on both sides of every test");
+    const Trial st = read_c3d(hole.string()), a = read_c3d(one.string()), b = read_c3d(full.string());
+    RecordingOptions ro;
+    ro.model = AngleModel::Pig;
+    ro.cycle = CycleChoice(CycleChoice::Kind::All);
+    const ConditionSubject with_static{&st, {"MarkerDiamter=16"}, true};
+    const MarkerSet ms = load_markerset("paper");
+    const std::vector<Recording> as{steps.recording(a, ms, ro, with_static), steps.recording(a, ms, ro, with_static)};
+    const std::vector<Recording> bs{steps.recording(b, ms, ro, ConditionSubject{})};
+    const std::string said = "static offsets from 291 (left) and 291 (right) of 300 frames (the others miss a marker)";
+    EXPECT_EQ(std::count_if(told.begin(), told.end(), [&](const std::string& w) { return w.find(said) != std::string::npos; }), 1)
+        << fmt::format("{}", fmt::join(told, "\n"));
+    const std::size_t early = told.size();
+    CompareOptions co;
+    co.time = TimeMode::Normalize;
+    const Comparison cmp = steps.compare(as, bs, co, true);
+    ASSERT_GE(cmp.warnings.size(), early);
+    EXPECT_TRUE(std::equal(steps.warnings().begin(), steps.warnings().end(), cmp.warnings.begin()));
+    EXPECT_EQ(std::vector<std::string>(told.begin(), told.begin() + static_cast<std::ptrdiff_t>(early)), steps.warnings());
+    // The comparison's own warnings are told after them, and follow them in Comparison::warnings.
+    EXPECT_EQ(told.size(), cmp.warnings.size());
+    EXPECT_THROW((void)steps.compare(as, {}, co, true), std::invalid_argument);
 }
 
 TEST(CompareSets, PooledCyclesSpmGpsFiguresAndReport) {
