@@ -340,8 +340,16 @@ private:
     std::vector<std::string> said_;
 };
 
-// The first two of `files` that name one file (same_file: through a link too), or nothing: a trial
+// The first two of `trials` (earlier, later) that `same` says are one trial, or nothing: a trial
 // given twice in one condition would count its cycles twice.
+template <class T, class Same>
+std::optional<std::pair<std::size_t, std::size_t>> repeated_trial(std::span<const T> trials, Same same) {
+    for (std::size_t i = 1; i < trials.size(); ++i)
+        for (std::size_t j = 0; j < i; ++j)
+            if (same(trials[j], trials[i])) return std::pair{j, i};
+    return std::nullopt;
+}
+// The same for files: two paths that name one file (same_file: through a link too).
 std::optional<std::pair<std::size_t, std::size_t>> repeated_trial(std::span<const std::string> files);
 // "A.c3d and ./A.c3d are the same trial, given twice in condition A: each trial counts once".
 std::string repeated_trial_problem(const std::string& first, const std::string& second, std::string_view condition);

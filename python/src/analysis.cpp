@@ -399,10 +399,8 @@ py::object compare_sets_fn(const py::object& a_in, const py::object& b_in, const
     auto b = condition_trials(b_in, "b");
     const ComparisonInputs in = read_inputs(std::move(a), std::move(b), curves);
     for (const auto& [trials, condition] : {std::pair{&in.a, "A"}, std::pair{&in.b, "B"}})
-        for (std::size_t i = 1; i < trials->size(); ++i)
-            for (std::size_t j = 0; j < i; ++j)
-                if (same_trial((*trials)[j], (*trials)[i]))
-                    throw py::value_error(repeated_trial_problem((*trials)[j]->source, (*trials)[i]->source, condition));
+        if (const auto twice = repeated_trial(std::span<const std::shared_ptr<const Trial>>(*trials), same_trial))
+            throw py::value_error(repeated_trial_problem((*trials)[twice->first]->source, (*trials)[twice->second]->source, condition));
     json doc;
     {
         py::gil_scoped_release nogil;

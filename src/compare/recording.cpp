@@ -172,10 +172,7 @@ Comparison ComparisonSteps::compare(std::span<const Recording> a, std::span<cons
 }
 
 std::optional<std::pair<std::size_t, std::size_t>> repeated_trial(std::span<const std::string> files) {
-    for (std::size_t i = 1; i < files.size(); ++i)
-        for (std::size_t j = 0; j < i; ++j)
-            if (same_file(files[j], files[i])) return std::pair{j, i};
-    return std::nullopt;
+    return repeated_trial(files, [](const std::string& a, const std::string& b) { return same_file(a, b); });
 }
 
 std::string repeated_trial_problem(const std::string& first, const std::string& second, std::string_view condition) {
