@@ -704,7 +704,8 @@ double heel_stance_level(const SideSignals& s) {
 // Strikes whose Zeni maximum lies before the first frame of a valid stretch: the signal only falls
 // from that frame, so no peak can be found, yet the heel may land a few frames later. Taken when the
 // Zeni signal falls from the stretch's first frame by at least `min_prominence` before rising again,
-// no strike was found within `min_distance` frames, and the heel gives the contact evidence: it
+// no strike was found within `min_distance` frames either side (one just before a gap of the heel is
+// the same foot's: two strikes of a foot are a stride apart), and the heel gives the contact evidence: it
 // descends by more than the hysteresis to a lowest point within `level_mm` of the side's stance
 // level (5th percentile of its height). Returns the stretches' first frames that qualify.
 std::vector<std::size_t> boundary_strikes(const SideSignals& s, const std::vector<std::size_t>& found,
@@ -719,7 +720,7 @@ std::vector<std::size_t> boundary_strikes(const SideSignals& s, const std::vecto
         double low = s.strike[b];
         for (std::size_t f = b + 1; f < e && s.strike[f] < s.strike[b]; ++f) low = std::min(low, s.strike[f]);
         if (s.strike[b] - low < min_prominence) continue;
-        if (std::any_of(found.begin(), found.end(), [&](std::size_t q) { return q >= b && q - b < min_distance; })) continue;
+        if (std::any_of(found.begin(), found.end(), [&](std::size_t q) { return (q >= b ? q - b : b - q) < min_distance; })) continue;
         const std::size_t best = lowest_heel(b, s, r);
         if (best == b || s.heel_height[b] - s.heel_height[best] <= r.hysteresis_mm) continue;
         if (s.heel_height[best] > stance_level + level_mm) continue;
