@@ -116,6 +116,7 @@ private:
     int s8(std::size_t i) const { return static_cast<std::int8_t>(std::to_integer<int>(b_[i])); }
     unsigned u8(std::size_t i) const { return std::to_integer<unsigned>(b_[i]); }
     void resolve_layout();
+    void drop_analogs_larger_than_the_data();
     void resolve_points();
     void resolve_analogs();
     void resolve_data_start();
@@ -647,6 +648,7 @@ void Reader::resolve_layout() {
             warn(fmt::format("data section is truncated: {} of {} frames are complete; reading those", available, n));
             n = available;
         }
+        drop_analogs_larger_than_the_data();
     }
     if (static_cast<std::int64_t>(t_.first_frame) + static_cast<std::int64_t>(n) - 1 > std::numeric_limits<int>::max()) {
         warn(fmt::format("first frame {} with {} frames passes the largest frame number {}; the frames are numbered from 1",
@@ -658,6 +660,22 @@ void Reader::resolve_layout() {
     t_.frame_count = n;
     // Labels must be known before allocating; read_labels fills them.
     t_.point_labels.resize(points);
+}
+
+// With no frame complete, nothing ties the analog layout to the file: channels x samples per frame
+// come from header words and ANALOG:USED alone, and a damaged one (65535 x 32767) would make every
+// output that lists the channels' samples (a CSV header of 2e9 cells) as large. An analog frame
+// larger than the whole data section cannot be the file's: its channels are not kept.
+void Reader::drop_analogs_larger_than_the_data() {
+    const std::size_t word = t_.storage == Storage::Float ? 4 : 2;
+    const std::size_t analog_bytes = analog_channels_ * t_.analog_samples_per_frame * word, data_bytes = b_.size() - data_offset_;
+    if (analog_bytes == 0 || analog_bytes <= data_bytes) return;
+    warn(fmt::format("{} analog channels x {} samples per frame take {} bytes a frame, more than the {} bytes of the data section: "
+                     "the analog channels are not read",
+                     analog_channels_, t_.analog_samples_per_frame, analog_bytes, data_bytes));
+    analog_channels_ = 0;
+    t_.analog_samples_per_frame = 0;
+    t_.analog_rate_hz = 0.0;
 }
 
 void Reader::read_labels() {

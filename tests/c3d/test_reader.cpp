@@ -390,6 +390,34 @@ TEST(C3dReader, AnalogWordCountOverflowingTheHeader) {
     EXPECT_EQ(t.analog_channel(7)[2000], 7 * 10000.0f + 2000.0f);
 }
 
+// A damaged analog layout with no frame complete: 32767 channels x 65535 samples per frame (8.6 GB a
+// frame) from ANALOG:USED and the header, in a file of a few blocks. Nothing ties it to the file, and
+// an export listing the channels' samples would have 2e9 header cells: the channels are not kept,
+// with a warning that gives the sizes. A layout that fits the data is kept, its frames truncated.
+TEST(C3dReader, AnalogLayoutLargerThanTheFileIsNotKept) {
+    auto raw = [](int channels, int per_frame) {
+        RawC3d r;
+        r.last_frame = 10;
+        r.scale = -1.0f;
+        r.analog_per_frame = per_frame;
+        r.analog_total = (channels * per_frame) & 0xFFFF;
+        r.int_param("ANALOG", "USED", {channels});
+        for (int w = 0; w < 600; ++w) r.putf(r.data, 1.0f);  // 2400 bytes: no frame of the damaged layout
+        return r.bytes();
+    };
+    const Trial bomb = read_c3d(raw(32767, 65535), "bomb.c3d");
+    EXPECT_EQ(bomb.frame_count, 0u);
+    EXPECT_EQ(bomb.analog_count(), 0u);
+    EXPECT_EQ(bomb.analog_samples_per_frame, 0u);
+    EXPECT_TRUE(std::any_of(bomb.warnings.begin(), bomb.warnings.end(), [](const std::string& w) {
+        return w.find("32767 analog channels x 65535 samples per frame take 8589541380 bytes a frame, more than the") != std::string::npos;
+    })) << fmt::format("{}", fmt::join(bomb.warnings, "\n"));
+    const Trial fits = read_c3d(raw(30, 10), "fits.c3d");  // 1200 bytes a frame: 2 of 10 frames
+    EXPECT_EQ(fits.frame_count, 2u);
+    EXPECT_EQ(fits.analog_count(), 30u);
+    EXPECT_EQ(fits.analog_samples_per_frame, 10u);
+}
+
 // Damaged rates: a point rate past 100 kHz is no motion-capture system's (it put every event in
 // frame 1) and gives way to the header's; an ANALOG:RATE that is not the point rate times the
 // samples per frame the data hold is not used. Each with a warning naming the parameter.
