@@ -14,6 +14,7 @@
 #include "gaitcmp/export.hpp"
 #include "gaitcmp/markerset.hpp"
 #include "gaitcmp/report.hpp"
+#include "gaitcmp/text.hpp"
 
 namespace gaitcmp::cli {
 
@@ -84,9 +85,28 @@ void refuse_repeated_trials(const std::vector<std::string>& files, const char* o
         throw CLI::ValidationError(option, repeated_trial_problem(files[twice->first], files[twice->second], condition));
 }
 
+// Condition B's trials are the words right after --vs: a trial given after --vs and another
+// option (`A --vs B1 --no-plots B2`) would silently be one of A's.
+void refuse_trials_after_vs(const Opts& o, const CLI::App& cmd) {
+    const CLI::Option* files = cmd.get_option("FILES");
+    const CLI::Option* vs = cmd.get_option("--vs");
+    std::size_t before = 0;  // FILES values parsed before --vs
+    bool after_vs = false;
+    for (const CLI::Option* op : cmd.parse_order()) {
+        if (op == vs) after_vs = true;
+        if (op != files) continue;
+        if (after_vs && before < o.files.size())
+            throw CLI::ValidationError("--vs", fmt::format("{} comes after --vs and another option, so it would be a trial of A: give "
+                                                           "condition B's trials right after --vs, and A's before it",
+                                                           sanitize_utf8(o.files[before])));
+        ++before;
+    }
+}
+
 // The command-line checks CLI11 cannot express: the two forms and what each accepts.
 void check_forms(const Opts& o, const CLI::App& cmd) {
     const bool sets = !o.vs.empty();
+    refuse_trials_after_vs(o, cmd);
     if (!sets && o.files.size() != 2)
         throw CLI::ValidationError("FILES", "give two recordings A B, or sets of trials A1 [A2 ...] --vs B1 [B2 ...]");
     if (sets && (cmd.count("--cycle") || cmd.count("--range-a")))

@@ -174,9 +174,13 @@ int main(int argc, char** argv) {
     app.set_version_flag("--version", gaitcmp::kVersionString);
     gaitcmp::cli::add_commands(app, gaitcmp::cli::shell_command_line(argc, argv));
     if (gaitcmp::cli::refuse_unknown_command(app, argc, argv)) return 1;
-    // Before a command runs: no output may overwrite an input file or another output.
+    // Before a command runs: no file option took an option's name, and no output may overwrite an
+    // input file or another output.
     for (CLI::App* command : app.get_subcommands([](const CLI::App*) { return true; }))
-        command->parse_complete_callback([command] { gaitcmp::cli::refuse_clashing_paths(*command); });
+        command->parse_complete_callback([command] {
+            gaitcmp::cli::refuse_option_names_as_files(*command);
+            gaitcmp::cli::refuse_clashing_paths(*command);
+        });
     if (const int status = gaitcmp::cli::parse_and_run(app, argc, argv); status != 0) return status;
     // What the commands printed without emit (tables, lists): a failed write shows here (errno, if
     // the failure was earlier, may no longer say why).

@@ -84,6 +84,18 @@ CLI::Option* reads_file(CLI::Option* o) {
     return o->check(non_empty_path());
 }
 
+void refuse_option_names_as_files(const CLI::App& command) {
+    for (const CLI::Option* o : command.get_options()) {
+        if (!marked(true).contains(o) && !marked(false).contains(o)) continue;
+        for (const std::string& value : o->results()) {
+            std::error_code ec;
+            if (value.size() < 2 || value[0] != '-' || fs::exists(value, ec) || !command.get_option_no_throw(value)) continue;
+            throw CLI::ValidationError(o->get_name(), fmt::format("takes a file, not the option {} (an option needs its value before the next option)",
+                                                                  sanitize_utf8(value)));
+        }
+    }
+}
+
 void refuse_clashing_paths(const CLI::App& command) {
     std::vector<std::pair<std::string, fs::path>> outputs;  // (value as given, file)
     std::vector<std::string> inputs;

@@ -50,6 +50,11 @@ private:
 CLI::Option* writes_file(CLI::Option* o);
 CLI::Option* reads_file(CLI::Option* o);
 
+// A file option (reads_file, writes_file) whose value is one of the command's option names, and no
+// file: the option took the next word, as CLI11 does for an option that needs a value (`--vs
+// --no-plots`). Throws CLI::ValidationError (status 1) naming both, not a "cannot open file" (2).
+void refuse_option_names_as_files(const CLI::App& command);
+
 // The command's outputs (options marked by writes_file) against its inputs (reads_file) and each
 // other: an output that is an input file (by its file identity, so through a link too) would destroy
 // it, and two outputs at one path would overwrite each other. Throws CLI::ValidationError (a bad

@@ -492,7 +492,11 @@ TEST(CompareSets, BadInputsFailCleanly) {
              {fmt::format("{} --vs {} --model file --max-gap 0", q(full), q(one)), "--max-gap"},  // pig's markers only
              {fmt::format("{} {} --model file --markerset helen-hayes", q(full), q(one)), "--markerset"},
              {fmt::format("{} {} --markerset nosuch", q(full), q(one)), "--markerset"},  // no such preset
-             {fmt::format("{} {} --model pig --flat-foot", q(full), q(one)), "--flat-foot"}}) {  // no static trial
+             {fmt::format("{} {} --model pig --flat-foot", q(full), q(one)), "--flat-foot"},  // no static trial
+             // B's trials right after --vs: one after another option would be A's; an option is no file.
+             {fmt::format("{} --vs {} --no-plots {}", q(full), q(one), q(full)), "--vs"},
+             {fmt::format("{} {} --vs --no-plots", q(full), q(one)), "--vs"},
+             {fmt::format("{} --vs -o {}", q(full), q(one)), "--vs"}}) {
         const RunResult r = gaitcmp_compare(args);
         EXPECT_EQ(r.status, 1) << args << "\n" << r.err;
         EXPECT_NE(r.err.find("gaitcmp compare: " + option + ": "), std::string::npos) << args << "\n" << r.err;
