@@ -194,10 +194,55 @@ GaitEvents file_gait_events(const Trial& trial) {
     return out;
 }
 
+namespace {
+
+// The file's events may cover part of a long trial (a lab labels the strides over its force
+// plates, or the first few): the cycles outside them are then not compared, without a word. When
+// the markers show a whole cycle outside the file's events (two foot strikes of one side before
+// the first file event, or after the last), that is said. Nothing is said when the detector cannot
+// run on the trial's markers.
+void say_cycles_outside_the_file_events(const Trial& trial, const EventOptions& options, GaitEvents& file) {
+    GaitEvents detected;
+    try {
+        detected = detect_gait_events(trial, options.method, options.detection);
+    } catch (const Error&) {
+        return;
+    }
+    const auto [lo, hi] = std::minmax_element(file.events.begin(), file.events.end(),
+                                              [](const GaitEvent& a, const GaitEvent& b) { return a.frame_number < b.frame_number; });
+    // A detected strike within 0.1 s of the file's first or last event is that event (the detector's
+    // frames differ from a lab's by a few).
+    const int near = std::max(1, static_cast<int>(std::lround(0.1 * trial.point_rate_hz)));
+    std::vector<std::string> sides;
+    for (Side side : {Side::Left, Side::Right}) {
+        std::vector<int> before, after;
+        for (const GaitEvent& e : detected.events) {
+            if (e.side != side || e.type != GaitEventType::FootStrike) continue;
+            if (e.frame_number < lo->frame_number - near) before.push_back(e.frame_number);
+            if (e.frame_number > hi->frame_number + near) after.push_back(e.frame_number);
+        }
+        std::vector<int> outside;
+        if (before.size() >= 2) outside.insert(outside.end(), before.begin(), before.end());
+        if (after.size() >= 2) outside.insert(outside.end(), after.begin(), after.end());
+        if (!outside.empty()) sides.push_back(fmt::format("{} {}", side_word(side), fmt::join(outside, " ")));
+    }
+    if (sides.empty()) return;
+    file.warnings.push_back(fmt::format("the file's events cover frames {}-{} of {}-{}, and the markers show foot strikes of whole "
+                                        "cycles outside them (frames: {}): those cycles are not used; {} detects the events "
+                                        "of the whole trial",
+                                        lo->frame_number, hi->frame_number, trial.first_frame, trial.last_frame(),
+                                        fmt::join(sides, "; "), in_user_terms("--source kinematic", "source='kinematic'")));
+}
+
+}  // namespace
+
 GaitEvents gait_events(const Trial& trial, const EventOptions& options) {
     if (options.source != EventSource::Kinematic) {
         GaitEvents file = file_gait_events(trial);
-        if (!file.events.empty()) return file;
+        if (!file.events.empty()) {
+            if (options.source == EventSource::Auto) say_cycles_outside_the_file_events(trial, options, file);
+            return file;
+        }
         if (options.source == EventSource::File)
             throw Error(trial.source,
                         "the file has no foot strike / foot off events" +

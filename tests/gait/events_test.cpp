@@ -117,6 +117,37 @@ TEST(FileEvents, EventsOutsideTheTrialsFramesAreNotUsed) {
     EXPECT_THROW(gait_events(t, file_only), Error);
 }
 
+// File events that cover part of the trial leave the cycles outside them out: said when the
+// markers show a whole cycle there. -Full's events (154-460) kept up to frame 260 only: the markers
+// show the right foot's strikes at 355 and 460 and the left's at 306 and 408 after them. The whole
+// file's events, and --source file, say nothing of it.
+TEST(FileEvents, CyclesTheFilesEventsLeaveOutAreSaid) {
+    GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-Full.c3d");
+    const Trial whole = read_c3d(path);
+    auto outside_warning = [](const GaitEvents& ev) {
+        for (const auto& w : ev.warnings)
+            if (w.find("the file's events cover frames") != std::string::npos) return w;
+        return std::string();
+    };
+    EXPECT_EQ(outside_warning(gait_events(whole)), "");
+    Trial part = whole;
+    std::erase_if(part.events, [](const Event& e) { return e.frame_number > 260; });
+    const GaitEvents ev = gait_events(part);
+    ASSERT_EQ(ev.source_used, "file");
+    const std::string w = outside_warning(ev);
+    EXPECT_NE(w.find("the file's events cover frames 154-"), std::string::npos) << w;
+    EXPECT_NE(w.find("of 148-462"), std::string::npos) << w;
+    const GaitEvents kinematic = detect_gait_events(whole, DetectionMethod::Coordinate);
+    std::vector<int> right_after;
+    for (const auto& e : kinematic.events)
+        if (e.side == Side::Right && e.type == GaitEventType::FootStrike && e.frame_number > 270) right_after.push_back(e.frame_number);
+    ASSERT_GE(right_after.size(), 2u);
+    EXPECT_NE(w.find(fmt::format("right {}", fmt::join(right_after, " "))), std::string::npos) << w;
+    EventOptions file_only;
+    file_only.source = EventSource::File;
+    EXPECT_EQ(outside_warning(gait_events(part, file_only)), "");
+}
+
 GaitEvents events_of(std::initializer_list<std::tuple<Side, GaitEventType, int>> list) {
     GaitEvents ev;
     for (const auto& [s, ty, f] : list) ev.events.push_back({s, ty, f, (f - 1) / 100.0, EventOrigin::File});

@@ -487,6 +487,12 @@ TEST(PigAnalytic, WalkingFarFromALabAxisIsWarnedAbout) {
         }
     ASSERT_GT(n, 100u);
     EXPECT_NEAR(std::abs(sum / static_cast<double>(n)), 30.0, 0.5);
+    // The joint angles are between segments: any heading leaves them Vicon's.
+    for (const char* name : {"LHipAngles", "RHipAngles", "LKneeAngles", "RKneeAngles", "LAnkleAngles", "RAnkleAngles"}) {
+        const Diff d = angle_diff(original, r, name);
+        EXPECT_EQ(d.compared, d.reference) << name;
+        EXPECT_LE(d.max, kTolDeg) << name;
+    }
 }
 
 TEST(PigAnalytic, MissingMarkerFramesGiveNoValueOnlyWhereNeeded) {
@@ -880,6 +886,39 @@ TEST(PigSubject, VskOverridesProcessingAndSetOverridesVsk) {
     const auto bad = dir / "bad.vsk";
     std::ofstream(bad) << "<KinematicModel><Parameters>";
     EXPECT_THROW(merge_vsk(s, bad), Error);
+}
+
+// `--set InterAsisDistance=0` asks for the distance to be measured, as a 0 in PROCESSING does: with
+// a static trial, on the static trial (the mean LASI-RASI distance over its frames, computed here
+// from the markers), which its foot offsets were calibrated with; the other settings still have the
+// last word over the static trial's values. It was measured on the walking trial instead (231.9
+// against the static's 228.7 mm on -One), moving the hip and knee angles by 0.23 deg.
+TEST(PigSubject, ASetInterAsisDistanceOfZeroIsMeasuredOnTheStaticTrial) {
+    GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-One.c3d");
+    GAITCMP_REQUIRE_SHARED(cal, "pig/PiG_Calibration-FlatFoot-One.c3d");
+    const Trial dynamic = read_c3d(path), st = read_c3d(cal);
+    const MarkerView lasi = st.marker("LASI"), rasi = st.marker("RASI");
+    double sum = 0.0;
+    std::size_t frames = 0;
+    for (std::size_t f = 0; f < st.frame_count; ++f) {
+        if (!lasi.is_valid(f) || !rasi.is_valid(f)) continue;
+        sum += (lasi.xyz.col(static_cast<Eigen::Index>(f)) - rasi.xyz.col(static_cast<Eigen::Index>(f))).cast<double>().norm();
+        ++frames;
+    }
+    ASSERT_GT(frames, 0u);
+    const double expected = sum / static_cast<double>(frames);
+    PigInputs in;
+    in.static_trial = &st;
+    in.options.flat_foot = true;
+    in.settings = {"MarkerDiameter=16", "InterAsisDistance=0", "LStaticRotOff=0.5"};
+    PigRun run;
+    const SubjectMeasurements m = pig_measurements(dynamic, in, &run);
+    ASSERT_TRUE(m.value("InterAsisDistance"));
+    EXPECT_NEAR(*m.value("InterAsisDistance"), expected, 1e-3);
+    EXPECT_EQ(m.find("InterAsisDistance")->source.rfind("static ", 0), 0u) << m.find("InterAsisDistance")->source;
+    EXPECT_DOUBLE_EQ(*m.value("LStaticRotOff"), 0.5);  // a setting still overrides the static trial's offset
+    const PigResult r = pig_dynamic(dynamic, m);
+    EXPECT_NEAR(*r.subject.value("InterAsisDistance"), expected, 1e-3);
 }
 
 TEST(PigCli, JsonContractAndStatusCodes) {
