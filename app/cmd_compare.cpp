@@ -85,8 +85,9 @@ void refuse_repeated_trials(const std::vector<std::string>& files, const char* o
         throw CLI::ValidationError(option, repeated_trial_problem(files[twice->first], files[twice->second], condition));
 }
 
-// Condition B's trials are the words right after --vs: a trial given after --vs and another
-// option (`A --vs B1 --no-plots B2`) would silently be one of A's.
+// Condition B's trials are the words right after --vs: a trial that CLI11 gives to A although it
+// comes after --vs (after another option, `A --vs B1 --no-plots B2`, or after `--`, or as the last
+// word when A would otherwise have none) would silently be one of A's.
 void refuse_trials_after_vs(const Opts& o, const CLI::App& cmd) {
     const CLI::Option* files = cmd.get_option("FILES");
     const CLI::Option* vs = cmd.get_option("--vs");
@@ -96,8 +97,8 @@ void refuse_trials_after_vs(const Opts& o, const CLI::App& cmd) {
         if (op == vs) after_vs = true;
         if (op != files) continue;
         if (after_vs && before < o.files.size())
-            throw CLI::ValidationError("--vs", fmt::format("{} comes after --vs and another option, so it would be a trial of A: give "
-                                                           "condition B's trials right after --vs, and A's before it",
+            throw CLI::ValidationError("--vs", fmt::format("{} is given after --vs but would be a trial of A: give condition A's "
+                                                           "trials before --vs, and B's right after it",
                                                            sanitize_utf8(o.files[before])));
         ++before;
     }
@@ -128,18 +129,17 @@ void check_forms(const Opts& o, const CLI::App& cmd) {
 }
 
 // A condition's recordings, each trial read as it is needed (its reading warnings printed then,
-// once), under model pig with the condition's static trial (read once) and settings.
+// once), under model pig with the condition's static trial (read once).
 std::vector<Recording> load_recordings(const std::vector<std::string>& files, const MarkerSet& ms, const RecordingOptions& ro,
-                                       const Opts& o, const std::string& static_file, ComparisonSteps& steps) {
+                                       const std::string& static_file, ComparisonSteps& steps) {
     std::optional<Trial> static_trial;
     if (!static_file.empty()) static_trial = read_c3d(static_file);
-    const ConditionSubject subject{static_trial ? &*static_trial : nullptr, o.settings, o.flat_foot};
     std::vector<Recording> out;
     for (const auto& f : files) {
         // The recording's warnings begin with the file's reading warnings: printed here, once.
         const Trial t = read_c3d(f);
         try {
-            out.push_back(steps.recording(t, ms, ro, subject));
+            out.push_back(steps.recording(t, ms, ro, static_trial ? &*static_trial : nullptr));
         } catch (const Error&) {
             warn(t.source, t.warnings);  // why the file may be short of what was asked (a truncated trial)
             throw;
@@ -203,7 +203,7 @@ void register_options(CLI::App* cmd, Opts& o) {
 void run_compare(const Opts& o, const std::string& command_line) {
     const bool sets = !o.vs.empty();
     // Each warning of the steps before the comparison printed once as it arises (and kept for the summary).
-    ComparisonSteps steps(o.settings, [](const std::string& file, const std::string& message) { warn(file, message); });
+    ComparisonSteps steps(o.settings, o.flat_foot, [](const std::string& file, const std::string& message) { warn(file, message); });
     CompareOptions co;
     co.time = sets || o.time == "normalize" ? TimeMode::Normalize : TimeMode::Scale;
     parse_table_frames(o.table_frames, co);
@@ -234,8 +234,8 @@ void run_compare(const Opts& o, const std::string& command_line) {
         for (const auto& fa : files_a)
             for (const auto& fb : files_b)
                 if (same_file(fa, fb)) steps.trial_in_both(fa, fb);
-    const std::vector<Recording> a = load_recordings(files_a, ms, ro_a, o, o.static_a, steps);
-    const std::vector<Recording> b = load_recordings(files_b, ms, ro_b, o, o.static_b, steps);
+    const std::vector<Recording> a = load_recordings(files_a, ms, ro_a, o.static_a, steps);
+    const std::vector<Recording> b = load_recordings(files_b, ms, ro_b, o.static_b, steps);
     const Comparison cmp = steps.compare(a, b, co, sets);
 
     ReportContext ctx;

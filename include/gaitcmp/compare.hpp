@@ -300,42 +300,33 @@ struct RecordingOptions {
 // cycle or the range lies outside the trial.
 Recording prepare_recording(const Trial& trial, const MarkerSet& markerset, const RecordingOptions& options);
 
-// --model pig's subject for every recording of one condition: a static calibration and settings.
-struct ConditionSubject {
-    const Trial* static_trial = nullptr;
-    std::vector<std::string> settings;  // "NAME=VALUE", over PROCESSING and the static trial
-    bool flat_foot = false;             // the static calibration's option
-};
-// The steps of a comparison once its trials are read: one home for `gaitcmp compare` and Python's
-// compare/compare_sets. The warnings of the steps before the comparison itself (the unused
-// settings, the normative file, a trial in both conditions, the static trials) are each kept once,
-// in the order they arise, and told to `on_warning` as they do (the CLI prints them); compare()
-// tells it the comparison's own too, and puts the early ones first in Comparison::warnings, so
-// summary.json records them all. A recording's own warnings (Recording::warnings) are not among
-// them: they go into the summary with the recording.
 class ComparisonSteps {
 public:
     using WarningSink = std::function<void(const std::string& file, const std::string& message)>;
-    // `settings` ("NAME=VALUE", every recording's) are the ones of the conditions' ConditionSubject;
-    // those no model reads are warned about here.
-    explicit ComparisonSteps(const std::vector<std::string>& settings, WarningSink on_warning = {});
+    // Under model Pig, every recording's subject: `settings` ("NAME=VALUE", over its PROCESSING group
+    // and its condition's static trial; those no model reads are warned about here) and the static
+    // calibration's `flat_foot` option.
+    ComparisonSteps(std::vector<std::string> settings, bool flat_foot, WarningSink on_warning = {});
     // Normative data: a file, or a name such as "schwartz2008" in normative_search_dirs(), with
     // its speed group, into `options`. Throws Error as load_normative does.
     void use_normative(const std::string& file_or_name, const std::string& speed_group, CompareOptions& options);
     // Trial `a` of condition A is also trial `b` of condition B (allowed: a check of the method).
     void trial_in_both(const std::string& a, const std::string& b);
-    // One trial of a condition as a recording (prepare_recording): under model Pig with the
-    // subject measurements of `condition` (pig_measurements over the trial's PROCESSING group; the
-    // group alone when there is neither a static trial nor a setting). Throws Error as
-    // prepare_recording and pig_measurements do.
-    Recording recording(const Trial& trial, const MarkerSet& markerset, RecordingOptions options, const ConditionSubject& condition);
-    // compare_conditions (sets) or compare_recordings of the first recording of each.
+    // One trial of a condition as a recording (prepare_recording): under model Pig with the subject
+    // measurements of pig_measurements (its PROCESSING group, the condition's `static_trial` when
+    // given, the settings; the group alone when there is neither a static trial nor a setting).
+    // Throws Error as prepare_recording and pig_measurements do.
+    Recording recording(const Trial& trial, const MarkerSet& markerset, RecordingOptions options, const Trial* static_trial = nullptr);
+    // compare_conditions (sets), or compare_recordings of the two recordings (each span holding
+    // one). Throws std::invalid_argument when a condition has none, and Error as those do.
     Comparison compare(std::span<const Recording> a, std::span<const Recording> b, const CompareOptions& options, bool sets) const;
     // The early warnings so far, "FILE: message" (or the message alone).
     const std::vector<std::string>& warnings() const noexcept { return said_; }
 
 private:
     void add(const std::string& file, const std::string& message);
+    std::vector<std::string> settings_;
+    bool flat_foot_ = false;
     WarningSink on_warning_;
     std::vector<std::string> said_;
 };

@@ -295,9 +295,9 @@ bool same_trial(const std::shared_ptr<const Trial>& a, const std::shared_ptr<con
 
 // A condition's trials as recordings (ComparisonSteps::recording).
 std::vector<Recording> condition_recordings(const std::vector<std::shared_ptr<const Trial>>& trials, const MarkerSet& ms,
-                                            const RecordingOptions& ro, const ConditionSubject& subject, ComparisonSteps& steps) {
+                                            const RecordingOptions& ro, const Trial* static_trial, ComparisonSteps& steps) {
     std::vector<Recording> out;
-    for (const auto& t : trials) out.push_back(steps.recording(*t, ms, ro, subject));
+    for (const auto& t : trials) out.push_back(steps.recording(*t, ms, ro, static_trial));
     return out;
 }
 
@@ -306,15 +306,15 @@ std::vector<Recording> condition_recordings(const std::vector<std::shared_ptr<co
 // folder.
 json run_comparison(const ComparisonInputs& in, const CurveArgs& c, const RecordingOptions& ro_a, const RecordingOptions& ro_b,
                     CompareOptions co, const ReportContext& ctx, bool sets, const std::optional<std::string>& output, bool plots) {
-    ComparisonSteps steps(c.settings);
+    ComparisonSteps steps(c.settings, c.flat_foot);
     if (c.normative) steps.use_normative(*c.normative, c.normative_speed, co);
     if (sets)
         for (const auto& ta : in.a)
             for (const auto& tb : in.b)
                 if (same_trial(ta, tb)) steps.trial_in_both(ta->source, tb->source);
     const MarkerSet ms = load_markerset(c.markerset.value_or("paper"));
-    const auto a = condition_recordings(in.a, ms, ro_a, ConditionSubject{in.static_a.get(), c.settings, c.flat_foot}, steps);
-    const auto b = condition_recordings(in.b, ms, ro_b, ConditionSubject{in.static_b.get(), c.settings, c.flat_foot}, steps);
+    const auto a = condition_recordings(in.a, ms, ro_a, in.static_a.get(), steps);
+    const auto b = condition_recordings(in.b, ms, ro_b, in.static_b.get(), steps);
     const Comparison cmp = steps.compare(a, b, co, sets);
     const Conditions conditions(a, b);
     json doc = summary_json(conditions, cmp, ctx);

@@ -663,16 +663,17 @@ void Reader::resolve_layout() {
 }
 
 // With no frame complete, nothing ties the analog layout to the file: channels x samples per frame
-// come from header words and ANALOG:USED alone, and a damaged one (65535 x 32767) would make every
+// come from header words and ANALOG:USED alone, and a damaged one (32767 x 65535) would make every
 // output that lists the channels' samples (a CSV header of 2e9 cells) as large. An analog frame
-// larger than the whole data section cannot be the file's: its channels are not kept.
+// larger than the whole file cannot be the file's: its channels are not kept. (A file cut short
+// after its parameters keeps a real layout, which its parameter section alone outweighs.)
 void Reader::drop_analogs_larger_than_the_data() {
     const std::size_t word = t_.storage == Storage::Float ? 4 : 2;
-    const std::size_t analog_bytes = analog_channels_ * t_.analog_samples_per_frame * word, data_bytes = b_.size() - data_offset_;
-    if (analog_bytes == 0 || analog_bytes <= data_bytes) return;
-    warn(fmt::format("{} analog channels x {} samples per frame take {} bytes a frame, more than the {} bytes of the data section: "
+    const std::size_t analog_bytes = analog_channels_ * t_.analog_samples_per_frame * word;
+    if (analog_bytes == 0 || analog_bytes <= b_.size()) return;
+    warn(fmt::format("{} analog channels x {} samples per frame take {} bytes a frame, more than the whole file's {} bytes: "
                      "the analog channels are not read",
-                     analog_channels_, t_.analog_samples_per_frame, analog_bytes, data_bytes));
+                     analog_channels_, t_.analog_samples_per_frame, analog_bytes, b_.size()));
     analog_channels_ = 0;
     t_.analog_samples_per_frame = 0;
     t_.analog_rate_hz = 0.0;

@@ -127,9 +127,9 @@ Recording prepare_recording(const Trial& trial, const MarkerSet& markerset, cons
     return r;
 }
 
-ComparisonSteps::ComparisonSteps(const std::vector<std::string>& settings, WarningSink on_warning)
-    : on_warning_(std::move(on_warning)) {
-    for (const auto& w : unused_setting_warnings(settings)) add("", w);
+ComparisonSteps::ComparisonSteps(std::vector<std::string> settings, bool flat_foot, WarningSink on_warning)
+    : settings_(std::move(settings)), flat_foot_(flat_foot), on_warning_(std::move(on_warning)) {
+    for (const auto& w : unused_setting_warnings(settings_)) add("", w);
 }
 
 void ComparisonSteps::add(const std::string& file, const std::string& message) {
@@ -148,12 +148,12 @@ void ComparisonSteps::use_normative(const std::string& file_or_name, const std::
 void ComparisonSteps::trial_in_both(const std::string& a, const std::string& b) { add(a, trial_in_both_conditions(b)); }
 
 Recording ComparisonSteps::recording(const Trial& trial, const MarkerSet& markerset, RecordingOptions options,
-                                     const ConditionSubject& condition) {
-    if (condition.static_trial || !condition.settings.empty()) {
+                                     const Trial* static_trial) {
+    if (static_trial || !settings_.empty()) {
         PigInputs in;
-        in.static_trial = condition.static_trial;
-        in.settings = condition.settings;
-        in.options.flat_foot = condition.flat_foot;
+        in.static_trial = static_trial;
+        in.settings = settings_;
+        in.options.flat_foot = flat_foot_;
         PigRun run;
         options.subject = pig_measurements(trial, in, &run);
         for (const auto& w : run.warnings) add("", w);  // the static trial's, each naming its file: said once

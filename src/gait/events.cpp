@@ -202,17 +202,21 @@ namespace {
 // the first file event, or after the last), that is said. Nothing is said when the detector cannot
 // run on the trial's markers.
 void say_cycles_outside_the_file_events(const Trial& trial, const EventOptions& options, GaitEvents& file) {
+    const auto [lo, hi] = std::minmax_element(file.events.begin(), file.events.end(),
+                                              [](const GaitEvent& a, const GaitEvent& b) { return a.frame_number < b.frame_number; });
+    // A detected strike within 0.1 s of the file's first or last event is that event (the detector's
+    // frames differ from a lab's by a few). A whole cycle outside needs two strikes, at least
+    // min_interval_s apart, beyond that: without as many frames before the first event or after the
+    // last, the markers are not searched (the file's events span the trial, the usual case).
+    const int near = std::max(1, static_cast<int>(std::lround(0.1 * trial.point_rate_hz)));
+    const int room = near + static_cast<int>(std::lround(options.detection.min_interval_s * trial.point_rate_hz));
+    if (lo->frame_number - trial.first_frame <= room && trial.last_frame() - hi->frame_number <= room) return;
     GaitEvents detected;
     try {
         detected = detect_gait_events(trial, options.method, options.detection);
     } catch (const Error&) {
         return;
     }
-    const auto [lo, hi] = std::minmax_element(file.events.begin(), file.events.end(),
-                                              [](const GaitEvent& a, const GaitEvent& b) { return a.frame_number < b.frame_number; });
-    // A detected strike within 0.1 s of the file's first or last event is that event (the detector's
-    // frames differ from a lab's by a few).
-    const int near = std::max(1, static_cast<int>(std::lround(0.1 * trial.point_rate_hz)));
     std::vector<std::string> sides;
     for (Side side : {Side::Left, Side::Right}) {
         std::vector<int> before, after;
@@ -227,8 +231,8 @@ void say_cycles_outside_the_file_events(const Trial& trial, const EventOptions& 
         if (!outside.empty()) sides.push_back(fmt::format("{} {}", side_word(side), fmt::join(outside, " ")));
     }
     if (sides.empty()) return;
-    file.warnings.push_back(fmt::format("the file's events cover frames {}-{} of {}-{}, and the markers show foot strikes of whole "
-                                        "cycles outside them (frames: {}): those cycles are not used; {} detects the events "
+    file.warnings.push_back(fmt::format("the file's events cover frames {}-{} of {}-{}, and the markers show whole cycles outside "
+                                        "them (foot strikes: {}) that have no events from the file; {} detects the events "
                                         "of the whole trial",
                                         lo->frame_number, hi->frame_number, trial.first_frame, trial.last_frame(),
                                         fmt::join(sides, "; "), in_user_terms("--source kinematic", "source='kinematic'")));

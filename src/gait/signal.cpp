@@ -20,7 +20,7 @@ namespace {
 // The prominence of the peak x[i..j] (a plateau, or one sample) in the stretch [b, e): its height
 // above the higher of the lowest points on either side before a sample as high.
 double peak_prominence(std::span<const double> x, std::size_t b, std::size_t e, std::size_t i, std::size_t j, double h,
-                       double min_prominence, double min_edge_drop) {
+                       double min_edge_drop) {
     double left_min = h, right_min = h;
     std::size_t left_at = i, right_at = j;
     bool left_edge = true, right_edge = true;  // the search ran into the run's end
@@ -51,14 +51,6 @@ double peak_prominence(std::span<const double> x, std::size_t b, std::size_t e, 
                                                     x.begin() + static_cast<std::ptrdiff_t>(e)) - right_min;
         const bool left_valley = left_rise >= min_edge_drop, right_valley = right_rise >= min_edge_drop;
         if (left_valley != right_valley) (left_valley ? left_edge : right_edge) = false;
-        // Neither valley seen, but one side falls by the least prominence of an event before its
-        // edge: had its data gone on to a sample as high as the peak (as they do without a gap),
-        // that side would bound the peak, by a valley at least that deep, and the peak would count.
-        // So it counts now too: a gap opening in the next stance, or the recording's end, does not
-        // decide whether a strike 2 frames after the data's start is found (Motion3_FF_N18's right
-        // strike at 733 was lost to any 6-16-frame gap of RTOE in frames 743-795).
-        const bool left_deep = h - left_min >= min_prominence, right_deep = h - right_min >= min_prominence;
-        if (left_edge && right_edge && left_deep != right_deep) (left_deep ? left_edge : right_edge) = false;
     }
     // A side that runs into the start or end of the data says nothing about the base there (the
     // recording began or a gap opened): judge the peak by its other side alone, so an event a few
@@ -115,7 +107,7 @@ std::vector<Peak> find_peaks(std::span<const double> x, std::span<const std::uin
             while (j + 1 < e && x[j + 1] == x[i]) ++j;
             if (j + 1 < e && x[j + 1] < x[i]) {
                 const std::size_t p = (i + j) / 2;
-                const double prom = peak_prominence(x, b, e, i, j, x[p], min_prominence, min_edge_drop);
+                const double prom = peak_prominence(x, b, e, i, j, x[p], min_edge_drop);
                 if (prom >= min_prominence && (eligible.empty() || eligible[p])) peaks.push_back({p, x[p], prom});
             }
             i = j + 1;

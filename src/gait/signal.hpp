@@ -26,8 +26,8 @@ struct Peak {
 // the signal rises above the peak again or the run ends; a side that reaches the run's end without
 // rising above the peak is ignored (the data stops, not the movement). When both sides reach the
 // run's ends, the deeper side counts if the shallower one falls by at least min_edge_drop; if it does
-// not, a side that rises again by at least min_edge_drop beyond its lowest point (a known valley),
-// or else the one side that falls by at least min_prominence, counts as though a higher peak bounded it. Peaks with prominence below min_prominence are dropped; then, strongest prominence first, a peak closer than min_distance
+// not, a side that rises again by at least min_edge_drop beyond its lowest point (a known valley)
+// counts as though a higher peak bounded it. Peaks with prominence below min_prominence are dropped; then, strongest prominence first, a peak closer than min_distance
 // frames to one already kept is dropped. Returned in time order.
 // When `eligible` is not empty, peaks at samples where it is 0 are dropped before the distance rule
 // (their prominence still shapes the others').

@@ -103,12 +103,9 @@ void apply_setting(SubjectMeasurements& m, std::string_view setting) {
 
 namespace {
 
-// "InterAsisDistance=0" (any spelling of the name that processing_name accepts).
-bool asks_to_measure_inter_asis(std::string_view setting) {
-    const auto eq = setting.find('=');
-    if (eq == std::string_view::npos) return false;
-    const auto v = parse_number(setting.substr(eq + 1));
-    return v && *v == 0.0 && iequals(processing_name(setting.substr(0, eq)), "InterAsisDistance");
+// A setting of InterAsisDistance (any spelling of the name that processing_name accepts).
+bool sets_inter_asis(std::string_view setting) {
+    return iequals(processing_name(setting.substr(0, setting.find('='))), "InterAsisDistance");
 }
 
 }  // namespace
@@ -120,12 +117,12 @@ SubjectMeasurements pig_measurements(const Trial& dynamic, const PigInputs& inpu
     if (const Trial* st = inputs.static_trial) {
         PigStatic calibration = pig_static(*st, subject, inputs.options);
         apply_static(subject, calibration, st->source);
-        // The settings keep the last word over the static trial's values, except an
-        // InterAsisDistance of 0, which asks for the distance to be measured (docs/model.md): the
-        // static trial has just measured it, and the walking trial's would differ from the one its
-        // foot offsets were calibrated with.
+        // The settings keep the last word over the static trial's values, except the
+        // InterAsisDistance the static trial measured: it did so because the settings left none
+        // (0 or less asks for it to be measured, docs/model.md), and the walking trial's would
+        // differ from the one its foot offsets were calibrated with.
         for (const auto& s : inputs.settings)
-            if (!(calibration.InterAsisDistance && asks_to_measure_inter_asis(s))) apply_setting(subject, s);
+            if (!(calibration.InterAsisDistance && sets_inter_asis(s))) apply_setting(subject, s);
         if (run) {
             run->static_source = st->source;
             for (const auto& w : st->warnings) run->warnings.push_back(st->source + ": " + w);

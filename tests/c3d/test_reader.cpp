@@ -392,8 +392,8 @@ TEST(C3dReader, AnalogWordCountOverflowingTheHeader) {
 
 // A damaged analog layout with no frame complete: 32767 channels x 65535 samples per frame (8.6 GB a
 // frame) from ANALOG:USED and the header, in a file of a few blocks. Nothing ties it to the file, and
-// an export listing the channels' samples would have 2e9 header cells: the channels are not kept,
-// with a warning that gives the sizes. A layout that fits the data is kept, its frames truncated.
+// an export listing the channels' samples would have 2e9 header cells: an analog frame larger than
+// the whole file is not kept, with a warning that gives the sizes. A layout the file could hold is kept.
 TEST(C3dReader, AnalogLayoutLargerThanTheFileIsNotKept) {
     auto raw = [](int channels, int per_frame) {
         RawC3d r;
@@ -410,12 +410,16 @@ TEST(C3dReader, AnalogLayoutLargerThanTheFileIsNotKept) {
     EXPECT_EQ(bomb.analog_count(), 0u);
     EXPECT_EQ(bomb.analog_samples_per_frame, 0u);
     EXPECT_TRUE(std::any_of(bomb.warnings.begin(), bomb.warnings.end(), [](const std::string& w) {
-        return w.find("32767 analog channels x 65535 samples per frame take 8589541380 bytes a frame, more than the") != std::string::npos;
+        return w.find("32767 analog channels x 65535 samples per frame take 8589541380 bytes a frame, more than the whole file's") !=
+               std::string::npos;
     })) << fmt::format("{}", fmt::join(bomb.warnings, "\n"));
     const Trial fits = read_c3d(raw(30, 10), "fits.c3d");  // 1200 bytes a frame: 2 of 10 frames
     EXPECT_EQ(fits.frame_count, 2u);
     EXPECT_EQ(fits.analog_count(), 30u);
     EXPECT_EQ(fits.analog_samples_per_frame, 10u);
+    const Trial cut = read_c3d(raw(80, 10), "cut.c3d");  // 3200 bytes a frame: none complete, the layout kept
+    EXPECT_EQ(cut.frame_count, 0u);
+    EXPECT_EQ(cut.analog_count(), 80u);
 }
 
 // Damaged rates: a point rate past 100 kHz is no motion-capture system's (it put every event in

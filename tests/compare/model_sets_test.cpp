@@ -202,7 +202,7 @@ TEST(CompareModel, ComparisonStepsSayEachEarlyWarningOnceAndFirst) {
     GAITCMP_REQUIRE_SHARED(hole, "pig/PiG_Calibration-FlatFoot-Hole.c3d");
     using namespace gaitcmp;
     std::vector<std::string> told;
-    ComparisonSteps steps({"MarkerDiamter=16"}, [&](const std::string& file, const std::string& message) {
+    ComparisonSteps steps({"MarkerDiamter=16"}, true, [&](const std::string& file, const std::string& message) {
         told.push_back(file.empty() ? message : file + ": " + message);
     });
     ASSERT_EQ(told.size(), 1u);
@@ -216,13 +216,15 @@ TEST(CompareModel, ComparisonStepsSayEachEarlyWarningOnceAndFirst) {
     RecordingOptions ro;
     ro.model = AngleModel::Pig;
     ro.cycle = CycleChoice(CycleChoice::Kind::All);
-    const ConditionSubject with_static{&st, {"MarkerDiamter=16"}, true};
     const MarkerSet ms = load_markerset("paper");
-    const std::vector<Recording> as{steps.recording(a, ms, ro, with_static), steps.recording(a, ms, ro, with_static)};
-    const std::vector<Recording> bs{steps.recording(b, ms, ro, ConditionSubject{})};
+    const std::vector<Recording> as{steps.recording(a, ms, ro, &st), steps.recording(a, ms, ro, &st)};
+    const std::vector<Recording> bs{steps.recording(b, ms, ro)};
     const std::string said = "static offsets from 291 (left) and 291 (right) of 300 frames (the others miss a marker)";
     EXPECT_EQ(std::count_if(told.begin(), told.end(), [&](const std::string& w) { return w.find(said) != std::string::npos; }), 1)
         << fmt::format("{}", fmt::join(told, "\n"));
+    const auto static_at = std::find_if(told.begin(), told.end(), [&](const std::string& w) { return w.find(said) != std::string::npos; });
+    EXPECT_GT(static_at - told.begin(), 1);  // after the setting's and the trial in both conditions'
+    EXPECT_EQ(static_at->rfind(hole.string() + ": ", 0), 0u) << *static_at;  // naming the static trial
     const std::size_t early = told.size();
     CompareOptions co;
     co.time = TimeMode::Normalize;

@@ -338,15 +338,11 @@ TEST(Detect, AStrikeLostInAGapLeavesTheFootOffsOfItsSide) {
     EXPECT_GE(tested, 1);
 }
 
-// A gap far from an event does not decide it. Motion3_FF_N18's right strike at 733 has its Zeni
-// maximum 2 frames after the data begin (5 mm above them): judged by the deep side that follows, as
-// when the stretch runs on to the next peak, it stays whether RTOE is lost 0.35-0.7 s later or for
-// the rest of the trial (before, any 6-16-frame gap in 743-795 lost it, without a word). And a
-// heel gap in mid-stance makes no second strike of the same foot just after it (sample09's left heel
-// lost over 120-126, after its strike at 110: a "strike" at 136 came 0.43 s after it), nor at its
-// strike (over 40-44: 38 and 46), as two strikes of a foot are a stride apart.
-TEST(Detect, AGapAwayFromAnEventDoesNotDecideIt) {
-    GAITCMP_REQUIRE_SHARED(m3, "pig/PiG_Motion3_FF_N18.c3d");
+// A heel gap in mid-stance makes no second strike of the same foot just after it: sample09's left
+// heel lost over 120-126, after its strike at 110, made a "strike" at 136 (0.43 s after it), and lost
+// over 40-44, at its strike, strikes at 38 and 46. Two strikes of a foot are a stride apart, so a
+// strike at a stretch's first frame is not taken within 0.5 s of one found on either side.
+TEST(Detect, AHeelGapInStanceMakesNoSecondStrike) {
     GAITCMP_REQUIRE_SHARED(s09, "c3d.org/sample09/PlugInC3D.c3d");
     auto strikes_of = [](const Trial& t, Side side) {
         std::vector<int> out;
@@ -354,17 +350,6 @@ TEST(Detect, AGapAwayFromAnEventDoesNotDecideIt) {
             if (e.side == side && e.type == GaitEventType::FootStrike) out.push_back(e.frame_number);
         return out;
     };
-    const Trial motion3 = read_c3d(m3);
-    const std::vector<int> right = strikes_of(motion3, Side::Right);
-    ASSERT_FALSE(right.empty());
-    ASSERT_EQ(right.front(), 733);
-    const auto rtoe = *motion3.find_marker("RTOE");
-    for (const auto& [first, last] : std::vector<std::pair<int, int>>{{760, 769}, {770, 779}, {789, 798}, {780, motion3.last_frame()}}) {
-        Trial t = motion3;
-        gaitcmp::testing::hide(t, rtoe, first, last);
-        const std::vector<int> now = strikes_of(t, Side::Right);
-        EXPECT_TRUE(!now.empty() && now.front() == 733) << fmt::format("RTOE lost over {}-{}: right strikes {}", first, last, fmt::join(now, " "));
-    }
     const Trial sample09 = read_c3d(s09);
     const std::vector<int> left = strikes_of(sample09, Side::Left);
     ASSERT_EQ(left, (std::vector<int>{40, 110, 182}));

@@ -135,14 +135,17 @@ TEST(FileEvents, CyclesTheFilesEventsLeaveOutAreSaid) {
     const GaitEvents ev = gait_events(part);
     ASSERT_EQ(ev.source_used, "file");
     const std::string w = outside_warning(ev);
-    EXPECT_NE(w.find("the file's events cover frames 154-"), std::string::npos) << w;
-    EXPECT_NE(w.find("of 148-462"), std::string::npos) << w;
-    const GaitEvents kinematic = detect_gait_events(whole, DetectionMethod::Coordinate);
-    std::vector<int> right_after;
-    for (const auto& e : kinematic.events)
-        if (e.side == Side::Right && e.type == GaitEventType::FootStrike && e.frame_number > 270) right_after.push_back(e.frame_number);
-    ASSERT_GE(right_after.size(), 2u);
-    EXPECT_NE(w.find(fmt::format("right {}", fmt::join(right_after, " "))), std::string::npos) << w;
+    EXPECT_NE(w.find("cover frames 154-255 of 148-462"), std::string::npos) << w;
+    // The strikes named are the lab's own that were left out (Nexus's, in the whole file), within 3 frames.
+    const auto named = w.find("(foot strikes: ");
+    ASSERT_NE(named, std::string::npos) << w;
+    for (const auto& e : file_gait_events(whole).events) {
+        if (e.type != GaitEventType::FootStrike || e.frame_number <= 260) continue;
+        bool found = false;
+        for (int d = -3; d <= 3 && !found; ++d)
+            found = w.find(fmt::format(" {}", e.frame_number + d), named) != std::string::npos;
+        EXPECT_TRUE(found) << side_word(e.side) << " strike " << e.frame_number << ": " << w;
+    }
     EventOptions file_only;
     file_only.source = EventSource::File;
     EXPECT_EQ(outside_warning(gait_events(part, file_only)), "");

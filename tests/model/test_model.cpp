@@ -919,6 +919,11 @@ TEST(PigSubject, ASetInterAsisDistanceOfZeroIsMeasuredOnTheStaticTrial) {
     EXPECT_DOUBLE_EQ(*m.value("LStaticRotOff"), 0.5);  // a setting still overrides the static trial's offset
     const PigResult r = pig_dynamic(dynamic, m);
     EXPECT_NEAR(*r.subject.value("InterAsisDistance"), expected, 1e-3);
+    // The last of repeated settings decides, as for any other: 230 then 0 is measured; 0 then 230 is 230.
+    in.settings = {"MarkerDiameter=16", "InterAsisDistance=230", "InterAsisDistance=0"};
+    EXPECT_NEAR(*pig_measurements(dynamic, in).value("InterAsisDistance"), expected, 1e-3);
+    in.settings = {"MarkerDiameter=16", "InterAsisDistance=0", "InterAsisDistance=230"};
+    EXPECT_DOUBLE_EQ(*pig_measurements(dynamic, in).value("InterAsisDistance"), 230.0);
 }
 
 TEST(PigCli, JsonContractAndStatusCodes) {
