@@ -153,7 +153,12 @@ int parse_and_run(CLI::App& app, int argc, char** argv) {
         fmt::print(stderr, "gaitcmp: error: {}\n", one_line(e.what()));
         return 2;
     } catch (const std::bad_alloc&) {
-        fmt::print(stderr, "gaitcmp: error: out of memory\n");
+        // Any step may be the one that ran out; the command's input files are what the user can act on.
+        const auto used = app.get_subcommands();
+        const std::vector<std::string> inputs = used.empty() ? std::vector<std::string>{} : input_files(*used.front());
+        if (inputs.size() == 1) fmt::print(stderr, "gaitcmp: error: {}: out of memory\n", one_line(inputs.front()));
+        else if (inputs.empty()) fmt::print(stderr, "gaitcmp: error: out of memory\n");
+        else fmt::print(stderr, "gaitcmp: error: out of memory (inputs: {})\n", one_line(fmt::format("{}", fmt::join(inputs, ", "))));
         return 2;
     } catch (const std::exception& e) {
         fmt::print(stderr, "gaitcmp: error: {}\n", one_line(e.what()));

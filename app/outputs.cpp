@@ -84,6 +84,14 @@ CLI::Option* reads_file(CLI::Option* o) {
     return o->check(non_empty_path());
 }
 
+std::vector<std::string> input_files(const CLI::App& command) {
+    std::vector<std::string> out;
+    for (const CLI::Option* o : command.get_options())
+        if (marked(false).contains(o))
+            for (const std::string& value : o->results()) out.push_back(value);
+    return out;
+}
+
 void refuse_option_names_as_files(const CLI::App& command) {
     for (const CLI::Option* o : command.get_options()) {
         if (!marked(true).contains(o) && !marked(false).contains(o)) continue;

@@ -50,6 +50,9 @@ private:
 CLI::Option* writes_file(CLI::Option* o);
 CLI::Option* reads_file(CLI::Option* o);
 
+// The values of the command's input options (reads_file), in the order the options were added.
+std::vector<std::string> input_files(const CLI::App& command);
+
 // A file option (reads_file, writes_file) whose value is one of the command's option names, and no
 // file: the option took the next word, as CLI11 does for an option that needs a value (`--vs
 // --no-plots`). Throws CLI::ValidationError (status 1) naming both, not a "cannot open file" (2).

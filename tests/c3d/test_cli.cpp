@@ -1,10 +1,10 @@
 // The inspect/export command-line contract: exit statuses, JSON/CSV shapes, escaping of untrusted
 // labels, atomic outputs.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-
 
 #include "gaitcmp/c3d.hpp"
 #include "gaitcmp/export.hpp"
@@ -274,6 +274,27 @@ TEST(Cli, AFailedWriteToStandardOutputIsAnError) {
         EXPECT_EQ(r.status, 2);
         EXPECT_NE(r.err.find("gaitcmp: error: standard output: cannot write"), std::string::npos) << r.err;
     }
+}
+
+// Out of memory (here a limit on the address space): one line naming the input file, status 2,
+// never a crash. The limit that makes the CSV export run out varies with the system's libraries, so
+// a few are tried; each run must end with 0 or with that line.
+TEST(Cli, RunningOutOfMemoryNamesTheInputFile) {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+    GTEST_SKIP() << "a sanitizer's runtime reserves more address space than the limits tried";
+#else
+    GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-Full.c3d");
+    int out_of_memory = 0;
+    for (int kb = 20000; kb <= 60000; kb += 10000) {
+        const auto r = run(fmt::format("(ulimit -v {}; {} export {} --format csv --analogs)", kb, cli(), shell_quote(path.string())));
+        SCOPED_TRACE(fmt::format("ulimit -v {}: status {}, {}", kb, r.status, r.err));
+        if (r.status == 0) continue;
+        ASSERT_EQ(r.status, 2);
+        EXPECT_EQ(r.err, "gaitcmp: error: " + path.string() + ": out of memory\n");
+        ++out_of_memory;
+    }
+    if (out_of_memory == 0) GTEST_SKIP() << "no limit tried made the export run out of memory";
+#endif
 }
 
 TEST(Cli, InspectSummarisesFormatsFramesAndEvents) {
