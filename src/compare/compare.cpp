@@ -286,15 +286,18 @@ bool has_values(const Recording& r, const std::string& name) {
 // The recordings with values of `name`, and the files of those without, as a list.
 struct WithValues {
     std::vector<const Recording*> kept;
-    std::string without;
+    std::string without;  // the files without values, ", "-joined
+    std::vector<std::string> without_files;
 };
 WithValues with_values(std::span<const Recording* const> recordings, const std::string& name) {
     WithValues out;
     for (const Recording* r : recordings) {
-        if (has_values(*r, name))
+        if (has_values(*r, name)) {
             out.kept.push_back(r);
-        else
+        } else {
             out.without += (out.without.empty() ? "" : ", ") + r->file;
+            out.without_files.push_back(r->file);
+        }
     }
     return out;
 }
@@ -407,6 +410,7 @@ Comparison compare_sets(std::span<const Recording* const> a, std::span<const Rec
     if (a.size() > 1 || b.size() > 1) cmp.several_cycles = true;
     std::vector<std::string> left_out[2];
     std::size_t without_value = 0;
+    std::vector<std::string> files_without;  // the files that lack a joint left out, in order
     for (const std::string& name : a.front()->angles.names) {
         std::optional<Side> side = name_side(name);
         if (side && options.only_side && *side != *options.only_side) continue;
@@ -422,6 +426,9 @@ Comparison compare_sets(std::span<const Recording* const> a, std::span<const Rec
         if (va.kept.empty() || vb.kept.empty()) {
             cmp.warnings.push_back(fmt::format("{} is not compared: it has no value in {}", name, none));
             ++without_value;
+            for (const auto* w : {&va.without_files, &vb.without_files})
+                for (const auto& f : *w)
+                    if (std::find(files_without.begin(), files_without.end(), f) == files_without.end()) files_without.push_back(f);
             continue;
         }
         // A side-less angle takes the side both kept sets have cycles of.
@@ -438,18 +445,40 @@ Comparison compare_sets(std::span<const Recording* const> a, std::span<const Rec
     }
     warn_left_out(a, b, left_out, cmp.warnings);
     if (cmp.joints.empty() && without_value > 0)
-        throw Error(a.front()->file, fmt::format("no joint has values in both {} (their markers are missing: see the warnings)",
-                                                 a.size() + b.size() > 2 ? "conditions" : "recordings"));
+        throw Error(files_without.empty() ? a.front()->file : files_without.front(),
+                    fmt::format("no joint has values in both {}: {} {} no value for the joints compared (their markers are "
+                                "missing: see the warnings)",
+                                a.size() + b.size() > 2 ? "conditions" : "recordings",
+                                files_without.size() > 1 ? fmt::format("{}", fmt::join(files_without, ", ")) : std::string("this trial"),
+                                files_without.size() > 1 ? "have" : "has"));
     if (cmp.joints.empty())
         throw Error(a.front()->file, fmt::format("no side has a complete gait cycle in both {}", a.size() + b.size() > 2 ? "conditions" : "recordings"));
     rank_and_conclude(cmp);
     return cmp;
 }
 
+// The paper's scaling (eq. 5) stretches the shorter step by k = t1/t2 onto the longer. Strides of one
+// walk differ by a few per cent, and a slow walk's from a fast one's by some tens; a step more than
+// twice as long as the other is another movement or a wrong range, so it is said (once per side).
+void warn_unlike_durations(const Recording& a, const Recording& b, Comparison& cmp) {
+    for (Side s : kSides) {
+        const auto ca = a.cycles_of(s), cb = b.cycles_of(s);
+        if (ca.size() != 1 || cb.size() != 1 || !(a.angles.rate_hz > 0) || !(b.angles.rate_hz > 0)) continue;
+        const double ta = (ca[0].end_frame - ca[0].start_frame) / a.angles.rate_hz;
+        const double tb = (cb[0].end_frame - cb[0].start_frame) / b.angles.rate_hz;
+        const double k = std::max(ta, tb) / std::min(ta, tb);
+        if (!(k > 2.0)) continue;
+        cmp.warnings.push_back(fmt::format("the {} steps last {:.2f} s (A) and {:.2f} s (B): the {} is {:.1f} times as long, so "
+                                           "the two may not be the same movement (the paper's scaling stretches the shorter onto it)",
+                                           side_word(s), ta, tb, ta > tb ? "A step" : "B step", k));
+    }
+}
+
 Comparison compare_recordings(const Recording& a, const Recording& b, const CompareOptions& options) {
     const Recording* pa[] = {&a};
     const Recording* pb[] = {&b};
     Comparison cmp = compare_sets(pa, pb, options);
+    warn_unlike_durations(a, b, cmp);
     warn_incomplete_cycles(cmp, false);
     if (options.normative) add_gps(cmp);
     return cmp;

@@ -26,6 +26,11 @@ std::pair<int, int> parse_frame_range(std::string_view text, const std::string& 
     const int start = parse_int(text.substr(0, colon), what, text);
     const int end = parse_int(text.substr(colon + 1), what, text);
     if (end <= start) throw Error(what, fmt::format("range {}: END must be after START", text));
+    // The curves are interpolated between frames by Akima's cubic (makima), which needs 4 samples:
+    // a shorter step had no value between its frames (its metrics from 2 samples: r = +-1).
+    if (static_cast<long long>(end) - start + 1 < 4)
+        throw Error(what, fmt::format("range {} has {} frames: a step to compare needs at least 4", text,
+                                      static_cast<long long>(end) - start + 1));
     return {start, end};
 }
 

@@ -60,8 +60,14 @@ void add_cycles(Recording& r, const Trial& trial, const GaitEvents& events, cons
         if (sides.size() > 1 && cycles.complete(s).empty()) continue;
         for (const auto& c : select_cycles(cycles, s, which, trial.source)) r.cycles.push_back({s, c.start_frame, c.end_frame});
     }
-    if (r.cycles.empty())
-        throw Error(trial.source, fmt::format("no complete gait cycle on either side ({} events)", events.events.size()));
+    if (r.cycles.empty()) {
+        // Why, as `gaitcmp events` and `cycles` would say it (a trial that is not walking, a stride
+        // too short to be a step): the error is all a failed comparison prints of this trial.
+        std::vector<std::string> why = events.warnings;
+        why.insert(why.end(), cycles.warnings.begin(), cycles.warnings.end());
+        throw Error(trial.source, fmt::format("no complete gait cycle on either side ({} events{}{})", events.events.size(),
+                                              why.empty() ? "" : ": ", fmt::join(why, "; ")));
+    }
 }
 
 }  // namespace

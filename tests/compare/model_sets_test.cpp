@@ -526,6 +526,46 @@ TEST(CompareSets, BadInputsFailCleanly) {
                                "): its cycles are on both sides of every test");
 }
 
+// What a failed or doubtful two-file comparison says. A trial with no cycle gives the reason the
+// events and cycles commands give (FunctionalLHip moves one leg: "this is not walking"); a trial
+// without the joints' markers is the one named (sample06's KNE and ANK are never seen); a range of
+// fewer than 4 frames is refused (the curves are interpolated between frames by a 4-point cubic;
+// 2-3 frames gave "0 frame(s) without a value" and r = +-1); steps more than twice as long as the
+// other are said, with their durations (frames 200-300 and 400-420 at 100 Hz: 1.00 and 0.20 s).
+TEST(CompareCliMessages, AFailedOrDoubtfulComparisonSaysWhy) {
+    GAITCMP_REQUIRE_SHARED(full, kFull);
+    GAITCMP_REQUIRE_SHARED(one, kOne);
+    GAITCMP_REQUIRE_SHARED(hip, "others/FunctionalLHip.c3d");
+    GAITCMP_REQUIRE_SHARED(mac, "c3d.org/sample06/MACsample.c3d");
+    const RunResult not_walking = gaitcmp_compare(fmt::format("{} {} --no-plots", q(full), q(hip)));
+    EXPECT_EQ(not_walking.status, 2);
+    EXPECT_NE(not_walking.err.find("gaitcmp: error: " + hip.string() + ": no complete gait cycle on either side (0 events: the left foot "
+                                   "strikes 7 times"),
+              std::string::npos)
+        << not_walking.err;
+    EXPECT_NE(not_walking.err.find("this is not walking"), std::string::npos) << not_walking.err;
+    const RunResult no_joint = gaitcmp_compare(fmt::format("{} {} --no-plots", q(full), q(mac)));
+    EXPECT_EQ(no_joint.status, 2);
+    EXPECT_NE(no_joint.err.find("gaitcmp: error: " + mac.string() + ": no joint has values in both recordings: this trial has no value"),
+              std::string::npos)
+        << no_joint.err;
+    const RunResult short_range = gaitcmp_compare(fmt::format("{} {} --range-a 200:202 --range-b 400:402", q(full), q(one)));
+    EXPECT_EQ(short_range.status, 1);
+    EXPECT_NE(short_range.err.find("--range-a: range 200:202 has 3 frames: a step to compare needs at least 4"), std::string::npos)
+        << short_range.err;
+    const RunResult unlike = gaitcmp_compare(fmt::format("{} {} --range-a 200:300 --range-b 400:420 --format json", q(full), q(one)));
+    ASSERT_EQ(unlike.status, 0) << unlike.err;
+    const json warnings = json::parse(unlike.out)["warnings"];
+    for (const char* side : {"left", "right"}) {
+        const std::string said = fmt::format("the {} steps last 1.00 s (A) and 0.20 s (B): the A step is 5.0 times as long", side);
+        EXPECT_TRUE(std::any_of(warnings.begin(), warnings.end(), [&](const json& w) { return w.get<std::string>().find(said) == 0; }))
+            << said << "\n" << warnings.dump(1);
+    }
+    const RunResult alike = gaitcmp_compare(fmt::format("{} {} --format json", q(full), q(one)));  // strides 1.0-1.3 s
+    ASSERT_EQ(alike.status, 0) << alike.err;
+    EXPECT_EQ(alike.out.find("times as long"), std::string::npos);
+}
+
 }  // namespace
 
 namespace gaitcmp {
