@@ -7,6 +7,7 @@
 //
 // The core takes plain inputs (angle curves with their rate and first frame, cycle frame ranges), so
 // it can be tested without files; `prepare_recording` builds those inputs from a Trial.
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -135,6 +136,13 @@ struct CycleRange {
     bool operator==(const CycleRange&) const = default;
 };
 
+struct FootMarkers {
+    int first_frame = 1;
+    double rate_hz = 0.0;
+    std::size_t frames = 0;
+    std::array<std::vector<float>, 4> xyz;  // frames x 3 each
+};
+
 // One recording as the comparison needs it.
 struct Recording {
     std::string file;
@@ -144,9 +152,19 @@ struct Recording {
     std::vector<CycleRange> cycles;  // the chosen cycles (or the --range), both sides, in time order
     bool explicit_range = false;     // from --range-a/--range-b
     std::vector<std::string> warnings;
+    // The heel and toe markers (left heel, left toe, right heel, right toe; mm, NaN where invalid;
+    // empty when absent), for same_recording: two files holding one recording.
+    FootMarkers feet;
 
     std::vector<CycleRange> cycles_of(Side side) const;
 };
+
+// Two files that hold one recording (a trial exported, or processed again with another filter, under
+// another name) have its cycles counted twice. Compared over the frame numbers both cover (at least
+// 1 s and half of the shorter trial), at the same rate: every heel and toe sample seen in both within
+// 5 mm (one recording's reconstructions differ by about a millimetre, 1.2 mm at most between
+// PiG_Motion3_FF and its _N18 reprocessing; two walks, even of one subject, by centimetres).
+bool same_recording(const FootMarkers& a, const FootMarkers& b);
 
 struct TableRow {
     int offset_frames = 0;          // from the step start, in the reference (longer) step's frames

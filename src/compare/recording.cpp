@@ -4,11 +4,14 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "gaitcmp/compare.hpp"
 #include "gaitcmp/cycles.hpp"
 #include "gaitcmp/error.hpp"
+#include "gaitcmp/events.hpp"
 #include "gaitcmp/markerset.hpp"
 #include "gaitcmp/side.hpp"
 #include "gaitcmp/text.hpp"
@@ -107,9 +110,40 @@ std::string to_string(const CycleChoice& c) {
     return "middle";
 }
 
+namespace {
+
+// The heel and toe markers of both feet, in mm.
+FootMarkers foot_markers(const Trial& trial) {
+    FootMarkers out;
+    out.first_frame = trial.first_frame;
+    out.rate_hz = trial.point_rate_hz;
+    out.frames = trial.frame_count;
+    EventMarkers m;
+    try {
+        m = find_event_markers(trial);
+    } catch (const Error&) {
+        return out;  // no feet to compare (the events, or the angles, say what is missing)
+    }
+    const std::array<std::optional<std::size_t>, 4> markers{m.left_heel, m.left_toe, m.right_heel, m.right_toe};
+    const double mm = trial.mm_per_point_unit();
+    for (std::size_t k = 0; k < markers.size(); ++k) {
+        if (!markers[k]) continue;
+        const MarkerView v = trial.marker(*markers[k]);
+        auto& xyz = out.xyz[k];
+        xyz.assign(trial.frame_count * 3, std::numeric_limits<float>::quiet_NaN());
+        for (std::size_t f = 0; f < trial.frame_count; ++f)
+            if (v.is_valid(f))
+                for (int c = 0; c < 3; ++c) xyz[f * 3 + c] = static_cast<float>(v.xyz(c, static_cast<Eigen::Index>(f)) * mm);
+    }
+    return out;
+}
+
+}  // namespace
+
 Recording prepare_recording(const Trial& trial, const MarkerSet& markerset, const RecordingOptions& options) {
     Recording r;
     r.file = trial.source;
+    r.feet = foot_markers(trial);
     r.warnings = trial.warnings;  // the file's reading warnings first
     r.angles = recording_angles(trial, markerset, options);
     for (const auto& w : r.angles.warnings) r.warnings.push_back(w);
@@ -175,6 +209,28 @@ Comparison ComparisonSteps::compare(std::span<const Recording> a, std::span<cons
         for (const auto& w : cmp.warnings) on_warning_("", w);
     cmp.warnings.insert(cmp.warnings.begin(), said_.begin(), said_.end());
     return cmp;
+}
+
+bool same_recording(const FootMarkers& a, const FootMarkers& b) {
+    if (!(a.rate_hz > 0) || std::abs(a.rate_hz - b.rate_hz) > 1e-6 * a.rate_hz) return false;
+    const long long first = std::max(a.first_frame, b.first_frame);
+    const long long last = std::min(a.first_frame + static_cast<long long>(a.frames), b.first_frame + static_cast<long long>(b.frames)) - 1;
+    const long long common = last - first + 1;
+    const auto shorter = static_cast<long long>(std::min(a.frames, b.frames));
+    if (common < std::max<long long>(std::llround(a.rate_hz), (shorter + 1) / 2)) return false;
+    std::size_t compared = 0;
+    for (std::size_t k = 0; k < a.xyz.size(); ++k) {
+        if (a.xyz[k].empty() || b.xyz[k].empty()) continue;
+        for (long long f = first; f <= last; ++f) {
+            const auto ia = static_cast<std::size_t>(f - a.first_frame) * 3, ib = static_cast<std::size_t>(f - b.first_frame) * 3;
+            if (std::isnan(a.xyz[k][ia]) || std::isnan(b.xyz[k][ib])) continue;
+            for (std::size_t c = 0; c < 3; ++c)
+                if (!(std::abs(a.xyz[k][ia + c] - b.xyz[k][ib + c]) <= 5.0f)) return false;
+            ++compared;
+        }
+    }
+    // As many samples seen in both as there are common frames (two markers over half of them, say).
+    return compared >= static_cast<std::size_t>(common);
 }
 
 std::optional<std::pair<std::size_t, std::size_t>> repeated_trial(std::span<const std::string> files) {

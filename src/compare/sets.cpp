@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "gaitcmp/compare.hpp"
+#include "gaitcmp/text.hpp"
 #include "gaitcmp/error.hpp"
 #include "compare_internal.hpp"
 
@@ -212,6 +213,33 @@ void warn_incomplete_cycles(Comparison& cmp, bool sets) {
     }
 }
 
+namespace {
+
+// Two files with one recording's markers (the same trial exported or processed again, under another
+// name): its cycles count twice, as if another trial's, and narrow the SPM's confidence. Allowed (the
+// files differ), and said: within a condition, and across the two (a trial on both sides of every
+// test). One given twice by the same file is refused before (repeated_trial) or warned about
+// (trial_in_both_conditions), so it is not said again here.
+void warn_same_recordings(std::span<const Recording> a, std::span<const Recording> b, Comparison& cmp) {
+    std::vector<std::pair<const Recording*, char>> all;
+    for (const auto& r : a) all.emplace_back(&r, 'A');
+    for (const auto& r : b) all.emplace_back(&r, 'B');
+    for (std::size_t i = 1; i < all.size(); ++i)
+        for (std::size_t j = 0; j < i; ++j) {
+            const Recording &x = *all[j].first, &y = *all[i].first;
+            if (x.file == y.file || same_file(x.file, y.file) || !same_recording(x.feet, y.feet)) continue;
+            const bool same_condition = all[i].second == all[j].second;
+            cmp.warnings.push_back(fmt::format(
+                "{}: its heel and toe markers are those of {} within 5 mm in every frame (one trial, exported or processed "
+                "again?): {}",
+                y.file, x.file,
+                same_condition ? fmt::format("its cycles count twice in condition {}, as if another trial's", all[i].second)
+                               : std::string("the trial is in both conditions, on both sides of every test")));
+        }
+}
+
+}  // namespace
+
 Comparison compare_conditions(std::span<const Recording> a, std::span<const Recording> b, const CompareOptions& options) {
     if (a.empty() || b.empty()) throw Error("compare", "each condition needs at least one trial");
     CompareOptions o = options;
@@ -238,6 +266,7 @@ Comparison compare_conditions(std::span<const Recording> a, std::span<const Reco
             for (const auto& w : jc.spm->warnings) cmp.warnings.push_back(jc.name + ": " + w);
     }
     warn_incomplete_cycles(cmp, true);
+    warn_same_recordings(a, b, cmp);
     add_gps(cmp);
     return cmp;
 }

@@ -571,6 +571,46 @@ TEST(CompareCliMessages, AFailedOrDoubtfulComparisonSaysWhy) {
 namespace gaitcmp {
 namespace {
 
+// One recording under two names (PiG_Motion3_FF, _noFF and _N18 are one walk processed three ways:
+// heel and toe markers equal, or within 1.2 mm for _N18's refiltering): its cycles would count
+// two or three times. same_recording tells them from another walk (-One, -Full), and from the same
+// walk with a heel 10 mm off in one frame; a part of the trial (its first half) is still the same
+// recording. compare_conditions says so, naming the files.
+TEST(SameRecording, OneWalkUnderTwoNamesIsToldFromAnother) {
+    GAITCMP_REQUIRE_SHARED(ff, "pig/PiG_Motion3_FF.c3d");
+    GAITCMP_REQUIRE_SHARED(n18, "pig/PiG_Motion3_FF_N18.c3d");
+    GAITCMP_REQUIRE_SHARED(one, "pig/PiG_Motion-FlatFoot-One.c3d");
+    GAITCMP_REQUIRE_SHARED(full, "pig/PiG_Motion-FlatFoot-Full.c3d");
+    const MarkerSet ms = load_markerset("paper");
+    RecordingOptions ro;
+    ro.model = AngleModel::File;
+    ro.cycle = CycleChoice(CycleChoice::Kind::All);
+    const Trial t_ff = read_c3d(ff.string());
+    const Recording r_ff = prepare_recording(t_ff, ms, ro), r_n18 = prepare_recording(read_c3d(n18.string()), ms, ro);
+    const Recording r_one = prepare_recording(read_c3d(one.string()), ms, ro), r_full = prepare_recording(read_c3d(full.string()), ms, ro);
+    EXPECT_TRUE(same_recording(r_ff.feet, r_n18.feet));
+    EXPECT_FALSE(same_recording(r_ff.feet, r_one.feet));
+    EXPECT_FALSE(same_recording(r_one.feet, r_full.feet));
+    FootMarkers moved = r_ff.feet;
+    moved.xyz[0][3 * 100 + 2] += 10.0f;  // the left heel 10 mm higher in one frame
+    EXPECT_FALSE(same_recording(r_ff.feet, moved));
+    FootMarkers half = r_ff.feet;
+    half.frames = r_ff.feet.frames / 2;
+    for (auto& m : half.xyz)
+        if (!m.empty()) m.resize(half.frames * 3);
+    EXPECT_TRUE(same_recording(r_ff.feet, half));
+    CompareOptions co;
+    const std::vector<Recording> a{r_ff, r_n18}, b{r_one};
+    const Comparison cmp = compare_conditions(a, b, co);
+    const std::string said = n18.string() + ": its heel and toe markers are those of " + ff.string() + " within 5 mm in every frame";
+    EXPECT_TRUE(std::any_of(cmp.warnings.begin(), cmp.warnings.end(), [&](const std::string& w) { return w.rfind(said, 0) == 0; }))
+        << fmt::format("{}", fmt::join(cmp.warnings, "\n"));
+    const std::vector<Recording> other{r_ff, r_full};
+    const Comparison fine = compare_conditions(other, b, co);
+    EXPECT_FALSE(std::any_of(fine.warnings.begin(), fine.warnings.end(),
+                             [](const std::string& w) { return w.find("heel and toe markers are those of") != std::string::npos; }));
+}
+
 // The example of the comparison's documentation (docs/compare.md), from a cluster 62-74 of 101 nodes where B is 8 deg above A.
 TEST(SpmSentence, SaysWhereAndHowMuchInTheVariablesWords) {
     const std::vector<double> a(101, 10.0), b(101, 18.0);
