@@ -57,6 +57,7 @@ void add_angles(CLI::App& app) {
             if (o->lowpass_hz > 0) ao.lowpass_hz = o->lowpass_hz;
             a = compute_joint_angles(t, ms, ao);
         }
+        require_an_angle_value(a, t.source);
         warn(t.source, a.warnings);
         OutputFiles files;
         if (!o->plot.empty()) files.write(o->plot, [&](const auto& where) { plot_angles(a, where, t.source); });

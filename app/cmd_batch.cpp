@@ -211,6 +211,7 @@ FileResult process_file(const InputFile& in, const Analysis& an) {
     if (an.markerset) {
         try {
             const JointAngles a = trial_angles(*t, an);
+            require_an_angle_value(a, t->source);
             r.angles_csv = angles_to_csv(a);
             angles_cell = in.angles_file;
             // An angle without a value (its markers absent) is said in the row, not only by empty columns.

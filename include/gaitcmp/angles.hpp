@@ -62,6 +62,12 @@ struct JointAngles {
     double time_s(std::size_t frame_index) const { return rate_hz > 0 ? static_cast<double>(frame_index) / rate_hz : 0.0; }
 };
 
+// Throws gaitcmp::Error naming `file` when no angle has a value in any frame (the markers are in the
+// file but never seen, say), with the angles' warnings as the reason: columns without a value are
+// no result (`gaitcmp angles`, batch --angles, Python's angles). A comparison leaves such a trial
+// out of each angle instead, with its warning.
+void require_an_angle_value(const JointAngles& angles, const std::string& file);
+
 // Computes every angle of the marker set on the trial (after optional gap filling and filtering
 // of the markers). An angle one of whose markers the file does not have has no value (NaN in every
 // frame) and a warning naming it and the missing label; gaitcmp::Error, the same message, only when

@@ -138,6 +138,7 @@ py::object angles_fn(const py::object& trial_or_path, const std::optional<std::s
         } else {
             a = compute_joint_angles(*t, load_markerset(markerset), ao);
         }
+        require_an_angle_value(a, t->source);
         doc = angles_to_json(a, t->warnings);
     }
     return json_text_to_python(doc);

@@ -198,6 +198,13 @@ std::string gap_fill_note(int max_gap_frames, const std::vector<MarkerGapFill>& 
                        max_gap_frames, filled.empty() ? std::string("none") : fmt::format("{}", fmt::join(filled, ", ")), left);
 }
 
+void require_an_angle_value(const JointAngles& angles, const std::string& file) {
+    for (const auto& v : angles.values_deg)
+        if (std::any_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); })) return;
+    throw Error(file, fmt::format("no angle has a value in any frame ({}){}", angles.frame_count == 0 ? "the trial has no frame" : "of " + std::to_string(angles.frame_count) + " frames",
+                                  angles.warnings.empty() ? "" : fmt::format(": {}", fmt::join(angles.warnings, "; "))));
+}
+
 JointAngles compute_joint_angles(const Trial& trial, const MarkerSet& ms, const AngleOptions& options) {
     JointAngles out;
     out.markerset = ms.name;

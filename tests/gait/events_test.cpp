@@ -481,7 +481,7 @@ TEST(EventsCli, JsonDocumentsCarryTheReadingWarnings) {
     const std::string bin = shell_quote(gaitcmp::testing::cli_binary());
     const std::string scale = "POINT:SCALE is 0.021541154012084007 but the header says 0.05511364";
     const std::string group = "9 parameter(s) belong to group 7, which the file never defines";
-    for (const char* command : {"events --json", "cycles --json", "angles --markerset helen-hayes --format json"}) {
+    for (const char* command : {"events --json", "cycles --json"}) {
         const auto r = run(bin + " " + std::string(command) + " " + shell_quote(mac.string()));
         ASSERT_EQ(r.status, 0) << command << ": " << r.err;
         EXPECT_NE(r.err.find(scale), std::string::npos) << r.err;
@@ -489,6 +489,15 @@ TEST(EventsCli, JsonDocumentsCarryTheReadingWarnings) {
         ASSERT_FALSE(w.empty()) << command;
         EXPECT_EQ(w[0].get<std::string>().rfind(scale, 0), 0u) << command << ": " << w.dump();
     }
+    // Its knee and ankle markers are never seen: no angle has a value, which is an error (status 2)
+    // giving why, after the reading warnings; before, a document of empty columns and status 0.
+    const auto angles = run(bin + " angles --markerset helen-hayes --format json " + shell_quote(mac.string()));
+    EXPECT_EQ(angles.status, 2);
+    EXPECT_EQ(angles.out, "");
+    const auto none = angles.err.find("no angle has a value in any frame (of 180 frames): marker set 'helen-hayes'");
+    ASSERT_NE(none, std::string::npos) << angles.err;
+    EXPECT_LT(angles.err.find(scale), none) << angles.err;
+    EXPECT_NE(angles.err.find("4 markers never seen"), std::string::npos) << angles.err;
     const auto r = run(bin + " forceplates " + shell_quote(type2.string()));
     ASSERT_EQ(r.status, 0) << r.err;
     const auto w = nlohmann::json::parse(r.out)["warnings"];
