@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "gaitcmp/error.hpp"
+#include "gaitcmp/landmarks.hpp"
 #include "gaitcmp/model.hpp"
 #include "gaitcmp/parameters.hpp"
 
@@ -108,6 +109,47 @@ bool sets_inter_asis(std::string_view setting) {
     return iequals(processing_name(setting.substr(0, setting.find('='))), "InterAsisDistance");
 }
 
+// The median LASI-RASI marker distance (mm) of a trial, NaN without both.
+double median_asis_distance(const Trial& t) {
+    const auto l = find_landmark(t, Side::Left, landmarks::kAsis), r = find_landmark(t, Side::Right, landmarks::kAsis);
+    if (!l || !r) return std::nan("");
+    const MarkerView a = t.marker(*l), b = t.marker(*r);
+    std::vector<double> d;
+    for (std::size_t f = 0; f < t.frame_count; ++f)
+        if (a.is_valid(f) && b.is_valid(f))
+            d.push_back((a.xyz.col(static_cast<Eigen::Index>(f)) - b.xyz.col(static_cast<Eigen::Index>(f))).cast<double>().norm() *
+                        t.mm_per_point_unit());
+    if (d.empty()) return std::nan("");
+    std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
+    return d[d.size() / 2];
+}
+
+// A static trial of another subject (or session) calibrates the walking trial's feet with another
+// foot, and its inter-ASIS distance is another pelvis's: said, though it runs. Nexus copies the
+// subject's measurements into every trial of a session, so entered values that differ (leg lengths,
+// body mass, height) name another subject; without them, pelvises whose ASIS markers stand more than
+// 10 % apart in their medians (one subject's static and walking trials: 0.1-1.4 % on the shared
+// trials, as the markers move over the pelvis in walking; -Full's and -One's subjects: 14 %).
+void warn_another_subjects_static(const Trial& dynamic, const Trial& st, std::vector<std::string>& warnings) {
+    const SubjectMeasurements a = measurements_from_processing(dynamic), b = measurements_from_processing(st);
+    std::vector<std::string> differ;
+    for (const char* name : {"LLegLength", "RLegLength", "Bodymass", "Height"}) {
+        const auto va = a.value(name), vb = b.value(name);
+        if (va && vb && std::abs(*va - *vb) > 0.5) differ.push_back(fmt::format("{} {:g} against {:g}", name, *vb, *va));
+    }
+    if (!differ.empty()) {
+        warnings.push_back(fmt::format("{}: its subject measurements are not the walking trial's ({}): is it the same subject's "
+                                       "static trial?",
+                                       st.source, fmt::join(differ, ", ")));
+        return;
+    }
+    const double ds = median_asis_distance(st), dd = median_asis_distance(dynamic);
+    if (std::isfinite(ds) && std::isfinite(dd) && std::abs(ds - dd) > 0.1 * std::min(ds, dd))
+        warnings.push_back(fmt::format("{}: its ASIS markers stand {:.0f} mm apart, the walking trial's {:.0f} mm: is it the same "
+                                       "subject's static trial?",
+                                       st.source, ds, dd));
+}
+
 }  // namespace
 
 SubjectMeasurements pig_measurements(const Trial& dynamic, const PigInputs& inputs, PigRun* run) {
@@ -127,6 +169,7 @@ SubjectMeasurements pig_measurements(const Trial& dynamic, const PigInputs& inpu
             run->static_source = st->source;
             for (const auto& w : st->warnings) run->warnings.push_back(st->source + ": " + w);
             for (const auto& w : calibration.warnings) run->warnings.push_back(st->source + ": " + w);
+            warn_another_subjects_static(dynamic, *st, run->warnings);
             run->calibration = std::move(calibration);
         }
     }

@@ -926,6 +926,42 @@ TEST(PigSubject, ASetInterAsisDistanceOfZeroIsMeasuredOnTheStaticTrial) {
     EXPECT_DOUBLE_EQ(*pig_measurements(dynamic, in).value("InterAsisDistance"), 230.0);
 }
 
+// A static trial of another subject is said: -One's static calibration given to -Full's walk (its
+// PROCESSING: legs 940 against 800 mm, 66.5 against 47.5 kg), and, with the static trial's entered
+// values removed, by its ASIS markers (229 against 200 mm apart, medians of the trials' frames). The
+// subject's own static trial says nothing.
+TEST(PigSubject, AnotherSubjectsStaticTrialIsWarnedAbout) {
+    GAITCMP_REQUIRE_SHARED(full, "pig/PiG_Motion-FlatFoot-Full.c3d");
+    GAITCMP_REQUIRE_SHARED(one, "pig/PiG_Motion-FlatFoot-One.c3d");
+    GAITCMP_REQUIRE_SHARED(cal_one, "pig/PiG_Calibration-FlatFoot-One.c3d");
+    GAITCMP_REQUIRE_SHARED(cal_full, "pig/PiG_Calibration-FlatFoot-Full.c3d");
+    const Trial walk_full = read_c3d(full), walk_one = read_c3d(one);
+    Trial st = read_c3d(cal_one);
+    auto warnings_of = [](const Trial& walk, const Trial& static_trial) {
+        PigInputs in;
+        in.static_trial = &static_trial;
+        in.options.flat_foot = true;
+        PigRun run;
+        (void)pig_measurements(walk, in, &run);
+        std::vector<std::string> said;
+        for (const auto& w : run.warnings)
+            if (w.find("same subject's static trial") != std::string::npos) said.push_back(w);
+        return said;
+    };
+    const auto other = warnings_of(walk_full, st);
+    ASSERT_EQ(other.size(), 1u);
+    EXPECT_EQ(other[0], cal_one.string() + ": its subject measurements are not the walking trial's (LLegLength 940 against 800, "
+                                           "RLegLength 940 against 800, Bodymass 66.5 against 47.5, Height 1790 against 1505): is it "
+                                           "the same subject's static trial?");
+    EXPECT_TRUE(warnings_of(walk_one, st).empty());
+    EXPECT_TRUE(warnings_of(walk_full, read_c3d(cal_full)).empty());
+    for (const char* name : {"LLegLength", "RLegLength", "Bodymass", "Height"}) st.parameters.erase("PROCESSING", name);
+    const auto by_markers = warnings_of(walk_full, st);
+    ASSERT_EQ(by_markers.size(), 1u);
+    EXPECT_EQ(by_markers[0], cal_one.string() + ": its ASIS markers stand 229 mm apart, the walking trial's 200 mm: is it the same "
+                                                "subject's static trial?");
+}
+
 TEST(PigCli, JsonContractAndStatusCodes) {
     GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-One.c3d");
     GAITCMP_REQUIRE_SHARED(cal, "pig/PiG_Calibration-FlatFoot-One.c3d");
