@@ -125,9 +125,7 @@ TEST(FileEvents, CyclesTheFilesEventsLeaveOutAreSaid) {
     GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-Full.c3d");
     const Trial whole = read_c3d(path);
     auto outside_warning = [](const GaitEvents& ev) {
-        for (const auto& w : ev.warnings)
-            if (w.find("the file's events cover frames") != std::string::npos) return w;
-        return std::string();
+        return gaitcmp::testing::first_containing(ev.warnings, "the file's events cover frames");
     };
     EXPECT_EQ(outside_warning(gait_events(whole)), "");
     Trial part = whole;

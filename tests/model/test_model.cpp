@@ -462,11 +462,7 @@ TEST(PigAnalytic, AFileInMetresGivesTheSameAngles) {
 TEST(PigAnalytic, WalkingFarFromALabAxisIsWarnedAbout) {
     GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-One.c3d");
     const Trial original = read_c3d(path);
-    auto off_axis_warning = [](const PigResult& r) {
-        for (const auto& w : r.warnings)
-            if (w.find("from the lab's") != std::string::npos) return w;
-        return std::string();
-    };
+    auto off_axis_warning = [](const PigResult& r) { return testing::first_containing(r.warnings, "from the lab's"); };
     const PigResult straight = pig_dynamic(original, subject_of(original, 16.0));
     EXPECT_EQ(off_axis_warning(straight), "");
     Trial t = original;

@@ -116,6 +116,12 @@ RunResult run(const std::string& command_line) {
     return r;
 }
 
+std::string first_containing(const std::vector<std::string>& lines, std::string_view text) {
+    for (const auto& l : lines)
+        if (l.find(text) != std::string::npos) return l;
+    return {};
+}
+
 void hide(Trial& t, std::size_t marker, int first, int last) {
     for (int f = std::max(first, t.first_frame); f <= std::min(last, t.last_frame()); ++f)
         t.set_invalid(marker, static_cast<std::size_t>(f - t.first_frame));

@@ -7,6 +7,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -65,6 +66,9 @@ void to_treadmill(Trial& t, double belt_mm_s, double heading_deg);
 // Marks a marker invalid from C3D frame `first` to frame `last` (inclusive; frames outside the
 // trial are ignored): a marker gap.
 void hide(Trial& t, std::size_t marker, int first, int last);
+
+// The first of `lines` (warnings, say) that contains `text`, or "" when none does.
+std::string first_containing(const std::vector<std::string>& lines, std::string_view text);
 
 // A FIFO at `path`, read while something writes into it, without ever blocking: its read end is
 // opened non-blocking before the writer starts, and read until finish() is called and the writer
