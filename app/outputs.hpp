@@ -26,14 +26,17 @@ public:
     // Writes the output named `path` with `writer(where)`: `where` is a temporary file in its
     // folder, with its extension (the figure writer goes by the extension). A path that exists and
     // is not a regular file (a FIFO, /dev/null) is written in place, there being nothing to rename.
-    // A writer's Error is rethrown naming `path`, not the temporary file.
+    // A writer's Error about the file it writes is rethrown naming `path`, not the temporary file;
+    // one about what it was given to write (a trial the C3D writer cannot store names the trial's
+    // input file) keeps that file's name and adds which output it was writing.
     template <typename Writer>
     void write(const std::string& path, Writer&& writer) {
         const std::filesystem::path where = stage(path);
         try {
             writer(where);
         } catch (const Error& e) {
-            throw Error(path, e.problem());
+            if (e.file().empty() || e.file() == where.string()) throw Error(path, e.problem());
+            throw Error(e.file(), e.problem() + " (writing " + path + ")");
         }
     }
     // Renames every staged file onto its name.

@@ -127,4 +127,9 @@ struct Trial {
 
 int event_frame_number(double time_s, double rate_hz) noexcept;
 
+// Millimetres per unit of a length unit's text ("mm", "cm", "m", "meters", "mete" as POINT:UNITS
+// cut to four characters; case, blanks and punctuation ignored), or nullopt for a text that names
+// no length unit.
+std::optional<double> mm_per_length_unit(std::string_view unit) noexcept;
+
 }  // namespace gaitcmp

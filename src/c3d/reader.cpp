@@ -797,7 +797,11 @@ void Reader::decode_points(const std::byte* data, std::size_t frame_bytes) {
                     const auto y = static_cast<std::int16_t>(C::u16(p + 2));
                     const auto z = static_cast<std::int16_t>(C::u16(p + 4));
                     const auto w = static_cast<std::int16_t>(C::u16(p + 6));
-                    store(base + f, x * scale, y * scale, z * scale, w);
+                    // A huge scale (a damaged header's 3.4e38) overflows to infinity: no coordinate.
+                    const float sx = x * scale, sy = y * scale, sz = z * scale;
+                    const bool finite = std::isfinite(sx) && std::isfinite(sy) && std::isfinite(sz) &&
+                                        std::isfinite(static_cast<float>(w & 0xFF) * abs_scale);
+                    store(base + f, sx, sy, sz, finite ? w : -1);
                 }
             }
         }

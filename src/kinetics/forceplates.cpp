@@ -11,10 +11,15 @@
 #include <Eigen/Geometry>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
 
 #include "plate_description.hpp"
 
@@ -88,6 +93,58 @@ void subtract_baseline(Eigen::MatrixXd& c, const std::optional<ZeroRange>& zero,
     }
     c.colwise() -= baseline;
     plate.baseline_subtracted = true;
+}
+
+// Millimetres per length unit of a moment's unit text ("Nmm", "N.m", "ntmm", "N-M", "newton meters"),
+// nullopt when the text names no newton x length unit.
+std::optional<double> mm_per_moment_length_unit(std::string_view unit) {
+    std::string u;
+    for (char c : unit)
+        if (std::isalnum(static_cast<unsigned char>(c))) u += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    for (std::string_view newton : {"newtons", "newton", "nt", "n"})
+        if (u.starts_with(newton) && u.size() > newton.size()) return mm_per_length_unit(std::string_view(u).substr(newton.size()));
+    return std::nullopt;
+}
+
+struct UnitRow {
+    Eigen::Index row;  // in the type's channel order
+    bool moment;       // N x length, else a length
+};
+
+// Rows of each type that carry a length: the moments of types 2 and 4 and type 1's COP and Tz. Type
+// 3's channels are all forces; its lengths are ORIGIN's, in POINT units.
+std::vector<UnitRow> length_rows(int type) {
+    if (type == 1) return {{3, false}, {4, false}, {5, true}};
+    if (type == 2 || type == 4) return {{3, true}, {4, true}, {5, true}};
+    return {};
+}
+
+// Brings the plate's moment (and type 1's COP) channels into the point unit: CORNERS and ORIGIN are
+// in POINT:UNITS, a moment channel's unit is its ANALOG:UNITS (a file in metres may keep its moments
+// in N.mm). A unit text that names no length is taken to be the points' (as BTK takes every one).
+void convert_to_point_units(const Trial& trial, const PlateDescription& d, Eigen::MatrixXd& c, std::vector<std::string>& warnings) {
+    auto name = [](double mm) { return mm == 1000.0 ? "m" : mm == 10.0 ? "cm" : "mm"; };
+    const double point_mm = trial.mm_per_point_unit();
+    if (c.cols() == 0) return;  // Eigen would offset an empty matrix's null data (UB)
+    std::optional<double> from_mm;
+    for (const auto [row, moment] : length_rows(d.type)) {
+        const std::size_t channel = d.channels[static_cast<std::size_t>(row)];
+        if (channel >= trial.analog_units.size()) continue;
+        const std::string& unit = trial.analog_units[channel];
+        const std::optional<double> mm = moment ? mm_per_moment_length_unit(unit) : mm_per_length_unit(unit);
+        if (!mm || *mm == point_mm) continue;
+        c.row(row) *= *mm / point_mm;
+        from_mm = mm;
+    }
+    if (!from_mm) return;
+    if (d.type == 1)
+        warnings.push_back(fmt::format("force plate {}: its COP and free moment channels are in {} and N.{} (ANALOG:UNITS), its corners "
+                                       "in {} (POINT:UNITS): converted to {} and N.{}",
+                                       d.number, name(*from_mm), name(*from_mm), name(point_mm), name(point_mm), name(point_mm)));
+    else
+        warnings.push_back(fmt::format("force plate {}: its moment channels are in N.{} (ANALOG:UNITS), its corners in {} "
+                                       "(POINT:UNITS): converted to N.{}",
+                                       d.number, name(*from_mm), name(point_mm), name(point_mm)));
 }
 
 // Force and moment about the working-surface centre, plate frame; COP and free moment filled later.
@@ -291,6 +348,32 @@ void warn_if_upside_down(const Trial& trial, const ForcePlate& plate, std::vecto
                                        plate.number));
 }
 
+// The centre of pressure of a loaded plate lies on its working surface: a foot can press the plate
+// only where the plate is. One that lies off the surface for most of the loading (its median
+// distance beyond the edges more than a tenth of the shorter side, for marker-free slack at the
+// edges) has wrong units or geometry, which are told, not guessed. Loaded: the normal force at least
+// max(20 N, 5 % of its peak), where the BTK check compares COPs, for kLoadingMinS at least.
+void warn_if_cop_off_plate(const ForcePlate& plate, double analog_rate_hz, double point_mm, std::vector<std::string>& warnings) {
+    double peak = 0.0;
+    for (std::size_t s = 0; s < plate.sample_count(); ++s) peak = std::max(peak, plate.normal_force(s));
+    const double loaded = std::max(20.0, 0.05 * peak);
+    const double hx = (plate.corners[0] - plate.corners[1]).norm() / 2, hy = (plate.corners[0] - plate.corners[3]).norm() / 2;
+    std::vector<double> beyond;
+    for (std::size_t s = 0; s < plate.sample_count(); ++s) {
+        const Eigen::Vector3d p = plate.cop.col(static_cast<Eigen::Index>(s));
+        if (!(plate.normal_force(s) >= loaded) || !p.allFinite()) continue;
+        const Eigen::Vector3d local = plate.rotation.transpose() * (p - plate.centre);
+        beyond.push_back(std::max({std::abs(local.x()) - hx, std::abs(local.y()) - hy, 0.0}));
+    }
+    if (beyond.empty() || static_cast<double>(beyond.size()) < kLoadingMinS * analog_rate_hz) return;
+    auto mid = beyond.begin() + static_cast<std::ptrdiff_t>(beyond.size() / 2);
+    std::nth_element(beyond.begin(), mid, beyond.end());
+    if (!(*mid > 0.1 * 2 * std::min(hx, hy))) return;
+    warnings.push_back(fmt::format("force plate {}: under load its centre of pressure lies off the plate ({:.0f} mm beyond its edges, "
+                                   "median): check the moment channels' ANALOG:UNITS against POINT:UNITS, and FORCE_PLATFORM:ORIGIN",
+                                   plate.number, *mid * point_mm));
+}
+
 ForcePlate compute_plate(const Trial& trial, const PlateDescription& d, const std::optional<ZeroRange>& zero,
                          const ForcePlateOptions& options, std::vector<std::string>& warnings) {
     ForcePlate plate;
@@ -303,6 +386,7 @@ ForcePlate compute_plate(const Trial& trial, const PlateDescription& d, const st
     Eigen::MatrixXd c = channel_data(trial, d);
     apply_cal_matrix(trial, d, c, plate, warnings);
     if (options.subtract_zero_baseline) subtract_baseline(c, zero, plate, warnings);
+    convert_to_point_units(trial, d, c, warnings);
     PlateWrench w;
     if (d.type == 1) {
         plate.origin = d.origin;
@@ -324,6 +408,7 @@ ForcePlate compute_plate(const Trial& trial, const PlateDescription& d, const st
     to_lab(w, plate);
     ensure_reaction(plate, trial.analog_rate_hz, warnings);
     warn_if_upside_down(trial, plate, warnings);
+    warn_if_cop_off_plate(plate, trial.analog_rate_hz, trial.mm_per_point_unit(), warnings);
     return plate;
 }
 

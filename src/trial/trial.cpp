@@ -13,20 +13,24 @@
 namespace gaitcmp {
 
 // POINT:UNITS is free text: "mm" is what gait systems write; metres come from some exporters
-// ("m", "meters", or "mete" cut to four characters). Unstated units are taken as millimetres.
-double Trial::mm_per_point_unit() const noexcept {
-    char u[8] = {};  // lower case, letters and digits only; longer texts are no unit we know
+// ("m", "meters", or "mete" cut to four characters). Case, blanks and punctuation are ignored.
+std::optional<double> mm_per_length_unit(std::string_view unit) noexcept {
+    char u[12] = {};  // lower case, letters and digits only; longer texts are no unit we know
     std::size_t n = 0;
-    for (char c : point_units) {
+    for (char c : unit) {
         if (!std::isalnum(static_cast<unsigned char>(c))) continue;
-        if (n == sizeof u) return 1.0;
+        if (n == sizeof u) return std::nullopt;
         u[n++] = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     }
     const std::string_view v(u, n);
+    if (v == "mm" || v == "millimeter" || v == "millimeters" || v == "millimetre" || v == "millimetres") return 1.0;
     if (v == "m" || v == "mete" || v == "meter" || v == "meters" || v == "metre" || v == "metres") return 1000.0;
-    if (v == "cm") return 10.0;
-    return 1.0;
+    if (v == "cm" || v == "centimeter" || v == "centimeters" || v == "centimetre" || v == "centimetres") return 10.0;
+    return std::nullopt;
 }
+
+// Unstated or unknown units are taken as millimetres.
+double Trial::mm_per_point_unit() const noexcept { return mm_per_length_unit(point_units).value_or(1.0); }
 
 std::string_view to_string(Processor p) noexcept {
     switch (p) {

@@ -370,6 +370,27 @@ TEST(C3dReader, UnsignedAnalogsAndSeveralSamplesPerFrame) {
 
 // 40 channels x 2000 samples per frame = 80 000 analog words per frame: header word 3 overflows to
 // 80000 mod 65536; the channel count comes from ANALOG:USED.
+// An integer file's coordinates are the stored words times the scale. A damaged header's scale of
+// 3.4e38 overflows them to infinity: such a sample is invalid, as a non-finite float sample is (it
+// was valid, with -inf in CSV and True in Python's valid while JSON wrote null). A word of 0 stays 0.
+TEST(C3dReader, AnIntegerSampleTheScaleOverflowsIsInvalid) {
+    RawC3d r;
+    r.points = 2;
+    r.last_frame = 1;
+    r.scale = 3.4e38f;
+    r.string_param("POINT", "LABELS", {"A", "B"});
+    for (int w : {1, -2, 3, 0}) r.put16(r.data, w);  // A: overflows
+    for (int w : {0, 0, 0, 0}) r.put16(r.data, w);   // B: at the origin, residual 0
+    const Trial t = read_c3d(r.bytes(), "huge-scale.c3d");
+    ASSERT_EQ(t.point_count(), 2u);
+    ASSERT_EQ(t.frame_count, 1u);
+    EXPECT_FALSE(t.marker(0).is_valid(0));
+    EXPECT_TRUE(std::isnan(t.xyz[0]));
+    EXPECT_TRUE(t.marker(1).is_valid(0));
+    EXPECT_EQ(t.xyz[3], 0.0f);
+    EXPECT_EQ(t.residual[1], 0.0f);
+}
+
 TEST(C3dReader, AnalogWordCountOverflowingTheHeader) {
     RawC3d r;
     r.last_frame = 2;

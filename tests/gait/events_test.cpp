@@ -429,6 +429,24 @@ TEST(EventsCli, WriteC3dStoresTheDetectedEventsInTheEventGroup) {
     }
 }
 
+// A copy the C3D writer cannot store is the input's problem, not the output's: 70 synthetic cycles
+// give 280 detected events and the EVENT group holds 255. The error names the input file and the
+// copy it was writing (it named only the copy, as if its folder were unwritable), status 2, and
+// no copy is left.
+TEST(EventsCli, ACopyThatCannotBeWrittenNamesTheInput) {
+    gaitcmp::testing::TempDir dir;
+    const std::string bin = shell_quote(gaitcmp::testing::cli_binary());
+    const auto walk = dir / "long.c3d", copy = dir / "copy.c3d";
+    ASSERT_EQ(run(bin + " synth --cycles 70 -o " + shell_quote(walk.string())).status, 0);
+    const auto r = run(bin + " events " + shell_quote(walk.string()) + " --source kinematic --write-c3d " + shell_quote(copy.string()));
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.err.find("gaitcmp: error: " + walk.string() + ": cannot write C3D: 280 events; the EVENT group holds at most 255 (writing " +
+                         copy.string() + ")"),
+              std::string::npos)
+        << r.err;
+    EXPECT_FALSE(std::filesystem::exists(copy));
+}
+
 TEST(EventsCli, CyclesReportsTheOtherSideWhenOneHasNoCompleteCycle) {
     GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-Full.c3d");
     gaitcmp::testing::TempDir dir;

@@ -234,5 +234,37 @@ TEST(ForcePlateEvents, SharedTrialFootOnTheEdgeIsReported) {
     EXPECT_TRUE(found);
 }
 
+// The same walk stored in metres (points, CORNERS and ORIGIN), its moment channels left in N.mm as
+// ANALOG:UNITS says, as an exporter in metres writes it: the same plate events, frame for frame, and
+// the same COP (in m). Before, the COP stood 150 m away and every contact was skipped.
+TEST(ForcePlateEvents, AWalkInMetresWithMomentsInNmmGivesTheSameEvents) {
+    GAITCMP_REQUIRE_SHARED(path, "pig/PiG_Motion-FlatFoot-Full.c3d");
+    const Trial mm = read_c3d(path);
+    Trial m = mm;
+    m.point_units = "m";
+    for (auto& v : m.xyz) v /= 1000.0f;
+    for (const char* name : {"CORNERS", "ORIGIN"}) {
+        Parameter p = *m.parameters.find("FORCE_PLATFORM", name);
+        for (float& v : p.floats) v /= 1000.0f;
+        m.parameters.set("FORCE_PLATFORM", p);
+    }
+    const ForcePlateEvents a = force_plate_events(mm), b = force_plate_events(m);
+    ASSERT_EQ(a.events.events.size(), 2u);  // left strike 306, foot off 367 (docs/forceplates.md)
+    ASSERT_EQ(b.events.events.size(), a.events.events.size());
+    for (std::size_t k = 0; k < a.events.events.size(); ++k) {
+        EXPECT_EQ(b.events.events[k].frame_number, a.events.events[k].frame_number);
+        EXPECT_NEAR(b.events.events[k].time_s, a.events.events[k].time_s, 1e-6);
+    }
+    const ForcePlates pa = force_plates(mm), pb = force_plates(m);
+    ASSERT_EQ(pb.plates.size(), pa.plates.size());
+    double largest = 0;
+    for (std::size_t p = 0; p < pa.plates.size(); ++p)
+        for (Eigen::Index s = 0; s < pa.plates[p].cop.cols(); ++s)
+            if (pa.plates[p].cop.col(s).allFinite()) largest = std::max(largest, (pb.plates[p].cop.col(s) * 1000.0 - pa.plates[p].cop.col(s)).norm());
+    EXPECT_LT(largest, 0.01);  // mm
+    EXPECT_NE(gaitcmp::testing::first_containing(pb.warnings, "its moment channels are in N.mm (ANALOG:UNITS), its corners in m"), "")
+        << ::testing::PrintToString(pb.warnings);
+}
+
 }  // namespace
 }  // namespace gaitcmp

@@ -396,6 +396,94 @@ TEST(ForcePlatesAnalytic, CornersAreThoseOfTheUsablePlates) {
     EXPECT_TRUE(force_plate_corners(t).empty());
 }
 
+// The trial in metres (POINT:UNITS, CORNERS, ORIGIN), its channels kept as they are, with the units
+// `moment_unit` on the channels that carry a length (rows 3-5).
+Trial in_metres(Trial t, const Eigen::Vector3d& origin_mm, const std::string& moment_unit) {
+    t.point_units = "m";
+    std::vector<float> c = corners();
+    for (float& v : c) v /= 1000.0f;
+    t.parameters.set("FORCE_PLATFORM", with_dims(Parameter::make_floats("CORNERS", c), {3, 4, 1}));
+    const Eigen::Vector3f o = (origin_mm / 1000.0).cast<float>();
+    t.parameters.set("FORCE_PLATFORM", with_dims(Parameter::make_floats("ORIGIN", {o.x(), o.y(), o.z()}), {3, 1}));
+    for (std::size_t ch = 3; ch < 6; ++ch) t.analog_units[ch] = moment_unit;
+    return t;
+}
+
+// The load of kSlanted and kTwisted with its lengths in metres.
+Load metres(Load l) {
+    l.point_lab /= 1000.0;
+    l.torque_lab /= 1000.0;
+    return l;
+}
+
+void expect_load_in_metres(const ForcePlates& fp, const Load& mm_load) {
+    ASSERT_EQ(fp.plates.size(), 1u);
+    const ForcePlate& p = fp.plates[0];
+    const Load l = metres(mm_load);
+    for (Eigen::Index s = 0; s < 8; ++s) {
+        EXPECT_LT((p.force.col(s) - l.force_lab).norm(), 1e-2) << "sample " << s;
+        EXPECT_LT((p.cop.col(s) - l.point_lab).norm(), 1e-6) << "sample " << s << ": " << p.cop.col(s).transpose();
+        EXPECT_LT((p.free_moment.col(s) - l.torque_lab).norm(), 1e-4) << "sample " << s;
+        const Eigen::Vector3d m = (l.point_lab - kCentre / 1000.0).cross(l.force_lab) + l.torque_lab;
+        EXPECT_LT((p.moment.col(s) - m).norm(), 1e-4) << "sample " << s;
+    }
+}
+
+// CORNERS and ORIGIN are in POINT:UNITS and a moment channel in its ANALOG:UNITS: a file in metres
+// whose moments are N.mm (as most plates' amplifiers give them) has them converted to N.m, with a
+// warning, and its COP is where the load is, in metres (it was 1000 times too far from the centre,
+// 150 m off a 0.5 m plate, and no contact was found). Type 1's COP channels in mm likewise. The
+// other way round too: moments stored in N.m in a file in millimetres. Without a unit on the
+// channels they are taken to be in the points' unit.
+TEST(ForcePlatesAnalytic, MomentChannelsInAnotherLengthUnitThanThePointsAreConverted) {
+    for (const Load& l : {kSlanted, kTwisted}) {
+        for (const std::string unit : {"Nmm", "N.mm", "N-mm", "ntmm", "Newton millimeters"}) {
+            SCOPED_TRACE(unit);
+            const ForcePlates fp = force_plates(in_metres(plate_trial(2, repeat(six_channels(l), 8), kOrigin), kOrigin, unit));
+            expect_load_in_metres(fp, l);
+            EXPECT_TRUE(mentions(fp, "force plate 1: its moment channels are in N.mm (ANALOG:UNITS), its corners in m (POINT:UNITS): "
+                                     "converted to N.m"))
+                << ::testing::PrintToString(fp.warnings);
+        }
+        Eigen::VectorXd v(6);
+        v << l.f(), l.p().x(), l.p().y(), l.t().z();
+        Trial t1 = in_metres(plate_trial(1, repeat(v, 8), Eigen::Vector3d::Zero()), Eigen::Vector3d::Zero(), "mm");
+        t1.analog_units[5] = "Nmm";  // Tz
+        const ForcePlates type1 = force_plates(t1);
+        SCOPED_TRACE("type 1");
+        expect_load_in_metres(type1, l);
+        EXPECT_TRUE(mentions(type1, "its COP and free moment channels are in mm and N.mm"));
+    }
+    // Millimetre points, moments stored in N.m.
+    Eigen::VectorXd nm = six_channels(kSlanted);
+    nm.tail(3) /= 1000.0;
+    Trial t = plate_trial(2, repeat(nm, 8), kOrigin);
+    for (std::size_t ch = 3; ch < 6; ++ch) t.analog_units[ch] = "N.m";
+    expect_load(force_plates(t), kSlanted);
+    // The units the points have, or none: nothing converted, nothing said.
+    for (const std::string unit : {"m", "N.m", "", "V", "N"}) {
+        SCOPED_TRACE(unit);
+        Eigen::VectorXd in_m = six_channels(kSlanted);
+        in_m.tail(3) /= 1000.0;
+        const ForcePlates same = force_plates(in_metres(plate_trial(2, repeat(in_m, 8), kOrigin), kOrigin, unit == "m" ? "Nm" : unit));
+        expect_load_in_metres(same, kSlanted);
+        EXPECT_TRUE(same.warnings.empty()) << ::testing::PrintToString(same.warnings);
+    }
+}
+
+// A COP off the plate under load is no foot's: the moments' units (or ORIGIN) are wrong, and it is
+// said. Here the metres file's N.mm moments carry no unit, so the COP stands ~150 m away.
+TEST(ForcePlatesAnalytic, ACopOffThePlateUnderLoadIsWarnedAbout) {
+    Trial t = in_metres(plate_trial(2, repeat(six_channels(kSlanted), 16), kOrigin), kOrigin, "");
+    const ForcePlates fp = force_plates(t);
+    EXPECT_TRUE(mentions(fp, "force plate 1: under load its centre of pressure lies off the plate (")) << ::testing::PrintToString(fp.warnings);
+    EXPECT_TRUE(mentions(fp, "mm beyond its edges, median): check the moment channels' ANALOG:UNITS against POINT:UNITS"));
+    // The same load with the units right: silent.
+    t.analog_units[3] = t.analog_units[4] = t.analog_units[5] = "Nmm";
+    EXPECT_FALSE(mentions(force_plates(t), "off the plate"));
+    EXPECT_FALSE(mentions(force_plates(plate_trial(2, repeat(six_channels(kSlanted), 16), kOrigin)), "off the plate"));
+}
+
 TEST(ForcePlatesAnalytic, CsvHasOneRowPerAnalogSample) {
     const ForcePlates fp = force_plates(plate_trial(2, repeat(six_channels(kSlanted), 8), kOrigin));
     const std::string csv = force_plates_to_csv(fp);
