@@ -47,6 +47,7 @@ struct InputFile {
     fs::path path;     // as found: DIR/relative, or the argument itself
     std::string name;  // the `file` column: relative to DIR when one folder is given, else the path
     std::string angles_file;  // with --angles: its CSV in OUT, unique among the batch's (name_angle_files)
+    std::string problem;      // known before reading (a folder that cannot be listed, a FIFO): an unreadable row
 };
 
 // Everything one file contributes to the two tables (already formatted as CSV rows) and its angles.
@@ -70,6 +71,39 @@ bool is_c3d_name(const fs::path& p) {
     return ext == ".c3d";
 }
 
+// The C3D files under `dir` and its subfolders (symbolic links to folders are not followed), each
+// named relative to `root` when `relative`. Nothing is left out unsaid: a folder that cannot be
+// listed (no permission) and a .c3d entry that is no regular file (a FIFO, whose reading would wait
+// for a writer; a socket; a device) become rows with the problem. A symbolic link to nothing is kept:
+// reading it fails with its own message.
+void collect_folder(const fs::path& dir, const fs::path& root, bool relative, std::vector<InputFile>& files) {
+    auto name_of = [&](const fs::path& p) { return relative ? p.lexically_relative(root).generic_string() : p.string(); };
+    auto unlisted = [&](const std::error_code& ec) {
+        const std::string problem = "cannot list this folder: " + ec.message() + "; the files in it are not in the tables";
+        warn(dir.string(), problem);
+        files.push_back({dir, name_of(dir) + "/", {}, problem});
+    };
+    std::error_code ec;
+    fs::directory_iterator it(dir, ec), end;
+    if (ec) return unlisted(ec);
+    for (; !ec && it != end; it.increment(ec)) {
+        std::error_code fec;
+        const fs::path& p = it->path();
+        if (it->is_directory(fec) && !it->is_symlink(fec)) {
+            collect_folder(p, root, relative, files);
+            continue;
+        }
+        if (!is_c3d_name(p)) continue;
+        const fs::file_status st = it->status(fec);
+        if (fs::is_regular_file(st) || !fs::exists(st) || fs::is_directory(st)) {
+            if (!fs::is_directory(st)) files.push_back({p, name_of(p), {}, {}});
+            continue;
+        }
+        files.push_back({p, name_of(p), {}, "not a regular file (a FIFO, socket or device); not read"});
+    }
+    if (ec) unlisted(ec);
+}
+
 // Every C3D file under each folder (recursive, .c3d in any case) and every other argument as a file,
 // sorted by the `file` column and without duplicates.
 std::vector<InputFile> collect_inputs(const std::vector<std::string>& args) {
@@ -81,18 +115,12 @@ std::vector<InputFile> collect_inputs(const std::vector<std::string>& args) {
         // archive: it stops the batch rather than becoming an "unreadable" row.
         if (!fs::exists(arg, ec)) throw Error(arg, "no such file or folder");
         if (!fs::is_directory(arg, ec)) {
-            files.push_back({fs::path(arg), arg, {}});
+            files.push_back({fs::path(arg), arg, {}, {}});
             continue;
         }
-        const auto opts = fs::directory_options::skip_permission_denied;
+        if (fs::directory_iterator(arg, ec); ec) throw Error(arg, "cannot list folder: " + ec.message());
         const std::size_t before = files.size();
-        for (auto it = fs::recursive_directory_iterator(arg, opts, ec); !ec && it != fs::recursive_directory_iterator();
-             it.increment(ec)) {
-            std::error_code fec;
-            if (!it->is_regular_file(fec) || !is_c3d_name(it->path())) continue;
-            files.push_back({it->path(), relative ? it->path().lexically_relative(arg).generic_string() : it->path().string(), {}});
-        }
-        if (ec) throw Error(arg, "cannot list folder: " + ec.message());
+        collect_folder(arg, arg, relative, files);
         if (files.size() == before) warn(arg, "no .c3d file in this folder or below it");
     }
     std::sort(files.begin(), files.end(), [](const InputFile& a, const InputFile& b) { return a.name < b.name; });
@@ -174,6 +202,10 @@ FileResult process_file(const InputFile& in, const Analysis& an) {
     FileResult r;
     const std::string file_cell = csv_text(sanitize_utf8(in.name));
     std::unique_ptr<Trial> t;
+    if (!in.problem.empty()) {
+        r.trial_row = fmt::format("{},unreadable,{},,,,,,,,,,\n", file_cell, csv_text(sanitize_utf8(in.problem)));
+        return r;
+    }
     try {
         t = std::make_unique<Trial>(read_c3d(in.path));
     } catch (...) {
@@ -260,7 +292,7 @@ std::vector<FileResult> run_jobs(const std::vector<InputFile>& files, const Anal
             try {
                 results[i] = process_file(files[i], an);
             } catch (...) {  // formatting or allocation failed: still one row, never a stopped batch
-                results[i].trial_row = fmt::format("{},error,{},,,,,,,,,\n", csv_text(sanitize_utf8(files[i].name)),
+                results[i].trial_row = fmt::format("{},error,{},,,,,,,,,,\n", csv_text(sanitize_utf8(files[i].name)),
                                                    csv_text(message_of(std::current_exception())));
             }
             progress.step();
@@ -326,7 +358,7 @@ void add_batch(CLI::App& app) {
         ->required()
         ->type_name("DIR"));
     cmd->add_option("-j,--jobs", o->jobs, "Worker threads (default: all cores)")->check(CLI::Range(1u, 1024u));
-    cmd->add_option("--events", o->events, "Where events come from: auto (file if it has any, else detect), file, kinematic")
+    cmd->add_option("--events,--source", o->events, "Where events come from: auto (file if it has any, else detect), file, kinematic")
         ->check(CLI::IsMember({"auto", "file", "kinematic"}))
         ->capture_default_str();
     cmd->add_option("--method", o->method, "Kinematic detector: coordinate or velocity")

@@ -18,7 +18,6 @@ import argparse
 import math
 import os
 import sys
-import tempfile
 
 import dask.bag as db
 
@@ -33,23 +32,50 @@ NUMBER_FIELDS = ("duration_s", "stance_pct", "cadence_steps_per_min", "stride_le
 
 
 def find_files(inputs):
-    """(path, name) of every C3D file, as `gaitcmp batch` lists them: folders searched recursively for
-    .c3d in any case, other arguments taken as files; `name` is relative to the folder when a single
-    folder is given. Sorted by name (UTF-8 byte order, as the C++ sort), without duplicates."""
+    """(path, name, problem) of every C3D file, as `gaitcmp batch` lists them: folders searched
+    recursively for .c3d in any case (links to folders not followed), other arguments taken as files;
+    `name` is relative to the folder when a single folder is given. A subfolder that cannot be listed
+    and a .c3d entry that is no regular file (a FIFO would wait for a writer) come with their
+    `problem` and become unreadable rows. Sorted by name (UTF-8 byte order, as the C++ sort), without
+    duplicates. A path that does not exist raises FileNotFoundError (batch's status 2)."""
     relative = len(inputs) == 1 and os.path.isdir(inputs[0])
     files = {}
+
+    def named(path, arg):
+        return os.path.relpath(path, arg).replace(os.sep, "/") if relative else path
+
     for arg in inputs:
+        if not os.path.lexists(arg):
+            raise FileNotFoundError(f"{arg}: no such file or folder")
         if not os.path.isdir(arg):
-            files.setdefault(arg, arg)
+            files.setdefault(arg, (arg, ""))
             continue
-        for root, dirs, names in os.walk(arg):
+        try:
+            os.listdir(arg)  # the folder itself must be listable, as for batch
+        except OSError as e:
+            raise OSError(f"{arg}: cannot list folder: {os.strerror(e.errno) if e.errno else e}") from None
+        unlisted = []
+        for root, dirs, names in os.walk(arg, onerror=unlisted.append):
             dirs.sort()
             for n in names:
                 path = os.path.join(root, n)
-                if n.lower().endswith(".c3d") and os.path.isfile(path):
-                    name = os.path.relpath(path, arg).replace(os.sep, "/") if relative else path
-                    files.setdefault(name, path)
-    return [(files[n], n) for n in sorted(files, key=lambda s: s.encode("utf-8", "surrogateescape"))]
+                if not n.lower().endswith(".c3d") or os.path.isdir(path):
+                    continue
+                regular = os.path.isfile(path) or not os.path.exists(path)  # a link to nothing fails when read
+                files.setdefault(named(path, arg),
+                                 (path, "" if regular else "not a regular file (a FIFO, socket or device); not read"))
+        for e in unlisted:
+            reason = os.strerror(e.errno) if e.errno else str(e)
+            print(f"gaitcmp: warning: {readable(e.filename)}: cannot list this folder: {reason}; "
+                  "the files in it are not in the tables", file=sys.stderr)
+            files.setdefault(named(e.filename, arg) + "/",
+                             (e.filename, f"cannot list this folder: {reason}; the files in it are not in the tables"))
+    return [(files[n][0], n, files[n][1]) for n in sorted(files, key=lambda s: s.encode("utf-8", "surrogateescape"))]
+
+
+def readable(text):
+    """A file name as the CLI shows it: its bytes as UTF-8, each invalid sequence a U+FFFD."""
+    return text.encode("utf-8", "surrogateescape").decode("utf-8", "replace")
 
 
 def number(v):
@@ -58,12 +84,15 @@ def number(v):
 
 def process(item, source="auto", method=None):
     """One file's rows: {'trial': trials.csv row, 'cycles': [cycles.csv rows]}. Never raises."""
-    path, name = item
-    cell = gaitcmp.csv_text(name)
+    path, name, problem = item
+    gaitcmp._set_message_terms("command_line")  # the messages' ways out as batch words them (--source ...)
+    cell = gaitcmp.csv_text(readable(name))
+    if problem:
+        return {"trial": f"{cell},unreadable,{gaitcmp.csv_text(problem)},,,,,,,,,,\n", "cycles": []}
     try:
         trial = gaitcmp.read_c3d(path)
     except Exception as e:  # noqa: BLE001 - a bad file is a row, as in gaitcmp batch
-        return {"trial": f"{cell},unreadable,{gaitcmp.csv_text(str(e))},,,,,,,,,,\n", "cycles": []}
+        return {"trial": f"{cell},unreadable,{gaitcmp.csv_text(readable(str(e)))},,,,,,,,,,\n", "cycles": []}
     status, error, rows, counts, warnings = "ok", "", [], {"Left": 0, "Right": 0}, ""
     try:
         doc = gaitcmp.cycles(trial, source=source, method=method)
@@ -92,19 +121,11 @@ def process(item, source="auto", method=None):
     return {"trial": row, "cycles": rows}
 
 
-def write_atomic(path, text):
-    fd, tmp = tempfile.mkstemp(dir=os.path.dirname(path), prefix=f".{os.path.basename(path)}.tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="") as f:
-            f.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
-
-
 def run(inputs, out, source="auto", method=None, scheduler=None, local="processes", jobs=None):
     files = find_files(inputs)
+    # The messages' ways out worded as batch words them, in this process (threads, sync) as in each
+    # worker's (process()); this process's terms are given back at the end.
+    previous_terms = gaitcmp._set_message_terms("command_line")
     client = None
     if scheduler:
         from dask.distributed import Client  # python3-distributed
@@ -115,11 +136,13 @@ def run(inputs, out, source="auto", method=None, scheduler=None, local="processe
         kwargs = {} if client else {"scheduler": local, "num_workers": jobs}
         results = work.compute(**kwargs) if files else []
     finally:
+        gaitcmp._set_message_terms(previous_terms)
         if client:
             client.close()
-    os.makedirs(out, exist_ok=True)
-    write_atomic(os.path.join(out, "cycles.csv"), CYCLES_HEADER + "".join(r for res in results for r in res["cycles"]))
-    write_atomic(os.path.join(out, "trials.csv"), TRIALS_HEADER + "".join(res["trial"] for res in results))
+    # As batch's OUT: complete or absent, replacing only an empty folder or an earlier batch output.
+    gaitcmp.write_batch_output(out, {
+        "cycles.csv": CYCLES_HEADER + "".join(r for res in results for r in res["cycles"]),
+        "trials.csv": TRIALS_HEADER + "".join(res["trial"] for res in results)})
     return len(files)
 
 
@@ -127,7 +150,7 @@ def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("inputs", nargs="+", help="folders (searched recursively) and/or C3D files")
     p.add_argument("-o", "--output", required=True, help="output folder (cycles.csv, trials.csv)")
-    p.add_argument("--events", default="auto", choices=["auto", "file", "kinematic"])
+    p.add_argument("--events", "--source", dest="events", default="auto", choices=["auto", "file", "kinematic"])
     p.add_argument("--method", default=None, choices=["coordinate", "velocity"],
                    help="the kinematic detector (default coordinate); not with --events file, as gaitcmp batch")
     p.add_argument("--scheduler", default=os.environ.get("GAITCMP_DASK_SCHEDULER"),
@@ -136,7 +159,11 @@ def main(argv=None):
                    help="local scheduler when no --scheduler is given")
     p.add_argument("-j", "--jobs", type=int, default=None, help="local workers (default: all cores)")
     a = p.parse_args(argv)
-    n = run(a.inputs, a.output, a.events, a.method, a.scheduler, a.local, a.jobs)
+    try:
+        n = run(a.inputs, a.output, a.events, a.method, a.scheduler, a.local, a.jobs)
+    except (OSError, gaitcmp.C3DError) as e:  # a missing input, an output folder it may not replace
+        print(f"gaitcmp: error: {readable(str(e))}", file=sys.stderr)
+        return 2
     print(f"{n} files -> {a.output}", file=sys.stderr)
     return 0
 

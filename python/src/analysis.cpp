@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <map>
 #include <mutex>
 #include <optional>
 #include <system_error>
@@ -24,6 +25,7 @@
 #include "gaitcmp/export.hpp"
 #include "gaitcmp/markerset.hpp"
 #include "gaitcmp/model.hpp"
+#include "gaitcmp/output_folder.hpp"
 #include "gaitcmp/report.hpp"
 #include "gaitcmp/text.hpp"
 
@@ -116,14 +118,14 @@ void refuse_options_of_other_models(const std::string& model, const std::optiona
 // markers and the PROCESSING values) or file (the model outputs stored in the trial).
 // markerset, convention, max_gap and lowpass (None: the defaults) shape the paper's angles: given
 // with model "pig" or "file" they would do nothing, and are refused as the CLI refuses them.
-py::object angles_fn(const py::object& trial_or_path, const std::optional<std::string>& markerset_arg,
+py::object angles_fn(const py::object& trial_or_path, const py::object& markerset_path,
                      const std::optional<std::string>& convention, std::optional<int> max_gap, std::optional<double> lowpass,
                      const std::string& model) {
+    const std::optional<std::string> markerset_arg = optional_path_text(markerset_path);
     refuse_options_of_other_models(model, markerset_arg, convention, max_gap, lowpass);
     // model='pig' fills no gap unless max_gap is given, as Vicon's model.
     const AngleOptions ao = angle_options(convention.value_or("interior"), max_gap.value_or(model == "pig" ? 0 : 10), lowpass);
     const std::string markerset = markerset_arg.value_or("paper");
-    without_nul(markerset, "markerset");
     const auto t = trial_from(trial_or_path);
     std::string doc;
     {
@@ -412,18 +414,18 @@ py::object compare_sets_fn(const py::object& a_in, const py::object& b_in, const
 
 // compare and compare_sets, with the curves' keyword arguments common to both.
 void bind_compare(py::module_& m) {
-    m.def("compare", [](const py::object& a, const py::object& b, const std::string& model, std::optional<std::string> markerset,
+    m.def("compare", [](const py::object& a, const py::object& b, const std::string& model, const py::object& markerset,
                         std::optional<std::string> convention, std::optional<int> max_gap, std::optional<double> lowpass,
                         const py::object& static_a, const py::object& static_b, const std::vector<std::string>& settings,
-                        bool flat_foot, std::optional<std::string> normative, const std::string& normative_speed,
+                        bool flat_foot, const py::object& normative, const std::string& normative_speed,
                         const std::string& side, const py::object& cycle, std::optional<std::string> range_a,
                         std::optional<std::string> range_b, const std::string& time, const py::object& table_frames,
                         const std::string& events, const py::object& output, bool plots) {
         std::optional<std::string> out;
         if (!output.is_none()) out = path_text(output);
         return compare_fn(a, b,
-                          CurveArgs{model, markerset, convention, max_gap, lowpass, static_a, static_b, settings, flat_foot, normative,
-                                    normative_speed},
+                          CurveArgs{model, optional_path_text(markerset), convention, max_gap, lowpass, static_a, static_b, settings,
+                                    flat_foot, optional_path_text(normative), normative_speed},
                           CompareArgs{side, cycle_choice(cycle), time, events, range_a, range_b, table_frames, out, plots});
     }, py::arg("a"), py::arg("b"), py::kw_only(), py::arg("model") = "paper", py::arg("markerset") = py::none(),
           py::arg("convention") = py::none(), py::arg("max_gap") = py::none(), py::arg("lowpass") = py::none(),
@@ -437,17 +439,17 @@ void bind_compare(py::module_& m) {
           "flat_foot and max_gap as --static-a/--static-b, --set, --flat-foot, --max-gap) or file; normative= (pig, file)\n"
           "a file or a name such as 'schwartz2008'. output=DIR also writes the outputs of `gaitcmp compare -o DIR`\n"
           "(summary.json, differences.csv, tables, report.html; figures with plots=True).");
-    m.def("compare_sets", [](const py::object& a, const py::object& b, const std::string& model, std::optional<std::string> markerset,
+    m.def("compare_sets", [](const py::object& a, const py::object& b, const std::string& model, const py::object& markerset,
                              std::optional<std::string> convention, std::optional<int> max_gap, std::optional<double> lowpass,
                              const py::object& static_a, const py::object& static_b, const std::vector<std::string>& settings,
-                             bool flat_foot, std::optional<std::string> normative, const std::string& normative_speed,
+                             bool flat_foot, const py::object& normative, const std::string& normative_speed,
                              const std::string& side, const std::string& events, double alpha, const std::string& spm_unit,
                              const py::object& output, bool plots) {
         std::optional<std::string> out;
         if (!output.is_none()) out = path_text(output);
         return compare_sets_fn(a, b,
-                               CurveArgs{model, markerset, convention, max_gap, lowpass, static_a, static_b, settings, flat_foot,
-                                         normative, normative_speed},
+                               CurveArgs{model, optional_path_text(markerset), convention, max_gap, lowpass, static_a, static_b,
+                                         settings, flat_foot, optional_path_text(normative), normative_speed},
                                SetsArgs{side, events, alpha, spm_unit, out, plots});
     }, py::arg("a"), py::arg("b"), py::kw_only(), py::arg("model") = "paper", py::arg("markerset") = py::none(),
           py::arg("convention") = py::none(), py::arg("max_gap") = py::none(), py::arg("lowpass") = py::none(),
@@ -465,6 +467,20 @@ void bind_compare(py::module_& m) {
 void bind_analysis(py::module_& m) {
     // The CSV cell writers of the CLI's tables, so Python code writing the same tables (examples/
     // dask_batch.py) produces the same bytes.
+    m.def("write_batch_output", [](const py::object& path, const std::map<std::string, std::string>& files) {
+        const std::string destination = path_text(path);
+        for (const auto& [name, content] : files) {
+            without_nul(name, "a file name");
+            if (name.empty() || name.front() == '.' || name.find('/') != std::string::npos)
+                throw py::value_error("write_batch_output: '" + name + "' is no plain file name (no '/', not starting with '.')");
+        }
+        py::gil_scoped_release nogil;
+        OutputFolder out(destination, "batch");
+        for (const auto& [name, content] : files) write_file_atomic(out.path() / name, content);
+        out.commit();
+    }, py::arg("path"), py::arg("files"),
+          "Writes {name: text} (plain file names) as the output folder of `gaitcmp batch -o path`: complete or absent,\n"
+          "replacing only an empty folder or a previous batch output (its manifest), never a file gaitcmp did not write.");
     m.def("csv_text", [](const std::string& s) { return text(csv_text(sanitize_utf8(s))); }, py::arg("text"),
           "A CSV text cell as gaitcmp writes it: quoted when needed, ' before a leading = + - @ (formula injection)");
     m.def("csv_number", [](double v) { return csv_number(v); }, py::arg("value"),

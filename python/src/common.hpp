@@ -7,6 +7,7 @@
 
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -47,6 +48,9 @@ const T& held_value(const py::handle& self, const char* class_name) {
 // A file-system path from str or os.PathLike; ValueError when it holds a NUL character (the C
 // library would cut it there and open another file), TypeError for anything else.
 std::string path_text(const py::handle& path);
+// path_text of an optional argument that names a file or a preset (markerset, subject, normative):
+// nullopt for None; a str, bytes or os.PathLike otherwise (a preset's name is its own bytes).
+std::optional<std::string> optional_path_text(const py::handle& path);
 // `text` itself, or ValueError naming `what` when it holds a NUL character (a file name given as str).
 const std::string& without_nul(const std::string& text, const char* what);
 

@@ -63,6 +63,11 @@ std::string path_text(const py::handle& path) {
     return without_nul(bytes, "the path");
 }
 
+std::optional<std::string> optional_path_text(const py::handle& path) {
+    if (path.is_none()) return std::nullopt;
+    return path_text(path);
+}
+
 int checked_max_gap(int max_gap) {
     if (max_gap < 0 || max_gap > kMaxGapFramesLimit)
         throw py::value_error("max_gap must be 0 to " + std::to_string(kMaxGapFramesLimit) + " frames, not " + std::to_string(max_gap));

@@ -66,7 +66,7 @@ py::dict output_arrays(const PigResult& r) {
 }
 
 // The steps of `gaitcmp model` (run_pig), and its document (model_json) with arrays for outputs.
-py::object model_fn(const py::object& dynamic, const py::object& static_trial, std::optional<std::string> vsk,
+py::object model_fn(const py::object& dynamic, const py::object& static_trial, const py::object& vsk,
                     const std::vector<std::string>& settings, bool flat_foot, std::optional<int> max_gap) {
     if (flat_foot && static_trial.is_none())
         throw py::value_error("flat_foot: is an option of the static calibration: give static");
@@ -75,7 +75,7 @@ py::object model_fn(const py::object& dynamic, const py::object& static_trial, s
     if (!static_trial.is_none()) s = trial_from(static_trial);
     PigInputs in;
     in.static_trial = s.get();
-    if (vsk) in.vsk = without_nul(*vsk, "subject");
+    if (auto path = optional_path_text(vsk)) in.vsk = *path;
     in.settings = settings;
     in.options.flat_foot = flat_foot;
     in.options.max_gap_frames = checked_max_gap(max_gap.value_or(0));

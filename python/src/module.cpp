@@ -52,11 +52,13 @@ PYBIND11_MODULE(gaitcmp, m) {
         "_set_message_terms",
         [](const std::string& terms) {
             if (terms != "python" && terms != "command_line") throw py::value_error("terms must be 'python' or 'command_line'");
+            std::string previous = gaitcmp::in_user_terms("command_line", "python");
             gaitcmp::set_interface(terms == "python" ? gaitcmp::Interface::python : gaitcmp::Interface::command_line);
+            return previous;
         },
         py::arg("terms"),
-        "For tests that compare documents with the CLI's: 'command_line' words the messages' ways out as the CLI\n"
-        "does (--set ...), 'python' (the default) as this module does. Process-wide.");
+        "For tests and tables that compare documents with the CLI's: 'command_line' words the messages' ways out as\n"
+        "the CLI does (--set ...), 'python' (the default) as this module does. Process-wide; returns the terms before.");
 
     gaitcmp::python::bind_trial(m);
     gaitcmp::python::bind_analysis(m);

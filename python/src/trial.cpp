@@ -288,8 +288,11 @@ py::tuple reduce_trial(const py::object& self) {
         py::gil_scoped_release nogil;
         bytes = encode_c3d(*t);
     }
+    // The source as its bytes (a name that is not UTF-8 comes back as it was) and the reading
+    // warnings of the file the trial was read from (the bytes re-encoded read back without them).
     return py::make_tuple(py::module_::import("gaitcmp").attr("_unpickle_trial"),
-                          py::make_tuple(py::bytes(reinterpret_cast<const char*>(bytes.data()), bytes.size()), text(t->source)));
+                          py::make_tuple(py::bytes(reinterpret_cast<const char*>(bytes.data()), bytes.size()), py::bytes(t->source),
+                                         texts(t->warnings)));
 }
 
 void bind_trial_class(py::module_& m) {
@@ -327,12 +330,19 @@ void bind_trial_class(py::module_& m) {
         .def("__reduce_ex__", [](const py::object& self, int) { return reduce_trial(self); })
         // The pickles of gaitcmp 0.1.0 before this form (a protocol-2 object with the state (C3D
         // bytes, name)) still load: their __setstate__. __getstate__ is not used by the reductions.
-        .def(py::pickle([](const py::object& self) { return py::tuple(reduce_trial(self)[1]); },
+        .def(py::pickle([](const py::object& self) {
+                            const py::tuple args = reduce_trial(self)[1];
+                            return py::make_tuple(args[0], args[1]);  // the earlier form's (C3D bytes, name)
+                        },
                         [](const py::tuple& state) {
                             if (state.size() != 2) throw py::value_error("not a gaitcmp.Trial pickle state");
                             return trial_from_c3d_bytes(state[0].cast<std::string>(), state[1].cast<std::string>());
                         }));
-    m.def("_trial_from_c3d_bytes", [](const py::bytes& c3d, const std::string& name) { return trial_from_c3d_bytes(c3d, name); });
+    m.def("_trial_from_c3d_bytes", [](const py::bytes& c3d, const std::string& name, const std::optional<std::vector<std::string>>& warnings) {
+        TrialPtr t = trial_from_c3d_bytes(c3d, name);
+        if (warnings) t->warnings = *warnings;
+        return t;
+    });
 }
 
 }  // namespace
@@ -341,8 +351,8 @@ void bind_trial_class(py::module_& m) {
 // name, which a pybind11 function (bound to a capsule) does not allow.
 void define_unpicklers(py::module_& m) {
     py::exec(R"(
-def _unpickle_trial(c3d, name):
-    return _trial_from_c3d_bytes(c3d, name)
+def _unpickle_trial(c3d, name, warnings=None):
+    return _trial_from_c3d_bytes(c3d, name, warnings)
 
 def _unpickle_parameters(trial):
     return _parameters_of(trial)

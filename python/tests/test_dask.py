@@ -48,3 +48,38 @@ def test_dask_distributed_client_runs_the_same_script(shared, gaitcmp_bin, dask_
     with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False, dashboard_address=None) as cluster:
         dask_batch.run([str(folder)], str(tmp_path / "dask"), scheduler=cluster.scheduler_address)
     same_tables(tmp_path / "batch", tmp_path / "dask")
+
+
+def test_dask_equals_batch_on_odd_entries_and_keeps_the_output_folder_rules(gaitcmp_bin, dask_batch, tmp_path):
+    # Every entry accounted for, as batch does: a name that is not UTF-8 (the script used to stop on
+    # it with a TypeError), a FIFO named .c3d (a row; reading it would wait for a writer), a link to
+    # nothing (its reading error), and a warning that names an option worded as batch words it (the
+    # script wrote source='kinematic' where batch writes --source kinematic).
+    import gaitcmp
+    archive = tmp_path / "archive"
+    archive.mkdir()
+    gaitcmp.write_c3d(gaitcmp.synth(cycles=3), os.fsdecode(bytes(archive) + b"/walk\xff.c3d"))
+    gaitcmp.write_c3d(gaitcmp.synth(cycles=70), archive / "long.c3d")  # 280 contacts: 255 file events
+    os.mkfifo(archive / "pipe.c3d")
+    os.symlink(archive / "gone.c3d", archive / "link.c3d")
+    run_cli(gaitcmp_bin, "batch", archive, "-o", tmp_path / "batch")
+    assert dask_batch.main([str(archive), "-o", str(tmp_path / "dask"), "--local", "threads"]) == 0
+    same_tables(tmp_path / "batch", tmp_path / "dask")
+    trials = (tmp_path / "dask" / "trials.csv").read_text(encoding="utf-8")
+    assert 'pipe.c3d,unreadable,"not a regular file (a FIFO, socket or device); not read",' in trials
+    assert "link.c3d,unreadable," in trials
+    assert "walk\ufffd.c3d,ok," in trials
+    assert "--source kinematic detects the events of the whole trial" in trials
+    assert gaitcmp.events(gaitcmp.synth(cycles=2))["source"] == "file"  # this process's terms given back:
+    assert "source='kinematic'" in " ".join(gaitcmp.events(archive / "long.c3d")["warnings"])
+    # OUT as batch's: a folder holding a file gaitcmp did not write is not replaced (status 2).
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "notes.txt").write_text("keep")
+    assert dask_batch.main([str(archive), "-o", str(mine), "--local", "sync"]) == 2
+    assert (mine / "notes.txt").read_text() == "keep" and not (mine / "trials.csv").exists()
+    # A path that does not exist stops it, as batch: status 2, no OUT.
+    assert dask_batch.main([str(archive / "nothing.c3d"), "-o", str(tmp_path / "none")]) == 2
+    assert not (tmp_path / "none").exists()
+    # Into batch's own output: replaced, as batch replaces it.
+    assert dask_batch.main([str(archive), "-o", str(tmp_path / "batch"), "--local", "sync"]) == 0

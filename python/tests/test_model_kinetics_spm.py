@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import gaitcmp
-from conftest import cli_json, run_cli
+from conftest import REPO, cli_json, run_cli
 
 PIG = "c3d/pig/PiG_Motion-FlatFoot-Full.c3d"
 PIG_STATIC = "c3d/pig/PiG_Calibration-FlatFoot-Full.c3d"
@@ -131,3 +131,23 @@ def test_model_messages_name_keyword_arguments(shared):
     with pytest.raises(gaitcmp.C3DError, match=r"\(give them in the PROCESSING group, a \.vsk file or settings=\['NAME=VALUE'\] "
                                                r"\(gaitcmp\.model's subject= and settings=\)\)$"):
         gaitcmp.model(gaitcmp.synth(cycles=3))  # the synthetic walker carries no subject measurements
+
+
+def test_file_arguments_take_os_pathlike(shared, tmp_path):
+    # subject=, markerset= and normative= name files as static= and output= do: str, bytes or
+    # os.PathLike (they raised pybind11's "incompatible function arguments" TypeError for a Path).
+    vsk = tmp_path / "subject.vsk"
+    vsk.write_text('<?xml version="1.0" encoding="UTF-8" standalone="no" ?>\n<KinematicModel MODEL="PlugInGait"><Parameters>'
+                   '<StaticParameter NAME="LeftKneeWidth" VALUE="111.5"/></Parameters></KinematicModel>\n')
+    dyn = shared / PIG
+    by_path = gaitcmp.model(dyn, subject=vsk)
+    assert by_path["subject"]["LKneeWidth"]["value"] == 111.5
+    np.testing.assert_array_equal(by_path["outputs"]["LKneeAngles"], gaitcmp.model(dyn, subject=str(vsk))["outputs"]["LKneeAngles"])
+    sagittal = gaitcmp.angles(dyn, markerset="pig-sagittal")
+    preset = REPO / "markersets" / "pig-sagittal.toml"
+    assert gaitcmp.angles(dyn, markerset=preset)["angles"] == sagittal["angles"]
+    normative = shared / "normative" / "schwartz2008.json"
+    a = gaitcmp.compare(dyn, dyn, model="file", normative=normative)
+    assert a == gaitcmp.compare(dyn, dyn, model="file", normative=str(normative))
+    with pytest.raises(TypeError, match="expected a path"):
+        gaitcmp.model(dyn, subject=3)

@@ -234,6 +234,17 @@ def test_pickle_round_trip():
     assert back.point_labels == t.point_labels
 
 
+def test_a_pickle_keeps_the_reading_warnings(shared):
+    # The bytes re-encoded read back clean: the warnings of the file the trial came from were lost,
+    # and cycles() or forceplates() on a trial sent to a worker then gave other warnings.
+    t = gaitcmp.read_c3d(shared / "c3d/c3d.org/sample18/bad_parameter_section.c3d")
+    assert t.warnings
+    back = pickle.loads(pickle.dumps(t))
+    assert back.warnings == t.warnings
+    assert back.source == t.source
+    assert gaitcmp.forceplates(back)["warnings"] == gaitcmp.forceplates(t)["warnings"]
+
+
 @pytest.mark.parametrize("protocol", range(pickle.HIGHEST_PROTOCOL + 1))
 def test_every_pickle_protocol_and_copy_round_trip_the_trial_and_its_parameters(protocol):
     # Protocols 0 and 1 (and copy's __reduce__) used to abort the interpreter: their default builds

@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include <charconv>
+#include <cstdlib>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -38,9 +39,15 @@ std::vector<double> parse_row(std::string_view line, const std::string& path, st
         ++column;
         double v = 0;
         const std::string_view digits = cell.starts_with('+') ? cell.substr(1) : cell;  // from_chars refuses '+'
-        const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), v);
+        auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), v);
         const std::string where = fmt::format("row {}, column {}", row, column);
         if (cell.empty()) throw Error(path, where + " is empty");
+        if (ec == std::errc::result_out_of_range && end == digits.data() + digits.size()) {
+            // A number too small for a double (1e-400) is read as strtod reads it (0 or subnormal);
+            // one too large is refused below as infinite.
+            v = std::strtod(std::string(digits).c_str(), nullptr);
+            ec = std::errc();
+        }
         if (ec != std::errc() || end != digits.data() + digits.size())
             throw Error(path, fmt::format("{}: '{}' is not a number", where, shown(cell)));
         if (!std::isfinite(v)) throw Error(path, where + " is " + (std::isnan(v) ? "NaN" : "infinite") + " (curves must be finite)");

@@ -207,6 +207,24 @@ TEST(Spm, AByteOrderMarkBeforeTheFirstCurveIsSkipped) {
     EXPECT_EQ(marked, plain);
 }
 
+// A number below the smallest double (1e-400, a spreadsheet's rounding of a tiny value) is read as
+// 0, as strtod reads it (it was "not a number"); one above the largest is infinite and refused.
+TEST(Spm, NumbersBeyondTheDoublesRangeAreReadAsStrtodReadsThem) {
+    Files f;
+    const Eigen::MatrixXd tiny = read_curves_csv(f.write("tiny.csv", "1e-400,2,3\n4,5,-1E-999\n"));
+    ASSERT_EQ(tiny.rows(), 2);
+    EXPECT_EQ(tiny(0, 0), 0.0);
+    EXPECT_EQ(tiny(1, 2), 0.0);
+    EXPECT_EQ(tiny(0, 1), 2.0);
+    const std::string huge = f.write("huge.csv", "1,2,3\n4,1e400,6\n");
+    try {
+        read_curves_csv(huge);
+        ADD_FAILURE() << "1e400 was read";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.problem(), "row 2, column 2 is infinite (curves must be finite)");
+    }
+}
+
 TEST(SpmCli, BadCommandLineIsStatus1AndGoodInputPrintsJson) {
     Files f;
     const std::string a = f.write("a.csv", rows(5, 20, 0)), b = f.write("b.csv", rows(6, 20, 1));
