@@ -71,6 +71,8 @@ bool is_c3d_name(const fs::path& p) {
     return ext == ".c3d";
 }
 
+constexpr const char* kNotRegular = "not a regular file (a FIFO, socket or device); not read";
+
 // The C3D files under `dir` and its subfolders (symbolic links to folders are not followed), each
 // named relative to `root` when `relative`. Nothing is left out unsaid: a folder that cannot be
 // listed (no permission) and a .c3d entry that is no regular file (a FIFO, whose reading would wait
@@ -99,7 +101,7 @@ void collect_folder(const fs::path& dir, const fs::path& root, bool relative, st
             if (!fs::is_directory(st)) files.push_back({p, name_of(p), {}, {}});
             continue;
         }
-        files.push_back({p, name_of(p), {}, "not a regular file (a FIFO, socket or device); not read"});
+        files.push_back({p, name_of(p), {}, kNotRegular});
     }
     if (ec) unlisted(ec);
 }
@@ -115,7 +117,7 @@ std::vector<InputFile> collect_inputs(const std::vector<std::string>& args) {
         // archive: it stops the batch rather than becoming an "unreadable" row.
         if (!fs::exists(arg, ec)) throw Error(arg, "no such file or folder");
         if (!fs::is_directory(arg, ec)) {
-            files.push_back({fs::path(arg), arg, {}, {}});
+            files.push_back({fs::path(arg), arg, {}, fs::is_regular_file(arg, ec) ? std::string() : std::string(kNotRegular)});
             continue;
         }
         if (fs::directory_iterator(arg, ec); ec) throw Error(arg, "cannot list folder: " + ec.message());
@@ -123,7 +125,8 @@ std::vector<InputFile> collect_inputs(const std::vector<std::string>& args) {
         collect_folder(arg, arg, relative, files);
         if (files.size() == before) warn(arg, "no .c3d file in this folder or below it");
     }
-    std::sort(files.begin(), files.end(), [](const InputFile& a, const InputFile& b) { return a.name < b.name; });
+    // Stable: of one name given twice (a file argument also found in a folder), the first stays.
+    std::stable_sort(files.begin(), files.end(), [](const InputFile& a, const InputFile& b) { return a.name < b.name; });
     files.erase(std::unique(files.begin(), files.end(), [](const InputFile& a, const InputFile& b) { return a.name == b.name; }),
                 files.end());
     return files;

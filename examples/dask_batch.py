@@ -15,9 +15,11 @@ GAITCMP_DASK_SCHEDULER): dask.distributed.Client(address) becomes the scheduler 
 and nothing else in the script changes.
 """
 import argparse
+import contextlib
 import math
 import os
 import sys
+import threading
 
 import dask.bag as db
 
@@ -27,6 +29,7 @@ TRIALS_HEADER = ("file,status,error,point_rate_hz,frames,markers,analog_channels
                  "cycles_left,cycles_right,read_warnings,angles,warnings\n")
 CYCLES_HEADER = ("file,side,cycle,start_frame,end_frame,foot_off_frame,duration_s,stance_pct,"
                  "cadence_steps_per_min,stride_length_mm,speed_m_s,double_support_pct\n")
+NOT_REGULAR = "not a regular file (a FIFO, socket or device); not read"
 NUMBER_FIELDS = ("duration_s", "stance_pct", "cadence_steps_per_min", "stride_length_mm", "speed_m_s",
                  "double_support_pct")
 
@@ -45,10 +48,10 @@ def find_files(inputs):
         return os.path.relpath(path, arg).replace(os.sep, "/") if relative else path
 
     for arg in inputs:
-        if not os.path.lexists(arg):
+        if not os.path.exists(arg):  # a link to nothing too, as batch (fs::exists follows it)
             raise FileNotFoundError(f"{arg}: no such file or folder")
         if not os.path.isdir(arg):
-            files.setdefault(arg, (arg, ""))
+            files.setdefault(arg, (arg, "" if os.path.isfile(arg) else NOT_REGULAR))
             continue
         try:
             os.listdir(arg)  # the folder itself must be listable, as for batch
@@ -62,8 +65,7 @@ def find_files(inputs):
                 if not n.lower().endswith(".c3d") or os.path.isdir(path):
                     continue
                 regular = os.path.isfile(path) or not os.path.exists(path)  # a link to nothing fails when read
-                files.setdefault(named(path, arg),
-                                 (path, "" if regular else "not a regular file (a FIFO, socket or device); not read"))
+                files.setdefault(named(path, arg), (path, "" if regular else NOT_REGULAR))
         for e in unlisted:
             reason = os.strerror(e.errno) if e.errno else str(e)
             print(f"gaitcmp: warning: {readable(e.filename)}: cannot list this folder: {reason}; "
@@ -84,8 +86,33 @@ def number(v):
 
 def process(item, source="auto", method=None):
     """One file's rows: {'trial': trials.csv row, 'cycles': [cycles.csv rows]}. Never raises."""
+    with batch_terms():
+        return process_in_batch_terms(item, source, method)
+
+
+@contextlib.contextmanager
+def batch_terms():
+    """The messages' ways out worded as batch words them (--source ...) while any call of this
+    process is in this scope; the terms before are given back when the last one leaves, so a
+    worker shared with other work (a distributed cluster) keeps its own terms. The count lives on
+    the gaitcmp module, one per process: a global of this script would be pickled with process()
+    and copied into each task (and a lock cannot be pickled)."""
+    state = gaitcmp.__dict__.setdefault("_batch_terms_state", {"lock": threading.Lock(), "users": 0, "before": None})
+    with state["lock"]:
+        if state["users"] == 0:
+            state["before"] = gaitcmp._set_message_terms("command_line")
+        state["users"] += 1
+    try:
+        yield
+    finally:
+        with state["lock"]:
+            state["users"] -= 1
+            if state["users"] == 0:
+                gaitcmp._set_message_terms(state["before"])
+
+
+def process_in_batch_terms(item, source, method):
     path, name, problem = item
-    gaitcmp._set_message_terms("command_line")  # the messages' ways out as batch words them (--source ...)
     cell = gaitcmp.csv_text(readable(name))
     if problem:
         return {"trial": f"{cell},unreadable,{gaitcmp.csv_text(problem)},,,,,,,,,,\n", "cycles": []}
@@ -123,20 +150,16 @@ def process(item, source="auto", method=None):
 
 def run(inputs, out, source="auto", method=None, scheduler=None, local="processes", jobs=None):
     files = find_files(inputs)
-    # The messages' ways out worded as batch words them, in this process (threads, sync) as in each
-    # worker's (process()); this process's terms are given back at the end.
-    previous_terms = gaitcmp._set_message_terms("command_line")
     client = None
-    if scheduler:
-        from dask.distributed import Client  # python3-distributed
-        client = Client(scheduler)  # from here on, compute() runs on the cluster
     try:
+        if scheduler:
+            from dask.distributed import Client  # python3-distributed
+            client = Client(scheduler)  # from here on, compute() runs on the cluster
         bag = db.from_sequence(files, npartitions=max(1, min(len(files), 4 * (jobs or os.cpu_count() or 1))))
         work = bag.map(process, source=source, method=method)
         kwargs = {} if client else {"scheduler": local, "num_workers": jobs}
         results = work.compute(**kwargs) if files else []
     finally:
-        gaitcmp._set_message_terms(previous_terms)
         if client:
             client.close()
     # As batch's OUT: complete or absent, replacing only an empty folder or an earlier batch output.

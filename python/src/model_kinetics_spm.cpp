@@ -37,6 +37,10 @@ py::object forceplates_fn(const py::object& trial_or_path, double cop_threshold,
         py::gil_scoped_release nogil;
         plates = force_plates(*t, o);
         doc = force_plates_json(*t, plates);
+        // The per-sample series become numpy arrays below: not converted to Python lists first,
+        // with the GIL held, only to be thrown away (their keys keep their place in the dict).
+        for (auto& plate : doc["plates"])
+            for (const char* key : {"force", "moment", "cop", "free_moment"}) plate[key] = nullptr;
     }
     py::dict d = to_python(doc);
     py::list list = d["plates"];

@@ -2,6 +2,7 @@
 on a dask.distributed cluster (an in-process LocalCluster, reached through its address)."""
 import importlib.util
 import os
+import subprocess
 import sys
 
 import pytest
@@ -81,5 +82,13 @@ def test_dask_equals_batch_on_odd_entries_and_keeps_the_output_folder_rules(gait
     # A path that does not exist stops it, as batch: status 2, no OUT.
     assert dask_batch.main([str(archive / "nothing.c3d"), "-o", str(tmp_path / "none")]) == 2
     assert not (tmp_path / "none").exists()
+    # A FIFO named on the command line is a row too (its reading would wait for a writer), also when
+    # its folder lists it again; a link to nothing named there stops both, as a missing path.
+    subprocess.run([gaitcmp_bin, "batch", archive / "pipe.c3d", archive, "-o", tmp_path / "fifo-batch"], check=True, timeout=120)
+    assert dask_batch.main([str(archive / "pipe.c3d"), str(archive), "-o", str(tmp_path / "fifo-dask"), "--local", "sync"]) == 0
+    same_tables(tmp_path / "fifo-batch", tmp_path / "fifo-dask")
+    assert 'pipe.c3d,unreadable,"not a regular file' in (tmp_path / "fifo-dask" / "trials.csv").read_text(encoding="utf-8")
+    assert dask_batch.main([str(archive / "link.c3d"), "-o", str(tmp_path / "link")]) == 2
+    assert not (tmp_path / "link").exists()
     # Into batch's own output: replaced, as batch replaces it.
     assert dask_batch.main([str(archive), "-o", str(tmp_path / "batch"), "--local", "sync"]) == 0

@@ -2,7 +2,9 @@
 #include <fmt/format.h>
 
 #include <charconv>
+#include <clocale>
 #include <cstdlib>
+#include <locale.h>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -45,7 +47,8 @@ std::vector<double> parse_row(std::string_view line, const std::string& path, st
         if (ec == std::errc::result_out_of_range && end == digits.data() + digits.size()) {
             // A number too small for a double (1e-400) is read as strtod reads it (0 or subnormal);
             // one too large is refused below as infinite.
-            v = std::strtod(std::string(digits).c_str(), nullptr);
+            static const locale_t c_locale = newlocale(LC_NUMERIC_MASK, "C", static_cast<locale_t>(nullptr));
+            v = c_locale ? strtod_l(std::string(digits).c_str(), nullptr, c_locale) : 0.0;  // the "C" locale's '.', whatever the process's
             ec = std::errc();
         }
         if (ec != std::errc() || end != digits.data() + digits.size())

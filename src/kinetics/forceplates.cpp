@@ -10,6 +10,7 @@
 
 #include <Eigen/Geometry>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <array>
@@ -126,7 +127,7 @@ void convert_to_point_units(const Trial& trial, const PlateDescription& d, Eigen
     auto name = [](double mm) { return mm == 1000.0 ? "m" : mm == 10.0 ? "cm" : "mm"; };
     const double point_mm = trial.mm_per_point_unit();
     if (c.cols() == 0) return;  // Eigen would offset an empty matrix's null data (UB)
-    std::optional<double> from_mm;
+    std::optional<double> length_from, moment_from;  // the units converted from (type 1's COP; the moments)
     for (const auto [row, moment] : length_rows(d.type)) {
         const std::size_t channel = d.channels[static_cast<std::size_t>(row)];
         if (channel >= trial.analog_units.size()) continue;
@@ -134,17 +135,20 @@ void convert_to_point_units(const Trial& trial, const PlateDescription& d, Eigen
         const std::optional<double> mm = moment ? mm_per_moment_length_unit(unit) : mm_per_length_unit(unit);
         if (!mm || *mm == point_mm) continue;
         c.row(row) *= *mm / point_mm;
-        from_mm = mm;
+        (moment ? moment_from : length_from) = mm;
     }
-    if (!from_mm) return;
-    if (d.type == 1)
-        warnings.push_back(fmt::format("force plate {}: its COP and free moment channels are in {} and N.{} (ANALOG:UNITS), its corners "
-                                       "in {} (POINT:UNITS): converted to {} and N.{}",
-                                       d.number, name(*from_mm), name(*from_mm), name(point_mm), name(point_mm), name(point_mm)));
-    else
-        warnings.push_back(fmt::format("force plate {}: its moment channels are in N.{} (ANALOG:UNITS), its corners in {} "
-                                       "(POINT:UNITS): converted to N.{}",
-                                       d.number, name(*from_mm), name(point_mm), name(point_mm)));
+    std::vector<std::string> what, to;
+    if (length_from) {
+        what.push_back(fmt::format("COP channels are in {}", name(*length_from)));
+        to.push_back(name(point_mm));
+    }
+    if (moment_from) {
+        what.push_back(fmt::format("{} in N.{}", d.type == 1 ? "free moment channel is" : "moment channels are", name(*moment_from)));
+        to.push_back(fmt::format("N.{}", name(point_mm)));
+    }
+    if (what.empty()) return;
+    warnings.push_back(fmt::format("force plate {}: its {} (ANALOG:UNITS), its corners in {} (POINT:UNITS): converted to {}", d.number,
+                                   fmt::join(what, " and its "), name(point_mm), fmt::join(to, " and ")));
 }
 
 // Force and moment about the working-surface centre, plate frame; COP and free moment filled later.

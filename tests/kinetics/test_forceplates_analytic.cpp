@@ -452,7 +452,22 @@ TEST(ForcePlatesAnalytic, MomentChannelsInAnotherLengthUnitThanThePointsAreConve
         const ForcePlates type1 = force_plates(t1);
         SCOPED_TRACE("type 1");
         expect_load_in_metres(type1, l);
-        EXPECT_TRUE(mentions(type1, "its COP and free moment channels are in mm and N.mm"));
+        EXPECT_TRUE(mentions(type1, "force plate 1: its COP channels are in mm and its free moment channel is in N.mm (ANALOG:UNITS), "
+                                    "its corners in m (POINT:UNITS): converted to m and N.m"))
+            << ::testing::PrintToString(type1.warnings);
+    }
+    // Type 1 in millimetres with only its Tz in N.m: only the free moment is converted and named.
+    {
+        Eigen::VectorXd v(6);
+        v << kTwisted.f(), kTwisted.p().x(), kTwisted.p().y(), kTwisted.t().z() / 1000.0;
+        Trial t1 = plate_trial(1, repeat(v, 8), Eigen::Vector3d::Zero());
+        t1.analog_units[3] = t1.analog_units[4] = "mm";
+        t1.analog_units[5] = "N.m";
+        const ForcePlates fp = force_plates(t1);
+        expect_load(fp, kTwisted);
+        EXPECT_TRUE(mentions(fp, "force plate 1: its free moment channel is in N.m (ANALOG:UNITS), its corners in mm (POINT:UNITS): "
+                                 "converted to N.mm"))
+            << ::testing::PrintToString(fp.warnings);
     }
     // Millimetre points, moments stored in N.m.
     Eigen::VectorXd nm = six_channels(kSlanted);
