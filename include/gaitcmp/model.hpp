@@ -16,6 +16,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 #include "gaitcmp/angles.hpp"
@@ -43,6 +44,7 @@ public:
 
 private:
     std::vector<Measurement> values_;
+    std::unordered_map<std::string, std::size_t> index_;  // upper-case name -> position in values_
 };
 
 // The measurements Nexus wrote in the trial's PROCESSING group (numbers only; for a name stored

@@ -2,6 +2,7 @@
 // Text that leaves the program: escaping for CSV, HTML and JSON, UTF-8 repair, and whole-or-nothing
 // file writes. Labels and descriptions come from untrusted files, so every layer that writes text
 // uses these (they live in the lowest layer for that reason).
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
@@ -52,6 +53,11 @@ struct OutputTarget {
 };
 // Throws Error naming `path` when it is a directory.
 OutputTarget resolve_output(const std::filesystem::path& path);
+
+// The whole of a small input file (a marker set, a subject file), `what` naming its kind in the
+// errors: refused before it is read when it is a folder, no regular file (a FIFO would wait for a
+// writer) or larger than `max_bytes`. Throws Error naming `path`.
+std::string read_small_file(const std::filesystem::path& path, std::uintmax_t max_bytes, std::string_view what);
 
 // Writes `content` to `path` completely or not at all (a temporary file beside the target, then
 // renamed onto it), following resolve_output; in-place targets are appended to (opened "ab", so a

@@ -67,25 +67,27 @@ Eigen::MatrixXd read_curves_csv(const std::string& path) {
     if (std::filesystem::is_directory(path, ec)) throw Error(path, "is a folder, not a CSV file");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw Error(path, "cannot open the file");
-    std::vector<std::vector<double>> rows;
+    // The values in one array, row after row: a vector per row cost 60 bytes a row beyond its values
+    // (1.3 GB for a 40 MB file of one value per row).
+    std::vector<double> values;
+    std::size_t nodes = 0, curves = 0, row = 0;
     std::string line;
-    std::size_t row = 0;
     while (std::getline(in, line)) {
         ++row;
         // A UTF-8 byte-order mark, as spreadsheets write one, is no part of the first number.
         if (row == 1 && line.starts_with("\xEF\xBB\xBF")) line.erase(0, 3);
         if (trim(line).empty()) continue;  // blank lines (a trailing newline) are not curves
-        rows.push_back(parse_row(line, path, row));
-        if (rows.back().size() != rows.front().size())
-            throw Error(path, fmt::format("curves of different lengths: row {} has {} values, the first curve {}", row,
-                                          rows.back().size(), rows.front().size()));
+        const std::vector<double> v = parse_row(line, path, row);
+        if (curves == 0) nodes = v.size();
+        if (v.size() != nodes)
+            throw Error(path, fmt::format("curves of different lengths: row {} has {} values, the first curve {}", row, v.size(), nodes));
+        values.insert(values.end(), v.begin(), v.end());
+        ++curves;
     }
     if (in.bad()) throw Error(path, "read error");
-    if (rows.empty()) throw Error(path, "no curves (one curve per row, comma-separated, no header)");
-    Eigen::MatrixXd y(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(rows.front().size()));
-    for (std::size_t i = 0; i < rows.size(); ++i)
-        for (std::size_t j = 0; j < rows[i].size(); ++j) y(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = rows[i][j];
-    return y;
+    if (curves == 0) throw Error(path, "no curves (one curve per row, comma-separated, no header)");
+    return Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+        values.data(), static_cast<Eigen::Index>(curves), static_cast<Eigen::Index>(nodes));
 }
 
 nlohmann::json spm_json(const SpmResult& r, bool cycle_percent) {

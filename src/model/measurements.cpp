@@ -6,11 +6,16 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <system_error>
 
 #include "gaitcmp/error.hpp"
 #include "gaitcmp/landmarks.hpp"
 #include "gaitcmp/model.hpp"
 #include "gaitcmp/parameters.hpp"
+#include "gaitcmp/text.hpp"
 
 namespace gaitcmp {
 
@@ -38,21 +43,30 @@ std::optional<double> parse_number(std::string_view s) {
 
 }  // namespace
 
+namespace {
+// The key of a name in the index: case-insensitive, as iequals compares.
+std::string upper(std::string_view name) {
+    std::string u(name);
+    for (char& c : u) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    return u;
+}
+}  // namespace
+
+// Indexed: a .vsk may hold many thousands of parameters, and a scan per name made it quadratic.
 void SubjectMeasurements::set(std::string_view name, double value, std::string source) {
-    for (auto& m : values_) {
-        if (iequals(m.name, name)) {
-            m.value = value;
-            m.source = std::move(source);
-            return;
-        }
+    const auto [it, added] = index_.try_emplace(upper(name), values_.size());
+    if (!added) {
+        Measurement& m = values_[it->second];
+        m.value = value;
+        m.source = std::move(source);
+        return;
     }
     values_.push_back({std::string(name), value, std::move(source)});
 }
 
 const Measurement* SubjectMeasurements::find(std::string_view name) const {
-    for (const auto& m : values_)
-        if (iequals(m.name, name)) return &m;
-    return nullptr;
+    const auto it = index_.find(upper(name));
+    return it == index_.end() ? nullptr : &values_[it->second];
 }
 
 std::optional<double> SubjectMeasurements::value(std::string_view name) const {
@@ -71,10 +85,22 @@ SubjectMeasurements measurements_from_processing(const Trial& trial) {
     return m;
 }
 
+namespace {
+// A Vicon subject file is some tens of kB (its markers, segments and parameters); one larger than
+// this is no subject file, and its size is refused before pugixml allocates for it.
+constexpr std::uintmax_t kMaxVskBytes = 16u << 20;
+
+// Text of the file in a message: one line, at most 64 bytes of it.
+std::string shown(std::string_view text) {
+    return one_line(text.substr(0, 64)) + (text.size() > 64 ? "..." : "");
+}
+}  // namespace
+
 void merge_vsk(SubjectMeasurements& m, const std::filesystem::path& vsk) {
-    pugi::xml_document doc;
-    const pugi::xml_parse_result r = doc.load_file(vsk.c_str());
     const std::string file = vsk.string();
+    const std::string text = read_small_file(vsk, kMaxVskBytes, "Vicon subject file");
+    pugi::xml_document doc;
+    const pugi::xml_parse_result r = doc.load_buffer(text.data(), text.size());
     if (!r) throw Error(file, fmt::format("not a readable Vicon subject file: {} (at byte {})", r.description(), r.offset));
     std::size_t n = 0;
     // <KinematicModel><Parameters><StaticParameter NAME="LeftLegLength" VALUE="940" .../> and
@@ -86,7 +112,7 @@ void merge_vsk(SubjectMeasurements& m, const std::filesystem::path& vsk) {
         const pugi::xml_attribute value_attr = p.attribute("VALUE");
         if (name.empty() || !value_attr) continue;
         const auto v = parse_number(value_attr.as_string());
-        if (!v) throw Error(file, fmt::format("parameter {} has a value that is not a number: '{}'", name, value_attr.as_string()));
+        if (!v) throw Error(file, fmt::format("parameter {} has a value that is not a number: '{}'", shown(name), shown(value_attr.as_string())));
         m.set(processing_name(name), *v, "vsk " + file);
         ++n;
     }

@@ -155,6 +155,30 @@ bool write_and_close(std::FILE* f, const std::function<bool(std::FILE*)>& write)
 
 }  // namespace
 
+std::string read_small_file(const std::filesystem::path& path, std::uintmax_t max_bytes, std::string_view what) {
+    namespace fs = std::filesystem;
+    const std::string name = path.string();
+    std::error_code ec;
+    const fs::file_status st = fs::status(path, ec);
+    if (fs::is_directory(st)) throw Error(name, fmt::format("is a folder, not a {}", what));
+    if (!ec && fs::exists(st) && !fs::is_regular_file(st))
+        throw Error(name, fmt::format("not a regular file (a FIFO or device): a {} is read from disk", what));
+    if (const auto size = fs::file_size(path, ec); !ec && size > max_bytes)
+        throw Error(name, fmt::format("{:.1f} MB is no {} (at most {} MB): not read", static_cast<double>(size) / 1e6, what,
+                                      max_bytes >> 20));
+    std::FILE* f = std::fopen(name.c_str(), "rb");
+    if (!f) throw Error(name, fmt::format("cannot open {}: {}", what, std::strerror(errno)));
+    std::string text;
+    char buf[65536];
+    std::size_t n = 0;
+    while ((n = std::fread(buf, 1, sizeof buf, f)) > 0 && text.size() <= max_bytes) text.append(buf, n);
+    const bool failed = std::ferror(f) != 0;
+    std::fclose(f);
+    if (failed) throw Error(name, fmt::format("cannot read {}: {}", what, std::strerror(errno)));
+    if (text.size() > max_bytes) throw Error(name, fmt::format("no {}: it grew past {} MB while read", what, max_bytes >> 20));
+    return text;
+}
+
 void write_file_atomic(const std::filesystem::path& path, std::string_view content) {
     write_file_atomic(path, [&](std::FILE* f) { return std::fwrite(content.data(), 1, content.size(), f) == content.size(); });
 }

@@ -207,6 +207,64 @@ TEST(Markersets, AnAngleNameMustBeOneShortLineOfText) {
     EXPECT_EQ(parse_markerset("name = \"x\"\n[[angle]]\nname = \"" + std::string(64, 'K') + body, "set.toml").angles.size(), 1u);
 }
 
+std::string problem_of(const std::string& toml) {
+    try {
+        parse_markerset(toml, "set.toml");
+    } catch (const Error& e) {
+        EXPECT_EQ(e.file(), "set.toml");
+        return e.problem();
+    }
+    ADD_FAILURE() << "accepted:\n" << toml;
+    return {};
+}
+
+const std::string kKneeAngle = "[[angle]]\nname = \"LKnee\"\nv1 = [\"LKNE\", \"LTHI\"]\nv2 = [\"LTIB\", \"LANK\"]\n";
+
+// A point may name another: 40 lines of points, each the midpoint of the one before taken twice,
+// made an endpoint of 2^40 markers (2.7 GB from a 891-byte file at 22 lines, 8 GB and counting at
+// 40). An endpoint of more than 64 markers, more than 256 angles, more than 1024 points or 64
+// alternative labels are refused, naming the place; the presets are far from each.
+TEST(Markersets, SizesNoMarkerSetComesNearAreRefusedBeforeTheyCost) {
+    std::string chain = "name = \"x\"\n[points]\nP00 = \"LKNE\"\n";
+    for (int i = 1; i <= 40; ++i) chain += fmt::format("P{:02} = {{midpoint = [\"P{:02}\", \"P{:02}\"]}}\n", i, i - 1, i - 1);
+    EXPECT_EQ(problem_of(chain + kKneeAngle), "marker set: points.P07: an endpoint of more than 64 markers");
+    std::string many = "name = \"x\"\n";
+    for (int i = 0; i < 257; ++i) many += fmt::format("[[angle]]\nname = \"A{}\"\nv1 = [\"A\", \"B\"]\nv2 = [\"C\", \"D\"]\n", i);
+    EXPECT_EQ(problem_of(many), "marker set: more than 256 [[angle]] entries");
+    std::string labels = "name = \"x\"\n[points]\nLKNE = [";
+    for (int i = 0; i < 65; ++i) labels += fmt::format("\"K{}\", ", i);
+    EXPECT_EQ(problem_of(labels + "]\n" + kKneeAngle), "marker set: points.LKNE: more than 64 alternative labels");
+}
+
+// [points] is read in key order, so a point naming one whose key sorts after it ("P10" naming "P9")
+// took it as a marker label; it is the point. A point naming itself is the marker of its label.
+TEST(Markersets, APointNamesAnotherWhereverItIsDefined) {
+    const MarkerSet ms = parse_markerset("name = \"x\"\n[points]\nP10 = \"P9\"\nP9 = [\"LKNE\", \"L_FLE\"]\nLTHI = \"LTHI\"\n" +
+                                             kKneeAngle.substr(0, kKneeAngle.find("v1")) + "v1 = [\"P10\", \"LTHI\"]\nv2 = [\"LTIB\", \"LANK\"]\n",
+                                         "set.toml");
+    ASSERT_EQ(ms.angles.size(), 1u);
+    EXPECT_EQ(ms.angles[0].v1.from.alternatives, (std::vector<std::string>{"LKNE", "L_FLE"}));
+    EXPECT_EQ(ms.angles[0].v1.to.alternatives, (std::vector<std::string>{"LTHI"}));
+}
+
+// clinical = {offset_deg, sign, name}: a text where a number belongs gave 180 and -1 without a word,
+// a NaN offset made every angle NaN (blamed on the trial), and the name skipped the angle name's
+// checks.
+TEST(Markersets, ClinicalValuesMustBeOfTheirType) {
+    auto with = [](const std::string& clinical) { return "name = \"x\"\n" + kKneeAngle + "clinical = {" + clinical + "}\n"; };
+    EXPECT_EQ(problem_of(with("offset_deg = \"abc\"")), "marker set: angle 'LKnee': clinical.offset_deg must be a finite number");
+    EXPECT_EQ(problem_of(with("offset_deg = nan")), "marker set: angle 'LKnee': clinical.offset_deg must be a finite number");
+    EXPECT_EQ(problem_of(with("sign = \"x\"")), "marker set: angle 'LKnee': clinical.sign must be a finite number");
+    EXPECT_EQ(problem_of(with("sign = 2")), "marker set: angle 'LKnee': clinical.sign must be 1 or -1");
+    EXPECT_EQ(problem_of(with("name = 5")), "marker set: angle 'LKnee': clinical.name must be a text");
+    EXPECT_NE(problem_of(with("name = \"knee\\nflexion\"")).find("angle 'LKnee': clinical.name 'knee"), std::string::npos);
+    const MarkerSet ok = parse_markerset(with("offset_deg = 170, sign = 1, name = \"knee\""), "set.toml");
+    EXPECT_EQ(ok.angles[0].clinical_offset_deg, 170.0);
+    EXPECT_EQ(ok.angles[0].clinical_sign, 1.0);
+    EXPECT_EQ(ok.angles[0].clinical_name, "knee");
+    EXPECT_EQ(parse_markerset(with("sign = 1"), "set.toml").angles[0].clinical_offset_deg, 180.0);  // the default
+}
+
 TEST(Markersets, PresetsParseAndEmbeddedCopiesMatchFiles) {
     for (const char* name : {"paper", "pig-sagittal", "helen-hayes"}) {
         const MarkerSet ms = load_markerset(name);

@@ -11,9 +11,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <nlohmann/json.hpp>
+#include <sys/stat.h>
 
 #include "gaitcmp/c3d.hpp"
 #include "gaitcmp/error.hpp"
@@ -882,6 +884,52 @@ TEST(PigSubject, VskOverridesProcessingAndSetOverridesVsk) {
     const auto bad = dir / "bad.vsk";
     std::ofstream(bad) << "<KinematicModel><Parameters>";
     EXPECT_THROW(merge_vsk(s, bad), Error);
+}
+
+std::string vsk_problem(SubjectMeasurements& s, const std::filesystem::path& p) {
+    try {
+        merge_vsk(s, p);
+    } catch (const Error& e) {
+        EXPECT_EQ(e.file(), p.string());
+        return e.problem();
+    }
+    ADD_FAILURE() << "accepted " << p;
+    return {};
+}
+
+// A subject file is read from disk, and is some tens of kB: a FIFO waited for a writer for ever, a
+// folder was "Could not allocate memory", a 200 MB file was parsed (870 MB), and a 50 MB VALUE was
+// repeated whole in the error line. 200 000 parameters took minutes (a scan of the list per name);
+// the list is indexed, names case-insensitive as before, the last value of a name kept.
+TEST(PigSubject, ASubjectFileIsARegularFileOfSomeTensOfKilobytes) {
+    testing::TempDir dir;
+    SubjectMeasurements s;
+    const auto fifo = dir / "fifo.vsk";
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    EXPECT_EQ(vsk_problem(s, fifo), "not a regular file (a FIFO or device): a Vicon subject file is read from disk");
+    std::filesystem::create_directory(dir / "folder.vsk");
+    EXPECT_EQ(vsk_problem(s, dir / "folder.vsk"), "is a folder, not a Vicon subject file");
+    const auto big = dir / "big.vsk";
+    std::ofstream(big) << "<KinematicModel><Parameters>";
+    std::filesystem::resize_file(big, 17u << 20);
+    EXPECT_EQ(vsk_problem(s, big), "17.8 MB is no Vicon subject file (at most 16 MB): not read");
+    const auto long_value = dir / "long.vsk";
+    std::ofstream(long_value) << "<KinematicModel><Parameters><Parameter NAME=\"LeftLegLength\" VALUE=\"" << std::string(5000, 'x')
+                              << "\"/></Parameters></KinematicModel>";
+    EXPECT_EQ(vsk_problem(s, long_value),
+              "parameter LeftLegLength has a value that is not a number: '" + std::string(64, 'x') + "...'");
+    const auto many = dir / "many.vsk";
+    {
+        std::ofstream out(many);
+        out << "<KinematicModel><Parameters>";
+        for (int i = 0; i < 200000; ++i) out << "<Parameter NAME=\"P" << i << "\" VALUE=\"" << i << "\"/>";
+        out << "<Parameter NAME=\"p7\" VALUE=\"-1\"/><Parameter NAME=\"LeftLegLength\" VALUE=\"900\"/></Parameters></KinematicModel>";
+    }
+    merge_vsk(s, many);
+    EXPECT_EQ(s.all().size(), 200001u);
+    EXPECT_EQ(*s.value("P7"), -1.0);  // the later p7 replaced it
+    EXPECT_EQ(*s.value("p199999"), 199999.0);
+    EXPECT_EQ(*s.value("LLegLength"), 900.0);
 }
 
 // `--set InterAsisDistance=0` asks for the distance to be measured, as a 0 in PROCESSING does: with

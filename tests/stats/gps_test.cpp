@@ -119,6 +119,28 @@ TEST(Gps, MissingNormativeVariableNamesTheFileAndTheVariable) {
     }
 }
 
+// A value of another type than the form's ("name": 5) gave nlohmann's bare "type must be string,
+// but is number" without the file's name (and a RuntimeError in Python).
+TEST(Gps, ANormativeValueOfTheWrongTypeNamesTheFile) {
+    gaitcmp::testing::TempDir dir;
+    const std::string path = write_normative(dir / "norm.json");
+    nlohmann::json j = nlohmann::json::parse(gaitcmp::testing::read_text(path));
+    for (const char* key : {"name", "reference"}) {
+        SCOPED_TRACE(key);
+        nlohmann::json bad = j;
+        bad[key] = 5;
+        std::ofstream(path) << bad.dump();
+        try {
+            load_normative(path, "Free");
+            FAIL() << "accepted";
+        } catch (const Error& e) {
+            EXPECT_EQ(e.file(), path);
+            EXPECT_EQ(e.problem().rfind("not a normative file: ", 0), 0u) << e.problem();
+            EXPECT_NE(e.problem().find("type must be string, but is number"), std::string::npos) << e.problem();
+        }
+    }
+}
+
 TEST(Gps, MissingCurvesAndBadSpeedAreErrors) {
     gaitcmp::testing::TempDir dir;
     const std::string path = write_normative(dir / "norm.json");
