@@ -10,8 +10,6 @@
 #include <cctype>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "gaitcmp/error.hpp"
 #include "gaitcmp/text.hpp"
